@@ -1,0 +1,26 @@
+#pragma once
+
+#include <vector>
+
+#include "rdv/common/road_graph.hpp"
+
+namespace rdv::common {
+
+/// Solution of the paper's Problem 2 over the candidate points (all road nodes).
+struct RendezvousPoint {
+  int node = -1;
+  Vec2 xy;
+  double uav_flight_m = 0.0;   ///< |a - p|
+  double ugv_drive_m = 0.0;    ///< d_G(g, p)
+  double meet_after_s = 0.0;   ///< Delta = max(d_G / v_g, |a - p| / v)
+  double return_flight_m = 0.0;  ///< |p - a'|
+  double return_s = 0.0;       ///< |p - a'| / v
+  std::vector<int> ugv_path;   ///< road nodes from the UGV's position to p
+};
+
+/// Minimizes Delta + |p - a'| / v over the road nodes p, with one shortest-path tree from
+/// the UGV position. Ties: shorter UAV flight |a - p|, then lower node index.
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next,
+                                 const RoadPosition& ugv_at, double uav_speed_mps, double ugv_speed_mps);
+
+}  // namespace rdv::common

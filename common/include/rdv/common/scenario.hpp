@@ -1,0 +1,82 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/common/energy_model.hpp"
+#include "rdv/common/geometry.hpp"
+
+namespace rdv::common {
+
+/// How the CMDP represents the UGV's position (DESIGN §2).
+enum class UgvPositionModel {
+  kExact,       ///< continuous road position quantized to `ugv_position_resolution_m`
+  kSnapToNode,  ///< the paper's choice: snap to the nearest road node after every leg
+};
+
+struct RoadNode {
+  std::string id;
+  Vec2 xy;
+};
+
+struct RoadEdge {
+  int a = 0;
+  int b = 0;
+  double length_m = 0.0;
+};
+
+struct UavSpec {
+  std::vector<Vec2> task_points;
+  std::vector<int> tour;  ///< indices into task_points; tour.size() - 1 legs
+  double battery_j = 0.0;
+  double speed_be_mps = 0.0;  ///< best endurance
+  double speed_br_mps = 0.0;  ///< best range
+};
+
+struct UgvSpec {
+  std::vector<int> task_nodes;  ///< road node indices, cycled in order
+  int start_node = 0;
+  double speed_mps = 0.0;
+};
+
+struct PlanningSpec {
+  double delta = 0.1;
+  int battery_levels = 101;
+  double ugv_position_resolution_m = 1.0;
+  UgvPositionModel ugv_position_model = UgvPositionModel::kExact;
+};
+
+/// A validated scenario. Construct only through `parse_scenario` / `load_scenario`.
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::vector<RoadNode> road_nodes;
+  std::vector<RoadEdge> road_edges;
+  UavSpec uav;
+  UgvSpec ugv;
+  double recharge_s = 0.0;
+  EnergyParams energy;
+  PlanningSpec planning;
+  /// Content hash (hex FNV-1a 64 of the canonical JSON form); policies record it.
+  std::string hash;
+
+  int legs() const { return static_cast<int>(uav.tour.size()) - 1; }
+  Vec2 tour_point(int k) const { return uav.task_points[static_cast<std::size_t>(uav.tour[static_cast<std::size_t>(k)])]; }
+  int node_index(const std::string& id) const;  ///< -1 when unknown
+  /// Length of the UAV tour [m].
+  double tour_length_m() const;
+};
+
+/// Parses and validates. Throws ScenarioError naming the JSON path and the problem.
+Scenario parse_scenario(const nlohmann::json& j);
+/// Reads a file and parses it. Throws ScenarioError (missing file, bad JSON, invalid content).
+Scenario load_scenario(const std::filesystem::path& path);
+/// The canonical JSON form (all fields, defaults filled in); parse_scenario(to_json(s)) == s.
+nlohmann::json to_json(const Scenario& s);
+
+const char* to_string(UgvPositionModel m);
+
+}  // namespace rdv::common

@@ -1,0 +1,118 @@
+#include "rdv/common/road_graph.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <queue>
+#include <string>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::common {
+
+RoadGraph::RoadGraph(const Scenario& s) {
+  xy_.reserve(s.road_nodes.size());
+  ids_.reserve(s.road_nodes.size());
+  for (const auto& n : s.road_nodes) {
+    xy_.push_back(n.xy);
+    ids_.push_back(n.id);
+  }
+  adj_.resize(xy_.size());
+  for (const auto& e : s.road_edges) {
+    adj_[static_cast<std::size_t>(e.a)].push_back({e.b, e.length_m});
+    adj_[static_cast<std::size_t>(e.b)].push_back({e.a, e.length_m});
+  }
+}
+
+bool RoadGraph::has_edge(int a, int b) const {
+  if (a < 0 || b < 0 || a >= node_count() || b >= node_count()) return false;
+  const auto& arcs = adj_[static_cast<std::size_t>(a)];
+  return std::any_of(arcs.begin(), arcs.end(), [b](const Arc& arc) { return arc.to == b; });
+}
+
+double RoadGraph::edge_length(int a, int b) const {
+  if (a >= 0 && a < node_count()) {
+    for (const auto& arc : adj_[static_cast<std::size_t>(a)])
+      if (arc.to == b) return arc.length_m;
+  }
+  throw InputError("no road edge between node indices " + std::to_string(a) + " and " + std::to_string(b));
+}
+
+RoadPosition RoadGraph::normalize(const RoadPosition& p) const {
+  if (p.from < 0 || p.from >= node_count() || p.to < 0 || p.to >= node_count())
+    throw InputError("road position refers to an unknown node index");
+  if (!(p.offset_m >= 0.0)) throw InputError("road position offset must be >= 0");
+  if (p.at_node()) {
+    if (p.offset_m != 0.0) throw InputError("road position at node " + id(p.from) + " must have offset 0");
+    return p;
+  }
+  const double len = edge_length(p.from, p.to);
+  if (p.offset_m > len * (1.0 + 1e-12) + 1e-9)
+    throw InputError("road position offset " + std::to_string(p.offset_m) + " m exceeds the length " +
+                     std::to_string(len) + " m of edge " + id(p.from) + "-" + id(p.to));
+  if (p.offset_m == 0.0) return RoadPosition::at(p.from);
+  if (p.offset_m >= len) return RoadPosition::at(p.to);
+  return p;
+}
+
+Vec2 RoadGraph::position_xy(const RoadPosition& p) const {
+  if (p.at_node()) return xy(p.from);
+  return lerp(xy(p.from), xy(p.to), p.offset_m / edge_length(p.from, p.to));
+}
+
+ShortestPathTree::ShortestPathTree(const RoadGraph& g, const RoadPosition& source)
+    : g_(&g), source_(source) {
+  const auto n = static_cast<std::size_t>(g.node_count());
+  dist_.assign(n, std::numeric_limits<double>::infinity());
+  parent_.assign(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> pq;
+  auto seed = [&](int node, double d) {
+    if (d < dist_[static_cast<std::size_t>(node)]) {
+      dist_[static_cast<std::size_t>(node)] = d;
+      pq.push({d, node});
+    }
+  };
+  if (source.at_node()) {
+    seed(source.from, 0.0);
+  } else {
+    seed(source.from, source.offset_m);
+    seed(source.to, g.edge_length(source.from, source.to) - source.offset_m);
+  }
+  while (!pq.empty()) {
+    const auto [d, u] = pq.top();
+    pq.pop();
+    if (d > dist_[static_cast<std::size_t>(u)]) continue;
+    for (const auto& arc : g.arcs(u)) {
+      const double nd = d + arc.length_m;
+      auto& dv = dist_[static_cast<std::size_t>(arc.to)];
+      // Equal distances keep the first parent found; the order is deterministic.
+      if (nd < dv) {
+        dv = nd;
+        parent_[static_cast<std::size_t>(arc.to)] = u;
+        pq.push({nd, arc.to});
+      }
+    }
+  }
+}
+
+double ShortestPathTree::distance_to(const RoadPosition& p) const {
+  if (p.at_node()) return distance_to(p.from);
+  const double len = g_->edge_length(p.from, p.to);
+  double best = std::min(dist_[static_cast<std::size_t>(p.from)] + p.offset_m,
+                         dist_[static_cast<std::size_t>(p.to)] + (len - p.offset_m));
+  if (!source_.at_node()) {
+    if (source_.from == p.from && source_.to == p.to) best = std::min(best, std::abs(source_.offset_m - p.offset_m));
+    if (source_.from == p.to && source_.to == p.from)
+      best = std::min(best, std::abs((len - source_.offset_m) - p.offset_m));
+  }
+  return best;
+}
+
+std::vector<int> ShortestPathTree::path_to(int node) const {
+  std::vector<int> path;
+  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) path.push_back(v);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace rdv::common

@@ -1,0 +1,341 @@
+#include "rdv/common/scenario.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/road_graph.hpp"
+
+namespace rdv::common {
+
+using nlohmann::json;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw ScenarioError((path.empty() ? std::string("(root)") : path) + ": " + what);
+}
+
+std::string type_name(const json& v) {
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_null()) return "null";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+std::string child(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string elem(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+
+/// A JSON object being read: every lookup knows its path; unknown keys are reported.
+class Obj {
+ public:
+  Obj(const json& j, std::string path) : j_(j), path_(std::move(path)) {
+    if (!j.is_object()) fail(path_, "expected an object, got " + type_name(j));
+  }
+  ~Obj() = default;
+
+  bool has(const std::string& k) const { return j_.contains(k); }
+  const json& get(const std::string& k) const {
+    used_.insert(k);
+    if (!j_.contains(k)) fail(child(path_, k), "missing required field");
+    return j_.at(k);
+  }
+  std::string path(const std::string& k) const { return child(path_, k); }
+
+  double number(const std::string& k) const { return as_number(get(k), path(k)); }
+  double number_or(const std::string& k, double dflt) const { return has(k) ? number(k) : dflt; }
+  double positive(const std::string& k) const { return as_positive(get(k), path(k)); }
+  double positive_or(const std::string& k, double dflt) const { return has(k) ? positive(k) : dflt; }
+  std::string string(const std::string& k) const { return as_string(get(k), path(k)); }
+  std::string string_or(const std::string& k, const std::string& dflt) const { return has(k) ? string(k) : dflt; }
+  Obj object(const std::string& k) const { return Obj(get(k), path(k)); }
+  const json& array(const std::string& k) const {
+    const json& v = get(k);
+    if (!v.is_array()) fail(path(k), "expected an array, got " + type_name(v));
+    return v;
+  }
+
+  void reject_unknown() const {
+    for (auto it = j_.begin(); it != j_.end(); ++it)
+      if (!used_.count(it.key())) fail(child(path_, it.key()), "unknown field");
+  }
+
+  static double as_number(const json& v, const std::string& path) {
+    if (!v.is_number()) fail(path, "expected a number, got " + type_name(v));
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(path, "must be finite");
+    return d;
+  }
+  static double as_positive(const json& v, const std::string& path) {
+    const double d = as_number(v, path);
+    if (!(d > 0.0)) fail(path, "must be > 0, got " + json(d).dump());
+    return d;
+  }
+  static std::string as_string(const json& v, const std::string& path) {
+    if (!v.is_string()) fail(path, "expected a string, got " + type_name(v));
+    return v.get<std::string>();
+  }
+  static int as_index(const json& v, const std::string& path) {
+    if (!v.is_number_integer()) fail(path, "expected an integer, got " + type_name(v));
+    const auto i = v.get<std::int64_t>();
+    if (i < 0 || i > 1'000'000'000) fail(path, "index out of range: " + std::to_string(i));
+    return static_cast<int>(i);
+  }
+
+ private:
+  const json& j_;
+  std::string path_;
+  mutable std::set<std::string> used_;
+};
+
+Vec2 parse_point(const json& v, const std::string& path) {
+  if (!v.is_array() || v.size() != 2) fail(path, "expected a point [x, y]");
+  return {Obj::as_number(v[0], elem(path, 0)), Obj::as_number(v[1], elem(path, 1))};
+}
+
+std::uint64_t fnv1a(const std::string& s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+UgvPositionModel parse_model(const std::string& s, const std::string& path) {
+  if (s == "exact") return UgvPositionModel::kExact;
+  if (s == "snap_to_node") return UgvPositionModel::kSnapToNode;
+  fail(path, "expected \"exact\" or \"snap_to_node\", got \"" + s + "\"");
+}
+
+}  // namespace
+
+const char* to_string(UgvPositionModel m) { return m == UgvPositionModel::kExact ? "exact" : "snap_to_node"; }
+
+int Scenario::node_index(const std::string& id) const {
+  for (std::size_t i = 0; i < road_nodes.size(); ++i)
+    if (road_nodes[i].id == id) return static_cast<int>(i);
+  return -1;
+}
+
+double Scenario::tour_length_m() const {
+  double total = 0.0;
+  for (int k = 0; k < legs(); ++k) total += distance(tour_point(k), tour_point(k + 1));
+  return total;
+}
+
+Scenario parse_scenario(const json& j) {
+  Scenario s;
+  const Obj root(j, "");
+  s.name = root.string("name");
+  if (s.name.empty()) fail("name", "must not be empty");
+  s.description = root.string_or("description", "");
+
+  // Road network.
+  {
+    const Obj road = root.object("road_network");
+    const json& nodes = road.array("nodes");
+    if (nodes.empty()) fail(road.path("nodes"), "must not be empty");
+    std::map<std::string, int> index;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const std::string p = elem(road.path("nodes"), i);
+      const Obj n(nodes[i], p);
+      RoadNode rn;
+      rn.id = n.string("id");
+      if (rn.id.empty()) fail(n.path("id"), "must not be empty");
+      rn.xy = {n.number("x"), n.number("y")};
+      n.reject_unknown();
+      if (!index.emplace(rn.id, static_cast<int>(i)).second) fail(n.path("id"), "duplicate road node id \"" + rn.id + "\"");
+      s.road_nodes.push_back(rn);
+    }
+    const json& edges = road.array("edges");
+    std::set<std::pair<int, int>> seen;
+    for (std::size_t i = 0; i < edges.size(); ++i) {
+      const std::string p = elem(road.path("edges"), i);
+      if (!edges[i].is_array() || edges[i].size() != 2) fail(p, "expected a pair of road node ids [\"a\", \"b\"]");
+      int ends[2];
+      for (std::size_t e = 0; e < 2; ++e) {
+        const std::string id = Obj::as_string(edges[i][e], elem(p, e));
+        auto it = index.find(id);
+        if (it == index.end()) fail(elem(p, e), "unknown road node \"" + id + "\"");
+        ends[e] = it->second;
+      }
+      if (ends[0] == ends[1]) fail(p, "an edge must join two different nodes");
+      const auto key = std::minmax(ends[0], ends[1]);
+      if (!seen.insert(key).second) fail(p, "duplicate edge");
+      const double len = distance(s.road_nodes[static_cast<std::size_t>(ends[0])].xy,
+                                  s.road_nodes[static_cast<std::size_t>(ends[1])].xy);
+      if (!(len > 0.0)) fail(p, "edge joins two nodes at the same position");
+      s.road_edges.push_back({ends[0], ends[1], len});
+    }
+    road.reject_unknown();
+  }
+
+  // UAV.
+  {
+    const Obj uav = root.object("uav");
+    const json& pts = uav.array("task_points");
+    for (std::size_t i = 0; i < pts.size(); ++i) s.uav.task_points.push_back(parse_point(pts[i], elem(uav.path("task_points"), i)));
+    const json& tour = uav.array("tour");
+    if (tour.size() < 2) fail(uav.path("tour"), "a tour needs at least 2 points, got " + std::to_string(tour.size()));
+    for (std::size_t i = 0; i < tour.size(); ++i) {
+      const int t = Obj::as_index(tour[i], elem(uav.path("tour"), i));
+      if (t >= static_cast<int>(s.uav.task_points.size()))
+        fail(elem(uav.path("tour"), i), "unknown task point index " + std::to_string(t) + " (there are " +
+                                            std::to_string(s.uav.task_points.size()) + ")");
+      s.uav.tour.push_back(t);
+    }
+    s.uav.battery_j = uav.positive("battery_j");
+    s.uav.speed_be_mps = uav.positive("speed_best_endurance_mps");
+    s.uav.speed_br_mps = uav.positive("speed_best_range_mps");
+    uav.reject_unknown();
+  }
+
+  // UGV.
+  {
+    const Obj ugv = root.object("ugv");
+    s.ugv.speed_mps = ugv.positive("speed_mps");
+    const json& tasks = ugv.array("task_nodes");
+    if (tasks.empty()) fail(ugv.path("task_nodes"), "must not be empty");
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const std::string p = elem(ugv.path("task_nodes"), i);
+      const std::string id = Obj::as_string(tasks[i], p);
+      const int n = s.node_index(id);
+      if (n < 0) fail(p, "unknown road node \"" + id + "\"");
+      s.ugv.task_nodes.push_back(n);
+    }
+    if (s.ugv.task_nodes.size() > 1) {
+      for (std::size_t i = 0; i < s.ugv.task_nodes.size(); ++i)
+        if (s.ugv.task_nodes[i] == s.ugv.task_nodes[(i + 1) % s.ugv.task_nodes.size()])
+          fail(elem(ugv.path("task_nodes"), i), "consecutive task nodes must differ (the patrol is cyclic)");
+    }
+    const std::string start = ugv.string("start_node");
+    s.ugv.start_node = s.node_index(start);
+    if (s.ugv.start_node < 0) fail(ugv.path("start_node"), "unknown road node \"" + start + "\"");
+    ugv.reject_unknown();
+  }
+
+  s.recharge_s = root.positive("recharge_s");
+
+  // Energy model.
+  {
+    const Obj e = root.object("energy_model");
+    const json& b = e.array("power_coefficients");
+    if (b.size() != 6) fail(e.path("power_coefficients"), "expected 6 coefficients b0..b5, got " + std::to_string(b.size()));
+    for (std::size_t i = 0; i < 6; ++i) s.energy.b[i] = Obj::as_number(b[i], elem(e.path("power_coefficients"), i));
+    const Obj w = e.object("weight_kg");
+    s.energy.weight_mean_kg = w.positive("mean");
+    s.energy.weight_sd_kg = w.number("std");
+    if (s.energy.weight_sd_kg < 0.0) fail(w.path("std"), "must be >= 0");
+    w.reject_unknown();
+    const Obj wind = e.object("wind_speed_weibull");
+    s.energy.wind_scale_mps = wind.positive("scale_mps");
+    s.energy.wind_shape = wind.positive("shape");
+    wind.reject_unknown();
+    e.reject_unknown();
+  }
+
+  // Planning settings (all optional).
+  if (root.has("planning")) {
+    const Obj p = root.object("planning");
+    s.planning.delta = p.number_or("delta", s.planning.delta);
+    if (s.planning.delta < 0.0 || s.planning.delta > 1.0) fail(p.path("delta"), "must be in [0, 1]");
+    if (p.has("battery_levels")) {
+      const json& v = p.get("battery_levels");
+      if (!v.is_number_integer()) fail(p.path("battery_levels"), "expected an integer, got " + type_name(v));
+      const auto n = v.get<std::int64_t>();
+      if (n < 2 || n > 100000) fail(p.path("battery_levels"), "must be in [2, 100000]");
+      s.planning.battery_levels = static_cast<int>(n);
+    }
+    s.planning.ugv_position_resolution_m = p.positive_or("ugv_position_resolution_m", s.planning.ugv_position_resolution_m);
+    if (p.has("ugv_position_model"))
+      s.planning.ugv_position_model = parse_model(p.string("ugv_position_model"), p.path("ugv_position_model"));
+    p.reject_unknown();
+  }
+  root.reject_unknown();
+
+  // Connectivity: every UGV task node must be reachable from the start node.
+  {
+    const RoadGraph graph(s);
+    const ShortestPathTree tree(graph, RoadPosition::at(s.ugv.start_node));
+    for (std::size_t i = 0; i < s.ugv.task_nodes.size(); ++i) {
+      const int n = s.ugv.task_nodes[i];
+      if (!std::isfinite(tree.distance_to(n)))
+        fail("ugv.task_nodes[" + std::to_string(i) + "]",
+             "road node \"" + s.road_nodes[static_cast<std::size_t>(n)].id + "\" is unreachable from the start node \"" +
+                 s.road_nodes[static_cast<std::size_t>(s.ugv.start_node)].id + "\" on the road network");
+    }
+  }
+
+  // The hash covers the physical scenario, not the planning settings a CLI may override.
+  s.hash = [&] {
+    json canon = to_json(s);
+    canon.erase("planning");
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(canon.dump())));
+    return std::string(buf);
+  }();
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path.string() + ": cannot open scenario file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw ScenarioError(path.string() + ": invalid JSON: " + e.what());
+  }
+  try {
+    return parse_scenario(j);
+  } catch (const ScenarioError& e) {
+    throw ScenarioError(path.string() + ": " + e.what());
+  }
+}
+
+json to_json(const Scenario& s) {
+  json nodes = json::array();
+  for (const auto& n : s.road_nodes) nodes.push_back({{"id", n.id}, {"x", n.xy.x}, {"y", n.xy.y}});
+  json edges = json::array();
+  for (const auto& e : s.road_edges)
+    edges.push_back({s.road_nodes[static_cast<std::size_t>(e.a)].id, s.road_nodes[static_cast<std::size_t>(e.b)].id});
+  json pts = json::array();
+  for (const auto& p : s.uav.task_points) pts.push_back({p.x, p.y});
+  json tasks = json::array();
+  for (int t : s.ugv.task_nodes) tasks.push_back(s.road_nodes[static_cast<std::size_t>(t)].id);
+  return {
+      {"name", s.name},
+      {"description", s.description},
+      {"road_network", {{"nodes", nodes}, {"edges", edges}}},
+      {"uav",
+       {{"task_points", pts},
+        {"tour", s.uav.tour},
+        {"battery_j", s.uav.battery_j},
+        {"speed_best_endurance_mps", s.uav.speed_be_mps},
+        {"speed_best_range_mps", s.uav.speed_br_mps}}},
+      {"ugv",
+       {{"speed_mps", s.ugv.speed_mps},
+        {"task_nodes", tasks},
+        {"start_node", s.road_nodes[static_cast<std::size_t>(s.ugv.start_node)].id}}},
+      {"recharge_s", s.recharge_s},
+      {"energy_model",
+       {{"power_coefficients", s.energy.b},
+        {"weight_kg", {{"mean", s.energy.weight_mean_kg}, {"std", s.energy.weight_sd_kg}}},
+        {"wind_speed_weibull", {{"scale_mps", s.energy.wind_scale_mps}, {"shape", s.energy.wind_shape}}}}},
+      {"planning",
+       {{"delta", s.planning.delta},
+        {"battery_levels", s.planning.battery_levels},
+        {"ugv_position_resolution_m", s.planning.ugv_position_resolution_m},
+        {"ugv_position_model", to_string(s.planning.ugv_position_model)}}},
+  };
+}
+
+}  // namespace rdv::common

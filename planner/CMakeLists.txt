@@ -1,0 +1,14 @@
+add_library(rdv_planner_core
+  src/cmdp.cpp
+  src/decision.cpp
+  src/lagrangian.cpp
+  src/lp.cpp
+  src/model_monte_carlo.cpp
+  src/policy.cpp
+  src/solve.cpp
+)
+add_library(rdv::planner_core ALIAS rdv_planner_core)
+target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rdv_planner_core PUBLIC rdv::common PRIVATE PkgConfig::CLP)
+
+add_subdirectory(cli)

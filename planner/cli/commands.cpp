@@ -1,0 +1,234 @@
+#include "commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/scenario.hpp"
+#include "rdv/planner/decision.hpp"
+#include "rdv/planner/model_monte_carlo.hpp"
+#include "rdv/planner/solve.hpp"
+
+namespace rdv::cli {
+
+using nlohmann::json;
+namespace pl = rdv::planner;
+
+namespace {
+
+struct ScenarioArgs {
+  std::string scenario;
+  std::optional<double> delta;
+  std::optional<int> battery_levels;
+  std::optional<double> ugv_resolution_m;
+  std::string ugv_model;
+};
+
+struct Options {
+  ScenarioArgs sc;
+  std::string out;
+  std::string policy;
+  bool json = false;
+  bool cold = false;
+  int mc_trials = 0;
+  std::uint64_t seed = 1;
+};
+
+Options g_opt;
+std::map<const CLI::App*, std::function<int()>> g_run;
+
+void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
+  auto* o = cmd->add_option("--scenario", a.scenario, "Scenario JSON file (see docs/scenario.md)");
+  if (required) o->required();
+  cmd->add_option("--delta", a.delta, "Risk tolerance: P(UAV runs out of energy) <= delta, in [0, 1]")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--battery-levels", a.battery_levels, "Battery grid size B (levels i E/(B-1)); 26 is the paper's 4% grid")
+      ->check(CLI::Range(2, 100000));
+  cmd->add_option("--ugv-resolution", a.ugv_resolution_m, "Resolution [m] at which equal UGV positions merge")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
+      ->check(CLI::IsMember({"exact", "snap_to_node"}));
+}
+
+common::Scenario load_with_overrides(const ScenarioArgs& a) {
+  common::Scenario s = common::load_scenario(a.scenario);
+  if (a.delta) s.planning.delta = *a.delta;
+  if (a.battery_levels) s.planning.battery_levels = *a.battery_levels;
+  if (a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *a.ugv_resolution_m;
+  if (!a.ugv_model.empty())
+    s.planning.ugv_position_model =
+        a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
+  return s;
+}
+
+int cmd_validate() {
+  const auto s = common::load_scenario(g_opt.sc.scenario);
+  std::printf("%s: valid scenario \"%s\" (hash %s): %zu road nodes, %zu road edges, %d UAV legs (%.1f m), %zu UGV task nodes\n",
+              g_opt.sc.scenario.c_str(), s.name.c_str(), s.hash.c_str(), s.road_nodes.size(), s.road_edges.size(), s.legs(),
+              s.tour_length_m(), s.ugv.task_nodes.size());
+  return kExitOk;
+}
+
+json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSummary>& mc) {
+  const auto& i = r.policy->info;
+  const auto& m = *r.model;
+  json j = {{"scenario", m.world->scenario.name},
+            {"scenario_hash", m.world->scenario.hash},
+            {"status", to_string(r.status)},
+            {"delta", i.delta},
+            {"battery_levels", m.disc.battery_levels},
+            {"ugv_position_model", common::to_string(m.disc.ugv_model)},
+            {"ugv_position_resolution_m", m.disc.ugv_resolution_m},
+            {"states", m.state_count()},
+            {"ugv_states", m.ugv.size()},
+            {"transitions", m.transition_count()},
+            {"lp_rows", i.lp.rows},
+            {"lp_cols", i.lp.cols},
+            {"lp_nonzeros", i.lp.nonzeros},
+            {"expected_time_s", i.expected_time_s},
+            {"risk", i.risk},
+            {"expected_rendezvous", i.expected_rendezvous},
+            {"min_risk", i.min_risk},
+            {"lambda", i.lambda},
+            {"lagrangian_lower_bound", i.lagrangian_lower_bound},
+            {"lagrangian_status", to_string(r.lagrangian.status)},
+            {"lagrangian_iterations", r.lagrangian.iterations},
+            {"lp_status", to_string(r.lp_status)},
+            {"lp_objective", i.lp_objective},
+            {"lp_iterations", i.lp_iterations},
+            {"solver", i.solver},
+            {"timings",
+             {{"transitions_s", i.timings.transitions_s},
+              {"lp_load_s", i.timings.lp_load_s},
+              {"lagrangian_s", i.timings.lagrangian_s},
+              {"lp_solve_s", i.timings.lp_solve_s},
+              {"total_s", i.timings.total_s}}}};
+  if (mc)
+    j["model_monte_carlo"] = {{"trials", mc->trials},
+                              {"failure_rate", mc->failure_rate},
+                              {"failure_rate_se", mc->failure_rate_se},
+                              {"mean_time_s", mc->mean_time_s},
+                              {"time_se_s", mc->time_se_s},
+                              {"mean_rendezvous", mc->mean_rendezvous}};
+  return j;
+}
+
+int cmd_solve() {
+  auto world = std::make_shared<const common::World>(load_with_overrides(g_opt.sc));
+  pl::SolveOptions opt;
+  opt.delta = world->scenario.planning.delta;
+  opt.disc = pl::discretization_of(world->scenario);
+  opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
+  const auto r = pl::solve(world, opt);
+  std::optional<pl::MonteCarloSummary> mc;
+  if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal)
+    mc = pl::model_monte_carlo(*r.model, r.policy->probs, g_opt.mc_trials, g_opt.seed);
+  const auto& i = r.policy->info;
+  if (g_opt.json) {
+    std::cout << solve_json(r, mc).dump() << std::endl;
+  } else {
+    const auto& m = *r.model;
+    std::printf("scenario        %s (hash %s), %d legs\n", world->scenario.name.c_str(), world->scenario.hash.c_str(), m.legs);
+    std::printf("discretization  %d battery levels, UGV %s (%.3g m)\n", m.disc.battery_levels,
+                common::to_string(m.disc.ugv_model), m.disc.ugv_resolution_m);
+    std::printf("model           %d states (%zu UGV states), %lld transitions\n", m.state_count(), m.ugv.size(),
+                static_cast<long long>(m.transition_count()));
+    std::printf("LP              %d rows, %d cols, %lld nonzeros\n", i.lp.rows, i.lp.cols, static_cast<long long>(i.lp.nonzeros));
+    std::printf("status          %s (solver %s, lagrangian %s, %d passes, lambda %.6g, LP %s, %d iterations)\n",
+                to_string(r.status), i.solver.c_str(), to_string(r.lagrangian.status), r.lagrangian.iterations, i.lambda,
+                to_string(r.lp_status), i.lp_iterations);
+    std::printf("delta           %.6g\n", i.delta);
+    std::printf("risk            %.9f   (smallest achievable %.9f)\n", i.risk, i.min_risk);
+    std::printf("expected time   %.3f s   (Lagrangian lower bound %.3f s)\n", i.expected_time_s, i.lagrangian_lower_bound);
+    std::printf("rendezvous      %.4f expected\n", i.expected_rendezvous);
+    std::printf("timings [s]     transitions %.3f  lp_load %.3f  lagrangian %.3f  lp_solve %.3f  total %.3f\n",
+                i.timings.transitions_s, i.timings.lp_load_s, i.timings.lagrangian_s, i.timings.lp_solve_s, i.timings.total_s);
+    if (mc)
+      std::printf("model MC        %d trials: failure rate %.5f +- %.5f, mean time %.2f +- %.2f s, %.3f rendezvous\n",
+                  mc->trials, mc->failure_rate, mc->failure_rate_se, mc->mean_time_s, mc->time_se_s, mc->mean_rendezvous);
+  }
+  if (r.status == pl::SolveStatus::kInfeasible) {
+    std::cerr << "rdv_plan: infeasible: delta = " << i.delta << " is below the smallest achievable risk " << i.min_risk
+              << (g_opt.out.empty() ? "" : "; no policy written") << '\n';
+    return kExitInfeasible;
+  }
+  if (r.status != pl::SolveStatus::kOptimal) {
+    std::cerr << "rdv_plan: error: the LP solver did not prove optimality (" << to_string(r.lp_status) << ")"
+              << (g_opt.out.empty() ? "" : "; no policy written") << '\n';
+    return kExitError;
+  }
+  if (!g_opt.out.empty()) {
+    r.policy->save(g_opt.out);
+    if (!g_opt.json) std::printf("policy          written to %s\n", g_opt.out.c_str());
+  }
+  return kExitOk;
+}
+
+int cmd_decide() {
+  auto policy = std::make_shared<const pl::Policy>(pl::Policy::load(g_opt.policy));
+  if (!g_opt.sc.scenario.empty()) {
+    const auto s = common::load_scenario(g_opt.sc.scenario);
+    if (s.hash != policy->world->scenario.hash)
+      throw InputError("policy " + g_opt.policy + " was solved for scenario \"" + policy->world->scenario.name + "\" (hash " +
+                       policy->world->scenario.hash + "), not for " + g_opt.sc.scenario + " (\"" + s.name + "\", hash " +
+                       s.hash + ")");
+  }
+  const pl::DecisionService service(policy);
+  std::string line;
+  long line_no = 0;
+  while (std::getline(std::cin, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    json out;
+    try {
+      const json in = json::parse(line);
+      const auto d = service.decide(pl::situation_from_json(in, *policy->world));
+      out = pl::to_json(d, *policy);
+    } catch (const json::parse_error& e) {
+      out = {{"error", std::string("line ") + std::to_string(line_no) + ": invalid JSON: " + e.what()}};
+    } catch (const rdv::Error& e) {
+      out = {{"error", std::string("line ") + std::to_string(line_no) + ": " + e.what()}};
+    }
+    std::cout << out.dump() << std::endl;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app) {
+  auto* validate = app.add_subcommand("validate", "Check a scenario file; print a one-line summary");
+  validate->add_option("--scenario", g_opt.sc.scenario, "Scenario JSON file")->required();
+  g_run[validate] = cmd_validate;
+
+  auto* solve = app.add_subcommand("solve", "Build the CMDP and solve its LP exactly (Lagrangian warm start + CLP)");
+  add_scenario_options(solve, g_opt.sc, true);
+  solve->add_option("--out", g_opt.out, "Write the policy file here (atomically)");
+  solve->add_flag("--json", g_opt.json, "Print one JSON object instead of the summary");
+  solve->add_flag("--cold", g_opt.cold, "Solve the LP with a cold-started CLP (slow; for cross-checks)");
+  solve->add_option("--mc-trials", g_opt.mc_trials, "Also run a model Monte Carlo check with this many trials")
+      ->check(CLI::NonNegativeNumber);
+  solve->add_option("--seed", g_opt.seed, "Seed of the model Monte Carlo check");
+  g_run[solve] = cmd_solve;
+
+  auto* decide = app.add_subcommand("decide", "Answer JSON situations from stdin, one JSON decision per line on stdout");
+  decide->add_option("--policy", g_opt.policy, "Policy file from `rdv_plan solve --out`")->required();
+  decide->add_option("--scenario", g_opt.sc.scenario, "Check that the policy was solved for this scenario");
+  g_run[decide] = cmd_decide;
+}
+
+int run_selected(CLI::App& app) {
+  for (auto* sub : app.get_subcommands())
+    if (auto it = g_run.find(sub); it != g_run.end()) return it->second();
+  return kExitError;
+}
+
+}  // namespace rdv::cli

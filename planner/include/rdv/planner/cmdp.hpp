@@ -1,0 +1,94 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rdv/common/energy_model.hpp"
+#include "rdv/common/world.hpp"
+
+namespace rdv::planner {
+
+/// The four actions, in this order everywhere (DESIGN §2).
+enum class Action : std::uint8_t { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };
+inline constexpr int kNumActions = 4;
+
+const char* to_string(Action a);
+inline bool is_rendezvous(Action a) { return a == Action::kRendezvousBe || a == Action::kRendezvousBr; }
+inline bool is_best_range(Action a) { return a == Action::kForwardBr || a == Action::kRendezvousBr; }
+
+/// How the continuous state is discretized.
+struct Discretization {
+  int battery_levels = 101;
+  double ugv_resolution_m = 1.0;
+  common::UgvPositionModel ugv_model = common::UgvPositionModel::kExact;
+};
+Discretization discretization_of(const common::Scenario& s);
+
+/// Energy of battery level `b`, and the conservative (floored) level of an energy.
+struct BatteryGrid {
+  int levels = 2;
+  double capacity_j = 1.0;
+  double step_j() const { return capacity_j / (levels - 1); }
+  double energy_of(int b) const { return b * step_j(); }
+  /// floor(e (B-1) / E), clamped to [0, B-1]; energies below 0 map to 0.
+  int level_of(double energy_j) const;
+};
+
+/// Deterministic part of an action taken at a (k, g) pair.
+struct UgvStep {
+  double duration_s = 0.0;  ///< flight + wait + recharge + return flight
+  int next_g = -1;          ///< UGV-state index at k+1 (-1 when k+1 ends the tour)
+  double first_leg_m = 0.0;   ///< forward: the leg; rendezvous: a -> p
+  double second_leg_m = 0.0;  ///< rendezvous: p -> a' (0 for a forward action)
+  int rendezvous_node = -1;
+  double meet_after_s = 0.0;
+};
+
+/// A UGV state in the model at decision epoch k.
+struct ModelUgvState {
+  int k = 0;
+  common::UgvState ugv;
+};
+
+/// The reachable CMDP: states (k, g, b) are numbered in order of k (a topological order:
+/// every successor of a state has a larger index); column (s, a) is 4 s + a.
+/// Failure and tour-complete are sinks, not states: the mass of column c that goes to
+/// tour-complete is 1 - p_fail[c] - sum of its successor probabilities.
+class Cmdp {
+ public:
+  std::shared_ptr<const common::World> world;
+  Discretization disc;
+  BatteryGrid battery;
+  int legs = 0;
+
+  std::vector<ModelUgvState> ugv;              ///< the UGV-state table, ordered by k
+  std::vector<std::array<UgvStep, kNumActions>> ugv_steps;  ///< per g
+  std::vector<int> layer_g_begin;              ///< g indices of epoch k: [layer_g_begin[k], layer_g_begin[k+1])
+
+  std::vector<std::int32_t> state_g;
+  std::vector<std::int32_t> state_b;
+  std::vector<std::int32_t> layer_state_begin;  ///< states of epoch k
+
+  std::vector<double> cost;    ///< per column [s]
+  std::vector<double> p_fail;  ///< per column
+  std::vector<std::int64_t> succ_begin;  ///< per column + 1
+  std::vector<std::int32_t> succ_state;
+  std::vector<double> succ_prob;
+
+  int state_count() const { return static_cast<int>(state_g.size()); }
+  std::int64_t column_count() const { return static_cast<std::int64_t>(cost.size()); }
+  std::int64_t transition_count() const { return static_cast<std::int64_t>(succ_state.size()); }
+  /// -1 when (g, b) was not built.
+  int state_index(int g, int b) const { return g_level_state_[static_cast<std::size_t>(g) * battery.levels + b]; }
+  int initial_state() const { return 0; }
+
+  std::vector<std::int32_t> g_level_state_;  ///< dense (g, b) -> state index, -1 when not built
+};
+
+/// Builds the states reachable from s0 = (0, g0, B-1) under any action.
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc);
+
+}  // namespace rdv::planner

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/common/rendezvous.hpp"
+#include "rdv/planner/policy.hpp"
+
+namespace rdv::planner {
+
+/// A live decision point (DESIGN §2, "Decision service").
+struct Situation {
+  int k = 0;               ///< tour index the UAV stands on
+  double energy_j = 0.0;   ///< measured battery energy
+  common::UgvState ugv;    ///< continuous road position + heading task
+  double u = 0.0;          ///< uniform number in [0, 1) for the randomized choice
+};
+
+struct Decision {
+  Action action = Action::kForwardBe;
+  std::array<double, kNumActions> probabilities{};
+  int k = 0;
+  int battery_level = 0;       ///< the live energy floored to a level
+  int state = -1;              ///< the built state used (-1: none)
+  int ugv_g = -1;              ///< the built UGV state matched (-1: none with this heading)
+  double ugv_match_m = 0.0;    ///< road distance from the live UGV to the matched built one
+  bool off_model = false;      ///< the live situation maps to no built state
+  std::optional<common::RendezvousPoint> rendezvous;  ///< from the live positions
+};
+
+/// Maps live situations to actions through a policy. The planner process, the CLI and the
+/// simulators all decide through this one class.
+class DecisionService {
+ public:
+  explicit DecisionService(std::shared_ptr<const Policy> policy);
+
+  /// Throws InputError for a situation outside the scenario (k out of range, bad u, NaN energy).
+  Decision decide(const Situation& s) const;
+
+  const Policy& policy() const { return *policy_; }
+
+ private:
+  std::shared_ptr<const Policy> policy_;
+};
+
+/// JSON forms used by `rdv_plan decide` and the planner process.
+Situation situation_from_json(const nlohmann::json& j, const common::World& world);
+nlohmann::json to_json(const Decision& d, const Policy& p);
+
+}  // namespace rdv::planner

@@ -1,0 +1,258 @@
+#include "rdv/planner/cmdp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/rendezvous.hpp"
+
+namespace rdv::planner {
+
+using common::RoadPosition;
+using common::UgvState;
+
+const char* to_string(Action a) {
+  switch (a) {
+    case Action::kForwardBe: return "forward_be";
+    case Action::kForwardBr: return "forward_br";
+    case Action::kRendezvousBe: return "rendezvous_be";
+    case Action::kRendezvousBr: return "rendezvous_br";
+  }
+  return "?";
+}
+
+Discretization discretization_of(const common::Scenario& s) {
+  return {s.planning.battery_levels, s.planning.ugv_position_resolution_m, s.planning.ugv_position_model};
+}
+
+int BatteryGrid::level_of(double energy_j) const {
+  if (!(energy_j > 0.0)) return 0;
+  const double x = energy_j * (levels - 1) / capacity_j;
+  if (x >= levels - 1) return levels - 1;
+  return static_cast<int>(std::floor(x));
+}
+
+namespace {
+
+/// Distribution of the number of levels a leg costs: drop d = ceil(e / step) with
+/// P(d) = F_e(d step) - F_e((d-1) step) (d = 0 only for e <= 0), failure from level b with
+/// probability 1 - F_e(b step).
+struct DropKernel {
+  int d_min = 0;
+  std::vector<double> p;     ///< p[i] = P(drop = d_min + i)
+  std::vector<double> fail;  ///< per starting level b
+
+  DropKernel(const common::PowerDistribution& dist, double length_m, const BatteryGrid& grid) {
+    const double step = grid.step_j();
+    fail.resize(static_cast<std::size_t>(grid.levels));
+    for (int b = 0; b < grid.levels; ++b) fail[static_cast<std::size_t>(b)] = 1.0 - dist.energy_cdf(length_m, b * step);
+    if (length_m <= 0.0) {
+      p = {1.0};
+      return;
+    }
+    const double e_hi = dist.support_hi_w() * length_m / dist.speed_mps();
+    const int d_max = std::min(grid.levels - 1, static_cast<int>(std::ceil(e_hi / step)));
+    double prev = dist.energy_cdf(length_m, 0.0);
+    std::vector<double> all{prev};
+    for (int d = 1; d <= d_max; ++d) {
+      const double cur = dist.energy_cdf(length_m, d * step);
+      all.push_back(cur - prev);
+      prev = cur;
+    }
+    while (d_min < static_cast<int>(all.size()) && all[static_cast<std::size_t>(d_min)] <= 0.0) ++d_min;
+    int last = static_cast<int>(all.size()) - 1;
+    while (last >= d_min && all[static_cast<std::size_t>(last)] <= 0.0) --last;
+    p.assign(all.begin() + d_min, all.begin() + last + 1);
+  }
+};
+
+using UgvKey = std::tuple<int, int, long long, int>;
+
+class UgvTable {
+ public:
+  UgvTable(const common::World& w, const Discretization& d) : w_(w), d_(d) {}
+
+  UgvState canonical(UgvState s) const {
+    s = w_.patrol.normalize(s);
+    if (d_.ugv_model == common::UgvPositionModel::kSnapToNode && !s.position.at_node()) {
+      const double len = w_.graph.edge_length(s.position.from, s.position.to);
+      s.position = RoadPosition::at(s.position.offset_m <= 0.5 * len ? s.position.from : s.position.to);
+      s = w_.patrol.normalize(s);
+    }
+    return s;
+  }
+
+  UgvKey key(const UgvState& s) const {
+    const auto& p = s.position;
+    if (p.at_node()) return {p.from, -1, 0, s.heading_task};
+    if (p.from < p.to) return {p.from, p.to, std::llround(p.offset_m / d_.ugv_resolution_m), s.heading_task};
+    const double len = w_.graph.edge_length(p.from, p.to);
+    return {p.to, p.from, std::llround((len - p.offset_m) / d_.ugv_resolution_m), s.heading_task};
+  }
+
+  /// Index of `s` in the layer being built (adding it when new).
+  int intern(Cmdp& m, const UgvState& raw, int k) {
+    const UgvState s = canonical(raw);
+    auto [it, inserted] = layer_.emplace(key(s), static_cast<int>(m.ugv.size()));
+    if (inserted) m.ugv.push_back({k, s});
+    return it->second;
+  }
+  void next_layer() { layer_.clear(); }
+
+ private:
+  const common::World& w_;
+  const Discretization& d_;
+  std::map<UgvKey, int> layer_;
+};
+
+struct RdvKernel {
+  DropKernel leg1;
+  DropKernel leg2;
+};
+
+}  // namespace
+
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc) {
+  if (!world) throw InputError("build_cmdp: no scenario");
+  if (disc.battery_levels < 2) throw InputError("battery levels must be >= 2");
+  if (!(disc.ugv_resolution_m > 0.0)) throw InputError("UGV position resolution must be > 0");
+  const auto& sc = world->scenario;
+  Cmdp m;
+  m.world = world;
+  m.disc = disc;
+  m.battery = {disc.battery_levels, sc.uav.battery_j};
+  m.legs = sc.legs();
+  const int B = disc.battery_levels;
+  const int K = m.legs;
+  const std::array<double, 2> speeds{sc.uav.speed_be_mps, sc.uav.speed_br_mps};
+  const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]),
+                                                       common::PowerDistribution(sc.energy, speeds[1])};
+
+  UgvTable table(*world, disc);
+  table.intern(m, world->ugv_start(), 0);
+  m.layer_g_begin = {0};
+  m.layer_state_begin = {0};
+  // Reached levels of the layer being built, per g (dense, B per g).
+  std::vector<char> reached(static_cast<std::size_t>(B), 0);
+  reached[static_cast<std::size_t>(B - 1)] = 1;
+  auto assign_layer_states = [&](int g_begin, int g_end) {
+    m.g_level_state_.resize(static_cast<std::size_t>(g_end) * B, -1);
+    for (int g = g_begin; g < g_end; ++g)
+      for (int b = 0; b < B; ++b)
+        if (reached[static_cast<std::size_t>(g - g_begin) * B + b]) {
+          m.g_level_state_[static_cast<std::size_t>(g) * B + b] = static_cast<std::int32_t>(m.state_g.size());
+          m.state_g.push_back(g);
+          m.state_b.push_back(b);
+        }
+  };
+  assign_layer_states(0, 1);
+  m.succ_begin = {0};
+
+  for (int k = 0; k < K; ++k) {
+    const int g_begin = m.layer_g_begin[static_cast<std::size_t>(k)];
+    const int g_end = static_cast<int>(m.ugv.size());
+    const bool last = (k + 1 == K);
+    const auto a = sc.tour_point(k);
+    const auto a_next = sc.tour_point(k + 1);
+    const double leg = common::distance(a, a_next);
+    table.next_layer();
+
+    // Deterministic steps for every g of this layer.
+    std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery), DropKernel(dists[1], leg, m.battery)};
+    std::map<std::pair<int, int>, RdvKernel> rdv_kernels;  // (node, speed) -> kernels
+    for (int g = g_begin; g < g_end; ++g) {
+      std::array<UgvStep, kNumActions> steps;
+      const UgvState ug = m.ugv[static_cast<std::size_t>(g)].ugv;
+      for (int sp = 0; sp < 2; ++sp) {
+        UgvStep& f = steps[static_cast<std::size_t>(sp)];
+        f.duration_s = leg / speeds[static_cast<std::size_t>(sp)];
+        f.first_leg_m = leg;
+        f.meet_after_s = 0.0;
+        if (!last) f.next_g = table.intern(m, world->patrol.advance(ug, f.duration_s), k + 1);
+
+        UgvStep& r = steps[static_cast<std::size_t>(2 + sp)];
+        const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position,
+                                                 speeds[static_cast<std::size_t>(sp)], sc.ugv.speed_mps);
+        r.duration_s = rp.meet_after_s + sc.recharge_s + rp.return_s;
+        r.first_leg_m = rp.uav_flight_m;
+        r.second_leg_m = rp.return_flight_m;
+        r.rendezvous_node = rp.node;
+        r.meet_after_s = rp.meet_after_s;
+        if (!last) {
+          const UgvState at_p = world->patrol.normalize({RoadPosition::at(rp.node), ug.heading_task});
+          r.next_g = table.intern(m, world->patrol.advance(at_p, rp.return_s), k + 1);
+        }
+        const auto kkey = std::make_pair(rp.node, sp);
+        if (!rdv_kernels.count(kkey))
+          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[static_cast<std::size_t>(sp)], rp.uav_flight_m, m.battery),
+                                              DropKernel(dists[static_cast<std::size_t>(sp)], rp.return_flight_m, m.battery)});
+      }
+      m.ugv_steps.push_back(steps);
+    }
+    const int next_g_end = static_cast<int>(m.ugv.size());
+    m.layer_g_begin.push_back(g_end);
+
+    // Columns of this layer; successors are first collected as (g', level) then resolved.
+    const int s_begin = m.layer_state_begin[static_cast<std::size_t>(k)];
+    const int s_end = m.state_count();
+    reached.assign(static_cast<std::size_t>(next_g_end - g_end) * B, 0);
+    struct PendingSucc {
+      std::int32_t g;
+      std::int32_t b;
+      double p;
+    };
+    std::vector<PendingSucc> pending;
+    std::vector<std::int64_t> col_begin{0};
+    for (int s = s_begin; s < s_end; ++s) {
+      const int g = m.state_g[static_cast<std::size_t>(s)];
+      const int b = m.state_b[static_cast<std::size_t>(s)];
+      const auto& steps = m.ugv_steps[static_cast<std::size_t>(g)];
+      for (int ai = 0; ai < kNumActions; ++ai) {
+        const UgvStep& st = steps[static_cast<std::size_t>(ai)];
+        const int sp = ai % 2;
+        m.cost.push_back(st.duration_s);
+        if (ai < 2) {
+          const DropKernel& kern = fwd[static_cast<std::size_t>(sp)];
+          m.p_fail.push_back(kern.fail[static_cast<std::size_t>(b)]);
+          if (!last) {
+            for (std::size_t i = 0; i < kern.p.size(); ++i) {
+              const int j = b - (kern.d_min + static_cast<int>(i));
+              if (j < 0) break;
+              pending.push_back({st.next_g, j, kern.p[i]});
+            }
+          }
+        } else {
+          const RdvKernel& kern = rdv_kernels.at({st.rendezvous_node, sp});
+          const double f1 = kern.leg1.fail[static_cast<std::size_t>(b)];
+          const double ok1 = 1.0 - f1;
+          m.p_fail.push_back(f1 + ok1 * kern.leg2.fail[static_cast<std::size_t>(B - 1)]);
+          if (!last && ok1 > 0.0) {
+            for (std::size_t i = 0; i < kern.leg2.p.size(); ++i) {
+              const int j = (B - 1) - (kern.leg2.d_min + static_cast<int>(i));
+              if (j < 0) break;
+              pending.push_back({st.next_g, j, ok1 * kern.leg2.p[i]});
+            }
+          }
+        }
+        col_begin.push_back(static_cast<std::int64_t>(pending.size()));
+      }
+    }
+    for (const auto& ps : pending) reached[static_cast<std::size_t>(ps.g - g_end) * B + ps.b] = 1;
+    m.layer_state_begin.push_back(m.state_count());
+    if (!last) assign_layer_states(g_end, next_g_end);
+    const std::int64_t base = m.succ_begin.back();
+    for (std::size_t c = 1; c < col_begin.size(); ++c) m.succ_begin.push_back(base + col_begin[c]);
+    m.succ_state.reserve(m.succ_state.size() + pending.size());
+    m.succ_prob.reserve(m.succ_prob.size() + pending.size());
+    for (const auto& ps : pending) {
+      m.succ_state.push_back(m.g_level_state_[static_cast<std::size_t>(ps.g) * B + ps.b]);
+      m.succ_prob.push_back(ps.p);
+    }
+  }
+  m.g_level_state_.resize(m.ugv.size() * static_cast<std::size_t>(B), -1);
+  return m;
+}
+
+}  // namespace rdv::planner

@@ -1,0 +1,181 @@
+#include "rdv/planner/decision.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::planner {
+
+using nlohmann::json;
+
+DecisionService::DecisionService(std::shared_ptr<const Policy> policy) : policy_(std::move(policy)) {
+  if (!policy_) throw InputError("decision service needs a policy");
+}
+
+Decision DecisionService::decide(const Situation& s) const {
+  const Policy& p = *policy_;
+  const auto& world = *p.world;
+  const auto& sc = world.scenario;
+  if (s.k < 0 || s.k >= p.legs)
+    throw InputError("k = " + std::to_string(s.k) + " is outside the tour's decision points [0, " + std::to_string(p.legs) + ")");
+  if (!std::isfinite(s.energy_j)) throw InputError("energy_j must be finite");
+  if (!(s.u >= 0.0 && s.u < 1.0)) throw InputError("u must be in [0, 1)");
+  if (s.ugv.heading_task < 0 || s.ugv.heading_task >= static_cast<int>(sc.ugv.task_nodes.size()))
+    throw InputError("ugv.heading_task out of range");
+  const common::UgvState live{world.graph.normalize(s.ugv.position), s.ugv.heading_task};
+
+  Decision d;
+  d.k = s.k;
+  d.battery_level = p.battery.level_of(s.energy_j);
+
+  // Nearest built UGV state of epoch k with the same heading task, by road distance.
+  const common::ShortestPathTree tree(world.graph, live.position);
+  double best = std::numeric_limits<double>::infinity();
+  for (int g = p.layer_g_begin[static_cast<std::size_t>(s.k)]; g < p.layer_g_begin[static_cast<std::size_t>(s.k) + 1]; ++g) {
+    const auto& u = p.ugv[static_cast<std::size_t>(g)].ugv;
+    if (u.heading_task != live.heading_task) continue;
+    const double dist = tree.distance_to(u.position);
+    if (dist < best) {
+      best = dist;
+      d.ugv_g = g;
+    }
+  }
+  auto use_state = [&](int st, bool min_risk_only) {
+    d.state = st;
+    if (min_risk_only) {
+      d.probabilities = {};
+      d.probabilities[p.min_risk_action[static_cast<std::size_t>(st)]] = 1.0;
+    } else {
+      d.probabilities = p.probs[static_cast<std::size_t>(st)];
+    }
+  };
+  bool chosen = false;
+  if (d.ugv_g >= 0) {
+    d.ugv_match_m = best;
+    const int st = p.state_index(d.ugv_g, d.battery_level);
+    if (st >= 0) {
+      use_state(st, false);
+      chosen = true;
+    } else {
+      d.off_model = true;
+      for (int b = d.battery_level - 1; b >= 0 && !chosen; --b) {
+        const int st2 = p.state_index(d.ugv_g, b);
+        if (st2 >= 0) {
+          use_state(st2, true);
+          chosen = true;
+        }
+      }
+    }
+  } else {
+    d.off_model = true;
+  }
+  if (!chosen) {
+    d.probabilities = {};
+    d.probabilities[static_cast<std::size_t>(Action::kRendezvousBe)] = 1.0;
+  }
+  // Inverse CDF in the fixed action order.
+  double acc = 0.0;
+  int a = kNumActions - 1;
+  while (a > 0 && d.probabilities[static_cast<std::size_t>(a)] == 0.0) --a;  // last action with mass
+  for (int i = 0; i < kNumActions; ++i) {
+    acc += d.probabilities[static_cast<std::size_t>(i)];
+    if (s.u < acc && d.probabilities[static_cast<std::size_t>(i)] > 0.0) {
+      a = i;
+      break;
+    }
+  }
+  d.action = static_cast<Action>(a);
+  if (is_rendezvous(d.action)) {
+    const double v = is_best_range(d.action) ? sc.uav.speed_br_mps : sc.uav.speed_be_mps;
+    d.rendezvous = common::solve_rendezvous(world.graph, sc.tour_point(s.k), sc.tour_point(s.k + 1), live.position, v,
+                                            sc.ugv.speed_mps);
+  }
+  return d;
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& what) { throw InputError(what); }
+
+const json& need(const json& j, const char* key, const std::string& where) {
+  if (!j.contains(key)) bad("missing field " + where + key);
+  return j.at(key);
+}
+
+}  // namespace
+
+Situation situation_from_json(const json& j, const common::World& world) {
+  if (!j.is_object()) bad("a situation must be a JSON object");
+  Situation s;
+  const json& k = need(j, "k", "");
+  if (!k.is_number_integer()) bad("k must be an integer");
+  s.k = k.get<int>();
+  const json& e = need(j, "energy_j", "");
+  if (!e.is_number()) bad("energy_j must be a number");
+  s.energy_j = e.get<double>();
+  if (j.contains("u")) {
+    if (!j["u"].is_number()) bad("u must be a number");
+    s.u = j["u"].get<double>();
+  }
+  const json& ugv = need(j, "ugv", "");
+  if (!ugv.is_object()) bad("ugv must be an object");
+  const json& edge = need(ugv, "edge", "ugv.");
+  if (!edge.is_array() || edge.size() != 2 || !edge[0].is_string() || !edge[1].is_string())
+    bad("ugv.edge must be [from, to] road node ids");
+  const int from = world.scenario.node_index(edge[0].get<std::string>());
+  const int to = world.scenario.node_index(edge[1].get<std::string>());
+  if (from < 0) bad("ugv.edge[0]: unknown road node \"" + edge[0].get<std::string>() + "\"");
+  if (to < 0) bad("ugv.edge[1]: unknown road node \"" + edge[1].get<std::string>() + "\"");
+  const json& off = need(ugv, "offset_m", "ugv.");
+  if (!off.is_number()) bad("ugv.offset_m must be a number");
+  const json& h = need(ugv, "heading_task", "ugv.");
+  if (!h.is_number_integer()) bad("ugv.heading_task must be an integer");
+  s.ugv.heading_task = h.get<int>();
+  try {
+    s.ugv.position = world.graph.normalize({from, to, off.get<double>()});
+  } catch (const InputError& ex) {
+    bad(std::string("ugv: ") + ex.what());
+  }
+  return s;
+}
+
+json to_json(const Decision& d, const Policy& p) {
+  const auto& g = p.world->graph;
+  json state = {{"k", d.k}, {"battery_level", d.battery_level}};
+  if (d.ugv_g >= 0) {
+    const auto& u = p.ugv[static_cast<std::size_t>(d.ugv_g)].ugv;
+    const bool near_from = u.position.at_node() || u.position.offset_m <= 0.5 * g.edge_length(u.position.from, u.position.to);
+    state["ugv_node"] = g.id(near_from ? u.position.from : u.position.to);
+    state["ugv_edge"] = {g.id(u.position.from), g.id(u.position.to)};
+    state["ugv_offset_m"] = u.position.offset_m;
+    state["ugv_task"] = u.heading_task;
+    state["ugv_match_m"] = d.ugv_match_m;
+  }
+  if (d.state >= 0) state["battery_level_used"] = p.state_b[static_cast<std::size_t>(d.state)];
+  json out = {{"action", to_string(d.action)},
+              {"probabilities", d.probabilities},
+              {"state", state},
+              {"off_model", d.off_model},
+              {"rendezvous", nullptr}};
+  if (d.rendezvous) {
+    const auto& r = *d.rendezvous;
+    json path = json::array();
+    for (int n : r.ugv_path) path.push_back(g.id(n));
+    const double recharge = p.world->scenario.recharge_s;
+    out["rendezvous"] = {{"node", g.id(r.node)},
+                         {"x", r.xy.x},
+                         {"y", r.xy.y},
+                         {"uav_flight_m", r.uav_flight_m},
+                         {"ugv_drive_m", r.ugv_drive_m},
+                         {"meet_after_s", r.meet_after_s},
+                         {"recharge_s", recharge},
+                         {"return_flight_m", r.return_flight_m},
+                         {"return_s", r.return_s},
+                         {"total_s", r.meet_after_s + recharge + r.return_s},
+                         {"ugv_path", path}};
+  }
+  return out;
+}
+
+}  // namespace rdv::planner

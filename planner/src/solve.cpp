@@ -1,0 +1,91 @@
+#include "rdv/planner/solve.hpp"
+
+#include <chrono>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::planner {
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kOptimal: return "optimal";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kLpFailed: return "lp_failed";
+  }
+  return "?";
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
+  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  const auto t_start = Clock::now();
+  SolveResult res;
+  PolicyInfo info;
+  info.delta = opt.delta;
+
+  auto t = Clock::now();
+  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
+  res.model = model;
+  info.timings.transitions_s = since(t);
+
+  t = Clock::now();
+  res.lagrangian = solve_lagrangian(*model, opt.delta);
+  info.timings.lagrangian_s = since(t);
+  const auto& lag = res.lagrangian;
+  info.min_risk = lag.min_risk.value.risk;
+  info.lambda = lag.lambda;
+  info.lagrangian_lower_bound = lag.lower_bound;
+
+  if (lag.status == LagrangianStatus::kInfeasible) {
+    res.status = SolveStatus::kInfeasible;
+    info.status = "infeasible";
+    info.solver = "lagrangian";
+    const auto& v = lag.min_risk.value;
+    info.risk = v.risk;
+    info.expected_time_s = v.expected_time_s;
+    info.expected_rendezvous = v.expected_rendezvous;
+    std::vector<double> y(static_cast<std::size_t>(model->column_count()), 0.0);
+    info.timings.total_s = since(t_start);
+    // One-hot on the min-risk action everywhere (occupancy is irrelevant for a fallback).
+    for (int s = 0; s < model->state_count(); ++s)
+      y[static_cast<std::size_t>(s) * kNumActions + lag.min_risk.action[static_cast<std::size_t>(s)]] = 1.0;
+    res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, info));
+    return res;
+  }
+
+  t = Clock::now();
+  CmdpLp lp(*model, opt.delta);
+  info.timings.lp_load_s = since(t);
+  info.lp = lp.size();
+
+  const LpSolution sol = opt.method == SolveMethod::kWarm ? lp.solve_warm(lag.feasible.action) : lp.solve_cold();
+  info.timings.lp_solve_s = sol.solve_s;
+  info.lp_iterations = sol.iterations;
+  info.lp_objective = sol.objective;
+  info.solver = opt.method == SolveMethod::kWarm ? "lagrangian+clp-warm" : "clp-cold";
+  res.lp_status = sol.status;
+  if (sol.status != LpStatus::kOptimal) {
+    res.status = SolveStatus::kLpFailed;
+    info.status = to_string(sol.status);
+    info.timings.total_s = since(t_start);
+    res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
+    return res;
+  }
+  auto policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
+  // The policy's own value, from a forward pass over pi (not the LP's occupancy).
+  const PolicyValue v = evaluate(*model, policy->probs);
+  policy->info.risk = v.risk;
+  policy->info.expected_time_s = v.expected_time_s;
+  policy->info.expected_rendezvous = v.expected_rendezvous;
+  policy->info.status = "optimal";
+  policy->info.timings.total_s = since(t_start);
+  res.status = SolveStatus::kOptimal;
+  res.policy = std::move(policy);
+  return res;
+}
+
+}  // namespace rdv::planner
