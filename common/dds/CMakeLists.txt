@@ -1,0 +1,19 @@
+# rdv_dds: the Fast DDS layer (RAII participant, typed writer/reader, QoS, transports).
+# Only this library and the node/ folders include Fast DDS headers.
+
+add_library(rdv_dds
+  src/endpoint_support.cpp
+  src/participant.cpp
+  src/qos.cpp
+  src/settings.cpp
+)
+add_library(rdv::dds ALIAS rdv_dds)
+
+target_include_directories(rdv_dds PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# Fast DDS types appear in the public headers (QoS, native handles), so rdv::idl (which
+# carries fastrtps/fastcdr) is PUBLIC; spdlog is only used in the sources.
+target_link_libraries(rdv_dds
+  PUBLIC rdv::idl rdv::common
+  PRIVATE spdlog::spdlog)
+target_compile_features(rdv_dds PUBLIC cxx_std_20)

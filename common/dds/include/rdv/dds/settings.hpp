@@ -1,0 +1,75 @@
+#pragma once
+
+// DDS settings shared by every rdv process: domain, transport, participant name and the
+// liveliness lease. Parsed from the command line by the node mains.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::dds {
+
+/// Misuse or failure of the DDS layer (bad transport name, participant or endpoint that
+/// could not be created, topic re-registered with another type). Caught at `main`.
+class DdsError : public rdv::Error {
+ public:
+  using rdv::Error::Error;
+};
+
+/// How a participant talks to the others.
+enum class Transport {
+  /// UDPv4 restricted to the 127.0.0.1 interface, Fast DDS builtin transports disabled,
+  /// discovery by unicast to 127.0.0.1 (no multicast needed). Always works; the default.
+  kUdpLoopback,
+  /// As kUdpLoopback plus the shared-memory transport for user data between processes of
+  /// one host. Needs a working /dev/shm; if shared memory cannot be set up Fast DDS logs
+  /// an error and the participant runs on UDP alone.
+  kUdpLoopbackShm,
+  /// Fast DDS defaults (UDPv4 on every interface + SHM, multicast discovery). Honours
+  /// FASTRTPS_DEFAULT_PROFILES_FILE / DEFAULT_FASTRTPS_PROFILES.xml like any Fast DDS app.
+  kBuiltin,
+  /// Participant QoS taken from a Fast DDS XML profile file (`xml_profile_file`) and a
+  /// named participant profile (`xml_participant_profile`); see launch_scripts/fastdds_*.xml.
+  kXmlProfile,
+};
+
+/// Settings for one DomainParticipant.
+struct DdsSettings {
+  std::uint32_t domain_id = 0;
+  Transport transport = Transport::kUdpLoopback;
+  /// Participant name as seen by discovery tools. For kXmlProfile an empty name keeps the
+  /// profile's name.
+  std::string participant_name = "rdv";
+  /// Writer liveliness lease (AUTOMATIC kind) used by every QoS helper. A reader reports a
+  /// writer as lost when it is silent for this long (or at once if it leaves cleanly).
+  double liveliness_lease_s = 2.0;
+  /// Only for kXmlProfile: the Fast DDS XML file and the participant profile in it, e.g.
+  /// launch_scripts/fastdds_udp_loopback.xml / "rdv_udp_loopback" or
+  /// launch_scripts/fastdds_udp_shm.xml / "rdv_udp_shm".
+  std::string xml_profile_file;
+  std::string xml_participant_profile;
+  /// RTPS participant id (selects the participant's well-known ports). -1: for the loopback
+  /// and XML transports the lowest id in [0, max_initial_peers) whose unicast ports on
+  /// 127.0.0.1 are free (Fast DDS 2.9 itself never reuses ids within a process); for
+  /// kBuiltin Fast DDS's own choice.
+  std::int32_t participant_id = -1;
+  /// Loopback transports: how many participant ids (ports) on 127.0.0.1 are probed during
+  /// discovery. Processes whose participants get a higher id are not found without
+  /// multicast, so keep this above the number of participants per host and domain.
+  std::uint32_t max_initial_peers = 16;
+};
+
+/// Parses a transport name: "udp" (or "udp_loopback"), "udp+shm" (or "udp_loopback_shm"),
+/// "builtin", "xml" (or "xml_profile"). Throws DdsError naming the bad value otherwise.
+Transport parse_transport(std::string_view text);
+
+/// Canonical CLI name of a transport ("udp", "udp+shm", "builtin", "xml").
+std::string_view to_string(Transport transport) noexcept;
+
+/// Throws DdsError if the settings cannot work (e.g. kXmlProfile without a file, a
+/// non-positive lease, a domain id above 232).
+void validate(const DdsSettings& settings);
+
+}  // namespace rdv::dds

@@ -1,0 +1,30 @@
+# rdv_dds tests. Test names carry the prefix "dds." so `ctest -R dds` selects them.
+
+# Type support and settings: no network, label unit.
+add_executable(test_dds_types
+  type_support_test.cpp
+  settings_test.cpp
+)
+target_link_libraries(test_dds_types PRIVATE rdv::dds GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_dds_types
+  TEST_PREFIX "dds."
+  PROPERTIES LABELS unit)
+
+# Fast DDS 2.9 itself trips ASan's new-delete-type-mismatch check when a DataWriter is
+# deleted (RTPSWriter::~RTPSWriter, inside libfastrtps): silence that one check only.
+set(RDV_DDS_LOOPBACK_PROPERTIES LABELS integration TIMEOUT 60)
+if(RDV_SANITIZE)
+  list(APPEND RDV_DDS_LOOPBACK_PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
+
+# Real Fast DDS on UDP loopback (one unique domain per test process): label integration.
+add_executable(test_dds_loopback
+  loopback_test.cpp
+)
+target_link_libraries(test_dds_loopback PRIVATE rdv::dds GTest::gtest Threads::Threads)
+target_compile_definitions(test_dds_loopback PRIVATE
+  RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts")
+gtest_discover_tests(test_dds_loopback
+  TEST_PREFIX "dds."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})
