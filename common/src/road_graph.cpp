@@ -60,7 +60,7 @@ Vec2 RoadGraph::position_xy(const RoadPosition& p) const {
 }
 
 ShortestPathTree::ShortestPathTree(const RoadGraph& g, const RoadPosition& source)
-    : g_(&g), source_(source) {
+    : g_(&g), source_(g.normalize(source)) {
   const auto n = static_cast<std::size_t>(g.node_count());
   dist_.assign(n, std::numeric_limits<double>::infinity());
   parent_.assign(n, -1);
@@ -72,11 +72,11 @@ ShortestPathTree::ShortestPathTree(const RoadGraph& g, const RoadPosition& sourc
       pq.push({d, node});
     }
   };
-  if (source.at_node()) {
-    seed(source.from, 0.0);
+  if (source_.at_node()) {
+    seed(source_.from, 0.0);
   } else {
-    seed(source.from, source.offset_m);
-    seed(source.to, g.edge_length(source.from, source.to) - source.offset_m);
+    seed(source_.from, source_.offset_m);
+    seed(source_.to, g.edge_length(source_.from, source_.to) - source_.offset_m);
   }
   while (!pq.empty()) {
     const auto [d, u] = pq.top();

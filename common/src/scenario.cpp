@@ -80,6 +80,11 @@ class Obj {
   }
   static std::string as_string(const json& v, const std::string& path) {
     if (!v.is_string()) fail(path, "expected a string, got " + type_name(v));
+    try {
+      (void)v.dump();
+    } catch (const json::type_error&) {
+      fail(path, "not a valid UTF-8 string");
+    }
     return v.get<std::string>();
   }
   static int as_index(const json& v, const std::string& path) {
@@ -278,21 +283,31 @@ Scenario parse_scenario(const json& j) {
   s.hash = [&] {
     json canon = to_json(s);
     canon.erase("planning");
+    std::string text;
+    try {
+      text = canon.dump();
+    } catch (const json::type_error&) {
+      fail("", "contains a string that is not valid UTF-8");
+    }
     char buf[17];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(canon.dump())));
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(fnv1a(text)));
     return std::string(buf);
   }();
   return s;
 }
 
 Scenario load_scenario(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw ScenarioError(path.string() + ": cannot open scenario file (not a file)");
   std::ifstream in(path);
   if (!in) throw ScenarioError(path.string() + ": cannot open scenario file");
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
     throw ScenarioError(path.string() + ": invalid JSON: " + e.what());
+  } catch (const std::exception& e) {
+    throw ScenarioError(path.string() + ": cannot read scenario file: " + e.what());
   }
   try {
     return parse_scenario(j);

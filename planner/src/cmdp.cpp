@@ -36,9 +36,13 @@ int BatteryGrid::level_of(double energy_j) const {
 
 namespace {
 
+/// Probabilities below this are folded into a conservative neighbour (more energy spent, or
+/// failure) so that the LP holds no entries CLP would drop as numerically zero.
+constexpr double kMinProb = 1e-12;
+
 /// Distribution of the number of levels a leg costs: drop d = ceil(e / step) with
 /// P(d) = F_e(d step) - F_e((d-1) step) (d = 0 only for e <= 0), failure from level b with
-/// probability 1 - F_e(b step).
+/// probability 1 - F_e(b step). Negligible tails are folded conservatively (see kMinProb).
 struct DropKernel {
   int d_min = 0;
   std::vector<double> p;     ///< p[i] = P(drop = d_min + i)
@@ -47,32 +51,50 @@ struct DropKernel {
   DropKernel(const common::PowerDistribution& dist, double length_m, const BatteryGrid& grid) {
     const double step = grid.step_j();
     fail.resize(static_cast<std::size_t>(grid.levels));
-    for (int b = 0; b < grid.levels; ++b) fail[static_cast<std::size_t>(b)] = 1.0 - dist.energy_cdf(length_m, b * step);
+    for (int b = 0; b < grid.levels; ++b) {
+      const double f = 1.0 - dist.energy_cdf(length_m, b * step);
+      fail[static_cast<std::size_t>(b)] = f < kMinProb ? 0.0 : f;  // numerical zero (see kMinProb)
+    }
     if (length_m <= 0.0) {
       p = {1.0};
       return;
     }
     const double e_hi = dist.support_hi_w() * length_m / dist.speed_mps();
     const int d_max = std::min(grid.levels - 1, static_cast<int>(std::ceil(e_hi / step)));
-    double prev = dist.energy_cdf(length_m, 0.0);
-    std::vector<double> all{prev};
-    for (int d = 1; d <= d_max; ++d) {
+    std::vector<double> all;
+    double prev = 0.0;
+    for (int d = 0; d <= d_max; ++d) {
       const double cur = dist.energy_cdf(length_m, d * step);
       all.push_back(cur - prev);
       prev = cur;
     }
-    while (d_min < static_cast<int>(all.size()) && all[static_cast<std::size_t>(d_min)] <= 0.0) ++d_min;
+    int first = 0;
+    while (first < static_cast<int>(all.size()) && all[static_cast<std::size_t>(first)] < kMinProb) ++first;
+    if (first == static_cast<int>(all.size())) {  // no drop within the battery has mass: always fails
+      d_min = 0;
+      for (int b = 0; b < grid.levels; ++b) fail[static_cast<std::size_t>(b)] = 1.0;
+      return;
+    }
     int last = static_cast<int>(all.size()) - 1;
-    while (last >= d_min && all[static_cast<std::size_t>(last)] <= 0.0) --last;
-    p.assign(all.begin() + d_min, all.begin() + last + 1);
+    while (all[static_cast<std::size_t>(last)] < kMinProb) --last;
+    for (int d = 0; d < first; ++d) all[static_cast<std::size_t>(first)] += all[static_cast<std::size_t>(d)];
+    double tail = 0.0;  // mass of folded drops d in (last, b]: counted as failure from level b
+    for (int b = 0; b < grid.levels; ++b) {
+      if (b > last && b <= d_max) tail += all[static_cast<std::size_t>(b)];
+      const double f = std::min(1.0, fail[static_cast<std::size_t>(b)] + tail);
+      fail[static_cast<std::size_t>(b)] = f < kMinProb ? 0.0 : f;
+    }
+    d_min = first;
+    p.assign(all.begin() + first, all.begin() + last + 1);
   }
 };
 
 using UgvKey = std::tuple<int, int, long long, int>;
 
-class UgvTable {
+/// Candidate UGV states of the next epoch, merged by quantized key.
+class UgvCandidates {
  public:
-  UgvTable(const common::World& w, const Discretization& d) : w_(w), d_(d) {}
+  UgvCandidates(const common::World& w, const Discretization& d) : w_(w), d_(d) {}
 
   UgvState canonical(UgvState s) const {
     s = w_.patrol.normalize(s);
@@ -92,19 +114,24 @@ class UgvTable {
     return {p.to, p.from, std::llround((len - p.offset_m) / d_.ugv_resolution_m), s.heading_task};
   }
 
-  /// Index of `s` in the layer being built (adding it when new).
-  int intern(Cmdp& m, const UgvState& raw, int k) {
+  /// Local index of `raw` among the candidates (the first state seen with a key represents it).
+  int intern(const UgvState& raw) {
     const UgvState s = canonical(raw);
-    auto [it, inserted] = layer_.emplace(key(s), static_cast<int>(m.ugv.size()));
-    if (inserted) m.ugv.push_back({k, s});
+    auto [it, inserted] = index_.emplace(key(s), static_cast<int>(states_.size()));
+    if (inserted) states_.push_back(s);
     return it->second;
   }
-  void next_layer() { layer_.clear(); }
+  const std::vector<UgvState>& states() const { return states_; }
+  void clear() {
+    index_.clear();
+    states_.clear();
+  }
 
  private:
   const common::World& w_;
   const Discretization& d_;
-  std::map<UgvKey, int> layer_;
+  std::map<UgvKey, int> index_;
+  std::vector<UgvState> states_;
 };
 
 struct RdvKernel {
@@ -130,51 +157,46 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]),
                                                        common::PowerDistribution(sc.energy, speeds[1])};
 
-  UgvTable table(*world, disc);
-  table.intern(m, world->ugv_start(), 0);
-  m.layer_g_begin = {0};
-  m.layer_state_begin = {0};
-  // Reached levels of the layer being built, per g (dense, B per g).
-  std::vector<char> reached(static_cast<std::size_t>(B), 0);
-  reached[static_cast<std::size_t>(B - 1)] = 1;
-  auto assign_layer_states = [&](int g_begin, int g_end) {
-    m.g_level_state_.resize(static_cast<std::size_t>(g_end) * B, -1);
-    for (int g = g_begin; g < g_end; ++g)
-      for (int b = 0; b < B; ++b)
-        if (reached[static_cast<std::size_t>(g - g_begin) * B + b]) {
-          m.g_level_state_[static_cast<std::size_t>(g) * B + b] = static_cast<std::int32_t>(m.state_g.size());
-          m.state_g.push_back(g);
-          m.state_b.push_back(b);
-        }
-  };
-  assign_layer_states(0, 1);
+  UgvCandidates cand(*world, disc);
+  m.ugv.push_back({0, cand.canonical(world->ugv_start())});
+  m.layer_g_begin = {0, 1};
+  m.layer_state_begin = {0, 1};
+  m.g_level_state_.assign(static_cast<std::size_t>(B), -1);
+  m.g_level_state_[static_cast<std::size_t>(B - 1)] = 0;
+  m.state_g = {0};
+  m.state_b = {B - 1};
   m.succ_begin = {0};
 
+  struct PendingSucc {
+    std::int32_t cand;
+    std::int32_t b;
+    double p;
+  };
+  std::vector<PendingSucc> pending;
+  std::vector<char> reached;
   for (int k = 0; k < K; ++k) {
     const int g_begin = m.layer_g_begin[static_cast<std::size_t>(k)];
-    const int g_end = static_cast<int>(m.ugv.size());
+    const int g_end = m.layer_g_begin[static_cast<std::size_t>(k) + 1];
     const bool last = (k + 1 == K);
     const auto a = sc.tour_point(k);
     const auto a_next = sc.tour_point(k + 1);
     const double leg = common::distance(a, a_next);
-    table.next_layer();
+    cand.clear();
 
-    // Deterministic steps for every g of this layer.
-    std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery), DropKernel(dists[1], leg, m.battery)};
+    // Deterministic steps of every UGV state of this epoch; next_g holds candidate indices for now.
+    const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery), DropKernel(dists[1], leg, m.battery)};
     std::map<std::pair<int, int>, RdvKernel> rdv_kernels;  // (node, speed) -> kernels
     for (int g = g_begin; g < g_end; ++g) {
       std::array<UgvStep, kNumActions> steps;
       const UgvState ug = m.ugv[static_cast<std::size_t>(g)].ugv;
-      for (int sp = 0; sp < 2; ++sp) {
-        UgvStep& f = steps[static_cast<std::size_t>(sp)];
-        f.duration_s = leg / speeds[static_cast<std::size_t>(sp)];
+      for (std::size_t sp = 0; sp < 2; ++sp) {
+        UgvStep& f = steps[sp];
+        f.duration_s = leg / speeds[sp];
         f.first_leg_m = leg;
-        f.meet_after_s = 0.0;
-        if (!last) f.next_g = table.intern(m, world->patrol.advance(ug, f.duration_s), k + 1);
+        if (!last) f.next_g = cand.intern(world->patrol.advance(ug, f.duration_s));
 
-        UgvStep& r = steps[static_cast<std::size_t>(2 + sp)];
-        const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position,
-                                                 speeds[static_cast<std::size_t>(sp)], sc.ugv.speed_mps);
+        UgvStep& r = steps[2 + sp];
+        const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position, speeds[sp], sc.ugv.speed_mps);
         r.duration_s = rp.meet_after_s + sc.recharge_s + rp.return_s;
         r.first_leg_m = rp.uav_flight_m;
         r.second_leg_m = rp.return_flight_m;
@@ -182,39 +204,32 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         r.meet_after_s = rp.meet_after_s;
         if (!last) {
           const UgvState at_p = world->patrol.normalize({RoadPosition::at(rp.node), ug.heading_task});
-          r.next_g = table.intern(m, world->patrol.advance(at_p, rp.return_s), k + 1);
+          r.next_g = cand.intern(world->patrol.advance(at_p, rp.return_s));
         }
-        const auto kkey = std::make_pair(rp.node, sp);
+        const auto kkey = std::make_pair(rp.node, static_cast<int>(sp));
         if (!rdv_kernels.count(kkey))
-          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[static_cast<std::size_t>(sp)], rp.uav_flight_m, m.battery),
-                                              DropKernel(dists[static_cast<std::size_t>(sp)], rp.return_flight_m, m.battery)});
+          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery),
+                                              DropKernel(dists[sp], rp.return_flight_m, m.battery)});
       }
       m.ugv_steps.push_back(steps);
     }
-    const int next_g_end = static_cast<int>(m.ugv.size());
-    m.layer_g_begin.push_back(g_end);
 
-    // Columns of this layer; successors are first collected as (g', level) then resolved.
+    // Columns of this epoch; successors are collected as (candidate, level) first.
     const int s_begin = m.layer_state_begin[static_cast<std::size_t>(k)];
-    const int s_end = m.state_count();
-    reached.assign(static_cast<std::size_t>(next_g_end - g_end) * B, 0);
-    struct PendingSucc {
-      std::int32_t g;
-      std::int32_t b;
-      double p;
-    };
-    std::vector<PendingSucc> pending;
-    std::vector<std::int64_t> col_begin{0};
+    const int s_end = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
+    pending.clear();
+    std::vector<std::int64_t> col_end;
+    col_end.reserve(static_cast<std::size_t>(s_end - s_begin) * kNumActions);
     for (int s = s_begin; s < s_end; ++s) {
       const int g = m.state_g[static_cast<std::size_t>(s)];
       const int b = m.state_b[static_cast<std::size_t>(s)];
       const auto& steps = m.ugv_steps[static_cast<std::size_t>(g)];
       for (int ai = 0; ai < kNumActions; ++ai) {
         const UgvStep& st = steps[static_cast<std::size_t>(ai)];
-        const int sp = ai % 2;
+        const auto sp = static_cast<std::size_t>(ai % 2);
         m.cost.push_back(st.duration_s);
         if (ai < 2) {
-          const DropKernel& kern = fwd[static_cast<std::size_t>(sp)];
+          const DropKernel& kern = fwd[sp];
           m.p_fail.push_back(kern.fail[static_cast<std::size_t>(b)]);
           if (!last) {
             for (std::size_t i = 0; i < kern.p.size(); ++i) {
@@ -224,7 +239,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
             }
           }
         } else {
-          const RdvKernel& kern = rdv_kernels.at({st.rendezvous_node, sp});
+          const RdvKernel& kern = rdv_kernels.at({st.rendezvous_node, static_cast<int>(sp)});
           const double f1 = kern.leg1.fail[static_cast<std::size_t>(b)];
           const double ok1 = 1.0 - f1;
           m.p_fail.push_back(f1 + ok1 * kern.leg2.fail[static_cast<std::size_t>(B - 1)]);
@@ -232,26 +247,58 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
             for (std::size_t i = 0; i < kern.leg2.p.size(); ++i) {
               const int j = (B - 1) - (kern.leg2.d_min + static_cast<int>(i));
               if (j < 0) break;
-              pending.push_back({st.next_g, j, ok1 * kern.leg2.p[i]});
+              const double pj = ok1 * kern.leg2.p[i];
+              if (pj < kMinProb) {  // negligible: count it as failure (conservative)
+                m.p_fail.back() += pj;
+                continue;
+              }
+              pending.push_back({st.next_g, j, pj});
             }
           }
         }
-        col_begin.push_back(static_cast<std::int64_t>(pending.size()));
+        col_end.push_back(static_cast<std::int64_t>(pending.size()));
       }
     }
-    for (const auto& ps : pending) reached[static_cast<std::size_t>(ps.g - g_end) * B + ps.b] = 1;
+
+    // Keep the candidates some state reaches; number them and their states.
+    const auto n_cand = cand.states().size();
+    reached.assign(n_cand * static_cast<std::size_t>(B), 0);
+    for (const auto& ps : pending) reached[static_cast<std::size_t>(ps.cand) * B + ps.b] = 1;
+    std::vector<int> global(n_cand, -1);
+    for (std::size_t c = 0; c < n_cand; ++c) {
+      if (std::find(reached.begin() + static_cast<std::ptrdiff_t>(c * B),
+                    reached.begin() + static_cast<std::ptrdiff_t>((c + 1) * B), 1) ==
+          reached.begin() + static_cast<std::ptrdiff_t>((c + 1) * B))
+        continue;
+      global[c] = static_cast<int>(m.ugv.size());
+      m.ugv.push_back({k + 1, cand.states()[c]});
+    }
+    m.g_level_state_.resize(m.ugv.size() * static_cast<std::size_t>(B), -1);
+    for (std::size_t c = 0; c < n_cand; ++c) {
+      if (global[c] < 0) continue;
+      for (int b = 0; b < B; ++b)
+        if (reached[c * static_cast<std::size_t>(B) + b]) {
+          m.g_level_state_[static_cast<std::size_t>(global[c]) * B + b] = static_cast<std::int32_t>(m.state_g.size());
+          m.state_g.push_back(global[c]);
+          m.state_b.push_back(b);
+        }
+    }
+    for (int g = g_begin; g < g_end; ++g)
+      for (auto& st : m.ugv_steps[static_cast<std::size_t>(g)])
+        if (st.next_g >= 0) st.next_g = global[static_cast<std::size_t>(st.next_g)];
+    m.layer_g_begin.push_back(static_cast<int>(m.ugv.size()));
     m.layer_state_begin.push_back(m.state_count());
-    if (!last) assign_layer_states(g_end, next_g_end);
+
     const std::int64_t base = m.succ_begin.back();
-    for (std::size_t c = 1; c < col_begin.size(); ++c) m.succ_begin.push_back(base + col_begin[c]);
+    for (const auto e : col_end) m.succ_begin.push_back(base + e);
     m.succ_state.reserve(m.succ_state.size() + pending.size());
     m.succ_prob.reserve(m.succ_prob.size() + pending.size());
     for (const auto& ps : pending) {
-      m.succ_state.push_back(m.g_level_state_[static_cast<std::size_t>(ps.g) * B + ps.b]);
+      m.succ_state.push_back(
+          m.g_level_state_[static_cast<std::size_t>(global[static_cast<std::size_t>(ps.cand)]) * B + ps.b]);
       m.succ_prob.push_back(ps.p);
     }
   }
-  m.g_level_state_.resize(m.ugv.size() * static_cast<std::size_t>(B), -1);
   return m;
 }
 

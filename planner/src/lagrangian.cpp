@@ -111,6 +111,7 @@ PurePolicy min_risk_policy(const Cmdp& m) {
 }
 
 LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
+  // rel_tol: relative tolerance on the dual value at the breakpoint.
   LagrangianResult res;
   auto dual = [delta](const PurePolicy& p, double lambda) {
     return p.value.expected_time_s + lambda * (p.value.risk - delta);
@@ -152,22 +153,72 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   }
   if (std::isfinite(hi)) {
     res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
-    while (hi - lo > rel_tol * hi) {
-      const double mid = lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi;
-      const double mid2 = (hi - lo < 1e-3 * hi) ? 0.5 * (lo + hi) : mid;
-      PurePolicy p = best_response(m, mid2);
+    // The dual g(lambda) = min_pi T + lambda (R - delta) is concave and piecewise linear; each
+    // pure policy is one of its lines. Intersect the lines of the two bracketing policies and
+    // ask for the best response there: either it is no better than the intersection (both
+    // lines support g at lambda*: done), or it is a new line that replaces one end. This
+    // converges in a handful of passes to the exact breakpoint, where bisection needs ~40.
+    for (int guard = 0; guard < 200; ++guard) {
+      const double slope_lo = plo.value.risk - delta;  // > 0
+      const double slope_hi = phi.value.risk - delta;  // <= 0
+      const double lx = (phi.value.expected_time_s - plo.value.expected_time_s) / (slope_lo - slope_hi);
+      if (!(lx > lo && lx < hi)) break;  // numerically converged
+      const double gx = plo.value.expected_time_s + lx * slope_lo;
+      PurePolicy p = best_response(m, lx);
       ++res.iterations;
-      res.lower_bound = std::max(res.lower_bound, dual(p, mid2));
+      const double gp = dual(p, lx);
+      res.lower_bound = std::max(res.lower_bound, gp);
+      if (gp >= gx - rel_tol * std::abs(gx)) {
+        hi = lx;  // lambda* found; keep the bracketing pair (both optimal at lx)
+        break;
+      }
       if (p.value.risk > delta) {
-        lo = mid2;
+        lo = lx;
         plo = std::move(p);
       } else {
-        hi = mid2;
+        hi = lx;
         phi = std::move(p);
       }
     }
   }
   res.lambda = hi;
+  // Walk from the feasible to the infeasible policy, switching the states where they differ in
+  // index order; bisect for the switch at which the risk crosses delta. Each state is visited at
+  // most once (the model is acyclic), so the risk is linear in the probability of that switch.
+  std::vector<int> diff;
+  for (int s = 0; s < m.state_count(); ++s)
+    if (phi.action[static_cast<std::size_t>(s)] != plo.action[static_cast<std::size_t>(s)]) diff.push_back(s);
+  auto switched = [&](std::size_t count) {
+    std::vector<std::uint8_t> a = phi.action;
+    for (std::size_t i = 0; i < count; ++i) a[static_cast<std::size_t>(diff[i])] = plo.action[static_cast<std::size_t>(diff[i])];
+    return a;
+  };
+  std::size_t lo_n = 0;
+  std::size_t hi_n = diff.size();
+  PolicyValue v_lo = phi.value;
+  PolicyValue v_hi = plo.value;
+  while (hi_n - lo_n > 1) {
+    const std::size_t mid = (lo_n + hi_n) / 2;
+    const PolicyValue v = evaluate(m, switched(mid));
+    if (v.risk <= delta) {
+      lo_n = mid;
+      v_lo = v;
+    } else {
+      hi_n = mid;
+      v_hi = v;
+    }
+  }
+  if (!diff.empty()) {
+    auto& mx = res.mixed;
+    mx.base = switched(lo_n);
+    mx.mix_state = diff[lo_n];
+    mx.mix_action = plo.action[static_cast<std::size_t>(mx.mix_state)];
+    mx.theta = v_hi.risk > v_lo.risk ? std::clamp((delta - v_lo.risk) / (v_hi.risk - v_lo.risk), 0.0, 1.0) : 0.0;
+    mx.value.risk = v_lo.risk + mx.theta * (v_hi.risk - v_lo.risk);
+    mx.value.expected_time_s = v_lo.expected_time_s + mx.theta * (v_hi.expected_time_s - v_lo.expected_time_s);
+    mx.value.expected_rendezvous =
+        v_lo.expected_rendezvous + mx.theta * (v_hi.expected_rendezvous - v_lo.expected_rendezvous);
+  }
   res.feasible = std::move(phi);
   res.infeasible = std::move(plo);
   return res;

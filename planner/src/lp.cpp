@@ -1,6 +1,7 @@
 #include "rdv/planner/lp.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <limits>
 
 #include <coin/ClpSimplex.hpp>
@@ -26,10 +27,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
+const char* to_string(LpForm f) { return f == LpForm::kPaper ? "paper" : "sparse-risk"; }
+
 struct CmdpLp::Impl {
   ClpSimplex model;
+  LpForm form = LpForm::kSparseRisk;
   int states = 0;
-  int cols = 0;
+  int y_cols = 0;      ///< occupancy columns 4 n
+  int sinks = 0;       ///< failure-sink columns/rows (sparse form)
+  int risk_row = 0;    ///< the row bounded by delta
 
   LpSolution finish(std::chrono::steady_clock::time_point t0) {
     LpSolution out;
@@ -44,69 +50,97 @@ struct CmdpLp::Impl {
     }
     out.objective = model.objectiveValue();
     const double* y = model.primalColumnSolution();
-    out.y.assign(y, y + cols);
+    out.y.assign(y, y + y_cols);
     return out;
   }
 };
 
-CmdpLp::CmdpLp(const Cmdp& m, double delta) : impl_(std::make_unique<Impl>()) {
+CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = m.state_count();
-  const auto ncols = m.column_count();
-  if (ncols > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
-  const int risk_row = n;
-  std::vector<CoinBigIndex> start(static_cast<std::size_t>(ncols) + 1);
-  const std::int64_t nnz_max = ncols * 2 + m.transition_count();
+  const auto ny = m.column_count();
+  const bool sparse = form == LpForm::kSparseRisk;
+  const int sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;
+  if (ny + sinks > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
+  const std::int64_t nnz_max = ny * 2 + m.transition_count() + 2 * sinks;
   if (nnz_max > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
+  const int rows = n + sinks + 1;
+  const int risk_row = rows - 1;
+  const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks);
+  std::vector<CoinBigIndex> start(ncols + 1);
   std::vector<int> index;
   std::vector<double> value;
   index.reserve(static_cast<std::size_t>(nnz_max));
   value.reserve(static_cast<std::size_t>(nnz_max));
-  for (std::int64_t c = 0; c < ncols; ++c) {
-    start[static_cast<std::size_t>(c)] = static_cast<CoinBigIndex>(index.size());
-    index.push_back(static_cast<int>(c / kNumActions));
+  for (std::int64_t c = 0; c < ny; ++c) {
+    const auto cu = static_cast<std::size_t>(c);
+    start[cu] = static_cast<CoinBigIndex>(index.size());
+    const int s = static_cast<int>(c / kNumActions);
+    index.push_back(s);
     value.push_back(1.0);
-    for (auto i = m.succ_begin[static_cast<std::size_t>(c)]; i < m.succ_begin[static_cast<std::size_t>(c) + 1]; ++i) {
+    for (auto i = m.succ_begin[cu]; i < m.succ_begin[cu + 1]; ++i) {
       index.push_back(m.succ_state[static_cast<std::size_t>(i)]);
       value.push_back(-m.succ_prob[static_cast<std::size_t>(i)]);
     }
-    if (m.p_fail[static_cast<std::size_t>(c)] > 0.0) {
-      index.push_back(risk_row);
-      value.push_back(m.p_fail[static_cast<std::size_t>(c)]);
+    if (m.p_fail[cu] > 0.0) {
+      index.push_back(sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row);
+      value.push_back(m.p_fail[cu]);
     }
   }
+  for (int g = 0; g < sinks; ++g) {  // f_g: -1 in its sink row, +1 in the risk row
+    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(g)] = static_cast<CoinBigIndex>(index.size());
+    index.push_back(n + g);
+    value.push_back(-1.0);
+    index.push_back(risk_row);
+    value.push_back(1.0);
+  }
   start.back() = static_cast<CoinBigIndex>(index.size());
-  std::vector<double> collb(static_cast<std::size_t>(ncols), 0.0);
-  std::vector<double> colub(static_cast<std::size_t>(ncols), COIN_DBL_MAX);
-  std::vector<double> rowlb(static_cast<std::size_t>(n) + 1, 0.0);
-  std::vector<double> rowub(static_cast<std::size_t>(n) + 1, 0.0);
+  std::vector<double> collb(ncols, 0.0);
+  std::vector<double> colub(ncols, COIN_DBL_MAX);
+  std::vector<double> obj(ncols, 0.0);
+  std::copy(m.cost.begin(), m.cost.end(), obj.begin());
+  std::vector<double> rowlb(static_cast<std::size_t>(rows), 0.0);
+  std::vector<double> rowub(static_cast<std::size_t>(rows), 0.0);
   rowlb[static_cast<std::size_t>(m.initial_state())] = rowub[static_cast<std::size_t>(m.initial_state())] = 1.0;
   rowlb[static_cast<std::size_t>(risk_row)] = -COIN_DBL_MAX;
   rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
-  model.setLogLevel(0);
-  model.loadProblem(static_cast<int>(ncols), n + 1, start.data(), index.data(), value.data(), collb.data(),
-                    colub.data(), m.cost.data(), rowlb.data(), rowub.data());
+  model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
+  model.loadProblem(static_cast<int>(ncols), rows, start.data(), index.data(), value.data(), collb.data(),
+                    colub.data(), obj.data(), rowlb.data(), rowub.data());
+  impl_->form = form;
   impl_->states = n;
-  impl_->cols = static_cast<int>(ncols);
-  size_ = {n + 1, static_cast<int>(ncols), static_cast<std::int64_t>(index.size())};
+  impl_->y_cols = static_cast<int>(ny);
+  impl_->sinks = sinks;
+  impl_->risk_row = risk_row;
+  size_ = {rows, static_cast<int>(ncols), static_cast<std::int64_t>(index.size())};
   load_s_ = seconds_since(t0);
 }
 
 CmdpLp::~CmdpLp() = default;
 
-LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& feasible_actions) {
+LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extra_state, int extra_action) {
   const auto t0 = std::chrono::steady_clock::now();
   auto& model = impl_->model;
-  if (static_cast<int>(feasible_actions.size()) != impl_->states) throw InputError("warm start: wrong policy size");
+  if (static_cast<int>(actions.size()) != impl_->states) throw InputError("warm start: wrong policy size");
   model.createStatus();
-  for (int c = 0; c < impl_->cols; ++c) model.setColumnStatus(c, ClpSimplex::atLowerBound);
+  const int ncols = impl_->y_cols + impl_->sinks;
+  for (int c = 0; c < impl_->y_cols; ++c) model.setColumnStatus(c, ClpSimplex::atLowerBound);
+  for (int g = 0; g < impl_->sinks; ++g) {  // the sinks are determined by y: always basic
+    model.setColumnStatus(impl_->y_cols + g, ClpSimplex::basic);
+    model.setRowStatus(impl_->states + g, ClpSimplex::atLowerBound);
+  }
   for (int s = 0; s < impl_->states; ++s) {
-    model.setColumnStatus(s * kNumActions + feasible_actions[static_cast<std::size_t>(s)], ClpSimplex::basic);
+    model.setColumnStatus(s * kNumActions + actions[static_cast<std::size_t>(s)], ClpSimplex::basic);
     model.setRowStatus(s, ClpSimplex::atLowerBound);
   }
-  model.setRowStatus(impl_->states, ClpSimplex::basic);
-  std::fill_n(model.primalColumnSolution(), impl_->cols, 0.0);
+  if (extra_state >= 0) {
+    model.setColumnStatus(extra_state * kNumActions + extra_action, ClpSimplex::basic);
+    model.setRowStatus(impl_->risk_row, ClpSimplex::atUpperBound);
+  } else {
+    model.setRowStatus(impl_->risk_row, ClpSimplex::basic);
+  }
+  std::fill_n(model.primalColumnSolution(), ncols, 0.0);
   model.primal(0, 0);
   return impl_->finish(t0);
 }

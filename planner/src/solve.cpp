@@ -62,7 +62,13 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   info.timings.lp_load_s = since(t);
   info.lp = lp.size();
 
-  const LpSolution sol = opt.method == SolveMethod::kWarm ? lp.solve_warm(lag.feasible.action) : lp.solve_cold();
+  LpSolution sol;
+  if (opt.method == SolveMethod::kCold)
+    sol = lp.solve_cold();
+  else if (lag.mixed.mix_state >= 0)
+    sol = lp.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+  else
+    sol = lp.solve_warm(lag.feasible.action);
   info.timings.lp_solve_s = sol.solve_s;
   info.lp_iterations = sol.iterations;
   info.lp_objective = sol.objective;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rdv/common/energy_model.hpp"
+#include "rdv/common/error.hpp"
 #include "rdv/common/geometry.hpp"
 
 namespace rdv::common {

@@ -41,18 +41,31 @@ enum class LagrangianStatus {
 };
 const char* to_string(LagrangianStatus s);
 
+/// The Lagrangian optimum as a policy that randomizes in at most one state: `base` everywhere,
+/// except that in `mix_state` it takes `mix_action` with probability `theta` (and
+/// base[mix_state] otherwise), theta chosen so that the risk equals delta.
+struct MixedPolicy {
+  std::vector<std::uint8_t> base;
+  int mix_state = -1;  ///< -1: no randomization (unconstrained, or infeasible)
+  std::uint8_t mix_action = 0;
+  double theta = 0.0;
+  PolicyValue value;
+};
+
 struct LagrangianResult {
   LagrangianStatus status = LagrangianStatus::kInfeasible;
   double lambda = 0.0;        ///< multiplier of the feasible policy
   PurePolicy feasible;        ///< risk <= delta (the min-risk policy when infeasible)
   PurePolicy infeasible;      ///< at the multiplier just below lambda* (constrained only)
   PurePolicy min_risk;
+  MixedPolicy mixed;          ///< constrained: found by bisection over the states where the two policies differ
   double lower_bound = 0.0;   ///< max over evaluated lambda of the dual function: <= LP optimum
   int iterations = 0;         ///< best-response passes
 };
 
-/// Bisection on the multiplier (DESIGN §2). `rel_tol` is the relative width of the final
-/// bracket [lambda_lo, lambda_hi].
-LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-10);
+/// Finds the multiplier lambda* at which the best response's risk crosses delta (DESIGN §2):
+/// a geometric bracket, then intersections of the dual function's lines (exact breakpoint).
+/// `rel_tol` is the relative tolerance on the dual value at the breakpoint.
+LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12);
 
 }  // namespace rdv::planner

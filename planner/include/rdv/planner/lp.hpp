@@ -25,11 +25,23 @@ struct LpSolution {
   double solve_s = 0.0;
 };
 
+/// How the risk constraint is written.
+enum class LpForm {
+  /// Paper eq. 16 literally: one dense row sum y(s,a) P_fail(s,a) <= delta.
+  kPaper,
+  /// The same constraint through one failure sink per UGV state g:
+  /// f_g = sum_{s in g, a} y(s,a) P_fail(s,a), sum_g f_g <= delta. Equivalent (the f_g are
+  /// determined by y); it keeps every row short, which CoinFactorization needs: with the
+  /// dense row its singleton phase is quadratic in the number of states (docs/solver.md).
+  kSparseRisk,
+};
+const char* to_string(LpForm f);
+
 /// The occupancy-measure LP of the CMDP (paper eq. 15-18): one flow-conservation row per
-/// built state, then the risk row. Held in COIN-OR CLP, loaded column-major in one call.
+/// built state, then the risk constraint. Held in COIN-OR CLP, loaded column-major in one call.
 class CmdpLp {
  public:
-  CmdpLp(const Cmdp& m, double delta);
+  CmdpLp(const Cmdp& m, double delta, LpForm form = LpForm::kSparseRisk);
   ~CmdpLp();
   CmdpLp(const CmdpLp&) = delete;
   CmdpLp& operator=(const CmdpLp&) = delete;
@@ -38,9 +50,11 @@ class CmdpLp {
   /// Seconds spent building the arrays and loading them into CLP.
   double load_s() const { return load_s_; }
 
-  /// Primal simplex warm-started from the basis of a deterministic policy whose risk is
-  /// <= delta: its action column basic in every state, the risk row's slack basic.
-  LpSolution solve_warm(const std::vector<std::uint8_t>& feasible_actions);
+  /// Primal simplex warm-started from the basis of a policy: `actions` basic in every state;
+  /// then either the risk row's slack basic (extra_state < 0: the policy's risk must be
+  /// <= delta), or the column (extra_state, extra_action) basic and the risk row at its bound
+  /// (the Lagrangian's policy randomizing in one state, DESIGN §2).
+  LpSolution solve_warm(const std::vector<std::uint8_t>& actions, int extra_state = -1, int extra_action = 0);
   /// Cold start (all-slack basis, primal simplex): slow on large models; kept to cross-check.
   LpSolution solve_cold();
 
