@@ -1,5 +1,6 @@
 add_library(rdv_common
   src/energy_model.cpp
+  src/mission_physics.cpp
   src/rendezvous.cpp
   src/road_graph.cpp
   src/scenario.cpp

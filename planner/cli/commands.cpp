@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "eval_commands.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -223,6 +224,7 @@ void register_commands(CLI::App& app) {
   decide->add_option("--policy", g_opt.policy, "Policy file from `rdv_plan solve --out`")->required();
   decide->add_option("--scenario", g_opt.sc.scenario, "Check that the policy was solved for this scenario");
   g_run[decide] = cmd_decide;
+  register_eval_commands(app, g_run);
 }
 
 int run_selected(CLI::App& app) {

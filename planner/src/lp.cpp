@@ -106,6 +106,9 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
   model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
+  // Occupancies are probabilities and delta can be small: tighter than CLP's 1e-7 defaults.
+  model.setPrimalTolerance(1e-9);
+  model.setDualTolerance(1e-9);
   model.loadProblem(static_cast<int>(ncols), rows, start.data(), index.data(), value.data(), collb.data(),
                     colub.data(), obj.data(), rowlb.data(), rowub.data());
   impl_->form = form;

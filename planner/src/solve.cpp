@@ -1,6 +1,7 @@
 #include "rdv/planner/solve.hpp"
 
 #include <chrono>
+#include <cmath>
 
 #include "rdv/common/error.hpp"
 
@@ -81,7 +82,34 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
     res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
     return res;
   }
-  auto policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
+  // CLP has certified the optimum. When it agrees with the Lagrangian's exact vertex (the
+  // policy randomizing in at most one state), that vertex is the policy: its risk is exactly
+  // delta, free of the simplex's tolerances. Otherwise CLP's occupancy is.
+  std::shared_ptr<Policy> policy;
+  const bool warm = opt.method == SolveMethod::kWarm;
+  const double lag_value = lag.status == LagrangianStatus::kUnconstrained ? lag.feasible.value.expected_time_s
+                                                                          : lag.mixed.value.expected_time_s;
+  const bool lag_exact = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0) &&
+                         std::abs(sol.objective - lag_value) <= 1e-7 * std::abs(lag_value);
+  if (lag_exact) {
+    StochasticPolicy probs(static_cast<std::size_t>(model->state_count()), std::array<double, kNumActions>{});
+    const auto& base = lag.status == LagrangianStatus::kUnconstrained ? lag.feasible.action : lag.mixed.base;
+    for (std::size_t s = 0; s < probs.size(); ++s) probs[s][base[s]] = 1.0;
+    if (lag.status == LagrangianStatus::kConstrained) {
+      auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
+      row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] = 1.0 - lag.mixed.theta;
+      row[lag.mixed.mix_action] += lag.mixed.theta;
+    }
+    std::vector<double> occ;
+    (void)evaluate(*model, probs, &occ);
+    std::vector<double> y(static_cast<std::size_t>(model->column_count()), 0.0);
+    for (std::size_t s = 0; s < probs.size(); ++s)
+      for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = occ[s] * probs[s][a];
+    info.solver = "lagrangian+clp-warm (certified)";
+    policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, info));
+  } else {
+    policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
+  }
   // The policy's own value, from a forward pass over pi (not the LP's occupancy).
   const PolicyValue v = evaluate(*model, policy->probs);
   policy->info.risk = v.risk;

@@ -1,1 +1,28 @@
-# filled below
+# Unit and property tests of the planning core (rdv::planner_core): CMDP, Lagrangian, CLP, policy,
+# decision service. Named planner.<Suite>.<Test> in ctest, label `unit`.
+add_executable(test_planner
+  test_cmdp.cpp
+  test_solver.cpp
+  test_policy_decision.cpp
+)
+target_link_libraries(test_planner PRIVATE rdv::planner_core GTest::gtest_main GTest::gmock)
+target_compile_definitions(test_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(test_planner
+  TEST_PREFIX "planner."
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 30
+)
+
+# The rdv_plan command line: exit codes and one-line errors on bad input.
+set(RDV_PLAN $<TARGET_FILE:rdv_plan>)
+set(SC ${PROJECT_SOURCE_DIR}/scenarios)
+add_test(NAME cli.validate_ok COMMAND ${RDV_PLAN} validate --scenario ${SC}/isr_paper.json)
+set_tests_properties(cli.validate_ok PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "valid scenario \"isr_paper\"")
+add_test(NAME cli.validate_missing_file COMMAND ${RDV_PLAN} validate --scenario ${SC}/no_such_file.json)
+set_tests_properties(cli.validate_missing_file PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli.solve_bad_delta COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta 1.5)
+set_tests_properties(cli.solve_bad_delta PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli.cli_checks
+  COMMAND ${CMAKE_COMMAND} -DRDV_PLAN=${RDV_PLAN} -DSC=${SC} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
+set_tests_properties(cli.cli_checks PROPERTIES LABELS unit)

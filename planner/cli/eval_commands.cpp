@@ -1,0 +1,655 @@
+// rdv_plan simulate | evaluate | compare | sweep | render (docs/evaluation.md).
+#include "eval_commands.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "rdv/common/error.hpp"
+#include "rdv/common/scenario.hpp"
+#include "rdv/planner/evaluation.hpp"
+#include "rdv/planner/greedy.hpp"
+#include "rdv/planner/reporting.hpp"
+#include "rdv/planner/simulation.hpp"
+#include "rdv/planner/solve.hpp"
+
+namespace rdv::cli {
+
+using nlohmann::json;
+namespace pl = rdv::planner;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// Thrown when delta is below the smallest achievable risk: exit code kExitInfeasible.
+class Infeasible : public rdv::Error {
+ public:
+  using rdv::Error::Error;
+};
+
+struct EvalArgs {
+  std::string scenario;
+  std::string policy;
+  std::optional<double> delta;
+  std::optional<int> battery_levels;
+  std::optional<double> ugv_resolution_m;
+  std::string ugv_model;
+  std::optional<double> greedy;
+  std::uint64_t seed = 1;
+  std::uint64_t trial = 0;
+  int trials = 5000;
+  int cmp_trials = 2000;
+  int sweep_trials = 1000;
+  int threads = 0;
+  std::string mode = "physical";
+  bool json = false;
+  std::string convergence;
+  std::string paper_results;
+  std::string thresholds = "0.4,0.5,0.6,0.7";
+  std::string deltas = "0.01:0.5:0.01";
+  std::string out;
+};
+
+EvalArgs g_a;
+
+void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
+  cmd->add_option("--scenario", g_a.scenario, "Scenario JSON file");
+  if (allow_policy) cmd->add_option("--policy", g_a.policy, "Policy file from `rdv_plan solve --out` (instead of solving)");
+  cmd->add_option("--delta", g_a.delta, "Solve the CMDP at this risk tolerance")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--battery-levels", g_a.battery_levels, "Battery grid size B")->check(CLI::Range(2, 100000));
+  cmd->add_option("--ugv-resolution", g_a.ugv_resolution_m, "UGV position resolution [m]")->check(CLI::PositiveNumber);
+  cmd->add_option("--ugv-model", g_a.ugv_model, "UGV position model: exact or snap_to_node")
+      ->check(CLI::IsMember({"exact", "snap_to_node"}));
+  if (allow_greedy)
+    cmd->add_option("--greedy", g_a.greedy, "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")
+        ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--seed", g_a.seed, "Seed of the counter-based streams");
+}
+
+common::Scenario load_with_overrides() {
+  if (g_a.scenario.empty()) throw InputError("--scenario is required (or --policy)");
+  common::Scenario s = common::load_scenario(g_a.scenario);
+  if (g_a.delta) s.planning.delta = *g_a.delta;
+  if (g_a.battery_levels) s.planning.battery_levels = *g_a.battery_levels;
+  if (g_a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *g_a.ugv_resolution_m;
+  if (!g_a.ugv_model.empty())
+    s.planning.ugv_position_model =
+        g_a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
+  return s;
+}
+
+struct Planned {
+  std::shared_ptr<const common::World> world;
+  std::shared_ptr<const pl::Policy> policy;  ///< null for a greedy baseline
+  std::shared_ptr<const pl::Cmdp> model;     ///< null when loaded from a file (built on demand)
+  std::unique_ptr<pl::Decider> decider;
+  double solve_s = 0.0;
+};
+
+std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::World> world, double delta,
+                                               std::shared_ptr<const pl::Cmdp>* model, double* solve_s) {
+  pl::SolveOptions opt;
+  opt.delta = delta;
+  opt.disc = pl::discretization_of(world->scenario);
+  const auto t = Clock::now();
+  auto r = pl::solve(world, opt);
+  if (solve_s) *solve_s = since(t);
+  if (r.status == pl::SolveStatus::kInfeasible) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "infeasible: delta = %g is below the smallest achievable risk %.9g", delta,
+                  r.policy->info.min_risk);
+    throw Infeasible(buf);
+  }
+  if (r.status != pl::SolveStatus::kOptimal)
+    throw rdv::Error(std::string("the LP solver did not prove optimality (") + pl::to_string(r.lp_status) + ")");
+  if (model) *model = r.model;
+  return r.policy;
+}
+
+Planned plan(bool allow_greedy = true) {
+  Planned p;
+  if (!g_a.policy.empty()) {
+    if (g_a.delta || g_a.greedy) throw InputError("give either --policy or --delta/--greedy, not both");
+    p.policy = std::make_shared<const pl::Policy>(pl::Policy::load(g_a.policy));
+    p.world = p.policy->world;
+    if (!g_a.scenario.empty()) {
+      const auto s = common::load_scenario(g_a.scenario);
+      if (s.hash != p.world->scenario.hash)
+        throw InputError("policy " + g_a.policy + " was solved for scenario \"" + p.world->scenario.name + "\" (hash " +
+                         p.world->scenario.hash + "), not for " + g_a.scenario + " (hash " + s.hash + ")");
+    }
+  } else {
+    p.world = std::make_shared<const common::World>(load_with_overrides());
+    if (allow_greedy && g_a.greedy) {
+      p.decider = std::make_unique<pl::GreedyDecider>(p.world, *g_a.greedy);
+      return p;
+    }
+    p.policy = solve_policy(p.world, p.world->scenario.planning.delta, &p.model, &p.solve_s);
+  }
+  p.decider = std::make_unique<pl::CmdpDecider>(p.policy);
+  return p;
+}
+
+std::function<void(int, int)> progress_bar(const std::string& label) {
+  if (!isatty(STDERR_FILENO)) return {};
+  return [label](int done, int total) {
+    const int width = 40;
+    const int fill = total > 0 ? static_cast<int>(static_cast<long long>(done) * width / total) : width;
+    std::fprintf(stderr, "\r%s [%s%s] %d/%d", label.c_str(), std::string(static_cast<std::size_t>(fill), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - fill), ' ').c_str(), done, total);
+    if (done >= total) std::fprintf(stderr, "\r%*s\r", static_cast<int>(label.size()) + width + 30, "");
+    std::fflush(stderr);
+  };
+}
+
+std::vector<pl::TrialResult> run_trials(const pl::Decider& d, int trials, std::uint64_t seed, const std::string& label,
+                                        double* elapsed) {
+  pl::BatchOptions opt;
+  opt.seed = seed;
+  opt.trials = trials;
+  opt.threads = g_a.threads;
+  opt.progress = progress_bar(label);
+  const auto t = Clock::now();
+  auto out = pl::simulate_batch(d, opt);
+  if (elapsed) *elapsed = since(t);
+  return out;
+}
+
+std::string fmtd(const char* f, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string ugv_text(const common::UgvState& s, const common::World& w) {
+  const auto& g = w.graph;
+  if (s.position.at_node())
+    return "at " + g.id(s.position.from) + " heading " + g.id(w.scenario.ugv.task_nodes[static_cast<std::size_t>(s.heading_task)]);
+  return g.id(s.position.from) + "->" + g.id(s.position.to) + fmtd(" +%.1f m", s.position.offset_m) + " heading " +
+         g.id(w.scenario.ugv.task_nodes[static_cast<std::size_t>(s.heading_task)]);
+}
+
+fs::path default_paper_file() {
+  if (!g_a.paper_results.empty()) return g_a.paper_results;
+  if (g_a.scenario.empty()) return {};
+  return fs::path(g_a.scenario).parent_path() / "reference" / "paper_results.json";
+}
+
+// ---------------------------------------------------------------------------------- simulate
+
+int cmd_simulate() {
+  const Planned p = plan();
+  const auto r = pl::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
+  const auto& w = *p.world;
+  if (g_a.json) {
+    json j = pl::to_json(r, w);
+    j["scenario"] = w.scenario.name;
+    j["decider"] = p.decider->name();
+    j["seed"] = g_a.seed;
+    std::cout << j.dump() << std::endl;
+    return kExitOk;
+  }
+  std::printf("scenario %s, %s, seed %llu, trial %llu\n", w.scenario.name.c_str(), p.decider->name().c_str(),
+              static_cast<unsigned long long>(g_a.seed), static_cast<unsigned long long>(g_a.trial));
+  for (const auto& e : r.events) {
+    const auto& d = e.decision;
+    std::printf("k=%-2d t=%8.1f s  E=%7.0f J (%5.1f %%)  UGV %s\n", e.k, e.time_s, e.energy_j,
+                100.0 * e.energy_j / w.scenario.uav.battery_j, ugv_text(e.ugv, w).c_str());
+    std::printf("      -> %-13s u=%.3f p=[%.3f %.3f %.3f %.3f] level %d state %d%s%s\n", pl::to_string(d.action), e.u,
+                d.probabilities[0], d.probabilities[1], d.probabilities[2], d.probabilities[3], d.battery_level, d.state,
+                d.off_model ? " OFF-MODEL" : "", d.ugv_g >= 0 ? fmtd(" ugv_match %.2f m", d.ugv_match_m).c_str() : "");
+    if (d.rendezvous && e.detour) {
+      const auto& rp = *d.rendezvous;
+      std::printf("         rendezvous at %s (%.0f, %.0f): UAV %.0f m, UGV %.0f m (arrives %.1f s), meet %.1f s, "
+                  "leave %.1f s, return %.0f m\n",
+                  w.graph.id(rp.node).c_str(), rp.xy.x, rp.xy.y, rp.uav_flight_m, rp.ugv_drive_m, e.detour->arrive_s,
+                  rp.meet_after_s, e.detour->depart_s, rp.return_flight_m);
+    }
+    for (const auto& l : e.legs)
+      std::printf("         leg j=%-2d %7.0f m at %4.1f m/s: %8.0f J of %8.0f J%s\n", l.j, l.flight.length_m,
+                  l.flight.speed_mps, l.flight.energy_j, l.flight.energy_before_j, l.flight.depleted ? "  DEPLETED" : "");
+  }
+  std::printf("outcome %s: time %.1f s, distance %.1f m, %d rendezvous%s\n", pl::to_string(r.outcome), r.total_time_s,
+              r.distance_m, r.rendezvous_count,
+              r.outcome == pl::TrialOutcome::kUavDepleted ? (" (depleted on the action at k=" + std::to_string(r.depleted_at_k) + ")").c_str() : "");
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------- evaluate
+
+std::vector<int> parse_int_list(const std::string& s) {
+  std::vector<int> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      const int v = std::stoi(item);
+      if (v <= 0) throw InputError("");
+      out.push_back(v);
+    } catch (const std::exception&) {
+      throw InputError("--convergence: \"" + item + "\" is not a positive trial count");
+    }
+  }
+  if (out.empty()) throw InputError("--convergence needs a comma-separated list of trial counts");
+  return out;
+}
+
+int cmd_evaluate() {
+  const bool model_mode = g_a.mode == "model";
+  Planned p = plan();
+  if (model_mode && !p.policy) throw InputError("--mode model needs a CMDP policy (not --greedy)");
+  if (model_mode && !p.model) {
+    auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc));
+    if (m->state_count() != p.policy->state_count())
+      throw InputError("the rebuilt model has " + std::to_string(m->state_count()) + " states, the policy " +
+                       std::to_string(p.policy->state_count()));
+    p.model = std::move(m);
+  }
+  std::vector<int> counts;
+  if (!g_a.convergence.empty()) counts = parse_int_list(g_a.convergence);
+  const int n = counts.empty() ? g_a.trials : *std::max_element(counts.begin(), counts.end());
+  const auto mode = model_mode ? pl::EvalMode::kModel : pl::EvalMode::kPhysical;
+
+  double elapsed = 0.0;
+  std::vector<pl::TrialResult> trials;
+  if (model_mode) {
+    const auto t = Clock::now();
+    trials = pl::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads);
+    elapsed = since(t);
+  } else {
+    trials = run_trials(*p.decider, n, g_a.seed, "evaluate", &elapsed);
+  }
+  const auto& sc = p.world->scenario;
+  const auto base = pl::tour_baseline(sc);
+  const pl::PolicyInfo* planned = p.policy ? &p.policy->info : nullptr;
+  const auto ref = load_paper_reference(default_paper_file(), sc.name);
+  std::optional<json> paper;
+  if (ref && planned) paper = pl::paper_row(*ref, planned->delta);
+
+  auto s = pl::summarize(trials, mode);
+  s.elapsed_s = elapsed;
+  if (g_a.json) {
+    json j = pl::to_json(s, base, planned);
+    j["scenario"] = sc.name;
+    j["decider"] = p.decider->name();
+    j["seed"] = g_a.seed;
+    if (p.policy) {
+      j["battery_levels"] = p.policy->disc.battery_levels;
+      j["ugv_position_model"] = common::to_string(p.policy->disc.ugv_model);
+      j["states"] = p.policy->state_count();
+      j["solve_s"] = p.solve_s;
+    }
+    if (paper) j["paper"] = *paper;
+    if (!counts.empty()) {
+      json conv = json::array();
+      for (int c : counts) {
+        const auto sc2 = pl::summarize(trials, mode, c);
+        json row = {{"trials", c}, {"failure_rate", sc2.failure_rate},
+                    {"failure_rate_ci95", {sc2.failure_rate_ci95.lo, sc2.failure_rate_ci95.hi}}};
+        if (ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9 &&
+            (*ref)["mc_convergence_delta_0.1"].contains(std::to_string(c)))
+          row["paper_failure_rate"] = (*ref)["mc_convergence_delta_0.1"][std::to_string(c)];
+        conv.push_back(row);
+      }
+      j["convergence"] = conv;
+    }
+    std::cout << j.dump() << std::endl;
+    return kExitOk;
+  }
+  std::printf("scenario %s (hash %s), %s, seed %llu, %s mode\n", sc.name.c_str(), sc.hash.c_str(),
+              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), pl::to_string(mode));
+  if (p.policy)
+    std::printf("policy   %d states, %d battery levels, UGV %s%s\n", p.policy->state_count(), p.policy->disc.battery_levels,
+                common::to_string(p.policy->disc.ugv_model), p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
+  std::printf("\n%s", pl::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
+  if (!counts.empty()) {
+    const bool with_paper = ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9;
+    std::printf("\nConvergence (failure rate over the first N trials)%s\n", with_paper ? "; paper's Table II beside" : "");
+    std::printf("%8s  %-10s %-22s %s\n", "N", "rate", "Wilson 95 %", with_paper ? "paper" : "");
+    for (int c : counts) {
+      const auto sc2 = pl::summarize(trials, mode, c);
+      std::string paper_cell;
+      if (with_paper && (*ref)["mc_convergence_delta_0.1"].contains(std::to_string(c)))
+        paper_cell = fmtd("%.3f", (*ref)["mc_convergence_delta_0.1"][std::to_string(c)].get<double>());
+      std::printf("%8d  %-10.5f [%.5f, %.5f]     %s\n", c, sc2.failure_rate, sc2.failure_rate_ci95.lo,
+                  sc2.failure_rate_ci95.hi, paper_cell.c_str());
+    }
+  }
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------- compare
+
+std::vector<double> parse_double_list(const std::string& s, const char* what) {
+  std::vector<double> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !std::isfinite(v)) throw InputError(std::string(what) + ": bad number \"" + item + "\"");
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError(std::string(what) + ": empty list");
+  return out;
+}
+
+std::string out_prefix(const std::string& fallback) { return g_a.out.empty() ? fallback : g_a.out; }
+
+int cmd_compare() {
+  auto world = std::make_shared<const common::World>(load_with_overrides());
+  const double delta = g_a.delta.value_or(0.1);
+  auto thresholds = parse_double_list(g_a.thresholds, "--thresholds");
+  for (double& t : thresholds) {
+    if (t > 1.0) t /= 100.0;  // 40 means 40 %
+    if (!(t >= 0.0 && t <= 1.0)) throw InputError("--thresholds: a threshold must be in [0, 1] (or a percentage)");
+  }
+  struct Row {
+    std::string name;
+    pl::EvalSummary s;
+    bool meets = false;
+  };
+  std::vector<Row> rows;
+  double solve_s = 0.0;
+  std::shared_ptr<const pl::Cmdp> model;
+  const auto policy = solve_policy(world, delta, &model, &solve_s);
+  const pl::CmdpDecider cmdp(policy);
+  std::vector<std::unique_ptr<pl::Decider>> deciders;
+  for (double t : thresholds) deciders.push_back(std::make_unique<pl::GreedyDecider>(world, t));
+  auto run_one = [&](const pl::Decider& d) {
+    double el = 0.0;
+    const auto tr = run_trials(d, g_a.cmp_trials, g_a.seed, d.name(), &el);
+    Row r{d.name(), pl::summarize(tr, pl::EvalMode::kPhysical), false};
+    r.s.elapsed_s = el;
+    r.meets = 1.0 - r.s.failure_rate >= 1.0 - delta;
+    return r;
+  };
+  rows.push_back(run_one(cmdp));
+  rows.back().name = "CMDP";
+  for (const auto& d : deciders) rows.push_back(run_one(*d));
+  const auto base = pl::tour_baseline(world->scenario);
+
+  const std::string prefix = out_prefix("compare_" + world->scenario.name);
+  const fs::path csv = prefix + ".csv";
+  {
+    std::ofstream o(csv);
+    o << "policy,trials,success_prob,success_ci_lo,success_ci_hi,avg_time_success_s,sd_time_success_s,avg_time_all_s,"
+         "avg_rendezvous,meets_bound\n";
+    for (const auto& r : rows)
+      o << r.name << ',' << r.s.trials << ',' << 1.0 - r.s.failure_rate << ',' << 1.0 - r.s.failure_rate_ci95.hi << ','
+        << 1.0 - r.s.failure_rate_ci95.lo << ',' << r.s.avg_time_success_s << ',' << r.s.sd_time_success_s << ','
+        << r.s.avg_time_all_s << ',' << r.s.avg_rendezvous_success << ',' << (r.meets ? 1 : 0) << '\n';
+  }
+  const fs::path png = prefix + ".png";
+  const fs::path gp = prefix + ".gp";
+  {
+    std::ofstream o(gp);
+    o << "set terminal pngcairo size 1100,450 font 'Sans,10'\nset output \"" << png.string() << "\"\n"
+      << "set datafile separator ','\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nset grid ytics\n"
+      << "set multiplot layout 1,2 title \"" << world->scenario.name << ": CMDP (delta = " << delta
+      << ") vs greedy baselines, " << g_a.cmp_trials << " physical trials each\"\n"
+      << "set title 'Success probability'\nset yrange [0:1.05]\nset xtics rotate by -30\n"
+      << "plot \"" << csv.string() << "\" every ::1 using 0:3:xtic(1) with boxes lc rgb '#4477aa' notitle, \\\n"
+      << "  '' every ::1 using 0:3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, \\\n"
+      << "  " << 1.0 - delta << " with lines dt 2 lc rgb 'red' title 'required 1 - delta'\n"
+      << "set title 'Expected duration over successful trials [s]'\nset yrange [0:*]\n"
+      << "plot \"" << csv.string() << "\" every ::1 using 0:6:xtic(1) with boxes lc rgb '#228833' notitle, \\\n"
+      << "  '' every ::1 using 0:6:7 with yerrorbars lc rgb 'black' pt 0 title '+- 1 sd', \\\n"
+      << "  " << base.time_br_s << " with lines dt 2 lc rgb 'black' title 'best-range tour, no battery limit'\n"
+      << "unset multiplot\n";
+  }
+  const bool plotted = run_gnuplot(gp);
+
+  std::printf("scenario %s, delta %g, %d physical trials each, seed %llu (CMDP: %d states, solved in %.2f s, planned risk %.5f, "
+              "expected time %.1f s)\n\n",
+              world->scenario.name.c_str(), delta, g_a.cmp_trials, static_cast<unsigned long long>(g_a.seed),
+              policy->state_count(), solve_s, policy->info.risk, policy->info.expected_time_s);
+  std::printf("%-10s %-26s %-22s %-14s %-11s %s\n", "policy", "success prob [95 %]", "duration (success) [s]",
+              "duration (all)", "rendezvous", "meets 1-delta");
+  for (const auto& r : rows)
+    std::printf("%-10s %.4f [%.4f, %.4f]   %7.1f (sd %6.1f)      %8.1f       %5.2f       %s\n", r.name.c_str(),
+                1.0 - r.s.failure_rate, 1.0 - r.s.failure_rate_ci95.hi, 1.0 - r.s.failure_rate_ci95.lo,
+                r.s.avg_time_success_s, r.s.sd_time_success_s, r.s.avg_time_all_s, r.s.avg_rendezvous_success,
+                r.meets ? "yes" : "no");
+  bool cmdp_best = rows[0].meets;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (rows[i].meets && rows[i].s.avg_time_success_s <= rows[0].s.avg_time_success_s) cmdp_best = false;
+  std::printf("\nCMDP meets its bound with a shorter duration than every greedy baseline that meets it: %s\n",
+              cmdp_best ? "yes" : "no");
+  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed; script ", plotted ? png.string().c_str() : gp.string().c_str());
+  if (!plotted) std::printf(")\n");
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------- sweep
+
+std::vector<double> parse_range(const std::string& s) {
+  if (s.find(':') == std::string::npos) return parse_double_list(s, "--deltas");
+  const auto parts = parse_double_list([&] {
+    std::string t = s;
+    std::replace(t.begin(), t.end(), ':', ',');
+    return t;
+  }(), "--deltas");
+  if (parts.size() != 3 || !(parts[2] > 0.0) || parts[1] < parts[0])
+    throw InputError("--deltas: expected lo:hi:step with step > 0 and hi >= lo, or a comma-separated list");
+  std::vector<double> out;
+  const int n = static_cast<int>(std::floor((parts[1] - parts[0]) / parts[2] + 1e-9));
+  for (int i = 0; i <= n; ++i) out.push_back(std::round((parts[0] + i * parts[2]) * 1e12) / 1e12);
+  return out;
+}
+
+int cmd_sweep() {
+  auto world = std::make_shared<const common::World>(load_with_overrides());
+  const auto deltas = parse_range(g_a.deltas);
+  for (double d : deltas)
+    if (!(d >= 0.0 && d <= 1.0)) throw InputError("--deltas: every delta must be in [0, 1]");
+  const std::string prefix = out_prefix("sweep_" + world->scenario.name);
+  const fs::path csv = prefix + ".csv";
+  std::ofstream o(csv);
+  o << "delta,status,planned_risk,planned_expected_time_s,trials,failure_rate,failure_ci_lo,failure_ci_hi,"
+       "avg_time_success_s,sd_time_success_s,avg_time_all_s,avg_rendezvous,off_model_share,states,solve_s\n";
+  std::printf("%-7s %-10s %-12s %-10s %-22s %-20s %-8s %s\n", "delta", "risk(LP)", "E[T](LP) s", "fail rate",
+              "Wilson 95 %", "T success s (sd)", "rdv", "solve s");
+  for (double d : deltas) {
+    std::shared_ptr<const pl::Cmdp> model;
+    double solve_s = 0.0;
+    std::shared_ptr<const pl::Policy> policy;
+    try {
+      policy = solve_policy(world, d, &model, &solve_s);
+    } catch (const Infeasible&) {
+      o << d << ",infeasible,,,,,,,,,,,,," << solve_s << '\n';
+      std::printf("%-7g infeasible\n", d);
+      continue;
+    }
+    const pl::CmdpDecider dec(policy);
+    double el = 0.0;
+    const auto tr = run_trials(dec, g_a.sweep_trials, g_a.seed, fmtd("delta %g", d), &el);
+    const auto s = pl::summarize(tr, pl::EvalMode::kPhysical);
+    o << d << ",optimal," << policy->info.risk << ',' << policy->info.expected_time_s << ',' << s.trials << ','
+      << s.failure_rate << ',' << s.failure_rate_ci95.lo << ',' << s.failure_rate_ci95.hi << ',' << s.avg_time_success_s
+      << ',' << s.sd_time_success_s << ',' << s.avg_time_all_s << ',' << s.avg_rendezvous_success << ','
+      << s.off_model_share << ',' << policy->state_count() << ',' << solve_s << '\n';
+    o.flush();
+    std::printf("%-7g %-10.5f %-12.1f %-10.5f [%.5f, %.5f]   %7.1f (%6.1f)    %-8.2f %.2f\n", d, policy->info.risk,
+                policy->info.expected_time_s, s.failure_rate, s.failure_rate_ci95.lo, s.failure_rate_ci95.hi,
+                s.avg_time_success_s, s.sd_time_success_s, s.avg_rendezvous_success, solve_s);
+    std::fflush(stdout);
+  }
+  o.close();
+  const fs::path png = prefix + ".png";
+  const fs::path gp = prefix + ".gp";
+  {
+    std::ofstream g(gp);
+    g << "set terminal pngcairo size 1100,450 font 'Sans,10'\nset output \"" << png.string() << "\"\n"
+      << "set datafile separator ','\nset grid\nset key top right\n"
+      << "set multiplot layout 1,2 title \"" << world->scenario.name << ": delta sweep, " << g_a.sweep_trials
+      << " physical trials per delta\"\n"
+      << "set title 'Risk tolerance vs task duration (successful trials)'\nset xlabel 'delta'\nset ylabel 'duration [s]'\n"
+      << "plot \"" << csv.string() << "\" using 1:($9-$10):($9+$10) every ::1 with filledcurves fc rgb '#88cc88' fs transparent solid 0.5 title 'mean +- 1 sd', \\\n"
+      << "  '' using 1:9 every ::1 with lines lw 2 lc rgb '#117733' title 'mean', \\\n"
+      << "  '' using 1:4 every ::1 with lines dt 2 lc rgb 'black' title 'LP expected time (all trials)'\n"
+      << "set title 'Empirical failure rate vs delta'\nset ylabel 'failure rate'\nset key top left\n"
+      << "plot \"" << csv.string() << "\" using 1:6:7:8 every ::1 with yerrorbars pt 7 ps 0.5 lc rgb '#4477aa' title 'physical (Wilson 95 %)', \\\n"
+      << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
+      << "unset multiplot\n";
+  }
+  const bool plotted = run_gnuplot(gp);
+  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
+  return kExitOk;
+}
+
+// ---------------------------------------------------------------------------------- render
+
+int cmd_render() {
+  const Planned p = plan();
+  const auto r = pl::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
+  const auto& w = *p.world;
+  const auto& sc = w.scenario;
+  const auto& g = w.graph;
+  const std::string prefix = out_prefix("route_" + sc.name);
+  const fs::path png = prefix + ".png";
+  const fs::path gp = prefix + ".gp";
+  std::ofstream o(gp);
+  o << "set terminal pngcairo size 1000,900 font 'Sans,9'\nset output \"" << png.string() << "\"\n"
+    << "set size ratio -1\nunset key\nset key bottom right box opaque\n";
+  o << "$roads << EOD\n";
+  for (const auto& e : sc.road_edges) {
+    o << g.xy(e.a).x << ' ' << g.xy(e.a).y << "\n" << g.xy(e.b).x << ' ' << g.xy(e.b).y << "\n\n";
+  }
+  o << "EOD\n$nodes << EOD\n";
+  for (int n = 0; n < g.node_count(); ++n) o << g.xy(n).x << ' ' << g.xy(n).y << ' ' << g.id(n) << '\n';
+  o << "EOD\n$tasks << EOD\n";
+  for (std::size_t i = 0; i < sc.ugv.task_nodes.size(); ++i) {
+    const int n = sc.ugv.task_nodes[i];
+    o << g.xy(n).x << ' ' << g.xy(n).y << ' ' << static_cast<char>('A' + static_cast<int>(i % 26)) << '\n';
+  }
+  o << "EOD\n$tour << EOD\n";
+  for (int k = 0; k <= sc.legs(); ++k) {
+    if (k == sc.legs() && sc.uav.tour.front() == sc.uav.tour.back()) break;  // closed tour: number the start once
+    o << sc.tour_point(k).x << ' ' << sc.tour_point(k).y << ' ' << k << '\n';
+  }
+  o << "EOD\n$flown << EOD\n";
+  for (const auto& e : r.events)
+    for (const auto& l : e.legs) {
+      const auto end = l.flight.depleted ? common::lerp(l.flight.from, l.flight.to, l.flight.flown_m / std::max(1e-9, l.flight.length_m))
+                                         : l.flight.to;
+      o << l.flight.from.x << ' ' << l.flight.from.y << "\n" << end.x << ' ' << end.y << "\n\n";
+    }
+  o << "EOD\n$stars << EOD\n";
+  for (const auto& e : r.events)
+    if (e.decision.rendezvous)
+      o << e.decision.rendezvous->xy.x << ' ' << e.decision.rendezvous->xy.y << '\n';
+  o << "EOD\n$soc << EOD\n";
+  for (const auto& e : r.events)
+    if (e.decision.rendezvous)
+      o << sc.tour_point(e.k).x << ' ' << sc.tour_point(e.k).y << ' ' << fmtd("%.0f%%", 100.0 * e.energy_j / sc.uav.battery_j)
+        << '\n';
+  o << "EOD\n$detours << EOD\n";
+  for (const auto& e : r.events)
+    if (e.detour) {
+      for (const auto& pt : common::detour_polyline(w, *e.detour)) o << pt.x << ' ' << pt.y << '\n';
+      o << "\n";
+    }
+  o << "EOD\n";
+  if (r.outcome == pl::TrialOutcome::kUavDepleted && !r.events.empty() && !r.events.back().legs.empty()) {
+    const auto& l = r.events.back().legs.back().flight;
+    const auto end = common::lerp(l.from, l.to, l.flown_m / std::max(1e-9, l.length_m));
+    o << "$crash << EOD\n" << end.x << ' ' << end.y << "\nEOD\n";
+  }
+  o << "set title \"" << sc.name << ": " << p.decider->name() << ", seed " << g_a.seed << " trial " << g_a.trial << " - "
+    << pl::to_string(r.outcome) << fmtd(", %.0f s", r.total_time_s) << fmtd(", %.1f km", r.distance_m / 1000.0) << ", "
+    << r.rendezvous_count << " rendezvous\"\n"
+    << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+    << "plot $roads with lines lc rgb '#999999' lw 2 title 'road network', \\\n"
+    << "  $nodes using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'road node', \\\n"
+    << "  $detours with lines lc rgb '#1f5fbf' lw 3 dt 2 title 'UGV detour', \\\n"
+    << "  $flown with lines lc rgb '#d62728' lw 1.5 title 'UAV flight', \\\n"
+    << "  $tour using 1:2 with points pt 7 ps 1.2 lc rgb '#d62728' title 'UAV task point', \\\n"
+    << "  $tour using 1:2:3 with labels offset 0.9,0.9 tc rgb '#8b0000' notitle, \\\n"
+    << "  $tasks using 1:2 with points pt 5 ps 2 lc rgb '#1f5fbf' title 'UGV task node', \\\n"
+    << "  $tasks using 1:2:3 with labels offset -1.2,-1.2 tc rgb '#1f5fbf' notitle, \\\n"
+    << "  $stars using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#ff8c00' title 'rendezvous point', \\\n"
+    << "  $soc using 1:2:3 with labels offset 0,-1.3 tc rgb 'red' notitle";
+  if (r.outcome == pl::TrialOutcome::kUavDepleted) o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
+  o << "\n";
+  o.close();
+  const bool plotted = run_gnuplot(gp);
+  std::printf("trial %llu: %s, %.1f s, %.1f km, %d rendezvous; wrote %s\n", static_cast<unsigned long long>(g_a.trial),
+              pl::to_string(r.outcome), r.total_time_s, r.distance_m / 1000.0, r.rendezvous_count,
+              plotted ? png.string().c_str() : (gp.string() + " (gnuplot failed)").c_str());
+  return plotted ? kExitOk : kExitError;
+}
+
+std::function<int()> guarded(int (*f)()) {
+  return [f] {
+    try {
+      return f();
+    } catch (const Infeasible& e) {
+      std::cerr << "rdv_plan: " << e.what() << '\n';
+      return kExitInfeasible;
+    }
+  };
+}
+
+}  // namespace
+
+void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::function<int()>>& run) {
+  auto* sim = app.add_subcommand("simulate", "Fly one physical trial and print its outcome and events");
+  add_plan_options(sim, true, true);
+  sim->add_option("--trial", g_a.trial, "Trial index t (its draws depend only on seed and t)");
+  sim->add_flag("--json", g_a.json, "Print one JSON object");
+  run[sim] = guarded(cmd_simulate);
+
+  auto* ev = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
+  add_plan_options(ev, true, true);
+  ev->add_option("--trials", g_a.trials, "Number of trials")->check(CLI::PositiveNumber);
+  ev->add_option("--mode", g_a.mode, "physical (continuous simulation) or model (the CMDP's own transitions)")
+      ->check(CLI::IsMember({"physical", "model"}));
+  ev->add_option("--threads", g_a.threads, "Worker threads (0: all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  ev->add_option("--convergence", g_a.convergence, "Also report the failure rate over the first N trials, e.g. 500,1000,3000,5000");
+  ev->add_option("--paper-results", g_a.paper_results, "The paper's numbers (default: <scenario dir>/reference/paper_results.json)");
+  ev->add_flag("--json", g_a.json, "Print one JSON object");
+  run[ev] = guarded(cmd_evaluate);
+
+  auto* cmp = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG");
+  add_plan_options(cmp, false, false);
+  cmp->add_option("--trials", g_a.cmp_trials, "Physical trials per policy (default 2000, as the paper)")->check(CLI::PositiveNumber);
+  cmp->add_option("--thresholds", g_a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages)");
+  cmp->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmp->add_option("--out", g_a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
+  run[cmp] = guarded(cmd_compare);
+
+  auto* sw = app.add_subcommand("sweep", "delta sweep: CSV and PNG (Pareto curve, failure rate vs delta)");
+  add_plan_options(sw, false, false);
+  sw->add_option("--deltas", g_a.deltas, "lo:hi:step or a comma-separated list");
+  sw->add_option("--trials", g_a.sweep_trials, "Physical trials per delta (default 1000)")->check(CLI::PositiveNumber);
+  sw->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  sw->add_option("--out", g_a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
+  run[sw] = guarded(cmd_sweep);
+
+  auto* rd = app.add_subcommand("render", "Draw one sample mission (paper Fig. 2/5) as PNG with gnuplot");
+  add_plan_options(rd, true, true);
+  rd->add_option("--trial", g_a.trial, "Trial index t");
+  rd->add_option("--out", g_a.out, "Output prefix: PREFIX.png and PREFIX.gp");
+  run[rd] = guarded(cmd_render);
+}
+
+}  // namespace rdv::cli

@@ -1,0 +1,66 @@
+#pragma once
+
+// Monte Carlo evaluation of a policy or baseline: physical (simulate_batch) or model
+// (sampling the CMDP's own transitions), summarized like the paper's Fig. 5 table.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "rdv/planner/cmdp.hpp"
+#include "rdv/planner/policy.hpp"
+#include "rdv/planner/simulation.hpp"
+
+namespace rdv::planner {
+
+struct Interval {
+  double lo = 0.0;
+  double hi = 0.0;
+};
+
+/// Wilson score interval of a binomial proportion x / n (z = 1.96: 95 %).
+Interval wilson_interval(long long x, long long n, double z = 1.959963984540054);
+
+enum class EvalMode { kPhysical, kModel };
+const char* to_string(EvalMode m);
+
+struct EvalSummary {
+  EvalMode mode = EvalMode::kPhysical;
+  int trials = 0;
+  int failures = 0;
+  double failure_rate = 0.0;
+  Interval failure_rate_ci95;
+  double failure_rate_se = 0.0;
+  int successes = 0;
+  double avg_time_success_s = 0.0;   ///< over completed trials (the paper's "average route travel time")
+  double sd_time_success_s = 0.0;
+  double avg_time_all_s = 0.0;       ///< over all trials (time to depletion for failures)
+  double time_all_se_s = 0.0;
+  double avg_distance_success_m = 0.0;
+  double avg_rendezvous_success = 0.0;  ///< over completed trials
+  double avg_rendezvous_all = 0.0;
+  long long decisions = 0;
+  double off_model_share = 0.0;      ///< share of live decisions that were off_model
+  double mean_ugv_match_m = 0.0;     ///< mean road distance live UGV -> matched built UGV state
+  double elapsed_s = 0.0;            ///< wall time of the trials
+};
+
+/// Summary of the first `count` trials (all when count < 0), in trial order.
+EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int count = -1);
+
+/// Model-mode trials: the CMDP's own transitions sampled under `policy` (trial t, step j
+/// draws from CounterRng(seed, t, j), as model_monte_carlo). Time is the LP's cost (full
+/// action durations, also for the failing action), distance the model's leg lengths.
+/// Parallel and identical for any thread count.
+std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
+                                      int threads = 0);
+
+/// The mission without battery limits: the tour at best-range speed.
+struct TourBaseline {
+  double length_m = 0.0;
+  double time_br_s = 0.0;
+};
+TourBaseline tour_baseline(const common::Scenario& s);
+
+}  // namespace rdv::planner

@@ -1,0 +1,140 @@
+#pragma once
+
+// The planner's side of a distributed mission, without DDS: it pairs each UAV decision
+// point with the UGV's state at the same sim time, decides through the DecisionService,
+// plans rendezvous, answers rendezvous requests, keeps the mission log and builds the
+// summary (the same form as `rdv_plan simulate --json`). The rdv_planner process wires it
+// to DDS (planner_node.cpp); message <-> domain conversion is in conversions.cpp.
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/planner/decision.hpp"
+
+namespace rdv::planner_node {
+
+struct MissionConfig {
+  std::string team_id = "team1";
+  std::string uav_id = "uav1";
+  std::string ugv_id = "ugv1";
+  std::string planner_id = "planner";
+  std::uint64_t seed = 1;
+  std::uint64_t trial = 0;  ///< a distributed mission is trial 0 of its seed
+  double time_scale = 0.0;
+};
+
+/// A UAV decision point (UavState with a request id), already validated for types.
+struct DecisionPoint {
+  std::uint64_t request_id = 0;
+  int k = 0;
+  double t_s = 0.0;
+  double energy_j = 0.0;
+  common::Vec2 xy;
+};
+
+/// The UGV's state at sim time t_s.
+struct UgvReport {
+  double t_s = 0.0;
+  common::UgvState state;
+};
+
+struct CommandOut {
+  std::uint64_t request_id = 0;
+  int k = 0;
+  double t_s = 0.0;  ///< sim time of the decision point it answers
+  planner::Action action = planner::Action::kForwardBe;
+  int rendezvous_node = -1;
+  common::Vec2 xy;
+  double meet_time_s = 0.0;
+  bool off_model = false;
+};
+
+struct PlanOut {
+  std::uint64_t plan_id = 0;
+  int k = 0;
+  double t_s = 0.0;
+  int node = -1;
+  common::Vec2 xy;
+  double meet_time_s = 0.0;
+  double recharge_s = 0.0;
+  std::vector<int> path;
+  common::UgvState ugv_start;
+};
+
+/// The UAV's final report (MissionEvent kind "outcome", JSON payload).
+struct UavOutcome {
+  std::string outcome;  ///< completed | uav_depleted
+  double total_time_s = 0.0;
+  double distance_m = 0.0;
+  double final_energy_j = 0.0;
+  int rendezvous_count = 0;
+  nlohmann::json extra;  ///< anything else the UAV reported (latencies, legs)
+};
+
+class MissionPlanner {
+ public:
+  struct Callbacks {
+    std::function<void(const CommandOut&)> send_command;
+    std::function<void(const PlanOut&)> send_plan;
+    /// One mission-log record (a JSON object with "kind"); the node writes it as a line.
+    std::function<void(const nlohmann::json&)> log;
+    /// The mission ended: the summary (outcome, total_time_s, ...). Called once.
+    std::function<void(const nlohmann::json&)> finished;
+  };
+
+  MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb);
+
+  /// Each returns an empty string when accepted, otherwise the rejection reason (also logged).
+  std::string on_decision_point(const DecisionPoint& p);
+  std::string on_ugv_state(const UgvReport& r);
+  /// The UAV asks for a rendezvous at tour node k (honoured at the first undecided decision
+  /// point at or after k).
+  std::string on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason);
+  std::string on_uav_outcome(const UavOutcome& o);
+  /// Informational reports (rendezvous status, phase changes): logged.
+  void note(const nlohmann::json& record);
+
+  /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`.
+  void abort(const std::string& outcome, const std::string& reason);
+
+  bool finished() const { return finished_; }
+  const std::string& outcome() const { return outcome_; }
+  int decisions() const { return static_cast<int>(events_.size()); }
+  const common::World& world() const { return *policy_->world; }
+  const MissionConfig& config() const { return cfg_; }
+  /// Decision time (wall, planner side) per decision [s].
+  const std::vector<double>& decide_wall_s() const { return decide_wall_s_; }
+
+ private:
+  void try_decide();
+  std::string reject(const std::string& what, const std::string& reason);
+  void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav);
+  nlohmann::json summary(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) const;
+
+  std::shared_ptr<const planner::Policy> policy_;
+  planner::DecisionService service_;
+  MissionConfig cfg_;
+  Callbacks cb_;
+  int next_k_ = 0;               ///< the tour node of the next decision
+  double last_t_ = 0.0;          ///< sim time of the last decision
+  std::optional<DecisionPoint> pending_;
+  std::map<double, UgvReport> ugv_reports_;  ///< by sim time, pruned as decisions are made
+  std::optional<int> forced_rendezvous_from_k_;
+  std::uint64_t next_plan_id_ = 1;
+  std::uint64_t last_request_id_ = 0;
+  bool finished_ = false;
+  std::string outcome_;
+  nlohmann::json events_ = nlohmann::json::array();
+  int rendezvous_ = 0;
+  int off_model_ = 0;
+  std::vector<double> decide_wall_s_;
+};
+
+}  // namespace rdv::planner_node

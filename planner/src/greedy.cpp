@@ -1,0 +1,38 @@
+#include "rdv/planner/greedy.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::planner {
+
+GreedyDecider::GreedyDecider(std::shared_ptr<const common::World> world, double threshold)
+    : world_(std::move(world)), threshold_(threshold) {
+  if (!world_) throw InputError("greedy decider needs a scenario");
+  if (!(threshold >= 0.0 && threshold <= 1.0)) throw InputError("greedy threshold must be in [0, 1]");
+}
+
+std::string GreedyDecider::name() const {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "greedy-%g", std::round(threshold_ * 1000.0) / 10.0);
+  return buf;
+}
+
+Decision GreedyDecider::decide(const Situation& s) const {
+  const auto& w = *world_;
+  const auto& sc = w.scenario;
+  if (s.k < 0 || s.k >= sc.legs()) throw InputError("k = " + std::to_string(s.k) + " is outside the tour");
+  if (!std::isfinite(s.energy_j)) throw InputError("energy_j must be finite");
+  Decision d;
+  d.k = s.k;
+  const double soc = s.energy_j / sc.uav.battery_j;
+  d.action = soc < threshold_ ? Action::kRendezvousBr : Action::kForwardBr;
+  d.probabilities[static_cast<std::size_t>(d.action)] = 1.0;
+  if (is_rendezvous(d.action))
+    d.rendezvous = common::solve_rendezvous(w.graph, sc.tour_point(s.k), sc.tour_point(s.k + 1),
+                                            w.graph.normalize(s.ugv.position), sc.uav.speed_br_mps, sc.ugv.speed_mps);
+  return d;
+}
+
+}  // namespace rdv::planner

@@ -1,0 +1,89 @@
+# Command-line checks of rdv_plan: run as `cmake -P` with RDV_PLAN, SC and WORK set.
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+function(expect_run code)
+  cmake_parse_arguments(A "" "STDIN;OUT;ERR;EXPECT_STDERR;EXPECT_STDOUT" "ARGS" ${ARGN})
+  if(A_STDIN)
+    execute_process(COMMAND ${RDV_PLAN} ${A_ARGS} INPUT_FILE ${A_STDIN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  else()
+    execute_process(COMMAND ${RDV_PLAN} ${A_ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  endif()
+  if(NOT rc EQUAL code)
+    message(FATAL_ERROR "rdv_plan ${A_ARGS}: exit ${rc}, expected ${code}\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  if(A_EXPECT_STDERR AND NOT err MATCHES "${A_EXPECT_STDERR}")
+    message(FATAL_ERROR "rdv_plan ${A_ARGS}: stderr does not match '${A_EXPECT_STDERR}':\n${err}")
+  endif()
+  if(A_EXPECT_STDOUT AND NOT out MATCHES "${A_EXPECT_STDOUT}")
+    message(FATAL_ERROR "rdv_plan ${A_ARGS}: stdout does not match '${A_EXPECT_STDOUT}':\n${out}")
+  endif()
+  set(LAST_OUT "${out}" PARENT_SCOPE)
+endfunction()
+
+# Bad scenario: one line naming the JSON path, exit 1.
+file(READ ${SC}/toy.json toy)
+string(REPLACE "\"n3\"\n  ]" "\"r99\"\n  ]" bad "${toy}")
+string(REPLACE "\"task_nodes\": [\n   \"n0\",\n   \"n3\"\n  ]" "\"task_nodes\": [\"n0\", \"r99\"]" bad "${toy}")
+file(WRITE ${WORK}/bad.json "${bad}")
+expect_run(1 ARGS validate --scenario ${WORK}/bad.json EXPECT_STDERR "ugv.task_nodes\\[1\\]: unknown road node \"r99\"")
+
+# solve --json has the documented fields; the policy file is written.
+expect_run(0 ARGS solve --scenario ${SC}/toy.json --json --out ${WORK}/toy_policy.json)
+foreach(key states lp_rows lp_cols lp_nonzeros expected_time_s risk expected_rendezvous status timings transitions_s lp_load_s lp_solve_s lagrangian_s total_s)
+  if(NOT LAST_OUT MATCHES "\"${key}\"")
+    message(FATAL_ERROR "solve --json lacks ${key}: ${LAST_OUT}")
+  endif()
+endforeach()
+if(NOT EXISTS ${WORK}/toy_policy.json)
+  message(FATAL_ERROR "policy not written")
+endif()
+
+# Infeasible: exit 3, min_risk reported, no policy file written.
+file(READ ${SC}/toy.json toy)
+string(REPLACE "\"battery_j\": 60000.0" "\"battery_j\": 30000.0" small "${toy}")
+file(WRITE ${WORK}/small.json "${small}")
+expect_run(3 ARGS solve --scenario ${WORK}/small.json --delta 0.0 --json --out ${WORK}/never.json EXPECT_STDOUT "\"min_risk\"" EXPECT_STDERR "infeasible")
+if(EXISTS ${WORK}/never.json)
+  message(FATAL_ERROR "an infeasible solve wrote a policy")
+endif()
+
+# decide: good line, malformed lines answered with an error object, the stream goes on.
+file(WRITE ${WORK}/situations.jsonl
+"{\"k\": 0, \"energy_j\": 60000.0, \"ugv\": {\"edge\": [\"n0\", \"n0\"], \"offset_m\": 0, \"heading_task\": 1}, \"u\": 0.37}
+this is not json
+{\"k\": 99, \"energy_j\": 1.0, \"ugv\": {\"edge\": [\"n0\", \"n1\"], \"offset_m\": 10, \"heading_task\": 1}, \"u\": 0.1}
+{\"k\": 1, \"energy_j\": 30000.0, \"ugv\": {\"edge\": [\"n0\", \"n1\"], \"offset_m\": 120.5, \"heading_task\": 1}, \"u\": 0.9}
+")
+expect_run(0 ARGS decide --policy ${WORK}/toy_policy.json STDIN ${WORK}/situations.jsonl)
+# CMake lists split on ';' and treat brackets specially: neutralize them before splitting lines.
+string(REPLACE ";" "," flat "${LAST_OUT}")
+string(REPLACE "[" "(" flat "${flat}")
+string(REPLACE "]" ")" flat "${flat}")
+string(REGEX MATCHALL "[^\n]+" lines "${flat}")
+list(LENGTH lines n)
+if(NOT n EQUAL 4)
+  message(FATAL_ERROR "decide: expected 4 answers, got ${n}: ${LAST_OUT}")
+endif()
+list(GET lines 0 l0)
+list(GET lines 1 l1)
+list(GET lines 2 l2)
+list(GET lines 3 l3)
+if(NOT l0 MATCHES "\"action\"" OR NOT l0 MATCHES "\"probabilities\"" OR NOT l0 MATCHES "\"battery_level\":20")
+  message(FATAL_ERROR "decide line 1: ${l0}")
+endif()
+if(NOT l1 MATCHES "\"error\":\"line 2: invalid JSON")
+  message(FATAL_ERROR "decide line 2: ${l1}")
+endif()
+if(NOT l2 MATCHES "\"error\":\"line 3: k = 99")
+  message(FATAL_ERROR "decide line 3: ${l2}")
+endif()
+if(NOT l3 MATCHES "\"action\"")
+  message(FATAL_ERROR "decide line 4: ${l3}")
+endif()
+
+# A policy used with another scenario: hash mismatch, exit 1.
+expect_run(1 ARGS decide --policy ${WORK}/toy_policy.json --scenario ${SC}/isr_paper_short.json STDIN ${WORK}/situations.jsonl
+           EXPECT_STDERR "was solved for scenario \"toy\"")
+# A missing policy file.
+expect_run(1 ARGS decide --policy ${WORK}/nope.json STDIN ${WORK}/situations.jsonl EXPECT_STDERR "cannot open policy file")

@@ -1,0 +1,139 @@
+// Lagrangian + CLP: exactness (warm = cold), bounds, feasibility, monotonicity, and the model
+// Monte Carlo check of the LP's risk and expected time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "rdv/planner/lagrangian.hpp"
+#include "rdv/planner/lp.hpp"
+#include "rdv/planner/model_monte_carlo.hpp"
+#include "rdv/planner/solve.hpp"
+#include "test_support.hpp"
+
+namespace rdv::planner {
+namespace {
+
+SolveResult run(const std::shared_ptr<const common::World>& w, double delta, int levels = 0,
+                SolveMethod method = SolveMethod::kWarm) {
+  SolveOptions o;
+  o.delta = delta;
+  o.disc = test::disc(*w, levels);
+  o.method = method;
+  return solve(w, o);
+}
+
+struct WarmColdCase {
+  const char* scenario;
+  int levels;
+  double delta;
+};
+
+class WarmVsCold : public ::testing::TestWithParam<WarmColdCase> {};
+
+TEST_P(WarmVsCold, SameObjective) {
+  const auto p = GetParam();
+  const auto w = test::world(p.scenario);
+  const auto warm = run(w, p.delta, p.levels, SolveMethod::kWarm);
+  const auto cold = run(w, p.delta, p.levels, SolveMethod::kCold);
+  ASSERT_EQ(warm.status, SolveStatus::kOptimal);
+  ASSERT_EQ(cold.status, SolveStatus::kOptimal);
+  const double a = warm.policy->info.lp_objective;
+  const double b = cold.policy->info.lp_objective;
+  EXPECT_NEAR(a, b, 1e-6 * std::abs(b)) << "warm " << a << " cold " << b;
+  // The Lagrangian bound is a lower bound of the LP optimum, reached at the breakpoint.
+  EXPECT_LE(warm.lagrangian.lower_bound, a + 1e-9 * a);
+  EXPECT_NEAR(warm.lagrangian.lower_bound, a, 1e-9 * a);
+  // The feasible pure policy bounds the optimum from above.
+  EXPECT_GE(warm.lagrangian.feasible.value.expected_time_s, a - 1e-9 * a);
+  // The one-state randomization of the Lagrangian solution has the LP's value.
+  if (warm.lagrangian.mixed.mix_state >= 0) {
+    EXPECT_NEAR(warm.lagrangian.mixed.value.expected_time_s, a, 1e-9 * a);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, WarmVsCold,
+                         ::testing::Values(WarmColdCase{"toy", 0, 0.1}, WarmColdCase{"toy", 0, 0.02},
+                                           WarmColdCase{"toy", 101, 0.3}, WarmColdCase{"isr_paper_short", 26, 0.1},
+                                           WarmColdCase{"isr_paper", 26, 0.1}));
+
+TEST(Solver, RiskWithinDeltaAndTimeNonIncreasingInDelta) {
+  const auto w = test::world("isr_paper_short");
+  double prev_time = std::numeric_limits<double>::infinity();
+  double prev_risk = -1.0;
+  for (double delta : {0.001, 0.005, 0.01, 0.05, 0.1, 0.2, 0.3, 0.5, 0.8, 1.0}) {
+    const auto r = run(w, delta, 51);
+    ASSERT_EQ(r.status, SolveStatus::kOptimal) << "delta " << delta;
+    const auto& i = r.policy->info;
+    EXPECT_LE(i.risk, delta + 1e-9) << "delta " << delta;
+    EXPECT_LE(i.expected_time_s, prev_time + 1e-6) << "delta " << delta;
+    EXPECT_GE(i.risk, prev_risk - 1e-9) << "delta " << delta;  // a looser bound is used, not wasted
+    prev_time = i.expected_time_s;
+    prev_risk = i.risk;
+  }
+}
+
+TEST(Solver, ForwardPassOfPolicyMatchesLp) {
+  const auto w = test::world("isr_paper_short");
+  const auto r = run(w, 0.1, 51);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_NEAR(r.policy->info.expected_time_s, r.policy->info.lp_objective, 1e-6 * r.policy->info.lp_objective);
+  EXPECT_NEAR(r.policy->info.risk, 0.1, 1e-9);  // the constraint is active at the optimum
+}
+
+TEST(Solver, InfeasibleDeltaReportsTheSmallestRisk) {
+  // With a small battery even the safest policy fails sometimes.
+  const auto w = test::world_with_battery("toy", 50000.0);
+  const Cmdp m = build_cmdp(w, test::disc(*w));
+  const double min_risk = min_risk_policy(m).value.risk;
+  ASSERT_GT(min_risk, 1e-6);
+  ASSERT_LT(min_risk, 0.9);
+  const auto r = run(w, 0.5 * min_risk);
+  EXPECT_EQ(r.status, SolveStatus::kInfeasible);
+  EXPECT_EQ(r.lagrangian.status, LagrangianStatus::kInfeasible);
+  EXPECT_DOUBLE_EQ(r.policy->info.min_risk, min_risk);
+  // Just above the smallest risk it is feasible again.
+  const auto ok = run(w, min_risk * (1.0 + 1e-9) + 1e-12);
+  EXPECT_EQ(ok.status, SolveStatus::kOptimal);
+}
+
+TEST(Solver, MinRiskPolicyIsNoWorseThanAnyBestResponse) {
+  const auto w = test::world("isr_paper_short");
+  const Cmdp m = build_cmdp(w, test::disc(*w, 26));
+  const double mr = min_risk_policy(m).value.risk;
+  for (double lambda : {0.0, 100.0, 1e4, 1e6}) EXPECT_LE(mr, best_response(m, lambda).value.risk + 1e-12);
+  // Larger multipliers never increase the risk of the best response.
+  double prev = 2.0;
+  for (double lambda : {0.0, 10.0, 100.0, 1e3, 1e4, 1e5}) {
+    const double r = best_response(m, lambda).value.risk;
+    EXPECT_LE(r, prev + 1e-12);
+    prev = r;
+  }
+}
+
+TEST(Solver, UnconstrainedWhenDeltaIsOne) {
+  const auto w = test::world("toy");
+  const auto r = run(w, 1.0);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  EXPECT_EQ(r.lagrangian.status, LagrangianStatus::kUnconstrained);
+  EXPECT_NEAR(r.policy->info.lp_objective, best_response(*r.model, 0.0).value.expected_time_s, 1e-9);
+}
+
+class ModelMonteCarlo : public ::testing::TestWithParam<double> {};
+
+TEST_P(ModelMonteCarlo, AgreesWithLpWithinThreeSigma) {
+  static const auto w = test::world("isr_paper");
+  const double delta = GetParam();
+  const auto r = run(w, delta);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  const int n = 20000;
+  const auto mc = model_monte_carlo(*r.model, r.policy->probs, n, 20261212);
+  const auto& i = r.policy->info;
+  const double risk_sigma = std::sqrt(std::max(i.risk * (1 - i.risk), 1e-12) / n);
+  EXPECT_NEAR(mc.failure_rate, i.risk, 3 * risk_sigma) << "delta " << delta;
+  EXPECT_NEAR(mc.mean_time_s, i.expected_time_s, 3 * mc.time_se_s + 1e-9) << "delta " << delta;
+}
+
+INSTANTIATE_TEST_SUITE_P(IsrPaper, ModelMonteCarlo, ::testing::Values(0.01, 0.1, 0.5));
+
+}  // namespace
+}  // namespace rdv::planner

@@ -1,0 +1,129 @@
+#pragma once
+
+// The UAV's mission executor (no DDS): flies the tour through a VehicleInterface, stops at
+// every task node for a decision, executes forward and rendezvous commands, and reports
+// decision points, phase changes, rendezvous statuses and the outcome through callbacks.
+//
+// Time: a command takes effect at the sim time of the decision point it answers, whenever
+// it arrives, so message latency never changes the outcome.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rdv/common/scenario.hpp"
+#include "rdv/uav/vehicle_interface.hpp"
+
+namespace rdv::uav {
+
+enum class Phase { kAtTaskNode, kFlying, kFlyingToRendezvous, kLandedWaiting, kCharging, kCompleted, kDepleted };
+const char* to_string(Phase p);
+
+enum class RendezvousStatus { kArrived, kCharging, kDone, kAborted };
+const char* to_string(RendezvousStatus s);
+
+/// Actions, in the CMDP's order.
+enum class Action : int { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };
+const char* to_string(Action a);
+
+/// A state report: at a decision point (request_id != 0) or on a phase change.
+struct StateReport {
+  double t_s = 0.0;
+  int k = 0;  ///< tour node the UAV is at (decision point) or heading to
+  double energy_j = 0.0;
+  common::Vec2 xy;
+  Phase phase = Phase::kAtTaskNode;
+  std::uint64_t request_id = 0;
+};
+
+/// The planner's answer to one decision point.
+struct Command {
+  std::uint64_t request_id = 0;
+  int k = 0;
+  Action action = Action::kForwardBe;
+  common::Vec2 rendezvous_xy;   ///< rendezvous actions only
+  std::string rendezvous_node;  ///< road node id (for the log)
+  double meet_time_s = 0.0;     ///< absolute sim time of the meeting
+  bool off_model = false;
+};
+
+struct StatusReport {
+  double t_s = 0.0;
+  int k = 0;
+  RendezvousStatus status = RendezvousStatus::kArrived;
+  std::string node;
+};
+
+/// One executed decision (what the UAV did at tour node k).
+struct NodeRecord {
+  int k = 0;
+  double t_s = 0.0;
+  double energy_j = 0.0;
+  Action action = Action::kForwardBe;
+  std::string rendezvous_node;
+  double meet_time_s = 0.0;
+  bool off_model = false;
+};
+
+struct MissionResult {
+  std::string outcome;  ///< "completed" or "uav_depleted"
+  double total_time_s = 0.0;
+  double distance_m = 0.0;
+  double energy_j = 0.0;
+  int rendezvous_count = 0;
+  int final_k = 0;  ///< K when completed; the tour node of the last decision when depleted
+  common::Vec2 xy;
+  std::uint64_t legs_flown = 0;
+  std::vector<NodeRecord> nodes;
+};
+
+class MissionExecutor {
+ public:
+  struct Callbacks {
+    std::function<void(const StateReport&)> on_state;             ///< decision points + phase changes
+    std::function<void(const StatusReport&)> on_rendezvous_status;
+    std::function<void(const MissionResult&)> on_finished;
+  };
+
+  /// `scenario` and `vehicle` must outlive the executor.
+  MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks);
+
+  /// Reports the first decision point (tour node 0). Call once.
+  void start();
+
+  /// Applies the planner's command. Returns an empty string when accepted, otherwise why it
+  /// was rejected (no pending decision, request id or k mismatch, bad action or point); a
+  /// rejected command changes nothing.
+  std::string on_command(const Command& c);
+
+  /// Stops the mission (planner asked, or lost): nothing more is flown or reported.
+  void stop() { stopped_ = true; }
+
+  bool finished() const { return finished_; }
+  bool waiting_for_command() const { return pending_request_ != 0; }
+  std::uint64_t pending_request() const { return pending_request_; }
+  int k() const { return k_; }
+  const MissionResult& result() const { return result_; }
+
+ private:
+  void decision_point();
+  void after_leg(const FlightResult& r, bool to_next_node);
+  void report(Phase phase, std::uint64_t request_id = 0);
+  void finish(const std::string& outcome);
+
+  const common::Scenario& sc_;
+  VehicleInterface& vehicle_;
+  Callbacks cb_;
+  int k_ = 0;
+  std::uint64_t next_request_ = 1;
+  std::uint64_t pending_request_ = 0;
+  double decision_time_s_ = 0.0;
+  bool started_ = false;
+  bool finished_ = false;
+  bool stopped_ = false;
+  MissionResult result_;
+};
+
+}  // namespace rdv::uav

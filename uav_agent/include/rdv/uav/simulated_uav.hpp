@@ -1,0 +1,56 @@
+#pragma once
+
+// The simulated UAV: the physics of the in-process physical simulator (DESIGN §2/§3).
+// Leg j (0-based count of every leg flown: a forward action is one leg, a rendezvous two)
+// draws its weight and wind with common::leg_draw(energy, seed, trial, j); its energy is
+// common::leg_energy_j; it depletes when that exceeds the energy left, at
+// leg start + (left / leg energy) * leg duration. Waiting on the ground costs nothing;
+// recharging fills the battery.
+
+#include <cstdint>
+
+#include "rdv/common/energy_model.hpp"
+#include "rdv/uav/vehicle_interface.hpp"
+
+namespace rdv::uav {
+
+struct SimulatedUavConfig {
+  common::EnergyParams energy;
+  double battery_j = 0.0;
+  common::Vec2 start;
+  std::uint64_t seed = 1;
+  std::uint64_t trial = 0;
+};
+
+/// Pure physics of one leg (used by SimulatedUav and by the tests' reference).
+FlightResult simulate_leg(const common::EnergyParams& p, std::uint64_t seed, std::uint64_t trial,
+                          std::uint64_t leg, double start_time_s, double energy_j,
+                          const common::Vec2& from, const common::Vec2& to, double speed_mps);
+
+class SimulatedUav final : public VehicleInterface {
+ public:
+  SimulatedUav(SimulatedUavConfig cfg, Scheduler& scheduler);
+
+  double sim_time_s() const override { return t_; }
+  double energy_j() const override { return energy_; }
+  common::Vec2 position() const override { return pos_; }
+
+  void fly_to(const common::Vec2& target, double speed_mps,
+              std::function<void(const FlightResult&)> done) override;
+  void wait_until(double t_s, std::function<void()> done) override;
+  void recharge(double duration_s, std::function<void()> done) override;
+
+  /// Legs flown so far (the next leg's index).
+  std::uint64_t legs_flown() const { return leg_; }
+
+ private:
+  SimulatedUavConfig cfg_;
+  Scheduler& scheduler_;
+  double t_ = 0.0;
+  double energy_;
+  common::Vec2 pos_;
+  std::uint64_t leg_ = 0;
+  bool depleted_ = false;
+};
+
+}  // namespace rdv::uav

@@ -1,0 +1,160 @@
+#include "rdv/uav/mission_executor.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::uav {
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::kAtTaskNode: return "at_task_node";
+    case Phase::kFlying: return "flying";
+    case Phase::kFlyingToRendezvous: return "flying_to_rendezvous";
+    case Phase::kLandedWaiting: return "landed_waiting";
+    case Phase::kCharging: return "charging";
+    case Phase::kCompleted: return "completed";
+    case Phase::kDepleted: return "depleted";
+  }
+  return "unknown";
+}
+
+const char* to_string(RendezvousStatus s) {
+  switch (s) {
+    case RendezvousStatus::kArrived: return "arrived";
+    case RendezvousStatus::kCharging: return "charging";
+    case RendezvousStatus::kDone: return "done";
+    case RendezvousStatus::kAborted: return "aborted";
+  }
+  return "unknown";
+}
+
+const char* to_string(Action a) {
+  switch (a) {
+    case Action::kForwardBe: return "forward_be";
+    case Action::kForwardBr: return "forward_br";
+    case Action::kRendezvousBe: return "rendezvous_be";
+    case Action::kRendezvousBr: return "rendezvous_br";
+  }
+  return "unknown";
+}
+
+MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks)
+    : sc_(scenario), vehicle_(vehicle), cb_(std::move(callbacks)) {
+  if (sc_.legs() < 1) throw InputError("UAV mission: the tour has no legs");
+}
+
+void MissionExecutor::start() {
+  if (started_) throw InputError("UAV mission: already started");
+  started_ = true;
+  decision_point();
+}
+
+void MissionExecutor::report(Phase phase, std::uint64_t request_id) {
+  if (!cb_.on_state) return;
+  StateReport s;
+  s.t_s = vehicle_.sim_time_s();
+  s.k = k_;
+  s.energy_j = vehicle_.energy_j();
+  s.xy = vehicle_.position();
+  s.phase = phase;
+  s.request_id = request_id;
+  cb_.on_state(s);
+}
+
+void MissionExecutor::decision_point() {
+  if (stopped_) return;
+  pending_request_ = next_request_++;
+  decision_time_s_ = vehicle_.sim_time_s();
+  report(Phase::kAtTaskNode, pending_request_);
+}
+
+void MissionExecutor::finish(const std::string& outcome) {
+  finished_ = true;
+  pending_request_ = 0;
+  result_.outcome = outcome;
+  result_.total_time_s = vehicle_.sim_time_s();
+  result_.energy_j = vehicle_.energy_j();
+  result_.final_k = k_;
+  result_.xy = vehicle_.position();
+  report(outcome == "completed" ? Phase::kCompleted : Phase::kDepleted);
+  if (cb_.on_finished) cb_.on_finished(result_);
+}
+
+std::string MissionExecutor::on_command(const Command& c) {
+  if (finished_) return "the mission is over";
+  if (pending_request_ == 0) return "no decision is pending";
+  if (c.request_id != pending_request_)
+    return "request id " + std::to_string(c.request_id) + " does not match the pending " +
+           std::to_string(pending_request_);
+  if (c.k != k_) return "k = " + std::to_string(c.k) + " but the UAV is at tour node " + std::to_string(k_);
+  const int a = static_cast<int>(c.action);
+  if (a < 0 || a > 3) return "unknown action " + std::to_string(a);
+  const bool rendezvous = c.action == Action::kRendezvousBe || c.action == Action::kRendezvousBr;
+  if (rendezvous && !(std::isfinite(c.rendezvous_xy.x) && std::isfinite(c.rendezvous_xy.y) &&
+                      std::isfinite(c.meet_time_s) && c.meet_time_s >= decision_time_s_))
+    return "rendezvous command with a non-finite point or a meet time before the decision";
+  if (stopped_) return "the mission was stopped";
+
+  pending_request_ = 0;
+  NodeRecord rec{k_, decision_time_s_, vehicle_.energy_j(), c.action, c.rendezvous_node, c.meet_time_s, c.off_model};
+  result_.nodes.push_back(rec);
+  const bool br = c.action == Action::kForwardBr || c.action == Action::kRendezvousBr;
+  const double v = br ? sc_.uav.speed_br_mps : sc_.uav.speed_be_mps;
+  const common::Vec2 next = sc_.tour_point(k_ + 1);
+  if (!rendezvous) {
+    report(Phase::kFlying);
+    vehicle_.fly_to(next, v, [this](const FlightResult& r) { after_leg(r, true); });
+    return {};
+  }
+  ++result_.rendezvous_count;
+  const std::string node = c.rendezvous_node;
+  const double meet = c.meet_time_s;
+  const double recharge = sc_.recharge_s;
+  report(Phase::kFlyingToRendezvous);
+  vehicle_.fly_to(c.rendezvous_xy, v, [this, node, meet, recharge, next, v](const FlightResult& r) {
+    if (stopped_) return;
+    result_.distance_m += r.distance_m;
+    result_.legs_flown += 1;
+    if (r.depleted) {
+      if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kAborted, node});
+      finish("uav_depleted");
+      return;
+    }
+    if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kArrived, node});
+    report(Phase::kLandedWaiting);
+    vehicle_.wait_until(meet, [this, node, recharge, next, v] {
+      if (stopped_) return;
+      if (cb_.on_rendezvous_status)
+        cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kCharging, node});
+      report(Phase::kCharging);
+      vehicle_.recharge(recharge, [this, node, next, v] {
+        if (stopped_) return;
+        if (cb_.on_rendezvous_status)
+          cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, node});
+        report(Phase::kFlying);
+        vehicle_.fly_to(next, v, [this](const FlightResult& r2) { after_leg(r2, true); });
+      });
+    });
+  });
+  return {};
+}
+
+void MissionExecutor::after_leg(const FlightResult& r, bool to_next_node) {
+  if (stopped_) return;
+  result_.distance_m += r.distance_m;
+  result_.legs_flown += 1;
+  if (r.depleted) {
+    finish("uav_depleted");
+    return;
+  }
+  if (to_next_node) k_ += 1;
+  if (k_ >= sc_.legs()) {
+    finish("completed");
+    return;
+  }
+  decision_point();
+}
+
+}  // namespace rdv::uav

@@ -1,0 +1,38 @@
+#pragma once
+
+// The simulated UGV: the patrol of common::UgvPatrol and the rendezvous detour of
+// common::mission_physics (plan_detour / detour_state_at), the same physics as the
+// in-process simulator. Its state at any sim time follows from its plan.
+
+#include <optional>
+
+#include "rdv/common/mission_physics.hpp"
+#include "rdv/common/world.hpp"
+#include "rdv/ugv/vehicle_interface.hpp"
+
+namespace rdv::ugv {
+
+class SimulatedUgv final : public VehicleInterface {
+ public:
+  /// `world` must outlive the vehicle. Starts at world.ugv_start() at time 0.
+  explicit SimulatedUgv(const common::World& world);
+
+  common::UgvState state_at(double t_s) override;
+  Phase phase_at(double t_s) const override;
+  void execute(const DetourOrder& order) override;
+
+ private:
+  common::UgvState patrol_state_at(double t_s) const;
+
+  const common::World& w_;
+  /// The patrol segment: from `cursor_` at `cursor_t_` (moved forward at every query, so the
+  /// state is advanced leg by leg like the simulator does).
+  double cursor_t_ = 0.0;
+  common::UgvState cursor_;
+  bool after_detour_ = false;  ///< the cursor is the state leaving the last rendezvous
+  std::optional<common::UgvDetour> detour_;
+  double detour_t0_ = 0.0;
+  double last_query_t_ = 0.0;
+};
+
+}  // namespace rdv::ugv

@@ -1,0 +1,88 @@
+#include "rdv/ugv/simulated_ugv.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::ugv {
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::kPatrolling: return "patrolling";
+    case Phase::kDetouring: return "detouring";
+    case Phase::kWaiting: return "waiting";
+    case Phase::kCharging: return "charging";
+    case Phase::kReturning: return "returning";
+  }
+  return "unknown";
+}
+
+SimulatedUgv::SimulatedUgv(const common::World& world) : w_(world), cursor_(world.ugv_start()) {}
+
+common::UgvState SimulatedUgv::patrol_state_at(double t_s) const {
+  if (t_s <= cursor_t_) return cursor_;
+  return w_.patrol.advance(cursor_, t_s - cursor_t_);
+}
+
+common::UgvState SimulatedUgv::state_at(double t_s) {
+  if (!std::isfinite(t_s)) throw InputError("UGV state asked at a non-finite time");
+  if (t_s > last_query_t_) last_query_t_ = t_s;
+  if (detour_) {
+    const double rel = t_s - detour_t0_;
+    if (rel <= detour_->depart_s) return common::detour_state_at(w_, *detour_, rel);
+    // The detour is over: the patrol resumes from `after` at the departure time. Advance by
+    // the time since departure in one step (as the simulator does after a rendezvous).
+    cursor_ = detour_->after;
+    cursor_t_ = detour_t0_ + detour_->depart_s;
+    const common::UgvState s = w_.patrol.advance(detour_->after, rel - detour_->depart_s);
+    detour_.reset();
+    cursor_ = s;
+    cursor_t_ = t_s;
+    return s;
+  }
+  const common::UgvState s = patrol_state_at(t_s);
+  cursor_ = s;
+  cursor_t_ = t_s;
+  return s;
+}
+
+Phase SimulatedUgv::phase_at(double t_s) const {
+  if (!detour_) return Phase::kPatrolling;
+  const double rel = t_s - detour_t0_;
+  if (rel < 0.0) return Phase::kPatrolling;
+  if (rel < detour_->arrive_s) return Phase::kDetouring;
+  if (rel < detour_->meet_s) return Phase::kWaiting;
+  if (rel <= detour_->depart_s) return Phase::kCharging;
+  return Phase::kReturning;
+}
+
+void SimulatedUgv::execute(const DetourOrder& order) {
+  if (!std::isfinite(order.t0_s) || order.t0_s < last_query_t_)
+    throw InputError("rendezvous order starts at t0 = " + std::to_string(order.t0_s) +
+                     " s, before a time already reported (" + std::to_string(last_query_t_) + " s)");
+  if (order.node < 0 || order.node >= w_.graph.node_count()) throw InputError("rendezvous order: unknown node");
+  if (!(order.meet_time_s >= order.t0_s) || !(order.depart_time_s >= order.meet_time_s))
+    throw InputError("rendezvous order: times out of order");
+  const common::UgvState start = state_at(order.t0_s);
+  // Reconstruct the planner's rendezvous point: the path must be the shortest one from the
+  // start to the node (the planner and the simulator both use the shortest-path tree).
+  const common::ShortestPathTree tree(w_.graph, start.position);
+  common::RendezvousPoint rp;
+  rp.node = order.node;
+  rp.xy = w_.graph.xy(order.node);
+  rp.ugv_drive_m = tree.distance_to(order.node);
+  rp.ugv_path = tree.path_to(order.node);
+  if (!order.path.empty() && order.path != rp.ugv_path)
+    throw InputError("rendezvous order: the path is not the shortest road path from the UGV's position to " +
+                     w_.graph.id(order.node));
+  rp.meet_after_s = order.meet_time_s - order.t0_s;
+  const double drive_s = rp.ugv_drive_m / w_.scenario.ugv.speed_mps;
+  if (drive_s > rp.meet_after_s * (1.0 + 1e-9) + 1e-6)
+    throw InputError("rendezvous order: the UGV cannot reach " + w_.graph.id(order.node) + " by the meet time");
+  detour_ = common::plan_detour(w_, start, rp);
+  detour_->depart_s = order.depart_time_s - order.t0_s;
+  detour_t0_ = order.t0_s;
+}
+
+}  // namespace rdv::ugv
