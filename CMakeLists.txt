@@ -35,6 +35,8 @@ if(RDV_BUILD_DDS)
   find_package(Boost REQUIRED)
   add_subdirectory(idl)
   add_subdirectory(common/dds)
+  add_subdirectory(uav_agent)
+  add_subdirectory(ugv_agent)
 endif()
 
 if(RDV_BUILD_TESTS)

@@ -13,6 +13,9 @@ add_library(rdv_planner_core
 )
 add_library(rdv::planner_core ALIAS rdv_planner_core)
 target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdv_planner_core PUBLIC rdv::common PRIVATE PkgConfig::CLP)
+target_link_libraries(rdv_planner_core PUBLIC rdv::common Threads::Threads PRIVATE PkgConfig::CLP)
 
 add_subdirectory(cli)
+if(RDV_BUILD_DDS)
+  add_subdirectory(node)
+endif()

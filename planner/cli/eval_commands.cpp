@@ -279,7 +279,7 @@ int cmd_evaluate() {
   const auto& sc = p.world->scenario;
   const auto base = pl::tour_baseline(sc);
   const pl::PolicyInfo* planned = p.policy ? &p.policy->info : nullptr;
-  const auto ref = load_paper_reference(default_paper_file(), sc.name);
+  const auto ref = pl::load_paper_reference(default_paper_file(), sc.name);
   std::optional<json> paper;
   if (ref && planned) paper = pl::paper_row(*ref, planned->delta);
 
@@ -405,7 +405,7 @@ int cmd_compare() {
       << "set datafile separator ','\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nset grid ytics\n"
       << "set multiplot layout 1,2 title \"" << world->scenario.name << ": CMDP (delta = " << delta
       << ") vs greedy baselines, " << g_a.cmp_trials << " physical trials each\"\n"
-      << "set title 'Success probability'\nset yrange [0:1.05]\nset xtics rotate by -30\n"
+      << "set title 'Success probability'\nset key bottom right\nset yrange [0:1.05]\nset xtics rotate by -30\n"
       << "plot \"" << csv.string() << "\" every ::1 using 0:3:xtic(1) with boxes lc rgb '#4477aa' notitle, \\\n"
       << "  '' every ::1 using 0:3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, \\\n"
       << "  " << 1.0 - delta << " with lines dt 2 lc rgb 'red' title 'required 1 - delta'\n"
@@ -415,7 +415,7 @@ int cmd_compare() {
       << "  " << base.time_br_s << " with lines dt 2 lc rgb 'black' title 'best-range tour, no battery limit'\n"
       << "unset multiplot\n";
   }
-  const bool plotted = run_gnuplot(gp);
+  const bool plotted = pl::run_gnuplot(gp);
 
   std::printf("scenario %s, delta %g, %d physical trials each, seed %llu (CMDP: %d states, solved in %.2f s, planned risk %.5f, "
               "expected time %.1f s)\n\n",
@@ -510,7 +510,7 @@ int cmd_sweep() {
       << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
       << "unset multiplot\n";
   }
-  const bool plotted = run_gnuplot(gp);
+  const bool plotted = pl::run_gnuplot(gp);
   std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
   return kExitOk;
 }
@@ -567,6 +567,18 @@ int cmd_render() {
       for (const auto& pt : common::detour_polyline(w, *e.detour)) o << pt.x << ' ' << pt.y << '\n';
       o << "\n";
     }
+  o << "EOD\n$ugvtrack << EOD\n";
+  // The UGV's whole route during the mission: its patrol between decisions and its detours.
+  for (const auto& e : r.events) {
+    const double span = e.end_time_s - e.time_s;
+    const int steps = std::max(2, static_cast<int>(span / 10.0));
+    for (int i = 0; i <= steps; ++i) {
+      const double tau = span * i / steps;
+      const auto st = e.detour ? common::detour_state_at(w, *e.detour, tau) : w.patrol.advance(e.ugv, tau);
+      const auto xy = g.position_xy(st.position);
+      o << xy.x << ' ' << xy.y << '\n';
+    }
+  }
   o << "EOD\n";
   if (r.outcome == pl::TrialOutcome::kUavDepleted && !r.events.empty() && !r.events.back().legs.empty()) {
     const auto& l = r.events.back().legs.back().flight;
@@ -579,7 +591,8 @@ int cmd_render() {
     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
     << "plot $roads with lines lc rgb '#999999' lw 2 title 'road network', \\\n"
     << "  $nodes using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'road node', \\\n"
-    << "  $detours with lines lc rgb '#1f5fbf' lw 3 dt 2 title 'UGV detour', \\\n"
+    << "  $ugvtrack with lines lc rgb '#7fb2ff' lw 6 title 'UGV route (this mission)', \\\n"
+    << "  $detours with lines lc rgb '#1f5fbf' lw 3 dt 2 title 'UGV detour to rendezvous', \\\n"
     << "  $flown with lines lc rgb '#d62728' lw 1.5 title 'UAV flight', \\\n"
     << "  $tour using 1:2 with points pt 7 ps 1.2 lc rgb '#d62728' title 'UAV task point', \\\n"
     << "  $tour using 1:2:3 with labels offset 0.9,0.9 tc rgb '#8b0000' notitle, \\\n"
@@ -590,7 +603,7 @@ int cmd_render() {
   if (r.outcome == pl::TrialOutcome::kUavDepleted) o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
   o << "\n";
   o.close();
-  const bool plotted = run_gnuplot(gp);
+  const bool plotted = pl::run_gnuplot(gp);
   std::printf("trial %llu: %s, %.1f s, %.1f km, %d rendezvous; wrote %s\n", static_cast<unsigned long long>(g_a.trial),
               pl::to_string(r.outcome), r.total_time_s, r.distance_m / 1000.0, r.rendezvous_count,
               plotted ? png.string().c_str() : (gp.string() + " (gnuplot failed)").c_str());

@@ -18,7 +18,8 @@ Interval wilson_interval(long long x, long long n, double z) {
   const double denom = 1.0 + z2 / nn;
   const double centre = (p + z2 / (2.0 * nn)) / denom;
   const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // Exact ends at x = 0 and x = n (the formula gives them only up to rounding).
+  return {x == 0 ? 0.0 : std::max(0.0, centre - half), x == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 const char* to_string(EvalMode m) { return m == EvalMode::kPhysical ? "physical" : "model"; }

@@ -106,9 +106,6 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
   model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
-  // Occupancies are probabilities and delta can be small: tighter than CLP's 1e-7 defaults.
-  model.setPrimalTolerance(1e-9);
-  model.setDualTolerance(1e-9);
   model.loadProblem(static_cast<int>(ncols), rows, start.data(), index.data(), value.data(), collb.data(),
                     colub.data(), obj.data(), rowlb.data(), rowub.data());
   impl_->form = form;
@@ -144,12 +141,19 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     model.setRowStatus(impl_->risk_row, ClpSimplex::basic);
   }
   std::fill_n(model.primalColumnSolution(), ncols, 0.0);
+  // CLP's default tolerances (1e-7): the start is the exact optimum, CLP certifies it.
+  model.setPrimalTolerance(1e-7);
+  model.setDualTolerance(1e-7);
   model.primal(0, 0);
   return impl_->finish(t0);
 }
 
 LpSolution CmdpLp::solve_cold() {
   const auto t0 = std::chrono::steady_clock::now();
+  // From scratch the simplex accumulates error over ~1e4 pivots: tighter tolerances keep its
+  // objective within 1e-6 (relative) of the exact one.
+  impl_->model.setPrimalTolerance(1e-9);
+  impl_->model.setDualTolerance(1e-9);
   impl_->model.allSlackBasis(true);
   impl_->model.primal();
   return impl_->finish(t0);

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "rdv/common/error.hpp"
 
@@ -33,9 +35,29 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   res.model = model;
   info.timings.transitions_s = since(t);
 
+  // The LP is loaded on a second thread while the Lagrangian runs: both only read the model.
+  // Each phase's time is its own duration; they overlap, so they add up to more than total_s.
+  std::unique_ptr<CmdpLp> lp;
+  std::exception_ptr load_error;
+  std::thread loader([&] {
+    try {
+      const auto t_load = Clock::now();
+      lp = std::make_unique<CmdpLp>(*model, opt.delta);
+      info.timings.lp_load_s = since(t_load);
+    } catch (...) {
+      load_error = std::current_exception();
+    }
+  });
   t = Clock::now();
-  res.lagrangian = solve_lagrangian(*model, opt.delta);
+  try {
+    res.lagrangian = solve_lagrangian(*model, opt.delta);
+  } catch (...) {
+    loader.join();
+    throw;
+  }
   info.timings.lagrangian_s = since(t);
+  loader.join();
+  if (load_error) std::rethrow_exception(load_error);
   const auto& lag = res.lagrangian;
   info.min_risk = lag.min_risk.value.risk;
   info.lambda = lag.lambda;
@@ -58,18 +80,15 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
     return res;
   }
 
-  t = Clock::now();
-  CmdpLp lp(*model, opt.delta);
-  info.timings.lp_load_s = since(t);
-  info.lp = lp.size();
+  info.lp = lp->size();
 
   LpSolution sol;
   if (opt.method == SolveMethod::kCold)
-    sol = lp.solve_cold();
+    sol = lp->solve_cold();
   else if (lag.mixed.mix_state >= 0)
-    sol = lp.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    sol = lp->solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
   else
-    sol = lp.solve_warm(lag.feasible.action);
+    sol = lp->solve_warm(lag.feasible.action);
   info.timings.lp_solve_s = sol.solve_s;
   info.lp_iterations = sol.iterations;
   info.lp_objective = sol.objective;

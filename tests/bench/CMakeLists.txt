@@ -1,1 +1,9 @@
 # Google Benchmark binaries (added below)
+add_executable(bench_planner bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE rdv::planner_core benchmark::benchmark)
+target_compile_definitions(bench_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# Physical Monte Carlo throughput (docs/evaluation.md).
+add_executable(bench_simulation bench_simulation.cpp)
+target_link_libraries(bench_simulation PRIVATE rdv::planner_core benchmark::benchmark)
+target_compile_definitions(bench_simulation PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -26,3 +26,15 @@ add_test(NAME cli.cli_checks
   COMMAND ${CMAKE_COMMAND} -DRDV_PLAN=${RDV_PLAN} -DSC=${SC} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
 set_tests_properties(cli.cli_checks PROPERTIES LABELS unit)
+
+# Physical simulator, greedy baselines and evaluation (docs/simulation.md): planner_sim.<Suite>.<Test>.
+add_executable(test_planner_sim
+  test_simulation.cpp
+)
+target_link_libraries(test_planner_sim PRIVATE rdv::planner_core GTest::gtest_main)
+target_compile_definitions(test_planner_sim PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+gtest_discover_tests(test_planner_sim
+  TEST_PREFIX "planner_sim."
+  PROPERTIES LABELS unit
+  DISCOVERY_TIMEOUT 30
+)

@@ -1,0 +1,183 @@
+#include "conversions.hpp"
+
+#include <cmath>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::planner_node {
+
+using nlohmann::json;
+
+namespace {
+
+void finite(double v, const char* field) {
+  if (!std::isfinite(v)) throw InputError(std::string(field) + " is not finite");
+}
+
+}  // namespace
+
+DecisionPoint to_decision_point(const msg::UavState& m) {
+  finite(m.sim_time_s(), "sim_time_s");
+  finite(m.energy_j(), "energy_j");
+  finite(m.x(), "x");
+  finite(m.y(), "y");
+  DecisionPoint p;
+  p.request_id = m.request_id();
+  p.k = static_cast<int>(m.k());
+  if (m.k() > 1000000u) throw InputError("k = " + std::to_string(m.k()) + " is out of range");
+  p.t_s = m.sim_time_s();
+  p.energy_j = m.energy_j();
+  p.xy = {m.x(), m.y()};
+  return p;
+}
+
+UgvReport to_ugv_report(const msg::UgvState& m, const common::World& w) {
+  finite(m.sim_time_s(), "sim_time_s");
+  finite(m.offset_m(), "offset_m");
+  const int from = w.scenario.node_index(m.edge_from());
+  const int to = w.scenario.node_index(m.edge_to());
+  if (from < 0) throw InputError("edge_from: unknown road node \"" + m.edge_from() + "\"");
+  if (to < 0) throw InputError("edge_to: unknown road node \"" + m.edge_to() + "\"");
+  if (from != to && !w.graph.has_edge(from, to))
+    throw InputError("no road edge " + m.edge_from() + "-" + m.edge_to());
+  if (m.heading_task() >= w.scenario.ugv.task_nodes.size())
+    throw InputError("heading_task = " + std::to_string(m.heading_task()) + " is out of range");
+  UgvReport r;
+  r.t_s = m.sim_time_s();
+  r.state.heading_task = static_cast<int>(m.heading_task());
+  r.state.position = w.graph.normalize({from, to, m.offset_m()});  // throws on a bad offset
+  return r;
+}
+
+UavOutcome to_uav_outcome(const msg::MissionEvent& m) {
+  json j;
+  try {
+    j = json::parse(m.json_payload());
+  } catch (const json::exception& e) {
+    throw InputError(std::string("outcome payload is not JSON: ") + e.what());
+  }
+  if (!j.is_object()) throw InputError("outcome payload must be a JSON object");
+  UavOutcome o;
+  try {
+    o.outcome = j.at("outcome").get<std::string>();
+    o.total_time_s = j.at("total_time_s").get<double>();
+    o.distance_m = j.at("distance_m").get<double>();
+    o.final_energy_j = j.at("final_energy_j").get<double>();
+    o.rendezvous_count = j.at("rendezvous_count").get<int>();
+  } catch (const json::exception& e) {
+    throw InputError(std::string("outcome payload: ") + e.what());
+  }
+  finite(o.total_time_s, "total_time_s");
+  finite(o.distance_m, "distance_m");
+  finite(o.final_energy_j, "final_energy_j");
+  o.extra = j;
+  return o;
+}
+
+msg::UavCommand to_msg(const CommandOut& c, const MissionConfig& cfg, const common::World& w, std::uint64_t seq) {
+  msg::UavCommand m;
+  m.team_id(cfg.team_id);
+  m.vehicle_id(cfg.uav_id);
+  m.sim_time_s(c.t_s);
+  m.seq(seq);
+  m.request_id(c.request_id);
+  m.k(static_cast<std::uint32_t>(c.k));
+  m.action(static_cast<std::int32_t>(c.action));
+  m.rendezvous_node(c.rendezvous_node >= 0 ? w.graph.id(c.rendezvous_node) : std::string());
+  m.x(c.xy.x);
+  m.y(c.xy.y);
+  m.meet_time_s(c.meet_time_s);
+  m.off_model(c.off_model);
+  return m;
+}
+
+msg::RendezvousPlan to_msg(const PlanOut& p, const MissionConfig& cfg, const common::World& w, std::uint64_t seq) {
+  msg::RendezvousPlan m;
+  m.team_id(cfg.team_id);
+  m.ugv_id(cfg.ugv_id);
+  m.sim_time_s(p.t_s);
+  m.seq(seq);
+  m.plan_id(p.plan_id);
+  m.uav_id(cfg.uav_id);
+  m.k(static_cast<std::uint32_t>(p.k));
+  m.node_id(w.graph.id(p.node));
+  m.x(p.xy.x);
+  m.y(p.xy.y);
+  m.meet_time_s(p.meet_time_s);
+  m.recharge_s(p.recharge_s);
+  std::vector<std::string> path;
+  for (int n : p.path) path.push_back(w.graph.id(n));
+  m.detour_path(path);
+  m.ugv_start_edge_from(w.graph.id(p.ugv_start.position.from));
+  m.ugv_start_edge_to(w.graph.id(p.ugv_start.position.to));
+  m.ugv_start_offset_m(p.ugv_start.position.offset_m);
+  const auto xy = w.graph.position_xy(p.ugv_start.position);
+  m.ugv_start_x(xy.x);
+  m.ugv_start_y(xy.y);
+  return m;
+}
+
+msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Scenario& sc, double delta,
+                                      msg::MissionState state, double sim_time_s, std::uint64_t seq) {
+  msg::MissionAnnouncement m;
+  m.team_id(cfg.team_id);
+  m.sim_time_s(sim_time_s);
+  m.seq(seq);
+  m.scenario_name(sc.name);
+  m.scenario_hash(sc.hash);
+  m.delta(delta);
+  m.seed(cfg.seed);
+  m.time_scale(cfg.time_scale);
+  m.tour_length_k(static_cast<std::uint32_t>(sc.legs()));
+  m.uav_id(cfg.uav_id);
+  m.ugv_id(cfg.ugv_id);
+  m.planner_id(cfg.planner_id);
+  m.state(state);
+  return m;
+}
+
+const char* to_string(msg::UavPhase p) {
+  switch (p) {
+    case msg::UAV_AT_TASK_NODE: return "at_task_node";
+    case msg::UAV_FLYING: return "flying";
+    case msg::UAV_FLYING_TO_RENDEZVOUS: return "flying_to_rendezvous";
+    case msg::UAV_LANDED_WAITING: return "landed_waiting";
+    case msg::UAV_CHARGING: return "charging";
+    case msg::UAV_COMPLETED: return "completed";
+    case msg::UAV_DEPLETED: return "depleted";
+  }
+  return "unknown";
+}
+
+const char* to_string(msg::RendezvousStatusKind s) {
+  switch (s) {
+    case msg::RDV_ARRIVED: return "arrived";
+    case msg::RDV_CHARGING: return "charging";
+    case msg::RDV_DONE: return "done";
+    case msg::RDV_ABORTED: return "aborted";
+  }
+  return "unknown";
+}
+
+const char* to_string(msg::UgvPhase p) {
+  switch (p) {
+    case msg::UGV_PATROLLING: return "patrolling";
+    case msg::UGV_DETOURING: return "detouring";
+    case msg::UGV_WAITING: return "waiting";
+    case msg::UGV_CHARGING: return "charging";
+    case msg::UGV_RETURNING: return "returning";
+  }
+  return "unknown";
+}
+
+json to_json(const msg::RendezvousStatus& m) {
+  return {{"kind", "rendezvous_status"}, {"vehicle", m.vehicle_id()}, {"t_s", m.sim_time_s()},
+          {"plan_id", m.plan_id()},     {"status", to_string(m.status())}};
+}
+
+json to_json(const msg::UavState& m) {
+  return {{"kind", "uav_state"}, {"t_s", m.sim_time_s()}, {"k", m.k()}, {"energy_j", m.energy_j()},
+          {"x", m.x()},          {"y", m.y()},            {"phase", to_string(m.phase())}};
+}
+
+}  // namespace rdv::planner_node

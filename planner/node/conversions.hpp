@@ -1,0 +1,41 @@
+#pragma once
+
+// Message <-> domain conversion for the rdv_planner process (the only place that knows both
+// the DDS types and the planner's). Every from-message function validates what it converts
+// and throws rdv::InputError naming the bad field.
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "mission_planner.hpp"
+#include "rdv_msgs.h"
+
+namespace rdv::planner_node {
+
+/// UavState at a decision point -> DecisionPoint (request id, k, time, energy, position).
+DecisionPoint to_decision_point(const msg::UavState& m);
+
+/// UgvState -> the UGV's road position (node ids resolved, offset checked) and heading task.
+UgvReport to_ugv_report(const msg::UgvState& m, const common::World& w);
+
+/// MissionEvent of kind "outcome" from the UAV -> UavOutcome (payload parsed and checked).
+UavOutcome to_uav_outcome(const msg::MissionEvent& m);
+
+msg::UavCommand to_msg(const CommandOut& c, const MissionConfig& cfg, const common::World& w, std::uint64_t seq);
+msg::RendezvousPlan to_msg(const PlanOut& p, const MissionConfig& cfg, const common::World& w, std::uint64_t seq);
+
+msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Scenario& sc, double delta,
+                                      msg::MissionState state, double sim_time_s, std::uint64_t seq);
+
+/// Printable names of the message enums.
+const char* to_string(msg::UavPhase p);
+const char* to_string(msg::RendezvousStatusKind s);
+const char* to_string(msg::UgvPhase p);
+
+/// A JSON record of a received message (for the mission log).
+nlohmann::json to_json(const msg::RendezvousStatus& m);
+nlohmann::json to_json(const msg::UavState& m);
+
+}  // namespace rdv::planner_node

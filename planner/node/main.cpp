@@ -1,0 +1,103 @@
+// rdv_planner: loads a scenario, solves it (or loads a policy file), announces the mission
+// and answers the UAV's decision points over Fast DDS. See docs/distributed.md.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <csignal>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "planner_node.hpp"
+#include "rdv/common/error.hpp"
+#include "rdv/planner/solve.hpp"
+
+namespace pl = rdv::planner;
+namespace pn = rdv::planner_node;
+
+int main(int argc, char** argv) {
+  CLI::App app{"rdv_planner: the planner process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
+  std::string scenario_file;
+  std::string policy_file;
+  std::optional<double> delta;
+  std::optional<int> battery_levels;
+  pn::PlannerOptions opt;
+  std::string transport = "udp";
+  std::string log_level = "warn";
+  app.add_option("--scenario", scenario_file, "Scenario JSON file")->required();
+  app.add_option("--policy", policy_file, "Policy file from `rdv_plan solve --out` (default: solve the scenario now)");
+  app.add_option("--delta", delta, "Risk bound when solving")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--battery-levels", battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
+  app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)");
+  app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--team", opt.mission.team_id, "Team id (DDS key)");
+  app.add_option("--uav-id", opt.mission.uav_id, "UAV vehicle id");
+  app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id");
+  app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/");
+  app.add_option("--timeout", opt.timeout_s, "Wall-clock limit of the mission [s] (0: none)")->check(CLI::NonNegativeNumber);
+  app.add_option("--domain", opt.dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--transport", transport, "DDS transport: udp (loopback, default), udp+shm, builtin");
+  app.add_option("--lease", opt.dds.liveliness_lease_s, "Liveliness lease [s]")->check(CLI::PositiveNumber);
+  app.add_option("--log-level", log_level, "spdlog level (trace, debug, info, warn, error)");
+  app.add_flag("--quiet", opt.quiet, "No progress lines");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    spdlog::set_level(spdlog::level::from_str(log_level));
+    opt.dds.transport = rdv::dds::parse_transport(transport);
+    opt.dds.participant_name = "rdv_planner";
+    rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);
+    if (delta) sc.planning.delta = *delta;
+    if (battery_levels) sc.planning.battery_levels = *battery_levels;
+    std::shared_ptr<const pl::Policy> policy;
+    if (!policy_file.empty()) {
+      policy = std::make_shared<const pl::Policy>(pl::Policy::load(policy_file));
+      if (policy->world->scenario.hash != sc.hash)
+        throw rdv::InputError("policy " + policy_file + " was solved for scenario \"" + policy->world->scenario.name +
+                              "\" (hash " + policy->world->scenario.hash + "), not for " + scenario_file);
+      if (delta && std::abs(policy->info.delta - *delta) > 1e-12)
+        throw rdv::InputError("policy " + policy_file + " was solved for delta " + std::to_string(policy->info.delta));
+    } else {
+      auto world = std::make_shared<const rdv::common::World>(sc);
+      pl::SolveOptions so;
+      so.delta = sc.planning.delta;
+      so.disc = pl::discretization_of(sc);
+      const auto r = pl::solve(world, so);
+      if (r.status != pl::SolveStatus::kOptimal)
+        throw rdv::InputError(std::string("the scenario could not be solved: ") + pl::to_string(r.status) +
+                              (r.status == pl::SolveStatus::kInfeasible
+                                   ? " (smallest achievable risk " + std::to_string(r.policy->info.min_risk) + ")"
+                                   : std::string()));
+      policy = r.policy;
+      if (!opt.quiet)
+        std::printf("[planner] solved %s: expected time %.1f s, risk %.5f (%.2f s)\n", sc.name.c_str(),
+                    policy->info.expected_time_s, policy->info.risk, policy->info.timings.total_s);
+    }
+    boost::asio::io_context io;
+    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
+    int code = -1;
+    signals.async_wait([&](const boost::system::error_code& ec, int) {
+      if (ec) return;
+      code = 130;
+      io.stop();
+    });
+    pn::PlannerNode node(io, opt, policy);
+    const int rc = node.run();
+    return code >= 0 ? code : rc;
+  } catch (const rdv::Error& e) {
+    std::cerr << "rdv_planner: error: " << e.what() << '\n';
+    return pn::kExitError;
+  } catch (const std::exception& e) {
+    std::cerr << "rdv_planner: internal error: " << e.what() << '\n';
+    return pn::kExitError;
+  }
+}

@@ -1,0 +1,7 @@
+add_executable(rdv_uav_agent
+  main.cpp
+  uav_node.cpp
+  conversions.cpp
+)
+target_link_libraries(rdv_uav_agent PRIVATE rdv::uav_core rdv::dds CLI11::CLI11 spdlog::spdlog Boost::boost
+                                            Threads::Threads)

@@ -1,0 +1,111 @@
+#include "conversions.hpp"
+
+#include <cmath>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::uav_node {
+
+namespace {
+
+msg::UavPhase to_msg(uav::Phase p) {
+  switch (p) {
+    case uav::Phase::kAtTaskNode: return msg::UAV_AT_TASK_NODE;
+    case uav::Phase::kFlying: return msg::UAV_FLYING;
+    case uav::Phase::kFlyingToRendezvous: return msg::UAV_FLYING_TO_RENDEZVOUS;
+    case uav::Phase::kLandedWaiting: return msg::UAV_LANDED_WAITING;
+    case uav::Phase::kCharging: return msg::UAV_CHARGING;
+    case uav::Phase::kCompleted: return msg::UAV_COMPLETED;
+    case uav::Phase::kDepleted: return msg::UAV_DEPLETED;
+  }
+  return msg::UAV_FLYING;
+}
+
+msg::RendezvousStatusKind to_msg(uav::RendezvousStatus s) {
+  switch (s) {
+    case uav::RendezvousStatus::kArrived: return msg::RDV_ARRIVED;
+    case uav::RendezvousStatus::kCharging: return msg::RDV_CHARGING;
+    case uav::RendezvousStatus::kDone: return msg::RDV_DONE;
+    case uav::RendezvousStatus::kAborted: return msg::RDV_ABORTED;
+  }
+  return msg::RDV_ABORTED;
+}
+
+}  // namespace
+
+msg::UavState to_msg(const uav::StateReport& s, const Ids& ids, std::uint64_t seq) {
+  msg::UavState m;
+  m.team_id(ids.team_id);
+  m.vehicle_id(ids.uav_id);
+  m.sim_time_s(s.t_s);
+  m.seq(seq);
+  m.k(static_cast<std::uint32_t>(s.k));
+  m.energy_j(s.energy_j);
+  m.x(s.xy.x);
+  m.y(s.xy.y);
+  m.phase(to_msg(s.phase));
+  m.request_id(s.request_id);
+  return m;
+}
+
+msg::RendezvousStatus to_msg(const uav::StatusReport& s, std::uint64_t plan_id, const Ids& ids, std::uint64_t seq) {
+  msg::RendezvousStatus m;
+  m.team_id(ids.team_id);
+  m.vehicle_id(ids.uav_id);
+  m.sim_time_s(s.t_s);
+  m.seq(seq);
+  m.plan_id(plan_id);
+  m.status(to_msg(s.status));
+  return m;
+}
+
+uav::Command to_command(const msg::UavCommand& m) {
+  if (m.action() < 0 || m.action() > 3) throw InputError("action = " + std::to_string(m.action()) + " is not an action");
+  if (m.k() > 1000000u) throw InputError("k = " + std::to_string(m.k()) + " is out of range");
+  uav::Command c;
+  c.request_id = m.request_id();
+  c.k = static_cast<int>(m.k());
+  c.action = static_cast<uav::Action>(m.action());
+  c.rendezvous_node = m.rendezvous_node();
+  c.rendezvous_xy = {m.x(), m.y()};
+  c.meet_time_s = m.meet_time_s();
+  c.off_model = m.off_model();
+  const bool rdv = c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr;
+  if (rdv && (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.meet_time_s())))
+    throw InputError("rendezvous command with non-finite x, y or meet_time_s");
+  if (rdv && m.rendezvous_node().empty()) throw InputError("rendezvous command without a rendezvous node");
+  return c;
+}
+
+nlohmann::json outcome_payload(const uav::MissionResult& r) {
+  nlohmann::json nodes = nlohmann::json::array();
+  for (const auto& n : r.nodes)
+    nodes.push_back({{"k", n.k}, {"time_s", n.t_s}, {"energy_j", n.energy_j}, {"action", uav::to_string(n.action)},
+                     {"rendezvous_node", n.rendezvous_node}});
+  return {{"outcome", r.outcome},
+          {"total_time_s", r.total_time_s},
+          {"distance_m", r.distance_m},
+          {"final_energy_j", r.energy_j},
+          {"rendezvous_count", r.rendezvous_count},
+          {"legs_flown", r.legs_flown},
+          {"final_k", r.final_k},
+          {"final_x", r.xy.x},
+          {"final_y", r.xy.y},
+          {"nodes", nodes}};
+}
+
+msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
+                           int k, const nlohmann::json& payload) {
+  msg::MissionEvent e;
+  e.team_id(ids.team_id);
+  e.source_id(ids.uav_id);
+  e.sim_time_s(t_s);
+  e.seq(seq);
+  e.kind(kind);
+  e.text(text);
+  e.k(static_cast<std::uint32_t>(k < 0 ? 0 : k));
+  e.json_payload(payload.is_null() ? std::string() : payload.dump());
+  return e;
+}
+
+}  // namespace rdv::uav_node

@@ -1,0 +1,32 @@
+#pragma once
+
+// Message <-> domain conversion for the rdv_uav_agent process. From-message functions
+// validate and throw rdv::InputError naming the bad field.
+
+#include <cstdint>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/uav/mission_executor.hpp"
+#include "rdv_msgs.h"
+
+namespace rdv::uav_node {
+
+struct Ids {
+  std::string team_id;
+  std::string uav_id;
+};
+
+msg::UavState to_msg(const uav::StateReport& s, const Ids& ids, std::uint64_t seq);
+msg::RendezvousStatus to_msg(const uav::StatusReport& s, std::uint64_t plan_id, const Ids& ids, std::uint64_t seq);
+
+/// UavCommand -> Command. Throws InputError on an unknown action or non-finite fields.
+uav::Command to_command(const msg::UavCommand& m);
+
+/// The outcome payload (MissionEvent kind "outcome") the planner reads.
+nlohmann::json outcome_payload(const uav::MissionResult& r);
+msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
+                           int k, const nlohmann::json& payload);
+
+}  // namespace rdv::uav_node

@@ -1,0 +1,253 @@
+#include "uav_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::uav_node {
+
+namespace asio = boost::asio;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+void AsioScheduler::at_sim_time(double t_s, std::function<void()> fn) {
+  if (scale_ <= 0.0) {
+    asio::post(io_, std::move(fn));
+    return;
+  }
+  auto timer = std::make_shared<asio::steady_timer>(io_);
+  timer->expires_at(origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(t_s / scale_)));
+  timer->async_wait([timer, fn = std::move(fn)](const boost::system::error_code& ec) {
+    if (!ec) fn();
+  });
+}
+
+std::pair<double, double> median_p99(std::vector<double> v) {
+  if (v.empty()) return {0.0, 0.0};
+  std::sort(v.begin(), v.end());
+  auto rank = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)];
+  };
+  return {rank(0.5), rank(0.99)};
+}
+
+UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt)
+    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), start_timer_(io), wait_timer_(io) {
+  participant_ = std::make_unique<dds::Participant>(opt_.dds);
+  state_writer_ = std::make_unique<dds::Writer<msg::UavState>>(*participant_);
+  status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
+  request_writer_ = std::make_unique<dds::Writer<msg::RendezvousRequest>>(*participant_);
+  event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
+  dds::ReaderOptions ann_opts;
+  ann_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
+    if (!c.writer_lost()) return;
+    asio::post(io_, [this] {
+      if (mission_ && !mission_over_) {
+        spdlog::error("uav: the planner's liveliness lease expired (planner_lost)");
+        progress("[uav] planner lost: stopping");
+        if (executor_) executor_->stop();
+        quit(kExitPlannerLost);
+      }
+    });
+  };
+  announce_reader_ = std::make_unique<dds::Reader<msg::MissionAnnouncement>>(
+      *participant_, [this](const msg::MissionAnnouncement& m) { asio::post(io_, [this, m] { handle(m); }); },
+      std::move(ann_opts));
+  command_reader_ = std::make_unique<dds::Reader<msg::UavCommand>>(
+      *participant_, [this](const msg::UavCommand& m) { asio::post(io_, [this, m] { handle(m); }); });
+}
+
+UavNode::~UavNode() = default;
+
+void UavNode::progress(const std::string& line) {
+  if (opt_.quiet) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+int UavNode::run() {
+  progress("[uav] " + opt_.ids.uav_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
+           std::to_string(opt_.dds.domain_id));
+  if (opt_.planner_wait_s > 0.0) {
+    wait_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(opt_.planner_wait_s)));
+    wait_timer_.async_wait([this](const boost::system::error_code& ec) {
+      if (!ec && !mission_) {
+        spdlog::error("uav: no mission announced within {} s", opt_.planner_wait_s);
+        quit(kExitPlannerLost);
+      }
+    });
+  }
+  io_.run();
+  return exit_code_;
+}
+
+void UavNode::quit(int code) {
+  exit_code_ = code;
+  mission_over_ = true;
+  start_timer_.cancel();
+  wait_timer_.cancel();
+  // Deliver what was written (outcome event, last state) before the participant goes.
+  event_writer_->wait_for_acknowledgments(1000ms);
+  state_writer_->wait_for_acknowledgments(1000ms);
+  io_.stop();
+}
+
+void UavNode::event(const std::string& kind, const std::string& text, double t_s, int k, const json& payload) {
+  if (!event_writer_->write(to_event(opt_.ids, t_s, ++seq_, kind, text, k, payload)))
+    spdlog::error("uav: MissionEvent {} not written", kind);
+}
+
+void UavNode::handle(const msg::MissionAnnouncement& m) {
+  if (m.team_id() != opt_.ids.team_id) {
+    spdlog::info("uav: ignoring the announcement of team \"{}\"", m.team_id());
+    return;
+  }
+  if (m.uav_id() != opt_.ids.uav_id) {
+    spdlog::warn("uav: rejected announcement: it names UAV \"{}\", this is \"{}\"", m.uav_id(), opt_.ids.uav_id);
+    return;
+  }
+  if (m.scenario_hash() != sc_.hash) {
+    spdlog::error("uav: the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})", m.scenario_name(),
+                  m.scenario_hash(), sc_.name, sc_.hash);
+    quit(kExitError);
+    return;
+  }
+  if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
+    spdlog::warn("uav: rejected announcement with time scale {}", m.time_scale());
+    return;
+  }
+  if (mission_ && mission_->seq() >= m.seq()) return;  // stale or duplicate
+  mission_ = m;
+  switch (m.state()) {
+    case msg::MISSION_ANNOUNCED:
+      break;
+    case msg::MISSION_RUNNING:
+      try_start();
+      break;
+    case msg::MISSION_FINISHED:
+    case msg::MISSION_ABORTED:
+      progress(std::string("[uav] mission ") + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
+               " by the planner: exiting");
+      if (executor_) executor_->stop();
+      quit(kExitOk);
+      break;
+  }
+}
+
+void UavNode::try_start() {
+  if (started_ || mission_over_) return;
+  // Our writers must reach the planner and the UGV before the first decision point.
+  if (state_writer_->matched_count() >= 2 && event_writer_->matched_count() >= 1 && status_writer_->matched_count() >= 1) {
+    start();
+    return;
+  }
+  start_timer_.expires_after(10ms);
+  start_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) try_start();
+  });
+}
+
+void UavNode::start() {
+  started_ = true;
+  scheduler_ = std::make_unique<AsioScheduler>(io_, mission_->time_scale());
+  scheduler_->set_origin(std::chrono::steady_clock::now());
+  uav::SimulatedUavConfig cfg;
+  cfg.energy = sc_.energy;
+  cfg.battery_j = sc_.uav.battery_j;
+  cfg.start = sc_.tour_point(0);
+  cfg.seed = mission_->seed();
+  cfg.trial = 0;
+  vehicle_ = std::make_unique<uav::SimulatedUav>(cfg, *scheduler_);
+  uav::MissionExecutor::Callbacks cb;
+  cb.on_state = [this](const uav::StateReport& s) { publish(s); };
+  cb.on_rendezvous_status = [this](const uav::StatusReport& s) {
+    if (!status_writer_->write(to_msg(s, rendezvous_ordinal_, opt_.ids, ++seq_)))
+      spdlog::error("uav: RendezvousStatus not written");
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "[uav] t = %10.2f s  rendezvous at %s: %s", s.t_s, s.node.c_str(), uav::to_string(s.status));
+    progress(buf);
+  };
+  cb.on_finished = [this](const uav::MissionResult& r) {
+    json payload = outcome_payload(r);
+    const auto [median, p99] = median_p99(round_trip_s_);
+    payload["decision_round_trip_ms"] = {{"n", round_trip_s_.size()}, {"median", 1e3 * median}, {"p99", 1e3 * p99}};
+    event("outcome", r.outcome, r.total_time_s, r.final_k, payload);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "[uav] %s at t = %.3f s, %.1f m flown, %d rendezvous; decision round trip median %.3f ms, p99 %.3f ms",
+                  r.outcome.c_str(), r.total_time_s, r.distance_m, r.rendezvous_count, 1e3 * median, 1e3 * p99);
+    progress(buf);
+    // Stay until the planner announces the end (or is lost).
+  };
+  executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb);
+  progress("[uav] mission running: seed " + std::to_string(mission_->seed()) + ", time scale " +
+           std::to_string(mission_->time_scale()));
+  executor_->start();
+}
+
+void UavNode::publish(const uav::StateReport& s) {
+  if (s.request_id != 0 && opt_.request_rendezvous_below_soc > 0.0 &&
+      s.energy_j < opt_.request_rendezvous_below_soc * sc_.uav.battery_j) {
+    msg::RendezvousRequest r;
+    r.team_id(opt_.ids.team_id);
+    r.vehicle_id(opt_.ids.uav_id);
+    r.sim_time_s(s.t_s);
+    r.seq(++seq_);
+    r.k(static_cast<std::uint32_t>(s.k));
+    r.energy_j(s.energy_j);
+    r.reason("state of charge below " + std::to_string(opt_.request_rendezvous_below_soc));
+    request_writer_->write(r);
+  }
+  if (s.request_id != 0) sent_at_[s.request_id] = std::chrono::steady_clock::now();
+  if (!state_writer_->write(to_msg(s, opt_.ids, ++seq_))) spdlog::error("uav: UavState not written");
+  if (s.request_id != 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "[uav] t = %10.2f s  at tour node %2d  state of charge %5.1f %%", s.t_s, s.k,
+                  100.0 * s.energy_j / sc_.uav.battery_j);
+    progress(buf);
+  }
+}
+
+void UavNode::handle(const msg::UavCommand& m) {
+  if (m.team_id() != opt_.ids.team_id || m.vehicle_id() != opt_.ids.uav_id) {
+    spdlog::warn("uav: rejected UavCommand for team \"{}\" vehicle \"{}\" (this is {} / {})", m.team_id(), m.vehicle_id(),
+                 opt_.ids.team_id, opt_.ids.uav_id);
+    return;
+  }
+  if (!executor_) {
+    spdlog::warn("uav: rejected UavCommand (request {}): the mission has not started", m.request_id());
+    return;
+  }
+  std::string why;
+  uav::Command c;
+  try {
+    c = to_command(m);
+    why = executor_->on_command(c);
+  } catch (const Error& e) {
+    why = e.what();
+  }
+  if (!why.empty()) {
+    spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", m.request_id(), m.k(), why);
+    event("rejected", "UavCommand: " + why, vehicle_->sim_time_s(), static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)));
+    return;
+  }
+  if (auto it = sent_at_.find(c.request_id); it != sent_at_.end()) {
+    round_trip_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
+    sent_at_.erase(it);
+  }
+  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) ++rendezvous_ordinal_;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
+                c.rendezvous_node.empty() ? "" : " at ", c.rendezvous_node.c_str());
+  progress(buf);
+}
+
+}  // namespace rdv::uav_node
