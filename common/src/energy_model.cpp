@@ -163,6 +163,17 @@ PowerDistribution::PowerDistribution(const EnergyParams& p, double v) : speed_(v
   for (std::size_t i = 1; i < table_.size(); ++i) table_[i] = std::max(table_[i], table_[i - 1]);
   table_.front() = 0.0;
   table_.back() = 1.0;
+  integral_.assign(table_.size(), 0.0);
+  for (std::size_t i = 1; i < table_.size(); ++i) integral_[i] = integral_[i - 1] + 0.5 * step_ * (table_[i - 1] + table_[i]);
+}
+
+double PowerDistribution::cdf_integral(double pw) const {
+  if (!(pw > lo_)) return 0.0;
+  if (pw >= hi_) return integral_.back() + (pw - hi_);
+  const double x = (pw - lo_) / step_;
+  const auto i = std::min(static_cast<std::size_t>(x), table_.size() - 2);
+  const double t = x - static_cast<double>(i);
+  return integral_[i] + step_ * (t * table_[i] + 0.5 * t * t * (table_[i + 1] - table_[i]));
 }
 
 double PowerDistribution::cdf(double pw) const {

@@ -123,6 +123,12 @@ UgvPositionModel parse_model(const std::string& s, const std::string& path) {
 }  // namespace
 
 const char* to_string(UgvPositionModel m) { return m == UgvPositionModel::kExact ? "exact" : "snap_to_node"; }
+const char* to_string(BatteryRounding r) { return r == BatteryRounding::kFloor ? "floor" : "interpolate"; }
+BatteryRounding battery_rounding_from_string(const std::string& s) {
+  if (s == "floor") return BatteryRounding::kFloor;
+  if (s == "interpolate") return BatteryRounding::kInterpolate;
+  throw InputError("battery rounding must be \"floor\" or \"interpolate\", got \"" + s + "\"");
+}
 
 int Scenario::node_index(const std::string& id) const {
   for (std::size_t i = 0; i < road_nodes.size(); ++i)
@@ -262,6 +268,13 @@ Scenario parse_scenario(const json& j) {
     s.planning.ugv_position_resolution_m = p.positive_or("ugv_position_resolution_m", s.planning.ugv_position_resolution_m);
     if (p.has("ugv_position_model"))
       s.planning.ugv_position_model = parse_model(p.string("ugv_position_model"), p.path("ugv_position_model"));
+    if (p.has("battery_rounding")) {
+      try {
+        s.planning.battery_rounding = battery_rounding_from_string(p.string("battery_rounding"));
+      } catch (const InputError& e) {
+        fail(p.path("battery_rounding"), e.what());
+      }
+    }
     p.reject_unknown();
   }
   root.reject_unknown();
@@ -349,7 +362,8 @@ json to_json(const Scenario& s) {
        {{"delta", s.planning.delta},
         {"battery_levels", s.planning.battery_levels},
         {"ugv_position_resolution_m", s.planning.ugv_position_resolution_m},
-        {"ugv_position_model", to_string(s.planning.ugv_position_model)}}},
+        {"ugv_position_model", to_string(s.planning.ugv_position_model)},
+        {"battery_rounding", to_string(s.planning.battery_rounding)}}},
   };
 }
 

@@ -31,6 +31,7 @@ struct ScenarioArgs {
   std::optional<int> battery_levels;
   std::optional<double> ugv_resolution_m;
   std::string ugv_model;
+  std::string battery_rounding;
 };
 
 struct Options {
@@ -57,6 +58,9 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
+  cmd->add_option("--battery-rounding", a.battery_rounding,
+                  "Energy left after a leg -> level: floor (conservative, default) or interpolate (unbiased)")
+      ->check(CLI::IsMember({"floor", "interpolate"}));
 }
 
 common::Scenario load_with_overrides(const ScenarioArgs& a) {
@@ -67,6 +71,7 @@ common::Scenario load_with_overrides(const ScenarioArgs& a) {
   if (!a.ugv_model.empty())
     s.planning.ugv_position_model =
         a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
+  if (!a.battery_rounding.empty()) s.planning.battery_rounding = common::battery_rounding_from_string(a.battery_rounding);
   return s;
 }
 
@@ -88,6 +93,7 @@ json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSumm
             {"battery_levels", m.disc.battery_levels},
             {"ugv_position_model", common::to_string(m.disc.ugv_model)},
             {"ugv_position_resolution_m", m.disc.ugv_resolution_m},
+            {"battery_rounding", common::to_string(m.disc.rounding)},
             {"states", m.state_count()},
             {"ugv_states", m.ugv.size()},
             {"transitions", m.transition_count()},

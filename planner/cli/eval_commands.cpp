@@ -401,7 +401,7 @@ int cmd_compare() {
   const fs::path gp = prefix + ".gp";
   {
     std::ofstream o(gp);
-    o << "set terminal pngcairo size 1100,450 font 'Sans,10'\nset output \"" << png.string() << "\"\n"
+    o << "set terminal pngcairo size 1100,450 font 'Sans,10' noenhanced\nset output \"" << png.string() << "\"\n"
       << "set datafile separator ','\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nset grid ytics\n"
       << "set multiplot layout 1,2 title \"" << world->scenario.name << ": CMDP (delta = " << delta
       << ") vs greedy baselines, " << g_a.cmp_trials << " physical trials each\"\n"
@@ -497,7 +497,7 @@ int cmd_sweep() {
   const fs::path gp = prefix + ".gp";
   {
     std::ofstream g(gp);
-    g << "set terminal pngcairo size 1100,450 font 'Sans,10'\nset output \"" << png.string() << "\"\n"
+    g << "set terminal pngcairo size 1100,450 font 'Sans,10' noenhanced\nset output \"" << png.string() << "\"\n"
       << "set datafile separator ','\nset grid\nset key top right\n"
       << "set multiplot layout 1,2 title \"" << world->scenario.name << ": delta sweep, " << g_a.sweep_trials
       << " physical trials per delta\"\n"
@@ -527,8 +527,8 @@ int cmd_render() {
   const fs::path png = prefix + ".png";
   const fs::path gp = prefix + ".gp";
   std::ofstream o(gp);
-  o << "set terminal pngcairo size 1000,900 font 'Sans,9'\nset output \"" << png.string() << "\"\n"
-    << "set size ratio -1\nunset key\nset key bottom right box opaque\n";
+  o << "set terminal pngcairo size 1250,950 font 'Sans,9' noenhanced\nset output \"" << png.string() << "\"\n"
+    << "set size ratio -1\nset key outside right top box\n";
   o << "$roads << EOD\n";
   for (const auto& e : sc.road_edges) {
     o << g.xy(e.a).x << ' ' << g.xy(e.a).y << "\n" << g.xy(e.b).x << ' ' << g.xy(e.b).y << "\n\n";

@@ -10,6 +10,7 @@ add_library(rdv::planner_mission ALIAS rdv_planner_mission)
 target_include_directories(rdv_planner_mission PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rdv_planner_mission PUBLIC rdv::planner_core)
 
+find_package(Boost REQUIRED)  # the root finds it only after planner/ is configured
 add_executable(rdv_planner
   main.cpp
   planner_node.cpp

@@ -24,7 +24,8 @@ const char* to_string(Action a) {
 }
 
 Discretization discretization_of(const common::Scenario& s) {
-  return {s.planning.battery_levels, s.planning.ugv_position_resolution_m, s.planning.ugv_position_model};
+  return {s.planning.battery_levels, s.planning.ugv_position_resolution_m, s.planning.ugv_position_model,
+          s.planning.battery_rounding};
 }
 
 int BatteryGrid::level_of(double energy_j) const {
@@ -45,10 +46,17 @@ constexpr double kMinProb = 1e-12;
 /// probability 1 - F_e(b step). Negligible tails are folded conservatively (see kMinProb).
 struct DropKernel {
   int d_min = 0;
-  std::vector<double> p;     ///< p[i] = P(drop = d_min + i)
-  std::vector<double> fail;  ///< per starting level b
+  std::vector<double> p;       ///< p[i] = P(drop = d_min + i)
+  std::vector<double> fail;    ///< per starting level b
+  std::vector<double> level0;  ///< interpolation: P(level 0 | start b) (a drop of b levels is only partly level 0)
 
-  DropKernel(const common::PowerDistribution& dist, double length_m, const BatteryGrid& grid) {
+  /// Probability of landing on level j = b - d (d = d_min + i).
+  double prob(std::size_t i, int b, int j) const {
+    return (j == 0 && !level0.empty()) ? level0[static_cast<std::size_t>(b)] : p[i];
+  }
+
+  DropKernel(const common::PowerDistribution& dist, double length_m, const BatteryGrid& grid,
+             common::BatteryRounding rounding) {
     const double step = grid.step_j();
     fail.resize(static_cast<std::size_t>(grid.levels));
     for (int b = 0; b < grid.levels; ++b) {
@@ -60,19 +68,32 @@ struct DropKernel {
       return;
     }
     const double e_hi = dist.support_hi_w() * length_m / dist.speed_mps();
-    const int d_max = std::min(grid.levels - 1, static_cast<int>(std::ceil(e_hi / step)));
+    const int d_max = std::min(grid.levels - 1, static_cast<int>(std::ceil(e_hi / step)) + 1);
     std::vector<double> all;
-    double prev = 0.0;
-    for (int d = 0; d <= d_max; ++d) {
-      const double cur = dist.energy_cdf(length_m, d * step);
-      all.push_back(cur - prev);
-      prev = cur;
+    if (rounding == common::BatteryRounding::kFloor) {
+      double prev = 0.0;
+      for (int d = 0; d <= d_max; ++d) {
+        const double cur = dist.energy_cdf(length_m, d * step);
+        all.push_back(cur - prev);
+        prev = cur;
+      }
+    } else {
+      // x = e / step. Level j = b - d gets E[max(0, 1 - |x - d|)] = G(d+1) - 2 G(d) + G(d-1),
+      // G(t) = int_0^t F_x, except level 0, which only gets the part with x <= b.
+      const double scale = length_m / (step * dist.speed_mps());
+      auto G = [&](double t) { return t <= 0.0 ? 0.0 : scale * dist.cdf_integral(t / scale); };
+      for (int d = 0; d <= d_max; ++d) all.push_back(std::max(0.0, G(d + 1.0) - 2.0 * G(d) + G(d - 1.0)));
+      level0.resize(static_cast<std::size_t>(grid.levels));
+      for (int b = 0; b < grid.levels; ++b)
+        level0[static_cast<std::size_t>(b)] =
+            std::max(0.0, dist.energy_cdf(length_m, b * step) - G(b) + G(b - 1.0));
     }
     int first = 0;
     while (first < static_cast<int>(all.size()) && all[static_cast<std::size_t>(first)] < kMinProb) ++first;
     if (first == static_cast<int>(all.size())) {  // no drop within the battery has mass: always fails
       d_min = 0;
       for (int b = 0; b < grid.levels; ++b) fail[static_cast<std::size_t>(b)] = 1.0;
+      level0.clear();
       return;
     }
     int last = static_cast<int>(all.size()) - 1;
@@ -80,7 +101,7 @@ struct DropKernel {
     for (int d = 0; d < first; ++d) all[static_cast<std::size_t>(first)] += all[static_cast<std::size_t>(d)];
     double tail = 0.0;  // mass of folded drops d in (last, b]: counted as failure from level b
     for (int b = 0; b < grid.levels; ++b) {
-      if (b > last && b <= d_max) tail += all[static_cast<std::size_t>(b)];
+      if (b > last && b <= d_max) tail += level0.empty() ? all[static_cast<std::size_t>(b)] : level0[static_cast<std::size_t>(b)];
       const double f = std::min(1.0, fail[static_cast<std::size_t>(b)] + tail);
       fail[static_cast<std::size_t>(b)] = f < kMinProb ? 0.0 : f;
     }
@@ -184,7 +205,8 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     cand.clear();
 
     // Deterministic steps of every UGV state of this epoch; next_g holds candidate indices for now.
-    const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery), DropKernel(dists[1], leg, m.battery)};
+    const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery, disc.rounding),
+                                        DropKernel(dists[1], leg, m.battery, disc.rounding)};
     std::map<std::pair<int, int>, RdvKernel> rdv_kernels;  // (node, speed) -> kernels
     for (int g = g_begin; g < g_end; ++g) {
       std::array<UgvStep, kNumActions> steps;
@@ -208,8 +230,8 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         }
         const auto kkey = std::make_pair(rp.node, static_cast<int>(sp));
         if (!rdv_kernels.count(kkey))
-          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery),
-                                              DropKernel(dists[sp], rp.return_flight_m, m.battery)});
+          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery, disc.rounding),
+                                              DropKernel(dists[sp], rp.return_flight_m, m.battery, disc.rounding)});
       }
       m.ugv_steps.push_back(steps);
     }
@@ -235,7 +257,12 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
             for (std::size_t i = 0; i < kern.p.size(); ++i) {
               const int j = b - (kern.d_min + static_cast<int>(i));
               if (j < 0) break;
-              pending.push_back({st.next_g, j, kern.p[i]});
+              const double pj = kern.prob(i, b, j);
+              if (pj < kMinProb) {  // negligible: count it as failure (conservative)
+                m.p_fail.back() += pj;
+                continue;
+              }
+              pending.push_back({st.next_g, j, pj});
             }
           }
         } else {
@@ -247,7 +274,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
             for (std::size_t i = 0; i < kern.leg2.p.size(); ++i) {
               const int j = (B - 1) - (kern.leg2.d_min + static_cast<int>(i));
               if (j < 0) break;
-              const double pj = ok1 * kern.leg2.p[i];
+              const double pj = ok1 * kern.leg2.prob(i, B - 1, j);
               if (pj < kMinProb) {  // negligible: count it as failure (conservative)
                 m.p_fail.back() += pj;
                 continue;

@@ -105,7 +105,8 @@ json Policy::to_json() const {
           {"discretization",
            {{"battery_levels", disc.battery_levels},
             {"ugv_position_resolution_m", disc.ugv_resolution_m},
-            {"ugv_position_model", common::to_string(disc.ugv_model)}}},
+            {"ugv_position_model", common::to_string(disc.ugv_model)},
+            {"battery_rounding", common::to_string(disc.rounding)}}},
           {"info", info_json(info)},
           {"scenario", common::to_json(sc)},
           {"ugv_states", std::move(ugv_rows)},
@@ -132,6 +133,11 @@ Policy Policy::from_json(const json& j) {
   if (model != "exact" && model != "snap_to_node") throw InputError("policy file: discretization.ugv_position_model is invalid");
   p.disc.ugv_model = model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
   if (p.disc.battery_levels < 2) throw InputError("policy file: discretization.battery_levels must be >= 2");
+  try {
+    p.disc.rounding = common::battery_rounding_from_string(d.value("battery_rounding", "floor"));
+  } catch (const InputError& e) {
+    throw InputError(std::string("policy file: discretization.battery_rounding: ") + e.what());
+  }
   p.battery = {p.disc.battery_levels, sc.uav.battery_j};
   p.legs = sc.legs();
 

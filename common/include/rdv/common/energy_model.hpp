@@ -61,6 +61,9 @@ class PowerDistribution {
   /// P(energy of a leg of `length_m` <= e) = F(e v / l).
   double energy_cdf(double length_m, double energy_j) const;
 
+  /// Integral of the CDF, int_{-inf}^{p} F(q) dq (exact for the tabulated distribution).
+  double cdf_integral(double power_w) const;
+
  private:
   double speed_;
   double lo_ = 0.0;
@@ -69,6 +72,7 @@ class PowerDistribution {
   double mean_ = 0.0;
   double sd_ = 0.0;
   std::vector<double> table_;
+  std::vector<double> integral_;  ///< int_lo^{grid i} F
 };
 
 }  // namespace rdv::common

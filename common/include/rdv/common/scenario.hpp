@@ -18,6 +18,12 @@ enum class UgvPositionModel {
   kSnapToNode,  ///< the paper's choice: snap to the nearest road node after every leg
 };
 
+/// How the CMDP maps the energy left after a leg to a battery level (DESIGN §2).
+enum class BatteryRounding {
+  kFloor,        ///< floor: the model never believes it has more energy than it has (conservative)
+  kInterpolate,  ///< split between the two neighbouring levels so the expected energy is exact
+};
+
 struct RoadNode {
   std::string id;
   Vec2 xy;
@@ -48,6 +54,7 @@ struct PlanningSpec {
   int battery_levels = 101;
   double ugv_position_resolution_m = 1.0;
   UgvPositionModel ugv_position_model = UgvPositionModel::kExact;
+  BatteryRounding battery_rounding = BatteryRounding::kFloor;
 };
 
 /// A validated scenario. Construct only through `parse_scenario` / `load_scenario`.
@@ -79,5 +86,8 @@ Scenario load_scenario(const std::filesystem::path& path);
 nlohmann::json to_json(const Scenario& s);
 
 const char* to_string(UgvPositionModel m);
+const char* to_string(BatteryRounding r);
+/// Parses "floor" / "interpolate"; throws InputError otherwise.
+BatteryRounding battery_rounding_from_string(const std::string& s);
 
 }  // namespace rdv::common
