@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
-# The README's main command: install, build, then plan the default scenario.
+# The README's main command: install, build, then fly one distributed mission (rdv_planner,
+# rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
+#   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
+# Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
+# Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
+# aborted; 1 it did not run to an outcome (or a build/setup step failed).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
@@ -16,15 +21,107 @@ while [ $# -gt 0 ]; do
     --seed) seed="$2"; shift 2 ;;
     --time-scale) time_scale="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,3p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+
 ./launch_scripts/setup.sh
-./launch_scripts/build.sh
-plan="${RDV_BUILD_DIR:-$root/build}/planner/cli/rdv_plan"
+build="${RDV_BUILD_DIR:-$root/build}"
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}"
+fi
+cmake --build "$build" -j2 --target rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent
+plan="$build/planner/cli/rdv_plan"
+planner="$build/planner/node/rdv_planner"
+uav="$build/uav_agent/node/rdv_uav_agent"
+ugv="$build/ugv_agent/node/rdv_ugv_agent"
+
 mkdir -p "$out"
+out="$(cd "$out" && pwd)"
+rm -f "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png"
+
+# A fresh DDS domain: one whose RTPS discovery port (7400 + 250 d + 10) nobody has bound.
+port_in_use() { command -v ss >/dev/null 2>&1 && ss -Huan 2>/dev/null | awk '{print $4}' | grep -q ":$1\$"; }
+domain=""
+for _ in $(seq 1 50); do
+  d=$(( (RANDOM % 200) + 1 ))
+  if ! port_in_use $((7400 + 250 * d + 10)); then domain=$d; break; fi
+done
+[ -n "$domain" ] || { echo "run_mission: no free DDS domain found" >&2; exit 1; }
+team="mission-$$"
+
 args=(--scenario "$scenario")
 [ -n "$delta" ] && args+=(--delta "$delta")
-"$plan" solve "${args[@]}" --out "$out/policy.json"
-echo "run_mission: policy in $out/policy.json (seed $seed, time scale $time_scale)"
+echo "run_mission: solving $(basename "$scenario")${delta:+ at delta $delta}"
+"$plan" solve "${args[@]}" --out "$out/policy.json" | sed 's/^/  /'
+
+# Children run in their own process groups (setsid); the trap kills every group on any exit.
+pids=()
+cleanup() {
+  for p in "${pids[@]:-}"; do
+    [ -n "$p" ] && kill -TERM -- "-$p" 2>/dev/null || true
+  done
+  sleep 0.2 2>/dev/null || true
+  for p in "${pids[@]:-}"; do
+    [ -n "$p" ] && kill -KILL -- "-$p" 2>/dev/null || true
+  done
+}
+trap cleanup EXIT
+trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
+
+common=(--scenario "$scenario" --team "$team" --domain "$domain")
+timeout_args=()
+if [ "$time_scale" = "0" ]; then timeout_args=(--timeout 300); fi
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), output $out"
+: > "$out/planner.log"  # exists before tail follows it
+setsid "$uav" "${common[@]}" --planner-wait 120 > "$out/uav.log" 2>&1 &
+pids+=($!)
+setsid "$ugv" "${common[@]}" --planner-wait 120 > "$out/ugv.log" 2>&1 &
+pids+=($!)
+setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
+  --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
+planner_pid=$!
+pids+=($planner_pid)
+
+# Live progress: tour node, state of charge, every rendezvous (the planner's progress lines).
+tail -n +1 -f --pid="$planner_pid" "$out/planner.log" 2>/dev/null | grep --line-buffered '^\[planner\]' || true
+planner_rc=0
+wait "$planner_pid" || planner_rc=$?
+for p in "${pids[@]}"; do
+  [ "$p" = "$planner_pid" ] && continue
+  # The agents leave on the planner's final announcement (or when they lose the planner).
+  for _ in $(seq 1 100); do kill -0 "$p" 2>/dev/null || break; sleep 0.05; done
+done
+
+if [ ! -f "$out/summary.json" ]; then
+  echo "run_mission: the planner (exit $planner_rc) wrote no summary: the mission did not run to an outcome" >&2
+  printf '{\n  "outcome": "planner_lost",\n  "seed": %s,\n  "reason": "rdv_planner exited with %s before writing a summary"\n}\n' \
+    "$seed" "$planner_rc" > "$out/summary.json"
+  exit 1
+fi
+
+# Route map of the mission flown.
+if "$plan" render --help >/dev/null 2>&1 &&
+   "$plan" render --scenario "$scenario" --policy "$out/policy.json" --seed "$seed" --out "$out/route" >/dev/null 2>&1 &&
+   [ -f "$out/route.png" ]; then
+  map="$out/route.png (rdv_plan render)"
+elif command -v gnuplot >/dev/null 2>&1 && gnuplot "$out/map/route.gp" 2>/dev/null && [ -f "$out/route.png" ]; then
+  map="$out/route.png"
+else
+  map="(none: gnuplot missing; data in $out/map)"
+fi
+
+echo "run_mission: summary ($out/summary.json):"
+grep -E '^  "(outcome|reason|total_time_s|rendezvous_count|distance_m|decisions|off_model_decisions|seed|delta|wall_time_s)"' \
+  "$out/summary.json" | sed 's/^ /  /; s/,$//'
+rt=$(grep -A4 '"decision_round_trip_ms"' "$out/summary.json" | grep -E '"(median|p99|n)"' | tr -d ' \n' | sed 's/,$//')
+[ -n "$rt" ] && echo "run_mission: decision round trip (UAV state sent -> command received) [ms]: $rt"
+echo "run_mission: route map $map"
+echo "run_mission: logs planner.log uav.log ugv.log mission_log.jsonl in $out"
+case "$planner_rc" in
+  0) exit 0 ;;
+  2) exit 2 ;;
+  *) exit 1 ;;
+esac

@@ -59,7 +59,7 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option("--battery-rounding", a.battery_rounding,
-                  "Energy left after a leg -> level: floor (conservative, default) or interpolate (unbiased)")
+                  "Energy left after a leg -> level: floor (conservative, default) or interpolate (unbiased; not a guarantee)")
       ->check(CLI::IsMember({"floor", "interpolate"}));
 }
 

@@ -51,6 +51,7 @@ struct EvalArgs {
   std::optional<int> battery_levels;
   std::optional<double> ugv_resolution_m;
   std::string ugv_model;
+  std::string battery_rounding;
   std::optional<double> greedy;
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;
@@ -65,22 +66,33 @@ struct EvalArgs {
   std::string thresholds = "0.4,0.5,0.6,0.7";
   std::string deltas = "0.01:0.5:0.01";
   std::string out;
+  std::string solver = "lp";
 };
 
 EvalArgs g_a;
 
 void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
   cmd->add_option("--scenario", g_a.scenario, "Scenario JSON file");
-  if (allow_policy) cmd->add_option("--policy", g_a.policy, "Policy file from `rdv_plan solve --out` (instead of solving)");
+  if (allow_policy)
+    cmd->add_option("--policy", g_a.policy, "Policy file from `rdv_plan solve --out` (instead of solving)");
   cmd->add_option("--delta", g_a.delta, "Solve the CMDP at this risk tolerance")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--battery-levels", g_a.battery_levels, "Battery grid size B")->check(CLI::Range(2, 100000));
   cmd->add_option("--ugv-resolution", g_a.ugv_resolution_m, "UGV position resolution [m]")->check(CLI::PositiveNumber);
   cmd->add_option("--ugv-model", g_a.ugv_model, "UGV position model: exact or snap_to_node")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
+  cmd->add_option(
+         "--battery-rounding", g_a.battery_rounding,
+         "Energy left after a leg -> level: interpolate (unbiased) or floor (conservative); default: the scenario's")
+      ->check(CLI::IsMember({"floor", "interpolate"}));
   if (allow_greedy)
-    cmd->add_option("--greedy", g_a.greedy, "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")
+    cmd->add_option("--greedy", g_a.greedy,
+                    "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")
         ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--seed", g_a.seed, "Seed of the counter-based streams");
+  cmd->add_option("--solver", g_a.solver,
+                  "lp (Lagrangian + CLP certificate, default) or lagrangian (the Lagrangian policy alone: for grids "
+                  "too large for CLP)")
+      ->check(CLI::IsMember({"lp", "lagrangian"}));
 }
 
 common::Scenario load_with_overrides() {
@@ -92,6 +104,8 @@ common::Scenario load_with_overrides() {
   if (!g_a.ugv_model.empty())
     s.planning.ugv_position_model =
         g_a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
+  if (!g_a.battery_rounding.empty())
+    s.planning.battery_rounding = common::battery_rounding_from_string(g_a.battery_rounding);
   return s;
 }
 
@@ -109,7 +123,7 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
   opt.delta = delta;
   opt.disc = pl::discretization_of(world->scenario);
   const auto t = Clock::now();
-  auto r = pl::solve(world, opt);
+  auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
   if (solve_s) *solve_s = since(t);
   if (r.status == pl::SolveStatus::kInfeasible) {
     char buf[160];
@@ -181,7 +195,8 @@ std::string fmtd(const char* f, double v) {
 std::string ugv_text(const common::UgvState& s, const common::World& w) {
   const auto& g = w.graph;
   if (s.position.at_node())
-    return "at " + g.id(s.position.from) + " heading " + g.id(w.scenario.ugv.task_nodes[static_cast<std::size_t>(s.heading_task)]);
+    return "at " + g.id(s.position.from) + " heading " +
+           g.id(w.scenario.ugv.task_nodes[static_cast<std::size_t>(s.heading_task)]);
   return g.id(s.position.from) + "->" + g.id(s.position.to) + fmtd(" +%.1f m", s.position.offset_m) + " heading " +
          g.id(w.scenario.ugv.task_nodes[static_cast<std::size_t>(s.heading_task)]);
 }
@@ -213,22 +228,27 @@ int cmd_simulate() {
     std::printf("k=%-2d t=%8.1f s  E=%7.0f J (%5.1f %%)  UGV %s\n", e.k, e.time_s, e.energy_j,
                 100.0 * e.energy_j / w.scenario.uav.battery_j, ugv_text(e.ugv, w).c_str());
     std::printf("      -> %-13s u=%.3f p=[%.3f %.3f %.3f %.3f] level %d state %d%s%s\n", pl::to_string(d.action), e.u,
-                d.probabilities[0], d.probabilities[1], d.probabilities[2], d.probabilities[3], d.battery_level, d.state,
-                d.off_model ? " OFF-MODEL" : "", d.ugv_g >= 0 ? fmtd(" ugv_match %.2f m", d.ugv_match_m).c_str() : "");
+                d.probabilities[0], d.probabilities[1], d.probabilities[2], d.probabilities[3], d.battery_level,
+                d.state, d.off_model ? " OFF-MODEL" : "",
+                d.ugv_g >= 0 ? fmtd(" ugv_match %.2f m", d.ugv_match_m).c_str() : "");
     if (d.rendezvous && e.detour) {
       const auto& rp = *d.rendezvous;
-      std::printf("         rendezvous at %s (%.0f, %.0f): UAV %.0f m, UGV %.0f m (arrives %.1f s), meet %.1f s, "
-                  "leave %.1f s, return %.0f m\n",
-                  w.graph.id(rp.node).c_str(), rp.xy.x, rp.xy.y, rp.uav_flight_m, rp.ugv_drive_m, e.detour->arrive_s,
-                  rp.meet_after_s, e.detour->depart_s, rp.return_flight_m);
+      std::printf(
+          "         rendezvous at %s (%.0f, %.0f): UAV %.0f m, UGV %.0f m (arrives %.1f s), meet %.1f s, "
+          "leave %.1f s, return %.0f m\n",
+          w.graph.id(rp.node).c_str(), rp.xy.x, rp.xy.y, rp.uav_flight_m, rp.ugv_drive_m, e.detour->arrive_s,
+          rp.meet_after_s, e.detour->depart_s, rp.return_flight_m);
     }
     for (const auto& l : e.legs)
       std::printf("         leg j=%-2d %7.0f m at %4.1f m/s: %8.0f J of %8.0f J%s\n", l.j, l.flight.length_m,
-                  l.flight.speed_mps, l.flight.energy_j, l.flight.energy_before_j, l.flight.depleted ? "  DEPLETED" : "");
+                  l.flight.speed_mps, l.flight.energy_j, l.flight.energy_before_j,
+                  l.flight.depleted ? "  DEPLETED" : "");
   }
   std::printf("outcome %s: time %.1f s, distance %.1f m, %d rendezvous%s\n", pl::to_string(r.outcome), r.total_time_s,
               r.distance_m, r.rendezvous_count,
-              r.outcome == pl::TrialOutcome::kUavDepleted ? (" (depleted on the action at k=" + std::to_string(r.depleted_at_k) + ")").c_str() : "");
+              r.outcome == pl::TrialOutcome::kUavDepleted
+                  ? (" (depleted on the action at k=" + std::to_string(r.depleted_at_k) + ")").c_str()
+                  : "");
   return kExitOk;
 }
 
@@ -293,6 +313,7 @@ int cmd_evaluate() {
     if (p.policy) {
       j["battery_levels"] = p.policy->disc.battery_levels;
       j["ugv_position_model"] = common::to_string(p.policy->disc.ugv_model);
+      j["battery_rounding"] = common::to_string(p.policy->disc.rounding);
       j["states"] = p.policy->state_count();
       j["solve_s"] = p.solve_s;
     }
@@ -301,7 +322,8 @@ int cmd_evaluate() {
       json conv = json::array();
       for (int c : counts) {
         const auto sc2 = pl::summarize(trials, mode, c);
-        json row = {{"trials", c}, {"failure_rate", sc2.failure_rate},
+        json row = {{"trials", c},
+                    {"failure_rate", sc2.failure_rate},
                     {"failure_rate_ci95", {sc2.failure_rate_ci95.lo, sc2.failure_rate_ci95.hi}}};
         if (ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9 &&
             (*ref)["mc_convergence_delta_0.1"].contains(std::to_string(c)))
@@ -316,12 +338,16 @@ int cmd_evaluate() {
   std::printf("scenario %s (hash %s), %s, seed %llu, %s mode\n", sc.name.c_str(), sc.hash.c_str(),
               p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), pl::to_string(mode));
   if (p.policy)
-    std::printf("policy   %d states, %d battery levels, UGV %s%s\n", p.policy->state_count(), p.policy->disc.battery_levels,
-                common::to_string(p.policy->disc.ugv_model), p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
+    std::printf("policy   %d states, %d battery levels (%s), UGV %s%s\n", p.policy->state_count(),
+                p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
+                common::to_string(p.policy->disc.ugv_model),
+                p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
   std::printf("\n%s", pl::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
   if (!counts.empty()) {
-    const bool with_paper = ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9;
-    std::printf("\nConvergence (failure rate over the first N trials)%s\n", with_paper ? "; paper's Table II beside" : "");
+    const bool with_paper =
+        ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9;
+    std::printf("\nConvergence (failure rate over the first N trials)%s\n",
+                with_paper ? "; paper's Table II beside" : "");
     std::printf("%8s  %-10s %-22s %s\n", "N", "rate", "Wilson 95 %", with_paper ? "paper" : "");
     for (int c : counts) {
       const auto sc2 = pl::summarize(trials, mode, c);
@@ -344,7 +370,8 @@ std::vector<double> parse_double_list(const std::string& s, const char* what) {
   while (std::getline(ss, item, ',')) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
-    if (end == item.c_str() || *end != '\0' || !std::isfinite(v)) throw InputError(std::string(what) + ": bad number \"" + item + "\"");
+    if (end == item.c_str() || *end != '\0' || !std::isfinite(v))
+      throw InputError(std::string(what) + ": bad number \"" + item + "\"");
     out.push_back(v);
   }
   if (out.empty()) throw InputError(std::string(what) + ": empty list");
@@ -417,10 +444,12 @@ int cmd_compare() {
   }
   const bool plotted = pl::run_gnuplot(gp);
 
-  std::printf("scenario %s, delta %g, %d physical trials each, seed %llu (CMDP: %d states, solved in %.2f s, planned risk %.5f, "
-              "expected time %.1f s)\n\n",
-              world->scenario.name.c_str(), delta, g_a.cmp_trials, static_cast<unsigned long long>(g_a.seed),
-              policy->state_count(), solve_s, policy->info.risk, policy->info.expected_time_s);
+  std::printf(
+      "scenario %s, delta %g, %d physical trials each, seed %llu (CMDP: %d states, solved in %.2f s, planned risk "
+      "%.5f, "
+      "expected time %.1f s)\n\n",
+      world->scenario.name.c_str(), delta, g_a.cmp_trials, static_cast<unsigned long long>(g_a.seed),
+      policy->state_count(), solve_s, policy->info.risk, policy->info.expected_time_s);
   std::printf("%-10s %-26s %-22s %-14s %-11s %s\n", "policy", "success prob [95 %]", "duration (success) [s]",
               "duration (all)", "rendezvous", "meets 1-delta");
   for (const auto& r : rows)
@@ -433,7 +462,8 @@ int cmd_compare() {
     if (rows[i].meets && rows[i].s.avg_time_success_s <= rows[0].s.avg_time_success_s) cmdp_best = false;
   std::printf("\nCMDP meets its bound with a shorter duration than every greedy baseline that meets it: %s\n",
               cmdp_best ? "yes" : "no");
-  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed; script ", plotted ? png.string().c_str() : gp.string().c_str());
+  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed; script ",
+              plotted ? png.string().c_str() : gp.string().c_str());
   if (!plotted) std::printf(")\n");
   return kExitOk;
 }
@@ -442,11 +472,13 @@ int cmd_compare() {
 
 std::vector<double> parse_range(const std::string& s) {
   if (s.find(':') == std::string::npos) return parse_double_list(s, "--deltas");
-  const auto parts = parse_double_list([&] {
-    std::string t = s;
-    std::replace(t.begin(), t.end(), ':', ',');
-    return t;
-  }(), "--deltas");
+  const auto parts = parse_double_list(
+      [&] {
+        std::string t = s;
+        std::replace(t.begin(), t.end(), ':', ',');
+        return t;
+      }(),
+      "--deltas");
   if (parts.size() != 3 || !(parts[2] > 0.0) || parts[1] < parts[0])
     throw InputError("--deltas: expected lo:hi:step with step > 0 and hi >= lo, or a comma-separated list");
   std::vector<double> out;
@@ -501,17 +533,23 @@ int cmd_sweep() {
       << "set datafile separator ','\nset grid\nset key top right\n"
       << "set multiplot layout 1,2 title \"" << world->scenario.name << ": delta sweep, " << g_a.sweep_trials
       << " physical trials per delta\"\n"
-      << "set title 'Risk tolerance vs task duration (successful trials)'\nset xlabel 'delta'\nset ylabel 'duration [s]'\n"
-      << "plot \"" << csv.string() << "\" using 1:($9-$10):($9+$10) every ::1 with filledcurves fc rgb '#88cc88' fs transparent solid 0.5 title 'mean +- 1 sd', \\\n"
+      << "set title 'Risk tolerance vs task duration (successful trials)'\nset xlabel 'delta'\nset ylabel 'duration "
+         "[s]'\n"
+      << "plot \"" << csv.string()
+      << "\" using 1:($9-$10):($9+$10) every ::1 with filledcurves fc rgb '#88cc88' fs transparent solid 0.5 title "
+         "'mean +- 1 sd', \\\n"
       << "  '' using 1:9 every ::1 with lines lw 2 lc rgb '#117733' title 'mean', \\\n"
+      << "  '' using 1:11 every ::1 with lines lw 1.5 lc rgb '#aa3377' title 'physical mean, all trials', \\\n"
       << "  '' using 1:4 every ::1 with lines dt 2 lc rgb 'black' title 'LP expected time (all trials)'\n"
       << "set title 'Empirical failure rate vs delta'\nset ylabel 'failure rate'\nset key top left\n"
-      << "plot \"" << csv.string() << "\" using 1:6:7:8 every ::1 with yerrorbars pt 7 ps 0.5 lc rgb '#4477aa' title 'physical (Wilson 95 %)', \\\n"
+      << "plot \"" << csv.string()
+      << "\" using 1:6:7:8 every ::1 with yerrorbars pt 7 ps 0.5 lc rgb '#4477aa' title 'physical (Wilson 95 %)', \\\n"
       << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
       << "unset multiplot\n";
   }
   const bool plotted = pl::run_gnuplot(gp);
-  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
+  std::printf("wrote %s%s%s\n", csv.string().c_str(),
+              plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
   return kExitOk;
 }
 
@@ -548,19 +586,19 @@ int cmd_render() {
   o << "EOD\n$flown << EOD\n";
   for (const auto& e : r.events)
     for (const auto& l : e.legs) {
-      const auto end = l.flight.depleted ? common::lerp(l.flight.from, l.flight.to, l.flight.flown_m / std::max(1e-9, l.flight.length_m))
+      const auto end = l.flight.depleted ? common::lerp(l.flight.from, l.flight.to,
+                                                        l.flight.flown_m / std::max(1e-9, l.flight.length_m))
                                          : l.flight.to;
       o << l.flight.from.x << ' ' << l.flight.from.y << "\n" << end.x << ' ' << end.y << "\n\n";
     }
   o << "EOD\n$stars << EOD\n";
   for (const auto& e : r.events)
-    if (e.decision.rendezvous)
-      o << e.decision.rendezvous->xy.x << ' ' << e.decision.rendezvous->xy.y << '\n';
+    if (e.decision.rendezvous) o << e.decision.rendezvous->xy.x << ' ' << e.decision.rendezvous->xy.y << '\n';
   o << "EOD\n$soc << EOD\n";
   for (const auto& e : r.events)
     if (e.decision.rendezvous)
-      o << sc.tour_point(e.k).x << ' ' << sc.tour_point(e.k).y << ' ' << fmtd("%.0f%%", 100.0 * e.energy_j / sc.uav.battery_j)
-        << '\n';
+      o << sc.tour_point(e.k).x << ' ' << sc.tour_point(e.k).y << ' '
+        << fmtd("%.0f%%", 100.0 * e.energy_j / sc.uav.battery_j) << '\n';
   o << "EOD\n$detours << EOD\n";
   for (const auto& e : r.events)
     if (e.detour) {
@@ -585,9 +623,9 @@ int cmd_render() {
     const auto end = common::lerp(l.from, l.to, l.flown_m / std::max(1e-9, l.length_m));
     o << "$crash << EOD\n" << end.x << ' ' << end.y << "\nEOD\n";
   }
-  o << "set title \"" << sc.name << ": " << p.decider->name() << ", seed " << g_a.seed << " trial " << g_a.trial << " - "
-    << pl::to_string(r.outcome) << fmtd(", %.0f s", r.total_time_s) << fmtd(", %.1f km", r.distance_m / 1000.0) << ", "
-    << r.rendezvous_count << " rendezvous\"\n"
+  o << "set title \"" << sc.name << ": " << p.decider->name() << ", seed " << g_a.seed << " trial " << g_a.trial
+    << " - " << pl::to_string(r.outcome) << fmtd(", %.0f s", r.total_time_s) << fmtd(", %.1f km", r.distance_m / 1000.0)
+    << ", " << r.rendezvous_count << " rendezvous\"\n"
     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
     << "plot $roads with lines lc rgb '#999999' lw 2 title 'road network', \\\n"
     << "  $nodes using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'road node', \\\n"
@@ -600,7 +638,8 @@ int cmd_render() {
     << "  $tasks using 1:2:3 with labels offset -1.2,-1.2 tc rgb '#1f5fbf' notitle, \\\n"
     << "  $stars using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#ff8c00' title 'rendezvous point', \\\n"
     << "  $soc using 1:2:3 with labels offset 0,-1.3 tc rgb 'red' notitle";
-  if (r.outcome == pl::TrialOutcome::kUavDepleted) o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
+  if (r.outcome == pl::TrialOutcome::kUavDepleted)
+    o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
   o << "\n";
   o.close();
   const bool plotted = pl::run_gnuplot(gp);
@@ -637,14 +676,17 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
       ->check(CLI::IsMember({"physical", "model"}));
   ev->add_option("--threads", g_a.threads, "Worker threads (0: all cores); results do not depend on it")
       ->check(CLI::NonNegativeNumber);
-  ev->add_option("--convergence", g_a.convergence, "Also report the failure rate over the first N trials, e.g. 500,1000,3000,5000");
-  ev->add_option("--paper-results", g_a.paper_results, "The paper's numbers (default: <scenario dir>/reference/paper_results.json)");
+  ev->add_option("--convergence", g_a.convergence,
+                 "Also report the failure rate over the first N trials, e.g. 500,1000,3000,5000");
+  ev->add_option("--paper-results", g_a.paper_results,
+                 "The paper's numbers (default: <scenario dir>/reference/paper_results.json)");
   ev->add_flag("--json", g_a.json, "Print one JSON object");
   run[ev] = guarded(cmd_evaluate);
 
   auto* cmp = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG");
   add_plan_options(cmp, false, false);
-  cmp->add_option("--trials", g_a.cmp_trials, "Physical trials per policy (default 2000, as the paper)")->check(CLI::PositiveNumber);
+  cmp->add_option("--trials", g_a.cmp_trials, "Physical trials per policy (default 2000, as the paper)")
+      ->check(CLI::PositiveNumber);
   cmp->add_option("--thresholds", g_a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages)");
   cmp->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
   cmp->add_option("--out", g_a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");

@@ -96,11 +96,13 @@ void MissionPlanner::try_decide() {
 
   const auto& w = world();
   const auto& sc = w.scenario;
+  // The same counter-based draws as the in-process simulator (common/streams.hpp).
   const double u = common::decision_uniform(cfg_.seed, cfg_.trial, p.k);
+  const double level_u = common::level_uniform(cfg_.seed, cfg_.trial, p.k);
   const auto wall0 = std::chrono::steady_clock::now();
   planner::Decision d;
   try {
-    d = service_.decide({p.k, p.energy_j, ugv.state, u});
+    d = service_.decide({p.k, p.energy_j, ugv.state, u, level_u});
   } catch (const Error& e) {
     reject("decision", std::string("the decision service refused the situation: ") + e.what());
     abort("aborted", std::string("decision failed: ") + e.what());
@@ -129,6 +131,7 @@ void MissionPlanner::try_decide() {
              {"soc", p.energy_j / sc.uav.battery_j},
              {"ugv", ugv_json(ugv.state, w)},
              {"u", u},
+             {"level_u", level_u},
              {"action", planner::to_string(d.action)},
              {"probabilities", d.probabilities},
              {"off_model", d.off_model},

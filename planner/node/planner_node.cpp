@@ -30,6 +30,17 @@ void write_json_atomically(const std::filesystem::path& path, const json& j) {
   std::filesystem::rename(tmp, path);
 }
 
+
+// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
+// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
+// never reported while another peer lives. The topics whose writers we watch therefore use
+// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
+dds::QosProfile manual_liveliness(dds::QosProfile p) {
+  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  return p;
+}
+
 }  // namespace
 
 PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy)
@@ -41,6 +52,15 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                    .send_command = [this](const CommandOut& c) {
                      if (!command_writer_->write(to_msg(c, opt_.mission, planner_.world(), ++seq_)))
                        spdlog::error("planner: UavCommand for k = {} not written", c.k);
+                     char buf[200];
+                     if (c.rendezvous_node >= 0)
+                       std::snprintf(buf, sizeof buf, "[planner]                 -> %s at road node %s, meet at t = %.2f s%s",
+                                     planner::to_string(c.action), planner_.world().graph.id(c.rendezvous_node).c_str(),
+                                     c.meet_time_s, c.off_model ? " (off model)" : "");
+                     else
+                       std::snprintf(buf, sizeof buf, "[planner]                 -> %s%s", planner::to_string(c.action),
+                                     c.off_model ? " (off model)" : "");
+                     progress(buf);
                    },
                    .send_plan = [this](const PlanOut& p) {
                      if (!plan_writer_->write(to_msg(p, opt_.mission, planner_.world(), ++seq_)))
@@ -50,14 +70,16 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                    .finished = [this](const json& s) { on_finished(s); },
                }),
       ready_timer_(io),
-      timeout_timer_(io) {
+      timeout_timer_(io),
+      liveliness_timer_(io) {
   std::filesystem::create_directories(opt_.out_dir);
   const auto log_path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
   log_file_.open(log_path, std::ios::out | std::ios::trunc);
   if (!log_file_) throw InputError("cannot open the mission log " + log_path.string());
 
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  announce_writer_ = std::make_unique<dds::Writer<msg::MissionAnnouncement>>(*participant_);
+  announce_writer_ = std::make_unique<dds::Writer<msg::MissionAnnouncement>>(
+      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_latched(opt_.dds))});
   command_writer_ = std::make_unique<dds::Writer<msg::UavCommand>>(*participant_);
   plan_writer_ = std::make_unique<dds::Writer<msg::RendezvousPlan>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
@@ -66,7 +88,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   auto post = [this](auto m) { asio::post(io_, [this, m = std::move(m)] { handle(m); }); };
   dds::ReaderOptions uav_opts;
   uav_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (c.writer_lost())
+    if (c.writer_lost() && c.alive_count == 0)  // no writer of this topic left alive
       asio::post(io_, [this] {
         if (running_ && !planner_.finished()) {
           log({{"kind", "liveliness"}, {"vehicle", opt_.mission.uav_id}, {"alive", false}});
@@ -76,7 +98,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   };
   dds::ReaderOptions ugv_opts;
   ugv_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (c.writer_lost())
+    if (c.writer_lost() && c.alive_count == 0)  // no writer of this topic left alive
       asio::post(io_, [this] {
         if (running_ && !planner_.finished()) {
           log({{"kind", "liveliness"}, {"vehicle", opt_.mission.ugv_id}, {"alive", false}});
@@ -84,6 +106,8 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
         }
       });
   };
+  uav_opts.qos = manual_liveliness(dds::qos_state(opt_.dds));
+  ugv_opts.qos = manual_liveliness(dds::qos_state(opt_.dds));
   uav_reader_ = std::make_unique<dds::Reader<msg::UavState>>(*participant_, [post](const msg::UavState& m) { post(m); },
                                                              std::move(uav_opts));
   ugv_reader_ = std::make_unique<dds::Reader<msg::UgvState>>(*participant_, [post](const msg::UgvState& m) { post(m); },
@@ -123,6 +147,16 @@ void PlannerNode::announce(msg::MissionState state) {
     spdlog::error("planner: mission announcement not written");
 }
 
+void PlannerNode::assert_liveliness() {
+  if (done_) return;
+  announce_writer_->native().assert_liveliness();
+  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
+  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) assert_liveliness();
+  });
+}
+
 void PlannerNode::check_ready() {
   if (done_) return;
   // Every peer endpoint this mission needs is matched: the UAV (state, status, events,
@@ -159,6 +193,7 @@ int PlannerNode::run() {
                 static_cast<unsigned long long>(opt_.mission.seed), opt_.dds.domain_id);
   progress(buf);
   check_ready();
+  assert_liveliness();
   if (opt_.timeout_s > 0.0) {
     timeout_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(opt_.timeout_s)));
@@ -206,10 +241,12 @@ void PlannerNode::on_finished(const json& summary) {
                 s["total_time_s"].is_number() ? s["total_time_s"].get<double>() : 0.0, s["rendezvous_count"].get<int>(),
                 s["decisions"].get<int>(), (out / "summary.json").c_str());
   progress(buf);
-  // Let the agents see the final announcement (reliable) before the participant goes.
-  announce_writer_->wait_for_acknowledgments(2000ms);
+  // Let the agents see the final announcement (reliable) before the participant goes. A dead
+  // peer stays matched (and never acknowledges) until its participant lease ends: bounded wait.
+  announce_writer_->wait_for_acknowledgments(1000ms);
   ready_timer_.cancel();
   timeout_timer_.cancel();
+  liveliness_timer_.cancel();
   io_.stop();
 }
 

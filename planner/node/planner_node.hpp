@@ -43,6 +43,7 @@ class PlannerNode {
   void log(nlohmann::json record);
   void progress(const std::string& line);
   void check_ready();
+  void assert_liveliness();
   void announce(msg::MissionState state);
   void on_finished(const nlohmann::json& summary);
   bool our_team(const std::string& team, const char* topic);
@@ -62,6 +63,7 @@ class PlannerNode {
   std::chrono::steady_clock::time_point running_since_;
   boost::asio::steady_timer ready_timer_;
   boost::asio::steady_timer timeout_timer_;
+  boost::asio::steady_timer liveliness_timer_;
   bool running_ = false;
   bool done_ = false;
   int exit_code_ = kExitError;

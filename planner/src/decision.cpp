@@ -28,6 +28,11 @@ Decision DecisionService::decide(const Situation& s) const {
   Decision d;
   d.k = s.k;
   d.battery_level = p.battery.level_of(s.energy_j);
+  if (p.disc.rounding == common::BatteryRounding::kInterpolate && s.level_u >= 0.0 && d.battery_level + 1 < p.battery.levels) {
+    if (!(s.level_u < 1.0)) throw InputError("level_u must be in [0, 1)");
+    const double x = std::max(0.0, s.energy_j) / p.battery.step_j();
+    if (s.level_u < x - std::floor(x)) ++d.battery_level;
+  }
 
   // Nearest built UGV state of epoch k with the same heading task, by road distance.
   const common::ShortestPathTree tree(world.graph, live.position);

@@ -121,12 +121,14 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   PurePolicy p0 = best_response(m, 0.0);
   ++res.iterations;
   res.lower_bound = dual(p0, 0.0);
-  if (p0.value.risk <= delta) {
+  // Risks are sums of many products: allow rounding error when comparing with delta.
+  constexpr double kRiskTol = 1e-12;
+  if (p0.value.risk <= delta + kRiskTol) {
     res.status = LagrangianStatus::kUnconstrained;
     res.feasible = std::move(p0);
     return res;
   }
-  if (res.min_risk.value.risk > delta) {
+  if (res.min_risk.value.risk > delta + kRiskTol) {
     res.status = LagrangianStatus::kInfeasible;
     res.feasible = res.min_risk;
     return res;

@@ -151,10 +151,13 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
 LpSolution CmdpLp::solve_cold() {
   const auto t0 = std::chrono::steady_clock::now();
   // From scratch the simplex accumulates error over ~1e4 pivots: tighter tolerances keep its
-  // objective within 1e-6 (relative) of the exact one.
+  // objective within 1e-6 (relative) of the exact one (tests/unit/planner/test_solver.cpp).
   impl_->model.setPrimalTolerance(1e-9);
   impl_->model.setDualTolerance(1e-9);
   impl_->model.allSlackBasis(true);
+  // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and with CLP's
+  // scaling the primal simplex stopped at a non-optimal vertex on toy (1.3 % above the optimum).
+  impl_->model.scaling(0);
   impl_->model.primal();
   return impl_->finish(t0);
 }

@@ -48,7 +48,7 @@ std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& ba
   auto row = [&](const std::string& name, const std::string& ours, const std::string& theirs) {
     char buf[256];
     if (paper)
-      std::snprintf(buf, sizeof buf, "%-36s %-26s %s\n", name.c_str(), ours.c_str(), theirs.c_str());
+      std::snprintf(buf, sizeof buf, "%-36s %-32s %s\n", name.c_str(), ours.c_str(), theirs.c_str());
     else
       std::snprintf(buf, sizeof buf, "%-36s %s\n", name.c_str(), ours.c_str());
     o << buf;
@@ -57,33 +57,39 @@ std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& ba
     if (!paper || !paper->contains(key)) return "-";
     return fmt(f, (*paper)[key].get<double>() * scale);
   };
-  row("", std::string("ours (") + to_string(s.mode) + ", " + std::to_string(s.trials) + " trials)", paper ? "paper" : "");
-  row("Empirical failure rate", fmt("%.5f", s.failure_rate) + fmt(" [%.5f, ", s.failure_rate_ci95.lo) +
-                                    fmt("%.5f]", s.failure_rate_ci95.hi),
+  row("", std::string("ours (") + to_string(s.mode) + ", " + std::to_string(s.trials) + " trials)",
+      paper ? "paper" : "");
+  row("Empirical failure rate",
+      fmt("%.5f", s.failure_rate) + fmt(" [%.5f, ", s.failure_rate_ci95.lo) + fmt("%.5f]", s.failure_rate_ci95.hi),
       p("empirical_failure_rate", "%.5g"));
   row("Average route travel time", fmt("%.0f s", s.avg_time_success_s) + fmt(" (sd %.0f)", s.sd_time_success_s),
       p("avg_time_s", "%.0f s"));
   row("Route travel time overhead", fmt("%.1f %%", 100.0 * (s.avg_time_success_s / base.time_br_s - 1.0)),
       p("time_overhead_pct", "%.1f %%"));
-  row("Average route travel distance", fmt("%.1f km", s.avg_distance_success_m / 1000.0), p("avg_distance_km", "%.1f km"));
+  row("Average route travel distance", fmt("%.1f km", s.avg_distance_success_m / 1000.0),
+      p("avg_distance_km", "%.1f km"));
   row("Travel distance overhead", fmt("%.1f %%", 100.0 * (s.avg_distance_success_m / base.length_m - 1.0)),
       p("distance_overhead_pct", "%.1f %%"));
-  row("Average # of rendezvous", fmt("%.2f", s.avg_rendezvous_success) + fmt(" (all trials %.2f)", s.avg_rendezvous_all),
+  row("Average # of rendezvous",
+      fmt("%.2f", s.avg_rendezvous_success) + fmt(" (all trials %.2f)", s.avg_rendezvous_all),
       p("avg_rendezvous", "%.1f"));
   o << "\n";
-  row("Best-range tour (no battery limit)", fmt("%.0f s, ", base.time_br_s) + fmt("%.2f km", base.length_m / 1000.0), "");
+  row("Best-range tour (no battery limit)", fmt("%.0f s, ", base.time_br_s) + fmt("%.2f km", base.length_m / 1000.0),
+      "");
   row("Mean time, all trials", fmt("%.1f s", s.avg_time_all_s) + fmt(" +- %.1f", s.time_all_se_s), "");
   if (planned) {
     row("LP planned risk", fmt("%.5f", planned->risk) + fmt("  (delta %.4g)", planned->delta), "");
     row("LP planned expected time", fmt("%.1f s", planned->expected_time_s), "");
     row("LP expected # of rendezvous", fmt("%.2f", planned->expected_rendezvous), "");
-    row("Failure rate vs planned risk", fmt("z = %+.2f", s.failure_rate_se > 0 ? (s.failure_rate - planned->risk) / s.failure_rate_se : 0.0), "");
+    row("Failure rate vs planned risk",
+        fmt("z = %+.2f", s.failure_rate_se > 0 ? (s.failure_rate - planned->risk) / s.failure_rate_se : 0.0), "");
   }
   if (s.mode == EvalMode::kPhysical) {
     row("Off-model decisions", fmt("%.4f %%", 100.0 * s.off_model_share) + " of " + std::to_string(s.decisions), "");
     row("Mean UGV match distance", fmt("%.3f m", s.mean_ugv_match_m), "");
   }
-  row("Wall time", fmt("%.3f s", s.elapsed_s) + fmt(" (%.0f trials/s)", s.elapsed_s > 0 ? s.trials / s.elapsed_s : 0.0), "");
+  row("Wall time", fmt("%.3f s", s.elapsed_s) + fmt(" (%.0f trials/s)", s.elapsed_s > 0 ? s.trials / s.elapsed_s : 0.0),
+      "");
   return o.str();
 }
 
@@ -131,8 +137,10 @@ bool run_gnuplot(const std::filesystem::path& script) {
 std::string gnuplot_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }

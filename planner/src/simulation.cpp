@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -25,8 +26,10 @@ std::string CmdpDecider::name() const {
 
 const char* to_string(TrialOutcome o) {
   switch (o) {
-    case TrialOutcome::kCompleted: return "completed";
-    case TrialOutcome::kUavDepleted: return "uav_depleted";
+    case TrialOutcome::kCompleted:
+      return "completed";
+    case TrialOutcome::kUavDepleted:
+      return "uav_depleted";
   }
   return "?";
 }
@@ -55,7 +58,8 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
     DecisionEvent ev_storage;
     DecisionEvent* ev = record_events ? &ev_storage : nullptr;
     const double u = common::decision_uniform(seed, trial, k);
-    const Decision d = decider.decide({k, energy, ugv, u});
+    const double level_u = common::level_uniform(seed, trial, k);
+    const Decision d = decider.decide({k, energy, ugv, u, level_u});
     ++r.decisions;
     if (d.off_model) ++r.off_model;
     r.ugv_match_sum_m += d.ugv_match_m;
@@ -65,6 +69,7 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
       ev->energy_j = energy;
       ev->ugv = ugv;
       ev->u = u;
+      ev->level_u = level_u;
       ev->decision = d;
     }
     const double v = common::uav_speed(sc, is_best_range(d.action));
@@ -141,7 +146,8 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
         if (begin >= n) return;
         const int end = std::min(n, begin + kChunk);
         for (int i = begin; i < end; ++i)
-          out[static_cast<std::size_t>(i)] = simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i));
+          out[static_cast<std::size_t>(i)] =
+              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i));
         done.fetch_add(end - begin);
       }
     } catch (...) {
@@ -194,7 +200,10 @@ json to_json(const TrialResult& r, const common::World& w) {
   json events = json::array();
   for (const auto& e : r.events) {
     const auto& d = e.decision;
-    json state = {{"k", d.k}, {"battery_level", d.battery_level}, {"state", d.state}, {"ugv_g", d.ugv_g},
+    json state = {{"k", d.k},
+                  {"battery_level", d.battery_level},
+                  {"state", d.state},
+                  {"ugv_g", d.ugv_g},
                   {"ugv_match_m", d.ugv_match_m}};
     json legs = json::array();
     for (const auto& l : e.legs)
@@ -215,6 +224,7 @@ json to_json(const TrialResult& r, const common::World& w) {
                {"soc", e.energy_j / w.scenario.uav.battery_j},
                {"ugv", ugv_json(e.ugv, w)},
                {"u", e.u},
+               {"level_u", e.level_u},
                {"action", to_string(d.action)},
                {"probabilities", d.probabilities},
                {"off_model", d.off_model},

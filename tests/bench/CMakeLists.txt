@@ -7,3 +7,9 @@ target_compile_definitions(bench_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOU
 add_executable(bench_simulation bench_simulation.cpp)
 target_link_libraries(bench_simulation PRIVATE rdv::planner_core benchmark::benchmark)
 target_compile_definitions(bench_simulation PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# Decision round trip over Fast DDS on UDP loopback (docs/distributed.md).
+if(RDV_BUILD_DDS)
+  add_executable(bench_dds bench_dds.cpp)
+  target_link_libraries(bench_dds PRIVATE rdv::dds benchmark::benchmark Threads::Threads)
+endif()

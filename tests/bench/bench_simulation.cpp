@@ -42,7 +42,8 @@ void BM_PhysicalTrialsIsrPaper(benchmark::State& state) {
     benchmark::DoNotOptimize(r.data());
   }
   state.SetItemsProcessed(state.iterations() * opt.trials);
-  state.counters["trials_per_s"] = benchmark::Counter(static_cast<double>(opt.trials), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["trials_per_s"] =
+      benchmark::Counter(static_cast<double>(opt.trials), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PhysicalTrialsIsrPaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

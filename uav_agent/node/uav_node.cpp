@@ -39,14 +39,30 @@ std::pair<double, double> median_p99(std::vector<double> v) {
   return {rank(0.5), rank(0.99)};
 }
 
+namespace {
+
+// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
+// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
+// never reported while another peer lives. The topics whose writers we watch therefore use
+// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
+dds::QosProfile manual_liveliness(dds::QosProfile p) {
+  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  return p;
+}
+
+}  // namespace
+
 UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt)
-    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), start_timer_(io), wait_timer_(io) {
+    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), start_timer_(io), wait_timer_(io), liveliness_timer_(io) {
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  state_writer_ = std::make_unique<dds::Writer<msg::UavState>>(*participant_);
+  state_writer_ = std::make_unique<dds::Writer<msg::UavState>>(
+      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_state(opt_.dds))});
   status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
   request_writer_ = std::make_unique<dds::Writer<msg::RendezvousRequest>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
   dds::ReaderOptions ann_opts;
+  ann_opts.qos = manual_liveliness(dds::qos_latched(opt_.dds));
   ann_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
     if (!c.writer_lost()) return;
     asio::post(io_, [this] {
@@ -86,8 +102,19 @@ int UavNode::run() {
       }
     });
   }
+  assert_liveliness();
   io_.run();
   return exit_code_;
+}
+
+void UavNode::assert_liveliness() {
+  if (mission_over_) return;
+  state_writer_->native().assert_liveliness();
+  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
+  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) assert_liveliness();
+  });
 }
 
 void UavNode::quit(int code) {
@@ -95,6 +122,7 @@ void UavNode::quit(int code) {
   mission_over_ = true;
   start_timer_.cancel();
   wait_timer_.cancel();
+  liveliness_timer_.cancel();
   // Deliver what was written (outcome event, last state) before the participant goes.
   event_writer_->wait_for_acknowledgments(1000ms);
   state_writer_->wait_for_acknowledgments(1000ms);

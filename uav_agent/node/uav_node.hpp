@@ -62,6 +62,7 @@ class UavNode {
   void publish(const uav::StateReport& s);
   void event(const std::string& kind, const std::string& text, double t_s, int k, const nlohmann::json& payload = {});
   void quit(int code);
+  void assert_liveliness();
   void progress(const std::string& line);
 
   boost::asio::io_context& io_;
@@ -73,6 +74,7 @@ class UavNode {
   std::unique_ptr<uav::MissionExecutor> executor_;
   boost::asio::steady_timer start_timer_;
   boost::asio::steady_timer wait_timer_;
+  boost::asio::steady_timer liveliness_timer_;
   bool started_ = false;
   bool mission_over_ = false;
   int exit_code_ = kExitOk;

@@ -27,17 +27,34 @@ void AsioScheduler::at_sim_time(double t_s, std::function<void()> fn) {
   });
 }
 
+namespace {
+
+// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
+// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
+// never reported while another peer lives. The topics whose writers we watch therefore use
+// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
+dds::QosProfile manual_liveliness(dds::QosProfile p) {
+  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  return p;
+}
+
+}  // namespace
+
 UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt)
     : io_(io),
       world_(std::make_unique<common::World>(std::move(scenario))),
       opt_(std::move(opt)),
       outbox_timer_(io),
-      wait_timer_(io) {
+      wait_timer_(io),
+      liveliness_timer_(io) {
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  state_writer_ = std::make_unique<dds::Writer<msg::UgvState>>(*participant_);
+  state_writer_ = std::make_unique<dds::Writer<msg::UgvState>>(
+      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_state(opt_.dds))});
   status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
   dds::ReaderOptions ann_opts;
+  ann_opts.qos = manual_liveliness(dds::qos_latched(opt_.dds));
   ann_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
     if (!c.writer_lost()) return;
     asio::post(io_, [this] {
@@ -82,8 +99,19 @@ int UgvNode::run() {
       }
     });
   }
+  assert_liveliness();
   io_.run();
   return exit_code_;
+}
+
+void UgvNode::assert_liveliness() {
+  if (mission_over_) return;
+  state_writer_->native().assert_liveliness();
+  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
+  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (!ec) assert_liveliness();
+  });
 }
 
 void UgvNode::quit(int code) {
@@ -91,6 +119,7 @@ void UgvNode::quit(int code) {
   mission_over_ = true;
   outbox_timer_.cancel();
   wait_timer_.cancel();
+  liveliness_timer_.cancel();
   state_writer_->wait_for_acknowledgments(1000ms);
   io_.stop();
 }
@@ -181,19 +210,21 @@ void UgvNode::dispatch(const Input& in) {
       if (s->team_id() != opt_.ids.team_id || s->vehicle_id() != opt_.ids.uav_id)
         return reject("UavState", "unknown team \"" + s->team_id() + "\" or vehicle \"" + s->vehicle_id() + "\"", -1);
       if (s->k() > 1000000u) return reject("UavState", "k out of range", -1);
+      if (!std::isfinite(s->energy_j()) || !std::isfinite(s->x()) || !std::isfinite(s->y()))
+        return reject("UavState", "energy or position not finite", static_cast<int>(s->k()));
       if (!origin_set_) {
         scheduler_->set_origin(std::chrono::steady_clock::now() -
                                std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(
                                    mission_->time_scale() > 0.0 && std::isfinite(s->sim_time_s()) ? s->sim_time_s() / mission_->time_scale() : 0.0)));
         origin_set_ = true;
       }
-      const std::string why = executor_->on_decision_point(static_cast<int>(s->k()), s->sim_time_s());
+      const std::string why = executor_->on_decision_point(static_cast<int>(s->k()), s->sim_time_s(), s->request_id());
       if (!why.empty()) reject("UavState", why, static_cast<int>(s->k()));
     } else if (const auto* c = std::get_if<msg::UavCommand>(&in)) {
       if (c->team_id() != opt_.ids.team_id || c->vehicle_id() != opt_.ids.uav_id)
         return reject("UavCommand", "unknown team \"" + c->team_id() + "\" or vehicle \"" + c->vehicle_id() + "\"", -1);
       if (c->k() > 1000000u) return reject("UavCommand", "k out of range", -1);
-      const std::string why = executor_->on_command(static_cast<int>(c->k()), is_rendezvous_command(*c));
+      const std::string why = executor_->on_command(static_cast<int>(c->k()), c->request_id(), is_rendezvous_command(*c));
       if (!why.empty()) reject("UavCommand", why, static_cast<int>(c->k()));
     } else if (const auto* p = std::get_if<msg::RendezvousPlan>(&in)) {
       if (p->team_id() != opt_.ids.team_id || p->ugv_id() != opt_.ids.ugv_id)

@@ -60,6 +60,7 @@ class UgvNode {
   void flush_outbox();
   void reject(const std::string& what, const std::string& why, int k);
   void quit(int code);
+  void assert_liveliness();
   void progress(const std::string& line);
 
   boost::asio::io_context& io_;
@@ -73,6 +74,7 @@ class UgvNode {
   std::deque<msg::UgvState> outbox_;     ///< answers waiting for the planner's reader to match
   boost::asio::steady_timer outbox_timer_;
   boost::asio::steady_timer wait_timer_;
+  boost::asio::steady_timer liveliness_timer_;
   bool mission_over_ = false;
   bool origin_set_ = false;
   int exit_code_ = kExitOk;

@@ -20,24 +20,30 @@ const char* to_string(RendezvousStatus s) {
 UgvExecutor::UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb)
     : w_(world), vehicle_(vehicle), scheduler_(scheduler), cb_(std::move(cb)) {}
 
-std::string UgvExecutor::on_decision_point(int k, double t_s) {
+std::string UgvExecutor::on_decision_point(int k, double t_s, std::uint64_t request_id) {
   const int K = w_.scenario.legs();
   if (k < 0 || k >= K) return "k = " + std::to_string(k) + " outside [0, " + std::to_string(K) + ")";
   if (!std::isfinite(t_s) || t_s < 0.0) return "non-finite or negative sim time";
+  if (request_id == 0) return "a decision point needs a non-zero request id";
   if (k < applied_ || answered_.count(k) || queries_.count(k)) return {};  // duplicate: already handled
   if (t_s < last_t_) return "sim time " + std::to_string(t_s) + " s is before an earlier decision point";
-  queries_[k] = t_s;
+  queries_[k] = {t_s, request_id};
   process();
   return {};
 }
 
-std::string UgvExecutor::on_command(int k, bool rendezvous) {
+std::string UgvExecutor::on_command(int k, std::uint64_t request_id, bool rendezvous) {
   const int K = w_.scenario.legs();
   if (k < 0 || k >= K) return "k = " + std::to_string(k) + " outside [0, " + std::to_string(K) + ")";
-  if (k < applied_) return {};  // duplicate
-  if (auto it = commands_.find(k); it != commands_.end() && it->second != rendezvous)
+  if (k < applied_) return "k = " + std::to_string(k) + " is already decided";
+  if (auto a = answered_.find(k); a != answered_.end() && a->second != request_id)
+    return "request id " + std::to_string(request_id) + " does not match the decision point answered at k = " +
+           std::to_string(k);
+  auto& by_request = commands_[k];
+  if (auto it = by_request.find(request_id); it != by_request.end() && it->second != rendezvous)
     return "a different command for k = " + std::to_string(k) + " was already received";
-  commands_[k] = rendezvous;
+  if (by_request.size() >= 16) return "too many unmatched commands for k = " + std::to_string(k);
+  by_request[request_id] = rendezvous;
   process();
   return {};
 }
@@ -63,17 +69,20 @@ void UgvExecutor::process() {
   for (;;) {
     // Answer the query for the next decision once every earlier decision is carried out.
     if (auto q = queries_.find(applied_); q != queries_.end()) {
-      const double t = q->second;
+      const double t = q->second.t_s;
+      answered_[applied_] = q->second.request_id;
       queries_.erase(q);
-      answered_[applied_] = true;
       last_t_ = t;
       StateAnswer a{applied_, t, vehicle_.state_at(t), vehicle_.phase_at(t)};
       if (cb_.on_state) cb_.on_state(a);
     }
-    if (!answered_.count(applied_)) return;
+    const auto answered = answered_.find(applied_);
+    if (answered == answered_.end()) return;
     auto c = commands_.find(applied_);
     if (c == commands_.end()) return;
-    if (c->second) {
+    auto cmd = c->second.find(answered->second);
+    if (cmd == c->second.end()) return;
+    if (cmd->second) {
       auto p = plans_.find(applied_);
       if (p == plans_.end()) return;
       const Plan plan = p->second;

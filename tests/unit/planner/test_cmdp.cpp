@@ -79,11 +79,26 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, CmdpStructure,
                          ::testing::Values(std::make_pair("toy", 0), std::make_pair("toy", 101),
                                            std::make_pair("isr_paper_short", 26), std::make_pair("isr_paper_short", 101)));
 
+TEST(CmdpStructure, FloorRoundingAlsoSumsToOne) {
+  const auto w = test::world("isr_paper_short");
+  auto dd = test::disc(*w, 51);
+  dd.rounding = common::BatteryRounding::kFloor;
+  const Cmdp m = build_cmdp(w, dd);
+  for (std::int64_t c = 0; c < m.column_count(); ++c) {
+    const int k = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(c / kNumActions)])].k;
+    if (k + 1 < m.legs) {
+      EXPECT_NEAR(column_mass(m, static_cast<std::size_t>(c)), 1.0, 1e-12);
+    }
+  }
+}
+
 /// Independent recomputation of one transition row from the energy model and the flooring rule.
-TEST(CmdpTransitions, ExactValuesOnToy) {
+TEST(CmdpTransitions, ExactValuesOnToyWithFloor) {
   const auto w = test::world("toy");
   const auto& sc = w->scenario;
-  const Cmdp m = build_cmdp(w, test::disc(*w));
+  auto dd = test::disc(*w);
+  dd.rounding = common::BatteryRounding::kFloor;
+  const Cmdp m = build_cmdp(w, dd);
   const int B = m.battery.levels;
   const double step = sc.uav.battery_j / (B - 1);
   const double leg = common::distance(sc.tour_point(0), sc.tour_point(1));
@@ -125,6 +140,44 @@ TEST(CmdpTransitions, ExactValuesOnToy) {
     EXPECT_NEAR(m.succ_prob[static_cast<std::size_t>(i)], expect, 1e-11) << "level " << j;
   }
   EXPECT_NEAR(m.p_fail[c], 0.0, 1e-11);
+}
+
+/// Interpolated levels: P(level j) = E[max(0, 1 - |x - d|)] with x = e / step, d = b - j, and
+/// level 0 only for x <= b; the expected energy left is exact: sum_j P(j) j step = E[(b step - e)+].
+TEST(CmdpTransitions, InterpolatedLevelsKeepTheExpectedEnergy) {
+  const auto w = test::world("toy");
+  const auto& sc = w->scenario;
+  auto dd = test::disc(*w);
+  dd.rounding = common::BatteryRounding::kInterpolate;
+  const Cmdp m = build_cmdp(w, dd);
+  const int B = m.battery.levels;
+  const double step = sc.uav.battery_j / (B - 1);
+  int checked = 0;
+  for (int s = 0; s < m.layer_state_begin[m.legs - 1]; ++s) {
+    const int k = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s)])].k;
+    const int b = m.state_b[static_cast<std::size_t>(s)];
+    const double leg = common::distance(sc.tour_point(k), sc.tour_point(k + 1));
+    for (int a = 0; a < 2; ++a) {
+      const double v = a == 0 ? sc.uav.speed_be_mps : sc.uav.speed_br_mps;
+      const common::PowerDistribution dist(sc.energy, v);
+      // E[(b step - e)+] = int_0^{b step} F_e(x) dx, by midpoint quadrature of the CDF.
+      const int n = 20000;
+      double expect = 0.0;
+      for (int i = 0; i < n; ++i) expect += dist.energy_cdf(leg, (i + 0.5) * b * step / n) * b * step / n;
+      const auto c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
+      double got = 0.0;
+      double mass = m.p_fail[c];
+      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
+        got += m.succ_prob[static_cast<std::size_t>(i)] * m.state_b[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] * step;
+        mass += m.succ_prob[static_cast<std::size_t>(i)];
+      }
+      EXPECT_NEAR(mass, 1.0, 1e-12);
+      EXPECT_NEAR(got, expect, 1e-3 * step) << "state " << s << " action " << a;
+      EXPECT_NEAR(m.p_fail[c], 1.0 - dist.energy_cdf(leg, b * step), 1e-11);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
 }
 
 TEST(CmdpTransitions, ForwardFailureMatchesEnergyModel) {

@@ -37,10 +37,11 @@ struct Solved {
   SolveResult result;
 };
 
-/// Solved once per process and scenario (isr_paper_short takes about 1 s).
-const Solved& solved(const std::string& name, double delta) {
+/// Solved once per process and scenario (isr_paper_short takes about 1 s); `floor` forces the
+/// conservative battery rounding, otherwise the scenario's own setting is used.
+const Solved& solved(const std::string& name, double delta, bool floor = false) {
   static std::vector<std::pair<std::string, std::unique_ptr<Solved>>> cache;
-  const std::string key = name + "@" + std::to_string(delta);
+  const std::string key = name + "@" + std::to_string(delta) + (floor ? "/floor" : "");
   for (auto& [k, v] : cache)
     if (k == key) return *v;
   auto s = std::make_unique<Solved>();
@@ -48,6 +49,7 @@ const Solved& solved(const std::string& name, double delta) {
   SolveOptions opt;
   opt.delta = delta;
   opt.disc = discretization_of(s->world->scenario);
+  if (floor) opt.disc.rounding = common::BatteryRounding::kFloor;
   s->result = solve(s->world, opt);
   if (s->result.status != SolveStatus::kOptimal) throw std::runtime_error("solve failed for " + key);
   cache.emplace_back(key, std::move(s));
@@ -146,7 +148,8 @@ TEST(Simulation, ForwardOnlyTrialFollowsTheLegRules) {
     for (; k < sc.legs(); ++k) {
       const double l = common::distance(sc.tour_point(k), sc.tour_point(k + 1));
       const double v = sc.uav.speed_br_mps;
-      const double e = common::leg_energy_j(sc.energy, v, l, common::leg_draw(sc.energy, 5, t, static_cast<std::uint64_t>(k)));
+      const double e =
+          common::leg_energy_j(sc.energy, v, l, common::leg_draw(sc.energy, 5, t, static_cast<std::uint64_t>(k)));
       if (e > energy) {
         time += energy / e * (l / v);
         dist += energy / e * l;
@@ -214,11 +217,11 @@ TEST(Simulation, RendezvousTimelineFollowsTheRules) {
       EXPECT_EQ(e.legs[1].flight.energy_before_j, sc.uav.battery_j);  // the return starts full
       EXPECT_NEAR(e.legs[0].flight.length_m, rp.uav_flight_m, 1e-9);
       EXPECT_NEAR(e.legs[1].flight.length_m, rp.return_flight_m, 1e-9);
-      EXPECT_NEAR(rp.meet_after_s,
-                  std::max(rp.ugv_drive_m / sc.ugv.speed_mps, rp.uav_flight_m / v), 1e-9);
+      EXPECT_NEAR(rp.meet_after_s, std::max(rp.ugv_drive_m / sc.ugv.speed_mps, rp.uav_flight_m / v), 1e-9);
       if (e.legs[1].flight.depleted) break;
       time += rp.meet_after_s + sc.recharge_s + rp.return_s;
-      ugv = world->patrol.advance(world->patrol.normalize({common::RoadPosition::at(rp.node), ugv.heading_task}), rp.return_s);
+      ugv = world->patrol.advance(world->patrol.normalize({common::RoadPosition::at(rp.node), ugv.heading_task}),
+                                  rp.return_s);
       j += 2;
       ++checked;
     }
@@ -239,7 +242,9 @@ TEST(Simulation, DecisionsComeFromTheDecisionServiceOnLiveState) {
     const auto r = simulate_trial(cmdp, 21, t, true);
     for (const auto& e : r.events) {
       EXPECT_EQ(e.u, common::decision_uniform(21, t, e.k));
-      const auto d = svc.decide({e.k, e.energy_j, e.ugv, e.u});
+      EXPECT_EQ(e.level_u, common::level_uniform(21, t, e.k));
+      const auto d = svc.decide({e.k, e.energy_j, e.ugv, e.u, e.level_u});
+      EXPECT_EQ(d.battery_level, e.decision.battery_level);
       EXPECT_EQ(d.action, e.decision.action);
       EXPECT_EQ(d.state, e.decision.state);
       if (d.rendezvous) {
@@ -309,8 +314,11 @@ TEST(Evaluation, ModelModeMatchesTheLpWithinThreeSigma) {
   }
 }
 
-TEST(Evaluation, PhysicalFailureRateRespectsDelta) {
-  const auto& s = solved("isr_paper_short", 0.1);
+/// With floored battery levels the model never believes it has more energy than it has, so the
+/// physical failure rate must not exceed delta (DESIGN §2).
+TEST(Evaluation, PhysicalFailureRateRespectsDeltaWithFloorRounding) {
+  const auto& s = solved("isr_paper_short", 0.1, true);
+  ASSERT_EQ(s.result.policy->disc.rounding, common::BatteryRounding::kFloor);
   const CmdpDecider cmdp(s.result.policy);
   BatchOptions opt;
   opt.seed = 3;
@@ -319,6 +327,26 @@ TEST(Evaluation, PhysicalFailureRateRespectsDelta) {
   EXPECT_LE(sum.failure_rate_ci95.lo, 0.1);
   EXPECT_GT(sum.successes, 0);
   EXPECT_LT(sum.off_model_share, 0.01);
+}
+
+/// Interpolated (unbiased) battery levels remove the floor's pessimism: the physical failure
+/// rate comes closer to delta than with floored levels (docs/evaluation.md).
+TEST(Evaluation, InterpolatedLevelsComeCloserToDeltaThanFloor) {
+  const auto world = load_world("isr_paper_short");
+  SolveOptions opt;
+  opt.delta = 0.1;
+  opt.disc = discretization_of(world->scenario);
+  opt.disc.rounding = common::BatteryRounding::kInterpolate;
+  const auto interp = solve(world, opt);
+  ASSERT_EQ(interp.status, SolveStatus::kOptimal);
+  const auto& floor = solved("isr_paper_short", 0.1, true);
+  BatchOptions b;
+  b.seed = 4;
+  b.trials = 3000;
+  const auto si = summarize(simulate_batch(CmdpDecider(interp.policy), b), EvalMode::kPhysical);
+  const auto sf = summarize(simulate_batch(CmdpDecider(floor.result.policy), b), EvalMode::kPhysical);
+  EXPECT_LT(std::abs(si.failure_rate - 0.1), std::abs(sf.failure_rate - 0.1));
+  EXPECT_LT(si.off_model_share, 0.01);
 }
 
 // ------------------------------------------------------------------ greedy, physics, statistics

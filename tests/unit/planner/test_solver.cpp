@@ -115,7 +115,8 @@ TEST(Solver, UnconstrainedWhenDeltaIsOne) {
   const auto r = run(w, 1.0);
   ASSERT_EQ(r.status, SolveStatus::kOptimal);
   EXPECT_EQ(r.lagrangian.status, LagrangianStatus::kUnconstrained);
-  EXPECT_NEAR(r.policy->info.lp_objective, best_response(*r.model, 0.0).value.expected_time_s, 1e-9);
+  const double t0 = best_response(*r.model, 0.0).value.expected_time_s;
+  EXPECT_NEAR(r.policy->info.lp_objective, t0, 1e-9 * t0);
 }
 
 class ModelMonteCarlo : public ::testing::TestWithParam<double> {};

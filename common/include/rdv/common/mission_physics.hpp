@@ -19,8 +19,8 @@ struct LegFlight {
   Vec2 to;
   double length_m = 0.0;
   double speed_mps = 0.0;
-  double duration_s = 0.0;      ///< l / v: the full leg
-  double energy_j = 0.0;        ///< energy the whole leg needs (P l / v)
+  double duration_s = 0.0;  ///< l / v: the full leg
+  double energy_j = 0.0;    ///< energy the whole leg needs (P l / v)
   double energy_before_j = 0.0;
   bool depleted = false;        ///< energy_j > energy_before_j
   double flown_s = 0.0;         ///< duration_s, or until the battery empties
@@ -38,14 +38,14 @@ LegFlight fly_leg(const EnergyParams& p, const Vec2& from, const Vec2& to, doubl
 /// decides at its task node): drive the shortest road path to p, wait for the UAV, recharge
 /// with it, leave at depart_s = meet_s + recharge_s in state `after` and resume the patrol.
 struct UgvDetour {
-  UgvState start;              ///< live UGV state at the decision
-  int node = -1;               ///< rendezvous road node p
-  std::vector<int> path;       ///< road nodes from the start position to p (as RendezvousPoint::ugv_path)
-  double drive_m = 0.0;        ///< road distance start -> p
-  double arrive_s = 0.0;       ///< drive_m / v_g
-  double meet_s = 0.0;         ///< Delta = max(drive time, UAV flight time)
-  double depart_s = 0.0;       ///< Delta + T
-  UgvState after;              ///< normalize({at(p), start.heading_task}): the state that resumes the patrol
+  UgvState start;         ///< live UGV state at the decision
+  int node = -1;          ///< rendezvous road node p
+  std::vector<int> path;  ///< road nodes from the start position to p (as RendezvousPoint::ugv_path)
+  double drive_m = 0.0;   ///< road distance start -> p
+  double arrive_s = 0.0;  ///< drive_m / v_g
+  double meet_s = 0.0;    ///< Delta = max(drive time, UAV flight time)
+  double depart_s = 0.0;  ///< Delta + T
+  UgvState after;         ///< normalize({at(p), start.heading_task}): the state that resumes the patrol
 };
 
 UgvDetour plan_detour(const World& w, const UgvState& start, const RendezvousPoint& rp);
@@ -58,6 +58,8 @@ UgvState detour_state_at(const World& w, const UgvDetour& d, double t_s);
 std::vector<Vec2> detour_polyline(const World& w, const UgvDetour& d);
 
 /// Speed of an action: best range when `best_range`, else best endurance.
-inline double uav_speed(const Scenario& s, bool best_range) { return best_range ? s.uav.speed_br_mps : s.uav.speed_be_mps; }
+inline double uav_speed(const Scenario& s, bool best_range) {
+  return best_range ? s.uav.speed_br_mps : s.uav.speed_be_mps;
+}
 
 }  // namespace rdv::common

@@ -54,6 +54,9 @@ struct PlanningSpec {
   int battery_levels = 101;
   double ugv_position_resolution_m = 1.0;
   UgvPositionModel ugv_position_model = UgvPositionModel::kExact;
+  /// Default floor: the only rounding whose physical failure rate stayed <= delta in every
+  /// measurement; interpolate is tighter on isr_paper but exceeded delta on isr_paper_short
+  /// (docs/evaluation.md).
   BatteryRounding battery_rounding = BatteryRounding::kFloor;
 };
 

@@ -17,6 +17,10 @@ struct Situation {
   double energy_j = 0.0;   ///< measured battery energy
   common::UgvState ugv;    ///< continuous road position + heading task
   double u = 0.0;          ///< uniform number in [0, 1) for the randomized choice
+  /// For policies built with interpolated battery levels: a uniform number in [0, 1) that rounds
+  /// the energy up with probability frac(e (B-1) / E), as the model's own transitions do, so the
+  /// live process visits the states the model planned for. Negative: always floor.
+  double level_u = -1.0;
 };
 
 struct Decision {

@@ -11,6 +11,7 @@
 #include "rdv/planner/cmdp.hpp"
 #include "rdv/planner/policy.hpp"
 #include "rdv/planner/simulation.hpp"
+#include "rdv/planner/solve.hpp"
 
 namespace rdv::planner {
 
@@ -33,17 +34,17 @@ struct EvalSummary {
   Interval failure_rate_ci95;
   double failure_rate_se = 0.0;
   int successes = 0;
-  double avg_time_success_s = 0.0;   ///< over completed trials (the paper's "average route travel time")
+  double avg_time_success_s = 0.0;  ///< over completed trials (the paper's "average route travel time")
   double sd_time_success_s = 0.0;
-  double avg_time_all_s = 0.0;       ///< over all trials (time to depletion for failures)
+  double avg_time_all_s = 0.0;  ///< over all trials (time to depletion for failures)
   double time_all_se_s = 0.0;
   double avg_distance_success_m = 0.0;
   double avg_rendezvous_success = 0.0;  ///< over completed trials
   double avg_rendezvous_all = 0.0;
   long long decisions = 0;
-  double off_model_share = 0.0;      ///< share of live decisions that were off_model
-  double mean_ugv_match_m = 0.0;     ///< mean road distance live UGV -> matched built UGV state
-  double elapsed_s = 0.0;            ///< wall time of the trials
+  double off_model_share = 0.0;   ///< share of live decisions that were off_model
+  double mean_ugv_match_m = 0.0;  ///< mean road distance live UGV -> matched built UGV state
+  double elapsed_s = 0.0;         ///< wall time of the trials
 };
 
 /// Summary of the first `count` trials (all when count < 0), in trial order.
@@ -55,6 +56,12 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
 /// Parallel and identical for any thread count.
 std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
                                       int threads = 0);
+
+/// The Lagrangian optimum (DESIGN §2: a pure policy randomizing in at most one state) as a
+/// policy, without CLP's certificate: for grid studies on models too large for the LP. Its
+/// value is the LP optimum whenever CLP certifies it in 0 iterations (measured on isr_paper).
+/// info.solver = "lagrangian"; status kInfeasible as solve() when delta < min risk.
+SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt);
 
 /// The mission without battery limits: the tour at best-range speed.
 struct TourBaseline {

@@ -52,33 +52,35 @@ struct LegRecord {
 /// What happened at one tour node (and during the action taken there).
 struct DecisionEvent {
   int k = 0;
-  double time_s = 0.0;       ///< arrival at tour node k (the decision time)
-  double energy_j = 0.0;     ///< live battery at the decision
-  common::UgvState ugv;      ///< live UGV state at the decision
+  double time_s = 0.0;    ///< arrival at tour node k (the decision time)
+  double energy_j = 0.0;  ///< live battery at the decision
+  common::UgvState ugv;   ///< live UGV state at the decision
   double u = 0.0;
+  double level_u = -1.0;  ///< common::level_uniform(seed, t, k): battery-level rounding draw
   Decision decision;
-  std::vector<LegRecord> legs;            ///< 1 (forward) or up to 2 (rendezvous)
+  std::vector<LegRecord> legs;              ///< 1 (forward) or up to 2 (rendezvous)
   std::optional<common::UgvDetour> detour;  ///< rendezvous only
-  double end_time_s = 0.0;                ///< arrival at k+1, or depletion time
+  double end_time_s = 0.0;                  ///< arrival at k+1, or depletion time
 };
 
 struct TrialResult {
   std::uint64_t trial = 0;
   TrialOutcome outcome = TrialOutcome::kCompleted;
-  double total_time_s = 0.0;   ///< arrival at the last tour node, or the depletion time
-  double distance_m = 0.0;     ///< UAV flight distance (the part flown when depleted)
-  int rendezvous_count = 0;    ///< rendezvous started (decided), including one that failed on the way to p
+  double total_time_s = 0.0;  ///< arrival at the last tour node, or the depletion time
+  double distance_m = 0.0;    ///< UAV flight distance (the part flown when depleted)
+  int rendezvous_count = 0;   ///< rendezvous started (decided), including one that failed on the way to p
   int decisions = 0;
-  int off_model = 0;           ///< decisions the decider marked off_model
+  int off_model = 0;  ///< decisions the decider marked off_model
   double ugv_match_sum_m = 0.0;
-  int depleted_at_k = -1;      ///< tour index whose action ran out of energy
+  int depleted_at_k = -1;  ///< tour index whose action ran out of energy
   double final_energy_j = 0.0;
   std::vector<DecisionEvent> events;  ///< only when recorded
 };
 
 /// Flies trial `trial` of `seed` with `decider` (docs/simulation.md gives the exact rules).
 /// Leg j uses common::leg_draw(energy, seed, trial, j); the decision at tour node k uses
-/// common::decision_uniform(seed, trial, k).
+/// u = common::decision_uniform(seed, trial, k) and level_u = common::level_uniform(seed, trial, k)
+/// (used by policies with interpolated battery levels).
 TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events = false);
 
 /// Runs trials [first, first + count) on `threads` threads (0: all hardware threads); the

@@ -63,11 +63,12 @@ class UgvExecutor {
 
   UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb);
 
-  /// The UAV is at tour node k at sim time t and waits for a decision. Returns why it was
-  /// rejected, or an empty string.
-  std::string on_decision_point(int k, double t_s);
-  /// The planner decided at tour node k (rendezvous or not).
-  std::string on_command(int k, bool rendezvous);
+  /// The UAV is at tour node k at sim time t and waits for the answer to `request_id`.
+  /// Returns why it was rejected, or an empty string.
+  std::string on_decision_point(int k, double t_s, std::uint64_t request_id);
+  /// The planner decided at tour node k (rendezvous or not), answering `request_id`; only the
+  /// command whose request id matches the decision point the UGV answered is carried out.
+  std::string on_command(int k, std::uint64_t request_id, bool rendezvous);
   /// A rendezvous plan for tour node k.
   std::string on_plan(const Plan& p);
 
@@ -83,9 +84,13 @@ class UgvExecutor {
   Callbacks cb_;
   int applied_ = 0;  ///< decisions k < applied_ are carried out
   int rendezvous_ = 0;
-  std::map<int, double> queries_;            ///< k -> sim time, not yet answered
-  std::map<int, bool> answered_;
-  std::map<int, bool> commands_;             ///< k -> rendezvous?
+  struct Query {
+    double t_s;
+    std::uint64_t request_id;
+  };
+  std::map<int, Query> queries_;                               ///< k -> decision point, not yet answered
+  std::map<int, std::uint64_t> answered_;                      ///< k -> request id answered
+  std::map<int, std::map<std::uint64_t, bool>> commands_;      ///< k -> request id -> rendezvous?
   std::map<int, Plan> plans_;
   double last_t_ = -1.0;
 };

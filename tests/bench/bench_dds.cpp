@@ -1,0 +1,118 @@
+// Decision round trip over Fast DDS on UDP loopback: a "UAV" participant publishes a
+// UavState decision point, a "planner" participant answers each one with a UavCommand, and
+// the UAV side measures state sent -> command received. Two participants in one process
+// with intra-process delivery off, so every message goes through the UDP loopback transport.
+// Reports the median and the 99th percentile per run (counters median_us, p99_us).
+//
+// Run: build/tests/bench/bench_dds [--benchmark_repetitions=3]
+// The wall time of a whole event-driven isr_paper mission (three processes) is measured by the
+// integration test integration.Mission.IsrPaperCompletesEventDrivenInSeconds and written to
+// summary.json (wall_time_s, uav.decision_round_trip_ms) by every mission.
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "rdv/dds/dds.hpp"
+
+namespace {
+
+using namespace rdv::dds;
+using namespace std::chrono_literals;
+
+DdsSettings settings(const std::string& name) {
+  DdsSettings s;
+  s.domain_id = 180u + static_cast<std::uint32_t>(::getpid() % 20);
+  s.participant_name = name;
+  return s;
+}
+
+void BM_DecisionRoundTripLoopback(benchmark::State& state) {
+  Participant uav(settings("bench-uav"));
+  Participant planner(settings("bench-planner"));
+  const std::string team = "bench-" + std::to_string(::getpid());
+
+  // Planner side: answer every decision point at once (a write from the listener: the
+  // real planner posts onto its io_context first, which adds a few microseconds).
+  Writer<rdv::msg::UavCommand> command_writer(planner);
+  Reader<rdv::msg::UavState> state_reader(planner, [&](const rdv::msg::UavState& s) {
+    if (s.team_id() != team) return;
+    rdv::msg::UavCommand c;
+    c.team_id(team);
+    c.vehicle_id(s.vehicle_id());
+    c.sim_time_s(s.sim_time_s());
+    c.request_id(s.request_id());
+    c.k(s.k());
+    c.action(1);
+    command_writer.write(c);
+  });
+
+  // UAV side.
+  std::mutex m;
+  std::condition_variable cv;
+  std::uint64_t answered = 0;
+  Writer<rdv::msg::UavState> state_writer(uav);
+  Reader<rdv::msg::UavCommand> command_reader(uav, [&](const rdv::msg::UavCommand& c) {
+    if (c.team_id() != team) return;
+    {
+      std::lock_guard lock(m);
+      answered = std::max(answered, c.request_id());
+    }
+    cv.notify_all();
+  });
+  if (!state_writer.wait_for_matched(1, 15s) || !command_writer.wait_for_matched(1, 15s) ||
+      !state_reader.wait_for_matched(1, 15s) || !command_reader.wait_for_matched(1, 15s)) {
+    state.SkipWithError("participants did not match on UDP loopback");
+    return;
+  }
+
+  std::vector<double> rtt_us;
+  std::uint64_t request = 0;
+  for (auto _ : state) {
+    rdv::msg::UavState s;
+    s.team_id(team);
+    s.vehicle_id("uav1");
+    s.request_id(++request);
+    s.k(static_cast<std::uint32_t>(request % 19));
+    s.sim_time_s(static_cast<double>(request));
+    s.energy_j(120000.0);
+    s.phase(rdv::msg::UAV_AT_TASK_NODE);
+    const auto t0 = std::chrono::steady_clock::now();
+    state_writer.write(s);
+    std::unique_lock lock(m);
+    if (!cv.wait_for(lock, 5s, [&] { return answered >= request; })) {
+      state.SkipWithError("no command within 5 s");
+      return;
+    }
+    rtt_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(rtt_us.begin(), rtt_us.end());
+  auto rank = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(rtt_us.size())));
+    return rtt_us[std::min(rtt_us.size() - 1, i == 0 ? 0 : i - 1)];
+  };
+  if (!rtt_us.empty()) {
+    state.counters["median_us"] = rank(0.5);
+    state.counters["p99_us"] = rank(0.99);
+    state.counters["max_us"] = rtt_us.back();
+  }
+}
+BENCHMARK(BM_DecisionRoundTripLoopback)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  set_intraprocess_delivery(false);  // through the UDP loopback transport, as between processes
+  ::benchmark::Initialize(&argc, argv);
+  if (::benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  ::benchmark::RunSpecifiedBenchmarks();
+  ::benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,25 @@
+# Multi-process integration tests: rdv_planner, rdv_uav_agent and rdv_ugv_agent as real
+# processes on real Fast DDS (UDP loopback only), a unique domain and team per test.
+
+add_executable(test_mission_integration mission_test.cpp)
+target_link_libraries(test_mission_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest
+                                                       GTest::gtest_main Threads::Threads)
+add_dependencies(test_mission_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
+target_compile_definitions(test_mission_integration PRIVATE
+  RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
+  RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
+  RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
+  RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
+  RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+
+# Fast DDS 2.9 trips ASan's new-delete-type-mismatch check inside libfastrtps; the children
+# inherit the environment.
+set(RDV_INTEGRATION_PROPERTIES LABELS integration TIMEOUT 120)
+if(RDV_SANITIZE)
+  list(APPEND RDV_INTEGRATION_PROPERTIES ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+endif()
+gtest_discover_tests(test_mission_integration
+  TEST_PREFIX "integration."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_INTEGRATION_PROPERTIES})

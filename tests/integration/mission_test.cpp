@@ -1,0 +1,430 @@
+// Distributed mission over real processes and real Fast DDS (UDP loopback only).
+//
+// Every test uses its own DDS domain and team id, starts rdv_planner, rdv_uav_agent and
+// rdv_ugv_agent as child processes (killed with their process group if a test fails), and
+// waits on events (files appearing, log lines, exits) with timeouts, never fixed sleeps.
+// The reference for equality is `rdv_plan simulate --json` (the in-process physical
+// simulator) for the same seed.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+#include "rdv/dds/dds.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using nlohmann::json;
+using rdv::itest::Child;
+using rdv::itest::read_file;
+using rdv::itest::wait_until;
+
+constexpr double kLease = 1.0;  // liveliness lease of every process in these tests [s]
+
+std::uint32_t test_domain() { return 200u + static_cast<std::uint32_t>(::getpid() % 32); }
+std::string test_team() { return "it-" + std::to_string(::getpid()); }
+
+fs::path work_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  const fs::path d = fs::path(RDV_TEST_WORK_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string scenario(const std::string& name) { return std::string(RDV_SCENARIOS_DIR) + "/" + name + ".json"; }
+
+/// The solved policy of a scenario, solved once and cached (keyed by the scenario's content).
+std::string policy_for(const std::string& name) {
+  const std::string text = read_file(scenario(name));
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / "policies";
+  fs::create_directories(dir);
+  const fs::path p = dir / (name + "-" + std::to_string(std::hash<std::string>{}(text)) + ".json");
+  if (fs::exists(p)) return p.string();
+  Child solve("solve-" + name, {RDV_PLAN_EXE, "solve", "--scenario", scenario(name), "--out", p.string()}, dir);
+  const auto rc = solve.wait_exit(120s);
+  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan solve failed: " + solve.output());
+  return p.string();
+}
+
+/// `rdv_plan simulate --json` for trial 0 of `seed`.
+json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir) {
+  Child sim("simulate", {RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy", policy_for(name), "--seed",
+                         std::to_string(seed), "--json"},
+            dir);
+  const auto rc = sim.wait_exit(60s);
+  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan simulate failed: " + sim.output());
+  return json::parse(sim.output());
+}
+
+struct MissionSpec {
+  std::string scenario = "toy";
+  std::uint64_t seed = 1;
+  double time_scale = 0.0;
+  double timeout_s = 60.0;
+};
+
+/// The three processes of one mission.
+class Mission {
+ public:
+  explicit Mission(MissionSpec spec) : spec_(std::move(spec)), dir_(work_dir()), policy_(policy_for(spec_.scenario)) {}
+
+  std::vector<std::string> common_args() const {
+    return {"--scenario", scenario(spec_.scenario), "--team", team_, "--domain", std::to_string(domain_), "--lease",
+            std::to_string(kLease)};
+  }
+  void start_planner() {
+    auto a = common_args();
+    a.insert(a.begin(), RDV_PLANNER_EXE);
+    for (const std::string& s : {std::string("--policy"), policy_, std::string("--seed"), std::to_string(spec_.seed),
+                                 std::string("--time-scale"), std::to_string(spec_.time_scale), std::string("--out"),
+                                 dir_.string(), std::string("--timeout"), std::to_string(spec_.timeout_s)})
+      a.push_back(s);
+    planner = std::make_unique<Child>("planner", a, dir_);
+  }
+  void start_uav() {
+    auto a = common_args();
+    a.insert(a.begin(), RDV_UAV_EXE);
+    uav = std::make_unique<Child>("uav", a, dir_);
+  }
+  void start_ugv() {
+    auto a = common_args();
+    a.insert(a.begin(), RDV_UGV_EXE);
+    ugv = std::make_unique<Child>("ugv", a, dir_);
+  }
+  void start_all() {
+    start_planner();
+    start_uav();
+    start_ugv();
+  }
+  /// Waits for all three to exit; their exit codes (nullopt: still running at the timeout).
+  void expect_clean_exit(std::chrono::milliseconds timeout = 60s) {
+    for (Child* c : {planner.get(), uav.get(), ugv.get()}) {
+      const auto rc = c->wait_exit(timeout);
+      ASSERT_TRUE(rc.has_value()) << c->name() << " did not exit; its output:\n" << c->output();
+      EXPECT_EQ(*rc, 0) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
+    }
+  }
+  json summary() const { return json::parse(read_file(dir_ / "summary.json")); }
+  std::vector<json> mission_log() const {
+    std::vector<json> out;
+    std::istringstream in(read_file(dir_ / "mission_log.jsonl"));
+    std::string line;
+    while (std::getline(in, line))
+      if (!line.empty()) out.push_back(json::parse(line));
+    return out;
+  }
+  bool log_has(const std::function<bool(const json&)>& pred) const {
+    if (!fs::exists(dir_ / "mission_log.jsonl")) return false;
+    try {
+      for (const auto& r : mission_log())
+        if (pred(r)) return true;
+    } catch (const json::exception&) {  // a line being written
+    }
+    return false;
+  }
+
+  const MissionSpec& spec() const { return spec_; }
+  const fs::path& dir() const { return dir_; }
+  const std::string& team() const { return team_; }
+  std::uint32_t domain() const { return domain_; }
+
+  std::unique_ptr<Child> planner, uav, ugv;
+
+ private:
+  MissionSpec spec_;
+  fs::path dir_;
+  std::string policy_;
+  std::string team_ = test_team();
+  std::uint32_t domain_ = test_domain();
+};
+
+/// Same actions at every node, same rendezvous points, total time and distance to 1e-6,
+/// same outcome.
+void expect_same_mission(const json& dist, const json& sim) {
+  EXPECT_EQ(dist.at("outcome"), sim.at("outcome"));
+  EXPECT_NEAR(dist.at("total_time_s").get<double>(), sim.at("total_time_s").get<double>(), 1e-6);
+  EXPECT_NEAR(dist.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 1e-6);
+  EXPECT_EQ(dist.at("rendezvous_count"), sim.at("rendezvous_count"));
+  EXPECT_EQ(dist.at("decisions"), sim.at("decisions"));
+  const auto& de = dist.at("events");
+  const auto& se = sim.at("events");
+  ASSERT_EQ(de.size(), se.size());
+  for (std::size_t i = 0; i < de.size(); ++i) {
+    SCOPED_TRACE("tour node " + std::to_string(i));
+    EXPECT_EQ(de[i].at("k"), se[i].at("k"));
+    EXPECT_EQ(de[i].at("action"), se[i].at("action"));
+    EXPECT_EQ(de[i].at("off_model"), se[i].at("off_model"));
+    EXPECT_NEAR(de[i].at("time_s").get<double>(), se[i].at("time_s").get<double>(), 1e-6);
+    EXPECT_NEAR(de[i].at("energy_j").get<double>(), se[i].at("energy_j").get<double>(), 1e-6);
+    EXPECT_EQ(de[i].at("rendezvous").is_null(), se[i].at("rendezvous").is_null());
+    if (de[i].at("rendezvous").is_object() && se[i].at("rendezvous").is_object()) {
+      EXPECT_EQ(de[i]["rendezvous"].at("node"), se[i]["rendezvous"].at("node"));
+      EXPECT_NEAR(de[i]["rendezvous"].at("meet_after_s").get<double>(), se[i]["rendezvous"].at("meet_after_s").get<double>(),
+                  1e-6);
+      EXPECT_EQ(de[i]["rendezvous"].at("ugv_path"), se[i]["rendezvous"].at("ugv_path"));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- full mission
+
+TEST(Mission, IsrPaperCompletesEventDrivenInSeconds) {
+  Mission m({.scenario = "isr_paper", .seed = 1});
+  const auto t0 = rdv::itest::Clock::now();
+  m.start_all();
+  m.expect_clean_exit();
+  const double wall = std::chrono::duration<double>(rdv::itest::Clock::now() - t0).count();
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "completed");
+  EXPECT_EQ(s.at("decisions"), 19);
+  EXPECT_GT(s.at("rendezvous_count").get<int>(), 0);
+  EXPECT_EQ(s.at("seed"), 1);
+  EXPECT_LT(s.at("wall_time_s").get<double>(), 3.0) << "event-driven mission (after the agents matched)";
+  EXPECT_LT(wall, 15.0) << "whole run including process start, discovery and policy loading";
+  const auto& rt = s.at("uav").at("decision_round_trip_ms");
+  EXPECT_EQ(rt.at("n"), 19);
+  std::printf("[timing] isr_paper seed 1: mission %.3f s wall (event-driven), whole run %.2f s; decision round trip "
+              "median %.3f ms, p99 %.3f ms\n",
+              s["wall_time_s"].get<double>(), wall, rt["median"].get<double>(), rt["p99"].get<double>());
+  // The mission log has a line per event, ending with the outcome.
+  const auto log = m.mission_log();
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+  EXPECT_TRUE(fs::exists(m.dir() / "map" / "route.gp"));
+}
+
+// ---------------------------------------------------------------- equality with the simulator
+
+struct SeedCase {
+  std::string scenario;
+  std::uint64_t seed;
+  std::string expected_outcome;  ///< empty: whatever the simulator says
+};
+void PrintTo(const SeedCase& c, std::ostream* os) { *os << c.scenario << " seed " << c.seed; }
+
+class SameAsSimulator : public ::testing::TestWithParam<SeedCase> {};
+
+TEST_P(SameAsSimulator, DistributedMissionEqualsRdvPlanSimulate) {
+  const SeedCase c = GetParam();
+  Mission m({.scenario = c.scenario, .seed = c.seed});
+  m.start_all();
+  m.expect_clean_exit();
+  const json dist = m.summary();
+  const json sim = simulate(c.scenario, c.seed, m.dir());
+  if (!c.expected_outcome.empty()) {
+    EXPECT_EQ(sim.at("outcome"), c.expected_outcome) << "the seed no longer exercises this case";
+  }
+  expect_same_mission(dist, sim);
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, SameAsSimulator,
+                         ::testing::Values(SeedCase{"isr_paper", 1, ""}, SeedCase{"isr_paper", 2, ""},
+                                           SeedCase{"isr_paper", 33, ""}, SeedCase{"toy", 1, ""},
+                                           SeedCase{"toy", 3, ""}, SeedCase{"toy", 5, ""}),
+                         [](const auto& info) {
+                           return info.param.scenario + "_seed" + std::to_string(info.param.seed);
+                         });
+
+TEST(SameAsSimulatorDepleted, SeedWhereTheUavRunsOutOfEnergy) {
+  // The first seed whose simulated trial 0 runs out of energy (the policy allows risk delta).
+  const fs::path dir = work_dir();
+  std::uint64_t seed = 0;
+  json sim;
+  for (std::uint64_t s = 1; s <= 200 && seed == 0; ++s) {
+    json r = simulate("toy", s, dir);
+    if (r.at("outcome") == "uav_depleted") {
+      seed = s;
+      sim = r;
+    }
+  }
+  ASSERT_NE(seed, 0u) << "no toy seed in 1..200 depletes the UAV";
+  std::printf("[seed] toy seed %llu: uav_depleted at k = %d\n", static_cast<unsigned long long>(seed),
+              sim.value("depleted_at_k", -1));
+  Mission m({.scenario = "toy", .seed = seed});
+  m.start_all();
+  m.expect_clean_exit();
+  const json dist = m.summary();
+  EXPECT_EQ(dist.at("outcome"), "uav_depleted");
+  expect_same_mission(dist, sim);
+  EXPECT_EQ(dist.at("depleted_at_k"), sim.at("depleted_at_k"));
+}
+
+// ---------------------------------------------------------------- start order
+
+enum class Last { kPlanner, kUav, kUgv };
+
+class StartOrder : public ::testing::TestWithParam<Last> {};
+
+TEST_P(StartOrder, AnyProcessMayStartLast) {
+  Mission m({.scenario = "toy", .seed = 3});
+  const Last last = GetParam();
+  // The first two start and settle (they say they are waiting), then the last one starts.
+  if (last != Last::kPlanner) m.start_planner();
+  if (last != Last::kUav) m.start_uav();
+  if (last != Last::kUgv) m.start_ugv();
+  for (Child* c : {m.planner.get(), m.uav.get(), m.ugv.get()})
+    if (c) {
+      ASSERT_TRUE(wait_until([&] { return c->output_contains("waiting for"); }, 20s)) << c->output();
+    }
+  if (last == Last::kPlanner) m.start_planner();
+  if (last == Last::kUav) m.start_uav();
+  if (last == Last::kUgv) m.start_ugv();
+  m.expect_clean_exit();
+  expect_same_mission(m.summary(), simulate("toy", 3, m.dir()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Order, StartOrder, ::testing::Values(Last::kPlanner, Last::kUav, Last::kUgv),
+                         [](const auto& info) {
+                           switch (info.param) {
+                             case Last::kPlanner: return std::string("PlannerLast");
+                             case Last::kUav: return std::string("UavLast");
+                             case Last::kUgv: return std::string("UgvLast");
+                           }
+                           return std::string("?");
+                         });
+
+// ---------------------------------------------------------------- faults
+
+TEST(Faults, UgvKilledMidMissionEndsWithUgvLostWithinTheLease) {
+  // Paced (1000x real time: the isr_paper mission would take ~7 s) so there is a "mid".
+  Mission m({.scenario = "isr_paper", .seed = 1, .time_scale = 1000.0});
+  m.start_all();
+  // Mid-mission: the planner has taken a few decisions.
+  ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 3; }); },
+                         30s))
+      << m.planner->output();
+  m.ugv->signal(SIGKILL);
+  const auto killed_at = rdv::itest::Clock::now();
+  // The outcome is decided when summary.json appears; the planner then exits.
+  ASSERT_TRUE(wait_until([&] { return fs::exists(m.dir() / "summary.json"); }, 10s))
+      << "the planner hung after the UGV died:\n" << m.planner->output();
+  const double detect_s = std::chrono::duration<double>(rdv::itest::Clock::now() - killed_at).count();
+  const auto rc = m.planner->wait_exit(10s);
+  ASSERT_TRUE(rc.has_value()) << "the planner did not exit:\n" << m.planner->output();
+  EXPECT_EQ(*rc, 2) << "planner exit code for an aborted mission";
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "ugv_lost");
+  EXPECT_LT(detect_s, kLease + 1.0) << "detected through liveliness within the lease (plus scheduling slack)";
+  std::printf("[timing] UGV kill detected and mission ended %.3f s after SIGKILL (lease %.1f s)\n", detect_s, kLease);
+  // The UAV is told and exits normally: nobody else crashes.
+  const auto uav_rc = m.uav->wait_exit(10s);
+  ASSERT_TRUE(uav_rc.has_value()) << m.uav->output();
+  EXPECT_EQ(*uav_rc, 0) << m.uav->output();
+  EXPECT_TRUE(m.log_has([](const json& r) { return r.value("kind", "") == "liveliness"; }));
+}
+
+TEST(Faults, PlannerKilledMidMissionAgentsExitWithPlannerLost) {
+  Mission m({.scenario = "isr_paper", .seed = 1, .time_scale = 1000.0});
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 2; }); },
+                         30s));
+  m.planner->signal(SIGKILL);
+  for (Child* c : {m.uav.get(), m.ugv.get()}) {
+    const auto rc = c->wait_exit(10s);
+    ASSERT_TRUE(rc.has_value()) << c->name() << " hung after the planner died:\n" << c->output();
+    EXPECT_EQ(*rc, 3) << c->name() << " exit code for planner_lost:\n" << c->output();
+  }
+}
+
+TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
+  Mission m({.scenario = "toy", .seed = 3, .time_scale = 400.0});  // ~3.5 s of wall time
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision"; }); }, 30s));
+
+  // A faulty peer on the same domain.
+  rdv::dds::DdsSettings ds;
+  ds.domain_id = m.domain();
+  ds.participant_name = "faulty-peer";
+  ds.liveliness_lease_s = kLease;  // an offered lease longer than the requested one would not match
+  rdv::dds::Participant peer(ds);
+  // The planner watches the vehicles' state writers with MANUAL_BY_TOPIC liveliness.
+  auto manual = rdv::dds::qos_state(ds);
+  manual.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  rdv::dds::Writer<rdv::msg::UavState> uav_w(peer, {.topic_name = {}, .qos = manual});
+  rdv::dds::Writer<rdv::msg::UgvState> ugv_w(peer, {.topic_name = {}, .qos = manual});
+  rdv::dds::Writer<rdv::msg::UavCommand> cmd_w(peer);
+  rdv::dds::Writer<rdv::msg::RendezvousPlan> plan_w(peer);
+  ASSERT_TRUE(uav_w.wait_for_matched(2, 10s));
+  ASSERT_TRUE(ugv_w.wait_for_matched(1, 10s));
+  ASSERT_TRUE(cmd_w.wait_for_matched(2, 10s));
+  ASSERT_TRUE(plan_w.wait_for_matched(1, 10s));
+
+  auto uav_state = [&](const std::string& team, const std::string& vehicle, std::uint32_t k, double energy) {
+    rdv::msg::UavState s;
+    s.team_id(team);
+    s.vehicle_id(vehicle);
+    s.sim_time_s(1e6);
+    s.k(k);
+    s.energy_j(energy);
+    s.request_id(9999);
+    s.phase(rdv::msg::UAV_AT_TASK_NODE);
+    return s;
+  };
+  ASSERT_TRUE(uav_w.write(uav_state("no-such-team", "uav1", 1, 1000.0)));
+  ASSERT_TRUE(uav_w.write(uav_state(m.team(), "uav9", 1, 1000.0)));
+  ASSERT_TRUE(uav_w.write(uav_state(m.team(), "uav1", 999, 1000.0)));
+  ASSERT_TRUE(uav_w.write(uav_state(m.team(), "uav1", 2, std::nan(""))));
+  rdv::msg::UgvState g;
+  g.team_id(m.team());
+  g.vehicle_id("ugv1");
+  g.sim_time_s(1e6);
+  g.edge_from("no-such-node");
+  g.edge_to("n1");
+  ASSERT_TRUE(ugv_w.write(g));
+  g.edge_from("n0");
+  g.offset_m(std::nan(""));
+  ASSERT_TRUE(ugv_w.write(g));
+  rdv::msg::UavCommand c;
+  c.team_id(m.team());
+  c.vehicle_id("uav1");
+  c.request_id(424242);
+  c.k(1);
+  c.action(7);
+  ASSERT_TRUE(cmd_w.write(c));
+  c.action(0);  // a valid action answering no pending request
+  ASSERT_TRUE(cmd_w.write(c));
+  rdv::msg::RendezvousPlan p;
+  p.team_id(m.team());
+  p.ugv_id("ugv1");
+  p.plan_id(777);
+  p.k(1);
+  p.node_id("no-such-node");
+  p.sim_time_s(0.0);
+  ASSERT_TRUE(plan_w.write(p));
+  ASSERT_TRUE(uav_w.wait_for_acknowledgments(5s));
+  ASSERT_TRUE(cmd_w.wait_for_acknowledgments(5s));
+
+  m.expect_clean_exit();
+  // Not acted on: the mission is exactly the simulator's.
+  expect_same_mission(m.summary(), simulate("toy", 3, m.dir()));
+  // Rejected and logged.
+  int rejected = 0;
+  for (const auto& r : m.mission_log())
+    if (r.value("kind", "") == "rejected") ++rejected;
+  EXPECT_GE(rejected, 6) << read_file(m.dir() / "mission_log.jsonl");
+  EXPECT_TRUE(m.log_has([](const json& r) {
+    return r.value("kind", "") == "rejected" && r.value("reason", "").find("unknown team") != std::string::npos;
+  }));
+  EXPECT_TRUE(m.log_has([](const json& r) {
+    return r.value("kind", "") == "rejected" && r.value("reason", "").find("unknown road node") != std::string::npos;
+  }));
+  EXPECT_TRUE(m.uav->output_contains("rejected UavCommand")) << m.uav->output();
+  EXPECT_TRUE(m.ugv->output_contains("rejected RendezvousPlan")) << m.ugv->output();
+}
+
+}  // namespace
