@@ -59,7 +59,9 @@ echo "run_mission: solving $(basename "$scenario")${delta:+ at delta $delta}"
 
 # Children run in their own process groups (setsid); the trap kills every group on any exit.
 pids=()
+progress_pid=""
 cleanup() {
+  [ -n "$progress_pid" ] && kill "$progress_pid" 2>/dev/null || true
   for p in "${pids[@]:-}"; do
     [ -n "$p" ] && kill -TERM -- "-$p" 2>/dev/null || true
   done
@@ -86,9 +88,13 @@ planner_pid=$!
 pids+=($planner_pid)
 
 # Live progress: tour node, state of charge, every rendezvous (the planner's progress lines).
-tail -n +1 -f --pid="$planner_pid" "$out/planner.log" 2>/dev/null | grep --line-buffered '^\[planner\]' || true
+# (in the background: `wait` is interruptible, so Ctrl-C reaches the trap at once).
+tail -n +1 -f --pid="$planner_pid" "$out/planner.log" 2>/dev/null | grep --line-buffered '^\[planner\]' &
+progress_pid=$!
 planner_rc=0
 wait "$planner_pid" || planner_rc=$?
+wait "$progress_pid" 2>/dev/null || true
+progress_pid=""
 for p in "${pids[@]}"; do
   [ "$p" = "$planner_pid" ] && continue
   # The agents leave on the planner's final announcement (or when they lose the planner).

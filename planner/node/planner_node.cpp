@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/post.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <utility>
@@ -261,6 +262,15 @@ void PlannerNode::handle(const msg::UavState& m) {
     planner_.note(to_json(m));
     return;
   }
+  const auto& sc = planner_.world().scenario;
+  const bool plausible = std::isfinite(m.sim_time_s()) && std::isfinite(m.energy_j()) &&
+                         m.k() < static_cast<std::uint32_t>(sc.legs());
+  if (plausible) {  // printed first: the decision (and its progress line) may follow at once
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  tour node %2u/%d  state of charge %5.1f %%", m.sim_time_s(),
+                  m.k(), sc.legs(), 100.0 * m.energy_j() / sc.uav.battery_j);
+    progress(buf);
+  }
   std::string why;
   try {
     why = planner_.on_decision_point(to_decision_point(m));
@@ -268,15 +278,7 @@ void PlannerNode::handle(const msg::UavState& m) {
     why = e.what();
     planner_.note({{"kind", "rejected"}, {"message", "uav_state"}, {"reason", why}});
   }
-  if (!why.empty()) {
-    spdlog::warn("planner: rejected UavState (request {}, k {}): {}", m.request_id(), m.k(), why);
-    return;
-  }
-  const auto& sc = planner_.world().scenario;
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  tour node %2u/%d  state of charge %5.1f %%", m.sim_time_s(),
-                m.k(), sc.legs(), 100.0 * m.energy_j() / sc.uav.battery_j);
-  progress(buf);
+  if (!why.empty()) spdlog::warn("planner: rejected UavState (request {}, k {}): {}", m.request_id(), m.k(), why);
 }
 
 void PlannerNode::handle(const msg::UgvState& m) {

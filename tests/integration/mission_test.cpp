@@ -76,7 +76,18 @@ struct MissionSpec {
   std::uint64_t seed = 1;
   double time_scale = 0.0;
   double timeout_s = 60.0;
+  std::vector<std::string> uav_extra;  ///< extra rdv_uav_agent arguments
 };
+
+MissionSpec spec(std::string scenario_name, std::uint64_t seed, double time_scale = 0.0,
+                 std::vector<std::string> uav_extra = {}) {
+  MissionSpec s;
+  s.scenario = std::move(scenario_name);
+  s.seed = seed;
+  s.time_scale = time_scale;
+  s.uav_extra = std::move(uav_extra);
+  return s;
+}
 
 /// The three processes of one mission.
 class Mission {
@@ -99,6 +110,7 @@ class Mission {
   void start_uav() {
     auto a = common_args();
     a.insert(a.begin(), RDV_UAV_EXE);
+    a.insert(a.end(), spec_.uav_extra.begin(), spec_.uav_extra.end());
     uav = std::make_unique<Child>("uav", a, dir_);
   }
   void start_ugv() {
@@ -184,7 +196,7 @@ void expect_same_mission(const json& dist, const json& sim) {
 // ---------------------------------------------------------------- full mission
 
 TEST(Mission, IsrPaperCompletesEventDrivenInSeconds) {
-  Mission m({.scenario = "isr_paper", .seed = 1});
+  Mission m(spec("isr_paper", 1));
   const auto t0 = rdv::itest::Clock::now();
   m.start_all();
   m.expect_clean_exit();
@@ -208,6 +220,26 @@ TEST(Mission, IsrPaperCompletesEventDrivenInSeconds) {
   EXPECT_TRUE(fs::exists(m.dir() / "map" / "route.gp"));
 }
 
+TEST(Mission, UavRendezvousRequestsAreAnswered) {
+  // The UAV asks for a rendezvous at every decision point below 99 % state of charge; the
+  // planner answers each request with a best-endurance rendezvous at that (or the next) node.
+  Mission m(spec("toy", 3, 0.0, {"--request-rendezvous-below", "0.99"}));
+  m.start_all();
+  m.expect_clean_exit();
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "completed");
+  EXPECT_TRUE(m.log_has([](const json& r) { return r.value("kind", "") == "rendezvous_request"; }));
+  int forced = 0;
+  for (const auto& e : s.at("events")) {
+    if (!e.value("forced_by_request", false)) continue;
+    ++forced;
+    EXPECT_EQ(e.at("action"), "rendezvous_be");
+    EXPECT_TRUE(e.at("rendezvous").is_object());
+  }
+  EXPECT_GE(s.at("rendezvous_count").get<int>(), 3) << "a rendezvous at every node after the first";
+  std::printf("[requests] %d decisions changed to a rendezvous by a UAV request\n", forced);
+}
+
 // ---------------------------------------------------------------- equality with the simulator
 
 struct SeedCase {
@@ -221,7 +253,7 @@ class SameAsSimulator : public ::testing::TestWithParam<SeedCase> {};
 
 TEST_P(SameAsSimulator, DistributedMissionEqualsRdvPlanSimulate) {
   const SeedCase c = GetParam();
-  Mission m({.scenario = c.scenario, .seed = c.seed});
+  Mission m(spec(c.scenario, c.seed));
   m.start_all();
   m.expect_clean_exit();
   const json dist = m.summary();
@@ -255,7 +287,7 @@ TEST(SameAsSimulatorDepleted, SeedWhereTheUavRunsOutOfEnergy) {
   ASSERT_NE(seed, 0u) << "no toy seed in 1..200 depletes the UAV";
   std::printf("[seed] toy seed %llu: uav_depleted at k = %d\n", static_cast<unsigned long long>(seed),
               sim.value("depleted_at_k", -1));
-  Mission m({.scenario = "toy", .seed = seed});
+  Mission m(spec("toy", seed));
   m.start_all();
   m.expect_clean_exit();
   const json dist = m.summary();
@@ -271,7 +303,7 @@ enum class Last { kPlanner, kUav, kUgv };
 class StartOrder : public ::testing::TestWithParam<Last> {};
 
 TEST_P(StartOrder, AnyProcessMayStartLast) {
-  Mission m({.scenario = "toy", .seed = 3});
+  Mission m(spec("toy", 3));
   const Last last = GetParam();
   // The first two start and settle (they say they are waiting), then the last one starts.
   if (last != Last::kPlanner) m.start_planner();
@@ -302,7 +334,7 @@ INSTANTIATE_TEST_SUITE_P(Order, StartOrder, ::testing::Values(Last::kPlanner, La
 
 TEST(Faults, UgvKilledMidMissionEndsWithUgvLostWithinTheLease) {
   // Paced (1000x real time: the isr_paper mission would take ~7 s) so there is a "mid".
-  Mission m({.scenario = "isr_paper", .seed = 1, .time_scale = 1000.0});
+  Mission m(spec("isr_paper", 1, 1000.0));
   m.start_all();
   // Mid-mission: the planner has taken a few decisions.
   ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 3; }); },
@@ -329,7 +361,7 @@ TEST(Faults, UgvKilledMidMissionEndsWithUgvLostWithinTheLease) {
 }
 
 TEST(Faults, PlannerKilledMidMissionAgentsExitWithPlannerLost) {
-  Mission m({.scenario = "isr_paper", .seed = 1, .time_scale = 1000.0});
+  Mission m(spec("isr_paper", 1, 1000.0));
   m.start_all();
   ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 2; }); },
                          30s));
@@ -342,7 +374,7 @@ TEST(Faults, PlannerKilledMidMissionAgentsExitWithPlannerLost) {
 }
 
 TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
-  Mission m({.scenario = "toy", .seed = 3, .time_scale = 400.0});  // ~3.5 s of wall time
+  Mission m(spec("toy", 3, 400.0));  // ~3.5 s of wall time
   m.start_all();
   ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision"; }); }, 30s));
 
