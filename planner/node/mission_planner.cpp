@@ -6,24 +6,13 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/streams.hpp"
+#include "rdv/planner/simulation.hpp"
 
 namespace rdv::planner_node {
 
 using nlohmann::json;
 
-namespace {
-
-json ugv_json(const common::UgvState& s, const common::World& w) {
-  const auto& g = w.graph;
-  const auto xy = g.position_xy(s.position);
-  return {{"edge", {g.id(s.position.from), g.id(s.position.to)}},
-          {"offset_m", s.position.offset_m},
-          {"heading_task", s.heading_task},
-          {"x", xy.x},
-          {"y", xy.y}};
-}
-
-}  // namespace
+using planner::ugv_json;
 
 MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb)
     : policy_(std::move(policy)), service_(policy_), cfg_(std::move(cfg)), cb_(std::move(cb)) {}

@@ -181,8 +181,6 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
   return out;
 }
 
-namespace {
-
 json ugv_json(const common::UgvState& s, const common::World& w) {
   const auto& g = w.graph;
   const auto xy = g.position_xy(s.position);
@@ -192,8 +190,6 @@ json ugv_json(const common::UgvState& s, const common::World& w) {
           {"x", xy.x},
           {"y", xy.y}};
 }
-
-}  // namespace
 
 json to_json(const TrialResult& r, const common::World& w) {
   const auto& g = w.graph;

@@ -97,5 +97,7 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
 
 /// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events).
 nlohmann::json to_json(const TrialResult& r, const common::World& world);
+/// A UGV state as in the events of simulate --json: edge, offset, heading task, x, y.
+nlohmann::json ugv_json(const common::UgvState& s, const common::World& world);
 
 }  // namespace rdv::planner
