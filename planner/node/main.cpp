@@ -1,7 +1,5 @@
 // rdv_planner: loads a scenario, solves it (or loads a policy file), announces the mission
 // and answers the UAV's decision points over Fast DDS. See docs/distributed.md.
-#include <spdlog/spdlog.h>
-
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -15,6 +13,7 @@
 
 #include "planner_node.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/dds/cli_options.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace pl = rdv::planner;
@@ -27,8 +26,7 @@ int main(int argc, char** argv) {
   std::optional<double> delta;
   std::optional<int> battery_levels;
   pn::PlannerOptions opt;
-  std::string transport = "udp";
-  std::string log_level = "warn";
+  rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file")->required();
   app.add_option("--policy", policy_file, "Policy file from `rdv_plan solve --out` (default: solve the scenario now)");
   app.add_option("--delta", delta, "Risk bound when solving")->check(CLI::Range(0.0, 1.0));
@@ -41,10 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id");
   app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/");
   app.add_option("--timeout", opt.timeout_s, "Wall-clock limit of the mission [s] (0: none)")->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", opt.dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", transport, "DDS transport: udp (loopback, default), udp+shm, builtin");
-  app.add_option("--lease", opt.dds.liveliness_lease_s, "Liveliness lease [s]")->check(CLI::PositiveNumber);
-  app.add_option("--log-level", log_level, "spdlog level (trace, debug, info, warn, error)");
+  rdv::dds::add_process_options(app, opt.dds, dds_cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
   try {
     app.parse(argc, argv);
@@ -52,9 +47,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    spdlog::set_level(spdlog::level::from_str(log_level));
-    opt.dds.transport = rdv::dds::parse_transport(transport);
-    opt.dds.participant_name = "rdv_planner";
+    rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
     rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);
     if (delta) sc.planning.delta = *delta;
     if (battery_levels) sc.planning.battery_levels = *battery_levels;

@@ -1,7 +1,5 @@
 // rdv_uav_agent: the UAV process. Runs the simulated UAV through the mission executor and
 // talks to the planner over Fast DDS. See docs/distributed.md.
-#include <spdlog/spdlog.h>
-
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/signal_set.hpp>
@@ -9,14 +7,14 @@
 #include <iostream>
 
 #include "rdv/common/error.hpp"
+#include "rdv/dds/cli_options.hpp"
 #include "uav_node.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rdv_uav_agent: the UAV process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
   std::string scenario_file;
   rdv::uav_node::UavOptions opt;
-  std::string transport = "udp";
-  std::string log_level = "warn";
+  rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file (must match the planner's)")->required();
   app.add_option("--team", opt.ids.team_id, "Team id (DDS key)");
   app.add_option("--uav-id", opt.ids.uav_id, "This UAV's vehicle id");
@@ -25,10 +23,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--planner-wait", opt.planner_wait_s, "Exit if no mission is announced within this time [s] (0: wait)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", opt.dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", transport, "DDS transport: udp (loopback, default), udp+shm, builtin");
-  app.add_option("--lease", opt.dds.liveliness_lease_s, "Liveliness lease [s]")->check(CLI::PositiveNumber);
-  app.add_option("--log-level", log_level, "spdlog level (trace, debug, info, warn, error)");
+  rdv::dds::add_process_options(app, opt.dds, dds_cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
   try {
     app.parse(argc, argv);
@@ -36,9 +31,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    spdlog::set_level(spdlog::level::from_str(log_level));
-    opt.dds.transport = rdv::dds::parse_transport(transport);
-    opt.dds.participant_name = "rdv_uav_agent";
+    rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_uav_agent");
     auto scenario = rdv::common::load_scenario(scenario_file);
     boost::asio::io_context io;
     boost::asio::signal_set signals(io, SIGINT, SIGTERM);
