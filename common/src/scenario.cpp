@@ -123,11 +123,19 @@ UgvPositionModel parse_model(const std::string& s, const std::string& path) {
 }  // namespace
 
 const char* to_string(UgvPositionModel m) { return m == UgvPositionModel::kExact ? "exact" : "snap_to_node"; }
-const char* to_string(BatteryRounding r) { return r == BatteryRounding::kFloor ? "floor" : "interpolate"; }
+const char* to_string(BatteryRounding r) {
+  switch (r) {
+    case BatteryRounding::kFloor: return "floor";
+    case BatteryRounding::kInterpolate: return "interpolate";
+    case BatteryRounding::kCell: return "cell";
+  }
+  return "?";
+}
 BatteryRounding battery_rounding_from_string(const std::string& s) {
   if (s == "floor") return BatteryRounding::kFloor;
   if (s == "interpolate") return BatteryRounding::kInterpolate;
-  throw InputError("battery rounding must be \"floor\" or \"interpolate\", got \"" + s + "\"");
+  if (s == "cell") return BatteryRounding::kCell;
+  throw InputError("battery rounding must be \"floor\", \"interpolate\" or \"cell\", got \"" + s + "\"");
 }
 
 int Scenario::node_index(const std::string& id) const {

@@ -59,8 +59,8 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option("--battery-rounding", a.battery_rounding,
-                  "Energy left after a leg -> level: floor (conservative, default) or interpolate (unbiased; not a guarantee)")
-      ->check(CLI::IsMember({"floor", "interpolate"}));
+                  "Energy left after a leg -> level: cell (energy uniform inside a level; default), floor (conservative, loose) or interpolate")
+      ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
 }
 
 common::Scenario load_with_overrides(const ScenarioArgs& a) {

@@ -82,8 +82,8 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option(
          "--battery-rounding", g_a.battery_rounding,
-         "Energy left after a leg -> level: interpolate (unbiased) or floor (conservative); default: the scenario's")
-      ->check(CLI::IsMember({"floor", "interpolate"}));
+         "Energy left after a leg -> level: cell, floor (conservative) or interpolate; default: the scenario's")
+      ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
   if (allow_greedy)
     cmd->add_option("--greedy", g_a.greedy,
                     "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")

@@ -41,72 +41,107 @@ namespace {
 /// failure) so that the LP holds no entries CLP would drop as numerically zero.
 constexpr double kMinProb = 1e-12;
 
-/// Distribution of the number of levels a leg costs: drop d = ceil(e / step) with
-/// P(d) = F_e(d step) - F_e((d-1) step) (d = 0 only for e <= 0), failure from level b with
-/// probability 1 - F_e(b step). Negligible tails are folded conservatively (see kMinProb).
-struct DropKernel {
+/// The drops d_min + i (i indexes p) a leg may cost from some starting levels.
+struct DropRow {
   int d_min = 0;
-  std::vector<double> p;       ///< p[i] = P(drop = d_min + i)
+  std::vector<double> p;  ///< p[i] = P(drop = d_min + i)
+};
+
+/// Distribution of the number of levels a leg costs, and the failure probability per starting
+/// level b. x = e / step is the leg's energy in steps, F its cdf, G(t) = int_0^t F.
+///  - floor: drop d = ceil(x), P(d) = F(d) - F(d-1); failure 1 - F(b).
+///  - interpolate: level b - d gets E[max(0, 1 - |x - d|)] = G(d+1) - 2 G(d) + G(d-1), except
+///    level 0, which only gets the part with x <= b; failure 1 - F(b).
+///  - cell: level b < B-1 holds an energy uniform in [b, b+1) steps, so the drop is
+///    ceil(x - U) with P(d) = G(d+1) - 2 G(d) + G(d-1) and failure 1 - (G(b+1) - G(b)); the
+///    full level B-1 is the point B-1 and uses the floor row.
+/// Negligible tails are folded conservatively (see kMinProb).
+struct DropKernel {
+  DropRow row;  ///< every starting level, except the full one in cell mode
+  DropRow top;  ///< the full level B-1
   std::vector<double> fail;    ///< per starting level b
   std::vector<double> level0;  ///< interpolation: P(level 0 | start b) (a drop of b levels is only partly level 0)
 
-  /// Probability of landing on level j = b - d (d = d_min + i).
+  const DropRow& row_of(int b) const { return b + 1 == static_cast<int>(fail.size()) ? top : row; }
+
+  /// Probability of landing on level j = b - d (d = d_min + i of row_of(b)).
   double prob(std::size_t i, int b, int j) const {
-    return (j == 0 && !level0.empty()) ? level0[static_cast<std::size_t>(b)] : p[i];
+    return (j == 0 && !level0.empty()) ? level0[static_cast<std::size_t>(b)] : row_of(b).p[i];
   }
 
   DropKernel(const common::PowerDistribution& dist, double length_m, const BatteryGrid& grid,
              common::BatteryRounding rounding) {
+    const int B = grid.levels;
     const double step = grid.step_j();
-    fail.resize(static_cast<std::size_t>(grid.levels));
-    for (int b = 0; b < grid.levels; ++b) {
-      const double f = 1.0 - dist.energy_cdf(length_m, b * step);
+    const bool cell = rounding == common::BatteryRounding::kCell;
+    const double scale = length_m / (step * dist.speed_mps());
+    auto G = [&](double t) { return t <= 0.0 ? 0.0 : scale * dist.cdf_integral(t / scale); };
+    fail.resize(static_cast<std::size_t>(B));
+    for (int b = 0; b < B; ++b) {
+      const double f = (cell && b + 1 < B && length_m > 0.0) ? 1.0 - (G(b + 1.0) - G(b))
+                                                              : 1.0 - dist.energy_cdf(length_m, b * step);
       fail[static_cast<std::size_t>(b)] = f < kMinProb ? 0.0 : f;  // numerical zero (see kMinProb)
     }
     if (length_m <= 0.0) {
-      p = {1.0};
+      row.p = {1.0};
+      top = row;
       return;
     }
     const double e_hi = dist.support_hi_w() * length_m / dist.speed_mps();
-    const int d_max = std::min(grid.levels - 1, static_cast<int>(std::ceil(e_hi / step)) + 1);
-    std::vector<double> all;
-    if (rounding == common::BatteryRounding::kFloor) {
+    const int d_max = std::min(B - 1, static_cast<int>(std::ceil(e_hi / step)) + 1);
+    std::vector<double> floor_drops, hat_drops;
+    if (rounding != common::BatteryRounding::kInterpolate) {
       double prev = 0.0;
       for (int d = 0; d <= d_max; ++d) {
         const double cur = dist.energy_cdf(length_m, d * step);
-        all.push_back(cur - prev);
+        floor_drops.push_back(cur - prev);
         prev = cur;
       }
-    } else {
-      // x = e / step. Level j = b - d gets E[max(0, 1 - |x - d|)] = G(d+1) - 2 G(d) + G(d-1),
-      // G(t) = int_0^t F_x, except level 0, which only gets the part with x <= b.
-      const double scale = length_m / (step * dist.speed_mps());
-      auto G = [&](double t) { return t <= 0.0 ? 0.0 : scale * dist.cdf_integral(t / scale); };
-      for (int d = 0; d <= d_max; ++d) all.push_back(std::max(0.0, G(d + 1.0) - 2.0 * G(d) + G(d - 1.0)));
-      level0.resize(static_cast<std::size_t>(grid.levels));
-      for (int b = 0; b < grid.levels; ++b)
-        level0[static_cast<std::size_t>(b)] =
-            std::max(0.0, dist.energy_cdf(length_m, b * step) - G(b) + G(b - 1.0));
     }
+    if (rounding != common::BatteryRounding::kFloor)
+      for (int d = 0; d <= d_max; ++d) hat_drops.push_back(std::max(0.0, G(d + 1.0) - 2.0 * G(d) + G(d - 1.0)));
+    if (rounding == common::BatteryRounding::kInterpolate) {
+      level0.resize(static_cast<std::size_t>(B));
+      for (int b = 0; b < B; ++b)
+        level0[static_cast<std::size_t>(b)] = std::max(0.0, dist.energy_cdf(length_m, b * step) - G(b) + G(b - 1.0));
+    }
+    switch (rounding) {
+      case common::BatteryRounding::kFloor: row = fold(std::move(floor_drops), 0, B - 1, d_max); top = row; break;
+      case common::BatteryRounding::kInterpolate: row = fold(std::move(hat_drops), 0, B - 1, d_max); top = row; break;
+      case common::BatteryRounding::kCell:
+        row = fold(std::move(hat_drops), 0, B - 2, d_max);
+        top = fold(std::move(floor_drops), B - 1, B - 1, d_max);
+        break;
+    }
+  }
+
+ private:
+  /// Folds the negligible drops of `all` (indexed by d) for the starting levels [b_lo, b_hi]:
+  /// drops below the first kept one join it (more energy spent), drops beyond the last kept
+  /// one count as failure.
+  DropRow fold(std::vector<double> all, int b_lo, int b_hi, int d_max) {
+    DropRow r;
     int first = 0;
-    while (first < static_cast<int>(all.size()) && all[static_cast<std::size_t>(first)] < kMinProb) ++first;
-    if (first == static_cast<int>(all.size())) {  // no drop within the battery has mass: always fails
-      d_min = 0;
-      for (int b = 0; b < grid.levels; ++b) fail[static_cast<std::size_t>(b)] = 1.0;
+    const int n = static_cast<int>(all.size());
+    while (first < n && all[static_cast<std::size_t>(first)] < kMinProb) ++first;
+    if (first == n) {  // no drop within the battery has mass: always fails
+      for (int b = b_lo; b <= b_hi; ++b) fail[static_cast<std::size_t>(b)] = 1.0;
       level0.clear();
-      return;
+      return r;
     }
-    int last = static_cast<int>(all.size()) - 1;
+    int last = n - 1;
     while (all[static_cast<std::size_t>(last)] < kMinProb) --last;
     for (int d = 0; d < first; ++d) all[static_cast<std::size_t>(first)] += all[static_cast<std::size_t>(d)];
     double tail = 0.0;  // mass of folded drops d in (last, b]: counted as failure from level b
-    for (int b = 0; b < grid.levels; ++b) {
+    for (int b = 0; b <= b_hi; ++b) {
       if (b > last && b <= d_max) tail += level0.empty() ? all[static_cast<std::size_t>(b)] : level0[static_cast<std::size_t>(b)];
+      if (b < b_lo) continue;
       const double f = std::min(1.0, fail[static_cast<std::size_t>(b)] + tail);
       fail[static_cast<std::size_t>(b)] = f < kMinProb ? 0.0 : f;
     }
-    d_min = first;
-    p.assign(all.begin() + first, all.begin() + last + 1);
+    r.d_min = first;
+    r.p.assign(all.begin() + first, all.begin() + last + 1);
+    return r;
   }
 };
 
@@ -254,8 +289,9 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
           const DropKernel& kern = fwd[sp];
           m.p_fail.push_back(kern.fail[static_cast<std::size_t>(b)]);
           if (!last) {
-            for (std::size_t i = 0; i < kern.p.size(); ++i) {
-              const int j = b - (kern.d_min + static_cast<int>(i));
+            const DropRow& row = kern.row_of(b);
+            for (std::size_t i = 0; i < row.p.size(); ++i) {
+              const int j = b - (row.d_min + static_cast<int>(i));
               if (j < 0) break;
               const double pj = kern.prob(i, b, j);
               if (pj < kMinProb) {  // negligible: count it as failure (conservative)
@@ -271,8 +307,9 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
           const double ok1 = 1.0 - f1;
           m.p_fail.push_back(f1 + ok1 * kern.leg2.fail[static_cast<std::size_t>(B - 1)]);
           if (!last && ok1 > 0.0) {
-            for (std::size_t i = 0; i < kern.leg2.p.size(); ++i) {
-              const int j = (B - 1) - (kern.leg2.d_min + static_cast<int>(i));
+            const DropRow& row = kern.leg2.row_of(B - 1);
+            for (std::size_t i = 0; i < row.p.size(); ++i) {
+              const int j = (B - 1) - (row.d_min + static_cast<int>(i));
               if (j < 0) break;
               const double pj = ok1 * kern.leg2.prob(i, B - 1, j);
               if (pj < kMinProb) {  // negligible: count it as failure (conservative)

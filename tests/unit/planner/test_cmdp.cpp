@@ -79,15 +79,17 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, CmdpStructure,
                          ::testing::Values(std::make_pair("toy", 0), std::make_pair("toy", 101),
                                            std::make_pair("isr_paper_short", 26), std::make_pair("isr_paper_short", 101)));
 
-TEST(CmdpStructure, FloorRoundingAlsoSumsToOne) {
+TEST(CmdpStructure, EveryRoundingSumsToOne) {
   const auto w = test::world("isr_paper_short");
-  auto dd = test::disc(*w, 51);
-  dd.rounding = common::BatteryRounding::kFloor;
-  const Cmdp m = build_cmdp(w, dd);
-  for (std::int64_t c = 0; c < m.column_count(); ++c) {
-    const int k = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(c / kNumActions)])].k;
-    if (k + 1 < m.legs) {
-      EXPECT_NEAR(column_mass(m, static_cast<std::size_t>(c)), 1.0, 1e-12);
+  for (const auto r : {common::BatteryRounding::kFloor, common::BatteryRounding::kInterpolate, common::BatteryRounding::kCell}) {
+    auto dd = test::disc(*w, 51);
+    dd.rounding = r;
+    const Cmdp m = build_cmdp(w, dd);
+    for (std::int64_t c = 0; c < m.column_count(); ++c) {
+      const int k = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(c / kNumActions)])].k;
+      if (k + 1 < m.legs) {
+        EXPECT_NEAR(column_mass(m, static_cast<std::size_t>(c)), 1.0, 1e-12) << common::to_string(r) << " column " << c;
+      }
     }
   }
 }
@@ -180,10 +182,60 @@ TEST(CmdpTransitions, InterpolatedLevelsKeepTheExpectedEnergy) {
   EXPECT_GT(checked, 20);
 }
 
+/// Cell levels: level b < B-1 holds an energy (b + U) step with U uniform in [0, 1), so
+/// P(level b - d) = int_0^1 [F((d + u) step) - F((d - 1 + u) step)] du and the failure is
+/// int_0^1 [1 - F((b + u) step)] du; the full level is the point (B-1) step. Checked against a
+/// midpoint quadrature over u of the energy model's cdf, for every forward column of toy.
+TEST(CmdpTransitions, CellLevelsAverageOverTheCell) {
+  const auto w = test::world("toy");
+  const auto& sc = w->scenario;
+  auto dd = test::disc(*w);
+  dd.rounding = common::BatteryRounding::kCell;
+  const Cmdp m = build_cmdp(w, dd);
+  const int B = m.battery.levels;
+  const double step = sc.uav.battery_j / (B - 1);
+  const int n = 400;
+  int checked = 0;
+  for (int s = 0; s < m.layer_state_begin[m.legs - 1]; s += 7) {  // every 7th state: the quadrature is slow
+    const int k = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s)])].k;
+    const int b = m.state_b[static_cast<std::size_t>(s)];
+    const double leg = common::distance(sc.tour_point(k), sc.tour_point(k + 1));
+    const double width = b + 1 < B ? 1.0 : 0.0;  // the full level is a point
+    for (int a = 0; a < 2; ++a) {
+      const common::PowerDistribution dist(sc.energy, a == 0 ? sc.uav.speed_be_mps : sc.uav.speed_br_mps);
+      auto cell_avg = [&](auto&& f) {
+        if (width == 0.0) return f(0.0);
+        double sum = 0.0;
+        for (int i = 0; i < n; ++i) sum += f((i + 0.5) / n);
+        return sum / n;
+      };
+      const auto c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
+      const double fail = cell_avg([&](double u) { return 1.0 - dist.energy_cdf(leg, (b + u) * step); });
+      EXPECT_NEAR(m.p_fail[c], fail, 1e-6) << "state " << s << " action " << a;
+      double mass = m.p_fail[c];
+      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
+        const int j = m.state_b[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+        const int d = b - j;
+        const double expect = cell_avg([&](double u) {
+          return dist.energy_cdf(leg, (d + u) * step) - dist.energy_cdf(leg, std::max(0.0, d - 1 + u) * step);
+        });
+        EXPECT_NEAR(m.succ_prob[static_cast<std::size_t>(i)], expect, 1e-6) << "state " << s << " level " << j;
+        mass += m.succ_prob[static_cast<std::size_t>(i)];
+      }
+      EXPECT_NEAR(mass, 1.0, 1e-12);
+      checked += fail > 1e-6 && fail < 1.0 - 1e-6;
+    }
+  }
+  EXPECT_GT(checked, 4);  // some columns have a failure strictly between 0 and 1
+}
+
+/// Floor levels: a forward leg from level b fails when it costs more than b steps.
 TEST(CmdpTransitions, ForwardFailureMatchesEnergyModel) {
   const auto w = test::world("isr_paper_short");
   const auto& sc = w->scenario;
-  const Cmdp m = build_cmdp(w, test::disc(*w, 26));
+  auto dd = test::disc(*w, 26);
+  dd.rounding = common::BatteryRounding::kFloor;
+  const Cmdp m = build_cmdp(w, dd);
   const int B = m.battery.levels;
   const double step = sc.uav.battery_j / (B - 1);
   const std::array<common::PowerDistribution, 2> dist{common::PowerDistribution(sc.energy, sc.uav.speed_be_mps),

@@ -329,6 +329,20 @@ TEST(Evaluation, PhysicalFailureRateRespectsDeltaWithFloorRounding) {
   EXPECT_LT(sum.off_model_share, 0.01);
 }
 
+/// The default cell levels (energy uniform inside a level) make the LP's risk what the vehicle
+/// flies: the physical failure rate is neither above delta nor below 0.8 delta, beyond noise.
+TEST(Evaluation, CellLevelsFlyBetweenEightyPercentOfDeltaAndDelta) {
+  const auto& s = solved("isr_paper_short", 0.1);
+  ASSERT_EQ(s.result.policy->disc.rounding, common::BatteryRounding::kCell);
+  BatchOptions opt;
+  opt.seed = 5;
+  opt.trials = 3000;
+  const auto sum = summarize(simulate_batch(CmdpDecider(s.result.policy), opt), EvalMode::kPhysical);
+  EXPECT_LE(sum.failure_rate_ci95.lo, 0.1);
+  EXPECT_GE(sum.failure_rate_ci95.hi, 0.08);
+  EXPECT_LT(sum.off_model_share, 0.01);
+}
+
 /// Interpolated (unbiased) battery levels remove the floor's pessimism: the physical failure
 /// rate comes closer to delta than with floored levels (docs/evaluation.md).
 TEST(Evaluation, InterpolatedLevelsComeCloserToDeltaThanFloor) {

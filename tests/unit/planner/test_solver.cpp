@@ -14,10 +14,11 @@ namespace rdv::planner {
 namespace {
 
 SolveResult run(const std::shared_ptr<const common::World>& w, double delta, int levels = 0,
-                SolveMethod method = SolveMethod::kWarm) {
+                SolveMethod method = SolveMethod::kWarm, const common::BatteryRounding* rounding = nullptr) {
   SolveOptions o;
   o.delta = delta;
   o.disc = test::disc(*w, levels);
+  if (rounding) o.disc.rounding = *rounding;
   o.method = method;
   return solve(w, o);
 }
@@ -26,6 +27,7 @@ struct WarmColdCase {
   const char* scenario;
   int levels;
   double delta;
+  common::BatteryRounding rounding = common::BatteryRounding::kCell;
 };
 
 class WarmVsCold : public ::testing::TestWithParam<WarmColdCase> {};
@@ -33,8 +35,8 @@ class WarmVsCold : public ::testing::TestWithParam<WarmColdCase> {};
 TEST_P(WarmVsCold, SameObjective) {
   const auto p = GetParam();
   const auto w = test::world(p.scenario);
-  const auto warm = run(w, p.delta, p.levels, SolveMethod::kWarm);
-  const auto cold = run(w, p.delta, p.levels, SolveMethod::kCold);
+  const auto warm = run(w, p.delta, p.levels, SolveMethod::kWarm, &p.rounding);
+  const auto cold = run(w, p.delta, p.levels, SolveMethod::kCold, &p.rounding);
   ASSERT_EQ(warm.status, SolveStatus::kOptimal);
   ASSERT_EQ(cold.status, SolveStatus::kOptimal);
   const double a = warm.policy->info.lp_objective;
@@ -54,7 +56,10 @@ TEST_P(WarmVsCold, SameObjective) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, WarmVsCold,
                          ::testing::Values(WarmColdCase{"toy", 0, 0.1}, WarmColdCase{"toy", 0, 0.02},
                                            WarmColdCase{"toy", 101, 0.3}, WarmColdCase{"isr_paper_short", 26, 0.1},
-                                           WarmColdCase{"isr_paper", 26, 0.1}));
+                                           WarmColdCase{"isr_paper_short", 26, 0.1, common::BatteryRounding::kFloor},
+                                           WarmColdCase{"isr_paper_short", 26, 0.1, common::BatteryRounding::kInterpolate},
+                                           // cold CLP: about 15 s here with floor levels, 2 min with cell levels
+                                           WarmColdCase{"isr_paper", 26, 0.1, common::BatteryRounding::kFloor}));
 
 TEST(Solver, RiskWithinDeltaAndTimeNonIncreasingInDelta) {
   const auto w = test::world("isr_paper_short");

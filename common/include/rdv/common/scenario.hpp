@@ -22,6 +22,7 @@ enum class UgvPositionModel {
 enum class BatteryRounding {
   kFloor,        ///< floor: the model never believes it has more energy than it has (conservative)
   kInterpolate,  ///< split between the two neighbouring levels so the expected energy is exact
+  kCell,         ///< level b is the cell [b, b+1) steps with the energy uniform inside it (full = a point)
 };
 
 struct RoadNode {
@@ -54,10 +55,9 @@ struct PlanningSpec {
   int battery_levels = 101;
   double ugv_position_resolution_m = 1.0;
   UgvPositionModel ugv_position_model = UgvPositionModel::kExact;
-  /// Default floor: the only rounding whose physical failure rate stayed <= delta in every
-  /// measurement; interpolate is tighter on isr_paper but exceeded delta on isr_paper_short
-  /// (docs/evaluation.md).
-  BatteryRounding battery_rounding = BatteryRounding::kFloor;
+  /// Default cell: physical failure rate within [0.8 delta, delta] in every measurement; floor
+  /// is safe but loose, interpolate exceeded delta on isr_paper_short (docs/evaluation.md).
+  BatteryRounding battery_rounding = BatteryRounding::kCell;
 };
 
 /// A validated scenario. Construct only through `parse_scenario` / `load_scenario`.
@@ -90,7 +90,7 @@ nlohmann::json to_json(const Scenario& s);
 
 const char* to_string(UgvPositionModel m);
 const char* to_string(BatteryRounding r);
-/// Parses "floor" / "interpolate"; throws InputError otherwise.
+/// Parses "floor" / "interpolate" / "cell"; throws InputError otherwise.
 BatteryRounding battery_rounding_from_string(const std::string& s);
 
 }  // namespace rdv::common

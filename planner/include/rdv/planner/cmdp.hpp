@@ -24,7 +24,7 @@ struct Discretization {
   int battery_levels = 101;
   double ugv_resolution_m = 1.0;
   common::UgvPositionModel ugv_model = common::UgvPositionModel::kExact;
-  common::BatteryRounding rounding = common::BatteryRounding::kFloor;
+  common::BatteryRounding rounding = common::BatteryRounding::kCell;
 };
 Discretization discretization_of(const common::Scenario& s);
 
