@@ -1,5 +1,6 @@
 #include "rdv/planner/decision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -9,8 +10,86 @@ namespace rdv::planner {
 
 using nlohmann::json;
 
+namespace {
+
+/// (lower node, upper node, offset from the lower node) of a position inside an edge.
+struct EdgeOffset {
+  std::pair<int, int> edge;
+  double offset_m;
+};
+EdgeOffset edge_offset(const common::RoadGraph& graph, const common::RoadPosition& p) {
+  if (p.from < p.to) return {{p.from, p.to}, p.offset_m};
+  return {{p.to, p.from}, graph.edge_length(p.from, p.to) - p.offset_m};
+}
+
+}  // namespace
+
 DecisionService::DecisionService(std::shared_ptr<const Policy> policy) : policy_(std::move(policy)) {
   if (!policy_) throw InputError("decision service needs a policy");
+  const Policy& p = *policy_;
+  const auto& world = *p.world;
+  const auto tasks = world.scenario.ugv.task_nodes.size();
+  index_.assign(static_cast<std::size_t>(p.legs), std::vector<EpochIndex>(tasks));
+  for (int k = 0; k < p.legs; ++k) {
+    for (int g = p.layer_g_begin[static_cast<std::size_t>(k)]; g < p.layer_g_begin[static_cast<std::size_t>(k) + 1]; ++g) {
+      const auto& u = p.ugv[static_cast<std::size_t>(g)].ugv;
+      if (u.heading_task < 0 || static_cast<std::size_t>(u.heading_task) >= tasks) continue;
+      auto& ix = index_[static_cast<std::size_t>(k)][static_cast<std::size_t>(u.heading_task)];
+      if (u.position.at_node()) {
+        ix.at_node.emplace(u.position.from, g);  // the first (lowest) g at this node
+      } else {
+        const auto eo = edge_offset(world.graph, u.position);
+        ix.on_edge[eo.edge].emplace_back(eo.offset_m, g);
+      }
+    }
+    for (auto& ix : index_[static_cast<std::size_t>(k)])
+      for (auto& [edge, list] : ix.on_edge) std::sort(list.begin(), list.end());
+  }
+}
+
+std::pair<int, double> DecisionService::nearest_ugv(int k, const common::UgvState& live,
+                                                    const common::ShortestPathTree& tree) const {
+  const Policy& p = *policy_;
+  const auto& graph = p.world->graph;
+  const auto& ix = index_[static_cast<std::size_t>(k)][static_cast<std::size_t>(live.heading_task)];
+  // Fast path: every built state away from the live edge is at least `bound` away (a path
+  // leaves the edge through one of its ends), so a nearer one on the edge is the nearest.
+  int best_g = -1;
+  double best = std::numeric_limits<double>::infinity();
+  double bound = 0.0;
+  auto consider = [&](int g) {
+    const double d = tree.distance_to(p.ugv[static_cast<std::size_t>(g)].ugv.position);
+    if (d < best || (d == best && g < best_g)) {
+      best = d;
+      best_g = g;
+    }
+  };
+  if (live.position.at_node()) {
+    if (const auto it = ix.at_node.find(live.position.from); it != ix.at_node.end()) consider(it->second);
+  } else {
+    const auto eo = edge_offset(graph, live.position);
+    bound = std::min(eo.offset_m, graph.edge_length(eo.edge.first, eo.edge.second) - eo.offset_m);
+    if (const auto it = ix.on_edge.find(eo.edge); it != ix.on_edge.end()) {
+      const auto& list = it->second;
+      const auto hi = std::lower_bound(list.begin(), list.end(), std::make_pair(eo.offset_m, -1));
+      if (hi != list.end()) consider(hi->second);
+      if (hi != list.begin()) consider(std::prev(hi)->second);
+    }
+  }
+  if (best_g >= 0 && (best < bound || best == 0.0)) return {best_g, best};
+  // Otherwise scan the epoch in g order.
+  best_g = -1;
+  best = std::numeric_limits<double>::infinity();
+  for (int g = p.layer_g_begin[static_cast<std::size_t>(k)]; g < p.layer_g_begin[static_cast<std::size_t>(k) + 1]; ++g) {
+    const auto& u = p.ugv[static_cast<std::size_t>(g)].ugv;
+    if (u.heading_task != live.heading_task) continue;
+    const double dist = tree.distance_to(u.position);
+    if (dist < best) {
+      best = dist;
+      best_g = g;
+    }
+  }
+  return {best_g, best};
 }
 
 Decision DecisionService::decide(const Situation& s) const {
@@ -36,16 +115,8 @@ Decision DecisionService::decide(const Situation& s) const {
 
   // Nearest built UGV state of epoch k with the same heading task, by road distance.
   const common::ShortestPathTree tree(world.graph, live.position);
-  double best = std::numeric_limits<double>::infinity();
-  for (int g = p.layer_g_begin[static_cast<std::size_t>(s.k)]; g < p.layer_g_begin[static_cast<std::size_t>(s.k) + 1]; ++g) {
-    const auto& u = p.ugv[static_cast<std::size_t>(g)].ugv;
-    if (u.heading_task != live.heading_task) continue;
-    const double dist = tree.distance_to(u.position);
-    if (dist < best) {
-      best = dist;
-      d.ugv_g = g;
-    }
-  }
+  const auto [match_g, best] = nearest_ugv(s.k, live, tree);
+  d.ugv_g = match_g;
   auto use_state = [&](int st, bool min_risk_only) {
     d.state = st;
     if (min_risk_only) {

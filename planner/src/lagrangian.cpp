@@ -90,16 +90,42 @@ PurePolicy backward(const Cmdp& m, Less less) {
 
 }  // namespace
 
-PurePolicy best_response(const Cmdp& m, double lambda) {
-  return backward(m, [lambda](double ta, double ra, double tb, double rb) {
+namespace {
+
+/// Best response at lambda; ties (1e-12 relative) go to the lower risk, or with
+/// `higher_risk` to the higher one, then to the lower action index.
+PurePolicy best_response(const Cmdp& m, double lambda, bool higher_risk) {
+  return backward(m, [lambda, higher_risk](double ta, double ra, double tb, double rb) {
     const double qa = ta + lambda * ra;
     const double qb = tb + lambda * rb;
     const double tol = 1e-12 * std::max(std::abs(qa), std::abs(qb));
     if (qa < qb - tol) return true;
     if (qa > qb + tol) return false;
-    return ra < rb;
+    return higher_risk ? ra > rb : ra < rb;
   });
 }
+
+/// States reached with positive probability by `policy` (and `mix_action` in `mix_state`).
+std::vector<std::uint8_t> reached_states(const Cmdp& m, const std::vector<std::uint8_t>& policy, int mix_state,
+                                         std::uint8_t mix_action) {
+  std::vector<std::uint8_t> reached(static_cast<std::size_t>(m.state_count()), 0);
+  reached[static_cast<std::size_t>(m.initial_state())] = 1;
+  for (int s = 0; s < m.state_count(); ++s) {  // states are in topological order
+    const auto su = static_cast<std::size_t>(s);
+    if (!reached[su]) continue;
+    for (int pass = 0; pass < (s == mix_state ? 2 : 1); ++pass) {
+      const auto c = su * kNumActions + (pass == 0 ? policy[su] : mix_action);
+      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
+        if (m.succ_prob[static_cast<std::size_t>(i)] > 0.0)
+          reached[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] = 1;
+    }
+  }
+  return reached;
+}
+
+}  // namespace
+
+PurePolicy best_response(const Cmdp& m, double lambda) { return best_response(m, lambda, false); }
 
 PurePolicy min_risk_policy(const Cmdp& m) {
   return backward(m, [](double ta, double ra, double tb, double rb) {
@@ -184,6 +210,23 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
     }
   }
   res.lambda = hi;
+  // The bracketing pair is optimal at lambda* where it goes, but not necessarily in states it
+  // (almost) never reaches; as the LP's warm basis it is then primal optimal but not dual
+  // feasible, and CLP pivots degenerately to repair it (seconds on the default grid). The
+  // policies of least and most risk among those optimal at lambda* in *every* state are
+  // preferred when they bracket delta; otherwise the unreached states get the best response.
+  std::vector<std::uint8_t> repair;
+  if (std::isfinite(hi)) {
+    PurePolicy safe = best_response(m, hi, false);
+    PurePolicy risky = best_response(m, hi, true);
+    res.iterations += 2;
+    if (safe.value.risk <= delta + kRiskTol && risky.value.risk > delta) {
+      phi = std::move(safe);
+      plo = std::move(risky);
+    } else {
+      repair = std::move(safe.action);
+    }
+  }
   // Walk from the feasible to the infeasible policy, switching the states where they differ in
   // index order; bisect for the switch at which the risk crosses delta. Each state is visited at
   // most once (the model is acyclic), so the risk is linear in the probability of that switch.
@@ -220,6 +263,11 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
     mx.value.expected_time_s = v_lo.expected_time_s + mx.theta * (v_hi.expected_time_s - v_lo.expected_time_s);
     mx.value.expected_rendezvous =
         v_lo.expected_rendezvous + mx.theta * (v_hi.expected_rendezvous - v_lo.expected_rendezvous);
+    if (!repair.empty()) {  // states the mixed policy never reaches take the best response
+      const auto reached = reached_states(m, mx.base, mx.mix_state, mx.mix_action);
+      for (std::size_t s = 0; s < reached.size(); ++s)
+        if (!reached[s]) mx.base[s] = repair[s];
+    }
   }
   res.feasible = std::move(phi);
   res.infeasible = std::move(plo);

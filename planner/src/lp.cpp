@@ -141,9 +141,12 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     model.setRowStatus(impl_->risk_row, ClpSimplex::basic);
   }
   std::fill_n(model.primalColumnSolution(), ncols, 0.0);
-  // CLP's default tolerances (1e-7): the start is the exact optimum, CLP certifies it.
+  // The start is the exact optimum, CLP certifies it. Ties between actions at lambda* leave
+  // reduced costs of ~1e-7 s (rounding, in CLP's scaled space), which CLP's default dual
+  // tolerance of 1e-7 would "repair" by degenerate pivots costing seconds; 1e-6 s on costs of
+  // thousands of seconds bounds the objective's error far below 1e-9 relative.
   model.setPrimalTolerance(1e-7);
-  model.setDualTolerance(1e-7);
+  model.setDualTolerance(1e-6);
   model.primal(0, 0);
   return impl_->finish(t0);
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/rendezvous.hpp"
@@ -161,6 +163,67 @@ TEST(DecisionService, UnbuiltStateIsAnsweredOffModel) {
   EXPECT_EQ(d.ugv_g, -1);
   EXPECT_EQ(d.action, Action::kRendezvousBe);
   ASSERT_TRUE(d.rendezvous.has_value());
+}
+
+/// The indexed UGV match equals a scan of every built UGV state of the epoch (nearest by road
+/// distance, lowest g among equals), for live positions on built states, next to them, at
+/// nodes and anywhere on the road network.
+TEST(DecisionService, UgvMatchEqualsTheScanOfTheEpoch) {
+  const auto p = solved("isr_paper_short", 0.1, 26);
+  const DecisionService svc(p);
+  const auto& w = *p->world;
+  const auto& graph = w.graph;
+  const int tasks = static_cast<int>(w.scenario.ugv.task_nodes.size());
+  auto scan = [&](int k, const common::UgvState& live) {
+    const common::ShortestPathTree tree(graph, live.position);
+    int best_g = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int g = p->layer_g_begin[static_cast<std::size_t>(k)]; g < p->layer_g_begin[static_cast<std::size_t>(k) + 1]; ++g) {
+      const auto& u = p->ugv[static_cast<std::size_t>(g)].ugv;
+      if (u.heading_task != live.heading_task) continue;
+      const double d = tree.distance_to(u.position);
+      if (d < best) {
+        best = d;
+        best_g = g;
+      }
+    }
+    return std::make_pair(best_g, best);
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  int exact_hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const int k = static_cast<int>(rng() % static_cast<std::uint64_t>(p->legs));
+    common::UgvState live;
+    const int kind = i % 3;
+    if (kind == 0) {  // on (or 0.3 m beside) a built state of this epoch
+      const int g0 = p->layer_g_begin[static_cast<std::size_t>(k)];
+      const int n = p->layer_g_begin[static_cast<std::size_t>(k) + 1] - g0;
+      live = p->ugv[static_cast<std::size_t>(g0 + static_cast<int>(rng() % static_cast<std::uint64_t>(n)))].ugv;
+      if (!live.position.at_node() && i % 2)
+        live.position.offset_m = std::min(graph.edge_length(live.position.from, live.position.to) - 0.01,
+                                          live.position.offset_m + 0.3);
+    } else {  // anywhere: a random edge and offset (or its end node), a random heading
+      const int a = static_cast<int>(rng() % static_cast<std::uint64_t>(graph.node_count()));
+      const auto& arcs = graph.arcs(a);
+      if (arcs.empty()) continue;
+      const auto& arc = arcs[rng() % arcs.size()];
+      live.position = kind == 1 ? common::RoadPosition{a, arc.to, unit(rng) * arc.length_m} : common::RoadPosition::at(a);
+      live.heading_task = static_cast<int>(rng() % static_cast<std::uint64_t>(tasks));
+    }
+    live.position = graph.normalize(live.position);
+    const Decision d = svc.decide({k, 0.5 * w.scenario.uav.battery_j, live, 0.5});
+    const auto [g, dist] = scan(k, live);
+    EXPECT_EQ(d.ugv_g, g) << "k " << k << " case " << i;
+    if (g >= 0) {
+      EXPECT_EQ(d.ugv_match_m, dist) << "k " << k << " case " << i;
+    }
+    exact_hits += kind == 0 && dist == 0.0;
+    ++checked;
+  }
+  EXPECT_GT(checked, 2500);
+  EXPECT_GT(exact_hits, 300);
 }
 
 TEST(DecisionService, RejectsOutOfRangeSituations) {

@@ -61,6 +61,39 @@ INSTANTIATE_TEST_SUITE_P(Scenarios, WarmVsCold,
                                            // cold CLP: about 15 s here with floor levels, 2 min with cell levels
                                            WarmColdCase{"isr_paper", 26, 0.1, common::BatteryRounding::kFloor}));
 
+/// The warm-start basis (the mixed Lagrangian policy) is optimal as it stands: with the values
+/// of its actions under the Lagrangian cost c + lambda P_fail, no column of any state — reached
+/// or not — has a negative reduced cost, and CLP certifies it without a pivot. Every rounding,
+/// since each builds a different model.
+TEST(Solver, WarmStartBasisIsDualFeasibleAndCertifiedWithoutPivots) {
+  const auto w = test::world("isr_paper_short");
+  for (const auto r : {common::BatteryRounding::kCell, common::BatteryRounding::kInterpolate, common::BatteryRounding::kFloor}) {
+    const auto res = run(w, 0.1, 101, SolveMethod::kWarm, &r);
+    ASSERT_EQ(res.status, SolveStatus::kOptimal) << common::to_string(r);
+    EXPECT_EQ(res.policy->info.lp_iterations, 0) << common::to_string(r);
+    const Cmdp& m = *res.model;
+    const auto& lag = res.lagrangian;
+    ASSERT_GE(lag.mixed.mix_state, 0);
+    const auto& actions = lag.mixed.base;
+    std::vector<double> v(static_cast<std::size_t>(m.state_count()));
+    auto q = [&](int s, int a) {
+      const auto c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
+      double x = m.cost[c] + lag.lambda * m.p_fail[c];
+      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
+        x += m.succ_prob[static_cast<std::size_t>(i)] * v[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+      return x;
+    };
+    for (int s = m.state_count() - 1; s >= 0; --s) v[static_cast<std::size_t>(s)] = q(s, actions[static_cast<std::size_t>(s)]);
+    int negative = 0;
+    for (int s = 0; s < m.state_count(); ++s)
+      for (int a = 0; a < kNumActions; ++a) negative += q(s, a) < v[static_cast<std::size_t>(s)] * (1.0 - 1e-9);
+    EXPECT_EQ(negative, 0) << common::to_string(r);
+    // Both actions of the mixing state are basic: they tie.
+    EXPECT_NEAR(q(lag.mixed.mix_state, lag.mixed.mix_action), v[static_cast<std::size_t>(lag.mixed.mix_state)],
+                1e-9 * v[static_cast<std::size_t>(lag.mixed.mix_state)]);
+  }
+}
+
 TEST(Solver, RiskWithinDeltaAndTimeNonIncreasingInDelta) {
   const auto w = test::world("isr_paper_short");
   double prev_time = std::numeric_limits<double>::infinity();

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <memory>
+#include <map>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -47,7 +48,18 @@ class DecisionService {
   const Policy& policy() const { return *policy_; }
 
  private:
+  /// The nearest built UGV state of epoch k with the live heading task (-1: none), and its
+  /// road distance: the lowest g among the nearest, as a scan in g order would find it.
+  std::pair<int, double> nearest_ugv(int k, const common::UgvState& live, const common::ShortestPathTree& tree) const;
+
   std::shared_ptr<const Policy> policy_;
+  /// Built UGV states of one (k, heading task): those inside an edge by (lower node, upper
+  /// node) with their offsets from the lower node sorted, and those at a node.
+  struct EpochIndex {
+    std::map<std::pair<int, int>, std::vector<std::pair<double, int>>> on_edge;
+    std::map<int, int> at_node;
+  };
+  std::vector<std::vector<EpochIndex>> index_;  ///< [k][heading task]
 };
 
 /// JSON forms used by `rdv_plan decide` and the planner process.

@@ -68,4 +68,5 @@ struct LagrangianResult {
 /// `rel_tol` is the relative tolerance on the dual value at the breakpoint.
 LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12);
 
+
 }  // namespace rdv::planner
