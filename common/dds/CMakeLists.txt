@@ -17,3 +17,14 @@ target_link_libraries(rdv_dds
   PUBLIC rdv::idl rdv::common
   PRIVATE spdlog::spdlog)
 target_compile_features(rdv_dds PUBLIC cxx_std_20)
+
+# rdv_dds_node: what the node processes share around their Boost.Asio io_context (sim-time
+# pacing, liveliness heartbeat, run loop, main guard); see include/rdv/dds/node_support.hpp.
+# Only the node/ folders link it.
+add_library(rdv_dds_node
+  src/node_support.cpp
+)
+add_library(rdv::dds_node ALIAS rdv_dds_node)
+target_link_libraries(rdv_dds_node
+  PUBLIC rdv::dds Boost::boost Threads::Threads
+  PRIVATE spdlog::spdlog)

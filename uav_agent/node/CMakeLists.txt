@@ -3,5 +3,5 @@ add_executable(rdv_uav_agent
   uav_node.cpp
   conversions.cpp
 )
-target_link_libraries(rdv_uav_agent PRIVATE rdv::uav_core rdv::dds CLI11::CLI11 spdlog::spdlog Boost::boost
+target_link_libraries(rdv_uav_agent PRIVATE rdv::uav_core rdv::dds_node CLI11::CLI11 spdlog::spdlog Boost::boost
                                             Threads::Threads)

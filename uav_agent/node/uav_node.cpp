@@ -16,19 +16,6 @@ namespace asio = boost::asio;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-void AsioScheduler::at_sim_time(double t_s, std::function<void()> fn) {
-  if (scale_ <= 0.0) {
-    asio::post(io_, std::move(fn));
-    return;
-  }
-  auto timer = std::make_shared<asio::steady_timer>(io_);
-  timer->expires_at(origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(t_s / scale_)));
-  timer->async_wait([timer, fn = std::move(fn)](const boost::system::error_code& ec) {
-    if (!ec) fn();
-  });
-}
-
 std::pair<double, double> median_p99(std::vector<double> v) {
   if (v.empty()) return {0.0, 0.0};
   std::sort(v.begin(), v.end());
@@ -39,94 +26,41 @@ std::pair<double, double> median_p99(std::vector<double> v) {
   return {rank(0.5), rank(0.99)};
 }
 
-namespace {
-
-// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
-// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
-// never reported while another peer lives. The topics whose writers we watch therefore use
-// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
-dds::QosProfile manual_liveliness(dds::QosProfile p) {
-  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  return p;
-}
-
-}  // namespace
-
 UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt)
-    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), start_timer_(io), wait_timer_(io), liveliness_timer_(io) {
+    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), loop_(io, "uav", opt_.quiet), start_timer_(io) {
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   state_writer_ = std::make_unique<dds::Writer<msg::UavState>>(
-      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_state(opt_.dds))});
+      *participant_,
+      dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds))});
   status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
   request_writer_ = std::make_unique<dds::Writer<msg::RendezvousRequest>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
   dds::ReaderOptions ann_opts;
-  ann_opts.qos = manual_liveliness(dds::qos_latched(opt_.dds));
-  ann_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (!c.writer_lost()) return;
-    asio::post(io_, [this] {
-      if (mission_ && !mission_over_) {
-        spdlog::error("uav: the planner's liveliness lease expired (planner_lost)");
-        progress("[uav] planner lost: stopping");
-        if (executor_) executor_->stop();
-        quit(kExitPlannerLost);
-      }
-    });
-  };
+  ann_opts.qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds));
+  ann_opts.on_liveliness = loop_.planner_watch([this] { return mission_.has_value(); },
+                                               [this] {
+                                                 if (executor_) executor_->stop();
+                                               });
   announce_reader_ = std::make_unique<dds::Reader<msg::MissionAnnouncement>>(
       *participant_, [this](const msg::MissionAnnouncement& m) { asio::post(io_, [this, m] { handle(m); }); },
       std::move(ann_opts));
   command_reader_ = std::make_unique<dds::Reader<msg::UavCommand>>(
       *participant_, [this](const msg::UavCommand& m) { asio::post(io_, [this, m] { handle(m); }); });
+  loop_.keep_alive(state_writer_->native(), opt_.dds.liveliness_lease_s);
+  loop_.on_quit([this] {
+    start_timer_.cancel();
+    // Deliver what was written (outcome event, last state) before the participant goes.
+    event_writer_->wait_for_acknowledgments(1000ms);
+    state_writer_->wait_for_acknowledgments(1000ms);
+  });
 }
 
 UavNode::~UavNode() = default;
 
-void UavNode::progress(const std::string& line) {
-  if (opt_.quiet) return;
-  std::printf("%s\n", line.c_str());
-  std::fflush(stdout);
-}
-
 int UavNode::run() {
   progress("[uav] " + opt_.ids.uav_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
            std::to_string(opt_.dds.domain_id));
-  if (opt_.planner_wait_s > 0.0) {
-    wait_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(opt_.planner_wait_s)));
-    wait_timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec && !mission_) {
-        spdlog::error("uav: no mission announced within {} s", opt_.planner_wait_s);
-        quit(kExitPlannerLost);
-      }
-    });
-  }
-  assert_liveliness();
-  io_.run();
-  return exit_code_;
-}
-
-void UavNode::assert_liveliness() {
-  if (mission_over_) return;
-  state_writer_->native().assert_liveliness();
-  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
-  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) assert_liveliness();
-  });
-}
-
-void UavNode::quit(int code) {
-  exit_code_ = code;
-  mission_over_ = true;
-  start_timer_.cancel();
-  wait_timer_.cancel();
-  liveliness_timer_.cancel();
-  // Deliver what was written (outcome event, last state) before the participant goes.
-  event_writer_->wait_for_acknowledgments(1000ms);
-  state_writer_->wait_for_acknowledgments(1000ms);
-  io_.stop();
+  return loop_.run(opt_.planner_wait_s, [this] { return mission_.has_value(); });
 }
 
 void UavNode::event(const std::string& kind, const std::string& text, double t_s, int k, const json& payload) {
@@ -146,7 +80,7 @@ void UavNode::handle(const msg::MissionAnnouncement& m) {
   if (m.scenario_hash() != sc_.hash) {
     spdlog::error("uav: the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})", m.scenario_name(),
                   m.scenario_hash(), sc_.name, sc_.hash);
-    quit(kExitError);
+    quit(dds::kExitError);
     return;
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
@@ -166,22 +100,19 @@ void UavNode::handle(const msg::MissionAnnouncement& m) {
       progress(std::string("[uav] mission ") + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
                " by the planner: exiting");
       if (executor_) executor_->stop();
-      quit(kExitOk);
+      quit(dds::kExitOk);
       break;
   }
 }
 
 void UavNode::try_start() {
-  if (started_ || mission_over_) return;
+  if (started_ || loop_.over()) return;
   // Our writers must reach the planner and the UGV before the first decision point.
   if (state_writer_->matched_count() >= 2 && event_writer_->matched_count() >= 1 && status_writer_->matched_count() >= 1) {
     start();
     return;
   }
-  start_timer_.expires_after(10ms);
-  start_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) try_start();
-  });
+  dds::run_after(start_timer_, 10ms, [this] { try_start(); });
 }
 
 void UavNode::start() {

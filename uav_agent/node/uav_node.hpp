@@ -17,6 +17,7 @@
 #include "conversions.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/dds.hpp"
+#include "rdv/dds/node_support.hpp"
 #include "rdv/uav/mission_executor.hpp"
 #include "rdv/uav/simulated_uav.hpp"
 
@@ -24,17 +25,7 @@ namespace rdv::uav_node {
 
 /// Paces sim time on the io_context: time scale 0 posts at once (event-driven), x > 0 fires
 /// at origin + t / x of wall time.
-class AsioScheduler final : public uav::Scheduler {
- public:
-  AsioScheduler(boost::asio::io_context& io, double time_scale) : io_(io), scale_(time_scale) {}
-  void set_origin(std::chrono::steady_clock::time_point t0) { origin_ = t0; }
-  void at_sim_time(double t_s, std::function<void()> fn) override;
-
- private:
-  boost::asio::io_context& io_;
-  double scale_;
-  std::chrono::steady_clock::time_point origin_ = std::chrono::steady_clock::now();
-};
+using AsioScheduler = dds::PacedScheduler<uav::Scheduler>;
 
 struct UavOptions {
   Ids ids{"team1", "uav1"};
@@ -43,10 +34,6 @@ struct UavOptions {
   bool quiet = false;
   dds::DdsSettings dds;
 };
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitError = 1;
-inline constexpr int kExitPlannerLost = 3;
 
 class UavNode {
  public:
@@ -61,9 +48,8 @@ class UavNode {
   void start();
   void publish(const uav::StateReport& s);
   void event(const std::string& kind, const std::string& text, double t_s, int k, const nlohmann::json& payload = {});
-  void quit(int code);
-  void assert_liveliness();
-  void progress(const std::string& line);
+  void quit(int code) { loop_.quit(code); }
+  void progress(const std::string& line) const { loop_.progress(line); }
 
   boost::asio::io_context& io_;
   common::Scenario sc_;
@@ -72,12 +58,9 @@ class UavNode {
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<uav::SimulatedUav> vehicle_;
   std::unique_ptr<uav::MissionExecutor> executor_;
+  dds::AgentLoop loop_;
   boost::asio::steady_timer start_timer_;
-  boost::asio::steady_timer wait_timer_;
-  boost::asio::steady_timer liveliness_timer_;
   bool started_ = false;
-  bool mission_over_ = false;
-  int exit_code_ = kExitOk;
   std::uint64_t seq_ = 0;
   std::uint64_t rendezvous_ordinal_ = 0;
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent

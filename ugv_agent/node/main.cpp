@@ -1,13 +1,8 @@
 // rdv_ugv_agent: the UGV process. Runs the simulated UGV through its executor and
 // talks to the planner over Fast DDS. See docs/distributed.md.
 #include <CLI/CLI.hpp>
-#include <boost/asio/io_context.hpp>
-#include <boost/asio/signal_set.hpp>
-#include <csignal>
-#include <iostream>
 
-#include "rdv/common/error.hpp"
-#include "rdv/dds/cli_options.hpp"
+#include "rdv/dds/agent_main.hpp"
 #include "ugv_node.hpp"
 
 int main(int argc, char** argv) {
@@ -19,34 +14,7 @@ int main(int argc, char** argv) {
   app.add_option("--team", opt.ids.team_id, "Team id (DDS key)");
   app.add_option("--ugv-id", opt.ids.ugv_id, "This UGV's vehicle id");
   app.add_option("--uav-id", opt.ids.uav_id, "The UAV this UGV serves");
-  app.add_option("--planner-wait", opt.planner_wait_s, "Exit if no mission is announced within this time [s] (0: wait)")
-      ->check(CLI::NonNegativeNumber);
-  rdv::dds::add_process_options(app, opt.dds, dds_cli);
-  app.add_flag("--quiet", opt.quiet, "No progress lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  try {
-    rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_ugv_agent");
-    auto scenario = rdv::common::load_scenario(scenario_file);
-    boost::asio::io_context io;
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    int code = -1;
-    signals.async_wait([&](const boost::system::error_code& ec, int) {
-      if (ec) return;
-      code = 130;
-      io.stop();
-    });
-    rdv::ugv_node::UgvNode node(io, std::move(scenario), opt);
-    const int rc = node.run();
-    return code >= 0 ? code : rc;
-  } catch (const rdv::Error& e) {
-    std::cerr << "rdv_ugv_agent: error: " << e.what() << '\n';
-    return rdv::ugv_node::kExitError;
-  } catch (const std::exception& e) {
-    std::cerr << "rdv_ugv_agent: internal error: " << e.what() << '\n';
-    return rdv::ugv_node::kExitError;
-  }
+  rdv::dds::add_agent_options(app, opt.planner_wait_s, opt.quiet, opt.dds, dds_cli);
+  CLI11_PARSE(app, argc, argv);
+  return rdv::dds::run_agent<rdv::ugv_node::UgvNode>("rdv_ugv_agent", dds_cli, opt, scenario_file);
 }

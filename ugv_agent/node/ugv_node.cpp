@@ -14,57 +14,21 @@ namespace rdv::ugv_node {
 namespace asio = boost::asio;
 using namespace std::chrono_literals;
 
-void AsioScheduler::at_sim_time(double t_s, std::function<void()> fn) {
-  if (scale_ <= 0.0) {
-    asio::post(io_, std::move(fn));
-    return;
-  }
-  auto timer = std::make_shared<asio::steady_timer>(io_);
-  timer->expires_at(origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                  std::chrono::duration<double>(t_s / scale_)));
-  timer->async_wait([timer, fn = std::move(fn)](const boost::system::error_code& ec) {
-    if (!ec) fn();
-  });
-}
-
-namespace {
-
-// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
-// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
-// never reported while another peer lives. The topics whose writers we watch therefore use
-// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
-dds::QosProfile manual_liveliness(dds::QosProfile p) {
-  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  return p;
-}
-
-}  // namespace
-
 UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt)
     : io_(io),
       world_(std::make_unique<common::World>(std::move(scenario))),
       opt_(std::move(opt)),
-      outbox_timer_(io),
-      wait_timer_(io),
-      liveliness_timer_(io) {
+      loop_(io, "ugv", opt_.quiet),
+      outbox_timer_(io) {
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   state_writer_ = std::make_unique<dds::Writer<msg::UgvState>>(
-      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_state(opt_.dds))});
+      *participant_,
+      dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds))});
   status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
   dds::ReaderOptions ann_opts;
-  ann_opts.qos = manual_liveliness(dds::qos_latched(opt_.dds));
-  ann_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (!c.writer_lost()) return;
-    asio::post(io_, [this] {
-      if (mission_ && !mission_over_) {
-        spdlog::error("ugv: the planner's liveliness lease expired (planner_lost)");
-        progress("[ugv] planner lost: stopping");
-        quit(kExitPlannerLost);
-      }
-    });
-  };
+  ann_opts.qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds));
+  ann_opts.on_liveliness = loop_.planner_watch([this] { return mission_.has_value(); });
   announce_reader_ = std::make_unique<dds::Reader<msg::MissionAnnouncement>>(
       *participant_, [this](const msg::MissionAnnouncement& m) { asio::post(io_, [this, m] { handle(m); }); },
       std::move(ann_opts));
@@ -76,52 +40,19 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
       *participant_, [this](const msg::UavCommand& m) { asio::post(io_, [this, m] { handle(Input(m)); }); });
   plan_reader_ = std::make_unique<dds::Reader<msg::RendezvousPlan>>(
       *participant_, [this](const msg::RendezvousPlan& m) { asio::post(io_, [this, m] { handle(Input(m)); }); });
+  loop_.keep_alive(state_writer_->native(), opt_.dds.liveliness_lease_s);
+  loop_.on_quit([this] {
+    outbox_timer_.cancel();
+    state_writer_->wait_for_acknowledgments(1000ms);
+  });
 }
 
 UgvNode::~UgvNode() = default;
 
-void UgvNode::progress(const std::string& line) {
-  if (opt_.quiet) return;
-  std::printf("%s\n", line.c_str());
-  std::fflush(stdout);
-}
-
 int UgvNode::run() {
   progress("[ugv] " + opt_.ids.ugv_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
            std::to_string(opt_.dds.domain_id));
-  if (opt_.planner_wait_s > 0.0) {
-    wait_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(opt_.planner_wait_s)));
-    wait_timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (!ec && !mission_) {
-        spdlog::error("ugv: no mission announced within {} s", opt_.planner_wait_s);
-        quit(kExitPlannerLost);
-      }
-    });
-  }
-  assert_liveliness();
-  io_.run();
-  return exit_code_;
-}
-
-void UgvNode::assert_liveliness() {
-  if (mission_over_) return;
-  state_writer_->native().assert_liveliness();
-  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
-  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) assert_liveliness();
-  });
-}
-
-void UgvNode::quit(int code) {
-  exit_code_ = code;
-  mission_over_ = true;
-  outbox_timer_.cancel();
-  wait_timer_.cancel();
-  liveliness_timer_.cancel();
-  state_writer_->wait_for_acknowledgments(1000ms);
-  io_.stop();
+  return loop_.run(opt_.planner_wait_s, [this] { return mission_.has_value(); });
 }
 
 void UgvNode::reject(const std::string& what, const std::string& why, int k) {
@@ -149,7 +80,7 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
   if (m.scenario_hash() != sc.hash) {
     spdlog::error("ugv: the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})", m.scenario_name(),
                   m.scenario_hash(), sc.name, sc.hash);
-    quit(kExitError);
+    quit(dds::kExitError);
     return;
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
@@ -161,7 +92,7 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
   if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {
     progress(std::string("[ugv] mission ") + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
              " by the planner: exiting");
-    quit(kExitOk);
+    quit(dds::kExitOk);
     return;
   }
   if (!executor_) {
@@ -178,7 +109,7 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
       progress(buf);
     };
     cb.on_rendezvous_status = [this](const ugv::StatusReport& s) {
-      if (mission_over_) return;
+      if (loop_.over()) return;
       if (!status_writer_->write(to_msg(s, opt_.ids, ++seq_))) spdlog::error("ugv: RendezvousStatus not written");
       char buf[160];
       std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  rendezvous %llu: %s", s.t_s,
@@ -196,7 +127,7 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
 }
 
 void UgvNode::handle(const Input& in) {
-  if (mission_over_) return;
+  if (loop_.over()) return;
   if (!executor_) {
     if (before_mission_.size() < 10000) before_mission_.push_back(in);
     return;
@@ -213,9 +144,9 @@ void UgvNode::dispatch(const Input& in) {
       if (!std::isfinite(s->energy_j()) || !std::isfinite(s->x()) || !std::isfinite(s->y()))
         return reject("UavState", "energy or position not finite", static_cast<int>(s->k()));
       if (!origin_set_) {
-        scheduler_->set_origin(std::chrono::steady_clock::now() -
-                               std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(
-                                   mission_->time_scale() > 0.0 && std::isfinite(s->sim_time_s()) ? s->sim_time_s() / mission_->time_scale() : 0.0)));
+        const double scale = mission_->time_scale();
+        const double behind_s = scale > 0.0 && std::isfinite(s->sim_time_s()) ? s->sim_time_s() / scale : 0.0;
+        scheduler_->set_origin(std::chrono::steady_clock::now() - dds::steady_duration(behind_s));
         origin_set_ = true;
       }
       const std::string why = executor_->on_decision_point(static_cast<int>(s->k()), s->sim_time_s(), s->request_id());
@@ -246,7 +177,7 @@ void UgvNode::dispatch(const Input& in) {
 }
 
 void UgvNode::flush_outbox() {
-  if (outbox_.empty() || mission_over_) return;
+  if (outbox_.empty() || loop_.over()) return;
   if (state_writer_->matched_count() >= 1) {
     while (!outbox_.empty()) {
       if (!state_writer_->write(outbox_.front())) spdlog::error("ugv: UgvState not written");
@@ -254,10 +185,7 @@ void UgvNode::flush_outbox() {
     }
     return;
   }
-  outbox_timer_.expires_after(10ms);
-  outbox_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) flush_outbox();
-  });
+  dds::run_after(outbox_timer_, 10ms, [this] { flush_outbox(); });
 }
 
 }  // namespace rdv::ugv_node

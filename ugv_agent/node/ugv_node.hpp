@@ -17,23 +17,14 @@
 #include "conversions.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/dds/dds.hpp"
+#include "rdv/dds/node_support.hpp"
 #include "rdv/ugv/simulated_ugv.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
 
 namespace rdv::ugv_node {
 
 /// Paces sim time on the io_context (time scale 0: at once).
-class AsioScheduler final : public ugv::Scheduler {
- public:
-  AsioScheduler(boost::asio::io_context& io, double time_scale) : io_(io), scale_(time_scale) {}
-  void set_origin(std::chrono::steady_clock::time_point t0) { origin_ = t0; }
-  void at_sim_time(double t_s, std::function<void()> fn) override;
-
- private:
-  boost::asio::io_context& io_;
-  double scale_;
-  std::chrono::steady_clock::time_point origin_ = std::chrono::steady_clock::now();
-};
+using AsioScheduler = dds::PacedScheduler<ugv::Scheduler>;
 
 struct UgvOptions {
   Ids ids{"team1", "ugv1", "uav1"};
@@ -59,9 +50,8 @@ class UgvNode {
   void dispatch(const Input& in);
   void flush_outbox();
   void reject(const std::string& what, const std::string& why, int k);
-  void quit(int code);
-  void assert_liveliness();
-  void progress(const std::string& line);
+  void quit(int code) { loop_.quit(code); }
+  void progress(const std::string& line) const { loop_.progress(line); }
 
   boost::asio::io_context& io_;
   std::unique_ptr<common::World> world_;
@@ -72,12 +62,9 @@ class UgvNode {
   std::unique_ptr<ugv::UgvExecutor> executor_;
   std::deque<Input> before_mission_;     ///< inputs received before the announcement
   std::deque<msg::UgvState> outbox_;     ///< answers waiting for the planner's reader to match
+  dds::AgentLoop loop_;
   boost::asio::steady_timer outbox_timer_;
-  boost::asio::steady_timer wait_timer_;
-  boost::asio::steady_timer liveliness_timer_;
-  bool mission_over_ = false;
   bool origin_set_ = false;
-  int exit_code_ = kExitOk;
   std::uint64_t seq_ = 0;
 
   std::unique_ptr<dds::Participant> participant_;

@@ -87,4 +87,10 @@ QosProfile qos_for(QosKind kind, const DdsSettings& settings) {
   return qos_event(settings);
 }
 
+QosProfile with_manual_liveliness(QosProfile p) {
+  p.writer.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  p.reader.liveliness().kind = fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
+  return p;
+}
+
 }  // namespace rdv::dds

@@ -310,8 +310,8 @@ TEST(MissionExecutor, ForwardCommandFliesOneLegThenAsksForTheNextDecision) {
   EXPECT_FALSE(h.exec->waiting_for_command());
   ASSERT_EQ(h.sched.pending(), 1u);
 
-  const auto ref = reference_leg(h.sc, 11, 0, h.sc.tour_point(0), h.sc.tour_point(1), h.sc.uav.speed_br_mps,
-                                 h.sc.uav.battery_j);
+  const auto ref =
+      reference_leg(h.sc, 11, 0, h.sc.tour_point(0), h.sc.tour_point(1), h.sc.uav.speed_br_mps, h.sc.uav.battery_j);
   ASSERT_FALSE(ref.depleted);
   EXPECT_DOUBLE_EQ(h.sched.run_one(), ref.duration_s);
   ASSERT_EQ(h.events.size(), 3u);

@@ -36,18 +36,17 @@ constexpr double kSpeed = 4.5;
 constexpr int kN0 = 0, kN1 = 1, kN2 = 2, kN3 = 3, kN4 = 4;
 
 std::unique_ptr<common::World> toy_world() {
-  return std::make_unique<common::World>(
-      common::load_scenario(std::filesystem::path(RDV_SCENARIO_DIR) / "toy.json"));
+  return std::make_unique<common::World>(common::load_scenario(std::filesystem::path(RDV_SCENARIO_DIR) / "toy.json"));
 }
 
 common::Vec2 xy(const common::World& w, const common::UgvState& s) { return w.graph.position_xy(s.position); }
 
-#define EXPECT_AT(world, state, ex, ey, heading)             \
-  do {                                                       \
-    const common::Vec2 p_ = xy(world, state);                \
-    EXPECT_NEAR(p_.x, ex, 1e-9);                             \
-    EXPECT_NEAR(p_.y, ey, 1e-9);                             \
-    EXPECT_EQ((state).heading_task, heading);                \
+#define EXPECT_AT(world, state, ex, ey, heading) \
+  do {                                           \
+    const common::Vec2 p_ = xy(world, state);    \
+    EXPECT_NEAR(p_.x, ex, 1e-9);                 \
+    EXPECT_NEAR(p_.y, ey, 1e-9);                 \
+    EXPECT_EQ((state).heading_task, heading);    \
   } while (0)
 
 /// Collects scheduled callbacks with their sim times; run_all() runs them in time order
@@ -118,6 +117,17 @@ TEST(SimulatedUgv, DetourDrivesTheShortestPathWaitsChargesAndResumesThePatrol) {
   EXPECT_AT(*w, ugv.state_at(depart + 300.0), 2350.0, 0.0, 1);
   // n3 at depart + 2000 / 4.5 s, then back toward n0.
   EXPECT_AT(*w, ugv.state_at(depart + 2000.0 / kSpeed + 100.0), 2550.0, 0.0, 0);
+}
+
+TEST(SimulatedUgv, LeavesAtTheOrdersDepartureTimeNotAfterTheScenariosRecharge) {
+  const auto w = toy_world();
+  ASSERT_EQ(w->scenario.recharge_s, 300.0);
+  SimulatedUgv ugv(*w);
+  // The plan's recharge (120 s) differs from the scenario's: the order's time wins.
+  ugv.execute({100.0, kN4, {kN1, kN2, kN4}, 800.0, 920.0});
+  EXPECT_EQ(ugv.phase_at(919.0), Phase::kCharging);
+  EXPECT_EQ(ugv.phase_at(921.0), Phase::kReturning);
+  EXPECT_AT(*w, ugv.state_at(1020.0), 2000.0, 550.0, 1);
 }
 
 TEST(SimulatedUgv, AnEmptyPathMeansTheShortestOne) {
@@ -201,7 +211,7 @@ TEST(UgvExecutor, HoldsALaterDecisionPointUntilTheEarlierDecisionIsKnown) {
 TEST(UgvExecutor, CommandForAnotherRequestIdIsNotApplied) {
   Harness h;
   // A command that arrives before the decision point, but answers another request.
-  ASSERT_EQ(h.exec->on_command(0, 7, true), "");
+  ASSERT_EQ(h.exec->on_command(0, 7, false), "");
   ASSERT_EQ(h.exec->on_decision_point(0, 100.0, 1), "");
   EXPECT_EQ(h.exec->decisions_applied(), 0);
   // Now the answered request id is known: a mismatching command is refused outright.
@@ -230,9 +240,11 @@ RendezvousRun run_rendezvous(const std::array<int, 3>& order) {
   Harness h;
   EXPECT_EQ(h.exec->on_decision_point(0, 100.0, 1), "");
   for (int step : order) {
-    if (step == 0) EXPECT_EQ(h.exec->on_command(0, 1, true), "");
-    if (step == 1) EXPECT_EQ(h.exec->on_plan(h.plan(1, 0, 100.0, kN4, {kN1, kN2, kN4}, 800.0)), "");
-    if (step == 2) EXPECT_EQ(h.exec->on_decision_point(1, 1200.0, 2), "");
+    std::string why;
+    if (step == 0) why = h.exec->on_command(0, 1, true);
+    if (step == 1) why = h.exec->on_plan(h.plan(1, 0, 100.0, kN4, {kN1, kN2, kN4}, 800.0));
+    if (step == 2) why = h.exec->on_decision_point(1, 1200.0, 2);
+    EXPECT_EQ(why, "") << "step " << step;
   }
   RendezvousRun r;
   for (const auto& a : h.answers) {

@@ -54,4 +54,12 @@ QosProfile qos_event(const DdsSettings& settings, std::int32_t depth = 0);
 /// The helper for `kind` with its default arguments.
 QosProfile qos_for(QosKind kind, const DdsSettings& settings);
 
+/// `p` with MANUAL_BY_TOPIC liveliness on both sides (the lease is kept). Fast DDS 2.9 keeps
+/// every AUTOMATIC-liveliness reader alive while *any* remote participant asserts AUTOMATIC
+/// liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is never reported while
+/// another peer lives. The topics whose writers are watched (mission announcement, UAV and UGV
+/// state) therefore use this on both sides; the writer asserts it with every write and from a
+/// LivelinessHeartbeat (rdv/dds/node_support.hpp).
+QosProfile with_manual_liveliness(QosProfile p);
+
 }  // namespace rdv::dds
