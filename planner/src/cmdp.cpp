@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <map>
 #include <tuple>
 
@@ -210,8 +211,9 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   const int B = disc.battery_levels;
   const int K = m.legs;
   const std::array<double, 2> speeds{sc.uav.speed_be_mps, sc.uav.speed_br_mps};
-  const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]),
-                                                       common::PowerDistribution(sc.energy, speeds[1])};
+  // The two speeds' distributions are independent quadratures (0.05 s each): one per core.
+  auto br = std::async(std::launch::async, [&] { return common::PowerDistribution(sc.energy, speeds[1]); });
+  const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]), br.get()};
 
   UgvCandidates cand(*world, disc);
   m.ugv.push_back({0, cand.canonical(world->ugv_start())});

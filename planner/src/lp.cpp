@@ -147,6 +147,9 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   // thousands of seconds bounds the objective's error far below 1e-9 relative.
   model.setPrimalTolerance(1e-7);
   model.setDualTolerance(1e-6);
+  // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and scaling
+  // 9 M nonzeros costs 0.2 s of a certificate that needs no pivot.
+  model.scaling(0);
   model.primal(0, 0);
   return impl_->finish(t0);
 }
