@@ -405,7 +405,7 @@ int cmd_compare() {
     const auto tr = run_trials(d, g_a.cmp_trials, g_a.seed, d.name(), &el);
     Row r{d.name(), pl::summarize(tr, pl::EvalMode::kPhysical), false};
     r.s.elapsed_s = el;
-    r.meets = 1.0 - r.s.failure_rate >= 1.0 - delta;
+    r.meets = pl::meets_bound(r.s, delta);
     return r;
   };
   rows.push_back(run_one(cmdp));
@@ -460,7 +460,8 @@ int cmd_compare() {
   bool cmdp_best = rows[0].meets;
   for (std::size_t i = 1; i < rows.size(); ++i)
     if (rows[i].meets && rows[i].s.avg_time_success_s <= rows[0].s.avg_time_success_s) cmdp_best = false;
-  std::printf("\nCMDP meets its bound with a shorter duration than every greedy baseline that meets it: %s\n",
+  std::printf("\n(meets 1-delta: the success probability's 95 %% interval reaches 1 - delta)\n"
+              "CMDP meets its bound with a shorter duration than every greedy baseline that meets it: %s\n",
               cmdp_best ? "yes" : "no");
   std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed; script ",
               plotted ? png.string().c_str() : gp.string().c_str());

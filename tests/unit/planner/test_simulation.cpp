@@ -423,6 +423,16 @@ TEST(MissionPhysics, DetourTimelineMovesAtUgvSpeedThenWaitsThenPatrols) {
   EXPECT_DOUBLE_EQ(d.depart_s, rp.meet_after_s + sc.recharge_s);
 }
 
+TEST(Statistics, BoundIsMetWhenTheIntervalReachesDelta) {
+  EvalSummary s;
+  s.failure_rate_ci95 = wilson_interval(521, 5000);  // 0.1042 [0.0960, 0.1130]: consistent with 0.1
+  EXPECT_TRUE(meets_bound(s, 0.1));
+  s.failure_rate_ci95 = wilson_interval(574, 5000);  // 0.1148 [0.1063, 0.1239]: above 0.1
+  EXPECT_FALSE(meets_bound(s, 0.1));
+  s.failure_rate_ci95 = wilson_interval(0, 5000);
+  EXPECT_TRUE(meets_bound(s, 0.0));
+}
+
 TEST(Statistics, WilsonIntervalMatchesReferenceValues) {
   // 10 of 100: the textbook Wilson 95 % interval is [0.0552, 0.1744].
   const auto a = wilson_interval(10, 100);

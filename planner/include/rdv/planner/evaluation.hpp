@@ -50,6 +50,11 @@ struct EvalSummary {
 /// Summary of the first `count` trials (all when count < 0), in trial order.
 EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int count = -1);
 
+/// The chance constraint holds within the 95 % interval: the failure rate's Wilson interval
+/// reaches down to delta (a policy flying exactly delta passes, whichever side of delta its
+/// sample lands on; one significantly above delta fails).
+inline bool meets_bound(const EvalSummary& s, double delta) { return s.failure_rate_ci95.lo <= delta; }
+
 /// Model-mode trials: the CMDP's own transitions sampled under `policy` (trial t, step j
 /// draws from CounterRng(seed, t, j), as model_monte_carlo). Time is the LP's cost (full
 /// action durations, also for the failing action), distance the model's leg lengths.
