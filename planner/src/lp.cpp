@@ -142,9 +142,9 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   }
   std::fill_n(model.primalColumnSolution(), ncols, 0.0);
   // The start is the exact optimum, CLP certifies it. Ties between actions at lambda* leave
-  // reduced costs of ~1e-7 s (rounding, in CLP's scaled space), which CLP's default dual
-  // tolerance of 1e-7 would "repair" by degenerate pivots costing seconds; 1e-6 s on costs of
-  // thousands of seconds bounds the objective's error far below 1e-9 relative.
+  // rounding-level reduced costs (a few 1e-7 s measured), which CLP's default dual tolerance of
+  // 1e-7 would "repair" by degenerate pivots costing seconds; 1e-6 s on costs of thousands of
+  // seconds bounds the objective's error far below 1e-9 relative.
   model.setPrimalTolerance(1e-7);
   model.setDualTolerance(1e-6);
   // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and scaling
