@@ -1,5 +1,16 @@
 include(GoogleTest)
 
+# rdv_add_unit_test(<target> PREFIX <ctest prefix> LIBS <libraries...> SOURCES <files...>):
+# a GoogleTest executable with the scenarios folder as RDV_SCENARIO_DIR, its tests named
+# <prefix><Suite>.<Test> in ctest with the label `unit`.
+function(rdv_add_unit_test target)
+  cmake_parse_arguments(T "" "PREFIX" "LIBS;SOURCES" ${ARGN})
+  add_executable(${target} ${T_SOURCES})
+  target_link_libraries(${target} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+  gtest_discover_tests(${target} TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+endfunction()
+
 # Unit tests: each links only the core library it tests.
 add_subdirectory(unit/common)
 add_subdirectory(unit/planner)

@@ -16,5 +16,5 @@ add_executable(rdv_planner
   planner_node.cpp
   conversions.cpp
 )
-target_link_libraries(rdv_planner PRIVATE rdv::planner_mission rdv::dds CLI11::CLI11 spdlog::spdlog Boost::boost
+target_link_libraries(rdv_planner PRIVATE rdv::planner_mission rdv::dds rdv::dds_node CLI11::CLI11 spdlog::spdlog Boost::boost
                                           Threads::Threads)

@@ -2,11 +2,8 @@
 // and answers the UAV's decision points over Fast DDS. See docs/distributed.md.
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/signal_set.hpp>
-#include <csignal>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -14,6 +11,7 @@
 #include "planner_node.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/dds/cli_options.hpp"
+#include "rdv/dds/node_support.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace pl = rdv::planner;
@@ -46,7 +44,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
-  try {
+  return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
     rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);
     if (delta) sc.planning.delta = *delta;
@@ -76,21 +74,8 @@ int main(int argc, char** argv) {
                     policy->info.expected_time_s, policy->info.risk, policy->info.timings.total_s);
     }
     boost::asio::io_context io;
-    boost::asio::signal_set signals(io, SIGINT, SIGTERM);
-    int code = -1;
-    signals.async_wait([&](const boost::system::error_code& ec, int) {
-      if (ec) return;
-      code = 130;
-      io.stop();
-    });
+    rdv::dds::StopOnSignal signals(io);
     pn::PlannerNode node(io, opt, policy);
-    const int rc = node.run();
-    return code >= 0 ? code : rc;
-  } catch (const rdv::Error& e) {
-    std::cerr << "rdv_planner: error: " << e.what() << '\n';
-    return pn::kExitError;
-  } catch (const std::exception& e) {
-    std::cerr << "rdv_planner: internal error: " << e.what() << '\n';
-    return pn::kExitError;
-  }
+    return signals.exit_code(node.run());
+  });
 }

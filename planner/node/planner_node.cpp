@@ -32,16 +32,6 @@ void write_json_atomically(const std::filesystem::path& path, const json& j) {
 }
 
 
-// Fast DDS 2.9 keeps every AUTOMATIC-liveliness reader alive while *any* remote participant
-// asserts AUTOMATIC liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is
-// never reported while another peer lives. The topics whose writers we watch therefore use
-// MANUAL_BY_TOPIC liveliness on both sides, asserted by every write and by a timer.
-dds::QosProfile manual_liveliness(dds::QosProfile p) {
-  p.writer.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  p.reader.liveliness().kind = eprosima::fastdds::dds::MANUAL_BY_TOPIC_LIVELINESS_QOS;
-  return p;
-}
-
 }  // namespace
 
 PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy)
@@ -71,8 +61,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                    .finished = [this](const json& s) { on_finished(s); },
                }),
       ready_timer_(io),
-      timeout_timer_(io),
-      liveliness_timer_(io) {
+      timeout_timer_(io) {
   std::filesystem::create_directories(opt_.out_dir);
   const auto log_path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
   log_file_.open(log_path, std::ios::out | std::ios::trunc);
@@ -80,7 +69,8 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
 
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   announce_writer_ = std::make_unique<dds::Writer<msg::MissionAnnouncement>>(
-      *participant_, dds::WriterOptions{.topic_name = {}, .qos = manual_liveliness(dds::qos_latched(opt_.dds))});
+      *participant_, dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds))});
+  heartbeat_ = std::make_unique<dds::LivelinessHeartbeat>(io_, announce_writer_->native(), opt_.dds.liveliness_lease_s);
   command_writer_ = std::make_unique<dds::Writer<msg::UavCommand>>(*participant_);
   plan_writer_ = std::make_unique<dds::Writer<msg::RendezvousPlan>>(*participant_);
   event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
@@ -107,8 +97,8 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
         }
       });
   };
-  uav_opts.qos = manual_liveliness(dds::qos_state(opt_.dds));
-  ugv_opts.qos = manual_liveliness(dds::qos_state(opt_.dds));
+  uav_opts.qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds));
+  ugv_opts.qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds));
   uav_reader_ = std::make_unique<dds::Reader<msg::UavState>>(*participant_, [post](const msg::UavState& m) { post(m); },
                                                              std::move(uav_opts));
   ugv_reader_ = std::make_unique<dds::Reader<msg::UgvState>>(*participant_, [post](const msg::UgvState& m) { post(m); },
@@ -148,16 +138,6 @@ void PlannerNode::announce(msg::MissionState state) {
     spdlog::error("planner: mission announcement not written");
 }
 
-void PlannerNode::assert_liveliness() {
-  if (done_) return;
-  announce_writer_->native().assert_liveliness();
-  liveliness_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(opt_.dds.liveliness_lease_s / 4.0)));
-  liveliness_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) assert_liveliness();
-  });
-}
-
 void PlannerNode::check_ready() {
   if (done_) return;
   // Every peer endpoint this mission needs is matched: the UAV (state, status, events,
@@ -194,7 +174,7 @@ int PlannerNode::run() {
                 static_cast<unsigned long long>(opt_.mission.seed), opt_.dds.domain_id);
   progress(buf);
   check_ready();
-  assert_liveliness();
+  heartbeat_->start();
   if (opt_.timeout_s > 0.0) {
     timeout_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(opt_.timeout_s)));
@@ -247,7 +227,7 @@ void PlannerNode::on_finished(const json& summary) {
   announce_writer_->wait_for_acknowledgments(1000ms);
   ready_timer_.cancel();
   timeout_timer_.cancel();
-  liveliness_timer_.cancel();
+  heartbeat_->stop();
   io_.stop();
 }
 

@@ -15,6 +15,7 @@
 
 #include "mission_planner.hpp"
 #include "rdv/dds/dds.hpp"
+#include "rdv/dds/node_support.hpp"
 
 namespace rdv::planner_node {
 
@@ -43,7 +44,6 @@ class PlannerNode {
   void log(nlohmann::json record);
   void progress(const std::string& line);
   void check_ready();
-  void assert_liveliness();
   void announce(msg::MissionState state);
   void on_finished(const nlohmann::json& summary);
   bool our_team(const std::string& team, const char* topic);
@@ -63,7 +63,6 @@ class PlannerNode {
   std::chrono::steady_clock::time_point running_since_;
   boost::asio::steady_timer ready_timer_;
   boost::asio::steady_timer timeout_timer_;
-  boost::asio::steady_timer liveliness_timer_;
   bool running_ = false;
   bool done_ = false;
   int exit_code_ = kExitError;
@@ -81,6 +80,8 @@ class PlannerNode {
   std::unique_ptr<dds::Reader<msg::RendezvousStatus>> status_reader_;
   std::unique_ptr<dds::Reader<msg::RendezvousRequest>> request_reader_;
   std::unique_ptr<dds::Reader<msg::MissionEvent>> mission_event_reader_;
+  /// Asserts the announcement writer's MANUAL_BY_TOPIC liveliness (the agents watch it).
+  std::unique_ptr<dds::LivelinessHeartbeat> heartbeat_;
 };
 
 }  // namespace rdv::planner_node

@@ -1,17 +1,7 @@
 # Unit and property tests of the planning core (rdv::planner_core): CMDP, Lagrangian, CLP, policy,
 # decision service. Named planner.<Suite>.<Test> in ctest, label `unit`.
-add_executable(test_planner
-  test_cmdp.cpp
-  test_solver.cpp
-  test_policy_decision.cpp
-)
-target_link_libraries(test_planner PRIVATE rdv::planner_core GTest::gtest_main GTest::gmock)
-target_compile_definitions(test_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-gtest_discover_tests(test_planner
-  TEST_PREFIX "planner."
-  PROPERTIES LABELS unit
-  DISCOVERY_TIMEOUT 30
-)
+rdv_add_unit_test(test_planner PREFIX "planner." LIBS rdv::planner_core GTest::gmock
+  SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp)
 
 # The rdv_plan command line: exit codes and one-line errors on bad input.
 set(RDV_PLAN $<TARGET_FILE:rdv_plan>)
@@ -28,13 +18,4 @@ add_test(NAME cli.cli_checks
 set_tests_properties(cli.cli_checks PROPERTIES LABELS unit)
 
 # Physical simulator, greedy baselines and evaluation (docs/simulation.md): planner_sim.<Suite>.<Test>.
-add_executable(test_planner_sim
-  test_simulation.cpp
-)
-target_link_libraries(test_planner_sim PRIVATE rdv::planner_core GTest::gtest_main)
-target_compile_definitions(test_planner_sim PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
-gtest_discover_tests(test_planner_sim
-  TEST_PREFIX "planner_sim."
-  PROPERTIES LABELS unit
-  DISCOVERY_TIMEOUT 30
-)
+rdv_add_unit_test(test_planner_sim PREFIX "planner_sim." LIBS rdv::planner_core SOURCES test_simulation.cpp)
