@@ -168,7 +168,8 @@ int cmd_solve() {
     return kExitInfeasible;
   }
   if (r.status != pl::SolveStatus::kOptimal) {
-    std::cerr << "rdv_plan: error: the LP solver did not prove optimality (" << to_string(r.lp_status) << ")"
+    std::cerr << "rdv_plan: error: optimality not proven (" << r.policy->info.status << ", LP " << to_string(r.lp_status)
+              << ")"
               << (g_opt.out.empty() ? "" : "; no policy written") << '\n';
     return kExitError;
   }

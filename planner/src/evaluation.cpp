@@ -138,58 +138,6 @@ std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::
   return out;
 }
 
-SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
-  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
-  using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
-  SolveResult res;
-  PolicyInfo info;
-  info.delta = opt.delta;
-  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
-  res.model = model;
-  info.timings.transitions_s = since(t0);
-  const auto t1 = Clock::now();
-  res.lagrangian = solve_lagrangian(*model, opt.delta);
-  info.timings.lagrangian_s = since(t1);
-  const auto& lag = res.lagrangian;
-  info.min_risk = lag.min_risk.value.risk;
-  info.lambda = lag.lambda;
-  info.lagrangian_lower_bound = lag.lower_bound;
-  info.solver = "lagrangian";
-  const auto n = static_cast<std::size_t>(model->state_count());
-  StochasticPolicy probs(n, std::array<double, kNumActions>{});
-  if (lag.status == LagrangianStatus::kInfeasible) {
-    for (std::size_t s = 0; s < n; ++s) probs[s][lag.min_risk.action[s]] = 1.0;
-    res.status = SolveStatus::kInfeasible;
-    info.status = "infeasible";
-  } else {
-    const bool mixed = lag.mixed.mix_state >= 0;
-    const auto& base = mixed ? lag.mixed.base : lag.feasible.action;
-    for (std::size_t s = 0; s < n; ++s) probs[s][base[s]] = 1.0;
-    if (mixed) {
-      auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
-      row = {};
-      row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] += 1.0 - lag.mixed.theta;
-      row[lag.mixed.mix_action] += lag.mixed.theta;
-    }
-    res.status = SolveStatus::kOptimal;
-    info.status = "optimal";
-  }
-  std::vector<double> x;
-  const PolicyValue v = evaluate(*model, probs, &x);
-  std::vector<double> y(n * kNumActions, 0.0);
-  for (std::size_t s = 0; s < n; ++s)
-    for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = x[s] * probs[s][a];
-  info.risk = v.risk;
-  info.expected_time_s = v.expected_time_s;
-  info.expected_rendezvous = v.expected_rendezvous;
-  info.timings.total_s = since(t0);
-  auto policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, info));
-  res.policy = std::move(policy);
-  return res;
-}
-
 TourBaseline tour_baseline(const common::Scenario& s) {
   TourBaseline b;
   b.length_m = s.tour_length_m();

@@ -17,6 +17,7 @@ const char* to_string(LpStatus s) {
     case LpStatus::kUnbounded: return "unbounded";
     case LpStatus::kStopped: return "stopped";
     case LpStatus::kError: return "error";
+    case LpStatus::kNotRun: return "not_run";
   }
   return "?";
 }
@@ -54,6 +55,13 @@ struct CmdpLp::Impl {
     return out;
   }
 };
+
+std::int64_t CmdpLp::nonzeros(const Cmdp& m, LpForm form) {
+  std::int64_t nnz = m.column_count() + m.transition_count();  // own row + successors
+  for (const double p : m.p_fail) nnz += p > 0.0;               // its sink (or the risk row)
+  if (form == LpForm::kSparseRisk) nnz += 2 * static_cast<std::int64_t>(m.ugv.size());
+  return nnz;
+}
 
 CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -1,11 +1,13 @@
 #include "rdv/planner/solve.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <thread>
 
 #include "rdv/common/error.hpp"
+#include "rdv/planner/lp.hpp"
 
 namespace rdv::planner {
 
@@ -21,7 +23,63 @@ const char* to_string(SolveStatus s) {
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+/// The Lagrangian's mixed (or pure) policy as the result, without CLP.
+SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResult lag, PolicyInfo info,
+                              Clock::time_point t0) {
+  SolveResult res;
+  res.model = model;
+  info.min_risk = lag.min_risk.value.risk;
+  info.lambda = lag.lambda;
+  info.lagrangian_lower_bound = lag.lower_bound;
+  const auto n = static_cast<std::size_t>(model->state_count());
+  StochasticPolicy probs(n, std::array<double, kNumActions>{});
+  if (lag.status == LagrangianStatus::kInfeasible) {
+    for (std::size_t s = 0; s < n; ++s) probs[s][lag.min_risk.action[s]] = 1.0;
+    res.status = SolveStatus::kInfeasible;
+    info.status = "infeasible";
+  } else {
+    const bool mixed = lag.mixed.mix_state >= 0;
+    const auto& base = mixed ? lag.mixed.base : lag.feasible.action;
+    for (std::size_t s = 0; s < n; ++s) probs[s][base[s]] = 1.0;
+    if (mixed) {
+      auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
+      row = {};
+      row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] += 1.0 - lag.mixed.theta;
+      row[lag.mixed.mix_action] += lag.mixed.theta;
+    }
+    res.status = SolveStatus::kOptimal;
+    info.status = "optimal";
+  }
+  std::vector<double> x;
+  const PolicyValue v = evaluate(*model, probs, &x);
+  std::vector<double> y(n * kNumActions, 0.0);
+  for (std::size_t s = 0; s < n; ++s)
+    for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = x[s] * probs[s][a];
+  info.risk = v.risk;
+  info.expected_time_s = v.expected_time_s;
+  info.expected_rendezvous = v.expected_rendezvous;
+  info.timings.total_s = since(t0);
+  res.lagrangian = std::move(lag);
+  res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, res.lagrangian.min_risk, info));
+  return res;
+}
+
 }  // namespace
+
+SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
+  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  const auto t0 = Clock::now();
+  PolicyInfo info;
+  info.delta = opt.delta;
+  info.solver = "lagrangian";
+  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
+  info.timings.transitions_s = since(t0);
+  const auto t1 = Clock::now();
+  auto lag = solve_lagrangian(*model, opt.delta);
+  info.timings.lagrangian_s = since(t1);
+  return lagrangian_result(std::move(model), std::move(lag), info, t0);
+}
 
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
   if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
@@ -34,6 +92,28 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
   res.model = model;
   info.timings.transitions_s = since(t);
+
+  const std::int64_t nnz = CmdpLp::nonzeros(*model);
+  if (nnz > CmdpLp::kMaxNonzeros) {
+    // Too large for CLP (see kMaxNonzeros): the Lagrangian's dual bound is the certificate.
+    t = Clock::now();
+    auto lag = solve_lagrangian(*model, opt.delta);
+    info.timings.lagrangian_s = since(t);
+    const int sinks = static_cast<int>(model->ugv.size());
+    info.lp = {model->state_count() + sinks + 1, static_cast<int>(model->column_count()) + sinks, nnz};
+    info.solver = "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
+                  std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)";
+    auto out = lagrangian_result(model, std::move(lag), info, t_start);
+    const double value = out.policy->info.expected_time_s;
+    if (out.status == SolveStatus::kOptimal &&
+        !(std::abs(value - out.lagrangian.lower_bound) <= 1e-9 * std::abs(value))) {
+      out.status = SolveStatus::kLpFailed;
+      auto p = std::make_shared<Policy>(*out.policy);
+      p->info.status = "uncertified";
+      out.policy = std::move(p);
+    }
+    return out;
+  }
 
   // The LP is loaded on a second thread while the Lagrangian runs: both only read the model.
   // Each phase's time is its own duration; they overlap, so they add up to more than total_s.

@@ -94,6 +94,18 @@ TEST(Solver, WarmStartBasisIsDualFeasibleAndCertifiedWithoutPivots) {
   }
 }
 
+/// solve() decides from CmdpLp::nonzeros whether CLP gets the LP: it must be the loaded count.
+TEST(Solver, NonzeroCountWithoutBuildingTheLpIsExact) {
+  for (const char* name : {"toy", "isr_paper_short"}) {
+    const auto w = test::world(name);
+    const Cmdp m = build_cmdp(w, test::disc(*w, 26));
+    for (const auto form : {LpForm::kSparseRisk, LpForm::kPaper}) {
+      const CmdpLp lp(m, 0.1, form);
+      EXPECT_EQ(CmdpLp::nonzeros(m, form), lp.size().nonzeros) << name << " " << to_string(form);
+    }
+  }
+}
+
 TEST(Solver, RiskWithinDeltaAndTimeNonIncreasingInDelta) {
   const auto w = test::world("isr_paper_short");
   double prev_time = std::numeric_limits<double>::infinity();

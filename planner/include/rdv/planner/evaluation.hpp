@@ -62,12 +62,6 @@ inline bool meets_bound(const EvalSummary& s, double delta) { return s.failure_r
 std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
                                       int threads = 0);
 
-/// The Lagrangian optimum (DESIGN §2: a pure policy randomizing in at most one state) as a
-/// policy, without CLP's certificate: for grid studies on models too large for the LP. Its
-/// value is the LP optimum whenever CLP certifies it in 0 iterations (measured on isr_paper).
-/// info.solver = "lagrangian"; status kInfeasible as solve() when delta < min risk.
-SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt);
-
 /// The mission without battery limits: the tour at best-range speed.
 struct TourBaseline {
   double length_m = 0.0;

@@ -8,7 +8,7 @@
 
 namespace rdv::planner {
 
-enum class LpStatus { kOptimal, kInfeasible, kUnbounded, kStopped, kError };
+enum class LpStatus { kOptimal, kInfeasible, kUnbounded, kStopped, kError, kNotRun };
 const char* to_string(LpStatus s);
 
 struct LpSize {
@@ -47,6 +47,13 @@ class CmdpLp {
   CmdpLp& operator=(const CmdpLp&) = delete;
 
   LpSize size() const { return size_; }
+  /// The nonzeros the LP of `m` will have, without building it.
+  static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kSparseRisk);
+  /// The largest LP CLP is given. Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451
+  /// floor levels, 28 s, 6.7 GB) and crashed (SIGSEGV in ClpPackedMatrix::fillBasis, warm
+  /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
+  /// the Lagrangian's dual bound instead.
+  static constexpr std::int64_t kMaxNonzeros = 110'000'000;
   /// Seconds spent building the arrays and loading them into CLP.
   double load_s() const { return load_s_; }
 

@@ -24,12 +24,21 @@ struct SolveResult {
   SolveStatus status = SolveStatus::kLpFailed;
   std::shared_ptr<const Cmdp> model;
   LagrangianResult lagrangian;
-  LpStatus lp_status = LpStatus::kError;
+  LpStatus lp_status = LpStatus::kNotRun;  ///< kNotRun: CLP was not called (infeasible, or the LP too large)
   /// The solved policy; when infeasible, the min-risk policy (its info.risk is min_risk).
   std::shared_ptr<const Policy> policy;
 };
 
 /// scenario -> CMDP -> Lagrangian -> CLP -> policy, with timings in policy->info.timings.
+/// An LP above CmdpLp::kMaxNonzeros is not given to CLP: the Lagrangian policy is returned,
+/// certified by its dual bound (info.solver says so; status kLpFailed if the bound and the
+/// policy's value differ by more than 1e-9 relative).
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt);
+
+/// The Lagrangian optimum (DESIGN §2: a pure policy randomizing in at most one state) as a
+/// policy, without CLP's certificate: for grid studies on models too large for the LP. Its
+/// value is the LP optimum whenever CLP certifies it in 0 iterations (measured on isr_paper).
+/// info.solver = "lagrangian"; status kInfeasible as solve() when delta < min risk.
+SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt);
 
 }  // namespace rdv::planner
