@@ -54,7 +54,10 @@ Phase SimulatedUgv::phase_at(double t_s) const {
   if (rel < detour_->arrive_s) return Phase::kDetouring;
   if (rel < detour_->meet_s) return Phase::kWaiting;
   if (rel <= detour_->depart_s) return Phase::kCharging;
-  return Phase::kReturning;
+  // The simulated UGV has no return leg: it resumes its patrol at the rendezvous node (as the
+  // model does), so after the departure it is patrolling, whether or not state_at has been
+  // asked since. (kReturning is for a real vehicle's bridge that drives back to its route.)
+  return Phase::kPatrolling;
 }
 
 void SimulatedUgv::execute(const DetourOrder& order) {

@@ -110,7 +110,7 @@ TEST(SimulatedUgv, DetourDrivesTheShortestPathWaitsChargesAndResumesThePatrol) {
   EXPECT_EQ(ugv.phase_at(meet), Phase::kCharging);
   EXPECT_EQ(ugv.phase_at(depart), Phase::kCharging);
   EXPECT_AT(*w, ugv.state_at(depart), 2000.0, 1000.0, 1);
-  EXPECT_EQ(ugv.phase_at(depart + 1.0), Phase::kReturning);
+  EXPECT_EQ(ugv.phase_at(depart + 1.0), Phase::kPatrolling);  // no return leg: patrol resumes at n4
   // After the recharge it resumes toward n3 (the task it was heading to) from n4.
   EXPECT_AT(*w, ugv.state_at(depart + 100.0), 2000.0, 550.0, 1);
   EXPECT_EQ(ugv.phase_at(depart + 100.0), Phase::kPatrolling);  // the detour is over
@@ -126,7 +126,7 @@ TEST(SimulatedUgv, LeavesAtTheOrdersDepartureTimeNotAfterTheScenariosRecharge) {
   // The plan's recharge (120 s) differs from the scenario's: the order's time wins.
   ugv.execute({100.0, kN4, {kN1, kN2, kN4}, 800.0, 920.0});
   EXPECT_EQ(ugv.phase_at(919.0), Phase::kCharging);
-  EXPECT_EQ(ugv.phase_at(921.0), Phase::kReturning);
+  EXPECT_EQ(ugv.phase_at(921.0), Phase::kPatrolling);
   EXPECT_AT(*w, ugv.state_at(1020.0), 2000.0, 550.0, 1);
 }
 
