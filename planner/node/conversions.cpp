@@ -88,6 +88,7 @@ msg::UavCommand to_msg(const CommandOut& c, const MissionConfig& cfg, const comm
   m.y(c.xy.y);
   m.meet_time_s(c.meet_time_s);
   m.off_model(c.off_model);
+  m.plan_id(c.plan_id);
   return m;
 }
 

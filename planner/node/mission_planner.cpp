@@ -151,6 +151,7 @@ void MissionPlanner::try_decide() {
     c.rendezvous_node = rp.node;
     c.xy = rp.xy;
     c.meet_time_s = plan.meet_time_s;
+    c.plan_id = plan.plan_id;
     json path = json::array();
     for (int n : rp.ugv_path) path.push_back(w.graph.id(n));
     ev["rendezvous"] = {{"node", w.graph.id(rp.node)},

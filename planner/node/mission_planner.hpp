@@ -54,6 +54,7 @@ struct CommandOut {
   common::Vec2 xy;
   double meet_time_s = 0.0;
   bool off_model = false;
+  std::uint64_t plan_id = 0;  ///< rendezvous: the plan sent to the UGV; forward: 0
 };
 
 struct PlanOut {

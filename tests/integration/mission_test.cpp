@@ -13,8 +13,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -218,6 +220,22 @@ TEST(Mission, IsrPaperCompletesEventDrivenInSeconds) {
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log.back().at("kind"), "outcome");
   EXPECT_TRUE(fs::exists(m.dir() / "map" / "route.gp"));
+  // Every rendezvous has one plan id; the UAV (from its command) and the UGV (from its plan)
+  // report their statuses under it and both finish it.
+  std::set<std::uint64_t> plans;
+  for (const auto& r : log)
+    if (r.value("kind", "") == "decision" && r.contains("rendezvous") && r["rendezvous"].is_object())
+      plans.insert(r["rendezvous"].at("plan_id").get<std::uint64_t>());
+  EXPECT_EQ(plans.size(), s.at("rendezvous_count").get<std::size_t>());
+  std::map<std::string, std::set<std::uint64_t>> done;
+  for (const auto& r : log) {
+    if (r.value("kind", "") != "rendezvous_status") continue;
+    const auto id = r.at("plan_id").get<std::uint64_t>();
+    EXPECT_TRUE(plans.count(id)) << r.dump();
+    if (r.value("status", "") == "done") done[r.at("vehicle").get<std::string>()].insert(id);
+  }
+  EXPECT_EQ(done["uav1"], plans);
+  EXPECT_EQ(done["ugv1"], plans);
 }
 
 TEST(Mission, UavRendezvousRequestsAreAnswered) {
@@ -430,6 +448,10 @@ TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
   ASSERT_TRUE(cmd_w.write(c));
   c.action(0);  // a valid action answering no pending request
   ASSERT_TRUE(cmd_w.write(c));
+  c.action(3);  // a rendezvous that names no plan
+  c.rendezvous_node("n1");
+  c.meet_time_s(100.0);
+  ASSERT_TRUE(cmd_w.write(c));
   rdv::msg::RendezvousPlan p;
   p.team_id(m.team());
   p.ugv_id("ugv1");
@@ -456,6 +478,7 @@ TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
     return r.value("kind", "") == "rejected" && r.value("reason", "").find("unknown road node") != std::string::npos;
   }));
   EXPECT_TRUE(m.uav->output_contains("rejected UavCommand")) << m.uav->output();
+  EXPECT_TRUE(m.uav->output_contains("rendezvous command without a plan_id")) << m.uav->output();
   EXPECT_TRUE(m.ugv->output_contains("rejected RendezvousPlan")) << m.ugv->output();
 }
 

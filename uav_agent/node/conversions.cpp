@@ -74,6 +74,7 @@ uav::Command to_command(const msg::UavCommand& m) {
   if (rdv && (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.meet_time_s())))
     throw InputError("rendezvous command with non-finite x, y or meet_time_s");
   if (rdv && m.rendezvous_node().empty()) throw InputError("rendezvous command without a rendezvous node");
+  if (rdv && m.plan_id() == 0) throw InputError("rendezvous command without a plan_id");
   return c;
 }
 

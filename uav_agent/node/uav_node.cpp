@@ -129,7 +129,7 @@ void UavNode::start() {
   uav::MissionExecutor::Callbacks cb;
   cb.on_state = [this](const uav::StateReport& s) { publish(s); };
   cb.on_rendezvous_status = [this](const uav::StatusReport& s) {
-    if (!status_writer_->write(to_msg(s, rendezvous_ordinal_, opt_.ids, ++seq_)))
+    if (!status_writer_->write(to_msg(s, rendezvous_plan_id_, opt_.ids, ++seq_)))
       spdlog::error("uav: RendezvousStatus not written");
     char buf[160];
     std::snprintf(buf, sizeof buf, "[uav] t = %10.2f s  rendezvous at %s: %s", s.t_s, s.node.c_str(), uav::to_string(s.status));
@@ -202,7 +202,7 @@ void UavNode::handle(const msg::UavCommand& m) {
     round_trip_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
     sent_at_.erase(it);
   }
-  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) ++rendezvous_ordinal_;
+  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) rendezvous_plan_id_ = m.plan_id();
   char buf[200];
   std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
                 c.rendezvous_node.empty() ? "" : " at ", c.rendezvous_node.c_str());

@@ -62,7 +62,7 @@ class UavNode {
   boost::asio::steady_timer start_timer_;
   bool started_ = false;
   std::uint64_t seq_ = 0;
-  std::uint64_t rendezvous_ordinal_ = 0;
+  std::uint64_t rendezvous_plan_id_ = 0;  ///< of the rendezvous under way (its command's plan_id)
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent
   std::vector<double> round_trip_s_;
 

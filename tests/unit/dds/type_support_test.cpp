@@ -107,10 +107,12 @@ TEST(TypeSupport, UavCommand) {
   m.y(2.5);
   m.meet_time_s(900.0);
   m.off_model(true);
+  m.plan_id(17);
   const UavCommand out = round_trip(m);
   EXPECT_EQ(out, m);
   EXPECT_TRUE(out.off_model());
   EXPECT_EQ(out.action(), 3);
+  EXPECT_EQ(out.plan_id(), 17u);
 }
 
 TEST(TypeSupport, RendezvousPlanWithLongDetour) {
