@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "rdv/common/error.hpp"
-#include "rdv/common/rng.hpp"
+#include "rdv/planner/model_monte_carlo.hpp"
 
 namespace rdv::planner {
 
@@ -72,50 +72,6 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
   return s;
 }
 
-namespace {
-
-TrialResult model_trial(const Cmdp& m, const Policy& policy, std::uint64_t seed, std::uint64_t t) {
-  TrialResult r;
-  r.trial = t;
-  int s = m.initial_state();
-  for (int step = 0; s >= 0; ++step) {
-    common::CounterRng rng(seed, t, static_cast<std::uint64_t>(step));
-    const auto& pi = policy.probs[static_cast<std::size_t>(s)];
-    const double ua = rng.uniform();
-    int a = 0;
-    double acc = pi[0];
-    while (a + 1 < kNumActions && !(ua < acc)) acc += pi[static_cast<std::size_t>(++a)];
-    const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
-    const int g = m.state_g[static_cast<std::size_t>(s)];
-    const UgvStep& st = m.ugv_steps[static_cast<std::size_t>(g)][static_cast<std::size_t>(a)];
-    ++r.decisions;
-    r.total_time_s += m.cost[c];
-    r.distance_m += st.first_leg_m + st.second_leg_m;
-    if (is_rendezvous(static_cast<Action>(a))) ++r.rendezvous_count;
-    double u = rng.uniform();
-    if (u < m.p_fail[c]) {
-      r.outcome = TrialOutcome::kUavDepleted;
-      r.depleted_at_k = m.ugv[static_cast<std::size_t>(g)].k;
-      return r;
-    }
-    u -= m.p_fail[c];
-    int next = -1;
-    for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-      const double p = m.succ_prob[static_cast<std::size_t>(i)];
-      if (u < p) {
-        next = m.succ_state[static_cast<std::size_t>(i)];
-        break;
-      }
-      u -= p;
-    }
-    s = next;
-  }
-  r.outcome = TrialOutcome::kCompleted;
-  return r;
-}
-
-}  // namespace
-
 std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
                                       int threads) {
   if (policy.state_count() != m.state_count()) throw InputError("model_trials: the policy was not built on this model");
@@ -128,7 +84,7 @@ std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::
       const int b = next.fetch_add(64);
       if (b >= trials) return;
       for (int i = b; i < std::min(trials, b + 64); ++i)
-        out[static_cast<std::size_t>(i)] = model_trial(m, policy, seed, static_cast<std::uint64_t>(i));
+        out[static_cast<std::size_t>(i)] = model_trial(m, policy.probs, seed, static_cast<std::uint64_t>(i));
     }
   };
   std::vector<std::thread> pool;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace rdv::planner {
 
@@ -179,6 +180,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
     phi = best_response(m, hi);
     ++res.iterations;
   }
+  // The best response at the final hi (ties to the lower risk): phi, unless the loop below
+  // stops at a new breakpoint, where it is that pass's policy.
+  std::optional<PurePolicy> response_at_hi;
   if (std::isfinite(hi)) {
     res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
     // The dual g(lambda) = min_pi T + lambda (R - delta) is concave and piecewise linear; each
@@ -198,6 +202,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
       res.lower_bound = std::max(res.lower_bound, gp);
       if (gp >= gx - rel_tol * std::abs(gx)) {
         hi = lx;  // lambda* found; keep the bracketing pair (both optimal at lx)
+        response_at_hi = std::move(p);
         break;
       }
       if (p.value.risk > delta) {
@@ -217,9 +222,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   // preferred when they bracket delta; otherwise the unreached states get the best response.
   std::vector<std::uint8_t> repair;
   if (std::isfinite(hi)) {
-    PurePolicy safe = best_response(m, hi, false);
+    PurePolicy safe = response_at_hi ? std::move(*response_at_hi) : phi;
     PurePolicy risky = best_response(m, hi, true);
-    res.iterations += 2;
+    ++res.iterations;
     if (safe.value.risk <= delta + kRiskTol && risky.value.risk > delta) {
       phi = std::move(safe);
       plo = std::move(risky);

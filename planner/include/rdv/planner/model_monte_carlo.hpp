@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "rdv/planner/lagrangian.hpp"
+#include "rdv/planner/simulation.hpp"
 
 namespace rdv::planner {
 
@@ -15,6 +16,11 @@ struct MonteCarloSummary {
   double time_se_s = 0.0;
   double mean_rendezvous = 0.0;
 };
+
+/// One trial on the model's own transitions under `policy`: step j of trial t draws the action
+/// and the outcome from CounterRng(seed, t, j). Its time counts every action taken in full,
+/// the failing one too (the LP's objective); its distance is the model's leg lengths.
+TrialResult model_trial(const Cmdp& m, const StochasticPolicy& policy, std::uint64_t seed, std::uint64_t t);
 
 /// Samples the model's own transitions under `policy` (counter-based: trial t, step j draws
 /// from (seed, t, j)); its averages estimate the LP's risk and expected time.
