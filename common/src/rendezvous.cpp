@@ -37,4 +37,14 @@ RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const V
   return best;
 }
 
+const char* to_string(RendezvousStatus s) {
+  switch (s) {
+    case RendezvousStatus::kArrived: return "arrived";
+    case RendezvousStatus::kCharging: return "charging";
+    case RendezvousStatus::kDone: return "done";
+    case RendezvousStatus::kAborted: return "aborted";
+  }
+  return "unknown";
+}
+
 }  // namespace rdv::common

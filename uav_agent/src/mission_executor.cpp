@@ -20,16 +20,6 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
-const char* to_string(RendezvousStatus s) {
-  switch (s) {
-    case RendezvousStatus::kArrived: return "arrived";
-    case RendezvousStatus::kCharging: return "charging";
-    case RendezvousStatus::kDone: return "done";
-    case RendezvousStatus::kAborted: return "aborted";
-  }
-  return "unknown";
-}
-
 const char* to_string(Action a) {
   switch (a) {
     case Action::kForwardBe: return "forward_be";

@@ -7,16 +7,6 @@
 
 namespace rdv::ugv {
 
-const char* to_string(RendezvousStatus s) {
-  switch (s) {
-    case RendezvousStatus::kArrived: return "arrived";
-    case RendezvousStatus::kCharging: return "charging";
-    case RendezvousStatus::kDone: return "done";
-    case RendezvousStatus::kAborted: return "aborted";
-  }
-  return "unknown";
-}
-
 UgvExecutor::UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb)
     : w_(world), vehicle_(vehicle), scheduler_(scheduler), cb_(std::move(cb)) {}
 

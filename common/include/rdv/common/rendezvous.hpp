@@ -6,6 +6,10 @@
 
 namespace rdv::common {
 
+/// What a vehicle reports about a rendezvous it takes part in (UAV and UGV alike).
+enum class RendezvousStatus { kArrived, kCharging, kDone, kAborted };
+const char* to_string(RendezvousStatus s);
+
 /// Solution of the paper's Problem 2 over the candidate points (all road nodes).
 struct RendezvousPoint {
   int node = -1;

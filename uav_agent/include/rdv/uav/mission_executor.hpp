@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rdv/common/rendezvous.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/uav/vehicle_interface.hpp"
 
@@ -21,8 +22,8 @@ namespace rdv::uav {
 enum class Phase { kAtTaskNode, kFlying, kFlyingToRendezvous, kLandedWaiting, kCharging, kCompleted, kDepleted };
 const char* to_string(Phase p);
 
-enum class RendezvousStatus { kArrived, kCharging, kDone, kAborted };
-const char* to_string(RendezvousStatus s);
+using common::RendezvousStatus;
+using common::to_string;
 
 /// Actions, in the CMDP's order.
 enum class Action : int { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "rdv/common/rendezvous.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/ugv/vehicle_interface.hpp"
 
@@ -26,8 +27,8 @@ class Scheduler {
   virtual void at_sim_time(double t_s, std::function<void()> fn) = 0;
 };
 
-enum class RendezvousStatus { kArrived, kCharging, kDone, kAborted };
-const char* to_string(RendezvousStatus s);
+using common::RendezvousStatus;
+using common::to_string;
 
 /// The planner's rendezvous plan, already converted to road node indices.
 struct Plan {
