@@ -24,6 +24,37 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+/// The Lagrangian's answer as per-state action probabilities: the min-risk policy when
+/// infeasible, else the mixed policy (base, and mix_action with probability theta in
+/// mix_state), or the feasible pure policy when nothing is mixed.
+StochasticPolicy lagrangian_probs(const Cmdp& m, const LagrangianResult& lag) {
+  const auto n = static_cast<std::size_t>(m.state_count());
+  StochasticPolicy probs(n, std::array<double, kNumActions>{});
+  const bool mixed = lag.status != LagrangianStatus::kInfeasible && lag.mixed.mix_state >= 0;
+  const auto& base = lag.status == LagrangianStatus::kInfeasible ? lag.min_risk.action
+                     : mixed                                      ? lag.mixed.base
+                                                                  : lag.feasible.action;
+  for (std::size_t s = 0; s < n; ++s) probs[s][base[s]] = 1.0;
+  if (mixed) {
+    auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
+    row = {};
+    row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] += 1.0 - lag.mixed.theta;
+    row[lag.mixed.mix_action] += lag.mixed.theta;
+  }
+  return probs;
+}
+
+/// The occupancy y(s, a) = x(s) pi(a | s) of a stochastic policy, and its value.
+std::vector<double> occupancy_columns(const Cmdp& m, const StochasticPolicy& probs, PolicyValue* value) {
+  std::vector<double> x;
+  const PolicyValue v = evaluate(m, probs, &x);
+  if (value) *value = v;
+  std::vector<double> y(probs.size() * kNumActions, 0.0);
+  for (std::size_t s = 0; s < probs.size(); ++s)
+    for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = x[s] * probs[s][a];
+  return y;
+}
+
 /// The Lagrangian's mixed (or pure) policy as the result, without CLP.
 SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResult lag, PolicyInfo info,
                               Clock::time_point t0) {
@@ -32,30 +63,11 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
   info.min_risk = lag.min_risk.value.risk;
   info.lambda = lag.lambda;
   info.lagrangian_lower_bound = lag.lower_bound;
-  const auto n = static_cast<std::size_t>(model->state_count());
-  StochasticPolicy probs(n, std::array<double, kNumActions>{});
-  if (lag.status == LagrangianStatus::kInfeasible) {
-    for (std::size_t s = 0; s < n; ++s) probs[s][lag.min_risk.action[s]] = 1.0;
-    res.status = SolveStatus::kInfeasible;
-    info.status = "infeasible";
-  } else {
-    const bool mixed = lag.mixed.mix_state >= 0;
-    const auto& base = mixed ? lag.mixed.base : lag.feasible.action;
-    for (std::size_t s = 0; s < n; ++s) probs[s][base[s]] = 1.0;
-    if (mixed) {
-      auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
-      row = {};
-      row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] += 1.0 - lag.mixed.theta;
-      row[lag.mixed.mix_action] += lag.mixed.theta;
-    }
-    res.status = SolveStatus::kOptimal;
-    info.status = "optimal";
-  }
-  std::vector<double> x;
-  const PolicyValue v = evaluate(*model, probs, &x);
-  std::vector<double> y(n * kNumActions, 0.0);
-  for (std::size_t s = 0; s < n; ++s)
-    for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = x[s] * probs[s][a];
+  const bool infeasible = lag.status == LagrangianStatus::kInfeasible;
+  res.status = infeasible ? SolveStatus::kInfeasible : SolveStatus::kOptimal;
+  info.status = infeasible ? "infeasible" : "optimal";
+  PolicyValue v;
+  const auto y = occupancy_columns(*model, lagrangian_probs(*model, lag), &v);
   info.risk = v.risk;
   info.expected_time_s = v.expected_time_s;
   info.expected_rendezvous = v.expected_rendezvous;
@@ -191,20 +203,8 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   const bool lag_exact = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0) &&
                          std::abs(sol.objective - lag_value) <= 1e-7 * std::abs(lag_value);
   if (lag_exact) {
-    StochasticPolicy probs(static_cast<std::size_t>(model->state_count()), std::array<double, kNumActions>{});
-    const auto& base = lag.status == LagrangianStatus::kUnconstrained ? lag.feasible.action : lag.mixed.base;
-    for (std::size_t s = 0; s < probs.size(); ++s) probs[s][base[s]] = 1.0;
-    if (lag.status == LagrangianStatus::kConstrained) {
-      auto& row = probs[static_cast<std::size_t>(lag.mixed.mix_state)];
-      row[base[static_cast<std::size_t>(lag.mixed.mix_state)]] = 1.0 - lag.mixed.theta;
-      row[lag.mixed.mix_action] += lag.mixed.theta;
-    }
-    std::vector<double> occ;
-    (void)evaluate(*model, probs, &occ);
-    std::vector<double> y(static_cast<std::size_t>(model->column_count()), 0.0);
-    for (std::size_t s = 0; s < probs.size(); ++s)
-      for (std::size_t a = 0; a < kNumActions; ++a) y[s * kNumActions + a] = occ[s] * probs[s][a];
     info.solver = "lagrangian+clp-warm (certified)";
+    const auto y = occupancy_columns(*model, lagrangian_probs(*model, lag), nullptr);
     policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, info));
   } else {
     policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
