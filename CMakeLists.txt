@@ -27,17 +27,24 @@ find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 
-add_subdirectory(common)
-add_subdirectory(planner)
 if(RDV_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
   find_package(Boost REQUIRED)
+endif()
+
+# Cores (no DDS): common, the solver (planner/), the vehicle executors (uav_agent/, ugv_agent/)
+# and the mission core with simulation, evaluation and reporting (mission/). Each folder's
+# node/ (the processes) is built only with RDV_BUILD_DDS.
+add_subdirectory(common)
+if(RDV_BUILD_DDS)
   add_subdirectory(idl)
   add_subdirectory(common/dds)
-  add_subdirectory(uav_agent)
-  add_subdirectory(ugv_agent)
 endif()
+add_subdirectory(planner)
+add_subdirectory(uav_agent)
+add_subdirectory(ugv_agent)
+add_subdirectory(mission)
 
 if(RDV_BUILD_TESTS)
   enable_testing()

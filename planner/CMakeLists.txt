@@ -1,14 +1,12 @@
+# rdv_planner_core: the solver (CMDP, Lagrangian, CLP LP, policy, decision service, model
+# Monte Carlo). Simulation, evaluation and reporting are in rdv_mission (mission/).
 add_library(rdv_planner_core
   src/cmdp.cpp
   src/decision.cpp
-  src/evaluation.cpp
-  src/greedy.cpp
   src/lagrangian.cpp
   src/lp.cpp
   src/model_monte_carlo.cpp
   src/policy.cpp
-  src/reporting.cpp
-  src/simulation.cpp
   src/solve.cpp
 )
 add_library(rdv::planner_core ALIAS rdv_planner_core)

@@ -8,4 +8,6 @@ target_include_directories(rdv_uav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(rdv_uav_core PUBLIC rdv::common)
 
 # rdv_uav_agent: the UAV process (DDS wiring).
-add_subdirectory(node)
+if(RDV_BUILD_DDS)
+  add_subdirectory(node)
+endif()

@@ -8,4 +8,6 @@ target_include_directories(rdv_ugv_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(rdv_ugv_core PUBLIC rdv::common)
 
 # rdv_ugv_agent: the UGV process (DDS wiring).
-add_subdirectory(node)
+if(RDV_BUILD_DDS)
+  add_subdirectory(node)
+endif()

@@ -21,16 +21,17 @@
 #include "commands.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
-#include "rdv/planner/evaluation.hpp"
-#include "rdv/planner/greedy.hpp"
-#include "rdv/planner/reporting.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/evaluation.hpp"
+#include "rdv/mission/greedy.hpp"
+#include "rdv/mission/reporting.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace rdv::cli {
 
 using nlohmann::json;
 namespace pl = rdv::planner;
+namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 namespace {
@@ -113,7 +114,7 @@ struct Planned {
   std::shared_ptr<const common::World> world;
   std::shared_ptr<const pl::Policy> policy;  ///< null for a greedy baseline
   std::shared_ptr<const pl::Cmdp> model;     ///< null when loaded from a file (built on demand)
-  std::unique_ptr<pl::Decider> decider;
+  std::unique_ptr<ms::Decider> decider;
   double solve_s = 0.0;
 };
 
@@ -152,12 +153,12 @@ Planned plan(bool allow_greedy = true) {
   } else {
     p.world = std::make_shared<const common::World>(load_with_overrides());
     if (allow_greedy && g_a.greedy) {
-      p.decider = std::make_unique<pl::GreedyDecider>(p.world, *g_a.greedy);
+      p.decider = std::make_unique<ms::GreedyDecider>(p.world, *g_a.greedy);
       return p;
     }
     p.policy = solve_policy(p.world, p.world->scenario.planning.delta, &p.model, &p.solve_s);
   }
-  p.decider = std::make_unique<pl::CmdpDecider>(p.policy);
+  p.decider = std::make_unique<ms::CmdpDecider>(p.policy);
   return p;
 }
 
@@ -173,15 +174,15 @@ std::function<void(int, int)> progress_bar(const std::string& label) {
   };
 }
 
-std::vector<pl::TrialResult> run_trials(const pl::Decider& d, int trials, std::uint64_t seed, const std::string& label,
+std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::uint64_t seed, const std::string& label,
                                         double* elapsed) {
-  pl::BatchOptions opt;
+  ms::BatchOptions opt;
   opt.seed = seed;
   opt.trials = trials;
   opt.threads = g_a.threads;
   opt.progress = progress_bar(label);
   const auto t = Clock::now();
-  auto out = pl::simulate_batch(d, opt);
+  auto out = ms::simulate_batch(d, opt);
   if (elapsed) *elapsed = since(t);
   return out;
 }
@@ -211,10 +212,10 @@ fs::path default_paper_file() {
 
 int cmd_simulate() {
   const Planned p = plan();
-  const auto r = pl::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
+  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
   const auto& w = *p.world;
   if (g_a.json) {
-    json j = pl::to_json(r, w);
+    json j = ms::to_json(r, w);
     j["scenario"] = w.scenario.name;
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
@@ -285,28 +286,28 @@ int cmd_evaluate() {
   std::vector<int> counts;
   if (!g_a.convergence.empty()) counts = parse_int_list(g_a.convergence);
   const int n = counts.empty() ? g_a.trials : *std::max_element(counts.begin(), counts.end());
-  const auto mode = model_mode ? pl::EvalMode::kModel : pl::EvalMode::kPhysical;
+  const auto mode = model_mode ? ms::EvalMode::kModel : ms::EvalMode::kPhysical;
 
   double elapsed = 0.0;
   std::vector<pl::TrialResult> trials;
   if (model_mode) {
     const auto t = Clock::now();
-    trials = pl::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads);
+    trials = ms::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads);
     elapsed = since(t);
   } else {
     trials = run_trials(*p.decider, n, g_a.seed, "evaluate", &elapsed);
   }
   const auto& sc = p.world->scenario;
-  const auto base = pl::tour_baseline(sc);
+  const auto base = ms::tour_baseline(sc);
   const pl::PolicyInfo* planned = p.policy ? &p.policy->info : nullptr;
-  const auto ref = pl::load_paper_reference(default_paper_file(), sc.name);
+  const auto ref = ms::load_paper_reference(default_paper_file(), sc.name);
   std::optional<json> paper;
-  if (ref && planned) paper = pl::paper_row(*ref, planned->delta);
+  if (ref && planned) paper = ms::paper_row(*ref, planned->delta);
 
-  auto s = pl::summarize(trials, mode);
+  auto s = ms::summarize(trials, mode);
   s.elapsed_s = elapsed;
   if (g_a.json) {
-    json j = pl::to_json(s, base, planned);
+    json j = ms::to_json(s, base, planned);
     j["scenario"] = sc.name;
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
@@ -321,7 +322,7 @@ int cmd_evaluate() {
     if (!counts.empty()) {
       json conv = json::array();
       for (int c : counts) {
-        const auto sc2 = pl::summarize(trials, mode, c);
+        const auto sc2 = ms::summarize(trials, mode, c);
         json row = {{"trials", c},
                     {"failure_rate", sc2.failure_rate},
                     {"failure_rate_ci95", {sc2.failure_rate_ci95.lo, sc2.failure_rate_ci95.hi}}};
@@ -336,13 +337,13 @@ int cmd_evaluate() {
     return kExitOk;
   }
   std::printf("scenario %s (hash %s), %s, seed %llu, %s mode\n", sc.name.c_str(), sc.hash.c_str(),
-              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), pl::to_string(mode));
+              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), ms::to_string(mode));
   if (p.policy)
     std::printf("policy   %d states, %d battery levels (%s), UGV %s%s\n", p.policy->state_count(),
                 p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
                 common::to_string(p.policy->disc.ugv_model),
                 p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
-  std::printf("\n%s", pl::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
+  std::printf("\n%s", ms::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
   if (!counts.empty()) {
     const bool with_paper =
         ref && ref->contains("mc_convergence_delta_0.1") && planned && std::abs(planned->delta - 0.1) < 1e-9;
@@ -350,7 +351,7 @@ int cmd_evaluate() {
                 with_paper ? "; paper's Table II beside" : "");
     std::printf("%8s  %-10s %-22s %s\n", "N", "rate", "Wilson 95 %", with_paper ? "paper" : "");
     for (int c : counts) {
-      const auto sc2 = pl::summarize(trials, mode, c);
+      const auto sc2 = ms::summarize(trials, mode, c);
       std::string paper_cell;
       if (with_paper && (*ref)["mc_convergence_delta_0.1"].contains(std::to_string(c)))
         paper_cell = fmtd("%.3f", (*ref)["mc_convergence_delta_0.1"][std::to_string(c)].get<double>());
@@ -390,28 +391,28 @@ int cmd_compare() {
   }
   struct Row {
     std::string name;
-    pl::EvalSummary s;
+    ms::EvalSummary s;
     bool meets = false;
   };
   std::vector<Row> rows;
   double solve_s = 0.0;
   std::shared_ptr<const pl::Cmdp> model;
   const auto policy = solve_policy(world, delta, &model, &solve_s);
-  const pl::CmdpDecider cmdp(policy);
-  std::vector<std::unique_ptr<pl::Decider>> deciders;
-  for (double t : thresholds) deciders.push_back(std::make_unique<pl::GreedyDecider>(world, t));
-  auto run_one = [&](const pl::Decider& d) {
+  const ms::CmdpDecider cmdp(policy);
+  std::vector<std::unique_ptr<ms::Decider>> deciders;
+  for (double t : thresholds) deciders.push_back(std::make_unique<ms::GreedyDecider>(world, t));
+  auto run_one = [&](const ms::Decider& d) {
     double el = 0.0;
     const auto tr = run_trials(d, g_a.cmp_trials, g_a.seed, d.name(), &el);
-    Row r{d.name(), pl::summarize(tr, pl::EvalMode::kPhysical), false};
+    Row r{d.name(), ms::summarize(tr, ms::EvalMode::kPhysical), false};
     r.s.elapsed_s = el;
-    r.meets = pl::meets_bound(r.s, delta);
+    r.meets = ms::meets_bound(r.s, delta);
     return r;
   };
   rows.push_back(run_one(cmdp));
   rows.back().name = "CMDP";
   for (const auto& d : deciders) rows.push_back(run_one(*d));
-  const auto base = pl::tour_baseline(world->scenario);
+  const auto base = ms::tour_baseline(world->scenario);
 
   const std::string prefix = out_prefix("compare_" + world->scenario.name);
   const fs::path csv = prefix + ".csv";
@@ -442,7 +443,7 @@ int cmd_compare() {
       << "  " << base.time_br_s << " with lines dt 2 lc rgb 'black' title 'best-range tour, no battery limit'\n"
       << "unset multiplot\n";
   }
-  const bool plotted = pl::run_gnuplot(gp);
+  const bool plotted = ms::run_gnuplot(gp);
 
   std::printf(
       "scenario %s, delta %g, %d physical trials each, seed %llu (CMDP: %d states, solved in %.2f s, planned risk "
@@ -511,10 +512,10 @@ int cmd_sweep() {
       std::printf("%-7g infeasible\n", d);
       continue;
     }
-    const pl::CmdpDecider dec(policy);
+    const ms::CmdpDecider dec(policy);
     double el = 0.0;
     const auto tr = run_trials(dec, g_a.sweep_trials, g_a.seed, fmtd("delta %g", d), &el);
-    const auto s = pl::summarize(tr, pl::EvalMode::kPhysical);
+    const auto s = ms::summarize(tr, ms::EvalMode::kPhysical);
     o << d << ",optimal," << policy->info.risk << ',' << policy->info.expected_time_s << ',' << s.trials << ','
       << s.failure_rate << ',' << s.failure_rate_ci95.lo << ',' << s.failure_rate_ci95.hi << ',' << s.avg_time_success_s
       << ',' << s.sd_time_success_s << ',' << s.avg_time_all_s << ',' << s.avg_rendezvous_success << ','
@@ -548,7 +549,7 @@ int cmd_sweep() {
       << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
       << "unset multiplot\n";
   }
-  const bool plotted = pl::run_gnuplot(gp);
+  const bool plotted = ms::run_gnuplot(gp);
   std::printf("wrote %s%s%s\n", csv.string().c_str(),
               plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
   return kExitOk;
@@ -558,7 +559,7 @@ int cmd_sweep() {
 
 int cmd_render() {
   const Planned p = plan();
-  const auto r = pl::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
+  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
   const auto& w = *p.world;
   const auto& sc = w.scenario;
   const auto& g = w.graph;
@@ -643,7 +644,7 @@ int cmd_render() {
     o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
   o << "\n";
   o.close();
-  const bool plotted = pl::run_gnuplot(gp);
+  const bool plotted = ms::run_gnuplot(gp);
   std::printf("trial %llu: %s, %.1f s, %.1f km, %d rendezvous; wrote %s\n", static_cast<unsigned long long>(g_a.trial),
               pl::to_string(r.outcome), r.total_time_s, r.distance_m / 1000.0, r.rendezvous_count,
               plotted ? png.string().c_str() : (gp.string() + " (gnuplot failed)").c_str());

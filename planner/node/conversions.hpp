@@ -9,10 +9,19 @@
 
 #include <nlohmann/json.hpp>
 
-#include "mission_planner.hpp"
+#include "rdv/mission/mission_planner.hpp"
 #include "rdv_msgs.h"
 
 namespace rdv::planner_node {
+
+// The mission core's types (rdv_mission) this node converts to and from.
+using mission::CommandOut;
+using mission::DecisionPoint;
+using mission::MissionConfig;
+using mission::MissionPlanner;
+using mission::PlanOut;
+using mission::UavOutcome;
+using mission::UgvReport;
 
 /// UavState at a decision point -> DecisionPoint (request id, k, time, energy, position).
 DecisionPoint to_decision_point(const msg::UavState& m);

@@ -13,7 +13,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 
-#include "mission_planner.hpp"
+#include "conversions.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/node_support.hpp"
 

@@ -5,7 +5,7 @@ target_compile_definitions(bench_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOU
 
 # Physical Monte Carlo throughput (docs/evaluation.md).
 add_executable(bench_simulation bench_simulation.cpp)
-target_link_libraries(bench_simulation PRIVATE rdv::planner_core benchmark::benchmark)
+target_link_libraries(bench_simulation PRIVATE rdv::mission benchmark::benchmark)
 target_compile_definitions(bench_simulation PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
 # Decision round trip over Fast DDS on UDP loopback (docs/distributed.md).

@@ -6,8 +6,8 @@
 #include <benchmark/benchmark.h>
 
 #include "rdv/common/scenario.hpp"
-#include "rdv/planner/greedy.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/greedy.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
 #ifndef RDV_SCENARIO_DIR
@@ -32,13 +32,13 @@ const planner::SolveResult& isr_policy() {
 
 /// 5000 physical trials per iteration on `state.range(0)` threads (the target: < 1 s on 2 cores).
 void BM_PhysicalTrialsIsrPaper(benchmark::State& state) {
-  const planner::CmdpDecider decider(isr_policy().policy);
-  planner::BatchOptions opt;
+  const mission::CmdpDecider decider(isr_policy().policy);
+  mission::BatchOptions opt;
   opt.seed = 1;
   opt.trials = 5000;
   opt.threads = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    auto r = planner::simulate_batch(decider, opt);
+    auto r = mission::simulate_batch(decider, opt);
     benchmark::DoNotOptimize(r.data());
   }
   state.SetItemsProcessed(state.iterations() * opt.trials);
@@ -49,25 +49,25 @@ BENCHMARK(BM_PhysicalTrialsIsrPaper)->Arg(1)->Arg(2)->Unit(benchmark::kMilliseco
 
 /// One trial, one thread, events not recorded: the cost of 19 decisions and about 27 legs.
 void BM_SingleTrialIsrPaper(benchmark::State& state) {
-  const planner::CmdpDecider decider(isr_policy().policy);
+  const mission::CmdpDecider decider(isr_policy().policy);
   std::uint64_t t = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(planner::simulate_trial(decider, 1, t++));
+  for (auto _ : state) benchmark::DoNotOptimize(mission::simulate_trial(decider, 1, t++));
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_SingleTrialIsrPaper)->Unit(benchmark::kMicrosecond);
 
 /// The greedy baseline: physics and rendezvous solver without the policy lookup.
 void BM_SingleTrialGreedy(benchmark::State& state) {
-  const planner::GreedyDecider decider(isr_policy().policy->world, 0.5);
+  const mission::GreedyDecider decider(isr_policy().policy->world, 0.5);
   std::uint64_t t = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(planner::simulate_trial(decider, 1, t++));
+  for (auto _ : state) benchmark::DoNotOptimize(mission::simulate_trial(decider, 1, t++));
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_SingleTrialGreedy)->Unit(benchmark::kMicrosecond);
 
 /// The decision service alone.
 void BM_DecisionIsrPaper(benchmark::State& state) {
-  const planner::CmdpDecider decider(isr_policy().policy);
+  const mission::CmdpDecider decider(isr_policy().policy);
   const auto& w = decider.world();
   const planner::Situation s{5, 0.6 * w.scenario.uav.battery_j, w.patrol.advance(w.ugv_start(), 1500.0), 0.5};
   for (auto _ : state) benchmark::DoNotOptimize(decider.decide(s));

@@ -16,6 +16,3 @@ add_test(NAME cli.cli_checks
   COMMAND ${CMAKE_COMMAND} -DRDV_PLAN=${RDV_PLAN} -DSC=${SC} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
 set_tests_properties(cli.cli_checks PROPERTIES LABELS unit)
-
-# Physical simulator, greedy baselines and evaluation (docs/simulation.md): planner_sim.<Suite>.<Test>.
-rdv_add_unit_test(test_planner_sim PREFIX "planner_sim." LIBS rdv::planner_core SOURCES test_simulation.cpp)

@@ -3,7 +3,7 @@
 #include <cstdint>
 
 #include "rdv/planner/lagrangian.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/planner/trial.hpp"
 
 namespace rdv::planner {
 

@@ -10,10 +10,10 @@
 
 #include "rdv/planner/cmdp.hpp"
 #include "rdv/planner/policy.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 struct Interval {
   double lo = 0.0;
@@ -59,7 +59,7 @@ inline bool meets_bound(const EvalSummary& s, double delta) { return s.failure_r
 /// draws from CounterRng(seed, t, j), as model_monte_carlo). Time is the LP's cost (full
 /// action durations, also for the failing action), distance the model's leg lengths.
 /// Parallel and identical for any thread count.
-std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
+std::vector<TrialResult> model_trials(const planner::Cmdp& m, const planner::Policy& policy, std::uint64_t seed, int trials,
                                       int threads = 0);
 
 /// The mission without battery limits: the tour at best-range speed.
@@ -69,4 +69,4 @@ struct TourBaseline {
 };
 TourBaseline tour_baseline(const common::Scenario& s);
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -15,17 +15,19 @@
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/common/streams.hpp"
-#include "rdv/planner/evaluation.hpp"
-#include "rdv/planner/greedy.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/evaluation.hpp"
+#include "rdv/mission/greedy.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
 #ifndef RDV_SCENARIO_DIR
 #error "RDV_SCENARIO_DIR must be defined by the build"
 #endif
 
-namespace rdv::planner {
+namespace rdv::mission {
 namespace {
+
+using namespace rdv::planner;
 
 std::shared_ptr<const common::World> load_world(const std::string& name) {
   return std::make_shared<const common::World>(
@@ -447,4 +449,4 @@ TEST(Statistics, WilsonIntervalMatchesReferenceValues) {
 }
 
 }  // namespace
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -7,16 +7,16 @@
 #include <memory>
 #include <string>
 
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/simulation.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 class GreedyDecider final : public Decider {
  public:
   /// `threshold` is a state of charge in [0, 1]: rendezvous when energy / E < threshold.
   GreedyDecider(std::shared_ptr<const common::World> world, double threshold);
 
-  Decision decide(const Situation& s) const override;
+  planner::Decision decide(const planner::Situation& s) const override;
   std::string name() const override;  ///< "greedy-40" for threshold 0.4
   const common::World& world() const override { return *world_; }
   double threshold() const { return threshold_; }
@@ -26,4 +26,4 @@ class GreedyDecider final : public Decider {
   double threshold_;
 };
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -1,7 +1,7 @@
 #pragma once
 
 // Reports of evaluations: the paper's reference numbers, the Fig. 5-style table, JSON, and
-// gnuplot plots (DESIGN §5: JSON for programs, a plain table for people, CSV + PNG).
+// gnuplot plots (JSON for programs, a plain table for people, CSV + PNG).
 
 #include <filesystem>
 #include <optional>
@@ -9,10 +9,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rdv/planner/evaluation.hpp"
+#include "rdv/mission/evaluation.hpp"
 #include "rdv/planner/policy.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 /// The paper's reported results for one scenario, from scenarios/reference/paper_results.json
 /// (the "scenarios.<name>" object); nullopt when the file or the scenario is missing.
@@ -25,10 +25,10 @@ std::optional<nlohmann::json> paper_row(const nlohmann::json& reference, double 
 /// the best-range tour, distance and its overhead against the tour length, rendezvous), the
 /// LP's planned risk and expected time, off-model share and mean UGV match; with a `paper`
 /// column when given.
-std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& base, const PolicyInfo* planned,
+std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& base, const planner::PolicyInfo* planned,
                                     const nlohmann::json* paper);
 
-nlohmann::json to_json(const EvalSummary& s, const TourBaseline& base, const PolicyInfo* planned);
+nlohmann::json to_json(const EvalSummary& s, const TourBaseline& base, const planner::PolicyInfo* planned);
 
 /// Runs `gnuplot script`; returns false (and leaves the script) when gnuplot fails.
 bool run_gnuplot(const std::filesystem::path& script);
@@ -36,4 +36,4 @@ bool run_gnuplot(const std::filesystem::path& script);
 /// Quotes a string for a gnuplot script.
 std::string gnuplot_quote(const std::string& s);
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -1,4 +1,4 @@
-#include "mission_planner.hpp"
+#include "rdv/mission/mission_planner.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -6,13 +6,12 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/streams.hpp"
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/simulation.hpp"
 
-namespace rdv::planner_node {
+namespace rdv::mission {
 
 using nlohmann::json;
 
-using planner::ugv_json;
 
 MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb)
     : policy_(std::move(policy)), service_(policy_), cfg_(std::move(cfg)), cb_(std::move(cb)) {}
@@ -237,4 +236,4 @@ json MissionPlanner::summary(const std::string& outcome, const std::string& reas
   return s;
 }
 
-}  // namespace rdv::planner_node
+}  // namespace rdv::mission

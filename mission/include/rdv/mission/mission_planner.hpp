@@ -4,7 +4,7 @@
 // point with the UGV's state at the same sim time, decides through the DecisionService,
 // plans rendezvous, answers rendezvous requests, keeps the mission log and builds the
 // summary (the same form as `rdv_plan simulate --json`). The rdv_planner process wires it
-// to DDS (planner_node.cpp); message <-> domain conversion is in conversions.cpp.
+// to DDS (planner/node/planner_node.cpp, conversions in planner/node/conversions.cpp).
 
 #include <cstdint>
 #include <functional>
@@ -18,7 +18,7 @@
 
 #include "rdv/planner/decision.hpp"
 
-namespace rdv::planner_node {
+namespace rdv::mission {
 
 struct MissionConfig {
   std::string team_id = "team1";
@@ -138,4 +138,4 @@ class MissionPlanner {
   std::vector<double> decide_wall_s_;
 };
 
-}  // namespace rdv::planner_node
+}  // namespace rdv::mission

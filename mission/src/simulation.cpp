@@ -1,4 +1,4 @@
-#include "rdv/planner/simulation.hpp"
+#include "rdv/mission/simulation.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -11,28 +11,14 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/streams.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
+
+using planner::Decision;
+using planner::is_best_range;
+using planner::is_rendezvous;
+using planner::to_string;
 
 using nlohmann::json;
-
-CmdpDecider::CmdpDecider(std::shared_ptr<const Policy> policy) : service_(std::move(policy)) {}
-
-std::string CmdpDecider::name() const {
-  const auto& i = service_.policy().info;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "cmdp(delta=%g)", i.delta);
-  return buf;
-}
-
-const char* to_string(TrialOutcome o) {
-  switch (o) {
-    case TrialOutcome::kCompleted:
-      return "completed";
-    case TrialOutcome::kUavDepleted:
-      return "uav_depleted";
-  }
-  return "?";
-}
 
 TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events) {
   const common::World& w = decider.world();
@@ -261,4 +247,4 @@ json to_json(const TrialResult& r, const common::World& w) {
   return out;
 }
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

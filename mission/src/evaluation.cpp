@@ -1,4 +1,4 @@
-#include "rdv/planner/evaluation.hpp"
+#include "rdv/mission/evaluation.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -9,7 +9,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/planner/model_monte_carlo.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 Interval wilson_interval(long long x, long long n, double z) {
   if (n <= 0) return {0.0, 1.0};
@@ -72,7 +72,7 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
   return s;
 }
 
-std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::uint64_t seed, int trials,
+std::vector<TrialResult> model_trials(const planner::Cmdp& m, const planner::Policy& policy, std::uint64_t seed, int trials,
                                       int threads) {
   if (policy.state_count() != m.state_count()) throw InputError("model_trials: the policy was not built on this model");
   std::vector<TrialResult> out(static_cast<std::size_t>(std::max(0, trials)));
@@ -84,7 +84,7 @@ std::vector<TrialResult> model_trials(const Cmdp& m, const Policy& policy, std::
       const int b = next.fetch_add(64);
       if (b >= trials) return;
       for (int i = b; i < std::min(trials, b + 64); ++i)
-        out[static_cast<std::size_t>(i)] = model_trial(m, policy.probs, seed, static_cast<std::uint64_t>(i));
+        out[static_cast<std::size_t>(i)] = planner::model_trial(m, policy.probs, seed, static_cast<std::uint64_t>(i));
     }
   };
   std::vector<std::thread> pool;
@@ -101,4 +101,4 @@ TourBaseline tour_baseline(const common::Scenario& s) {
   return b;
 }
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -1,11 +1,11 @@
-#include "rdv/planner/greedy.hpp"
+#include "rdv/mission/greedy.hpp"
 
 #include <cmath>
 #include <cstdio>
 
 #include "rdv/common/error.hpp"
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 GreedyDecider::GreedyDecider(std::shared_ptr<const common::World> world, double threshold)
     : world_(std::move(world)), threshold_(threshold) {
@@ -19,20 +19,21 @@ std::string GreedyDecider::name() const {
   return buf;
 }
 
-Decision GreedyDecider::decide(const Situation& s) const {
+planner::Decision GreedyDecider::decide(const planner::Situation& s) const {
+  using planner::Action;
   const auto& w = *world_;
   const auto& sc = w.scenario;
   if (s.k < 0 || s.k >= sc.legs()) throw InputError("k = " + std::to_string(s.k) + " is outside the tour");
   if (!std::isfinite(s.energy_j)) throw InputError("energy_j must be finite");
-  Decision d;
+  planner::Decision d;
   d.k = s.k;
   const double soc = s.energy_j / sc.uav.battery_j;
   d.action = soc < threshold_ ? Action::kRendezvousBr : Action::kForwardBr;
   d.probabilities[static_cast<std::size_t>(d.action)] = 1.0;
-  if (is_rendezvous(d.action))
+  if (planner::is_rendezvous(d.action))
     d.rendezvous = common::solve_rendezvous(w.graph, sc.tour_point(s.k), sc.tour_point(s.k + 1),
                                             w.graph.normalize(s.ugv.position), sc.uav.speed_br_mps, sc.ugv.speed_mps);
   return d;
 }
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

@@ -1,4 +1,4 @@
-#include "rdv/planner/reporting.hpp"
+#include "rdv/mission/reporting.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace rdv::planner {
+namespace rdv::mission {
 
 using nlohmann::json;
 
@@ -42,7 +42,7 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
-std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& base, const PolicyInfo* planned,
+std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& base, const planner::PolicyInfo* planned,
                                     const json* paper) {
   std::ostringstream o;
   auto row = [&](const std::string& name, const std::string& ours, const std::string& theirs) {
@@ -93,7 +93,7 @@ std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& ba
   return o.str();
 }
 
-json to_json(const EvalSummary& s, const TourBaseline& base, const PolicyInfo* planned) {
+json to_json(const EvalSummary& s, const TourBaseline& base, const planner::PolicyInfo* planned) {
   json j = {{"mode", to_string(s.mode)},
             {"trials", s.trials},
             {"failures", s.failures},
@@ -145,4 +145,4 @@ std::string gnuplot_quote(const std::string& s) {
   return out + "'";
 }
 
-}  // namespace rdv::planner
+}  // namespace rdv::mission

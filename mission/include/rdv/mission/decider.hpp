@@ -1,0 +1,38 @@
+#pragma once
+
+// What the mission planner decides through: the CMDP's DecisionService (CmdpDecider) or a
+// baseline (greedy.hpp). The same Decider drives `rdv_plan simulate/evaluate/compare` and can
+// drive the planner process.
+
+#include <memory>
+#include <string>
+
+#include "rdv/common/world.hpp"
+#include "rdv/planner/decision.hpp"
+
+namespace rdv::mission {
+
+/// Anything that answers live situations. Implementations must be pure functions of the
+/// situation (const, thread-safe), so trials can run in parallel.
+class Decider {
+ public:
+  virtual ~Decider() = default;
+  virtual planner::Decision decide(const planner::Situation& s) const = 0;
+  virtual std::string name() const = 0;
+  virtual const common::World& world() const = 0;
+};
+
+/// The CMDP policy, through the one DecisionService (docs/solver.md, "Decision service").
+class CmdpDecider final : public Decider {
+ public:
+  explicit CmdpDecider(std::shared_ptr<const planner::Policy> policy);
+  planner::Decision decide(const planner::Situation& s) const override { return service_.decide(s); }
+  std::string name() const override;
+  const common::World& world() const override { return *service_.policy().world; }
+  const planner::DecisionService& service() const { return service_; }
+
+ private:
+  planner::DecisionService service_;
+};
+
+}  // namespace rdv::mission

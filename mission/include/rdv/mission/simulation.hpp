@@ -1,0 +1,50 @@
+#pragma once
+
+// Physical Monte Carlo of the mission (docs/simulation.md): continuous battery,
+// continuous UGV road position, fresh energy draws per leg from the counter-based streams, and
+// every decision taken through a Decider (the CMDP's DecisionService, or a greedy baseline).
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "rdv/common/world.hpp"
+#include "rdv/mission/decider.hpp"
+#include "rdv/planner/trial.hpp"
+
+namespace rdv::mission {
+
+using planner::DecisionEvent;
+using planner::LegRecord;
+using planner::TrialOutcome;
+using planner::TrialResult;
+
+/// Flies trial `trial` of `seed` with `decider` (docs/simulation.md gives the exact rules).
+/// Leg j uses common::leg_draw(energy, seed, trial, j); the decision at tour node k uses
+/// u = common::decision_uniform(seed, trial, k) and level_u = common::level_uniform(seed, trial, k)
+/// (used by policies with interpolated battery levels).
+TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events = false);
+
+/// Runs trials [first, first + count) on `threads` threads (0: all hardware threads); the
+/// results are in trial order and identical for any thread count. `progress(done, total)`
+/// is called from the calling thread now and then when set.
+struct BatchOptions {
+  std::uint64_t seed = 1;
+  std::uint64_t first_trial = 0;
+  int trials = 1000;
+  int threads = 0;
+  std::function<void(int, int)> progress;
+};
+std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt);
+
+/// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events).
+nlohmann::json to_json(const TrialResult& r, const common::World& world);
+/// A UGV state as in the events of simulate --json: edge, offset, heading task, x, y.
+nlohmann::json ugv_json(const common::UgvState& s, const common::World& world);
+
+}  // namespace rdv::mission
