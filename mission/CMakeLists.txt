@@ -6,6 +6,7 @@ add_library(rdv_mission
   src/decider.cpp
   src/evaluation.cpp
   src/greedy.cpp
+  src/local_mission.cpp
   src/mission_planner.cpp
   src/reporting.cpp
   src/simulation.cpp

@@ -1,5 +1,6 @@
 #include "rdv/mission/mission_planner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -12,9 +13,19 @@ namespace rdv::mission {
 
 using nlohmann::json;
 
-
 MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb)
-    : policy_(std::move(policy)), service_(policy_), cfg_(std::move(cfg)), cb_(std::move(cb)) {}
+    : policy_(std::move(policy)),
+      owned_decider_(std::make_unique<const CmdpDecider>(policy_)),
+      decider_(owned_decider_.get()),
+      cfg_(std::move(cfg)),
+      cb_(std::move(cb)) {
+  records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
+}
+
+MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb)
+    : decider_(&decider), cfg_(std::move(cfg)), cb_(std::move(cb)) {
+  records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
+}
 
 std::string MissionPlanner::reject(const std::string& what, const std::string& reason) {
   if (cb_.log) cb_.log({{"kind", "rejected"}, {"message", what}, {"reason", reason}});
@@ -40,7 +51,10 @@ std::string MissionPlanner::on_decision_point(const DecisionPoint& p) {
   if (pending_) return reject("uav_state", "a decision for request " + std::to_string(pending_->request_id) + " is pending");
   if (p.k != next_k_)
     return reject("uav_state", "k = " + std::to_string(p.k) + " but the next decision is at tour node " + std::to_string(next_k_));
-  if (!events_.empty()) events_.back()["end_time_s"] = p.t_s;
+  if (!records_.empty()) {
+    records_.back().event.end_time_s = p.t_s;
+    records_.back().ended = true;
+  }
   pending_ = p;
   if (cb_.log)
     cb_.log({{"kind", "decision_point"}, {"t_s", p.t_s}, {"k", p.k}, {"energy_j", p.energy_j},
@@ -55,7 +69,13 @@ std::string MissionPlanner::on_ugv_state(const UgvReport& r) {
   const auto& sc = world().scenario;
   if (r.state.heading_task < 0 || r.state.heading_task >= static_cast<int>(sc.ugv.task_nodes.size()))
     return reject("ugv_state", "heading_task out of range");
-  ugv_reports_[r.t_s] = r;
+  // Kept by sim time; a report for a time already held replaces it.
+  auto it = std::lower_bound(ugv_reports_.begin(), ugv_reports_.end(), r.t_s,
+                             [](const UgvReport& a, double t) { return a.t_s < t; });
+  if (it != ugv_reports_.end() && it->t_s == r.t_s)
+    *it = r;
+  else
+    ugv_reports_.insert(it, r);
   try_decide();
   return {};
 }
@@ -73,24 +93,37 @@ std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double ener
   return {};
 }
 
+std::string MissionPlanner::on_rendezvous_status(const RendezvousStatusIn& s) {
+  if (s.vehicle_id != cfg_.uav_id && s.vehicle_id != cfg_.ugv_id)
+    return reject("rendezvous_status", "unknown vehicle id \"" + s.vehicle_id + "\"");
+  if (s.plan_id == 0 || s.plan_id >= next_plan_id_)
+    return reject("rendezvous_status", "plan " + std::to_string(s.plan_id) + " was never issued by this mission");
+  if (!std::isfinite(s.t_s)) return reject("rendezvous_status", "sim time not finite");
+  if (cb_.log)
+    cb_.log({{"kind", "rendezvous_status"}, {"vehicle", s.vehicle_id}, {"t_s", s.t_s}, {"plan_id", s.plan_id},
+             {"status", common::to_string(s.status)}});
+  return {};
+}
+
 void MissionPlanner::try_decide() {
   if (finished_ || !pending_) return;
-  auto it = ugv_reports_.find(pending_->t_s);
+  const double t = pending_->t_s;
+  auto it = std::find_if(ugv_reports_.begin(), ugv_reports_.end(), [t](const UgvReport& r) { return r.t_s == t; });
   if (it == ugv_reports_.end()) return;  // wait for the UGV's state at the decision's sim time
   const DecisionPoint p = *pending_;
-  const UgvReport ugv = it->second;
+  const UgvReport ugv = *it;
   ugv_reports_.erase(ugv_reports_.begin(), std::next(it));
   pending_.reset();
 
   const auto& w = world();
   const auto& sc = w.scenario;
-  // The same counter-based draws as the in-process simulator (common/streams.hpp).
+  // The same counter-based draws in the in-process simulator and the processes (common/streams.hpp).
   const double u = common::decision_uniform(cfg_.seed, cfg_.trial, p.k);
   const double level_u = common::level_uniform(cfg_.seed, cfg_.trial, p.k);
   const auto wall0 = std::chrono::steady_clock::now();
   planner::Decision d;
   try {
-    d = service_.decide({p.k, p.energy_j, ugv.state, u, level_u});
+    d = decider_->decide({p.k, p.energy_j, ugv.state, u, level_u});
   } catch (const Error& e) {
     reject("decision", std::string("the decision service refused the situation: ") + e.what());
     abort("aborted", std::string("decision failed: ") + e.what());
@@ -105,80 +138,62 @@ void MissionPlanner::try_decide() {
   }
   if (forced_rendezvous_from_k_ && p.k >= *forced_rendezvous_from_k_) forced_rendezvous_from_k_.reset();
   decide_wall_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  if (planner::is_rendezvous(d.action) && (!d.rendezvous || d.rendezvous->node < 0)) {
+    abort("aborted", "rendezvous decided without a reachable rendezvous point");
+    return;
+  }
+
+  DecisionRecord& rec = records_.emplace_back();
+  rec.event.k = p.k;
+  rec.event.time_s = p.t_s;
+  rec.event.energy_j = p.energy_j;
+  rec.event.ugv = ugv.state;
+  rec.event.u = u;
+  rec.event.level_u = level_u;
+  rec.event.decision = std::move(d);
+  rec.request_id = p.request_id;
+  rec.forced = forced;
+  const planner::Decision& dec = rec.event.decision;
+  if (dec.off_model) ++off_model_;
+  last_t_ = p.t_s;
+  last_request_id_ = p.request_id;
+  next_k_ = p.k + 1;
 
   CommandOut c;
   c.request_id = p.request_id;
   c.k = p.k;
   c.t_s = p.t_s;
-  c.action = d.action;
-  c.off_model = d.off_model;
-  json ev = {{"type", "decision"},
-             {"k", p.k},
-             {"time_s", p.t_s},
-             {"energy_j", p.energy_j},
-             {"soc", p.energy_j / sc.uav.battery_j},
-             {"ugv", ugv_json(ugv.state, w)},
-             {"u", u},
-             {"level_u", level_u},
-             {"action", planner::to_string(d.action)},
-             {"probabilities", d.probabilities},
-             {"off_model", d.off_model},
-             {"state",
-              {{"k", d.k}, {"battery_level", d.battery_level}, {"state", d.state}, {"ugv_g", d.ugv_g},
-               {"ugv_match_m", d.ugv_match_m}}},
-             {"end_time_s", nullptr},
-             {"rendezvous", nullptr}};
-  if (forced) ev["forced_by_request"] = true;
-  if (d.off_model) ++off_model_;
-  if (planner::is_rendezvous(d.action)) {
-    if (!d.rendezvous || d.rendezvous->node < 0) {
-      abort("aborted", "rendezvous decided without a reachable rendezvous point");
-      return;
-    }
-    const auto& rp = *d.rendezvous;
+  c.action = dec.action;
+  c.off_model = dec.off_model;
+  if (planner::is_rendezvous(dec.action)) {
+    const auto& rp = *dec.rendezvous;
     ++rendezvous_;
-    PlanOut plan;
-    plan.plan_id = next_plan_id_++;
-    plan.k = p.k;
-    plan.t_s = p.t_s;
-    plan.node = rp.node;
-    plan.xy = rp.xy;
-    plan.meet_time_s = p.t_s + rp.meet_after_s;
-    plan.recharge_s = sc.recharge_s;
-    plan.path = rp.ugv_path;
-    plan.ugv_start = ugv.state;
+    rec.plan_id = next_plan_id_++;
+    rec.meet_time_s = p.t_s + rp.meet_after_s;
     c.rendezvous_node = rp.node;
     c.xy = rp.xy;
-    c.meet_time_s = plan.meet_time_s;
-    c.plan_id = plan.plan_id;
-    json path = json::array();
-    for (int n : rp.ugv_path) path.push_back(w.graph.id(n));
-    ev["rendezvous"] = {{"node", w.graph.id(rp.node)},
-                        {"x", rp.xy.x},
-                        {"y", rp.xy.y},
-                        {"uav_flight_m", rp.uav_flight_m},
-                        {"ugv_drive_m", rp.ugv_drive_m},
-                        {"ugv_arrive_s", rp.ugv_drive_m / sc.ugv.speed_mps},
-                        {"meet_after_s", rp.meet_after_s},
-                        {"meet_time_s", plan.meet_time_s},
-                        {"recharge_s", sc.recharge_s},
-                        {"depart_after_s", rp.meet_after_s + sc.recharge_s},
-                        {"return_flight_m", rp.return_flight_m},
-                        {"return_s", rp.return_s},
-                        {"ugv_path", path},
-                        {"plan_id", plan.plan_id}};
-    if (cb_.send_plan) cb_.send_plan(plan);  // before the command: the UGV needs both anyway
+    c.meet_time_s = rec.meet_time_s;
+    c.plan_id = rec.plan_id;
+    if (cb_.send_plan) {  // before the command: the UGV needs both anyway
+      PlanOut plan;
+      plan.plan_id = rec.plan_id;
+      plan.k = p.k;
+      plan.t_s = p.t_s;
+      plan.node = rp.node;
+      plan.xy = rp.xy;
+      plan.meet_time_s = rec.meet_time_s;
+      plan.recharge_s = sc.recharge_s;
+      plan.path = rp.ugv_path;
+      plan.ugv_start = ugv.state;
+      cb_.send_plan(plan);
+    }
   }
-  events_.push_back(ev);
-  last_t_ = p.t_s;
-  last_request_id_ = p.request_id;
-  next_k_ = p.k + 1;
   if (cb_.log) {
-    json rec = ev;
-    rec["kind"] = "decision";
-    rec["t_s"] = p.t_s;
-    rec.erase("type");
-    cb_.log(rec);
+    json r = record_json(rec);
+    r["kind"] = "decision";
+    r["t_s"] = p.t_s;
+    r.erase("type");
+    cb_.log(r);
   }
   if (cb_.send_command) cb_.send_command(c);
 }
@@ -203,35 +218,55 @@ void MissionPlanner::abort(const std::string& outcome, const std::string& reason
 void MissionPlanner::finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) {
   finished_ = true;
   outcome_ = outcome;
+  reason_ = reason;
+  uav_outcome_ = uav;
   pending_.reset();
-  if (!events_.empty() && uav) events_.back()["end_time_s"] = uav->total_time_s;
-  const json s = summary(outcome, reason, uav);
+  if (!records_.empty() && uav) {
+    records_.back().event.end_time_s = uav->total_time_s;
+    records_.back().ended = true;
+  }
+  if (!cb_.log && !cb_.finished) return;
+  const json s = summary();
   if (cb_.log) cb_.log({{"kind", "outcome"}, {"outcome", outcome}, {"reason", reason}, {"total_time_s", s["total_time_s"]},
                         {"rendezvous_count", s["rendezvous_count"]}, {"distance_m", s["distance_m"]}});
   if (cb_.finished) cb_.finished(s);
 }
 
-json MissionPlanner::summary(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) const {
+json MissionPlanner::record_json(const DecisionRecord& r) const {
+  json ev = decision_event_json(r.event, world());
+  if (!r.ended) ev["end_time_s"] = nullptr;
+  if (r.forced) ev["forced_by_request"] = true;
+  if (r.plan_id != 0) {
+    ev["rendezvous"]["meet_time_s"] = r.meet_time_s;
+    ev["rendezvous"]["plan_id"] = r.plan_id;
+  }
+  return ev;
+}
+
+json MissionPlanner::summary() const {
   const auto& sc = world().scenario;
-  json s = {{"outcome", outcome},
+  const auto& uav = uav_outcome_;
+  json events = json::array();
+  for (const auto& r : records_) events.push_back(record_json(r));
+  json s = {{"outcome", finished_ ? json(outcome_) : json(nullptr)},
             {"trial", cfg_.trial},
             {"seed", cfg_.seed},
-            {"delta", policy_->info.delta},
+            {"delta", policy_ ? json(policy_->info.delta) : json(nullptr)},
             {"scenario", sc.name},
             {"scenario_hash", sc.hash},
-            {"policy_expected_time_s", policy_->info.expected_time_s},
-            {"policy_risk", policy_->info.risk},
+            {"policy_expected_time_s", policy_ ? json(policy_->info.expected_time_s) : json(nullptr)},
+            {"policy_risk", policy_ ? json(policy_->info.risk) : json(nullptr)},
             {"time_scale", cfg_.time_scale},
             {"team_id", cfg_.team_id},
             {"total_time_s", uav ? json(uav->total_time_s) : json(last_t_)},
             {"distance_m", uav ? json(uav->distance_m) : json(nullptr)},
             {"rendezvous_count", rendezvous_},
-            {"decisions", static_cast<int>(events_.size())},
+            {"decisions", static_cast<int>(records_.size())},
             {"off_model_decisions", off_model_},
             {"final_energy_j", uav ? json(uav->final_energy_j) : json(nullptr)},
-            {"events", events_}};
-  if (!reason.empty()) s["reason"] = reason;
-  if (uav && outcome == "uav_depleted" && !events_.empty()) s["depleted_at_k"] = events_.back()["k"];
+            {"events", std::move(events)}};
+  if (!reason_.empty()) s["reason"] = reason_;
+  if (uav && outcome_ == "uav_depleted" && !records_.empty()) s["depleted_at_k"] = records_.back().event.k;
   if (uav && !uav->extra.is_null()) s["uav"] = uav->extra;
   return s;
 }

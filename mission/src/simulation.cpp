@@ -9,108 +9,51 @@
 #include <thread>
 
 #include "rdv/common/error.hpp"
-#include "rdv/common/streams.hpp"
+#include "rdv/mission/local_mission.hpp"
 
 namespace rdv::mission {
 
-using planner::Decision;
-using planner::is_best_range;
 using planner::is_rendezvous;
 using planner::to_string;
 
 using nlohmann::json;
 
 TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events) {
-  const common::World& w = decider.world();
-  const common::Scenario& sc = w.scenario;
-  const int K = sc.legs();
+  LocalMissionOptions opt;
+  opt.seed = seed;
+  opt.trial = trial;
+  opt.record_legs = record_events;
+  LocalMission m(decider, std::move(opt));
+  m.run();
+  const MissionPlanner& pl = m.planner();
+  if (pl.outcome() != "completed" && pl.outcome() != "uav_depleted")
+    throw InputError("trial " + std::to_string(trial) + " of seed " + std::to_string(seed) + " " + pl.outcome() + ": " +
+                     pl.reason());
+  const uav::MissionResult& u = m.uav().result();
   TrialResult r;
   r.trial = trial;
-  double time = 0.0;
-  double energy = sc.uav.battery_j;
-  common::UgvState ugv = w.ugv_start();
-  std::uint64_t j = 0;  // leg stream index
-
-  auto fly = [&](const common::Vec2& from, const common::Vec2& to, double v, double e_before, DecisionEvent* ev) {
-    const common::LegDraw draw = common::leg_draw(sc.energy, seed, trial, j);
-    const common::LegFlight f = common::fly_leg(sc.energy, from, to, v, e_before, draw);
-    if (ev) ev->legs.push_back({static_cast<int>(j), f});
-    ++j;
-    r.distance_m += f.flown_m;
-    return f;
-  };
-
-  for (int k = 0; k < K; ++k) {
-    DecisionEvent ev_storage;
-    DecisionEvent* ev = record_events ? &ev_storage : nullptr;
-    const double u = common::decision_uniform(seed, trial, k);
-    const double level_u = common::level_uniform(seed, trial, k);
-    const Decision d = decider.decide({k, energy, ugv, u, level_u});
-    ++r.decisions;
-    if (d.off_model) ++r.off_model;
-    r.ugv_match_sum_m += d.ugv_match_m;
-    if (ev) {
-      ev->k = k;
-      ev->time_s = time;
-      ev->energy_j = energy;
-      ev->ugv = ugv;
-      ev->u = u;
-      ev->level_u = level_u;
-      ev->decision = d;
-    }
-    const double v = common::uav_speed(sc, is_best_range(d.action));
-    const common::Vec2 a = sc.tour_point(k);
-    const common::Vec2 a_next = sc.tour_point(k + 1);
-    bool depleted = false;
-    if (!is_rendezvous(d.action)) {
-      const auto f = fly(a, a_next, v, energy, ev);
-      if (f.depleted) {
-        time += f.flown_s;
-        depleted = true;
-      } else {
-        time += f.duration_s;
-        energy = f.energy_after_j;
-        ugv = w.patrol.advance(ugv, f.duration_s);
-      }
-    } else {
-      if (!d.rendezvous) throw InputError("decider returned a rendezvous without a rendezvous point");
-      const common::RendezvousPoint& rp = *d.rendezvous;
-      ++r.rendezvous_count;
-      const common::UgvDetour det = common::plan_detour(w, ugv, rp);
-      if (ev) ev->detour = det;
-      const auto f1 = fly(a, rp.xy, v, energy, ev);
-      if (f1.depleted) {
-        time += f1.flown_s;
-        depleted = true;
-      } else {
-        // Land at p, wait for the meet time, recharge to full, fly p -> a' from a full battery.
-        const double t_depart = time + det.depart_s;
-        const auto f2 = fly(rp.xy, a_next, v, sc.uav.battery_j, ev);
-        if (f2.depleted) {
-          time = t_depart + f2.flown_s;
-          depleted = true;
-        } else {
-          time = t_depart + f2.duration_s;
-          energy = f2.energy_after_j;
-          ugv = w.patrol.advance(det.after, f2.duration_s);
-        }
-      }
-    }
-    if (ev) {
-      ev->end_time_s = time;
-      r.events.push_back(std::move(ev_storage));
-    }
-    if (depleted) {
-      r.outcome = TrialOutcome::kUavDepleted;
-      r.depleted_at_k = k;
-      r.total_time_s = time;
-      r.final_energy_j = 0.0;
-      return r;
+  r.outcome = pl.outcome() == "completed" ? TrialOutcome::kCompleted : TrialOutcome::kUavDepleted;
+  r.total_time_s = u.total_time_s;
+  r.distance_m = u.distance_m;
+  r.rendezvous_count = pl.rendezvous_count();
+  r.decisions = pl.decisions();
+  r.off_model = pl.off_model_count();
+  for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
+  if (r.outcome == TrialOutcome::kUavDepleted) {
+    r.depleted_at_k = pl.records().back().event.k;
+    r.final_energy_j = 0.0;
+  } else {
+    r.final_energy_j = u.energy_j;
+  }
+  if (record_events) {
+    const common::World& w = decider.world();
+    r.events.reserve(pl.records().size());
+    for (const auto& rec : pl.records()) {
+      DecisionEvent& e = r.events.emplace_back(rec.event);
+      e.legs = m.legs()[static_cast<std::size_t>(e.k)];
+      if (is_rendezvous(e.decision.action)) e.detour = common::plan_detour(w, e.ugv, *e.decision.rendezvous);
     }
   }
-  r.outcome = TrialOutcome::kCompleted;
-  r.total_time_s = time;
-  r.final_energy_j = energy;
   return r;
 }
 
@@ -177,16 +120,52 @@ json ugv_json(const common::UgvState& s, const common::World& w) {
           {"y", xy.y}};
 }
 
-json to_json(const TrialResult& r, const common::World& w) {
+json decision_event_json(const DecisionEvent& e, const common::World& w) {
   const auto& g = w.graph;
+  const auto& d = e.decision;
+  json state = {{"k", d.k},
+                {"battery_level", d.battery_level},
+                {"state", d.state},
+                {"ugv_g", d.ugv_g},
+                {"ugv_match_m", d.ugv_match_m}};
+  json ev = {{"type", "decision"},
+             {"k", e.k},
+             {"time_s", e.time_s},
+             {"energy_j", e.energy_j},
+             {"soc", e.energy_j / w.scenario.uav.battery_j},
+             {"ugv", ugv_json(e.ugv, w)},
+             {"u", e.u},
+             {"level_u", e.level_u},
+             {"action", to_string(d.action)},
+             {"probabilities", d.probabilities},
+             {"off_model", d.off_model},
+             {"state", state},
+             {"end_time_s", e.end_time_s},
+             {"rendezvous", nullptr}};
+  if (is_rendezvous(d.action) && d.rendezvous) {
+    const auto& rp = *d.rendezvous;
+    json path = json::array();
+    for (int n : rp.ugv_path) path.push_back(g.id(n));
+    // The UGV's detour (common::plan_detour): arrival after d_G / v_g, departure after Delta + T.
+    ev["rendezvous"] = {{"node", g.id(rp.node)},
+                        {"x", rp.xy.x},
+                        {"y", rp.xy.y},
+                        {"uav_flight_m", rp.uav_flight_m},
+                        {"ugv_drive_m", rp.ugv_drive_m},
+                        {"ugv_arrive_s", rp.ugv_drive_m / w.scenario.ugv.speed_mps},
+                        {"meet_after_s", rp.meet_after_s},
+                        {"recharge_s", w.scenario.recharge_s},
+                        {"depart_after_s", rp.meet_after_s + w.scenario.recharge_s},
+                        {"return_flight_m", rp.return_flight_m},
+                        {"return_s", rp.return_s},
+                        {"ugv_path", path}};
+  }
+  return ev;
+}
+
+json to_json(const TrialResult& r, const common::World& w) {
   json events = json::array();
   for (const auto& e : r.events) {
-    const auto& d = e.decision;
-    json state = {{"k", d.k},
-                  {"battery_level", d.battery_level},
-                  {"state", d.state},
-                  {"ugv_g", d.ugv_g},
-                  {"ugv_match_m", d.ugv_match_m}};
     json legs = json::array();
     for (const auto& l : e.legs)
       legs.push_back({{"j", l.j},
@@ -199,39 +178,8 @@ json to_json(const TrialResult& r, const common::World& w) {
                       {"depleted", l.flight.depleted},
                       {"flown_m", l.flight.flown_m},
                       {"flown_s", l.flight.flown_s}});
-    json ev = {{"type", "decision"},
-               {"k", e.k},
-               {"time_s", e.time_s},
-               {"energy_j", e.energy_j},
-               {"soc", e.energy_j / w.scenario.uav.battery_j},
-               {"ugv", ugv_json(e.ugv, w)},
-               {"u", e.u},
-               {"level_u", e.level_u},
-               {"action", to_string(d.action)},
-               {"probabilities", d.probabilities},
-               {"off_model", d.off_model},
-               {"state", state},
-               {"legs", legs},
-               {"end_time_s", e.end_time_s},
-               {"rendezvous", nullptr}};
-    if (d.rendezvous && e.detour) {
-      const auto& rp = *d.rendezvous;
-      const auto& det = *e.detour;
-      json path = json::array();
-      for (int n : rp.ugv_path) path.push_back(g.id(n));
-      ev["rendezvous"] = {{"node", g.id(rp.node)},
-                          {"x", rp.xy.x},
-                          {"y", rp.xy.y},
-                          {"uav_flight_m", rp.uav_flight_m},
-                          {"ugv_drive_m", rp.ugv_drive_m},
-                          {"ugv_arrive_s", det.arrive_s},
-                          {"meet_after_s", rp.meet_after_s},
-                          {"recharge_s", w.scenario.recharge_s},
-                          {"depart_after_s", det.depart_s},
-                          {"return_flight_m", rp.return_flight_m},
-                          {"return_s", rp.return_s},
-                          {"ugv_path", path}};
-    }
+    json ev = decision_event_json(e, w);
+    ev["legs"] = std::move(legs);
     events.push_back(std::move(ev));
   }
   json out = {{"trial", r.trial},

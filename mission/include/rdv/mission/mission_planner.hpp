@@ -1,14 +1,15 @@
 #pragma once
 
-// The planner's side of a distributed mission, without DDS: it pairs each UAV decision
-// point with the UGV's state at the same sim time, decides through the DecisionService,
-// plans rendezvous, answers rendezvous requests, keeps the mission log and builds the
-// summary (the same form as `rdv_plan simulate --json`). The rdv_planner process wires it
-// to DDS (planner/node/planner_node.cpp, conversions in planner/node/conversions.cpp).
+// The planner's side of a mission, without DDS: it pairs each UAV decision point with the
+// UGV's state at the same sim time, decides through a Decider (the policy's DecisionService
+// or a baseline), plans rendezvous, answers rendezvous requests, rejects what this mission
+// never asked for, keeps the mission log and builds the summary (the same form as
+// `rdv_plan simulate --json`). The rdv_planner process wires it to DDS
+// (planner/node/planner_node.cpp, conversions in planner/node/conversions.cpp); the physical
+// simulator wires it to the UAV and UGV executors over the in-process bus (local_mission.hpp).
 
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,7 +17,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/rendezvous.hpp"
+#include "rdv/mission/decider.hpp"
 #include "rdv/planner/decision.hpp"
+#include "rdv/planner/trial.hpp"
 
 namespace rdv::mission {
 
@@ -79,18 +83,43 @@ struct UavOutcome {
   nlohmann::json extra;  ///< anything else the UAV reported (latencies, legs)
 };
 
+/// A vehicle's report on a rendezvous plan (RendezvousStatus).
+struct RendezvousStatusIn {
+  std::string vehicle_id;
+  std::uint64_t plan_id = 0;
+  double t_s = 0.0;
+  common::RendezvousStatus status = common::RendezvousStatus::kArrived;
+};
+
+/// One decision taken: the live situation, the decision and what the planner sent.
+struct DecisionRecord {
+  planner::DecisionEvent event;  ///< k, time, energy, UGV state, draws, decision, end time (legs empty)
+  std::uint64_t request_id = 0;
+  bool forced = false;         ///< a rendezvous the UAV asked for replaced the policy's forward action
+  std::uint64_t plan_id = 0;   ///< rendezvous: the plan issued; forward: 0
+  double meet_time_s = 0.0;    ///< rendezvous: absolute sim time of the meeting
+  bool ended = false;          ///< event.end_time_s is known (the next decision point or the outcome)
+};
+
 class MissionPlanner {
  public:
   struct Callbacks {
     std::function<void(const CommandOut&)> send_command;
     std::function<void(const PlanOut&)> send_plan;
     /// One mission-log record (a JSON object with "kind"); the node writes it as a line.
+    /// Unset: no record is built at all (the simulator's hot path).
     std::function<void(const nlohmann::json&)> log;
-    /// The mission ended: the summary (outcome, total_time_s, ...). Called once.
+    /// The mission ended: the summary (outcome, total_time_s, ...). Called once. Unset: no
+    /// summary is built (summary() builds it on demand).
     std::function<void(const nlohmann::json&)> finished;
   };
 
+  /// Decides through the policy's DecisionService; the summary names the policy's delta, risk
+  /// and expected time.
   MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb);
+  /// Decides through `decider` (which must outlive the planner); the summary's policy fields
+  /// are null.
+  MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb);
 
   /// Each returns an empty string when accepted, otherwise the rejection reason (also logged).
   std::string on_decision_point(const DecisionPoint& p);
@@ -98,17 +127,29 @@ class MissionPlanner {
   /// The UAV asks for a rendezvous at tour node k (honoured at the first undecided decision
   /// point at or after k).
   std::string on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason);
+  /// A vehicle's rendezvous status: rejected unless it comes from this mission's UAV or UGV
+  /// and names a plan this planner issued.
+  std::string on_rendezvous_status(const RendezvousStatusIn& s);
   std::string on_uav_outcome(const UavOutcome& o);
-  /// Informational reports (rendezvous status, phase changes): logged.
+  /// Informational reports (phase changes, vehicle events): logged.
   void note(const nlohmann::json& record);
+  /// Whether records are logged (callers skip building a note when not).
+  bool logging() const { return static_cast<bool>(cb_.log); }
 
   /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`.
   void abort(const std::string& outcome, const std::string& reason);
 
   bool finished() const { return finished_; }
   const std::string& outcome() const { return outcome_; }
-  int decisions() const { return static_cast<int>(events_.size()); }
-  const common::World& world() const { return *policy_->world; }
+  const std::string& reason() const { return reason_; }
+  int decisions() const { return static_cast<int>(records_.size()); }
+  int rendezvous_count() const { return rendezvous_; }
+  int off_model_count() const { return off_model_; }
+  /// The decisions taken, in order.
+  const std::vector<DecisionRecord>& records() const { return records_; }
+  /// The summary of the mission so far (the one passed to Callbacks::finished at the end).
+  nlohmann::json summary() const;
+  const common::World& world() const { return decider_->world(); }
   const MissionConfig& config() const { return cfg_; }
   /// Decision time (wall, planner side) per decision [s].
   const std::vector<double>& decide_wall_s() const { return decide_wall_s_; }
@@ -117,22 +158,25 @@ class MissionPlanner {
   void try_decide();
   std::string reject(const std::string& what, const std::string& reason);
   void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav);
-  nlohmann::json summary(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) const;
+  nlohmann::json record_json(const DecisionRecord& r) const;
 
-  std::shared_ptr<const planner::Policy> policy_;
-  planner::DecisionService service_;
+  std::shared_ptr<const planner::Policy> policy_;  ///< null when deciding through a Decider
+  std::unique_ptr<const CmdpDecider> owned_decider_;
+  const Decider* decider_;
   MissionConfig cfg_;
   Callbacks cb_;
-  int next_k_ = 0;               ///< the tour node of the next decision
-  double last_t_ = 0.0;          ///< sim time of the last decision
+  int next_k_ = 0;       ///< the tour node of the next decision
+  double last_t_ = 0.0;  ///< sim time of the last decision
   std::optional<DecisionPoint> pending_;
-  std::map<double, UgvReport> ugv_reports_;  ///< by sim time, pruned as decisions are made
+  std::vector<UgvReport> ugv_reports_;  ///< by increasing sim time, pruned as decisions are made
   std::optional<int> forced_rendezvous_from_k_;
   std::uint64_t next_plan_id_ = 1;
   std::uint64_t last_request_id_ = 0;
   bool finished_ = false;
   std::string outcome_;
-  nlohmann::json events_ = nlohmann::json::array();
+  std::string reason_;
+  std::optional<UavOutcome> uav_outcome_;
+  std::vector<DecisionRecord> records_;
   int rendezvous_ = 0;
   int off_model_ = 0;
   std::vector<double> decide_wall_s_;

@@ -3,6 +3,7 @@
 // Physical Monte Carlo of the mission (docs/simulation.md): continuous battery,
 // continuous UGV road position, fresh energy draws per leg from the counter-based streams, and
 // every decision taken through a Decider (the CMDP's DecisionService, or a greedy baseline).
+// A trial runs the mission cores of the processes over the in-process bus (local_mission.hpp).
 
 #include <cstdint>
 #include <functional>
@@ -42,7 +43,10 @@ struct BatchOptions {
 };
 std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt);
 
-/// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events).
+/// JSON of one decision (simulate --json's events, the planner's summary): k, time, energy,
+/// UGV state, draws, action, probabilities, discrete state, end time, rendezvous point.
+nlohmann::json decision_event_json(const DecisionEvent& e, const common::World& world);
+/// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events with legs).
 nlohmann::json to_json(const TrialResult& r, const common::World& world);
 /// A UGV state as in the events of simulate --json: edge, offset, heading task, x, y.
 nlohmann::json ugv_json(const common::UgvState& s, const common::World& world);
