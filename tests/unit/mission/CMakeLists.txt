@@ -2,3 +2,7 @@
 # baselines and evaluation (docs/simulation.md), named mission_sim.<Suite>.<Test> in ctest,
 # label `unit`.
 rdv_add_unit_test(test_mission_sim PREFIX "mission_sim." LIBS rdv::mission SOURCES test_simulation.cpp)
+
+# MissionPlanner on its own and the bus-composed mission against the simulator's rules:
+# mission.<Suite>.<Test>.
+rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp)
