@@ -317,7 +317,7 @@ TEST(Evaluation, ModelModeMatchesTheLpWithinThreeSigma) {
 }
 
 /// With floored battery levels the model never believes it has more energy than it has, so the
-/// physical failure rate must not exceed delta (DESIGN §2).
+/// physical failure rate must not exceed delta (docs/solver.md, "Battery rounding").
 TEST(Evaluation, PhysicalFailureRateRespectsDeltaWithFloorRounding) {
   const auto& s = solved("isr_paper_short", 0.1, true);
   ASSERT_EQ(s.result.policy->disc.rounding, common::BatteryRounding::kFloor);
