@@ -38,9 +38,7 @@ int BatteryGrid::level_of(double energy_j) const {
 
 namespace {
 
-/// Probabilities below this are folded into a conservative neighbour (more energy spent, or
-/// failure) so that the LP holds no entries CLP would drop as numerically zero.
-constexpr double kMinProb = 1e-12;
+constexpr double kMinProb = Cmdp::kMinProb;
 
 /// The drops d_min + i (i indexes p) a leg may cost from some starting levels.
 struct DropRow {
@@ -194,6 +192,7 @@ class UgvCandidates {
 struct RdvKernel {
   DropKernel leg1;
   DropKernel leg2;
+  std::int32_t id;  ///< the kernel of leg2 from a full battery in Cmdp::kernels
 };
 
 }  // namespace
@@ -223,15 +222,14 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   m.g_level_state_[static_cast<std::size_t>(B - 1)] = 0;
   m.state_g = {0};
   m.state_b = {B - 1};
-  m.succ_begin = {0};
 
-  struct PendingSucc {
-    std::int32_t cand;
-    std::int32_t b;
-    double p;
-  };
-  std::vector<PendingSucc> pending;
   std::vector<char> reached;
+  // Kernel ids: the forward legs of this epoch (the cell row and the full level's row), and
+  // the return leg of each rendezvous (node, speed), from a full battery.
+  auto add_kernel = [&m](const DropRow& row, const std::vector<double>& level0) {
+    m.kernels.push_back({row.d_min, row.p, level0});
+    return static_cast<std::int32_t>(m.kernels.size() - 1);
+  };
   for (int k = 0; k < K; ++k) {
     const int g_begin = m.layer_g_begin[static_cast<std::size_t>(k)];
     const int g_end = m.layer_g_begin[static_cast<std::size_t>(k) + 1];
@@ -244,7 +242,14 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     // Deterministic steps of every UGV state of this epoch; next_g holds candidate indices for now.
     const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery, disc.rounding),
                                         DropKernel(dists[1], leg, m.battery, disc.rounding)};
+    std::array<std::array<std::int32_t, 2>, 2> fwd_id{};  // [speed][row, top]
+    for (std::size_t sp = 0; sp < 2; ++sp) {
+      fwd_id[sp][0] = add_kernel(fwd[sp].row, fwd[sp].level0);
+      fwd_id[sp][1] = add_kernel(fwd[sp].top, fwd[sp].level0);
+    }
     std::map<std::pair<int, int>, RdvKernel> rdv_kernels;  // (node, speed) -> kernels
+    std::vector<const RdvKernel*> g_rdv;                    // per (g, speed) of this epoch
+    std::vector<std::int32_t> g_rdv_id;
     for (int g = g_begin; g < g_end; ++g) {
       std::array<UgvStep, kNumActions> steps;
       const UgvState ug = m.ugv[static_cast<std::size_t>(g)].ugv;
@@ -266,19 +271,41 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
           r.next_g = cand.intern(world->patrol.advance(at_p, rp.return_s));
         }
         const auto kkey = std::make_pair(rp.node, static_cast<int>(sp));
-        if (!rdv_kernels.count(kkey))
-          rdv_kernels.emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery, disc.rounding),
-                                              DropKernel(dists[sp], rp.return_flight_m, m.battery, disc.rounding)});
+        auto it = rdv_kernels.find(kkey);
+        if (it == rdv_kernels.end())
+          it = rdv_kernels
+                   .emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery, disc.rounding),
+                                            DropKernel(dists[sp], rp.return_flight_m, m.battery, disc.rounding), -1})
+                   .first;
+        if (it->second.id < 0) it->second.id = add_kernel(it->second.leg2.row_of(B - 1), it->second.leg2.level0);
+        g_rdv.push_back(&it->second);
       }
       m.ugv_steps.push_back(steps);
     }
 
-    // Columns of this epoch; successors are collected as (candidate, level) first.
+    // Columns of this epoch: failure, kernel, scale; the (candidate, level) pairs they reach.
     const int s_begin = m.layer_state_begin[static_cast<std::size_t>(k)];
     const int s_end = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
-    pending.clear();
-    std::vector<std::int64_t> col_end;
-    col_end.reserve(static_cast<std::size_t>(s_end - s_begin) * kNumActions);
+    reached.assign(cand.states().size() * static_cast<std::size_t>(B), 0);
+    // Marks the levels column c reaches in candidate next_g, folds the negligible ones into its
+    // failure (conservative), and counts its transitions.
+    auto reach = [&](const DropKernel& kern, int from, double scale, int next_g, double& fail) {
+      const DropRow& row = kern.row_of(from);
+      char* mark = reached.data() + static_cast<std::size_t>(next_g) * B;
+      std::int64_t n = 0;
+      for (std::size_t i = 0; i < row.p.size(); ++i) {
+        const int j = from - (row.d_min + static_cast<int>(i));
+        if (j < 0) break;
+        const double pj = scale * kern.prob(i, from, j);
+        if (pj < kMinProb) {  // negligible: count it as failure (conservative)
+          fail += pj;
+          continue;
+        }
+        mark[j] = 1;
+        ++n;
+      }
+      return n;
+    };
     for (int s = s_begin; s < s_end; ++s) {
       const int g = m.state_g[static_cast<std::size_t>(s)];
       const int b = m.state_b[static_cast<std::size_t>(s)];
@@ -287,49 +314,37 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         const UgvStep& st = steps[static_cast<std::size_t>(ai)];
         const auto sp = static_cast<std::size_t>(ai % 2);
         m.cost.push_back(st.duration_s);
+        double fail = 0.0;
+        std::int32_t kid = -1;
+        double scale = 1.0;
+        std::int64_t n = 0;
         if (ai < 2) {
           const DropKernel& kern = fwd[sp];
-          m.p_fail.push_back(kern.fail[static_cast<std::size_t>(b)]);
+          fail = kern.fail[static_cast<std::size_t>(b)];
           if (!last) {
-            const DropRow& row = kern.row_of(b);
-            for (std::size_t i = 0; i < row.p.size(); ++i) {
-              const int j = b - (row.d_min + static_cast<int>(i));
-              if (j < 0) break;
-              const double pj = kern.prob(i, b, j);
-              if (pj < kMinProb) {  // negligible: count it as failure (conservative)
-                m.p_fail.back() += pj;
-                continue;
-              }
-              pending.push_back({st.next_g, j, pj});
-            }
+            kid = fwd_id[sp][b == B - 1 ? 1 : 0];
+            n = reach(kern, b, 1.0, st.next_g, fail);
           }
         } else {
-          const RdvKernel& kern = rdv_kernels.at({st.rendezvous_node, static_cast<int>(sp)});
+          const RdvKernel& kern = *g_rdv[static_cast<std::size_t>(g - g_begin) * 2 + sp];
           const double f1 = kern.leg1.fail[static_cast<std::size_t>(b)];
           const double ok1 = 1.0 - f1;
-          m.p_fail.push_back(f1 + ok1 * kern.leg2.fail[static_cast<std::size_t>(B - 1)]);
+          fail = f1 + ok1 * kern.leg2.fail[static_cast<std::size_t>(B - 1)];
           if (!last && ok1 > 0.0) {
-            const DropRow& row = kern.leg2.row_of(B - 1);
-            for (std::size_t i = 0; i < row.p.size(); ++i) {
-              const int j = (B - 1) - (row.d_min + static_cast<int>(i));
-              if (j < 0) break;
-              const double pj = ok1 * kern.leg2.prob(i, B - 1, j);
-              if (pj < kMinProb) {  // negligible: count it as failure (conservative)
-                m.p_fail.back() += pj;
-                continue;
-              }
-              pending.push_back({st.next_g, j, pj});
-            }
+            kid = kern.id;
+            scale = ok1;
+            n = reach(kern.leg2, B - 1, ok1, st.next_g, fail);
           }
         }
-        col_end.push_back(static_cast<std::int64_t>(pending.size()));
+        m.p_fail.push_back(fail);
+        m.col_kernel.push_back(n > 0 ? kid : -1);
+        m.col_scale.push_back(scale);
+        m.transitions_ += n;
       }
     }
 
     // Keep the candidates some state reaches; number them and their states.
     const auto n_cand = cand.states().size();
-    reached.assign(n_cand * static_cast<std::size_t>(B), 0);
-    for (const auto& ps : pending) reached[static_cast<std::size_t>(ps.cand) * B + ps.b] = 1;
     std::vector<int> global(n_cand, -1);
     for (std::size_t c = 0; c < n_cand; ++c) {
       if (std::find(reached.begin() + static_cast<std::ptrdiff_t>(c * B),
@@ -354,16 +369,6 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         if (st.next_g >= 0) st.next_g = global[static_cast<std::size_t>(st.next_g)];
     m.layer_g_begin.push_back(static_cast<int>(m.ugv.size()));
     m.layer_state_begin.push_back(m.state_count());
-
-    const std::int64_t base = m.succ_begin.back();
-    for (const auto e : col_end) m.succ_begin.push_back(base + e);
-    m.succ_state.reserve(m.succ_state.size() + pending.size());
-    m.succ_prob.reserve(m.succ_prob.size() + pending.size());
-    for (const auto& ps : pending) {
-      m.succ_state.push_back(
-          m.g_level_state_[static_cast<std::size_t>(global[static_cast<std::size_t>(ps.cand)]) * B + ps.b]);
-      m.succ_prob.push_back(ps.p);
-    }
   }
   return m;
 }

@@ -32,8 +32,8 @@ PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<d
       v.risk += y * m.p_fail[c];
       v.expected_time_s += y * m.cost[c];
       if (is_rendezvous(static_cast<Action>(a))) v.expected_rendezvous += y;
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        x[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] += y * m.succ_prob[static_cast<std::size_t>(i)];
+      m.for_each_successor(static_cast<std::int64_t>(c),
+                           [&](std::int32_t s2, double p) { x[static_cast<std::size_t>(s2)] += y * p; });
     }
   }
   if (occupancy) *occupancy = std::move(x);
@@ -41,9 +41,22 @@ PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<d
 }
 
 PolicyValue evaluate(const Cmdp& m, const std::vector<std::uint8_t>& actions) {
-  StochasticPolicy probs(actions.size(), std::array<double, kNumActions>{});
-  for (std::size_t s = 0; s < actions.size(); ++s) probs[s][actions[s]] = 1.0;
-  return evaluate(m, probs);
+  // The same sums as the stochastic pass with one-hot rows (y = x * 1.0 = x).
+  const int n = m.state_count();
+  std::vector<double> x(static_cast<std::size_t>(n), 0.0);
+  x[static_cast<std::size_t>(m.initial_state())] = 1.0;
+  PolicyValue v;
+  for (int s = 0; s < n; ++s) {
+    const double y = x[static_cast<std::size_t>(s)];
+    if (y == 0.0) continue;
+    const int a = actions[static_cast<std::size_t>(s)];
+    const auto c = static_cast<std::int64_t>(s) * kNumActions + a;
+    v.risk += y * m.p_fail[static_cast<std::size_t>(c)];
+    v.expected_time_s += y * m.cost[static_cast<std::size_t>(c)];
+    if (is_rendezvous(static_cast<Action>(a))) v.expected_rendezvous += y;
+    m.for_each_successor(c, [&](std::int32_t s2, double p) { x[static_cast<std::size_t>(s2)] += y * p; });
+  }
+  return v;
 }
 
 namespace {
@@ -66,13 +79,11 @@ PurePolicy backward(const Cmdp& m, Less less) {
       double ta = m.cost[c];
       double ra = m.p_fail[c];
       double qa = is_rendezvous(static_cast<Action>(a)) ? 1.0 : 0.0;
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-        const auto s2 = static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)]);
-        const double p = m.succ_prob[static_cast<std::size_t>(i)];
-        ta += p * t[s2];
-        ra += p * r[s2];
-        qa += p * q[s2];
-      }
+      m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double p) {
+        ta += p * t[static_cast<std::size_t>(s2)];
+        ra += p * r[static_cast<std::size_t>(s2)];
+        qa += p * q[static_cast<std::size_t>(s2)];
+      });
       if (best_a < 0 || less(ta, ra, best_t, best_r)) {
         best_t = ta;
         best_r = ra;
@@ -116,9 +127,9 @@ std::vector<std::uint8_t> reached_states(const Cmdp& m, const std::vector<std::u
     if (!reached[su]) continue;
     for (int pass = 0; pass < (s == mix_state ? 2 : 1); ++pass) {
       const auto c = su * kNumActions + (pass == 0 ? policy[su] : mix_action);
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        if (m.succ_prob[static_cast<std::size_t>(i)] > 0.0)
-          reached[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] = 1;
+      m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double) {
+        reached[static_cast<std::size_t>(s2)] = 1;  // every successor has probability > 0
+      });
     }
   }
   return reached;

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
 
 #include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
 
 #include "rdv/common/error.hpp"
 
@@ -70,40 +72,44 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   const bool sparse = form == LpForm::kSparseRisk;
   const int sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;
   if (ny + sinks > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
-  const std::int64_t nnz_max = ny * 2 + m.transition_count() + 2 * sinks;
-  if (nnz_max > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
+  const std::int64_t nnz = nonzeros(m, form);
+  if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
   const int rows = n + sinks + 1;
   const int risk_row = rows - 1;
   const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks);
-  std::vector<CoinBigIndex> start(ncols + 1);
-  std::vector<int> index;
-  std::vector<double> value;
-  index.reserve(static_cast<std::size_t>(nnz_max));
-  value.reserve(static_cast<std::size_t>(nnz_max));
+  // The column-major arrays are written once, in the exact size, and handed to CLP, which
+  // takes them over (CoinPackedMatrix::assignMatrix): no copy of the matrix is ever made.
+  std::unique_ptr<CoinBigIndex[]> start_own(new CoinBigIndex[ncols + 1]);
+  std::unique_ptr<int[]> index_own(new int[static_cast<std::size_t>(nnz)]);
+  std::unique_ptr<double[]> value_own(new double[static_cast<std::size_t>(nnz)]);
+  CoinBigIndex* start = start_own.get();
+  int* index = index_own.get();
+  double* value = value_own.get();
+  CoinBigIndex pos = 0;
   for (std::int64_t c = 0; c < ny; ++c) {
     const auto cu = static_cast<std::size_t>(c);
-    start[cu] = static_cast<CoinBigIndex>(index.size());
+    start[cu] = pos;
     const int s = static_cast<int>(c / kNumActions);
-    index.push_back(s);
-    value.push_back(1.0);
-    for (auto i = m.succ_begin[cu]; i < m.succ_begin[cu + 1]; ++i) {
-      index.push_back(m.succ_state[static_cast<std::size_t>(i)]);
-      value.push_back(-m.succ_prob[static_cast<std::size_t>(i)]);
-    }
+    index[pos] = s;
+    value[pos++] = 1.0;
+    m.for_each_successor(c, [&](std::int32_t s2, double p) {
+      index[pos] = s2;
+      value[pos++] = -p;
+    });
     if (m.p_fail[cu] > 0.0) {
-      index.push_back(sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row);
-      value.push_back(m.p_fail[cu]);
+      index[pos] = sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row;
+      value[pos++] = m.p_fail[cu];
     }
   }
   for (int g = 0; g < sinks; ++g) {  // f_g: -1 in its sink row, +1 in the risk row
-    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(g)] = static_cast<CoinBigIndex>(index.size());
-    index.push_back(n + g);
-    value.push_back(-1.0);
-    index.push_back(risk_row);
-    value.push_back(1.0);
+    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(g)] = pos;
+    index[pos] = n + g;
+    value[pos++] = -1.0;
+    index[pos] = risk_row;
+    value[pos++] = 1.0;
   }
-  start.back() = static_cast<CoinBigIndex>(index.size());
-  std::vector<double> collb(ncols, 0.0);
+  start[ncols] = pos;
+  if (pos != nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
   std::vector<double> colub(ncols, COIN_DBL_MAX);
   std::vector<double> obj(ncols, 0.0);
   std::copy(m.cost.begin(), m.cost.end(), obj.begin());
@@ -114,14 +120,28 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
   model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
-  model.loadProblem(static_cast<int>(ncols), rows, start.data(), index.data(), value.data(), collb.data(),
-                    colub.data(), obj.data(), rowlb.data(), rowub.data());
+  {
+    // Bounds and costs through loadProblem with an empty matrix of the right shape, then the
+    // matrix itself, owned by CLP from here on.
+    std::vector<CoinBigIndex> empty_start(ncols + 1, 0);
+    int no_index = 0;
+    double no_value = 0.0;
+    model.loadProblem(static_cast<int>(ncols), rows, empty_start.data(), &no_index, &no_value, nullptr,
+                      colub.data(), obj.data(), rowlb.data(), rowub.data());
+  }
+  auto matrix = std::make_unique<CoinPackedMatrix>();
+  int* length = nullptr;
+  start = start_own.release();
+  index = index_own.release();
+  value = value_own.release();
+  matrix->assignMatrix(true, rows, static_cast<int>(ncols), nnz, value, index, start, length);
+  model.replaceMatrix(matrix.release(), true);
   impl_->form = form;
   impl_->states = n;
   impl_->y_cols = static_cast<int>(ny);
   impl_->sinks = sinks;
   impl_->risk_row = risk_row;
-  size_ = {rows, static_cast<int>(ncols), static_cast<std::int64_t>(index.size())};
+  size_ = {rows, static_cast<int>(ncols), nnz};
   load_s_ = seconds_since(t0);
 }
 

@@ -33,14 +33,11 @@ TrialResult model_trial(const Cmdp& m, const StochasticPolicy& policy, std::uint
     }
     u -= m.p_fail[c];
     int next = -1;
-    for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-      const double p = m.succ_prob[static_cast<std::size_t>(i)];
-      if (u < p) {
-        next = m.succ_state[static_cast<std::size_t>(i)];
-        break;
-      }
-      u -= p;
-    }
+    m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double p) {
+      if (next >= 0) return;
+      if (u < p) next = s2;
+      else u -= p;
+    });
     s = next;
   }
   r.outcome = TrialOutcome::kCompleted;

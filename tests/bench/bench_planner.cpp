@@ -54,7 +54,7 @@ void BM_Transitions(benchmark::State& st) {
   const int levels = static_cast<int>(st.range(0));
   for (auto _ : st) {
     auto m = planner::build_cmdp(isr_world(), disc(levels));
-    benchmark::DoNotOptimize(m.succ_prob.data());
+    benchmark::DoNotOptimize(m.col_kernel.data());
   }
   counters(st, prepared(levels).model);
 }

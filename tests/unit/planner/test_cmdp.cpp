@@ -13,7 +13,7 @@ namespace {
 
 double column_mass(const Cmdp& m, std::size_t c) {
   double sum = m.p_fail[c];
-  for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) sum += m.succ_prob[static_cast<std::size_t>(i)];
+  for (const auto& su : m.successors(static_cast<std::int64_t>(c))) sum += su.prob;
   return sum;
 }
 
@@ -51,17 +51,17 @@ TEST_P(CmdpStructure, DistributionsSumToOneAndSuccessorsComeLater) {
         // Failure + successors = 1 (nothing goes to tour-complete before the last leg).
         EXPECT_NEAR(mass, 1.0, 1e-12) << "state " << s << " action " << a;
       } else {
-        EXPECT_EQ(m.succ_begin[c], m.succ_begin[c + 1]);  // last leg: only failure or complete
+        EXPECT_TRUE(m.successors(static_cast<std::int64_t>(c)).empty());  // last leg: only failure or complete
         EXPECT_LE(mass, 1.0 + 1e-15);
       }
       EXPECT_GT(m.cost[c], 0.0);
       EXPECT_GE(m.p_fail[c], 0.0);
       std::set<int> seen;
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-        const int s2 = m.succ_state[static_cast<std::size_t>(i)];
+      for (const auto& su : m.successors(static_cast<std::int64_t>(c))) {
+        const int s2 = su.state;
         EXPECT_GT(s2, s);
         EXPECT_TRUE(seen.insert(s2).second) << "duplicate successor";
-        EXPECT_GT(m.succ_prob[static_cast<std::size_t>(i)], 0.0);
+        EXPECT_GT(su.prob, 0.0);
         has_pred[static_cast<std::size_t>(s2)] = 1;
         const int k2 = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s2)])].k;
         EXPECT_EQ(k2, k + 1);
@@ -112,13 +112,13 @@ TEST(CmdpTransitions, ExactValuesOnToyWithFloor) {
     EXPECT_DOUBLE_EQ(m.p_fail[c], 0.0);  // a full battery always covers the first toy leg
     // P(level j) = P((B-1-j-1) step < e <= (B-1-j) step) = F(d step v / l) - F((d-1) step v / l), d = B-1-j.
     double total = 0.0;
-    for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-      const int s2 = m.succ_state[static_cast<std::size_t>(i)];
+    for (const auto& su : m.successors(static_cast<std::int64_t>(c))) {
+      const int s2 = su.state;
       const int j = m.state_b[static_cast<std::size_t>(s2)];
       const int d = (B - 1) - j;
       const double expect = dist.cdf(d * step * v / leg) - dist.cdf((d - 1) * step * v / leg);
-      EXPECT_NEAR(m.succ_prob[static_cast<std::size_t>(i)], expect, 1e-11) << "action " << a << " level " << j;
-      total += m.succ_prob[static_cast<std::size_t>(i)];
+      EXPECT_NEAR(su.prob, expect, 1e-11) << "action " << a << " level " << j;
+      total += su.prob;
       // The successor's UGV state is the patrol advanced by the flight time.
       const auto& u2 = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s2)])].ugv;
       const auto expect_ugv = w->patrol.advance(w->ugv_start(), leg / v);
@@ -135,11 +135,11 @@ TEST(CmdpTransitions, ExactValuesOnToyWithFloor) {
   EXPECT_NEAR(m.cost[c], rp.meet_after_s + sc.recharge_s + rp.return_s, 1e-9);
   const common::PowerDistribution br(sc.energy, sc.uav.speed_br_mps);
   const double ok1 = br.energy_cdf(rp.uav_flight_m, sc.uav.battery_j);
-  for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-    const int j = m.state_b[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+  for (const auto& su : m.successors(static_cast<std::int64_t>(c))) {
+    const int j = m.state_b[static_cast<std::size_t>(su.state)];
     const int d = (B - 1) - j;
     const double expect = ok1 * (br.energy_cdf(rp.return_flight_m, d * step) - br.energy_cdf(rp.return_flight_m, (d - 1) * step));
-    EXPECT_NEAR(m.succ_prob[static_cast<std::size_t>(i)], expect, 1e-11) << "level " << j;
+    EXPECT_NEAR(su.prob, expect, 1e-11) << "level " << j;
   }
   EXPECT_NEAR(m.p_fail[c], 0.0, 1e-11);
 }
@@ -169,9 +169,9 @@ TEST(CmdpTransitions, InterpolatedLevelsKeepTheExpectedEnergy) {
       const auto c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
       double got = 0.0;
       double mass = m.p_fail[c];
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-        got += m.succ_prob[static_cast<std::size_t>(i)] * m.state_b[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] * step;
-        mass += m.succ_prob[static_cast<std::size_t>(i)];
+      for (const auto& su : m.successors(static_cast<std::int64_t>(c))) {
+        got += su.prob * m.state_b[static_cast<std::size_t>(su.state)] * step;
+        mass += su.prob;
       }
       EXPECT_NEAR(mass, 1.0, 1e-12);
       EXPECT_NEAR(got, expect, 1e-3 * step) << "state " << s << " action " << a;
@@ -213,14 +213,14 @@ TEST(CmdpTransitions, CellLevelsAverageOverTheCell) {
       const double fail = cell_avg([&](double u) { return 1.0 - dist.energy_cdf(leg, (b + u) * step); });
       EXPECT_NEAR(m.p_fail[c], fail, 1e-6) << "state " << s << " action " << a;
       double mass = m.p_fail[c];
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-        const int j = m.state_b[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+      for (const auto& su : m.successors(static_cast<std::int64_t>(c))) {
+        const int j = m.state_b[static_cast<std::size_t>(su.state)];
         const int d = b - j;
         const double expect = cell_avg([&](double u) {
           return dist.energy_cdf(leg, (d + u) * step) - dist.energy_cdf(leg, std::max(0.0, d - 1 + u) * step);
         });
-        EXPECT_NEAR(m.succ_prob[static_cast<std::size_t>(i)], expect, 1e-6) << "state " << s << " level " << j;
-        mass += m.succ_prob[static_cast<std::size_t>(i)];
+        EXPECT_NEAR(su.prob, expect, 1e-6) << "state " << s << " level " << j;
+        mass += su.prob;
       }
       EXPECT_NEAR(mass, 1.0, 1e-12);
       checked += fail > 1e-6 && fail < 1.0 - 1e-6;

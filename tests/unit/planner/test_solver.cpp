@@ -79,8 +79,8 @@ TEST(Solver, WarmStartBasisIsDualFeasibleAndCertifiedWithoutPivots) {
     auto q = [&](int s, int a) {
       const auto c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
       double x = m.cost[c] + lag.lambda * m.p_fail[c];
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        x += m.succ_prob[static_cast<std::size_t>(i)] * v[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+      for (const auto& su : m.successors(static_cast<std::int64_t>(c)))
+        x += su.prob * v[static_cast<std::size_t>(su.state)];
       return x;
     };
     for (int s = m.state_count() - 1; s >= 0; --s) v[static_cast<std::size_t>(s)] = q(s, actions[static_cast<std::size_t>(s)]);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -54,12 +55,34 @@ struct ModelUgvState {
   common::UgvState ugv;
 };
 
+/// The drop distribution of one leg at one speed: shift-invariant in the battery level, so one
+/// kernel serves every column that flies that leg (docs/solver.md). From level `from`, the
+/// successor level from - d_min - i has probability p[i] (level 0, for interpolated levels,
+/// level0[from]).
+struct LegKernel {
+  int d_min = 0;
+  std::vector<double> p;
+  std::vector<double> level0;  ///< interpolate only: P(level 0 | start from), per start level
+};
+
+/// One successor of a column.
+struct Successor {
+  std::int32_t state;
+  double prob;
+};
+
 /// The reachable CMDP: states (k, g, b) are numbered in order of k (a topological order:
 /// every successor of a state has a larger index); column (s, a) is 4 s + a.
 /// Failure and tour-complete are sinks, not states: the mass of column c that goes to
 /// tour-complete is 1 - p_fail[c] - sum of its successor probabilities.
+/// Transitions are not stored one by one: a column names its leg's kernel, a scale (the
+/// probability that a rendezvous's first leg succeeds) and the UGV state it leads to.
 class Cmdp {
  public:
+  /// Probabilities below this are folded into a conservative neighbour (more energy spent, or
+  /// failure) so that the LP holds no entries CLP would drop as numerically zero.
+  static constexpr double kMinProb = 1e-12;
+
   std::shared_ptr<const common::World> world;
   Discretization disc;
   BatteryGrid battery;
@@ -75,18 +98,50 @@ class Cmdp {
 
   std::vector<double> cost;    ///< per column [s]
   std::vector<double> p_fail;  ///< per column
-  std::vector<std::int64_t> succ_begin;  ///< per column + 1
-  std::vector<std::int32_t> succ_state;
-  std::vector<double> succ_prob;
+  std::vector<LegKernel> kernels;
+  std::vector<std::int32_t> col_kernel;  ///< per column; -1: no successor
+  std::vector<double> col_scale;         ///< per column: P(first leg succeeds) for a rendezvous, else 1
 
   int state_count() const { return static_cast<int>(state_g.size()); }
   std::int64_t column_count() const { return static_cast<std::int64_t>(cost.size()); }
-  std::int64_t transition_count() const { return static_cast<std::int64_t>(succ_state.size()); }
+  std::int64_t transition_count() const { return transitions_; }
   /// -1 when (g, b) was not built.
   int state_index(int g, int b) const { return g_level_state_[static_cast<std::size_t>(g) * battery.levels + b]; }
   int initial_state() const { return 0; }
 
+  /// Calls f(successor state, probability) for every successor of column c, in order of
+  /// decreasing battery level (increasing state index within the next UGV state's levels).
+  template <class F>
+  void for_each_successor(std::int64_t c, F&& f) const {
+    const auto cu = static_cast<std::size_t>(c);
+    const int kid = col_kernel[cu];
+    if (kid < 0) return;
+    const auto s = cu / kNumActions;
+    const int a = static_cast<int>(cu % kNumActions);
+    const auto& st = ugv_steps[static_cast<std::size_t>(state_g[s])][static_cast<std::size_t>(a)];
+    const LegKernel& k = kernels[static_cast<std::size_t>(kid)];
+    const int from = is_rendezvous(static_cast<Action>(a)) ? battery.levels - 1 : state_b[s];
+    const int j0 = from - k.d_min;
+    const int n = std::min(static_cast<int>(k.p.size()), j0 + 1);
+    const double scale = col_scale[cu];
+    const std::int32_t* row = g_level_state_.data() + static_cast<std::size_t>(st.next_g) * battery.levels;
+    for (int i = 0; i < n; ++i) {
+      const int j = j0 - i;
+      const double pj = scale * ((j == 0 && !k.level0.empty()) ? k.level0[static_cast<std::size_t>(from)]
+                                                                : k.p[static_cast<std::size_t>(i)]);
+      if (pj < kMinProb) continue;  // folded into p_fail when the model was built
+      f(row[j], pj);
+    }
+  }
+  /// The successors of column c (for tests and tools; the solver iterates for_each_successor).
+  std::vector<Successor> successors(std::int64_t c) const {
+    std::vector<Successor> out;
+    for_each_successor(c, [&](std::int32_t s, double p) { out.push_back({s, p}); });
+    return out;
+  }
+
   std::vector<std::int32_t> g_level_state_;  ///< dense (g, b) -> state index, -1 when not built
+  std::int64_t transitions_ = 0;
 };
 
 /// Builds the states reachable from s0 = (0, g0, B-1) under any action.
