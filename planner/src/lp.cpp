@@ -58,11 +58,22 @@ struct CmdpLp::Impl {
   }
 };
 
+namespace {
+/// Failure sinks of the sparse form: one per UGV state, then one per epoch (docs/solver.md).
+int sink_count(const Cmdp& m, LpForm form) {
+  return form == LpForm::kSparseRisk ? static_cast<int>(m.ugv.size()) + m.legs : 0;
+}
+}  // namespace
+
 std::int64_t CmdpLp::nonzeros(const Cmdp& m, LpForm form) {
   std::int64_t nnz = m.column_count() + m.transition_count();  // own row + successors
   for (const double p : m.p_fail) nnz += p > 0.0;               // its sink (or the risk row)
-  if (form == LpForm::kSparseRisk) nnz += 2 * static_cast<std::int64_t>(m.ugv.size());
-  return nnz;
+  return nnz + 2 * static_cast<std::int64_t>(sink_count(m, form));
+}
+
+LpSize CmdpLp::shape(const Cmdp& m, LpForm form) {
+  const int sinks = sink_count(m, form);
+  return {m.state_count() + sinks + 1, static_cast<int>(m.column_count()) + sinks, nonzeros(m, form)};
 }
 
 CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
@@ -70,7 +81,8 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   const int n = m.state_count();
   const auto ny = m.column_count();
   const bool sparse = form == LpForm::kSparseRisk;
-  const int sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;
+  const int sinks = sink_count(m, form);
+  const int ugv_sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;  // then one per epoch
   if (ny + sinks > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
   const std::int64_t nnz = nonzeros(m, form);
   if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
@@ -101,11 +113,13 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
       value[pos++] = m.p_fail[cu];
     }
   }
-  for (int g = 0; g < sinks; ++g) {  // f_g: -1 in its sink row, +1 in the risk row
-    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(g)] = pos;
-    index[pos] = n + g;
+  // f_g: -1 in its sink row, +1 in its epoch's row; h_k: -1 in the epoch's row, +1 in the risk
+  // row. Two levels keep every row short, also the risk row (docs/solver.md).
+  for (int i = 0; i < sinks; ++i) {
+    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(i)] = pos;
+    index[pos] = n + i;
     value[pos++] = -1.0;
-    index[pos] = risk_row;
+    index[pos] = i < ugv_sinks ? n + ugv_sinks + m.ugv[static_cast<std::size_t>(i)].k : risk_row;
     value[pos++] = 1.0;
   }
   start[ncols] = pos;
@@ -178,6 +192,9 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and scaling
   // 9 M nonzeros costs 0.2 s of a certificate that needs no pivot.
   model.scaling(0);
+  // The matrix is built without duplicates or tiny entries (128: skip CLP's checks), and a
+  // certificate without pivots has no use for a row copy (256: none is made, 9 M nonzeros less).
+  model.setSpecialOptions(model.specialOptions() | 128 | 256);
   model.primal(0, 0);
   return impl_->finish(t0);
 }

@@ -111,8 +111,7 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
     t = Clock::now();
     auto lag = solve_lagrangian(*model, opt.delta);
     info.timings.lagrangian_s = since(t);
-    const int sinks = static_cast<int>(model->ugv.size());
-    info.lp = {model->state_count() + sinks + 1, static_cast<int>(model->column_count()) + sinks, nnz};
+    info.lp = CmdpLp::shape(*model);
     info.solver = "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
                   std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)";
     auto out = lagrangian_result(model, std::move(lag), info, t_start);

@@ -29,10 +29,10 @@ struct LpSolution {
 enum class LpForm {
   /// Paper eq. 16 literally: one dense row sum y(s,a) P_fail(s,a) <= delta.
   kPaper,
-  /// The same constraint through one failure sink per UGV state g:
-  /// f_g = sum_{s in g, a} y(s,a) P_fail(s,a), sum_g f_g <= delta. Equivalent (the f_g are
-  /// determined by y); it keeps every row short, which CoinFactorization needs: with the
-  /// dense row its singleton phase is quadratic in the number of states (docs/solver.md).
+  /// The same constraint through one failure sink per UGV state g and one per epoch k:
+  /// f_g = sum_{s in g, a} y(s,a) P_fail(s,a), h_k = sum_{g in k} f_g, sum_k h_k <= delta.
+  /// Equivalent (the sinks are determined by y); it keeps every row short, which
+  /// CoinFactorization needs: its singleton phase is quadratic in a row's length (docs/solver.md).
   kSparseRisk,
 };
 const char* to_string(LpForm f);
@@ -49,6 +49,8 @@ class CmdpLp {
   LpSize size() const { return size_; }
   /// The nonzeros the LP of `m` will have, without building it.
   static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kSparseRisk);
+  /// Rows, columns and nonzeros of the LP of `m`, without building it.
+  static LpSize shape(const Cmdp& m, LpForm form = LpForm::kSparseRisk);
   /// The largest LP CLP is given. Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451
   /// floor levels, 28 s, 6.7 GB) and crashed (SIGSEGV in ClpPackedMatrix::fillBasis, warm
   /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
