@@ -117,14 +117,8 @@ struct Planned {
   double solve_s = 0.0;
 };
 
-std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::World> world, double delta,
-                                               std::shared_ptr<const pl::Cmdp>* model, double* solve_s) {
-  pl::SolveOptions opt;
-  opt.delta = delta;
-  opt.disc = pl::discretization_of(world->scenario);
-  const auto t = Clock::now();
-  auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
-  if (solve_s) *solve_s = since(t);
+/// The policy of a solve, or the typed error of an infeasible or unproven one.
+std::shared_ptr<const pl::Policy> policy_of(const pl::SolveResult& r, double delta, std::shared_ptr<const pl::Cmdp>* model) {
   if (r.status == pl::SolveStatus::kInfeasible) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "infeasible: delta = %g is below the smallest achievable risk %.9g", delta,
@@ -135,6 +129,17 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
     throw rdv::Error(std::string("the LP solver did not prove optimality (") + pl::to_string(r.lp_status) + ")");
   if (model) *model = r.model;
   return r.policy;
+}
+
+std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::World> world, double delta,
+                                               std::shared_ptr<const pl::Cmdp>* model, double* solve_s) {
+  pl::SolveOptions opt;
+  opt.delta = delta;
+  opt.disc = pl::discretization_of(world->scenario);
+  const auto t = Clock::now();
+  auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
+  if (solve_s) *solve_s = since(t);
+  return policy_of(r, delta, model);
 }
 
 Planned plan(bool allow_greedy = true) {
@@ -500,12 +505,26 @@ int cmd_sweep() {
        "avg_time_success_s,sd_time_success_s,avg_time_all_s,avg_rendezvous,off_model_share,states,solve_s\n";
   std::printf("%-7s %-10s %-12s %-10s %-22s %-20s %-8s %s\n", "delta", "risk(LP)", "E[T](LP) s", "fail rate",
               "Wilson 95 %", "T success s (sd)", "rdv", "solve s");
+  // One model and one LP for every delta; each delta warm-starts from the previous ones
+  // (docs/solver.md). The first delta's solve_s includes building the model.
+  std::unique_ptr<pl::ModelSolver> solver;
+  if (g_a.solver != "lagrangian") {
+    pl::SolveOptions opt;
+    opt.disc = pl::discretization_of(world->scenario);
+    solver = std::make_unique<pl::ModelSolver>(world, opt);
+  }
   for (double d : deltas) {
     std::shared_ptr<const pl::Cmdp> model;
     double solve_s = 0.0;
     std::shared_ptr<const pl::Policy> policy;
     try {
-      policy = solve_policy(world, d, &model, &solve_s);
+      if (solver) {
+        const auto r = solver->solve(d);
+        solve_s = r.policy->info.timings.total_s;
+        policy = policy_of(r, d, &model);
+      } else {
+        policy = solve_policy(world, d, &model, &solve_s);
+      }
     } catch (const Infeasible&) {
       o << d << ",infeasible,,,,,,,,,,,,," << solve_s << '\n';
       std::printf("%-7g infeasible\n", d);

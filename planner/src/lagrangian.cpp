@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <thread>
 
 namespace rdv::planner {
 
@@ -61,6 +62,25 @@ PolicyValue evaluate(const Cmdp& m, const std::vector<std::uint8_t>& actions) {
 
 namespace {
 
+/// Runs f(s_begin, s_end) over the states of each epoch, last epoch first, on both cores:
+/// an epoch's states depend only on the next epoch's (the model is acyclic and layered).
+template <class F>
+void backward_layers(const Cmdp& m, F&& f) {
+  constexpr int kMinHalf = 4096;  // below this a second thread costs more than it saves
+  for (int k = m.legs - 1; k >= 0; --k) {
+    const int b = m.layer_state_begin[static_cast<std::size_t>(k)];
+    const int e = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
+    if (e - b < 2 * kMinHalf) {
+      f(b, e);
+      continue;
+    }
+    const int mid = b + (e - b) / 2;
+    std::thread other([&] { f(mid, e); });
+    f(b, mid);
+    other.join();
+  }
+}
+
 /// Backward pass choosing, per state, the action minimizing `better`'s order over
 /// (time-to-go, risk-to-go) pairs; returns the policy and its value at s0.
 template <class Less>
@@ -69,33 +89,35 @@ PurePolicy backward(const Cmdp& m, Less less) {
   std::vector<double> t(static_cast<std::size_t>(n)), r(static_cast<std::size_t>(n)), q(static_cast<std::size_t>(n));
   PurePolicy pol;
   pol.action.assign(static_cast<std::size_t>(n), 0);
-  for (int s = n - 1; s >= 0; --s) {
-    double best_t = 0.0;
-    double best_r = 0.0;
-    double best_q = 0.0;
-    int best_a = -1;
-    for (int a = 0; a < kNumActions; ++a) {
-      const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
-      double ta = m.cost[c];
-      double ra = m.p_fail[c];
-      double qa = is_rendezvous(static_cast<Action>(a)) ? 1.0 : 0.0;
-      m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double p) {
-        ta += p * t[static_cast<std::size_t>(s2)];
-        ra += p * r[static_cast<std::size_t>(s2)];
-        qa += p * q[static_cast<std::size_t>(s2)];
-      });
-      if (best_a < 0 || less(ta, ra, best_t, best_r)) {
-        best_t = ta;
-        best_r = ra;
-        best_q = qa;
-        best_a = a;
+  backward_layers(m, [&](int s_begin, int s_end) {
+    for (int s = s_end - 1; s >= s_begin; --s) {
+      double best_t = 0.0;
+      double best_r = 0.0;
+      double best_q = 0.0;
+      int best_a = -1;
+      for (int a = 0; a < kNumActions; ++a) {
+        const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
+        double ta = m.cost[c];
+        double ra = m.p_fail[c];
+        double qa = is_rendezvous(static_cast<Action>(a)) ? 1.0 : 0.0;
+        m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double p) {
+          ta += p * t[static_cast<std::size_t>(s2)];
+          ra += p * r[static_cast<std::size_t>(s2)];
+          qa += p * q[static_cast<std::size_t>(s2)];
+        });
+        if (best_a < 0 || less(ta, ra, best_t, best_r)) {
+          best_t = ta;
+          best_r = ra;
+          best_q = qa;
+          best_a = a;
+        }
       }
+      t[static_cast<std::size_t>(s)] = best_t;
+      r[static_cast<std::size_t>(s)] = best_r;
+      q[static_cast<std::size_t>(s)] = best_q;
+      pol.action[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(best_a);
     }
-    t[static_cast<std::size_t>(s)] = best_t;
-    r[static_cast<std::size_t>(s)] = best_r;
-    q[static_cast<std::size_t>(s)] = best_q;
-    pol.action[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(best_a);
-  }
+  });
   pol.value = {r[0], t[0], q[0]};
   return pol;
 }
@@ -148,16 +170,33 @@ PurePolicy min_risk_policy(const Cmdp& m) {
   });
 }
 
-LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
+LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, LagrangianCache* cache) {
   // rel_tol: relative tolerance on the dual value at the breakpoint.
   LagrangianResult res;
+  if (cache && cache->model != &m) *cache = LagrangianCache{&m, {}, {}, {}};
   auto dual = [delta](const PurePolicy& p, double lambda) {
     return p.value.expected_time_s + lambda * (p.value.risk - delta);
   };
-  res.min_risk = min_risk_policy(m);
-  ++res.iterations;
-  PurePolicy p0 = best_response(m, 0.0);
-  ++res.iterations;
+  // Best responses do not depend on delta: a cache hit costs no pass.
+  auto respond = [&](double lambda, bool higher_risk) {
+    auto* table = cache ? (higher_risk ? &cache->risky : &cache->safe) : nullptr;
+    if (table) {
+      const auto it = table->find(lambda);
+      if (it != table->end()) return it->second;
+    }
+    PurePolicy p = best_response(m, lambda, higher_risk);
+    ++res.iterations;
+    if (table) table->emplace(lambda, p);
+    return p;
+  };
+  if (cache && cache->min_risk) {
+    res.min_risk = *cache->min_risk;
+  } else {
+    res.min_risk = min_risk_policy(m);
+    ++res.iterations;
+    if (cache) cache->min_risk = res.min_risk;
+  }
+  PurePolicy p0 = respond(0.0, false);
   res.lower_bound = dual(p0, 0.0);
   // Risks are sums of many products: allow rounding error when comparing with delta.
   constexpr double kRiskTol = 1e-12;
@@ -172,24 +211,46 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
     return res;
   }
   res.status = LagrangianStatus::kConstrained;
-  // Bracket: risk(lo) > delta >= risk(hi).
+  // Bracket: risk(lo) > delta >= risk(hi). The tightest bracket among the cached responses
+  // (a risk that does not increase with lambda), else a geometric search.
   double lo = 0.0;
-  PurePolicy plo = std::move(p0);
-  double hi = 1.0;
-  PurePolicy phi = best_response(m, hi);
-  ++res.iterations;
-  while (phi.value.risk > delta) {
-    res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
-    lo = hi;
-    plo = std::move(phi);
-    hi *= 16.0;
-    if (hi > 1e18) {  // no finite multiplier reaches delta: the min-risk policy does
-      phi = res.min_risk;
-      hi = std::numeric_limits<double>::infinity();
-      break;
+  double hi = std::numeric_limits<double>::infinity();
+  const PurePolicy* cached_lo = &p0;
+  const PurePolicy* cached_hi = nullptr;
+  if (cache)
+    for (const auto& [l, p] : cache->safe) {
+      if (p.value.risk > delta && l > lo) {
+        lo = l;
+        cached_lo = &p;
+      } else if (p.value.risk <= delta && l < hi) {
+        hi = l;
+        cached_hi = &p;
+      }
     }
-    phi = best_response(m, hi);
-    ++res.iterations;
+  if (hi <= lo) {  // rounding broke the monotonicity: start from scratch
+    lo = 0.0;
+    hi = std::numeric_limits<double>::infinity();
+    cached_lo = &p0;
+    cached_hi = nullptr;
+  }
+  PurePolicy plo = *cached_lo;
+  PurePolicy phi = cached_hi ? *cached_hi : PurePolicy{};
+  res.lower_bound = std::max(res.lower_bound, dual(plo, lo));
+  if (!std::isfinite(hi)) {
+    hi = lo > 0.0 ? 16.0 * lo : 1.0;
+    phi = respond(hi, false);
+    while (phi.value.risk > delta) {
+      res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
+      lo = hi;
+      plo = std::move(phi);
+      hi *= 16.0;
+      if (hi > 1e18) {  // no finite multiplier reaches delta: the min-risk policy does
+        phi = res.min_risk;
+        hi = std::numeric_limits<double>::infinity();
+        break;
+      }
+      phi = respond(hi, false);
+    }
   }
   // The best response at the final hi (ties to the lower risk): phi, unless the loop below
   // stops at a new breakpoint, where it is that pass's policy.
@@ -207,8 +268,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
       const double lx = (phi.value.expected_time_s - plo.value.expected_time_s) / (slope_lo - slope_hi);
       if (!(lx > lo && lx < hi)) break;  // numerically converged
       const double gx = plo.value.expected_time_s + lx * slope_lo;
-      PurePolicy p = best_response(m, lx);
-      ++res.iterations;
+      PurePolicy p = respond(lx, false);
       const double gp = dual(p, lx);
       res.lower_bound = std::max(res.lower_bound, gp);
       if (gp >= gx - rel_tol * std::abs(gx)) {
@@ -234,8 +294,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   std::vector<std::uint8_t> repair;
   if (std::isfinite(hi)) {
     PurePolicy safe = response_at_hi ? std::move(*response_at_hi) : phi;
-    PurePolicy risky = best_response(m, hi, true);
-    ++res.iterations;
+    PurePolicy risky = respond(hi, true);
     if (safe.value.risk <= delta + kRiskTol && risky.value.risk > delta) {
       phi = std::move(safe);
       plo = std::move(risky);

@@ -39,6 +39,7 @@ struct CmdpLp::Impl {
   int y_cols = 0;      ///< occupancy columns 4 n
   int sinks = 0;       ///< failure-sink columns/rows (sparse form)
   int risk_row = 0;    ///< the row bounded by delta
+  bool solved = false;  ///< a warm solve has run: its work areas are kept
 
   LpSolution finish(std::chrono::steady_clock::time_point t0) {
     LpSolution out;
@@ -161,6 +162,8 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
 
 CmdpLp::~CmdpLp() = default;
 
+void CmdpLp::set_delta(double delta) { impl_->model.setRowUpper(impl_->risk_row, delta); }
+
 LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extra_state, int extra_action) {
   const auto t0 = std::chrono::steady_clock::now();
   auto& model = impl_->model;
@@ -195,7 +198,10 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   // The matrix is built without duplicates or tiny entries (128: skip CLP's checks), and a
   // certificate without pivots has no use for a row copy (256: none is made, 9 M nonzeros less).
   model.setSpecialOptions(model.specialOptions() | 128 | 256);
-  model.primal(0, 0);
+  // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
+  // what it can of their initialization (4): 50 delta at 26 levels 7 s of CPU instead of 31 s.
+  model.primal(0, impl_->solved ? 1 | 4 : 1);
+  impl_->solved = true;
   return impl_->finish(t0);
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <thread>
+#include <utility>
 
 #include "rdv/common/error.hpp"
 #include "rdv/planner/lp.hpp"
@@ -93,23 +94,32 @@ SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, co
   return lagrangian_result(std::move(model), std::move(lag), info, t0);
 }
 
-SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
-  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
-  const auto t_start = Clock::now();
+ModelSolver::ModelSolver(std::shared_ptr<const common::World> world, const SolveOptions& opt) : opt_(opt) {
+  const auto t = Clock::now();
+  model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc));
+  build_s_ = since(t);
+}
+
+ModelSolver::~ModelSolver() = default;
+
+SolveResult ModelSolver::solve(double delta) {
+  if (!(delta >= 0.0 && delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  // The model is built once: its time is reported (and counted in total_s) by the first solve.
+  const double build_s = std::exchange(build_s_, 0.0);
+  const auto t_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(build_s));
   SolveResult res;
   PolicyInfo info;
-  info.delta = opt.delta;
+  info.delta = delta;
+  const auto& model = model_;
+  res.model = model;
+  info.timings.transitions_s = build_s;
 
   auto t = Clock::now();
-  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
-  res.model = model;
-  info.timings.transitions_s = since(t);
-
   const std::int64_t nnz = CmdpLp::nonzeros(*model);
   if (nnz > CmdpLp::kMaxNonzeros) {
     // Too large for CLP (see kMaxNonzeros): the Lagrangian's dual bound is the certificate.
     t = Clock::now();
-    auto lag = solve_lagrangian(*model, opt.delta);
+    auto lag = solve_lagrangian(*model, delta, 1e-12, &cache_);
     info.timings.lagrangian_s = since(t);
     info.lp = CmdpLp::shape(*model);
     info.solver = "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
@@ -126,28 +136,33 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
     return out;
   }
 
-  // The LP is loaded on a second thread while the Lagrangian runs: both only read the model.
-  // Each phase's time is its own duration; they overlap, so they add up to more than total_s.
-  std::unique_ptr<CmdpLp> lp;
+  // The first solve loads the LP on a second thread while the Lagrangian runs (both only read
+  // the model); later ones only move the risk row's bound. Each phase's time is its own
+  // duration; they overlap, so they add up to more than total_s.
   std::exception_ptr load_error;
-  std::thread loader([&] {
-    try {
-      const auto t_load = Clock::now();
-      lp = std::make_unique<CmdpLp>(*model, opt.delta);
-      info.timings.lp_load_s = since(t_load);
-    } catch (...) {
-      load_error = std::current_exception();
-    }
-  });
+  std::thread loader;
+  if (!lp_) {
+    loader = std::thread([&] {
+      try {
+        const auto t_load = Clock::now();
+        lp_ = std::make_unique<CmdpLp>(*model, delta);
+        info.timings.lp_load_s = since(t_load);
+      } catch (...) {
+        load_error = std::current_exception();
+      }
+    });
+  } else {
+    lp_->set_delta(delta);
+  }
   t = Clock::now();
   try {
-    res.lagrangian = solve_lagrangian(*model, opt.delta);
+    res.lagrangian = solve_lagrangian(*model, delta, 1e-12, &cache_);
   } catch (...) {
-    loader.join();
+    if (loader.joinable()) loader.join();
     throw;
   }
   info.timings.lagrangian_s = since(t);
-  loader.join();
+  if (loader.joinable()) loader.join();
   if (load_error) std::rethrow_exception(load_error);
   const auto& lag = res.lagrangian;
   info.min_risk = lag.min_risk.value.risk;
@@ -171,19 +186,19 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
     return res;
   }
 
-  info.lp = lp->size();
+  info.lp = lp_->size();
 
   LpSolution sol;
-  if (opt.method == SolveMethod::kCold)
-    sol = lp->solve_cold();
+  if (opt_.method == SolveMethod::kCold)
+    sol = lp_->solve_cold();
   else if (lag.mixed.mix_state >= 0)
-    sol = lp->solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    sol = lp_->solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
   else
-    sol = lp->solve_warm(lag.feasible.action);
+    sol = lp_->solve_warm(lag.feasible.action);
   info.timings.lp_solve_s = sol.solve_s;
   info.lp_iterations = sol.iterations;
   info.lp_objective = sol.objective;
-  info.solver = opt.method == SolveMethod::kWarm ? "lagrangian+clp-warm" : "clp-cold";
+  info.solver = opt_.method == SolveMethod::kWarm ? "lagrangian+clp-warm" : "clp-cold";
   res.lp_status = sol.status;
   if (sol.status != LpStatus::kOptimal) {
     res.status = SolveStatus::kLpFailed;
@@ -196,7 +211,7 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   // policy randomizing in at most one state), that vertex is the policy: its risk is exactly
   // delta, free of the simplex's tolerances. Otherwise CLP's occupancy is.
   std::shared_ptr<Policy> policy;
-  const bool warm = opt.method == SolveMethod::kWarm;
+  const bool warm = opt_.method == SolveMethod::kWarm;
   const double lag_value = lag.status == LagrangianStatus::kUnconstrained ? lag.feasible.value.expected_time_s
                                                                           : lag.mixed.value.expected_time_s;
   const bool lag_exact = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0) &&
@@ -218,6 +233,11 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   res.status = SolveStatus::kOptimal;
   res.policy = std::move(policy);
   return res;
+}
+
+SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
+  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  return ModelSolver(std::move(world), opt).solve(opt.delta);
 }
 
 }  // namespace rdv::planner

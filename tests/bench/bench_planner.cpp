@@ -121,11 +121,36 @@ void BM_SolveEndToEnd(benchmark::State& st) {
   }
 }
 
+/// 50 delta (0.01 ... 0.50) on one model: the LP and the Lagrangian's best responses are
+/// re-used, and each delta warm-starts from the previous ones. The model's build is excluded.
+void BM_Sweep50(benchmark::State& st) {
+  planner::SolveOptions o;
+  o.disc = disc(static_cast<int>(st.range(0)));
+  int lp_iterations = 0;
+  int passes = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    planner::ModelSolver solver(isr_world(), o);
+    st.ResumeTiming();
+    lp_iterations = 0;
+    passes = 0;
+    for (int i = 1; i <= 50; ++i) {
+      const auto r = solver.solve(0.01 * i);
+      if (r.status != planner::SolveStatus::kOptimal) st.SkipWithError("a delta was not solved");
+      lp_iterations += r.policy->info.lp_iterations;
+      passes += r.lagrangian.iterations;
+    }
+  }
+  st.counters["clp_iterations"] = lp_iterations;
+  st.counters["passes"] = passes;
+}
+
 BENCHMARK(BM_Transitions)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_LpLoad)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Lagrangian)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ClpWarm)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_SolveEndToEnd)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Sweep50)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
 BENCHMARK(BM_ClpCold)->Arg(26)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -169,6 +169,42 @@ TEST(Solver, UnconstrainedWhenDeltaIsOne) {
   EXPECT_NEAR(r.policy->info.lp_objective, t0, 1e-9 * t0);
 }
 
+/// A sweep re-uses the model, the LP and the Lagrangian's best responses: every delta gets the
+/// optimum of its own solve (to 1e-9), CLP still certifies it without pivots, and the sweep
+/// makes fewer passes. Cold CLP on the same re-used LP agrees to 1e-6 (the cross-check).
+TEST(Solver, SweepEqualsIndependentSolves) {
+  const auto w = test::world("isr_paper_short");
+  SolveOptions o;
+  o.disc = test::disc(*w, 26);
+  ModelSolver sweep(w, o);
+  int sweep_passes = 0;
+  int fresh_passes = 0;
+  for (const double delta : {0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.3, 0.04}) {
+    const auto a = sweep.solve(delta);
+    const auto b = run(w, delta, 26);
+    ASSERT_EQ(a.status, SolveStatus::kOptimal) << "delta " << delta;
+    ASSERT_EQ(b.status, SolveStatus::kOptimal) << "delta " << delta;
+    const double ta = a.policy->info.expected_time_s;
+    const double tb = b.policy->info.expected_time_s;
+    EXPECT_NEAR(ta, tb, 1e-9 * tb) << "delta " << delta;
+    EXPECT_NEAR(a.policy->info.lp_objective, tb, 1e-9 * tb) << "delta " << delta;
+    EXPECT_NEAR(a.policy->info.risk, b.policy->info.risk, 1e-9) << "delta " << delta;
+    EXPECT_EQ(a.policy->info.lp_iterations, 0) << "delta " << delta;
+    sweep_passes += a.lagrangian.iterations;
+    fresh_passes += b.lagrangian.iterations;
+  }
+  EXPECT_LT(sweep_passes, fresh_passes / 2);
+  SolveOptions cold_opt = o;
+  cold_opt.method = SolveMethod::kCold;
+  ModelSolver cold(w, cold_opt);
+  for (const double delta : {0.05, 0.2}) {
+    const auto c = cold.solve(delta);
+    const auto b = run(w, delta, 26);
+    ASSERT_EQ(c.status, SolveStatus::kOptimal) << "delta " << delta;
+    EXPECT_NEAR(c.policy->info.lp_objective, b.policy->info.lp_objective, 1e-6 * b.policy->info.lp_objective);
+  }
+}
+
 class ModelMonteCarlo : public ::testing::TestWithParam<double> {};
 
 TEST_P(ModelMonteCarlo, AgreesWithLpWithinThreeSigma) {

@@ -12,7 +12,7 @@
 
 namespace rdv::planner {
 
-/// The four actions, in this order everywhere (DESIGN §2).
+/// The four actions, in this order everywhere (docs/solver.md).
 enum class Action : std::uint8_t { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };
 inline constexpr int kNumActions = 4;
 

@@ -2,6 +2,8 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <vector>
 
 #include "rdv/planner/cmdp.hpp"
@@ -63,10 +65,22 @@ struct LagrangianResult {
   int iterations = 0;         ///< best-response passes
 };
 
-/// Finds the multiplier lambda* at which the best response's risk crosses delta (DESIGN §2):
-/// a geometric bracket, then intersections of the dual function's lines (exact breakpoint).
-/// `rel_tol` is the relative tolerance on the dual value at the breakpoint.
-LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12);
+/// The passes already made on one model. Best responses do not depend on delta: a delta sweep
+/// hands one cache to every solve, and each delta starts from the tightest bracket among the
+/// responses the earlier ones computed (docs/solver.md). Reset when used with another model.
+struct LagrangianCache {
+  const Cmdp* model = nullptr;
+  std::optional<PurePolicy> min_risk;
+  std::map<double, PurePolicy> safe;   ///< lambda -> best response, ties to the lower risk
+  std::map<double, PurePolicy> risky;  ///< lambda -> best response, ties to the higher risk
+};
+
+/// Finds the multiplier lambda* at which the best response's risk crosses delta
+/// (docs/solver.md): a geometric bracket, then intersections of the dual function's lines
+/// (exact breakpoint). `rel_tol` is the relative tolerance on the dual value at the breakpoint.
+/// `iterations` counts the passes made, not those found in `cache`.
+LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12,
+                                  LagrangianCache* cache = nullptr);
 
 
 }  // namespace rdv::planner

@@ -56,13 +56,15 @@ class CmdpLp {
   /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
   /// the Lagrangian's dual bound instead.
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
+  /// Moves the risk row's bound to delta (a sweep re-uses the LP).
+  void set_delta(double delta);
   /// Seconds spent building the arrays and loading them into CLP.
   double load_s() const { return load_s_; }
 
   /// Primal simplex warm-started from the basis of a policy: `actions` basic in every state;
   /// then either the risk row's slack basic (extra_state < 0: the policy's risk must be
   /// <= delta), or the column (extra_state, extra_action) basic and the risk row at its bound
-  /// (the Lagrangian's policy randomizing in one state, DESIGN §2).
+  /// (the Lagrangian's policy randomizing in one state, docs/solver.md).
   LpSolution solve_warm(const std::vector<std::uint8_t>& actions, int extra_state = -1, int extra_action = 0);
   /// Cold start (all-slack basis, primal simplex): slow on large models; kept to cross-check.
   LpSolution solve_cold();

@@ -29,13 +29,35 @@ struct SolveResult {
   std::shared_ptr<const Policy> policy;
 };
 
+/// One model solved for one delta or many (a sweep): the model, the LP (in CLP) and the
+/// Lagrangian's best responses are built once, and each delta starts from what the earlier ones
+/// found (docs/solver.md). solve(world, opt) is ModelSolver(world, opt).solve(opt.delta).
+class ModelSolver {
+ public:
+  ModelSolver(std::shared_ptr<const common::World> world, const SolveOptions& opt);
+  ~ModelSolver();
+  ModelSolver(const ModelSolver&) = delete;
+  ModelSolver& operator=(const ModelSolver&) = delete;
+
+  const std::shared_ptr<const Cmdp>& model() const { return model_; }
+  /// As solve(), for this delta (opt.delta is not used).
+  SolveResult solve(double delta);
+
+ private:
+  SolveOptions opt_;
+  std::shared_ptr<const Cmdp> model_;
+  double build_s_ = 0.0;  ///< reported by the first solve
+  std::unique_ptr<CmdpLp> lp_;
+  LagrangianCache cache_;
+};
+
 /// scenario -> CMDP -> Lagrangian -> CLP -> policy, with timings in policy->info.timings.
 /// An LP above CmdpLp::kMaxNonzeros is not given to CLP: the Lagrangian policy is returned,
 /// certified by its dual bound (info.solver says so; status kLpFailed if the bound and the
 /// policy's value differ by more than 1e-9 relative).
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt);
 
-/// The Lagrangian optimum (DESIGN §2: a pure policy randomizing in at most one state) as a
+/// The Lagrangian optimum (docs/solver.md: a pure policy randomizing in at most one state) as a
 /// policy, without CLP's certificate: for grid studies on models too large for the LP. Its
 /// value is the LP optimum whenever CLP certifies it in 0 iterations (measured on isr_paper).
 /// info.solver = "lagrangian"; status kInfeasible as solve() when delta < min risk.
