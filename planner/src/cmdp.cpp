@@ -44,6 +44,7 @@ constexpr double kMinProb = Cmdp::kMinProb;
 struct DropRow {
   int d_min = 0;
   std::vector<double> p;  ///< p[i] = P(drop = d_min + i)
+  double p_min = 0.0;     ///< the smallest p[i]
 };
 
 /// Distribution of the number of levels a leg costs, and the failure probability per starting
@@ -83,6 +84,7 @@ struct DropKernel {
     }
     if (length_m <= 0.0) {
       row.p = {1.0};
+      row.p_min = 1.0;
       top = row;
       return;
     }
@@ -140,6 +142,7 @@ struct DropKernel {
     }
     r.d_min = first;
     r.p.assign(all.begin() + first, all.begin() + last + 1);
+    r.p_min = *std::min_element(r.p.begin(), r.p.end());
     return r;
   }
 };
@@ -227,7 +230,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   // Kernel ids: the forward legs of this epoch (the cell row and the full level's row), and
   // the return leg of each rendezvous (node, speed), from a full battery.
   auto add_kernel = [&m](const DropRow& row, const std::vector<double>& level0) {
-    m.kernels.push_back({row.d_min, row.p, level0});
+    m.kernels.push_back({row.d_min, row.p, level0, row.p_min});
     return static_cast<std::int32_t>(m.kernels.size() - 1);
   };
   for (int k = 0; k < K; ++k) {
@@ -292,6 +295,12 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     auto reach = [&](const DropKernel& kern, int from, double scale, int next_g, double& fail) {
       const DropRow& row = kern.row_of(from);
       char* mark = reached.data() + static_cast<std::size_t>(next_g) * B;
+      const int j0 = from - row.d_min;
+      if (kern.level0.empty() && !row.p.empty() && scale * row.p_min >= kMinProb) {  // nothing to fold
+        const int len = std::max(0, std::min(static_cast<int>(row.p.size()), j0 + 1));
+        std::fill_n(mark + (j0 - len + 1), len, 1);
+        return static_cast<std::int64_t>(len);
+      }
       std::int64_t n = 0;
       for (std::size_t i = 0; i < row.p.size(); ++i) {
         const int j = from - (row.d_min + static_cast<int>(i));

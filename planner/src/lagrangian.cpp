@@ -17,7 +17,11 @@ const char* to_string(LagrangianStatus s) {
   return "?";
 }
 
-PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<double>* occupancy) {
+namespace {
+
+/// One forward pass: `actions(s, f)` calls f(a, pi(a | s)) for the actions state s takes.
+template <class Actions>
+PolicyValue forward(const Cmdp& m, Actions&& actions, std::vector<double>* occupancy) {
   const int n = m.state_count();
   std::vector<double> x(static_cast<std::size_t>(n), 0.0);
   x[static_cast<std::size_t>(m.initial_state())] = 1.0;
@@ -25,9 +29,7 @@ PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<d
   for (int s = 0; s < n; ++s) {
     const double xs = x[static_cast<std::size_t>(s)];
     if (xs == 0.0) continue;
-    for (int a = 0; a < kNumActions; ++a) {
-      const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
-      if (pa == 0.0) continue;
+    actions(s, [&](int a, double pa) {
       const double y = xs * pa;
       const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
       v.risk += y * m.p_fail[c];
@@ -35,29 +37,29 @@ PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<d
       if (is_rendezvous(static_cast<Action>(a))) v.expected_rendezvous += y;
       m.for_each_successor(static_cast<std::int64_t>(c),
                            [&](std::int32_t s2, double p) { x[static_cast<std::size_t>(s2)] += y * p; });
-    }
+    });
   }
   if (occupancy) *occupancy = std::move(x);
   return v;
 }
 
+}  // namespace
+
+PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<double>* occupancy) {
+  return forward(
+      m,
+      [&](int s, auto&& f) {
+        for (int a = 0; a < kNumActions; ++a) {
+          const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
+          if (pa != 0.0) f(a, pa);
+        }
+      },
+      occupancy);
+}
+
 PolicyValue evaluate(const Cmdp& m, const std::vector<std::uint8_t>& actions) {
-  // The same sums as the stochastic pass with one-hot rows (y = x * 1.0 = x).
-  const int n = m.state_count();
-  std::vector<double> x(static_cast<std::size_t>(n), 0.0);
-  x[static_cast<std::size_t>(m.initial_state())] = 1.0;
-  PolicyValue v;
-  for (int s = 0; s < n; ++s) {
-    const double y = x[static_cast<std::size_t>(s)];
-    if (y == 0.0) continue;
-    const int a = actions[static_cast<std::size_t>(s)];
-    const auto c = static_cast<std::int64_t>(s) * kNumActions + a;
-    v.risk += y * m.p_fail[static_cast<std::size_t>(c)];
-    v.expected_time_s += y * m.cost[static_cast<std::size_t>(c)];
-    if (is_rendezvous(static_cast<Action>(a))) v.expected_rendezvous += y;
-    m.for_each_successor(c, [&](std::int32_t s2, double p) { x[static_cast<std::size_t>(s2)] += y * p; });
-  }
-  return v;
+  // The same sums as the stochastic pass with one-hot rows (y = x * 1.0 = x), without them.
+  return forward(m, [&](int s, auto&& f) { f(actions[static_cast<std::size_t>(s)], 1.0); }, nullptr);
 }
 
 namespace {

@@ -63,6 +63,7 @@ struct LegKernel {
   int d_min = 0;
   std::vector<double> p;
   std::vector<double> level0;  ///< interpolate only: P(level 0 | start from), per start level
+  double p_min = 0.0;          ///< the smallest p[i]
 };
 
 /// One successor of a column.
@@ -125,6 +126,10 @@ class Cmdp {
     const int n = std::min(static_cast<int>(k.p.size()), j0 + 1);
     const double scale = col_scale[cu];
     const std::int32_t* row = g_level_state_.data() + static_cast<std::size_t>(st.next_g) * battery.levels;
+    if (k.level0.empty() && scale * k.p_min >= kMinProb) {  // nothing to skip: the same terms, no tests
+      for (int i = 0; i < n; ++i) f(row[j0 - i], scale * k.p[static_cast<std::size_t>(i)]);
+      return;
+    }
     for (int i = 0; i < n; ++i) {
       const int j = j0 - i;
       const double pj = scale * ((j == 0 && !k.level0.empty()) ? k.level0[static_cast<std::size_t>(from)]
