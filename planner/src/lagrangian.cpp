@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <thread>
 
 namespace rdv::planner {
 
@@ -16,7 +17,11 @@ const char* to_string(LagrangianStatus s) {
   return "?";
 }
 
-PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<double>* occupancy) {
+namespace {
+
+/// One forward pass: `actions(s, f)` calls f(a, pi(a | s)) for the actions state s takes.
+template <class Actions>
+PolicyValue forward(const Cmdp& m, Actions&& actions, std::vector<double>* occupancy) {
   const int n = m.state_count();
   std::vector<double> x(static_cast<std::size_t>(n), 0.0);
   x[static_cast<std::size_t>(m.initial_state())] = 1.0;
@@ -24,29 +29,59 @@ PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<d
   for (int s = 0; s < n; ++s) {
     const double xs = x[static_cast<std::size_t>(s)];
     if (xs == 0.0) continue;
-    for (int a = 0; a < kNumActions; ++a) {
-      const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
-      if (pa == 0.0) continue;
+    actions(s, [&](int a, double pa) {
       const double y = xs * pa;
       const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
       v.risk += y * m.p_fail[c];
       v.expected_time_s += y * m.cost[c];
       if (is_rendezvous(static_cast<Action>(a))) v.expected_rendezvous += y;
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        x[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] += y * m.succ_prob[static_cast<std::size_t>(i)];
-    }
+      m.for_each_successor(static_cast<std::int64_t>(c),
+                           [&](std::int32_t s2, double p) { x[static_cast<std::size_t>(s2)] += y * p; });
+    });
   }
   if (occupancy) *occupancy = std::move(x);
   return v;
 }
 
+}  // namespace
+
+PolicyValue evaluate(const Cmdp& m, const StochasticPolicy& probs, std::vector<double>* occupancy) {
+  return forward(
+      m,
+      [&](int s, auto&& f) {
+        for (int a = 0; a < kNumActions; ++a) {
+          const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
+          if (pa != 0.0) f(a, pa);
+        }
+      },
+      occupancy);
+}
+
 PolicyValue evaluate(const Cmdp& m, const std::vector<std::uint8_t>& actions) {
-  StochasticPolicy probs(actions.size(), std::array<double, kNumActions>{});
-  for (std::size_t s = 0; s < actions.size(); ++s) probs[s][actions[s]] = 1.0;
-  return evaluate(m, probs);
+  // The same sums as the stochastic pass with one-hot rows (y = x * 1.0 = x), without them.
+  return forward(m, [&](int s, auto&& f) { f(actions[static_cast<std::size_t>(s)], 1.0); }, nullptr);
 }
 
 namespace {
+
+/// Runs f(s_begin, s_end) over the states of each epoch, last epoch first, on both cores:
+/// an epoch's states depend only on the next epoch's (the model is acyclic and layered).
+template <class F>
+void backward_layers(const Cmdp& m, F&& f) {
+  constexpr int kMinHalf = 4096;  // below this a second thread costs more than it saves
+  for (int k = m.legs - 1; k >= 0; --k) {
+    const int b = m.layer_state_begin[static_cast<std::size_t>(k)];
+    const int e = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
+    if (e - b < 2 * kMinHalf) {
+      f(b, e);
+      continue;
+    }
+    const int mid = b + (e - b) / 2;
+    std::thread other([&] { f(mid, e); });
+    f(b, mid);
+    other.join();
+  }
+}
 
 /// Backward pass choosing, per state, the action minimizing `better`'s order over
 /// (time-to-go, risk-to-go) pairs; returns the policy and its value at s0.
@@ -56,35 +91,35 @@ PurePolicy backward(const Cmdp& m, Less less) {
   std::vector<double> t(static_cast<std::size_t>(n)), r(static_cast<std::size_t>(n)), q(static_cast<std::size_t>(n));
   PurePolicy pol;
   pol.action.assign(static_cast<std::size_t>(n), 0);
-  for (int s = n - 1; s >= 0; --s) {
-    double best_t = 0.0;
-    double best_r = 0.0;
-    double best_q = 0.0;
-    int best_a = -1;
-    for (int a = 0; a < kNumActions; ++a) {
-      const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
-      double ta = m.cost[c];
-      double ra = m.p_fail[c];
-      double qa = is_rendezvous(static_cast<Action>(a)) ? 1.0 : 0.0;
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-        const auto s2 = static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)]);
-        const double p = m.succ_prob[static_cast<std::size_t>(i)];
-        ta += p * t[s2];
-        ra += p * r[s2];
-        qa += p * q[s2];
+  backward_layers(m, [&](int s_begin, int s_end) {
+    for (int s = s_end - 1; s >= s_begin; --s) {
+      double best_t = 0.0;
+      double best_r = 0.0;
+      double best_q = 0.0;
+      int best_a = -1;
+      for (int a = 0; a < kNumActions; ++a) {
+        const std::size_t c = static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a);
+        double ta = m.cost[c];
+        double ra = m.p_fail[c];
+        double qa = is_rendezvous(static_cast<Action>(a)) ? 1.0 : 0.0;
+        m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double p) {
+          ta += p * t[static_cast<std::size_t>(s2)];
+          ra += p * r[static_cast<std::size_t>(s2)];
+          qa += p * q[static_cast<std::size_t>(s2)];
+        });
+        if (best_a < 0 || less(ta, ra, best_t, best_r)) {
+          best_t = ta;
+          best_r = ra;
+          best_q = qa;
+          best_a = a;
+        }
       }
-      if (best_a < 0 || less(ta, ra, best_t, best_r)) {
-        best_t = ta;
-        best_r = ra;
-        best_q = qa;
-        best_a = a;
-      }
+      t[static_cast<std::size_t>(s)] = best_t;
+      r[static_cast<std::size_t>(s)] = best_r;
+      q[static_cast<std::size_t>(s)] = best_q;
+      pol.action[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(best_a);
     }
-    t[static_cast<std::size_t>(s)] = best_t;
-    r[static_cast<std::size_t>(s)] = best_r;
-    q[static_cast<std::size_t>(s)] = best_q;
-    pol.action[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(best_a);
-  }
+  });
   pol.value = {r[0], t[0], q[0]};
   return pol;
 }
@@ -116,9 +151,9 @@ std::vector<std::uint8_t> reached_states(const Cmdp& m, const std::vector<std::u
     if (!reached[su]) continue;
     for (int pass = 0; pass < (s == mix_state ? 2 : 1); ++pass) {
       const auto c = su * kNumActions + (pass == 0 ? policy[su] : mix_action);
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        if (m.succ_prob[static_cast<std::size_t>(i)] > 0.0)
-          reached[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])] = 1;
+      m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t s2, double) {
+        reached[static_cast<std::size_t>(s2)] = 1;  // every successor has probability > 0
+      });
     }
   }
   return reached;
@@ -137,16 +172,33 @@ PurePolicy min_risk_policy(const Cmdp& m) {
   });
 }
 
-LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
+LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, LagrangianCache* cache) {
   // rel_tol: relative tolerance on the dual value at the breakpoint.
   LagrangianResult res;
+  if (cache && cache->model != &m) *cache = LagrangianCache{&m, {}, {}, {}};
   auto dual = [delta](const PurePolicy& p, double lambda) {
     return p.value.expected_time_s + lambda * (p.value.risk - delta);
   };
-  res.min_risk = min_risk_policy(m);
-  ++res.iterations;
-  PurePolicy p0 = best_response(m, 0.0);
-  ++res.iterations;
+  // Best responses do not depend on delta: a cache hit costs no pass.
+  auto respond = [&](double lambda, bool higher_risk) {
+    auto* table = cache ? (higher_risk ? &cache->risky : &cache->safe) : nullptr;
+    if (table) {
+      const auto it = table->find(lambda);
+      if (it != table->end()) return it->second;
+    }
+    PurePolicy p = best_response(m, lambda, higher_risk);
+    ++res.iterations;
+    if (table) table->emplace(lambda, p);
+    return p;
+  };
+  if (cache && cache->min_risk) {
+    res.min_risk = *cache->min_risk;
+  } else {
+    res.min_risk = min_risk_policy(m);
+    ++res.iterations;
+    if (cache) cache->min_risk = res.min_risk;
+  }
+  PurePolicy p0 = respond(0.0, false);
   res.lower_bound = dual(p0, 0.0);
   // Risks are sums of many products: allow rounding error when comparing with delta.
   constexpr double kRiskTol = 1e-12;
@@ -161,24 +213,46 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
     return res;
   }
   res.status = LagrangianStatus::kConstrained;
-  // Bracket: risk(lo) > delta >= risk(hi).
+  // Bracket: risk(lo) > delta >= risk(hi). The tightest bracket among the cached responses
+  // (a risk that does not increase with lambda), else a geometric search.
   double lo = 0.0;
-  PurePolicy plo = std::move(p0);
-  double hi = 1.0;
-  PurePolicy phi = best_response(m, hi);
-  ++res.iterations;
-  while (phi.value.risk > delta) {
-    res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
-    lo = hi;
-    plo = std::move(phi);
-    hi *= 16.0;
-    if (hi > 1e18) {  // no finite multiplier reaches delta: the min-risk policy does
-      phi = res.min_risk;
-      hi = std::numeric_limits<double>::infinity();
-      break;
+  double hi = std::numeric_limits<double>::infinity();
+  const PurePolicy* cached_lo = &p0;
+  const PurePolicy* cached_hi = nullptr;
+  if (cache)
+    for (const auto& [l, p] : cache->safe) {
+      if (p.value.risk > delta && l > lo) {
+        lo = l;
+        cached_lo = &p;
+      } else if (p.value.risk <= delta && l < hi) {
+        hi = l;
+        cached_hi = &p;
+      }
     }
-    phi = best_response(m, hi);
-    ++res.iterations;
+  if (hi <= lo) {  // rounding broke the monotonicity: start from scratch
+    lo = 0.0;
+    hi = std::numeric_limits<double>::infinity();
+    cached_lo = &p0;
+    cached_hi = nullptr;
+  }
+  PurePolicy plo = *cached_lo;
+  PurePolicy phi = cached_hi ? *cached_hi : PurePolicy{};
+  res.lower_bound = std::max(res.lower_bound, dual(plo, lo));
+  if (!std::isfinite(hi)) {
+    hi = lo > 0.0 ? 16.0 * lo : 1.0;
+    phi = respond(hi, false);
+    while (phi.value.risk > delta) {
+      res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
+      lo = hi;
+      plo = std::move(phi);
+      hi *= 16.0;
+      if (hi > 1e18) {  // no finite multiplier reaches delta: the min-risk policy does
+        phi = res.min_risk;
+        hi = std::numeric_limits<double>::infinity();
+        break;
+      }
+      phi = respond(hi, false);
+    }
   }
   // The best response at the final hi (ties to the lower risk): phi, unless the loop below
   // stops at a new breakpoint, where it is that pass's policy.
@@ -196,8 +270,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
       const double lx = (phi.value.expected_time_s - plo.value.expected_time_s) / (slope_lo - slope_hi);
       if (!(lx > lo && lx < hi)) break;  // numerically converged
       const double gx = plo.value.expected_time_s + lx * slope_lo;
-      PurePolicy p = best_response(m, lx);
-      ++res.iterations;
+      PurePolicy p = respond(lx, false);
       const double gp = dual(p, lx);
       res.lower_bound = std::max(res.lower_bound, gp);
       if (gp >= gx - rel_tol * std::abs(gx)) {
@@ -223,8 +296,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   std::vector<std::uint8_t> repair;
   if (std::isfinite(hi)) {
     PurePolicy safe = response_at_hi ? std::move(*response_at_hi) : phi;
-    PurePolicy risky = best_response(m, hi, true);
-    ++res.iterations;
+    PurePolicy risky = respond(hi, true);
     if (safe.value.risk <= delta + kRiskTol && risky.value.risk > delta) {
       phi = std::move(safe);
       plo = std::move(risky);

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
 
 #include <coin/ClpSimplex.hpp>
+#include <coin/CoinPackedMatrix.hpp>
 
 #include "rdv/common/error.hpp"
 
@@ -37,6 +39,7 @@ struct CmdpLp::Impl {
   int y_cols = 0;      ///< occupancy columns 4 n
   int sinks = 0;       ///< failure-sink columns/rows (sparse form)
   int risk_row = 0;    ///< the row bounded by delta
+  bool solved = false;  ///< a warm solve has run: its work areas are kept
 
   LpSolution finish(std::chrono::steady_clock::time_point t0) {
     LpSolution out;
@@ -56,11 +59,22 @@ struct CmdpLp::Impl {
   }
 };
 
+namespace {
+/// Failure sinks of the sparse form: one per UGV state, then one per epoch (docs/solver.md).
+int sink_count(const Cmdp& m, LpForm form) {
+  return form == LpForm::kSparseRisk ? static_cast<int>(m.ugv.size()) + m.legs : 0;
+}
+}  // namespace
+
 std::int64_t CmdpLp::nonzeros(const Cmdp& m, LpForm form) {
   std::int64_t nnz = m.column_count() + m.transition_count();  // own row + successors
   for (const double p : m.p_fail) nnz += p > 0.0;               // its sink (or the risk row)
-  if (form == LpForm::kSparseRisk) nnz += 2 * static_cast<std::int64_t>(m.ugv.size());
-  return nnz;
+  return nnz + 2 * static_cast<std::int64_t>(sink_count(m, form));
+}
+
+LpSize CmdpLp::shape(const Cmdp& m, LpForm form) {
+  const int sinks = sink_count(m, form);
+  return {m.state_count() + sinks + 1, static_cast<int>(m.column_count()) + sinks, nonzeros(m, form)};
 }
 
 CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
@@ -68,42 +82,49 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   const int n = m.state_count();
   const auto ny = m.column_count();
   const bool sparse = form == LpForm::kSparseRisk;
-  const int sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;
+  const int sinks = sink_count(m, form);
+  const int ugv_sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;  // then one per epoch
   if (ny + sinks > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
-  const std::int64_t nnz_max = ny * 2 + m.transition_count() + 2 * sinks;
-  if (nnz_max > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
+  const std::int64_t nnz = nonzeros(m, form);
+  if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
   const int rows = n + sinks + 1;
   const int risk_row = rows - 1;
   const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks);
-  std::vector<CoinBigIndex> start(ncols + 1);
-  std::vector<int> index;
-  std::vector<double> value;
-  index.reserve(static_cast<std::size_t>(nnz_max));
-  value.reserve(static_cast<std::size_t>(nnz_max));
+  // The column-major arrays are written once, in the exact size, and handed to CLP, which
+  // takes them over (CoinPackedMatrix::assignMatrix): no copy of the matrix is ever made.
+  std::unique_ptr<CoinBigIndex[]> start_own(new CoinBigIndex[ncols + 1]);
+  std::unique_ptr<int[]> index_own(new int[static_cast<std::size_t>(nnz)]);
+  std::unique_ptr<double[]> value_own(new double[static_cast<std::size_t>(nnz)]);
+  CoinBigIndex* start = start_own.get();
+  int* index = index_own.get();
+  double* value = value_own.get();
+  CoinBigIndex pos = 0;
   for (std::int64_t c = 0; c < ny; ++c) {
     const auto cu = static_cast<std::size_t>(c);
-    start[cu] = static_cast<CoinBigIndex>(index.size());
+    start[cu] = pos;
     const int s = static_cast<int>(c / kNumActions);
-    index.push_back(s);
-    value.push_back(1.0);
-    for (auto i = m.succ_begin[cu]; i < m.succ_begin[cu + 1]; ++i) {
-      index.push_back(m.succ_state[static_cast<std::size_t>(i)]);
-      value.push_back(-m.succ_prob[static_cast<std::size_t>(i)]);
-    }
+    index[pos] = s;
+    value[pos++] = 1.0;
+    m.for_each_successor(c, [&](std::int32_t s2, double p) {
+      index[pos] = s2;
+      value[pos++] = -p;
+    });
     if (m.p_fail[cu] > 0.0) {
-      index.push_back(sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row);
-      value.push_back(m.p_fail[cu]);
+      index[pos] = sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row;
+      value[pos++] = m.p_fail[cu];
     }
   }
-  for (int g = 0; g < sinks; ++g) {  // f_g: -1 in its sink row, +1 in the risk row
-    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(g)] = static_cast<CoinBigIndex>(index.size());
-    index.push_back(n + g);
-    value.push_back(-1.0);
-    index.push_back(risk_row);
-    value.push_back(1.0);
+  // f_g: -1 in its sink row, +1 in its epoch's row; h_k: -1 in the epoch's row, +1 in the risk
+  // row. Two levels keep every row short, also the risk row (docs/solver.md).
+  for (int i = 0; i < sinks; ++i) {
+    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(i)] = pos;
+    index[pos] = n + i;
+    value[pos++] = -1.0;
+    index[pos] = i < ugv_sinks ? n + ugv_sinks + m.ugv[static_cast<std::size_t>(i)].k : risk_row;
+    value[pos++] = 1.0;
   }
-  start.back() = static_cast<CoinBigIndex>(index.size());
-  std::vector<double> collb(ncols, 0.0);
+  start[ncols] = pos;
+  if (pos != nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
   std::vector<double> colub(ncols, COIN_DBL_MAX);
   std::vector<double> obj(ncols, 0.0);
   std::copy(m.cost.begin(), m.cost.end(), obj.begin());
@@ -114,18 +135,34 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
   model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
-  model.loadProblem(static_cast<int>(ncols), rows, start.data(), index.data(), value.data(), collb.data(),
-                    colub.data(), obj.data(), rowlb.data(), rowub.data());
+  {
+    // Bounds and costs through loadProblem with an empty matrix of the right shape, then the
+    // matrix itself, owned by CLP from here on.
+    std::vector<CoinBigIndex> empty_start(ncols + 1, 0);
+    int no_index = 0;
+    double no_value = 0.0;
+    model.loadProblem(static_cast<int>(ncols), rows, empty_start.data(), &no_index, &no_value, nullptr,
+                      colub.data(), obj.data(), rowlb.data(), rowub.data());
+  }
+  auto matrix = std::make_unique<CoinPackedMatrix>();
+  int* length = nullptr;
+  start = start_own.release();
+  index = index_own.release();
+  value = value_own.release();
+  matrix->assignMatrix(true, rows, static_cast<int>(ncols), nnz, value, index, start, length);
+  model.replaceMatrix(matrix.release(), true);
   impl_->form = form;
   impl_->states = n;
   impl_->y_cols = static_cast<int>(ny);
   impl_->sinks = sinks;
   impl_->risk_row = risk_row;
-  size_ = {rows, static_cast<int>(ncols), static_cast<std::int64_t>(index.size())};
+  size_ = {rows, static_cast<int>(ncols), nnz};
   load_s_ = seconds_since(t0);
 }
 
 CmdpLp::~CmdpLp() = default;
+
+void CmdpLp::set_delta(double delta) { impl_->model.setRowUpper(impl_->risk_row, delta); }
 
 LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extra_state, int extra_action) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -158,7 +195,13 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and scaling
   // 9 M nonzeros costs 0.2 s of a certificate that needs no pivot.
   model.scaling(0);
-  model.primal(0, 0);
+  // The matrix is built without duplicates or tiny entries (128: skip CLP's checks), and a
+  // certificate without pivots has no use for a row copy (256: none is made, 9 M nonzeros less).
+  model.setSpecialOptions(model.specialOptions() | 128 | 256);
+  // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
+  // what it can of their initialization (4): 50 delta at 26 levels 7 s of CPU instead of 31 s.
+  model.primal(0, impl_->solved ? 1 | 4 : 1);
+  impl_->solved = true;
   return impl_->finish(t0);
 }
 
