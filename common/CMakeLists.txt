@@ -1,4 +1,5 @@
 add_library(rdv_common
+  src/durable_file.cpp
   src/energy_model.cpp
   src/mission_physics.cpp
   src/rendezvous.cpp

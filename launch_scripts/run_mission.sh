@@ -2,7 +2,10 @@
 # The README's main command: install, build, then fly one distributed mission (rdv_planner,
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
+#                                      [--domain N] [--timeout S]
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
+#   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
+#   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
 # Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
@@ -14,6 +17,8 @@ delta=""
 seed=1
 time_scale=0
 out="$root/out/mission"
+domain=""
+timeout=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -21,7 +26,9 @@ while [ $# -gt 0 ]; do
     --seed) seed="$2"; shift 2 ;;
     --time-scale) time_scale="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --timeout) timeout="$2"; shift 2 ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -40,16 +47,21 @@ ugv="$build/ugv_agent/node/rdv_ugv_agent"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-rm -f "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png"
+rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state"
 
-# A fresh DDS domain: one whose RTPS discovery port (7400 + 250 d + 10) nobody has bound.
+# A fresh DDS domain unless --domain says which: one whose RTPS discovery port
+# (7400 + 250 d + 10) nobody has bound.
 port_in_use() { command -v ss >/dev/null 2>&1 && ss -Huan 2>/dev/null | awk '{print $4}' | grep -q ":$1\$"; }
-domain=""
-for _ in $(seq 1 50); do
-  d=$(( (RANDOM % 200) + 1 ))
-  if ! port_in_use $((7400 + 250 * d + 10)); then domain=$d; break; fi
-done
-[ -n "$domain" ] || { echo "run_mission: no free DDS domain found" >&2; exit 1; }
+if [ -z "$domain" ]; then
+  for _ in $(seq 1 50); do
+    d=$(( (RANDOM % 200) + 1 ))
+    if ! port_in_use $((7400 + 250 * d + 10)); then domain=$d; break; fi
+  done
+  [ -n "$domain" ] || { echo "run_mission: no free DDS domain found" >&2; exit 1; }
+else
+  case "$domain" in ''|*[!0-9]*) echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2 ;; esac
+  [ "$domain" -le 232 ] || { echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2; }
+fi
 team="mission-$$"
 
 args=(--scenario "$scenario")
@@ -74,13 +86,22 @@ trap cleanup EXIT
 trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
 
 common=(--scenario "$scenario" --team "$team" --domain "$domain")
-timeout_args=()
-if [ "$time_scale" = "0" ]; then timeout_args=(--timeout 300); fi
-echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), output $out"
+# Always a wall-clock limit: event-driven 300 s; paced 4 x the policy's expected mission time
+# at this pace + 120 s for start-up and discovery (a mission never waits forever).
+if [ -z "$timeout" ]; then
+  if awk -v x="$time_scale" 'BEGIN { exit !(x + 0 == 0) }'; then
+    timeout=300
+  else
+    expected=$(grep -o '"expected_time_s":[0-9.eE+-]*' "$out/policy.json" | head -1 | cut -d: -f2)
+    timeout=$(awk -v e="${expected:-10000}" -v x="$time_scale" 'BEGIN { printf "%d", 4 * e / x + 120 }')
+  fi
+fi
+timeout_args=(--timeout "$timeout")
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
-setsid "$uav" "${common[@]}" --planner-wait 120 > "$out/uav.log" 2>&1 &
+setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)
-setsid "$ugv" "${common[@]}" --planner-wait 120 > "$out/ugv.log" 2>&1 &
+setsid "$ugv" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
 pids+=($!)
 setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
   --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &

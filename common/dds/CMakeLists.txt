@@ -22,6 +22,7 @@ target_compile_features(rdv_dds PUBLIC cxx_std_20)
 # pacing, liveliness heartbeat, run loop, main guard); see include/rdv/dds/node_support.hpp.
 # Only the node/ folders link it.
 add_library(rdv_dds_node
+  src/lifecycle.cpp
   src/node_support.cpp
 )
 add_library(rdv::dds_node ALIAS rdv_dds_node)

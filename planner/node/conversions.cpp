@@ -119,7 +119,8 @@ msg::RendezvousPlan to_msg(const PlanOut& p, const MissionConfig& cfg, const com
 }
 
 msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Scenario& sc, double delta,
-                                      msg::MissionState state, double sim_time_s, std::uint64_t seq) {
+                                      msg::MissionState state, double sim_time_s, std::uint64_t seq,
+                                      std::uint32_t incarnation, std::uint64_t mission_id) {
   msg::MissionAnnouncement m;
   m.team_id(cfg.team_id);
   m.sim_time_s(sim_time_s);
@@ -134,6 +135,8 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
   m.ugv_id(cfg.ugv_id);
   m.planner_id(cfg.planner_id);
   m.state(state);
+  m.incarnation(incarnation);
+  m.mission_id(mission_id);
   return m;
 }
 

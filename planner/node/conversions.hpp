@@ -27,7 +27,8 @@ msg::UavCommand to_msg(const CommandOut& c, const MissionConfig& cfg, const comm
 msg::RendezvousPlan to_msg(const PlanOut& p, const MissionConfig& cfg, const common::World& w, std::uint64_t seq);
 
 msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Scenario& sc, double delta,
-                                      msg::MissionState state, double sim_time_s, std::uint64_t seq);
+                                      msg::MissionState state, double sim_time_s, std::uint64_t seq,
+                                      std::uint32_t incarnation, std::uint64_t mission_id);
 
 /// Printable names of the message enums.
 const char* to_string(msg::UavPhase p);

@@ -30,13 +30,18 @@ int main(int argc, char** argv) {
   app.add_option("--delta", delta, "Risk bound when solving")->check(CLI::Range(0.0, 1.0));
   app.add_option("--battery-levels", battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
   app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)");
-  app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time")
-      ->check(CLI::NonNegativeNumber);
+  app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time (up to 1e6)")
+      ->check(rdv::dds::finite_in(1e-6, 1e6, "event-driven"));
   app.add_option("--team", opt.mission.team_id, "Team id (DDS key)");
   app.add_option("--uav-id", opt.mission.uav_id, "UAV vehicle id");
   app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id");
   app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/");
-  app.add_option("--timeout", opt.timeout_s, "Wall-clock limit of the mission [s] (0: none)")->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", opt.timeout_s,
+                 "Wall-clock limit of the whole mission [s] (0: none; every state is bounded by the options below)")
+      ->check(rdv::dds::finite_in(rdv::dds::kMinWaitS, rdv::dds::kMaxWaitS, "no overall limit"));
+  rdv::dds::add_bound_options(app, opt.bounds, "--peer-wait",
+                              "End the mission (aborted, peers_missing) if the team's UAV and UGV have not joined within "
+                              "this time [s]");
   rdv::dds::add_process_options(app, opt.dds, dds_cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
   try {

@@ -1,6 +1,7 @@
 #include "mission_planner.hpp"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -31,7 +32,13 @@ std::string MissionPlanner::on_decision_point(const DecisionPoint& p) {
   const int K = sc.legs();
   if (finished_) return reject("uav_state", "the mission is over");
   if (p.request_id == 0) return reject("uav_state", "a decision point needs a non-zero request id");
-  if (p.request_id == last_request_id_ || (pending_ && pending_->request_id == p.request_id)) return {};  // duplicate
+  if (pending_ && pending_->request_id == p.request_id) return {};  // duplicate of the pending one
+  if (p.request_id == last_request_id_) {
+    // Answered already: the UAV asks again after a restart (its or ours), so the answer may
+    // not have reached it. Send it again; the UAV and UGV ignore what they already applied.
+    resend_last();
+    return {};
+  }
   if (p.k < 0 || p.k >= K)
     return reject("uav_state", "k = " + std::to_string(p.k) + " outside the decision points [0, " + std::to_string(K) + ")");
   if (!std::isfinite(p.t_s) || p.t_s < last_t_) return reject("uav_state", "sim time not finite or before the last decision");
@@ -168,20 +175,130 @@ void MissionPlanner::try_decide() {
                         {"return_s", rp.return_s},
                         {"ugv_path", path},
                         {"plan_id", plan.plan_id}};
-    if (cb_.send_plan) cb_.send_plan(plan);  // before the command: the UGV needs both anyway
+    last_plan_ = plan;
+  } else {
+    last_plan_.reset();
   }
+  last_command_ = c;
   events_.push_back(ev);
   last_t_ = p.t_s;
   last_request_id_ = p.request_id;
   next_k_ = p.k + 1;
   if (cb_.log) {
+    // Logged before it is sent (write-ahead): a restarted planner resumes from this record
+    // and sends nothing the log does not hold.
     json rec = ev;
     rec["kind"] = "decision";
     rec["t_s"] = p.t_s;
+    rec["request_id"] = p.request_id;
+    if (last_plan_) {
+      const auto& pl = *last_plan_;
+      const auto& st = pl.ugv_start;
+      rec["resume_plan"] = {{"node", pl.node},
+                            {"path", pl.path},
+                            {"ugv_start", {st.position.from, st.position.to, st.position.offset_m, st.heading_task}},
+                            {"recharge_s", pl.recharge_s}};
+    }
     rec.erase("type");
     cb_.log(rec);
   }
-  if (cb_.send_command) cb_.send_command(c);
+  resend_last();
+}
+
+void MissionPlanner::resend_last() {
+  if (!last_command_) return;
+  if (last_plan_ && cb_.send_plan) cb_.send_plan(*last_plan_);  // before the command: the UGV needs both anyway
+  if (cb_.send_command) cb_.send_command(*last_command_);
+}
+
+int MissionPlanner::restore(const std::vector<json>& records) {
+  const auto& w = world();
+  int restored = 0;
+  std::optional<json> outcome;
+  for (const json& r : records) {
+    const std::string kind = r.value("kind", "");
+    if (kind == "decision_point") {
+      DecisionPoint p;
+      p.request_id = r.at("request_id").get<std::uint64_t>();
+      p.k = r.at("k").get<int>();
+      p.t_s = r.at("t_s").get<double>();
+      p.energy_j = r.at("energy_j").get<double>();
+      if (!events_.empty()) events_.back()["end_time_s"] = p.t_s;
+      pending_ = p;
+    } else if (kind == "rendezvous_request") {
+      const int from = r.at("honoured_at_k").get<int>();
+      if (!forced_rendezvous_from_k_ || from < *forced_rendezvous_from_k_) forced_rendezvous_from_k_ = from;
+    } else if (kind == "decision") {
+      json ev = r;
+      for (const char* key : {"kind", "t_s", "wall_s", "request_id", "resume_plan"}) ev.erase(key);
+      ev["type"] = "decision";
+      CommandOut c;
+      c.request_id = r.at("request_id").get<std::uint64_t>();
+      c.k = r.at("k").get<int>();
+      c.t_s = r.at("time_s").get<double>();
+      const std::string action = r.at("action").get<std::string>();
+      bool known = false;
+      for (auto a : {planner::Action::kForwardBe, planner::Action::kForwardBr, planner::Action::kRendezvousBe,
+                     planner::Action::kRendezvousBr})
+        if (action == planner::to_string(a)) {
+          c.action = a;
+          known = true;
+        }
+      if (!known) throw InputError("mission log: unknown action \"" + action + "\"");
+      c.off_model = r.at("off_model").get<bool>();
+      last_plan_.reset();
+      if (r.at("rendezvous").is_object()) {
+        const json& rv = r["rendezvous"];
+        const json& rp = r.at("resume_plan");
+        PlanOut plan;
+        plan.plan_id = rv.at("plan_id").get<std::uint64_t>();
+        plan.k = c.k;
+        plan.t_s = c.t_s;
+        plan.node = rp.at("node").get<int>();
+        plan.xy = {rv.at("x").get<double>(), rv.at("y").get<double>()};
+        plan.meet_time_s = rv.at("meet_time_s").get<double>();
+        plan.recharge_s = rp.at("recharge_s").get<double>();
+        plan.path = rp.at("path").get<std::vector<int>>();
+        const json& st = rp.at("ugv_start");
+        plan.ugv_start.position = {st.at(0).get<int>(), st.at(1).get<int>(), st.at(2).get<double>()};
+        plan.ugv_start.heading_task = st.at(3).get<int>();
+        if (plan.node < 0 || plan.node >= w.graph.node_count()) throw InputError("mission log: plan node out of range");
+        c.rendezvous_node = plan.node;
+        c.xy = plan.xy;
+        c.meet_time_s = plan.meet_time_s;
+        c.plan_id = plan.plan_id;
+        next_plan_id_ = std::max(next_plan_id_, plan.plan_id + 1);
+        ++rendezvous_;
+        last_plan_ = plan;
+      }
+      if (c.off_model) ++off_model_;
+      if (forced_rendezvous_from_k_ && c.k >= *forced_rendezvous_from_k_) forced_rendezvous_from_k_.reset();
+      events_.push_back(ev);
+      last_command_ = c;
+      last_t_ = c.t_s;
+      last_request_id_ = c.request_id;
+      next_k_ = c.k + 1;
+      pending_.reset();
+      ++restored;
+    } else if (kind == "outcome") {
+      outcome = r;
+    }
+  }
+  if (outcome) {
+    std::optional<UavOutcome> uav;
+    if (outcome->contains("uav") && (*outcome)["uav"].is_object()) {
+      const json& u = (*outcome)["uav"];
+      uav = UavOutcome{u.at("outcome").get<std::string>(), u.at("total_time_s").get<double>(),
+                       u.at("distance_m").get<double>(), u.at("final_energy_j").get<double>(),
+                       u.at("rendezvous_count").get<int>(), u.value("extra", json())};
+    }
+    json extra = outcome->value("extra", json::object());
+    const auto saved_log = cb_.log;
+    cb_.log = nullptr;  // the outcome record is in the log already
+    finish(outcome->at("outcome").get<std::string>(), outcome->value("reason", ""), uav, extra);
+    cb_.log = saved_log;
+  }
+  return restored;
 }
 
 std::string MissionPlanner::on_uav_outcome(const UavOutcome& o) {
@@ -196,19 +313,30 @@ std::string MissionPlanner::on_uav_outcome(const UavOutcome& o) {
   return {};
 }
 
-void MissionPlanner::abort(const std::string& outcome, const std::string& reason) {
+void MissionPlanner::abort(const std::string& outcome, const std::string& reason, const json& extra) {
   if (finished_) return;
-  finish(outcome, reason, std::nullopt);
+  finish(outcome, reason, std::nullopt, extra);
 }
 
-void MissionPlanner::finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) {
+void MissionPlanner::finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav,
+                            const json& extra) {
   finished_ = true;
   outcome_ = outcome;
   pending_.reset();
   if (!events_.empty() && uav) events_.back()["end_time_s"] = uav->total_time_s;
-  const json s = summary(outcome, reason, uav);
-  if (cb_.log) cb_.log({{"kind", "outcome"}, {"outcome", outcome}, {"reason", reason}, {"total_time_s", s["total_time_s"]},
-                        {"rendezvous_count", s["rendezvous_count"]}, {"distance_m", s["distance_m"]}});
+  json s = summary(outcome, reason, uav);
+  if (extra.is_object())
+    for (const auto& [key, value] : extra.items()) s[key] = value;
+  if (cb_.log) {
+    json rec = {{"kind", "outcome"}, {"outcome", outcome}, {"reason", reason}, {"total_time_s", s["total_time_s"]},
+                {"rendezvous_count", s["rendezvous_count"]}, {"distance_m", s["distance_m"]}};
+    if (extra.is_object() && !extra.empty()) rec["extra"] = extra;
+    if (uav)
+      rec["uav"] = {{"outcome", uav->outcome}, {"total_time_s", uav->total_time_s}, {"distance_m", uav->distance_m},
+                    {"final_energy_j", uav->final_energy_j}, {"rendezvous_count", uav->rendezvous_count},
+                    {"extra", uav->extra}};
+    cb_.log(rec);
+  }
   if (cb_.finished) cb_.finished(s);
 }
 

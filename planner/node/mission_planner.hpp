@@ -102,8 +102,23 @@ class MissionPlanner {
   /// Informational reports (rendezvous status, phase changes): logged.
   void note(const nlohmann::json& record);
 
-  /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`.
-  void abort(const std::string& outcome, const std::string& reason);
+  /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`; `extra`
+  /// keys are added to the summary (e.g. which peer was lost and when).
+  void abort(const std::string& outcome, const std::string& reason, const nlohmann::json& extra = {});
+
+  /// Resumes from the records of a mission log written by an earlier run of this mission
+  /// (decision points, decisions, rendezvous requests, the outcome): the decisions taken,
+  /// the pending decision point, plan ids issued, the forced-rendezvous state. Call before
+  /// any message is handled. Returns the number of decisions restored. A restored outcome
+  /// finishes the planner again (the finished callback runs, with the same summary fields).
+  int restore(const std::vector<nlohmann::json>& records);
+
+  /// Whether this mission issued rendezvous plan `plan_id`.
+  bool issued_plan(std::uint64_t plan_id) const { return plan_id >= 1 && plan_id < next_plan_id_; }
+  /// Sends the last command again (and its plan): a restarted peer may not have it.
+  void resend_last();
+  /// Tour node of the next decision.
+  int next_k() const { return next_k_; }
 
   bool finished() const { return finished_; }
   const std::string& outcome() const { return outcome_; }
@@ -116,7 +131,8 @@ class MissionPlanner {
  private:
   void try_decide();
   std::string reject(const std::string& what, const std::string& reason);
-  void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav);
+  void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav,
+              const nlohmann::json& extra = {});
   nlohmann::json summary(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) const;
 
   std::shared_ptr<const planner::Policy> policy_;
@@ -128,6 +144,8 @@ class MissionPlanner {
   std::optional<DecisionPoint> pending_;
   std::map<double, UgvReport> ugv_reports_;  ///< by sim time, pruned as decisions are made
   std::optional<int> forced_rendezvous_from_k_;
+  std::optional<CommandOut> last_command_;  ///< the last decision sent (resent to restarted peers)
+  std::optional<PlanOut> last_plan_;        ///< its plan, for a rendezvous
   std::uint64_t next_plan_id_ = 1;
   std::uint64_t last_request_id_ = 0;
   bool finished_ = false;

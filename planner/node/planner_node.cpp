@@ -6,10 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <random>
 #include <utility>
 
 #include "conversions.hpp"
 #include "map_writer.hpp"
+#include "rdv/common/durable_file.hpp"
 #include "rdv/common/error.hpp"
 
 namespace rdv::planner_node {
@@ -21,16 +23,8 @@ using namespace std::chrono_literals;
 namespace {
 
 void write_json_atomically(const std::filesystem::path& path, const json& j) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InputError("cannot write " + tmp);
-    f << j.dump(2) << '\n';
-    if (!f) throw InputError("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  common::write_file_atomically(path, j.dump(2) + "\n");
 }
-
 
 }  // namespace
 
@@ -59,62 +53,135 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                    },
                    .log = [this](const json& r) { log(r); },
                    .finished = [this](const json& s) { on_finished(s); },
-               }),
-      ready_timer_(io),
-      timeout_timer_(io) {
+               }) {
   std::filesystem::create_directories(opt_.out_dir);
-  const auto log_path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
-  log_file_.open(log_path, std::ios::out | std::ios::trunc);
-  if (!log_file_) throw InputError("cannot open the mission log " + log_path.string());
+  open_log();
 
+  const auto& m = opt_.mission;
+  opt_.dds.participant_name = dds::member_name(m.team_id, m.planner_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  announce_writer_ = std::make_unique<dds::Writer<msg::MissionAnnouncement>>(
-      *participant_, dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds))});
-  heartbeat_ = std::make_unique<dds::LivelinessHeartbeat>(io_, announce_writer_->native(), opt_.dds.liveliness_lease_s);
-  command_writer_ = std::make_unique<dds::Writer<msg::UavCommand>>(*participant_);
-  plan_writer_ = std::make_unique<dds::Writer<msg::RendezvousPlan>>(*participant_);
-  event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
+  table_ = std::make_unique<dds::EndpointTable>(io_, *participant_);
+  table_->set_peers({{"uav", dds::member_name(m.team_id, m.uav_id)}, {"ugv", dds::member_name(m.team_id, m.ugv_id)}});
+  using dds::QosKind;
+  // The endpoint table: topic (the type), QoS, the peers each endpoint must reach before the
+  // mission runs, the peer whose liveliness a reader judges, the handler.
+  announce_writer_ = &table_->writer<msg::MissionAnnouncement>(
+      {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"uav", "ugv"}, .watch = {}});
+  command_writer_ = &table_->writer<msg::UavCommand>({.qos = QosKind::kEvent, .manual_liveliness = false,
+                                                      .reach = {"uav", "ugv"}, .watch = {}});
+  plan_writer_ = &table_->writer<msg::RendezvousPlan>(
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"ugv"}, .watch = {}});
+  table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"uav"}, .watch = "uav"},
+                                [this](const msg::UavState& x) { handle(x); });
+  table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"ugv"}, .watch = "ugv"},
+                                [this](const msg::UgvState& x) { handle(x); });
+  table_->reader<msg::RendezvousStatus>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"uav", "ugv"},
+                                         .watch = {}},
+                                        [this](const msg::RendezvousStatus& x) { handle(x); });
+  table_->reader<msg::RendezvousRequest>({}, [this](const msg::RendezvousRequest& x) { handle(x); });
+  table_->reader<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"uav"}, .watch = {}},
+                                    [this](const msg::MissionEvent& x) { handle(x); });
+  // A restarted agent may have missed the last command or plan: send them again.
+  table_->on_peer_joined = [this](const std::string& role) {
+    log({{"kind", "peer_joined"}, {"peer", role}});
+    if (running_ && !planner_.finished()) planner_.resend_last();
+  };
 
-  // Listener callbacks: copy the sample onto the io_context and return (never block).
-  auto post = [this](auto m) { asio::post(io_, [this, m = std::move(m)] { handle(m); }); };
-  dds::ReaderOptions uav_opts;
-  uav_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (c.writer_lost() && c.alive_count == 0)  // no writer of this topic left alive
-      asio::post(io_, [this] {
-        if (running_ && !planner_.finished()) {
-          log({{"kind", "liveliness"}, {"vehicle", opt_.mission.uav_id}, {"alive", false}});
-          planner_.abort("aborted", "uav_lost: the UAV agent's liveliness lease expired");
-        }
-      });
+  dds::Lifecycle::Hooks hooks;
+  hooks.on_active = [this] { on_active(); };
+  hooks.on_peer_wait_expired = [this](const std::string& missing) {
+    log({{"kind", "timeout"}, {"reason", "peers missing: " + missing}});
+    planner_.abort("aborted", "peers_missing: the UAV and UGV agents of team " + opt_.mission.team_id +
+                                  " did not join within --peer-wait " + std::to_string(opt_.bounds.peer_wait_s) + " s (" +
+                                  missing + ")",
+                   {{"lost_peer", missing}});
   };
-  dds::ReaderOptions ugv_opts;
-  ugv_opts.on_liveliness = [this](const dds::LivelinessChange& c) {
-    if (c.writer_lost() && c.alive_count == 0)  // no writer of this topic left alive
-      asio::post(io_, [this] {
-        if (running_ && !planner_.finished()) {
-          log({{"kind", "liveliness"}, {"vehicle", opt_.mission.ugv_id}, {"alive", false}});
-          planner_.abort("ugv_lost", "the UGV agent's liveliness lease expired");
-        }
-      });
+  hooks.on_peer_lost = [this](const std::string& role) {
+    lost_at_[role] = lifecycle_->wall_s();
+    log({{"kind", "peer_lost"}, {"peer", role},
+         {"participant", dds::member_name(opt_.mission.team_id, role == "uav" ? opt_.mission.uav_id : opt_.mission.ugv_id)},
+         {"recovery_timeout_s", opt_.bounds.recovery_timeout_s}});
+    progress("[planner] " + role + " lost: waiting for it to come back");
   };
-  uav_opts.qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds));
-  ugv_opts.qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds));
-  uav_reader_ = std::make_unique<dds::Reader<msg::UavState>>(*participant_, [post](const msg::UavState& m) { post(m); },
-                                                             std::move(uav_opts));
-  ugv_reader_ = std::make_unique<dds::Reader<msg::UgvState>>(*participant_, [post](const msg::UgvState& m) { post(m); },
-                                                             std::move(ugv_opts));
-  status_reader_ = std::make_unique<dds::Reader<msg::RendezvousStatus>>(
-      *participant_, [post](const msg::RendezvousStatus& m) { post(m); });
-  request_reader_ = std::make_unique<dds::Reader<msg::RendezvousRequest>>(
-      *participant_, [post](const msg::RendezvousRequest& m) { post(m); });
-  mission_event_reader_ =
-      std::make_unique<dds::Reader<msg::MissionEvent>>(*participant_, [post](const msg::MissionEvent& m) { post(m); });
+  hooks.on_peer_back = [this](const std::string& role, double down_s) {
+    log({{"kind", "peer_back"}, {"peer", role}, {"down_s", down_s}});
+    progress("[planner] " + role + " back");
+  };
+  hooks.on_recovery_expired = [this](const std::string& role, double down_s) { peer_timed_out(role, down_s); };
+  hooks.on_own_stall = [this](double stalled_s) {
+    log({{"kind", "stalled"}, {"stalled_s", stalled_s}});
+    if (running_ && stalled_s > opt_.bounds.recovery_timeout_s)
+      planner_.abort("aborted",
+                     "planner_stalled: the planner itself did not run for " + std::to_string(stalled_s) +
+                         " s, longer than --recovery-timeout",
+                     {{"lost_peer", "planner"}, {"down_s", stalled_s}, {"lost_at_wall_s", lifecycle_->wall_s() - stalled_s}});
+  };
+  hooks.on_finishing = [this] {
+    announce(exit_code_ == kExitMissionRan ? msg::MISSION_FINISHED : msg::MISSION_ABORTED);
+  };
+  lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "planner", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
+                                                std::move(hooks));
+  timeout_timer_ = std::make_unique<asio::steady_timer>(io_);
 }
 
 PlannerNode::~PlannerNode() = default;
 
+void PlannerNode::open_log() {
+  const auto path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
+  const auto text = common::read_file_if_exists(path);
+  std::size_t valid_bytes = 0;
+  std::size_t dropped = 0;
+  if (text) {
+    // Every complete line is a record; a last line without its newline was cut by a kill in
+    // the middle of a write: it is dropped (the file is truncated to the last complete line)
+    // so the log stays valid JSON lines from the first line to the last.
+    std::size_t pos = 0;
+    while (pos < text->size()) {
+      const std::size_t nl = text->find('\n', pos);
+      if (nl == std::string::npos) break;
+      const std::string line = text->substr(pos, nl - pos);
+      if (!line.empty()) {
+        try {
+          previous_.push_back(json::parse(line));
+        } catch (const json::exception&) {
+          throw InputError("the mission log " + path.string() + " has an invalid line at byte " + std::to_string(pos));
+        }
+      }
+      pos = nl + 1;
+    }
+    valid_bytes = pos;
+    dropped = text->size() - pos;
+    if (dropped > 0) std::filesystem::resize_file(path, valid_bytes);
+  }
+  if (!previous_.empty()) {
+    const json& first = previous_.front();
+    const auto& m = opt_.mission;
+    if (first.value("kind", "") != "mission_announced" || first.value("team_id", "") != m.team_id ||
+        first.value("seed", std::uint64_t{0}) != m.seed ||
+        first.value("scenario_hash", "") != policy_->world->scenario.hash ||
+        first.value("delta", -1.0) != policy_->info.delta)
+      throw InputError("the mission log " + path.string() + " belongs to another mission (team " +
+                       first.value("team_id", "?") + ", seed " + std::to_string(first.value("seed", std::uint64_t{0})) +
+                       "): use another --out or remove it");
+    mission_id_ = first.value("mission_id", std::uint64_t{0});
+    for (const json& r : previous_)
+      if (r.value("kind", "") == "restart") incarnation_ = std::max(incarnation_, r.value("incarnation", 1u));
+    ++incarnation_;
+  }
+  if (previous_.empty()) {
+    // Names this mission for the vehicles' checkpoints (kept across restarts, in the log).
+    std::random_device rd;
+    mission_id_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+    if (mission_id_ == 0) mission_id_ = 1;
+  }
+  log_file_.open(path, std::ios::out | std::ios::app);  // only ever appended to
+  if (!log_file_) throw InputError("cannot open the mission log " + path.string());
+  if (dropped > 0) spdlog::warn("planner: dropped a partial last line ({} bytes) of {}", dropped, path.string());
+}
+
 void PlannerNode::log(json record) {
   record["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  if (incarnation_ > 1) record["run"] = incarnation_;
   log_file_ << record.dump() << '\n';
   log_file_.flush();
 }
@@ -133,38 +200,61 @@ bool PlannerNode::our_team(const std::string& team, const char* topic) {
 }
 
 void PlannerNode::announce(msg::MissionState state) {
-  last_state_ = state;
-  if (!announce_writer_->write(announcement(opt_.mission, planner_.world().scenario, policy_->info.delta, state, 0.0, ++seq_)))
+  if (!announce_writer_->write(announcement(opt_.mission, planner_.world().scenario, policy_->info.delta, state, 0.0, ++seq_,
+                                            incarnation_, mission_id_)))
     spdlog::error("planner: mission announcement not written");
 }
 
-void PlannerNode::check_ready() {
-  if (done_) return;
-  // Every peer endpoint this mission needs is matched: the UAV (state, status, events,
-  // commands) and the UGV (state, commands, plans).
-  const bool ready = uav_reader_->matched_count() >= 1 && ugv_reader_->matched_count() >= 1 &&
-                     command_writer_->matched_count() >= 2 && plan_writer_->matched_count() >= 1 &&
-                     mission_event_reader_->matched_count() >= 1 && announce_writer_->matched_count() >= 2;
-  if (ready) {
-    running_ = true;
-    running_since_ = std::chrono::steady_clock::now();
-    announce(msg::MISSION_RUNNING);
-    log({{"kind", "mission_running"}});
-    progress("[planner] UAV and UGV agents matched: mission running");
-    return;
-  }
-  ready_timer_.expires_after(20ms);
-  ready_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (!ec) check_ready();
-  });
+void PlannerNode::on_active() {
+  if (planner_.finished()) return;
+  running_ = true;
+  running_since_ = std::chrono::steady_clock::now();
+  announce(msg::MISSION_RUNNING);
+  log({{"kind", incarnation_ > 1 ? "mission_resumed" : "mission_running"}});
+  progress(incarnation_ > 1 ? "[planner] UAV and UGV agents matched: mission resumed at tour node " +
+                                  std::to_string(planner_.next_k())
+                            : std::string("[planner] UAV and UGV agents matched: mission running"));
+  planner_.resend_last();
+}
+
+void PlannerNode::peer_timed_out(const std::string& role, double down_s) {
+  const auto& m = opt_.mission;
+  const std::string who = role == "uav" ? "the UAV agent " + dds::member_name(m.team_id, m.uav_id)
+                                        : "the UGV agent " + dds::member_name(m.team_id, m.ugv_id);
+  const double lost_at = lost_at_.count(role) ? lost_at_[role] : lifecycle_->wall_s() - down_s;
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "%s_lost: %s lost its liveliness at wall t = %.3f s of this planner run and was not back within "
+                "--recovery-timeout %g s",
+                role.c_str(), who.c_str(), lost_at, opt_.bounds.recovery_timeout_s);
+  const json extra = {{"lost_peer", role}, {"lost_at_wall_s", lost_at}, {"down_s", down_s},
+                      {"recovery_timeout_s", opt_.bounds.recovery_timeout_s}};
+  log({{"kind", "liveliness"}, {"vehicle", role == "uav" ? m.uav_id : m.ugv_id}, {"alive", false}, {"down_s", down_s}});
+  planner_.abort(role == "ugv" ? "ugv_lost" : "aborted", buf, extra);
 }
 
 int PlannerNode::run() {
   const auto& sc = planner_.world().scenario;
   const auto& info = policy_->info;
-  log({{"kind", "mission_announced"}, {"team_id", opt_.mission.team_id}, {"scenario", sc.name}, {"scenario_hash", sc.hash},
-       {"seed", opt_.mission.seed}, {"delta", info.delta}, {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()},
-       {"policy_expected_time_s", info.expected_time_s}, {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}});
+  if (incarnation_ == 1) {
+    log({{"kind", "mission_announced"}, {"mission_id", mission_id_}, {"team_id", opt_.mission.team_id}, {"scenario", sc.name},
+         {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
+         {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
+         {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}});
+  } else {
+    const std::size_t n = previous_.size();
+    log({{"kind", "restart"}, {"incarnation", incarnation_}, {"previous_records", n}});
+    for (const json& r : previous_)
+      if (r.value("kind", "") == "rendezvous_status")
+        statuses_.insert({r.value("vehicle", ""), r.value("plan_id", std::uint64_t{0}), r.value("status", "")});
+    const int restored = planner_.restore(previous_);
+    previous_.clear();
+    log({{"kind", "resumed"}, {"decisions_restored", restored}, {"next_k", planner_.next_k()},
+         {"finished", planner_.finished()}});
+    progress("[planner] restarted (run " + std::to_string(incarnation_) + "): " + std::to_string(restored) +
+             " decisions restored from the mission log, resuming at tour node " + std::to_string(planner_.next_k()));
+  }
+  if (planner_.finished()) return lifecycle_->run();  // restored an outcome: announce it and leave
   announce(msg::MISSION_ANNOUNCED);
   char buf[256];
   std::snprintf(buf, sizeof buf,
@@ -173,13 +263,9 @@ int PlannerNode::run() {
                 opt_.mission.team_id.c_str(), sc.name.c_str(), sc.legs(), info.delta, info.expected_time_s, info.risk,
                 static_cast<unsigned long long>(opt_.mission.seed), opt_.dds.domain_id);
   progress(buf);
-  check_ready();
-  heartbeat_->start();
   if (opt_.timeout_s > 0.0) {
-    timeout_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(opt_.timeout_s)));
-    timeout_timer_.async_wait([this](const boost::system::error_code& ec) {
-      if (ec || planner_.finished()) return;
+    dds::run_after(*timeout_timer_, dds::steady_duration(opt_.timeout_s), [this] {
+      if (planner_.finished()) return;
       if (!running_) {
         log({{"kind", "timeout"}, {"reason", "the agents never matched"}});
         planner_.abort("aborted", "timeout: the UAV and UGV agents did not join within the time limit");
@@ -188,8 +274,7 @@ int PlannerNode::run() {
       }
     });
   }
-  io_.run();
-  return exit_code_;
+  return lifecycle_->run();
 }
 
 void PlannerNode::on_finished(const json& summary) {
@@ -200,6 +285,7 @@ void PlannerNode::on_finished(const json& summary) {
   json s = summary;
   if (running_)
     s["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - running_since_).count();
+  if (incarnation_ > 1) s["planner_runs"] = incarnation_;
   const auto& d = planner_.decide_wall_s();
   if (!d.empty()) {
     double sum = 0.0;
@@ -213,7 +299,6 @@ void PlannerNode::on_finished(const json& summary) {
     spdlog::error("planner: {}", e.what());
     exit_code_ = kExitError;
   }
-  announce(exit_code_ == kExitMissionRan ? msg::MISSION_FINISHED : msg::MISSION_ABORTED);
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "[planner] outcome %s%s%s: total time %.3f s, %d rendezvous, %d decisions; summary in %s",
@@ -222,13 +307,10 @@ void PlannerNode::on_finished(const json& summary) {
                 s["total_time_s"].is_number() ? s["total_time_s"].get<double>() : 0.0, s["rendezvous_count"].get<int>(),
                 s["decisions"].get<int>(), (out / "summary.json").c_str());
   progress(buf);
-  // Let the agents see the final announcement (reliable) before the participant goes. A dead
-  // peer stays matched (and never acknowledges) until its participant lease ends: bounded wait.
-  announce_writer_->wait_for_acknowledgments(1000ms);
-  ready_timer_.cancel();
-  timeout_timer_.cancel();
-  heartbeat_->stop();
-  io_.stop();
+  timeout_timer_->cancel();
+  // Finishing: the final announcement is written and acknowledged (bounded: a dead peer stays
+  // matched and never acknowledges until its participant lease ends).
+  lifecycle_->finish(exit_code_);
 }
 
 void PlannerNode::handle(const msg::UavState& m) {
@@ -287,6 +369,14 @@ void PlannerNode::handle(const msg::RendezvousStatus& m) {
                    {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
     return;
   }
+  if (!planner_.issued_plan(m.plan_id())) {
+    planner_.note({{"kind", "rejected"}, {"message", "rendezvous_status"},
+                   {"reason", "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission"}});
+    spdlog::warn("planner: rejected RendezvousStatus for unknown plan {}", m.plan_id());
+    return;
+  }
+  // A restarted vehicle may report a status again: logged once.
+  if (!statuses_.insert({m.vehicle_id(), m.plan_id(), to_string(m.status())}).second) return;
   planner_.note(to_json(m));
   char buf[160];
   std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  rendezvous %llu: %s %s", m.sim_time_s(),

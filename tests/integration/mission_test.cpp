@@ -20,180 +20,13 @@
 #include <string>
 #include <vector>
 
-#include "process.hpp"
+#include "mission_fixture.hpp"
 #include "rdv/dds/dds.hpp"
 
 namespace {
 
-namespace fs = std::filesystem;
-using namespace std::chrono_literals;
-using nlohmann::json;
+using namespace rdv::itest;
 using rdv::itest::Child;
-using rdv::itest::read_file;
-using rdv::itest::wait_until;
-
-constexpr double kLease = 1.0;  // liveliness lease of every process in these tests [s]
-
-std::uint32_t test_domain() { return 200u + static_cast<std::uint32_t>(::getpid() % 32); }
-std::string test_team() { return "it-" + std::to_string(::getpid()); }
-
-fs::path work_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = std::string(info->test_suite_name()) + "." + info->name();
-  for (char& c : name)
-    if (c == '/') c = '_';
-  const fs::path d = fs::path(RDV_TEST_WORK_DIR) / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string scenario(const std::string& name) { return std::string(RDV_SCENARIOS_DIR) + "/" + name + ".json"; }
-
-/// The solved policy of a scenario, solved once and cached (keyed by the scenario's content).
-std::string policy_for(const std::string& name) {
-  const std::string text = read_file(scenario(name));
-  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / "policies";
-  fs::create_directories(dir);
-  const fs::path p = dir / (name + "-" + std::to_string(std::hash<std::string>{}(text)) + ".json");
-  if (fs::exists(p)) return p.string();
-  Child solve("solve-" + name, {RDV_PLAN_EXE, "solve", "--scenario", scenario(name), "--out", p.string()}, dir);
-  const auto rc = solve.wait_exit(120s);
-  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan solve failed: " + solve.output());
-  return p.string();
-}
-
-/// `rdv_plan simulate --json` for trial 0 of `seed`.
-json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir) {
-  Child sim("simulate", {RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy", policy_for(name), "--seed",
-                         std::to_string(seed), "--json"},
-            dir);
-  const auto rc = sim.wait_exit(60s);
-  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan simulate failed: " + sim.output());
-  return json::parse(sim.output());
-}
-
-struct MissionSpec {
-  std::string scenario = "toy";
-  std::uint64_t seed = 1;
-  double time_scale = 0.0;
-  double timeout_s = 60.0;
-  std::vector<std::string> uav_extra;  ///< extra rdv_uav_agent arguments
-};
-
-MissionSpec spec(std::string scenario_name, std::uint64_t seed, double time_scale = 0.0,
-                 std::vector<std::string> uav_extra = {}) {
-  MissionSpec s;
-  s.scenario = std::move(scenario_name);
-  s.seed = seed;
-  s.time_scale = time_scale;
-  s.uav_extra = std::move(uav_extra);
-  return s;
-}
-
-/// The three processes of one mission.
-class Mission {
- public:
-  explicit Mission(MissionSpec spec) : spec_(std::move(spec)), dir_(work_dir()), policy_(policy_for(spec_.scenario)) {}
-
-  std::vector<std::string> common_args() const {
-    return {"--scenario", scenario(spec_.scenario), "--team", team_, "--domain", std::to_string(domain_), "--lease",
-            std::to_string(kLease)};
-  }
-  void start_planner() {
-    auto a = common_args();
-    a.insert(a.begin(), RDV_PLANNER_EXE);
-    for (const std::string& s : {std::string("--policy"), policy_, std::string("--seed"), std::to_string(spec_.seed),
-                                 std::string("--time-scale"), std::to_string(spec_.time_scale), std::string("--out"),
-                                 dir_.string(), std::string("--timeout"), std::to_string(spec_.timeout_s)})
-      a.push_back(s);
-    planner = std::make_unique<Child>("planner", a, dir_);
-  }
-  void start_uav() {
-    auto a = common_args();
-    a.insert(a.begin(), RDV_UAV_EXE);
-    a.insert(a.end(), spec_.uav_extra.begin(), spec_.uav_extra.end());
-    uav = std::make_unique<Child>("uav", a, dir_);
-  }
-  void start_ugv() {
-    auto a = common_args();
-    a.insert(a.begin(), RDV_UGV_EXE);
-    ugv = std::make_unique<Child>("ugv", a, dir_);
-  }
-  void start_all() {
-    start_planner();
-    start_uav();
-    start_ugv();
-  }
-  /// Waits for all three to exit; their exit codes (nullopt: still running at the timeout).
-  void expect_clean_exit(std::chrono::milliseconds timeout = 60s) {
-    for (Child* c : {planner.get(), uav.get(), ugv.get()}) {
-      const auto rc = c->wait_exit(timeout);
-      ASSERT_TRUE(rc.has_value()) << c->name() << " did not exit; its output:\n" << c->output();
-      EXPECT_EQ(*rc, 0) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
-    }
-  }
-  json summary() const { return json::parse(read_file(dir_ / "summary.json")); }
-  std::vector<json> mission_log() const {
-    std::vector<json> out;
-    std::istringstream in(read_file(dir_ / "mission_log.jsonl"));
-    std::string line;
-    while (std::getline(in, line))
-      if (!line.empty()) out.push_back(json::parse(line));
-    return out;
-  }
-  bool log_has(const std::function<bool(const json&)>& pred) const {
-    if (!fs::exists(dir_ / "mission_log.jsonl")) return false;
-    try {
-      for (const auto& r : mission_log())
-        if (pred(r)) return true;
-    } catch (const json::exception&) {  // a line being written
-    }
-    return false;
-  }
-
-  const MissionSpec& spec() const { return spec_; }
-  const fs::path& dir() const { return dir_; }
-  const std::string& team() const { return team_; }
-  std::uint32_t domain() const { return domain_; }
-
-  std::unique_ptr<Child> planner, uav, ugv;
-
- private:
-  MissionSpec spec_;
-  fs::path dir_;
-  std::string policy_;
-  std::string team_ = test_team();
-  std::uint32_t domain_ = test_domain();
-};
-
-/// Same actions at every node, same rendezvous points, total time and distance to 1e-6,
-/// same outcome.
-void expect_same_mission(const json& dist, const json& sim) {
-  EXPECT_EQ(dist.at("outcome"), sim.at("outcome"));
-  EXPECT_NEAR(dist.at("total_time_s").get<double>(), sim.at("total_time_s").get<double>(), 1e-6);
-  EXPECT_NEAR(dist.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 1e-6);
-  EXPECT_EQ(dist.at("rendezvous_count"), sim.at("rendezvous_count"));
-  EXPECT_EQ(dist.at("decisions"), sim.at("decisions"));
-  const auto& de = dist.at("events");
-  const auto& se = sim.at("events");
-  ASSERT_EQ(de.size(), se.size());
-  for (std::size_t i = 0; i < de.size(); ++i) {
-    SCOPED_TRACE("tour node " + std::to_string(i));
-    EXPECT_EQ(de[i].at("k"), se[i].at("k"));
-    EXPECT_EQ(de[i].at("action"), se[i].at("action"));
-    EXPECT_EQ(de[i].at("off_model"), se[i].at("off_model"));
-    EXPECT_NEAR(de[i].at("time_s").get<double>(), se[i].at("time_s").get<double>(), 1e-6);
-    EXPECT_NEAR(de[i].at("energy_j").get<double>(), se[i].at("energy_j").get<double>(), 1e-6);
-    EXPECT_EQ(de[i].at("rendezvous").is_null(), se[i].at("rendezvous").is_null());
-    if (de[i].at("rendezvous").is_object() && se[i].at("rendezvous").is_object()) {
-      EXPECT_EQ(de[i]["rendezvous"].at("node"), se[i]["rendezvous"].at("node"));
-      EXPECT_NEAR(de[i]["rendezvous"].at("meet_after_s").get<double>(), se[i]["rendezvous"].at("meet_after_s").get<double>(),
-                  1e-6);
-      EXPECT_EQ(de[i]["rendezvous"].at("ugv_path"), se[i]["rendezvous"].at("ugv_path"));
-    }
-  }
-}
 
 // ---------------------------------------------------------------- full mission
 
@@ -352,7 +185,10 @@ INSTANTIATE_TEST_SUITE_P(Order, StartOrder, ::testing::Values(Last::kPlanner, La
 
 TEST(Faults, UgvKilledMidMissionEndsWithUgvLostWithinTheLease) {
   // Paced (1000x real time: the isr_paper mission would take ~7 s) so there is a "mid".
-  Mission m(spec("isr_paper", 1, 1000.0));
+  // --recovery-timeout 0: the planner ends the mission as soon as the UGV is lost.
+  MissionSpec sp = spec("isr_paper", 1, 1000.0);
+  sp.planner_extra = {"--recovery-timeout", "0"};
+  Mission m(sp);
   m.start_all();
   // Mid-mission: the planner has taken a few decisions.
   ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 3; }); },
@@ -379,7 +215,9 @@ TEST(Faults, UgvKilledMidMissionEndsWithUgvLostWithinTheLease) {
 }
 
 TEST(Faults, PlannerKilledMidMissionAgentsExitWithPlannerLost) {
-  Mission m(spec("isr_paper", 1, 1000.0));
+  MissionSpec sp = spec("isr_paper", 1, 1000.0);
+  sp.agent_extra = {"--recovery-timeout", "0"};
+  Mission m(sp);
   m.start_all();
   ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", 0) >= 2; }); },
                          30s));

@@ -95,6 +95,26 @@ nlohmann::json outcome_payload(const uav::MissionResult& r) {
           {"nodes", nodes}};
 }
 
+nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id) {
+  return {{"request_id", c.request_id}, {"k", c.k}, {"action", static_cast<int>(c.action)},
+          {"x", c.rendezvous_xy.x}, {"y", c.rendezvous_xy.y}, {"node", c.rendezvous_node},
+          {"meet_time_s", c.meet_time_s}, {"off_model", c.off_model}, {"plan_id", plan_id}};
+}
+
+std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::json& j) {
+  uav::Command c;
+  c.request_id = j.at("request_id").get<std::uint64_t>();
+  c.k = j.at("k").get<int>();
+  const int a = j.at("action").get<int>();
+  if (a < 0 || a > 3) throw InputError("checkpoint: unknown action " + std::to_string(a));
+  c.action = static_cast<uav::Action>(a);
+  c.rendezvous_xy = {j.at("x").get<double>(), j.at("y").get<double>()};
+  c.rendezvous_node = j.at("node").get<std::string>();
+  c.meet_time_s = j.at("meet_time_s").get<double>();
+  c.off_model = j.at("off_model").get<bool>();
+  return {c, j.at("plan_id").get<std::uint64_t>()};
+}
+
 msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
                            int k, const nlohmann::json& payload) {
   msg::MissionEvent e;

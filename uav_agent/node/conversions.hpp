@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +27,9 @@ uav::Command to_command(const msg::UavCommand& m);
 
 /// The outcome payload (MissionEvent kind "outcome") the planner reads.
 nlohmann::json outcome_payload(const uav::MissionResult& r);
+/// A command in the vehicle checkpoint (with the plan id of its rendezvous), and back.
+nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id);
+std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::json& j);
 msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
                            int k, const nlohmann::json& payload);
 

@@ -27,40 +27,58 @@ std::pair<double, double> median_p99(std::vector<double> v) {
 }
 
 UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt)
-    : io_(io), sc_(std::move(scenario)), opt_(std::move(opt)), loop_(io, "uav", opt_.quiet), start_timer_(io) {
+    : io_(io),
+      sc_(std::move(scenario)),
+      opt_(std::move(opt)),
+      checkpoint_(opt_.state_dir, dds::member_name(opt_.ids.team_id, opt_.ids.uav_id)) {
+  restored_ = checkpoint_.load();
+  opt_.dds.participant_name = dds::member_name(opt_.ids.team_id, opt_.ids.uav_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  state_writer_ = std::make_unique<dds::Writer<msg::UavState>>(
-      *participant_,
-      dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds))});
-  status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
-  request_writer_ = std::make_unique<dds::Writer<msg::RendezvousRequest>>(*participant_);
-  event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
-  dds::ReaderOptions ann_opts;
-  ann_opts.qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds));
-  ann_opts.on_liveliness = loop_.planner_watch([this] { return mission_.has_value(); },
-                                               [this] {
-                                                 if (executor_) executor_->stop();
-                                               });
-  announce_reader_ = std::make_unique<dds::Reader<msg::MissionAnnouncement>>(
-      *participant_, [this](const msg::MissionAnnouncement& m) { asio::post(io_, [this, m] { handle(m); }); },
-      std::move(ann_opts));
-  command_reader_ = std::make_unique<dds::Reader<msg::UavCommand>>(
-      *participant_, [this](const msg::UavCommand& m) { asio::post(io_, [this, m] { handle(m); }); });
-  loop_.keep_alive(state_writer_->native(), opt_.dds.liveliness_lease_s);
-  loop_.on_quit([this] {
-    start_timer_.cancel();
-    // Deliver what was written (outcome event, last state) before the participant goes.
-    event_writer_->wait_for_acknowledgments(1000ms);
-    state_writer_->wait_for_acknowledgments(1000ms);
-  });
+  table_ = std::make_unique<dds::EndpointTable>(io_, *participant_);
+  using dds::QosKind;
+  // The endpoint table (topic type, QoS, peers to reach before flying, watched peer, handler).
+  state_writer_ = &table_->writer<msg::UavState>(
+      {.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner", "ugv"}, .watch = {}});
+  status_writer_ = &table_->writer<msg::RendezvousStatus>(
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+  request_writer_ = &table_->writer<msg::RendezvousRequest>({});
+  event_writer_ = &table_->writer<msg::MissionEvent>(
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+  table_->reader<msg::MissionAnnouncement>(
+      {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+      [this](const msg::MissionAnnouncement& m) { handle(m); });
+  table_->reader<msg::UavCommand>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
+                                  [this](const msg::UavCommand& m) { handle(m); });
+  // A (re)started planner or UGV may not have what the mission waits on: send it again.
+  table_->on_peer_joined = [this](const std::string&) { resend_pending(); };
+
+  dds::Lifecycle::Hooks hooks;
+  hooks.ready = [this] { return mission_ && mission_->state() == msg::MISSION_RUNNING; };
+  hooks.on_active = [this] { start(); };
+  hooks.on_peer_lost = [this](const std::string&) { progress("[uav] planner lost: waiting for it to come back"); };
+  hooks.on_peer_back = [this](const std::string&, double) { progress("[uav] planner back"); };
+  hooks.on_recovery_expired = [this](const std::string&, double down_s) {
+    spdlog::error("uav: the planner's liveliness was lost for {:.1f} s (planner_lost)", down_s);
+    progress("[uav] planner lost: stopping");
+    if (executor_) executor_->stop();
+    lifecycle_->finish(dds::kExitPlannerLost, false);
+  };
+  lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "uav", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
+                                                std::move(hooks));
 }
 
 UavNode::~UavNode() = default;
 
+void UavNode::progress(const std::string& line) const {
+  if (opt_.quiet) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
 int UavNode::run() {
   progress("[uav] " + opt_.ids.uav_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
-           std::to_string(opt_.dds.domain_id));
-  return loop_.run(opt_.planner_wait_s, [this] { return mission_.has_value(); });
+           std::to_string(opt_.dds.domain_id) + (restored_ ? " (checkpoint found: will resume)" : ""));
+  return lifecycle_->run();
 }
 
 void UavNode::event(const std::string& kind, const std::string& text, double t_s, int k, const json& payload) {
@@ -80,45 +98,86 @@ void UavNode::handle(const msg::MissionAnnouncement& m) {
   if (m.scenario_hash() != sc_.hash) {
     spdlog::error("uav: the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})", m.scenario_name(),
                   m.scenario_hash(), sc_.name, sc_.hash);
-    quit(dds::kExitError);
+    lifecycle_->finish(dds::kExitError);
     return;
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
     spdlog::warn("uav: rejected announcement with time scale {}", m.time_scale());
     return;
   }
-  if (mission_ && mission_->seq() >= m.seq()) return;  // stale or duplicate
+  if (!dds::supersedes(m, mission_)) return;  // stale or duplicate
+  if (mission_ && mission_->mission_id() != m.mission_id() && started_) {
+    spdlog::warn("uav: rejected announcement of another mission ({}) while flying mission {}", m.mission_id(),
+                 mission_->mission_id());
+    return;
+  }
   mission_ = m;
+  table_->set_peers({{"planner", dds::member_name(m.team_id(), m.planner_id())},
+                     {"ugv", dds::member_name(m.team_id(), m.ugv_id())}});
   switch (m.state()) {
     case msg::MISSION_ANNOUNCED:
-      break;
     case msg::MISSION_RUNNING:
-      try_start();
+      lifecycle_->poke();
       break;
     case msg::MISSION_FINISHED:
     case msg::MISSION_ABORTED:
       progress(std::string("[uav] mission ") + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
                " by the planner: exiting");
       if (executor_) executor_->stop();
-      quit(dds::kExitOk);
+      checkpoint_.remove();
+      lifecycle_->finish(dds::kExitOk);
       break;
   }
 }
 
-void UavNode::try_start() {
-  if (started_ || loop_.over()) return;
-  // Our writers must reach the planner and the UGV before the first decision point.
-  if (state_writer_->matched_count() >= 2 && event_writer_->matched_count() >= 1 && status_writer_->matched_count() >= 1) {
-    start();
-    return;
+void UavNode::save() {
+  checkpoint_.save({{"mission_id", mission_->mission_id()},
+                    {"team_id", opt_.ids.team_id},
+                    {"uav_id", opt_.ids.uav_id},
+                    {"seed", mission_->seed()},
+                    {"scenario_hash", sc_.hash},
+                    {"origin_unix_ns", origin_unix_ns_},
+                    {"commands", commands_},
+                    {"reports_sent", reports_sent_},
+                    {"round_trip_s", round_trip_s_},
+                    {"finished", outcome_.has_value()}});
+}
+
+bool UavNode::fresh_report() {
+  ++reports_seen_;
+  if (reports_seen_ <= reports_sent_) return false;  // sent before the restart
+  reports_sent_ = reports_seen_;
+  return true;
+}
+
+void UavNode::resend_pending() {
+  if (!started_ || lifecycle_->state() != dds::NodeState::kActive) return;
+  if (pending_point_ && replay_next_ >= commands_.size()) {
+    if (!state_writer_->write(to_msg(*pending_point_, opt_.ids, ++seq_))) spdlog::error("uav: UavState not written");
   }
-  dds::run_after(start_timer_, 10ms, [this] { try_start(); });
+  if (outcome_) event("outcome", (*outcome_)["outcome"].get<std::string>(), (*outcome_)["total_time_s"].get<double>(),
+                      (*outcome_)["final_k"].get<int>(), *outcome_);
 }
 
 void UavNode::start() {
+  if (started_) return;
   started_ = true;
+  // Resume only a checkpoint of this very mission (same mission id, team, vehicle, seed).
+  if (restored_ && !(restored_->value("mission_id", std::uint64_t{0}) == mission_->mission_id() &&
+                     restored_->value("seed", std::uint64_t{0}) == mission_->seed() &&
+                     restored_->value("scenario_hash", "") == sc_.hash))
+    restored_.reset();
   scheduler_ = std::make_unique<AsioScheduler>(io_, mission_->time_scale());
-  scheduler_->set_origin(std::chrono::steady_clock::now());
+  if (restored_) {
+    origin_unix_ns_ = restored_->at("origin_unix_ns").get<std::int64_t>();
+    scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
+    commands_ = restored_->at("commands");
+    reports_sent_ = restored_->at("reports_sent").get<std::uint64_t>();
+    round_trip_s_ = restored_->at("round_trip_s").get<std::vector<double>>();
+  } else {
+    origin_unix_ns_ = dds::unix_now_ns();
+    scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
+  }
   uav::SimulatedUavConfig cfg;
   cfg.energy = sc_.energy;
   cfg.battery_j = sc_.uav.battery_j;
@@ -127,19 +186,39 @@ void UavNode::start() {
   cfg.trial = 0;
   vehicle_ = std::make_unique<uav::SimulatedUav>(cfg, *scheduler_);
   uav::MissionExecutor::Callbacks cb;
-  cb.on_state = [this](const uav::StateReport& s) { publish(s); };
+  cb.on_state = [this](const uav::StateReport& s) {
+    if (s.request_id != 0) {
+      pending_point_ = s;
+      if (replay_next_ < commands_.size()) {  // answered before the restart: re-apply, do not ask again
+        const auto [c, plan_id] = command_from_checkpoint(commands_[replay_next_++]);
+        asio::post(io_, [this, c, plan_id] { apply(c, plan_id, true); });
+        return;
+      }
+      publish(s);
+      save();
+      return;
+    }
+    if (fresh_report()) publish(s);
+    save();
+  };
   cb.on_rendezvous_status = [this](const uav::StatusReport& s) {
-    if (!status_writer_->write(to_msg(s, rendezvous_plan_id_, opt_.ids, ++seq_)))
-      spdlog::error("uav: RendezvousStatus not written");
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "[uav] t = %10.2f s  rendezvous at %s: %s", s.t_s, s.node.c_str(), uav::to_string(s.status));
-    progress(buf);
+    if (fresh_report()) {
+      if (!status_writer_->write(to_msg(s, rendezvous_plan_id_, opt_.ids, ++seq_)))
+        spdlog::error("uav: RendezvousStatus not written");
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "[uav] t = %10.2f s  rendezvous at %s: %s", s.t_s, s.node.c_str(),
+                    uav::to_string(s.status));
+      progress(buf);
+    }
+    save();
   };
   cb.on_finished = [this](const uav::MissionResult& r) {
     json payload = outcome_payload(r);
     const auto [median, p99] = median_p99(round_trip_s_);
     payload["decision_round_trip_ms"] = {{"n", round_trip_s_.size()}, {"median", 1e3 * median}, {"p99", 1e3 * p99}};
-    event("outcome", r.outcome, r.total_time_s, r.final_k, payload);
+    outcome_ = payload;
+    event("outcome", r.outcome, r.total_time_s, r.final_k, payload);  // always: the planner waits for it
+    save();
     char buf[200];
     std::snprintf(buf, sizeof buf, "[uav] %s at t = %.3f s, %.1f m flown, %d rendezvous; decision round trip median %.3f ms, p99 %.3f ms",
                   r.outcome.c_str(), r.total_time_s, r.distance_m, r.rendezvous_count, 1e3 * median, 1e3 * p99);
@@ -148,8 +227,40 @@ void UavNode::start() {
   };
   executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb);
   progress("[uav] mission running: seed " + std::to_string(mission_->seed()) + ", time scale " +
-           std::to_string(mission_->time_scale()));
+           std::to_string(mission_->time_scale()) +
+           (restored_ ? ", resuming from the checkpoint (" + std::to_string(commands_.size()) + " commands)" : ""));
   executor_->start();
+}
+
+void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed) {
+  if (lifecycle_->state() != dds::NodeState::kActive) return;
+  if (!replayed) commands_.push_back(checkpoint_json(c, plan_id));  // before it runs: its reports are counted after it
+  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) rendezvous_plan_id_ = plan_id;
+  pending_point_.reset();
+  const std::string why = executor_->on_command(c);
+  if (!why.empty()) {
+    if (replayed) {
+      spdlog::error("uav: the checkpoint's command for request {} no longer applies: {}", c.request_id, why);
+      lifecycle_->finish(dds::kExitError);
+      return;
+    }
+    commands_.erase(commands_.size() - 1);
+    spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", c.request_id, c.k, why);
+    event("rejected", "UavCommand: " + why, vehicle_->sim_time_s(), c.k);
+    return;
+  }
+  if (!replayed) replay_next_ = commands_.size();
+  last_applied_request_ = c.request_id;
+  save();
+  if (auto it = sent_at_.find(c.request_id); it != sent_at_.end()) {
+    round_trip_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
+    sent_at_.erase(it);
+  }
+  if (replayed) return;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
+                c.rendezvous_node.empty() ? "" : " at ", c.rendezvous_node.c_str());
+  progress(buf);
 }
 
 void UavNode::publish(const uav::StateReport& s) {
@@ -185,28 +296,19 @@ void UavNode::handle(const msg::UavCommand& m) {
     spdlog::warn("uav: rejected UavCommand (request {}): the mission has not started", m.request_id());
     return;
   }
-  std::string why;
+  // The planner sends its last command again to a (re)joining peer: one already applied, or
+  // one arriving while the checkpoint is being replayed (asked again at its end), is no news.
+  if (m.request_id() == last_applied_request_ || replay_next_ < commands_.size()) return;
   uav::Command c;
   try {
     c = to_command(m);
-    why = executor_->on_command(c);
   } catch (const Error& e) {
-    why = e.what();
-  }
-  if (!why.empty()) {
-    spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", m.request_id(), m.k(), why);
-    event("rejected", "UavCommand: " + why, vehicle_->sim_time_s(), static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)));
+    spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", m.request_id(), m.k(), e.what());
+    event("rejected", std::string("UavCommand: ") + e.what(), vehicle_->sim_time_s(),
+          static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)));
     return;
   }
-  if (auto it = sent_at_.find(c.request_id); it != sent_at_.end()) {
-    round_trip_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
-    sent_at_.erase(it);
-  }
-  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) rendezvous_plan_id_ = m.plan_id();
-  char buf[200];
-  std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
-                c.rendezvous_node.empty() ? "" : " at ", c.rendezvous_node.c_str());
-  progress(buf);
+  apply(c, m.plan_id(), false);
 }
 
 }  // namespace rdv::uav_node

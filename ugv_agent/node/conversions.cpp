@@ -82,6 +82,26 @@ ugv::Plan to_plan(const msg::RendezvousPlan& m, const common::World& w) {
   return p;
 }
 
+nlohmann::json checkpoint_json(const ugv::Plan& p) {
+  return {{"plan_id", p.plan_id}, {"k", p.k},       {"t0_s", p.t0_s},           {"node", p.node},
+          {"path", p.path},       {"meet_time_s", p.meet_time_s}, {"recharge_s", p.recharge_s}};
+}
+
+ugv::Plan plan_from_checkpoint(const nlohmann::json& j, const common::World& w) {
+  ugv::Plan p;
+  p.plan_id = j.at("plan_id").get<std::uint64_t>();
+  p.k = j.at("k").get<int>();
+  p.t0_s = j.at("t0_s").get<double>();
+  p.node = j.at("node").get<int>();
+  p.path = j.at("path").get<std::vector<int>>();
+  p.meet_time_s = j.at("meet_time_s").get<double>();
+  p.recharge_s = j.at("recharge_s").get<double>();
+  if (p.node < 0 || p.node >= w.graph.node_count()) throw InputError("checkpoint: plan node out of range");
+  for (int n : p.path)
+    if (n < 0 || n >= w.graph.node_count()) throw InputError("checkpoint: plan path node out of range");
+  return p;
+}
+
 bool is_rendezvous_command(const msg::UavCommand& m) {
   if (m.action() < 0 || m.action() > 3) throw InputError("action = " + std::to_string(m.action()) + " is not an action");
   return m.action() >= 2;

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "rdv/common/world.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
 #include "rdv_msgs.h"
@@ -25,6 +27,9 @@ msg::RendezvousStatus to_msg(const ugv::StatusReport& s, const Ids& ids, std::ui
 /// node, times finite. Throws InputError otherwise.
 ugv::Plan to_plan(const msg::RendezvousPlan& m, const common::World& w);
 
+/// A plan in the vehicle checkpoint, and back.
+nlohmann::json checkpoint_json(const ugv::Plan& p);
+ugv::Plan plan_from_checkpoint(const nlohmann::json& j, const common::World& w);
 /// Whether a UavCommand's action is a rendezvous (throws InputError on an unknown action).
 bool is_rendezvous_command(const msg::UavCommand& m);
 

@@ -2,7 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <boost/asio/post.hpp>
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -12,47 +11,68 @@
 namespace rdv::ugv_node {
 
 namespace asio = boost::asio;
-using namespace std::chrono_literals;
+using nlohmann::json;
 
 UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt)
     : io_(io),
       world_(std::make_unique<common::World>(std::move(scenario))),
       opt_(std::move(opt)),
-      loop_(io, "ugv", opt_.quiet),
-      outbox_timer_(io) {
+      checkpoint_(opt_.state_dir, dds::member_name(opt_.ids.team_id, opt_.ids.ugv_id)) {
+  restored_ = checkpoint_.load();
+  opt_.dds.participant_name = dds::member_name(opt_.ids.team_id, opt_.ids.ugv_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
-  state_writer_ = std::make_unique<dds::Writer<msg::UgvState>>(
-      *participant_,
-      dds::WriterOptions{.topic_name = {}, .qos = dds::with_manual_liveliness(dds::qos_state(opt_.dds))});
-  status_writer_ = std::make_unique<dds::Writer<msg::RendezvousStatus>>(*participant_);
-  event_writer_ = std::make_unique<dds::Writer<msg::MissionEvent>>(*participant_);
-  dds::ReaderOptions ann_opts;
-  ann_opts.qos = dds::with_manual_liveliness(dds::qos_latched(opt_.dds));
-  ann_opts.on_liveliness = loop_.planner_watch([this] { return mission_.has_value(); });
-  announce_reader_ = std::make_unique<dds::Reader<msg::MissionAnnouncement>>(
-      *participant_, [this](const msg::MissionAnnouncement& m) { asio::post(io_, [this, m] { handle(m); }); },
-      std::move(ann_opts));
-  uav_reader_ = std::make_unique<dds::Reader<msg::UavState>>(*participant_, [this](const msg::UavState& m) {
-    if (m.request_id() == 0) return;  // phase changes are not questions for the UGV
-    asio::post(io_, [this, m] { handle(Input(m)); });
-  });
-  command_reader_ = std::make_unique<dds::Reader<msg::UavCommand>>(
-      *participant_, [this](const msg::UavCommand& m) { asio::post(io_, [this, m] { handle(Input(m)); }); });
-  plan_reader_ = std::make_unique<dds::Reader<msg::RendezvousPlan>>(
-      *participant_, [this](const msg::RendezvousPlan& m) { asio::post(io_, [this, m] { handle(Input(m)); }); });
-  loop_.keep_alive(state_writer_->native(), opt_.dds.liveliness_lease_s);
-  loop_.on_quit([this] {
-    outbox_timer_.cancel();
-    state_writer_->wait_for_acknowledgments(1000ms);
-  });
+  table_ = std::make_unique<dds::EndpointTable>(io_, *participant_);
+  using dds::QosKind;
+  // The endpoint table (topic type, QoS, peers to reach before answering, watched peer, handler).
+  state_writer_ = &table_->writer<msg::UgvState>(
+      {.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = {}});
+  status_writer_ = &table_->writer<msg::RendezvousStatus>(
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+  event_writer_ = &table_->writer<msg::MissionEvent>({});
+  table_->reader<msg::MissionAnnouncement>(
+      {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+      [this](const msg::MissionAnnouncement& m) { handle(m); });
+  table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = false, .reach = {}, .watch = {}},
+                                [this](const msg::UavState& m) {
+                                  if (m.request_id() != 0) handle(Input(m));  // phase changes ask nothing
+                                });
+  table_->reader<msg::UavCommand>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
+                                  [this](const msg::UavCommand& m) { handle(Input(m)); });
+  table_->reader<msg::RendezvousPlan>(
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
+      [this](const msg::RendezvousPlan& m) { handle(Input(m)); });
+  // A (re)started planner may not have our last answer: send it again.
+  table_->on_peer_joined = [this](const std::string& role) {
+    if (role == "planner" && last_answer_ && !replaying_ && lifecycle_->state() == dds::NodeState::kActive)
+      if (!state_writer_->write(to_msg(*last_answer_, *world_, opt_.ids, ++seq_))) spdlog::error("ugv: UgvState not written");
+  };
+
+  dds::Lifecycle::Hooks hooks;
+  hooks.ready = [this] { return mission_.has_value(); };
+  hooks.on_active = [this] { start(); };
+  hooks.on_peer_lost = [this](const std::string&) { progress("[ugv] planner lost: waiting for it to come back"); };
+  hooks.on_peer_back = [this](const std::string&, double) { progress("[ugv] planner back"); };
+  hooks.on_recovery_expired = [this](const std::string&, double down_s) {
+    spdlog::error("ugv: the planner's liveliness was lost for {:.1f} s (planner_lost)", down_s);
+    progress("[ugv] planner lost: stopping");
+    lifecycle_->finish(dds::kExitPlannerLost, false);
+  };
+  lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "ugv", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
+                                                std::move(hooks));
 }
 
 UgvNode::~UgvNode() = default;
 
+void UgvNode::progress(const std::string& line) const {
+  if (opt_.quiet) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
 int UgvNode::run() {
   progress("[ugv] " + opt_.ids.ugv_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
-           std::to_string(opt_.dds.domain_id));
-  return loop_.run(opt_.planner_wait_s, [this] { return mission_.has_value(); });
+           std::to_string(opt_.dds.domain_id) + (restored_ ? " (checkpoint found: will resume)" : ""));
+  return lifecycle_->run();
 }
 
 void UgvNode::reject(const std::string& what, const std::string& why, int k) {
@@ -80,59 +100,143 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
   if (m.scenario_hash() != sc.hash) {
     spdlog::error("ugv: the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})", m.scenario_name(),
                   m.scenario_hash(), sc.name, sc.hash);
-    quit(dds::kExitError);
+    lifecycle_->finish(dds::kExitError);
     return;
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
     spdlog::warn("ugv: rejected announcement with time scale {}", m.time_scale());
     return;
   }
-  if (mission_ && mission_->seq() >= m.seq()) return;
+  if (!dds::supersedes(m, mission_)) return;
+  if (mission_ && executor_ && mission_->mission_id() != m.mission_id()) {
+    spdlog::warn("ugv: rejected announcement of another mission ({})", m.mission_id());
+    return;
+  }
   mission_ = m;
+  table_->set_peers({{"planner", dds::member_name(m.team_id(), m.planner_id())},
+                     {"uav", dds::member_name(m.team_id(), m.uav_id())}});
   if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {
     progress(std::string("[ugv] mission ") + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
              " by the planner: exiting");
-    quit(dds::kExitOk);
+    checkpoint_.remove();
+    lifecycle_->finish(dds::kExitOk);
     return;
   }
-  if (!executor_) {
-    scheduler_ = std::make_unique<AsioScheduler>(io_, m.time_scale());
-    vehicle_ = std::make_unique<ugv::SimulatedUgv>(*world_);
-    ugv::UgvExecutor::Callbacks cb;
-    cb.on_state = [this](const ugv::StateAnswer& a) {
-      outbox_.push_back(to_msg(a, *world_, opt_.ids, ++seq_));
-      flush_outbox();
-      const auto xy = world_->graph.position_xy(a.state.position);
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  (%.0f, %.0f) heading to task %d, %s", a.t_s, xy.x, xy.y,
-                    a.state.heading_task, ugv::to_string(a.phase));
-      progress(buf);
-    };
-    cb.on_rendezvous_status = [this](const ugv::StatusReport& s) {
-      if (loop_.over()) return;
-      if (!status_writer_->write(to_msg(s, opt_.ids, ++seq_))) spdlog::error("ugv: RendezvousStatus not written");
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  rendezvous %llu: %s", s.t_s,
-                    static_cast<unsigned long long>(s.plan_id), ugv::to_string(s.status));
-      progress(buf);
-    };
-    executor_ = std::make_unique<ugv::UgvExecutor>(*world_, *vehicle_, *scheduler_, cb);
-    progress("[ugv] mission announced: seed " + std::to_string(m.seed()) + ", time scale " + std::to_string(m.time_scale()));
-    while (!before_mission_.empty()) {
-      const Input in = before_mission_.front();
-      before_mission_.pop_front();
-      dispatch(in);
+  lifecycle_->poke();
+}
+
+void UgvNode::save() {
+  checkpoint_.save({{"mission_id", mission_->mission_id()},
+                    {"team_id", opt_.ids.team_id},
+                    {"ugv_id", opt_.ids.ugv_id},
+                    {"scenario_hash", world_->scenario.hash},
+                    {"origin_unix_ns", origin_set_ ? json(origin_unix_ns_) : json(nullptr)},
+                    {"orders", orders_},
+                    {"reports_sent", reports_sent_}});
+}
+
+void UgvNode::answer(const ugv::StateAnswer& a) {
+  last_answer_ = a;
+  if (replaying_) return;  // sent before the restart; the last one is sent again after the replay
+  if (!state_writer_->write(to_msg(a, *world_, opt_.ids, ++seq_))) spdlog::error("ugv: UgvState not written");
+  const auto xy = world_->graph.position_xy(a.state.position);
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  (%.0f, %.0f) heading to task %d, %s", a.t_s, xy.x, xy.y,
+                a.state.heading_task, ugv::to_string(a.phase));
+  progress(buf);
+}
+
+void UgvNode::start() {
+  if (executor_) return;
+  // Resume only a checkpoint of this very mission.
+  if (restored_ && !(restored_->value("mission_id", std::uint64_t{0}) == mission_->mission_id() &&
+                     restored_->value("scenario_hash", "") == world_->scenario.hash))
+    restored_.reset();
+  scheduler_ = std::make_unique<AsioScheduler>(io_, mission_->time_scale());
+  vehicle_ = std::make_unique<ugv::SimulatedUgv>(*world_);
+  ugv::UgvExecutor::Callbacks cb;
+  cb.on_state = [this](const ugv::StateAnswer& a) { answer(a); };
+  cb.on_rendezvous_status = [this](const ugv::StatusReport& s) {
+    if (lifecycle_->state() != dds::NodeState::kActive) return;
+    ++reports_seen_;
+    if (reports_seen_ <= reports_sent_) return;  // sent before the restart
+    reports_sent_ = reports_seen_;
+    if (!status_writer_->write(to_msg(s, opt_.ids, ++seq_))) spdlog::error("ugv: RendezvousStatus not written");
+    save();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  rendezvous %llu: %s", s.t_s,
+                  static_cast<unsigned long long>(s.plan_id), ugv::to_string(s.status));
+    progress(buf);
+  };
+  executor_ = std::make_unique<ugv::UgvExecutor>(*world_, *vehicle_, *scheduler_, cb);
+  if (restored_) {
+    if (!restored_->at("origin_unix_ns").is_null()) {
+      origin_unix_ns_ = restored_->at("origin_unix_ns").get<std::int64_t>();
+      scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
+      origin_set_ = true;
     }
+    reports_sent_ = restored_->at("reports_sent").get<std::uint64_t>();
+    replaying_ = true;
+    for (const json& order : restored_->at("orders")) {
+      const std::string why = apply(order);
+      if (!why.empty()) {
+        spdlog::error("ugv: the checkpoint's order {} no longer applies: {}", order.dump(), why);
+        lifecycle_->finish(dds::kExitError);
+        return;
+      }
+    }
+    replaying_ = false;
+    progress("[ugv] resumed from the checkpoint: " + std::to_string(orders_.size()) + " orders, " +
+             std::to_string(executor_->decisions_applied()) + " decisions carried out");
+    if (last_answer_) answer(*last_answer_);  // the planner may be waiting for it
+  }
+  progress("[ugv] mission announced: seed " + std::to_string(mission_->seed()) + ", time scale " +
+           std::to_string(mission_->time_scale()));
+  while (!before_start_.empty()) {
+    const Input in = before_start_.front();
+    before_start_.pop_front();
+    dispatch(in);
   }
 }
 
 void UgvNode::handle(const Input& in) {
-  if (loop_.over()) return;
+  if (lifecycle_->state() == dds::NodeState::kFinishing || lifecycle_->state() == dds::NodeState::kDone) return;
   if (!executor_) {
-    if (before_mission_.size() < 10000) before_mission_.push_back(in);
+    if (before_start_.size() < 10000) before_start_.push_back(in);
     return;
   }
   dispatch(in);
+}
+
+std::string UgvNode::apply(const json& order) {
+  // Journaled before it is applied (write-ahead): whatever the executor then sends (an answer,
+  // a status) is only seen by the peers once the checkpoint holds the order that caused it.
+  orders_.push_back(order);
+  if (!replaying_) save();
+  auto undo = [this] {
+    orders_.erase(orders_.size() - 1);
+    if (!replaying_) save();
+  };
+  const std::string kind = order.at("order").get<std::string>();
+  std::string why;
+  try {
+    if (kind == "decision_point") {
+      why = executor_->on_decision_point(order.at("k").get<int>(), order.at("t_s").get<double>(),
+                                         order.at("request_id").get<std::uint64_t>());
+    } else if (kind == "command") {
+      why = executor_->on_command(order.at("k").get<int>(), order.at("request_id").get<std::uint64_t>(),
+                                  order.at("rendezvous").get<bool>());
+    } else if (kind == "plan") {
+      why = executor_->on_plan(plan_from_checkpoint(order.at("plan"), *world_));
+    } else {
+      throw InputError("checkpoint: unknown order \"" + kind + "\"");
+    }
+  } catch (...) {
+    undo();
+    throw;
+  }
+  if (!why.empty()) undo();
+  return why;
 }
 
 void UgvNode::dispatch(const Input& in) {
@@ -143,25 +247,32 @@ void UgvNode::dispatch(const Input& in) {
       if (s->k() > 1000000u) return reject("UavState", "k out of range", -1);
       if (!std::isfinite(s->energy_j()) || !std::isfinite(s->x()) || !std::isfinite(s->y()))
         return reject("UavState", "energy or position not finite", static_cast<int>(s->k()));
+      if (static_cast<int>(s->k()) < executor_->decisions_applied()) return;  // asked again after a restart
       if (!origin_set_) {
         const double scale = mission_->time_scale();
         const double behind_s = scale > 0.0 && std::isfinite(s->sim_time_s()) ? s->sim_time_s() / scale : 0.0;
-        scheduler_->set_origin(std::chrono::steady_clock::now() - dds::steady_duration(behind_s));
+        origin_unix_ns_ = dds::unix_now_ns() - static_cast<std::int64_t>(behind_s * 1e9);
+        scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
         origin_set_ = true;
       }
-      const std::string why = executor_->on_decision_point(static_cast<int>(s->k()), s->sim_time_s(), s->request_id());
+      const std::string why = apply({{"order", "decision_point"}, {"k", s->k()}, {"t_s", s->sim_time_s()},
+                                     {"request_id", s->request_id()}});
       if (!why.empty()) reject("UavState", why, static_cast<int>(s->k()));
     } else if (const auto* c = std::get_if<msg::UavCommand>(&in)) {
       if (c->team_id() != opt_.ids.team_id || c->vehicle_id() != opt_.ids.uav_id)
         return reject("UavCommand", "unknown team \"" + c->team_id() + "\" or vehicle \"" + c->vehicle_id() + "\"", -1);
       if (c->k() > 1000000u) return reject("UavCommand", "k out of range", -1);
-      const std::string why = executor_->on_command(static_cast<int>(c->k()), c->request_id(), is_rendezvous_command(*c));
+      // The planner sends its last command again to a (re)joining peer: already carried out.
+      if (static_cast<int>(c->k()) < executor_->decisions_applied()) return;
+      const std::string why = apply({{"order", "command"}, {"k", c->k()}, {"request_id", c->request_id()},
+                                     {"rendezvous", is_rendezvous_command(*c)}});
       if (!why.empty()) reject("UavCommand", why, static_cast<int>(c->k()));
     } else if (const auto* p = std::get_if<msg::RendezvousPlan>(&in)) {
       if (p->team_id() != opt_.ids.team_id || p->ugv_id() != opt_.ids.ugv_id)
         return reject("RendezvousPlan", "unknown team \"" + p->team_id() + "\" or UGV \"" + p->ugv_id() + "\"", -1);
       const ugv::Plan plan = to_plan(*p, *world_);
-      const std::string why = executor_->on_plan(plan);
+      if (plan.k < executor_->decisions_applied()) return;  // carried out already (latched copy seen again)
+      const std::string why = apply({{"order", "plan"}, {"plan", checkpoint_json(plan)}});
       if (!why.empty()) return reject("RendezvousPlan", why, plan.k);
       char buf[200];
       std::snprintf(buf, sizeof buf, "[ugv] rendezvous plan %llu for tour node %d: meet at %s at t = %.2f s",
@@ -174,18 +285,6 @@ void UgvNode::dispatch(const Input& in) {
                                                          : "RendezvousPlan",
            e.what(), -1);
   }
-}
-
-void UgvNode::flush_outbox() {
-  if (outbox_.empty() || loop_.over()) return;
-  if (state_writer_->matched_count() >= 1) {
-    while (!outbox_.empty()) {
-      if (!state_writer_->write(outbox_.front())) spdlog::error("ugv: UgvState not written");
-      outbox_.pop_front();
-    }
-    return;
-  }
-  dds::run_after(outbox_timer_, 10ms, [this] { flush_outbox(); });
 }
 
 }  // namespace rdv::ugv_node

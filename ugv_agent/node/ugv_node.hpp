@@ -1,7 +1,11 @@
 #pragma once
 
-// The rdv_ugv_agent process: the UGV executor with a simulated vehicle, wired to DDS on
-// one Boost.Asio io_context (listener callbacks only post onto it).
+// The rdv_ugv_agent process: the UGV executor with a simulated vehicle, wired to DDS on one
+// Boost.Asio io_context through the shared node lifecycle (listener callbacks only post onto
+// it). Restart and resume: the UGV is deterministic, so its checkpoint is the ordered list of
+// the orders it took (decision points, commands, plans) plus the reports already sent,
+// replaced atomically at each event; a restarted agent re-applies it to a fresh vehicle, which
+// then makes the very same state_at / execute calls and ends exactly where it was.
 
 #include <chrono>
 #include <cstdint>
@@ -12,11 +16,11 @@
 #include <variant>
 
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/steady_timer.hpp>
 
 #include "conversions.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/dds/dds.hpp"
+#include "rdv/dds/lifecycle.hpp"
 #include "rdv/dds/node_support.hpp"
 #include "rdv/ugv/simulated_ugv.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
@@ -28,14 +32,11 @@ using AsioScheduler = dds::PacedScheduler<ugv::Scheduler>;
 
 struct UgvOptions {
   Ids ids{"team1", "ugv1", "uav1"};
-  double planner_wait_s = 0.0;
+  dds::LifecycleBounds bounds;      ///< --planner-wait (peer wait), --recovery-timeout
+  std::string state_dir = "state";  ///< the vehicle checkpoint's folder
   bool quiet = false;
   dds::DdsSettings dds;
 };
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitError = 1;
-inline constexpr int kExitPlannerLost = 3;
 
 class UgvNode {
  public:
@@ -47,11 +48,14 @@ class UgvNode {
   using Input = std::variant<msg::UavState, msg::UavCommand, msg::RendezvousPlan>;
   void handle(const msg::MissionAnnouncement& m);
   void handle(const Input& in);
+  void start();
   void dispatch(const Input& in);
-  void flush_outbox();
+  /// Applies one order to the executor; returns why it was rejected (empty: accepted, journaled).
+  std::string apply(const nlohmann::json& order);
+  void answer(const ugv::StateAnswer& a);
+  void save();
   void reject(const std::string& what, const std::string& why, int k);
-  void quit(int code) { loop_.quit(code); }
-  void progress(const std::string& line) const { loop_.progress(line); }
+  void progress(const std::string& line) const;
 
   boost::asio::io_context& io_;
   std::unique_ptr<common::World> world_;
@@ -60,21 +64,26 @@ class UgvNode {
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<ugv::SimulatedUgv> vehicle_;
   std::unique_ptr<ugv::UgvExecutor> executor_;
-  std::deque<Input> before_mission_;     ///< inputs received before the announcement
-  std::deque<msg::UgvState> outbox_;     ///< answers waiting for the planner's reader to match
-  dds::AgentLoop loop_;
-  boost::asio::steady_timer outbox_timer_;
+  std::deque<Input> before_start_;  ///< inputs received before the node is active
   bool origin_set_ = false;
   std::uint64_t seq_ = 0;
 
+  // Restart and resume.
+  dds::Checkpoint checkpoint_;
+  std::optional<nlohmann::json> restored_;
+  nlohmann::json orders_ = nlohmann::json::array();  ///< accepted, in order (the checkpoint's journal)
+  bool replaying_ = false;
+  std::optional<ugv::StateAnswer> last_answer_;
+  std::uint64_t reports_sent_ = 0;  ///< rendezvous statuses sent (this run and the ones before)
+  std::uint64_t reports_seen_ = 0;
+  std::int64_t origin_unix_ns_ = 0;
+
   std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::Writer<msg::UgvState>> state_writer_;
-  std::unique_ptr<dds::Writer<msg::RendezvousStatus>> status_writer_;
-  std::unique_ptr<dds::Writer<msg::MissionEvent>> event_writer_;
-  std::unique_ptr<dds::Reader<msg::MissionAnnouncement>> announce_reader_;
-  std::unique_ptr<dds::Reader<msg::UavState>> uav_reader_;
-  std::unique_ptr<dds::Reader<msg::UavCommand>> command_reader_;
-  std::unique_ptr<dds::Reader<msg::RendezvousPlan>> plan_reader_;
+  std::unique_ptr<dds::EndpointTable> table_;
+  dds::Writer<msg::UgvState>* state_writer_ = nullptr;
+  dds::Writer<msg::RendezvousStatus>* status_writer_ = nullptr;
+  dds::Writer<msg::MissionEvent>* event_writer_ = nullptr;
+  std::unique_ptr<dds::Lifecycle> lifecycle_;
 };
 
 }  // namespace rdv::ugv_node

@@ -6,11 +6,11 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
-#include <fastdds/dds/publisher/DataWriter.hpp>
 #include <iostream>
 #include <memory>
 #include <utility>
 
+#include "rdv/common/durable_file.hpp"
 #include "rdv/common/error.hpp"
 
 namespace rdv::dds {
@@ -40,75 +40,41 @@ void SimTimePacer::at_sim_time(double t_s, std::function<void()> fn) {
   });
 }
 
-LivelinessHeartbeat::LivelinessHeartbeat(asio::io_context& io, eprosima::fastdds::dds::DataWriter& writer,
-                                         double lease_s)
-    : timer_(io), writer_(writer), period_(steady_duration(lease_s / 4.0)) {}
-
-void LivelinessHeartbeat::start() {
-  running_ = true;
-  beat();
+std::int64_t unix_now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
-void LivelinessHeartbeat::stop() {
-  running_ = false;
-  timer_.cancel();
+std::chrono::steady_clock::time_point steady_from_unix_ns(std::int64_t unix_ns) {
+  return std::chrono::steady_clock::now() - std::chrono::nanoseconds(unix_now_ns() - unix_ns);
 }
 
-void LivelinessHeartbeat::beat() {
-  if (!running_) return;
-  writer_.assert_liveliness();
-  run_after(timer_, period_, [this] { beat(); });
+Checkpoint::Checkpoint(const std::filesystem::path& state_dir, const std::string& participant_name)
+    : file_(state_dir / (participant_name + ".checkpoint.json")) {
+  std::filesystem::create_directories(state_dir);
 }
 
-AgentLoop::AgentLoop(asio::io_context& io, std::string tag, bool quiet)
-    : io_(io), tag_(std::move(tag)), quiet_(quiet), wait_timer_(io) {}
-
-void AgentLoop::progress(const std::string& line) const {
-  if (quiet_) return;
-  std::printf("%s\n", line.c_str());
-  std::fflush(stdout);
-}
-
-void AgentLoop::keep_alive(eprosima::fastdds::dds::DataWriter& writer, double lease_s) {
-  heartbeat_ = std::make_unique<LivelinessHeartbeat>(io_, writer, lease_s);
-}
-
-std::function<void(const LivelinessChange&)> AgentLoop::planner_watch(std::function<bool()> mission_known,
-                                                                      std::function<void()> stop_mission) {
-  return [this, mission_known = std::move(mission_known),
-          stop_mission = std::move(stop_mission)](const LivelinessChange& c) {
-    if (!c.writer_lost()) return;
-    asio::post(io_, [this, mission_known, stop_mission] {
-      if (!mission_known() || over_) return;
-      spdlog::error("{}: the planner's liveliness lease expired (planner_lost)", tag_);
-      progress("[" + tag_ + "] planner lost: stopping");
-      if (stop_mission) stop_mission();
-      quit(kExitPlannerLost);
-    });
-  };
-}
-
-int AgentLoop::run(double planner_wait_s, std::function<bool()> mission_known) {
-  if (planner_wait_s > 0.0) {
-    run_after(wait_timer_, steady_duration(planner_wait_s),
-              [this, planner_wait_s, mission_known = std::move(mission_known)] {
-                if (mission_known()) return;
-                spdlog::error("{}: no mission announced within {} s", tag_, planner_wait_s);
-                quit(kExitPlannerLost);
-              });
+std::optional<nlohmann::json> Checkpoint::load() const {
+  const auto text = common::read_file_if_exists(file_);
+  if (!text) return std::nullopt;
+  try {
+    return nlohmann::json::parse(*text);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError("corrupt checkpoint " + file_.string() + ": " + e.what());
   }
-  if (heartbeat_ && !over_) heartbeat_->start();
-  io_.run();
-  return exit_code_;
 }
 
-void AgentLoop::quit(int code) {
-  exit_code_ = code;
-  over_ = true;
-  wait_timer_.cancel();
-  if (heartbeat_) heartbeat_->stop();
-  if (on_quit_) on_quit_();
-  io_.stop();
+void Checkpoint::save(const nlohmann::json& state) { common::write_file_atomically(file_, state.dump()); }
+
+void Checkpoint::remove() {
+  std::error_code ec;
+  std::filesystem::remove(file_, ec);
+}
+
+bool supersedes(const msg::MissionAnnouncement& a, const std::optional<msg::MissionAnnouncement>& b) {
+  if (!b) return true;
+  if (a.incarnation() != b->incarnation()) return a.incarnation() > b->incarnation();
+  return a.seq() > b->seq();
 }
 
 StopOnSignal::StopOnSignal(asio::io_context& io) : signals_(io, SIGINT, SIGTERM) {

@@ -134,12 +134,60 @@ std::vector<std::int32_t> free_participant_ids(const DdsSettings& settings,
   return ids;
 }
 
-fdds::DomainParticipant* create(std::uint32_t domain_id, const fdds::DomainParticipantQos& qos) {
+fdds::DomainParticipant* create(std::uint32_t domain_id, const fdds::DomainParticipantQos& qos,
+                                fdds::DomainParticipantListener* listener) {
   return fdds::DomainParticipantFactory::get_instance()->create_participant(
-      domain_id, qos, nullptr, fdds::StatusMask::none());
+      domain_id, qos, listener, fdds::StatusMask::none());
+}
+
+ParticipantPrefix prefix_of(const rtps::GuidPrefix_t& p) {
+  ParticipantPrefix out{};
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = p.value[i];
+  return out;
 }
 
 }  // namespace
+
+std::string member_name(const std::string& team_id, const std::string& member_id) {
+  return member_id + "@" + team_id;
+}
+
+void ParticipantDirectory::discovered(const ParticipantPrefix& prefix, std::string name) {
+  std::lock_guard lock(mutex_);
+  names_[prefix] = std::move(name);
+}
+
+void ParticipantDirectory::removed(const ParticipantPrefix& prefix) {
+  std::lock_guard lock(mutex_);
+  names_.erase(prefix);
+}
+
+std::optional<std::string> ParticipantDirectory::name_of(const ParticipantPrefix& prefix) const {
+  std::lock_guard lock(mutex_);
+  if (auto it = names_.find(prefix); it != names_.end()) return it->second;
+  return std::nullopt;
+}
+
+void Participant::DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*,
+                                                             rtps::ParticipantDiscoveryInfo&& info) {
+  try {
+    const ParticipantPrefix prefix = prefix_of(info.info.m_guid.guidPrefix);
+    switch (info.status) {
+      case rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT:
+      case rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT:
+        directory_.discovered(prefix, info.info.m_participantName.to_string());
+        break;
+      case rtps::ParticipantDiscoveryInfo::REMOVED_PARTICIPANT:
+      case rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT:
+        // Kept: a dropped participant's endpoints may still be reported lost afterwards and
+        // must still be attributed to it. Prefixes are unique per participant incarnation.
+        break;
+      default:
+        break;
+    }
+  } catch (...) {  // never into Fast DDS
+  }
+}
 
 Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) {
   validate(settings_);
@@ -150,7 +198,7 @@ Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) 
     // ourselves; if another process takes it in the meantime, try the next.
     for (const std::int32_t id : free_participant_ids(settings_, qos)) {
       qos.wire_protocol().participant_id = id;
-      participant_ = create(settings_.domain_id, qos);
+      participant_ = create(settings_.domain_id, qos, &discovery_listener_);
       if (participant_ != nullptr) break;
     }
     if (participant_ == nullptr) {
@@ -161,12 +209,13 @@ Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) 
       qos.wire_protocol().participant_id = -1;
     }
   }
-  if (participant_ == nullptr) participant_ = create(settings_.domain_id, qos);
+  if (participant_ == nullptr) participant_ = create(settings_.domain_id, qos, &discovery_listener_);
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant \"" + settings_.participant_name +
                    "\" on domain " + std::to_string(settings_.domain_id) + " with transport " +
                    std::string(to_string(settings_.transport)));
   }
+  directory_.discovered(prefix_of(participant_->guid().guidPrefix), settings_.participant_name);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT, nullptr);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT, nullptr);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

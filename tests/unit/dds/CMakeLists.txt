@@ -28,3 +28,11 @@ gtest_discover_tests(test_dds_loopback
   TEST_PREFIX "dds."
   DISCOVERY_TIMEOUT 30
   PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})
+
+# EndpointTable peers (team identity by participant name) over real Fast DDS: label integration.
+add_executable(test_dds_peers team_peers_test.cpp)
+target_link_libraries(test_dds_peers PRIVATE rdv::dds_node GTest::gtest GTest::gtest_main Threads::Threads)
+gtest_discover_tests(test_dds_peers
+  TEST_PREFIX "dds."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})

@@ -16,12 +16,15 @@
 
 namespace rdv::dds {
 
-/// The options every agent takes after its own: --planner-wait, the DDS process options
-/// (add_process_options) and --quiet.
-inline void add_agent_options(CLI::App& app, double& planner_wait_s, bool& quiet, DdsSettings& dds,
-                              ProcessCliOptions& cli) {
-  app.add_option("--planner-wait", planner_wait_s, "Exit if no mission is announced within this time [s] (0: wait)")
-      ->check(CLI::NonNegativeNumber);
+/// The options every agent takes after its own: --planner-wait, --recovery-timeout,
+/// --state-dir, the DDS process options (add_process_options) and --quiet.
+inline void add_agent_options(CLI::App& app, LifecycleBounds& bounds, std::string& state_dir, bool& quiet,
+                              DdsSettings& dds, ProcessCliOptions& cli) {
+  add_bound_options(app, bounds, "--planner-wait",
+                    "Exit (status 3) if no mission is announced and matched within this time [s]");
+  app.add_option("--state-dir", state_dir,
+                 "Folder of this vehicle's checkpoint (restart and resume); default: state/ in the working folder")
+      ->capture_default_str();
   add_process_options(app, dds, cli);
   app.add_flag("--quiet", quiet, "No progress lines");
 }

@@ -3,14 +3,56 @@
 // Command-line options every DDS process shares (domain, transport, lease, log level).
 // Header-only: include it only from a process's main, which links CLI11 and spdlog.
 
+#include <cmath>
 #include <string>
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include "rdv/dds/lifecycle.hpp"
 #include "rdv/dds/settings.hpp"
 
 namespace rdv::dds {
+
+/// CLI11 check for a time or scale option: a finite number in [lo, hi]; 0 is also accepted when
+/// `zero_means` is given (and that meaning is stated in the error). NaN, inf, negative and huge
+/// values are refused with one clear line ("--lease: 1e9 is outside [0.05, 3600]").
+inline CLI::Validator finite_in(double lo, double hi, std::string zero_means = {}) {
+  return CLI::Validator(
+      [lo, hi, zero_means](std::string& text) -> std::string {
+        double v = 0.0;
+        std::size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          return "\"" + text + "\" is not a number";
+        }
+        if (used != text.size()) return "\"" + text + "\" is not a number";
+        if (!std::isfinite(v)) return text + " is not a finite number";
+        if (v == 0.0 && !zero_means.empty()) return {};
+        if (v < lo || v > hi)
+          return text + " is outside [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]" +
+                 (zero_means.empty() ? std::string() : " (or 0: " + zero_means + ")");
+        return {};
+      },
+      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
+}
+
+/// The bounds every wait option shares [s]: at least 1 ms, at most a week.
+inline constexpr double kMinWaitS = 0.001;
+inline constexpr double kMaxWaitS = 7 * 24 * 3600.0;
+
+struct ProcessCliOptions;
+
+/// --peer-wait / --planner-wait and --recovery-timeout (the bounds of the lifecycle's waits).
+inline void add_bound_options(CLI::App& app, LifecycleBounds& b, const std::string& peer_wait_name,
+                              const std::string& peer_wait_help) {
+  app.add_option(peer_wait_name, b.peer_wait_s, peer_wait_help)->check(finite_in(kMinWaitS, kMaxWaitS))->capture_default_str();
+  app.add_option("--recovery-timeout", b.recovery_timeout_s,
+                 "A lost peer (liveliness) must be back within this [s] or the mission ends naming it (0: at once)")
+      ->check(finite_in(kMinWaitS, kMaxWaitS, "end at once"))
+      ->capture_default_str();
+}
 
 struct ProcessCliOptions {
   std::string transport = "udp";
@@ -20,7 +62,8 @@ struct ProcessCliOptions {
 inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptions& o) {
   app.add_option("--domain", dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--transport", o.transport, "DDS transport: udp (loopback, default), udp+shm, builtin");
-  app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s]")->check(CLI::PositiveNumber);
+  app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s] (a peer silent this long is lost)")
+      ->check(finite_in(0.05, 3600.0));
   app.add_option("--log-level", o.log_level, "spdlog level (trace, debug, info, warn, error)");
 }
 

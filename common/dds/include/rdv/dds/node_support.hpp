@@ -7,7 +7,10 @@
 // Every member function is called on the io_context's thread, except where noted.
 
 #include <chrono>
+#include <cstdint>
+#include <filesystem>
 #include <functional>
+#include <optional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -16,11 +19,9 @@
 #include <boost/asio/signal_set.hpp>
 #include <boost/asio/steady_timer.hpp>
 
-#include "rdv/dds/reader.hpp"
+#include <nlohmann/json.hpp>
 
-namespace eprosima::fastdds::dds {
-class DataWriter;
-}
+#include "rdv/dds/reader.hpp"
 
 namespace rdv::dds {
 
@@ -64,73 +65,31 @@ class PacedScheduler final : public SchedulerInterface {
   SimTimePacer pacer_;
 };
 
-/// Asserts a MANUAL_BY_TOPIC writer's liveliness (see with_manual_liveliness) now and then
-/// every lease / 4 until stop(). The writer must outlive the heartbeat.
-class LivelinessHeartbeat {
- public:
-  LivelinessHeartbeat(boost::asio::io_context& io, eprosima::fastdds::dds::DataWriter& writer, double lease_s);
-  LivelinessHeartbeat(const LivelinessHeartbeat&) = delete;
-  LivelinessHeartbeat& operator=(const LivelinessHeartbeat&) = delete;
+/// Wall-clock time now as nanoseconds since the Unix epoch (survives a process restart,
+/// unlike steady_clock): the sim-time origin of a paced mission is stored so.
+std::int64_t unix_now_ns();
+/// The steady_clock instant of the wall-clock instant `unix_ns` (for a restored origin).
+std::chrono::steady_clock::time_point steady_from_unix_ns(std::int64_t unix_ns);
 
-  void start();
-  void stop();
+/// The durable state of a vehicle agent (docs/distributed.md, "Restart and resume"): one JSON
+/// object in `<state dir>/<participant name>.checkpoint.json`, replaced atomically at each event.
+class Checkpoint {
+ public:
+  Checkpoint(const std::filesystem::path& state_dir, const std::string& participant_name);
+  /// The saved state, nullopt when there is none. Throws InputError on a corrupt file.
+  std::optional<nlohmann::json> load() const;
+  void save(const nlohmann::json& state);
+  /// The mission is over: the checkpoint is removed.
+  void remove();
+  const std::filesystem::path& file() const { return file_; }
 
  private:
-  void beat();
-
-  boost::asio::steady_timer timer_;
-  eprosima::fastdds::dds::DataWriter& writer_;
-  std::chrono::steady_clock::duration period_;
-  bool running_ = false;
+  std::filesystem::path file_;
 };
 
-/// The run loop of an agent process: runs the io_context with the liveliness heartbeat of
-/// its watched writer until quit(), gives up when no mission is announced in time, quits when
-/// the planner's announcement writer is lost, and returns the exit status.
-class AgentLoop {
- public:
-  /// `tag` names the process in logs and progress lines ("uav": "uav: ...", "[uav] ...").
-  AgentLoop(boost::asio::io_context& io, std::string tag, bool quiet);
-  AgentLoop(const AgentLoop&) = delete;
-  AgentLoop& operator=(const AgentLoop&) = delete;
-
-  /// Prints `line` on stdout and flushes, unless quiet.
-  void progress(const std::string& line) const;
-
-  /// The writer whose liveliness the heartbeat asserts from run() until quit().
-  void keep_alive(eprosima::fastdds::dds::DataWriter& writer, double lease_s);
-
-  /// Runs on quit(), before the loop stops: cancel the node's timers, flush its writers.
-  void on_quit(std::function<void()> fn) { on_quit_ = std::move(fn); }
-
-  /// Liveliness callback for the reader of the planner's announcements (DDS thread; posts
-  /// onto the io_context). When the planner's writer is lost while a mission is known and not
-  /// over: logs planner_lost, calls `stop_mission` (if any) and quits with kExitPlannerLost.
-  std::function<void(const LivelinessChange&)> planner_watch(std::function<bool()> mission_known,
-                                                             std::function<void()> stop_mission = {});
-
-  /// Runs the io_context until quit() (or a signal stops it); returns the exit status given
-  /// to quit(), kExitOk if none. With planner_wait_s > 0, quits with kExitPlannerLost when
-  /// `mission_known()` is still false after that long.
-  int run(double planner_wait_s, std::function<bool()> mission_known);
-
-  /// Ends the run with exit status `code`: heartbeat and planner wait stopped, the on_quit
-  /// hook run, the io_context stopped (run() returns once the current handler has finished).
-  void quit(int code);
-
-  /// quit() was called: nothing more is published.
-  bool over() const { return over_; }
-
- private:
-  boost::asio::io_context& io_;
-  std::string tag_;
-  bool quiet_;
-  boost::asio::steady_timer wait_timer_;
-  std::unique_ptr<LivelinessHeartbeat> heartbeat_;
-  std::function<void()> on_quit_;
-  bool over_ = false;
-  int exit_code_ = kExitOk;
-};
+/// Whether announcement `a` supersedes `b` (none: yes): a later planner run (incarnation), or
+/// a later message of the same run (seq restarts at each run).
+bool supersedes(const msg::MissionAnnouncement& a, const std::optional<msg::MissionAnnouncement>& b);
 
 /// Stops `io` on SIGINT or SIGTERM. exit_code(rc): kExitSignal after a signal, else rc.
 class StopOnSignal {

@@ -4,14 +4,18 @@
 // eProsima's examples (participant -> type -> topic -> publisher/subscriber -> endpoints)
 // and torn down with delete_contained_entities().
 
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "rdv/dds/settings.hpp"
@@ -22,6 +26,35 @@ template <class T>
 class Writer;
 template <class T>
 class Reader;
+
+/// A remote DDS endpoint (writer or reader) by its GUID; the first 12 bytes are its
+/// participant's GUID prefix.
+using EndpointGuid = std::array<std::uint8_t, 16>;
+using ParticipantPrefix = std::array<std::uint8_t, 12>;
+inline ParticipantPrefix participant_of(const EndpointGuid& g) {
+  ParticipantPrefix p{};
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = g[i];
+  return p;
+}
+
+/// The participants discovered on the domain, by GUID prefix -> participant name (names are
+/// how a team's members identify each other: member_name()). Filled from Fast DDS's discovery
+/// thread, read from any thread.
+class ParticipantDirectory {
+ public:
+  void discovered(const ParticipantPrefix& prefix, std::string name);
+  void removed(const ParticipantPrefix& prefix);
+  /// The name of a discovered participant; nullopt if unknown (not discovered, or gone).
+  std::optional<std::string> name_of(const ParticipantPrefix& prefix) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<ParticipantPrefix, std::string> names_;
+};
+
+/// The participant name of one member of a team: "<member id>@<team id>" (e.g. "uav1@team1",
+/// "planner@team1"). Every rdv process names its participant so; peers are judged by it.
+std::string member_name(const std::string& team_id, const std::string& member_id);
 
 /// Owns a DomainParticipant and everything created in it. Every Writer/Reader made from a
 /// Participant must be destroyed before it (declare the Participant first). Thread-safe:
@@ -45,6 +78,9 @@ class Participant {
   eprosima::fastdds::dds::Topic& topic(const std::string& name,
                                        eprosima::fastdds::dds::TypeSupport type);
 
+  /// Discovered participants (names by GUID prefix), this one included.
+  const ParticipantDirectory& directory() const noexcept { return directory_; }
+
   eprosima::fastdds::dds::DomainParticipant& native() noexcept { return *participant_; }
   eprosima::fastdds::dds::Publisher& publisher() noexcept { return *publisher_; }
   eprosima::fastdds::dds::Subscriber& subscriber() noexcept { return *subscriber_; }
@@ -55,7 +91,19 @@ class Participant {
   template <class T>
   friend class Reader;
 
+  class DiscoveryListener final : public eprosima::fastdds::dds::DomainParticipantListener {
+   public:
+    explicit DiscoveryListener(ParticipantDirectory& d) : directory_(d) {}
+    void on_participant_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+
+   private:
+    ParticipantDirectory& directory_;
+  };
+
   DdsSettings settings_;
+  ParticipantDirectory directory_;
+  DiscoveryListener discovery_listener_{directory_};
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -59,7 +59,7 @@ QosProfile qos_for(QosKind kind, const DdsSettings& settings);
 /// liveliness (eProsima/Fast-DDS#4373, fixed in 2.10+), so a dead peer is never reported while
 /// another peer lives. The topics whose writers are watched (mission announcement, UAV and UGV
 /// state) therefore use this on both sides; the writer asserts it with every write and from a
-/// LivelinessHeartbeat (rdv/dds/node_support.hpp).
+/// EndpointTable heartbeat (rdv/dds/lifecycle.hpp).
 QosProfile with_manual_liveliness(QosProfile p);
 
 }  // namespace rdv::dds

@@ -30,8 +30,9 @@
 
 namespace rdv::dds {
 
-/// A change in how many matched writers of a reader's topic are alive.
+/// A change in how many matched writers of a reader's topic are alive, caused by `writer`.
 struct LivelinessChange {
+  EndpointGuid writer{};             ///< the writer whose liveliness changed
   std::int32_t alive_count = 0;      ///< writers alive now
   std::int32_t not_alive_count = 0;  ///< matched writers silent for longer than their lease
   std::int32_t alive_count_change = 0;
@@ -47,6 +48,8 @@ struct ReaderOptions {
   std::optional<QosProfile> qos;
   /// Optional: writers becoming alive / lost. DDS thread, must not block.
   std::function<void(const LivelinessChange&)> on_liveliness;
+  /// Optional: a remote writer matched (true) or unmatched (false). DDS thread, must not block.
+  std::function<void(const EndpointGuid& writer, bool matched)> on_matched;
   /// Optional: an instance was not updated within the requested deadline; the argument is
   /// the total number of missed deadlines so far. DDS thread, must not block.
   std::function<void(std::int32_t total_count)> on_deadline_missed;
@@ -70,6 +73,7 @@ class Reader {
         on_sample_(std::move(on_sample)),
         on_liveliness_(std::move(options.on_liveliness)),
         on_deadline_missed_(std::move(options.on_deadline_missed)),
+        on_matched_(std::move(options.on_matched)),
         listener_(*this) {
     if (!on_sample_) throw DdsError("Reader on topic \"" + topic_name_ + "\": no sample callback");
     const QosProfile qos =
@@ -133,7 +137,12 @@ class Reader {
         eprosima::fastdds::dds::DataReader*,
         const eprosima::fastdds::dds::SubscriptionMatchedStatus& info) override {
       detail::guarded(owner_.topic_name_, "on_subscription_matched",
-                      [&] { owner_.matched_.set(info.current_count); });
+                      [&] {
+                        owner_.matched_.set(info.current_count);
+                        if (owner_.on_matched_ && info.current_count_change != 0)
+                          owner_.on_matched_(detail::guid_of(info.last_publication_handle),
+                                             info.current_count_change > 0);
+                      });
     }
 
     void on_liveliness_changed(
@@ -142,7 +151,8 @@ class Reader {
       detail::guarded(owner_.topic_name_, "liveliness callback", [&] {
         owner_.alive_.store(status.alive_count);
         if (owner_.on_liveliness_) {
-          owner_.on_liveliness_(LivelinessChange{status.alive_count, status.not_alive_count,
+          owner_.on_liveliness_(LivelinessChange{detail::guid_of(status.last_publication_handle),
+                                                 status.alive_count, status.not_alive_count,
                                                  status.alive_count_change,
                                                  status.not_alive_count_change});
         }
@@ -177,6 +187,7 @@ class Reader {
   SampleCallback on_sample_;
   std::function<void(const LivelinessChange&)> on_liveliness_;
   std::function<void(std::int32_t)> on_deadline_missed_;
+  std::function<void(const EndpointGuid&, bool)> on_matched_;
   detail::MatchCounter matched_;
   std::atomic<std::int32_t> alive_{0};
   Listener listener_;

@@ -7,6 +7,7 @@
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -23,6 +24,8 @@ struct WriterOptions {
   std::string topic_name;
   /// Empty: qos_for(TopicTraits<T>::kQos, participant settings). Only `.writer` is used.
   std::optional<QosProfile> qos;
+  /// Optional: a remote reader matched (true) or unmatched (false). DDS thread, must not block.
+  std::function<void(const EndpointGuid& reader, bool matched)> on_matched = {};
 };
 
 /// Publishes samples of T on one topic. Create and destroy it from one thread; write() and
@@ -37,6 +40,7 @@ class Writer {
       : participant_(participant),
         topic_name_(options.topic_name.empty() ? std::string(TopicTraits<T>::kName)
                                                : std::move(options.topic_name)),
+        on_matched_(std::move(options.on_matched)),
         listener_(*this) {
     const QosProfile qos =
         options.qos ? *options.qos : qos_for(TopicTraits<T>::kQos, participant.settings());
@@ -96,7 +100,12 @@ class Writer {
         eprosima::fastdds::dds::DataWriter*,
         const eprosima::fastdds::dds::PublicationMatchedStatus& info) override {
       detail::guarded(owner_.topic_name_, "on_publication_matched",
-                      [&] { owner_.matched_.set(info.current_count); });
+                      [&] {
+                        owner_.matched_.set(info.current_count);
+                        if (owner_.on_matched_ && info.current_count_change != 0)
+                          owner_.on_matched_(detail::guid_of(info.last_subscription_handle),
+                                             info.current_count_change > 0);
+                      });
     }
     void on_offered_deadline_missed(
         eprosima::fastdds::dds::DataWriter*,
@@ -119,6 +128,7 @@ class Writer {
 
   Participant& participant_;
   std::string topic_name_;
+  std::function<void(const EndpointGuid&, bool)> on_matched_;
   detail::MatchCounter matched_;
   Listener listener_;
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;

@@ -2,14 +2,23 @@
 
 // Internals shared by Writer<T> and Reader<T>. Not part of the public API.
 
+#include <array>
 #include <chrono>
+#include <cstdint>
 #include <condition_variable>
 #include <cstddef>
 #include <exception>
 #include <mutex>
 #include <string_view>
 
+namespace eprosima::fastrtps::rtps {
+struct InstanceHandle_t;
+}
+
 namespace rdv::dds::detail {
+
+/// The 16 GUID bytes of an endpoint handle (a remote writer or reader).
+std::array<std::uint8_t, 16> guid_of(const eprosima::fastrtps::rtps::InstanceHandle_t& handle) noexcept;
 
 /// Logs (spdlog, error level) an exception caught in a DDS listener callback. Never throws.
 void log_callback_exception(std::string_view topic, std::string_view callback,

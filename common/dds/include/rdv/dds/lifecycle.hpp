@@ -1,0 +1,212 @@
+#pragma once
+
+// The node lifecycle the three processes share (docs/distributed.md, "Lifecycle and recovery"):
+//
+//   configure -> wait for peers -> active -> finishing -> done
+//
+// and the endpoint table a node declares its topics in (topic type, QoS, handler, the peers an
+// endpoint must reach, the peer whose liveliness a reader judges). Peers are the members of
+// the node's own team, identified by participant name (member_name(team, id)): endpoints of
+// any other participant (another team, a foreign tool) never count for matching, joining or
+// liveliness. Every wait is bounded by a LifecycleBounds field (a named option with a default).
+// Everything here runs on the node's io_context thread; DDS callbacks only post onto it.
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+
+#include "rdv/dds/node_support.hpp"
+#include "rdv/dds/participant.hpp"
+#include "rdv/dds/qos.hpp"
+#include "rdv/dds/reader.hpp"
+#include "rdv/dds/writer.hpp"
+
+namespace rdv::dds {
+
+/// Every wait of the lifecycle, in seconds of wall time.
+struct LifecycleBounds {
+  double peer_wait_s = 60.0;         ///< wait for peers: the named peers' endpoints matched (--peer-wait / --planner-wait)
+  double recovery_timeout_s = 30.0;  ///< active: a lost peer must be back within this (--recovery-timeout; 0: end at once)
+  double finish_wait_s = 2.0;        ///< finishing: writers' acknowledgments awaited at most this long
+};
+
+enum class NodeState { kConfigure, kWaitPeers, kActive, kFinishing, kDone };
+const char* to_string(NodeState s);
+
+/// One member of the node's team: its role ("planner", "uav", "ugv") and participant name.
+struct Peer {
+  std::string role;
+  std::string participant;
+};
+
+/// How an endpoint of the table is declared.
+struct EndpointSpec {
+  QosKind qos = QosKind::kEvent;     ///< qos_for(kind)
+  bool manual_liveliness = false;    ///< MANUAL_BY_TOPIC (see with_manual_liveliness); writers are asserted by the heartbeat
+  std::vector<std::string> reach;    ///< roles whose matching endpoint must be matched before the node is active
+  std::string watch;                 ///< readers: the role whose liveliness this topic judges (empty: none)
+};
+
+/// The endpoints of a node and what the team's peers look like through them.
+class EndpointTable {
+ public:
+  EndpointTable(boost::asio::io_context& io, Participant& participant);
+  ~EndpointTable();
+  EndpointTable(const EndpointTable&) = delete;
+  EndpointTable& operator=(const EndpointTable&) = delete;
+
+  /// The team members this node works with. May be called again (e.g. once the announcement
+  /// names them); peers already matched are re-examined.
+  void set_peers(std::vector<Peer> peers);
+
+  template <class T>
+  Writer<T>& writer(EndpointSpec spec) {
+    const std::size_t id = add(spec);
+    WriterOptions o;
+    o.qos = qos_of(spec);
+    o.on_matched = [this, id](const EndpointGuid& g, bool m) { post_matched(id, g, m); };
+    auto w = std::make_shared<Writer<T>>(participant_, std::move(o));
+    if (spec.manual_liveliness) manual_writers_.push_back(&w->native());
+    flushers_.push_back([w](std::chrono::milliseconds t) { w->wait_for_acknowledgments(t); });
+    Writer<T>& ref = *w;
+    endpoints_.push_back(std::move(w));
+    return ref;
+  }
+
+  /// A reader whose samples are posted onto the io_context and handed to `handler` there.
+  template <class T>
+  void reader(EndpointSpec spec, std::function<void(const T&)> handler) {
+    const std::size_t id = add(spec);
+    ReaderOptions o;
+    o.qos = qos_of(spec);
+    o.on_matched = [this, id](const EndpointGuid& g, bool m) { post_matched(id, g, m); };
+    if (!spec.watch.empty())
+      o.on_liveliness = [this, id](const LivelinessChange& c) { post_liveliness(id, c); };
+    auto r = std::make_shared<Reader<T>>(
+        participant_,
+        [this, handler = std::move(handler)](const T& m) { boost::asio::post(io_, [handler, m] { handler(m); }); },
+        std::move(o));
+    endpoints_.push_back(std::move(r));
+  }
+
+  /// Every endpoint has matched an endpoint of every role in its `reach`.
+  bool reaches_all() const;
+  /// What is still missing, e.g. "rdv endpoint 2 -> ugv" (for logs).
+  std::vector<std::string> missing() const;
+  /// A watched role has an alive writer now.
+  bool alive(const std::string& role) const;
+
+  /// A participant incarnation of `role` matched one of our endpoints for the first time
+  /// (a peer started or restarted): nodes re-send what the mission waits on.
+  std::function<void(const std::string& role)> on_peer_joined;
+  /// A watched role's liveliness changed (alive: an alive writer of it exists).
+  std::function<void(const std::string& role, bool alive)> on_peer_liveliness;
+
+  void start_heartbeat(double lease_s);
+  void stop_heartbeat();
+  /// Waits (bounded) until every matched reader acknowledged what the writers wrote.
+  void flush(std::chrono::milliseconds timeout);
+
+ private:
+  std::size_t add(const EndpointSpec& spec);
+  std::optional<QosProfile> qos_of(const EndpointSpec& spec) const;
+  void post_matched(std::size_t id, const EndpointGuid& g, bool matched);
+  void post_liveliness(std::size_t id, const LivelinessChange& c);
+  std::string role_of(const ParticipantPrefix& p) const;
+  void examine_joins();
+  void examine_liveliness();
+  void beat();
+
+  boost::asio::io_context& io_;
+  Participant& participant_;
+  std::vector<Peer> peers_;
+  std::vector<EndpointSpec> specs_;
+  std::vector<std::set<EndpointGuid>> matched_;  ///< per endpoint: remote endpoints matched
+  std::vector<std::set<EndpointGuid>> alive_;    ///< per watched reader: remote writers alive
+  std::set<ParticipantPrefix> seen_;             ///< participants that matched us at least once
+  std::set<ParticipantPrefix> joined_;           ///< of those, the peers already reported as joined
+  std::map<std::string, bool> reported_alive_;
+  std::vector<eprosima::fastdds::dds::DataWriter*> manual_writers_;
+  std::vector<std::function<void(std::chrono::milliseconds)>> flushers_;
+  std::unique_ptr<boost::asio::steady_timer> heartbeat_;
+  std::chrono::steady_clock::duration beat_period_{};
+  bool beating_ = false;
+  std::vector<std::shared_ptr<void>> endpoints_;  ///< Writers/Readers; destroyed before the participant
+};
+
+/// The lifecycle of one node over its EndpointTable. The node supplies hooks; the lifecycle
+/// owns the states, the bounded timers and the exit status.
+class Lifecycle {
+ public:
+  struct Hooks {
+    /// Extra condition to leave wait-for-peers (e.g. "the mission is announced"). Empty: true.
+    std::function<bool()> ready;
+    std::function<void()> on_active;
+    /// Peers not there within peer_wait_s: the node ends the run (finish()).
+    std::function<void(const std::string& missing)> on_peer_wait_expired;
+    /// Active: a watched peer lost its liveliness / came back.
+    std::function<void(const std::string& role)> on_peer_lost;
+    std::function<void(const std::string& role, double down_s)> on_peer_back;
+    /// A lost peer was not back within recovery_timeout_s: the node ends the run (finish()).
+    std::function<void(const std::string& role, double down_s)> on_recovery_expired;
+    /// This process itself did not run for `stalled_s` (SIGSTOP, a frozen VM): > lease means
+    /// peers saw it as lost; > recovery_timeout_s means they gave up on it.
+    std::function<void(double stalled_s)> on_own_stall;
+    /// Finishing: flush what must reach the peers (the table's writers are flushed after it).
+    std::function<void()> on_finishing;
+  };
+
+  Lifecycle(boost::asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s, EndpointTable& table,
+            Hooks hooks);
+  Lifecycle(const Lifecycle&) = delete;
+  Lifecycle& operator=(const Lifecycle&) = delete;
+
+  /// configure -> wait for peers; runs the io_context until done; returns the exit status.
+  int run();
+  /// -> finishing -> done with exit status `code` (idempotent: the first call wins). With
+  /// `flush` the writers' acknowledgments are awaited (at most finish_wait_s); without, not
+  /// (the peer they are for is gone: a dead reader stays matched until its participant lease).
+  void finish(int code, bool flush = true);
+  /// Re-checks the conditions of wait-for-peers at once (e.g. after the announcement came).
+  void poke();
+
+  NodeState state() const { return state_; }
+  const LifecycleBounds& bounds() const { return bounds_; }
+  /// Wall seconds since this process started (for logs).
+  double wall_s() const;
+
+ private:
+  void check_ready();
+  void peer_liveliness(const std::string& role, bool alive);
+  void watchdog();
+
+  boost::asio::io_context& io_;
+  std::string tag_;
+  LifecycleBounds bounds_;
+  double lease_s_;
+  EndpointTable& table_;
+  Hooks hooks_;
+  NodeState state_ = NodeState::kConfigure;
+  int exit_code_ = kExitOk;
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+  boost::asio::steady_timer ready_timer_;
+  boost::asio::steady_timer peer_wait_timer_;
+  boost::asio::steady_timer watchdog_timer_;
+  std::chrono::steady_clock::time_point last_tick_;
+  struct Lost {
+    std::chrono::steady_clock::time_point since;
+    std::unique_ptr<boost::asio::steady_timer> timer;
+  };
+  std::map<std::string, Lost> lost_;
+};
+
+}  // namespace rdv::dds

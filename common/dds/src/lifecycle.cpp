@@ -1,0 +1,295 @@
+#include "rdv/dds/lifecycle.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+
+namespace rdv::dds {
+
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+
+const char* to_string(NodeState s) {
+  switch (s) {
+    case NodeState::kConfigure: return "configure";
+    case NodeState::kWaitPeers: return "wait_for_peers";
+    case NodeState::kActive: return "active";
+    case NodeState::kFinishing: return "finishing";
+    case NodeState::kDone: return "done";
+  }
+  return "unknown";
+}
+
+// ---------------------------------------------------------------- EndpointTable
+
+EndpointTable::EndpointTable(asio::io_context& io, Participant& participant) : io_(io), participant_(participant) {}
+
+EndpointTable::~EndpointTable() {
+  stop_heartbeat();
+  // Readers and writers in reverse order of creation, all before the participant.
+  while (!endpoints_.empty()) endpoints_.pop_back();
+}
+
+std::size_t EndpointTable::add(const EndpointSpec& spec) {
+  specs_.push_back(spec);
+  matched_.emplace_back();
+  alive_.emplace_back();
+  return specs_.size() - 1;
+}
+
+std::optional<QosProfile> EndpointTable::qos_of(const EndpointSpec& spec) const {
+  QosProfile p = qos_for(spec.qos, participant_.settings());
+  if (spec.manual_liveliness) p = with_manual_liveliness(p);
+  return p;
+}
+
+void EndpointTable::set_peers(std::vector<Peer> peers) {
+  peers_ = std::move(peers);
+  examine_joins();
+  examine_liveliness();
+}
+
+std::string EndpointTable::role_of(const ParticipantPrefix& p) const {
+  const auto name = participant_.directory().name_of(p);
+  if (!name) return {};
+  for (const Peer& peer : peers_)
+    if (peer.participant == *name) return peer.role;
+  return {};
+}
+
+void EndpointTable::post_matched(std::size_t id, const EndpointGuid& g, bool matched) {
+  asio::post(io_, [this, id, g, matched] {
+    if (matched) {
+      matched_[id].insert(g);
+      seen_.insert(participant_of(g));
+    } else {
+      matched_[id].erase(g);
+    }
+    examine_joins();
+  });
+}
+
+void EndpointTable::post_liveliness(std::size_t id, const LivelinessChange& c) {
+  asio::post(io_, [this, id, c] {
+    if (c.alive_count_change > 0) alive_[id].insert(c.writer);
+    if (c.alive_count_change < 0) alive_[id].erase(c.writer);
+    examine_liveliness();
+  });
+}
+
+void EndpointTable::examine_joins() {
+  for (const ParticipantPrefix& p : seen_) {
+    if (joined_.count(p)) continue;
+    const std::string role = role_of(p);
+    if (role.empty()) continue;  // not (yet) known as one of our peers
+    // Joined once every endpoint that must reach this role has matched this participant's
+    // endpoint: only then does what we send it arrive.
+    bool complete = true;
+    for (std::size_t i = 0; i < specs_.size() && complete; ++i) {
+      const auto& reach = specs_[i].reach;
+      if (std::find(reach.begin(), reach.end(), role) == reach.end()) continue;
+      bool found = false;
+      for (const EndpointGuid& g : matched_[i])
+        if (participant_of(g) == p) {
+          found = true;
+          break;
+        }
+      complete = found;
+    }
+    if (!complete) continue;
+    joined_.insert(p);
+    spdlog::info("dds: peer {} joined", role);
+    if (on_peer_joined) on_peer_joined(role);
+  }
+}
+
+bool EndpointTable::alive(const std::string& role) const {
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    if (specs_[i].watch != role) continue;
+    for (const EndpointGuid& g : alive_[i])
+      if (role_of(participant_of(g)) == role) return true;
+  }
+  return false;
+}
+
+void EndpointTable::examine_liveliness() {
+  std::set<std::string> watched;
+  for (const auto& s : specs_)
+    if (!s.watch.empty()) watched.insert(s.watch);
+  for (const std::string& role : watched) {
+    const bool now = alive(role);
+    auto it = reported_alive_.find(role);
+    if (it != reported_alive_.end() && it->second == now) continue;
+    if (it == reported_alive_.end() && !now) continue;  // never seen alive: nothing to report
+    reported_alive_[role] = now;
+    if (on_peer_liveliness) on_peer_liveliness(role, now);
+  }
+}
+
+bool EndpointTable::reaches_all() const { return missing().empty(); }
+
+std::vector<std::string> EndpointTable::missing() const {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    for (const std::string& role : specs_[i].reach) {
+      bool found = false;
+      for (const EndpointGuid& g : matched_[i])
+        if (role_of(participant_of(g)) == role) {
+          found = true;
+          break;
+        }
+      if (!found) out.push_back("endpoint " + std::to_string(i) + " -> " + role);
+    }
+  }
+  return out;
+}
+
+void EndpointTable::start_heartbeat(double lease_s) {
+  if (!heartbeat_) heartbeat_ = std::make_unique<asio::steady_timer>(io_);
+  beat_period_ = steady_duration(lease_s / 4.0);
+  beating_ = true;
+  beat();
+}
+
+void EndpointTable::stop_heartbeat() {
+  beating_ = false;
+  if (heartbeat_) heartbeat_->cancel();
+}
+
+void EndpointTable::beat() {
+  if (!beating_) return;
+  for (auto* w : manual_writers_) w->assert_liveliness();
+  run_after(*heartbeat_, beat_period_, [this] { beat(); });
+}
+
+void EndpointTable::flush(std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  for (auto& f : flushers_) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+    if (left.count() <= 0) break;
+    f(left);
+  }
+}
+
+// ---------------------------------------------------------------- Lifecycle
+
+Lifecycle::Lifecycle(asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s, EndpointTable& table,
+                     Hooks hooks)
+    : io_(io),
+      tag_(std::move(tag)),
+      bounds_(bounds),
+      lease_s_(lease_s),
+      table_(table),
+      hooks_(std::move(hooks)),
+      ready_timer_(io),
+      peer_wait_timer_(io),
+      watchdog_timer_(io) {
+  table_.on_peer_liveliness = [this](const std::string& role, bool alive) { peer_liveliness(role, alive); };
+}
+
+double Lifecycle::wall_s() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+int Lifecycle::run() {
+  if (state_ == NodeState::kDone) return exit_code_;  // finished while configuring
+  state_ = NodeState::kWaitPeers;
+  spdlog::debug("{}: {}", tag_, to_string(state_));
+  table_.start_heartbeat(lease_s_);
+  run_after(peer_wait_timer_, steady_duration(bounds_.peer_wait_s), [this] {
+    if (state_ != NodeState::kWaitPeers) return;
+    std::string what;
+    for (const auto& m : table_.missing()) what += (what.empty() ? "" : ", ") + m;
+    if (hooks_.ready && !hooks_.ready()) what += std::string(what.empty() ? "" : ", ") + "mission not ready";
+    spdlog::error("{}: peers not there within --peer-wait {} s ({})", tag_, bounds_.peer_wait_s, what);
+    if (hooks_.on_peer_wait_expired) hooks_.on_peer_wait_expired(what);
+    finish(kExitPlannerLost);  // no-op if the hook finished already
+  });
+  last_tick_ = Clock::now();
+  watchdog();
+  check_ready();
+  if (state_ != NodeState::kDone) io_.run();
+  return exit_code_;
+}
+
+void Lifecycle::poke() {
+  if (state_ == NodeState::kWaitPeers) check_ready();
+}
+
+void Lifecycle::check_ready() {
+  if (state_ != NodeState::kWaitPeers) return;
+  if (table_.reaches_all() && (!hooks_.ready || hooks_.ready())) {
+    state_ = NodeState::kActive;
+    peer_wait_timer_.cancel();
+    spdlog::debug("{}: {}", tag_, to_string(state_));
+    if (hooks_.on_active) hooks_.on_active();
+    return;
+  }
+  run_after(ready_timer_, std::chrono::milliseconds(10), [this] { check_ready(); });
+}
+
+void Lifecycle::peer_liveliness(const std::string& role, bool alive) {
+  if (state_ != NodeState::kActive) return;
+  if (!alive) {
+    if (lost_.count(role)) return;
+    Lost& l = lost_[role];
+    l.since = Clock::now();
+    l.timer = std::make_unique<asio::steady_timer>(io_);
+    spdlog::warn("{}: peer {} lost (liveliness); waiting up to --recovery-timeout {} s", tag_, role,
+                 bounds_.recovery_timeout_s);
+    if (hooks_.on_peer_lost) hooks_.on_peer_lost(role);
+    auto expire = [this, role] {
+      auto it = lost_.find(role);
+      if (it == lost_.end() || state_ != NodeState::kActive) return;
+      const double down = std::chrono::duration<double>(Clock::now() - it->second.since).count();
+      spdlog::error("{}: peer {} not back within --recovery-timeout {} s", tag_, role, bounds_.recovery_timeout_s);
+      if (hooks_.on_recovery_expired) hooks_.on_recovery_expired(role, down);
+      finish(kExitPlannerLost, false);  // no-op if the hook finished already
+    };
+    if (bounds_.recovery_timeout_s <= 0.0) {
+      asio::post(io_, expire);
+    } else {
+      run_after(*l.timer, steady_duration(bounds_.recovery_timeout_s), expire);
+    }
+    return;
+  }
+  auto it = lost_.find(role);
+  if (it == lost_.end()) return;
+  const double down = std::chrono::duration<double>(Clock::now() - it->second.since).count();
+  it->second.timer->cancel();
+  lost_.erase(it);
+  spdlog::warn("{}: peer {} back after {:.3f} s", tag_, role, down);
+  if (hooks_.on_peer_back) hooks_.on_peer_back(role, down);
+}
+
+void Lifecycle::watchdog() {
+  if (state_ == NodeState::kDone) return;
+  const auto now = Clock::now();
+  const double gap = std::chrono::duration<double>(now - last_tick_).count();
+  last_tick_ = now;
+  // The watchdog ticks every lease / 4 on this io_context (the thread that also asserts our
+  // liveliness): a gap longer than the lease means this process itself did not run.
+  if (gap > lease_s_ && hooks_.on_own_stall) {
+    spdlog::warn("{}: this process did not run for {:.3f} s", tag_, gap);
+    hooks_.on_own_stall(gap);
+  }
+  run_after(watchdog_timer_, steady_duration(lease_s_ / 4.0), [this] { watchdog(); });
+}
+
+void Lifecycle::finish(int code, bool flush) {
+  if (state_ == NodeState::kFinishing || state_ == NodeState::kDone) return;
+  exit_code_ = code;
+  state_ = NodeState::kFinishing;
+  spdlog::debug("{}: {}", tag_, to_string(state_));
+  ready_timer_.cancel();
+  peer_wait_timer_.cancel();
+  for (auto& [role, l] : lost_) l.timer->cancel();
+  if (hooks_.on_finishing) hooks_.on_finishing();
+  if (flush)
+    table_.flush(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(bounds_.finish_wait_s)));
+  table_.stop_heartbeat();
+  watchdog_timer_.cancel();
+  state_ = NodeState::kDone;
+  io_.stop();
+}
+
+}  // namespace rdv::dds

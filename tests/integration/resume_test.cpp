@@ -1,0 +1,126 @@
+// Restart and resume (docs/distributed.md, "Lifecycle and recovery"): any one process killed
+// with SIGKILL at a kill point of a paced mission and restarted with the same command line
+// rejoins it, and the mission ends exactly as the uninterrupted one (`rdv_plan simulate` for
+// the same seed, which the uninterrupted distributed mission equals: mission_test.cpp).
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <cstdio>
+#include <string>
+
+#include "mission_fixture.hpp"
+
+namespace {
+
+using namespace rdv::itest;
+
+/// Where the mission is when the process is killed.
+enum class KillPoint {
+  kAfterFirstRendezvousDecision,  ///< decision k = 1 (rendezvous) logged: the UAV flies to the meeting point
+  kDuringRendezvous,              ///< the UAV reported "arrived" at the first meeting point, not yet "done"
+  kAtDecisionPoint2,              ///< the UAV's decision point k = 2 logged (after the first rendezvous)
+};
+
+struct ResumeCase {
+  std::string process;  ///< planner | uav | ugv
+  KillPoint point;
+  bool at_once;  ///< restarted at once (within the lease) instead of after the loss is seen
+};
+
+std::string name(const ResumeCase& c) {
+  std::string p = c.point == KillPoint::kAfterFirstRendezvousDecision ? "AfterDecision1"
+                  : c.point == KillPoint::kDuringRendezvous          ? "DuringRendezvous"
+                                                                     : "AtDecisionPoint2";
+  return c.process + "_" + p + (c.at_once ? "_RestartAtOnce" : "_RestartAfterLoss");
+}
+void PrintTo(const ResumeCase& c, std::ostream* os) { *os << name(c); }
+
+bool reached(const Mission& m, KillPoint p) {
+  return m.log_has([p](const json& r) {
+    const std::string kind = r.value("kind", "");
+    switch (p) {
+      case KillPoint::kAfterFirstRendezvousDecision: return kind == "decision" && r.value("k", -1) == 1;
+      case KillPoint::kDuringRendezvous:
+        return kind == "rendezvous_status" && r.value("vehicle", "") == "uav1" && r.value("status", "") == "arrived";
+      case KillPoint::kAtDecisionPoint2: return kind == "decision_point" && r.value("k", -1) == 2;
+    }
+    return false;
+  });
+}
+
+class Resume : public ::testing::TestWithParam<ResumeCase> {};
+
+TEST_P(Resume, KillAndRestartEqualsTheUninterruptedMission) {
+  const ResumeCase c = GetParam();
+  // toy seed 1: 4 decisions, rendezvous at k = 1 and k = 2, 1373 s of sim time; at 400x real
+  // time about 3.4 s of wall time.
+  Mission m(spec("toy", 1, 400.0));
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return reached(m, c.point); }, 30s)) << m.planner->output();
+  auto& victim = m.process(c.process);
+  victim->signal(SIGKILL);
+  ASSERT_TRUE(victim->wait_exit(5s).has_value());
+  const auto killed_at = Clock::now();
+  if (!c.at_once) {
+    // Restart once the loss is seen: by the planner (an agent died) or by both agents.
+    if (c.process == "planner") {
+      ASSERT_TRUE(wait_until([&] { return m.uav->output_contains("planner lost") && m.ugv->output_contains("planner lost"); },
+                             10s))
+          << m.uav->output();
+    } else {
+      ASSERT_TRUE(wait_until(
+          [&] {
+            return m.log_has([&](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == c.process; });
+          },
+          10s))
+          << m.planner->output();
+    }
+  }
+  const double down_s = std::chrono::duration<double>(Clock::now() - killed_at).count();
+  m.restart(c.process);
+  m.expect_clean_exit(60s);
+  const json dist = m.summary();
+  expect_same_mission(dist, simulate("toy", 1, m.dir()));
+  // The log is valid JSON lines from the first to the last (mission_log() parses every line)
+  // and records the loss and the resume.
+  const auto log = m.mission_log();
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.front().at("kind"), "mission_announced");
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+  if (c.process == "planner") {
+    EXPECT_TRUE(m.log_has_kind("restart"));
+    EXPECT_TRUE(m.log_has_kind("resumed"));
+    EXPECT_EQ(dist.value("planner_runs", 1), 2);
+    // Appended, never truncated: the decisions of the first run are still there, once each.
+    int decisions = 0;
+    for (const auto& r : log)
+      if (r.value("kind", "") == "decision") ++decisions;
+    EXPECT_EQ(decisions, 4);
+  } else {
+    if (!c.at_once) {
+      EXPECT_TRUE(m.log_has([&](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == c.process; }));
+    }
+    int joined = 0;
+    for (const auto& r : log)
+      if (r.value("kind", "") == "peer_joined" && r.value("peer", "") == c.process) ++joined;
+    EXPECT_GE(joined, 2) << "the first start and the restart";
+  }
+  std::printf("[resume] %s: %s, total %.6f s, %d rendezvous; down %.2f s\n", name(c).c_str(),
+              dist["outcome"].get<std::string>().c_str(), dist["total_time_s"].get<double>(),
+              dist["rendezvous_count"].get<int>(), down_s);
+}
+
+std::vector<ResumeCase> cases() {
+  std::vector<ResumeCase> out;
+  for (const char* p : {"planner", "uav", "ugv"}) {
+    for (KillPoint k : {KillPoint::kAfterFirstRendezvousDecision, KillPoint::kDuringRendezvous, KillPoint::kAtDecisionPoint2})
+      out.push_back({p, k, false});
+    out.push_back({p, KillPoint::kDuringRendezvous, true});
+  }
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Kill, Resume, ::testing::ValuesIn(cases()), [](const auto& info) { return name(info.param); });
+
+}  // namespace
