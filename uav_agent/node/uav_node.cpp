@@ -55,14 +55,9 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
   dds::Lifecycle::Hooks hooks;
   hooks.ready = [this] { return mission_ && mission_->state() == msg::MISSION_RUNNING; };
   hooks.on_active = [this] { start(); };
-  hooks.on_peer_lost = [this](const std::string&) { progress("[uav] planner lost: waiting for it to come back"); };
-  hooks.on_peer_back = [this](const std::string&, double) { progress("[uav] planner back"); };
-  hooks.on_recovery_expired = [this](const std::string&, double down_s) {
-    spdlog::error("uav: the planner's liveliness was lost for {:.1f} s (planner_lost)", down_s);
-    progress("[uav] planner lost: stopping");
+  dds::watch_planner(hooks, "uav", [this](const std::string& line) { progress(line); }, [this] {
     if (executor_) executor_->stop();
-    lifecycle_->finish(dds::kExitPlannerLost, false);
-  };
+  });
   lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "uav", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
                                                 std::move(hooks));
 }

@@ -50,13 +50,7 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
   dds::Lifecycle::Hooks hooks;
   hooks.ready = [this] { return mission_.has_value(); };
   hooks.on_active = [this] { start(); };
-  hooks.on_peer_lost = [this](const std::string&) { progress("[ugv] planner lost: waiting for it to come back"); };
-  hooks.on_peer_back = [this](const std::string&, double) { progress("[ugv] planner back"); };
-  hooks.on_recovery_expired = [this](const std::string&, double down_s) {
-    spdlog::error("ugv: the planner's liveliness was lost for {:.1f} s (planner_lost)", down_s);
-    progress("[ugv] planner lost: stopping");
-    lifecycle_->finish(dds::kExitPlannerLost, false);
-  };
+  dds::watch_planner(hooks, "ugv", [this](const std::string& line) { progress(line); });
   lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "ugv", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
                                                 std::move(hooks));
 }

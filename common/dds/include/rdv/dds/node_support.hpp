@@ -1,9 +1,10 @@
 #pragma once
 
-// What the agent processes (rdv_uav_agent, rdv_ugv_agent) share around their one Boost.Asio
-// io_context: sim-time pacing for the vehicle cores' schedulers, the MANUAL_BY_TOPIC
-// liveliness heartbeat, the run loop (planner wait, planner lost, quit, exit status) and the
-// guard of main. Library rdv::dds_node; only node/ folders use it (docs/distributed.md).
+// What the node processes (rdv_planner, rdv_uav_agent, rdv_ugv_agent) share around their one
+// Boost.Asio io_context besides the lifecycle (rdv/dds/lifecycle.hpp): exit statuses, sim-time
+// pacing for the vehicle cores' schedulers, the vehicle checkpoint file, announcement order,
+// signals and the guard of main. Library rdv::dds_node; only node/ folders use it
+// (docs/distributed.md).
 // Every member function is called on the io_context's thread, except where noted.
 
 #include <chrono>
