@@ -33,6 +33,10 @@ while [ $# -gt 0 ]; do
   esac
 done
 scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+if [ -n "$domain" ]; then
+  case "$domain" in *[!0-9]*) echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2 ;; esac
+  [ "$domain" -le 232 ] || { echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2; }
+fi
 
 ./launch_scripts/setup.sh
 build="${RDV_BUILD_DIR:-$root/build}"
@@ -58,9 +62,6 @@ if [ -z "$domain" ]; then
     if ! port_in_use $((7400 + 250 * d + 10)); then domain=$d; break; fi
   done
   [ -n "$domain" ] || { echo "run_mission: no free DDS domain found" >&2; exit 1; }
-else
-  case "$domain" in ''|*[!0-9]*) echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2 ;; esac
-  [ "$domain" -le 232 ] || { echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2; }
 fi
 team="mission-$$"
 
