@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -28,12 +29,12 @@ MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callba
 }
 
 std::string MissionPlanner::reject(const std::string& what, const std::string& reason) {
-  if (cb_.log) cb_.log({{"kind", "rejected"}, {"message", what}, {"reason", reason}});
+  if (logs()) cb_.log({{"kind", "rejected"}, {"message", what}, {"reason", reason}});
   return reason;
 }
 
 void MissionPlanner::note(const json& record) {
-  if (cb_.log) cb_.log(record);
+  if (logs()) cb_.log(record);
 }
 
 std::string MissionPlanner::on_decision_point(const DecisionPoint& p) {
@@ -41,7 +42,13 @@ std::string MissionPlanner::on_decision_point(const DecisionPoint& p) {
   const int K = sc.legs();
   if (finished_) return reject("uav_state", "the mission is over");
   if (p.request_id == 0) return reject("uav_state", "a decision point needs a non-zero request id");
-  if (p.request_id == last_request_id_ || (pending_ && pending_->request_id == p.request_id)) return {};  // duplicate
+  if (pending_ && pending_->request_id == p.request_id) return {};  // duplicate of the pending one
+  if (p.request_id == last_request_id_) {
+    // Answered already: the UAV asks again after a restart (its or ours), so the answer may
+    // not have reached it. Send it again; the UAV and UGV ignore what they already applied.
+    resend_last();
+    return {};
+  }
   if (p.k < 0 || p.k >= K)
     return reject("uav_state", "k = " + std::to_string(p.k) + " outside the decision points [0, " + std::to_string(K) + ")");
   if (!std::isfinite(p.t_s) || p.t_s < last_t_) return reject("uav_state", "sim time not finite or before the last decision");
@@ -56,7 +63,7 @@ std::string MissionPlanner::on_decision_point(const DecisionPoint& p) {
     records_.back().ended = true;
   }
   pending_ = p;
-  if (cb_.log)
+  if (logs())
     cb_.log({{"kind", "decision_point"}, {"t_s", p.t_s}, {"k", p.k}, {"energy_j", p.energy_j},
              {"soc", p.energy_j / sc.uav.battery_j}, {"request_id", p.request_id}});
   try_decide();
@@ -87,7 +94,7 @@ std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double ener
     return reject("rendezvous_request", "k out of range or non-finite fields");
   const int from = std::max(k, next_k_);
   if (!forced_rendezvous_from_k_ || from < *forced_rendezvous_from_k_) forced_rendezvous_from_k_ = from;
-  if (cb_.log)
+  if (logs())
     cb_.log({{"kind", "rendezvous_request"}, {"t_s", t_s}, {"k", k}, {"energy_j", energy_j}, {"reason", reason},
              {"honoured_at_k", from}});
   return {};
@@ -99,7 +106,7 @@ std::string MissionPlanner::on_rendezvous_status(const RendezvousStatusIn& s) {
   if (s.plan_id == 0 || s.plan_id >= next_plan_id_)
     return reject("rendezvous_status", "plan " + std::to_string(s.plan_id) + " was never issued by this mission");
   if (!std::isfinite(s.t_s)) return reject("rendezvous_status", "sim time not finite");
-  if (cb_.log)
+  if (logs())
     cb_.log({{"kind", "rendezvous_status"}, {"vehicle", s.vehicle_id}, {"t_s", s.t_s}, {"plan_id", s.plan_id},
              {"status", common::to_string(s.status)}});
   return {};
@@ -174,7 +181,7 @@ void MissionPlanner::try_decide() {
     c.xy = rp.xy;
     c.meet_time_s = rec.meet_time_s;
     c.plan_id = rec.plan_id;
-    if (cb_.send_plan) {  // before the command: the UGV needs both anyway
+    if (cb_.send_plan) {  // kept for restarted peers (resend_last)
       PlanOut plan;
       plan.plan_id = rec.plan_id;
       plan.k = p.k;
@@ -185,17 +192,80 @@ void MissionPlanner::try_decide() {
       plan.recharge_s = sc.recharge_s;
       plan.path = rp.ugv_path;
       plan.ugv_start = ugv.state;
-      cb_.send_plan(plan);
+      last_plan_ = std::move(plan);
     }
+  } else {
+    last_plan_.reset();
   }
-  if (cb_.log) {
+  last_command_ = c;
+  if (logs()) {
+    // Logged before it is sent (write-ahead): what a restarted planner holds was logged.
     json r = record_json(rec);
     r["kind"] = "decision";
     r["t_s"] = p.t_s;
+    r["request_id"] = p.request_id;
     r.erase("type");
     cb_.log(r);
   }
-  if (cb_.send_command) cb_.send_command(c);
+  resend_last();
+}
+
+void MissionPlanner::resend_last() {
+  if (!last_command_ || replaying_) return;
+  if (last_plan_ && cb_.send_plan) cb_.send_plan(*last_plan_);  // before the command: the UGV needs both anyway
+  if (cb_.send_command) cb_.send_command(*last_command_);
+}
+
+int MissionPlanner::restore(const std::vector<json>& records) {
+  const auto& w = world();
+  auto node_index = [&w](const json& id) {
+    const std::string name = id.get<std::string>();
+    for (int n = 0; n < w.graph.node_count(); ++n)
+      if (w.graph.id(n) == name) return n;
+    throw InputError("mission log: unknown road node \"" + name + "\"");
+  };
+  replaying_ = true;
+  std::optional<json> outcome;
+  try {
+    for (const json& r : records) {
+      const std::string kind = r.value("kind", "");
+      if (kind == "ugv_state") {
+        UgvReport u;
+        u.t_s = r.at("t_s").get<double>();
+        u.state.position = {node_index(r.at("edge").at(0)), node_index(r.at("edge").at(1)), r.at("offset_m").get<double>()};
+        u.state.heading_task = r.at("heading_task").get<int>();
+        on_ugv_state(u);
+      } else if (kind == "decision_point") {
+        DecisionPoint p;
+        p.request_id = r.at("request_id").get<std::uint64_t>();
+        p.k = r.at("k").get<int>();
+        p.t_s = r.at("t_s").get<double>();
+        p.energy_j = r.at("energy_j").get<double>();
+        on_decision_point(p);
+      } else if (kind == "rendezvous_request") {
+        on_rendezvous_request(r.at("k").get<int>(), r.at("t_s").get<double>(), r.at("energy_j").get<double>(),
+                              r.value("reason", ""));
+      } else if (kind == "outcome") {
+        outcome = r;
+      }
+    }
+  } catch (const json::exception& e) {
+    replaying_ = false;
+    throw InputError(std::string("mission log: malformed record: ") + e.what());
+  }
+  if (outcome) {
+    std::optional<UavOutcome> uav;
+    if (outcome->contains("uav") && (*outcome)["uav"].is_object()) {
+      const json& u = (*outcome)["uav"];
+      uav = UavOutcome{u.at("outcome").get<std::string>(), u.at("total_time_s").get<double>(),
+                       u.at("distance_m").get<double>(), u.at("final_energy_j").get<double>(),
+                       u.at("rendezvous_count").get<int>(), u.value("extra", json())};
+    }
+    finish(outcome->at("outcome").get<std::string>(), outcome->value("reason", ""), uav,
+           outcome->value("extra", json::object()));
+  }
+  replaying_ = false;
+  return decisions();
 }
 
 std::string MissionPlanner::on_uav_outcome(const UavOutcome& o) {
@@ -210,12 +280,13 @@ std::string MissionPlanner::on_uav_outcome(const UavOutcome& o) {
   return {};
 }
 
-void MissionPlanner::abort(const std::string& outcome, const std::string& reason) {
+void MissionPlanner::abort(const std::string& outcome, const std::string& reason, const json& extra) {
   if (finished_) return;
-  finish(outcome, reason, std::nullopt);
+  finish(outcome, reason, std::nullopt, extra);
 }
 
-void MissionPlanner::finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav) {
+void MissionPlanner::finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav,
+                            const json& extra) {
   finished_ = true;
   outcome_ = outcome;
   reason_ = reason;
@@ -225,10 +296,20 @@ void MissionPlanner::finish(const std::string& outcome, const std::string& reaso
     records_.back().event.end_time_s = uav->total_time_s;
     records_.back().ended = true;
   }
+  if (extra.is_object())
+    for (const auto& [key, value] : extra.items()) extra_[key] = value;
   if (!cb_.log && !cb_.finished) return;
   const json s = summary();
-  if (cb_.log) cb_.log({{"kind", "outcome"}, {"outcome", outcome}, {"reason", reason}, {"total_time_s", s["total_time_s"]},
-                        {"rendezvous_count", s["rendezvous_count"]}, {"distance_m", s["distance_m"]}});
+  if (logs()) {
+    json rec = {{"kind", "outcome"}, {"outcome", outcome}, {"reason", reason}, {"total_time_s", s["total_time_s"]},
+                {"rendezvous_count", s["rendezvous_count"]}, {"distance_m", s["distance_m"]}};
+    if (!extra_.empty()) rec["extra"] = extra_;
+    if (uav)
+      rec["uav"] = {{"outcome", uav->outcome}, {"total_time_s", uav->total_time_s}, {"distance_m", uav->distance_m},
+                    {"final_energy_j", uav->final_energy_j}, {"rendezvous_count", uav->rendezvous_count},
+                    {"extra", uav->extra}};
+    cb_.log(rec);
+  }
   if (cb_.finished) cb_.finished(s);
 }
 
@@ -268,6 +349,7 @@ json MissionPlanner::summary() const {
   if (!reason_.empty()) s["reason"] = reason_;
   if (uav && outcome_ == "uav_depleted" && !records_.empty()) s["depleted_at_k"] = records_.back().event.k;
   if (uav && !uav->extra.is_null()) s["uav"] = uav->extra;
+  for (const auto& [key, value] : extra_.items()) s[key] = value;
   return s;
 }
 

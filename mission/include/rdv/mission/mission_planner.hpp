@@ -136,8 +136,25 @@ class MissionPlanner {
   /// Whether records are logged (callers skip building a note when not).
   bool logging() const { return static_cast<bool>(cb_.log); }
 
-  /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`.
-  void abort(const std::string& outcome, const std::string& reason);
+  /// Ends the mission with `outcome` (ugv_lost, planner_lost, aborted) and `reason`; `extra`
+  /// keys are added to the summary (e.g. which peer was lost and when).
+  void abort(const std::string& outcome, const std::string& reason, const nlohmann::json& extra = {});
+
+  /// Resumes from the records of a mission log written by an earlier run of this mission: the
+  /// inputs it logged (UGV states, decision points, rendezvous requests) are fed again, in
+  /// order, with nothing sent and nothing logged, so the decisions, plan ids, the pending
+  /// decision point and the forced-rendezvous state come out exactly as before (deciding is a
+  /// function of those inputs and the seed). Call before any message is handled. Returns the
+  /// number of decisions restored. A logged outcome finishes the planner again (the finished
+  /// callback runs, with the same summary fields). Throws InputError on a malformed record.
+  int restore(const std::vector<nlohmann::json>& records);
+
+  /// Whether this mission issued rendezvous plan `plan_id`.
+  bool issued_plan(std::uint64_t plan_id) const { return plan_id >= 1 && plan_id < next_plan_id_; }
+  /// Sends the last command again (and its plan): a restarted peer may not have it.
+  void resend_last();
+  /// Tour node of the next decision.
+  int next_k() const { return next_k_; }
 
   bool finished() const { return finished_; }
   const std::string& outcome() const { return outcome_; }
@@ -156,8 +173,11 @@ class MissionPlanner {
 
  private:
   void try_decide();
+  /// Records are built and logged: a log sink is set and restore() is not replaying.
+  bool logs() const { return cb_.log && !replaying_; }
   std::string reject(const std::string& what, const std::string& reason);
-  void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav);
+  void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav,
+              const nlohmann::json& extra = {});
   nlohmann::json record_json(const DecisionRecord& r) const;
 
   std::shared_ptr<const planner::Policy> policy_;  ///< null when deciding through a Decider
@@ -170,6 +190,10 @@ class MissionPlanner {
   std::optional<DecisionPoint> pending_;
   std::vector<UgvReport> ugv_reports_;  ///< by increasing sim time, pruned as decisions are made
   std::optional<int> forced_rendezvous_from_k_;
+  std::optional<CommandOut> last_command_;  ///< the last decision sent (resent to restarted peers)
+  std::optional<PlanOut> last_plan_;        ///< its plan, for a rendezvous
+  bool replaying_ = false;                  ///< restore(): nothing is sent or logged
+  nlohmann::json extra_ = nlohmann::json::object();  ///< abort()'s extra summary keys
   std::uint64_t next_plan_id_ = 1;
   std::uint64_t last_request_id_ = 0;
   bool finished_ = false;
