@@ -17,9 +17,21 @@ struct ProcessCliOptions {
   std::string log_level = "warn";
 };
 
+/// The participant profile --dds-profile selects when --dds-profile-name is not given (the name
+/// launch_scripts/netns_hosts.sh writes).
+inline constexpr const char* kDefaultXmlParticipantProfile = "rdv";
+
 inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptions& o) {
   app.add_option("--domain", dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
-  app.add_option("--transport", o.transport, "DDS transport: udp (loopback, default), udp+shm, builtin");
+  app.add_option("--transport", o.transport,
+                 "DDS transport: udp (loopback, default), udp+shm, builtin, xml (needs --dds-profile)");
+  app.add_option("--dds-profile", dds.xml_profile_file,
+                 "Fast DDS XML profile file for the participant (selects the xml transport), e.g. the "
+                 "per-host files of launch_scripts/netns_hosts.sh")
+      ->check(CLI::ExistingFile);
+  app.add_option("--dds-profile-name", dds.xml_participant_profile,
+                 std::string("Participant profile in --dds-profile (default \"") + kDefaultXmlParticipantProfile + "\")")
+      ->needs("--dds-profile");
   app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s]")->check(CLI::PositiveNumber);
   app.add_option("--log-level", o.log_level, "spdlog level (trace, debug, info, warn, error)");
 }
@@ -28,6 +40,13 @@ inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptio
 inline void apply_process_options(const ProcessCliOptions& o, DdsSettings& dds, const std::string& participant_name) {
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   dds.transport = parse_transport(o.transport);
+  if (!dds.xml_profile_file.empty()) {
+    if (o.transport != "udp" && dds.transport != Transport::kXmlProfile) {
+      throw DdsError("--dds-profile selects the xml transport; it cannot be combined with --transport " + o.transport);
+    }
+    dds.transport = Transport::kXmlProfile;
+    if (dds.xml_participant_profile.empty()) dds.xml_participant_profile = kDefaultXmlParticipantProfile;
+  }
   dds.participant_name = participant_name;
 }
 
