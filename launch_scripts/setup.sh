@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
   iproute2
+  openssl libssl-dev
 )
 
 missing=()

@@ -5,6 +5,7 @@ add_library(rdv_dds
   src/endpoint_support.cpp
   src/participant.cpp
   src/qos.cpp
+  src/security.cpp
   src/settings.cpp
 )
 add_library(rdv::dds ALIAS rdv_dds)
@@ -15,7 +16,7 @@ target_include_directories(rdv_dds PUBLIC
 # carries fastrtps/fastcdr) is PUBLIC; spdlog is only used in the sources.
 target_link_libraries(rdv_dds
   PUBLIC rdv::idl rdv::common
-  PRIVATE spdlog::spdlog)
+  PRIVATE spdlog::spdlog OpenSSL::Crypto)
 target_compile_features(rdv_dds PUBLIC cxx_std_20)
 
 # rdv_dds_node: what the node processes share around their Boost.Asio io_context (sim-time

@@ -1,5 +1,7 @@
 #include "rdv/dds/participant.hpp"
 
+#include "rdv/dds/security.hpp"
+
 #include <arpa/inet.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -83,7 +85,24 @@ fdds::DomainParticipantQos xml_qos(const DdsSettings& settings) {
   return qos;
 }
 
-fdds::DomainParticipantQos participant_qos(const DdsSettings& settings) {
+// DDS-Security 1.1 with Fast DDS's builtin plugins, from checked credentials.
+void add_security(fdds::DomainParticipantQos& qos, const DdsSettings& settings) {
+  const SecurityFiles f = security_files(settings.security_dir, settings.security_identity);
+  check_credentials(f);
+  auto& p = qos.properties().properties();
+  const auto set = [&p](const std::string& name, const std::string& value) { p.emplace_back(name, value); };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+fdds::DomainParticipantQos transport_qos(const DdsSettings& settings) {
   switch (settings.transport) {
     case Transport::kUdpLoopback:
       return loopback_qos(settings, false);
@@ -99,6 +118,12 @@ fdds::DomainParticipantQos participant_qos(const DdsSettings& settings) {
       return xml_qos(settings);
   }
   throw DdsError("invalid DDS transport");
+}
+
+fdds::DomainParticipantQos participant_qos(const DdsSettings& settings) {
+  fdds::DomainParticipantQos qos = transport_qos(settings);
+  if (!settings.security_dir.empty()) add_security(qos, settings);
+  return qos;
 }
 
 // True if nobody has the UDP port bound on 127.0.0.1 (probe bind, closed at once).
@@ -165,7 +190,11 @@ Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) 
   if (participant_ == nullptr) {
     throw DdsError("cannot create DDS participant \"" + settings_.participant_name +
                    "\" on domain " + std::to_string(settings_.domain_id) + " with transport " +
-                   std::string(to_string(settings_.transport)));
+                   std::string(to_string(settings_.transport)) +
+                   (settings_.security_dir.empty()
+                        ? std::string()
+                        : " and security " + settings_.security_dir + " (identity " + settings_.security_identity +
+                              "): Fast DDS refused the credentials or the governance (its log says why)"));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT, nullptr);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT, nullptr);

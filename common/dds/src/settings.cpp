@@ -45,9 +45,19 @@ void validate(const DdsSettings& settings) {
       throw DdsError("DDS transport xml needs a participant profile name (e.g. rdv_udp_loopback)");
     }
   }
+  if (!settings.security_dir.empty() && settings.security_identity.empty()) {
+    throw DdsError("DDS security needs an identity (planner, uav or ugv) besides the folder " +
+                   settings.security_dir);
+  }
   if (settings.max_initial_peers == 0) {
     throw DdsError("DDS max_initial_peers must be at least 1");
   }
+}
+
+std::string endpoint_refusal_hint(const DdsSettings& settings) {
+  if (settings.security_dir.empty()) return " (inconsistent QoS?)";
+  return " (not permitted by the DDS-Security permissions of identity \"" + settings.security_identity + "\" in " +
+         settings.security_dir + ", or inconsistent QoS)";
 }
 
 }  // namespace rdv::dds

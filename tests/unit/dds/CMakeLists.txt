@@ -28,3 +28,16 @@ gtest_discover_tests(test_dds_loopback
   TEST_PREFIX "dds."
   DISCOVERY_TIMEOUT 30
   PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})
+
+# DDS-Security (builtin plugins) on UDP loopback, with credentials made by
+# launch_scripts/make_credentials.sh during the test: label integration.
+add_executable(test_dds_security
+  security_test.cpp
+)
+target_link_libraries(test_dds_security PRIVATE rdv::dds GTest::gtest GTest::gtest_main Threads::Threads)
+target_compile_definitions(test_dds_security PRIVATE
+  RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts")
+gtest_discover_tests(test_dds_security
+  TEST_PREFIX "dds."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})

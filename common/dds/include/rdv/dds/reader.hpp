@@ -80,7 +80,7 @@ class Reader {
                                                          eprosima::fastdds::dds::StatusMask::all());
     if (reader_ == nullptr) {
       throw DdsError("cannot create DataReader on topic \"" + topic_name_ +
-                     "\" (inconsistent QoS?)");
+                     "\"" + endpoint_refusal_hint(participant.settings()));
     }
     ++participant_.live_endpoints_;
   }

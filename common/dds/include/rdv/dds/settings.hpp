@@ -59,6 +59,12 @@ struct DdsSettings {
   /// discovery. Processes whose participants get a higher id are not found without
   /// multicast, so keep this above the number of participants per host and domain.
   std::uint32_t max_initial_peers = 16;
+  /// DDS-Security (docs/security.md): a folder made by launch_scripts/make_credentials.sh, or
+  /// empty for none. With it the participant authenticates (PKI-DH), is access-controlled
+  /// (Access-Permissions) and encrypts (AES-GCM-GMAC) as the governance says.
+  std::string security_dir;
+  /// Whose identity in security_dir the participant takes: the file prefix (planner, uav, ugv).
+  std::string security_identity;
 };
 
 /// Parses a transport name: "udp" (or "udp_loopback"), "udp+shm" (or "udp_loopback_shm"),
@@ -71,5 +77,9 @@ std::string_view to_string(Transport transport) noexcept;
 /// Throws DdsError if the settings cannot work (e.g. kXmlProfile without a file, a
 /// non-positive lease, a domain id above 232).
 void validate(const DdsSettings& settings);
+
+/// Why a DataWriter/DataReader may have been refused: " (inconsistent QoS?)", and with security
+/// on also that the identity's permissions may not allow the topic.
+std::string endpoint_refusal_hint(const DdsSettings& settings);
 
 }  // namespace rdv::dds

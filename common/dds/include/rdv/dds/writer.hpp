@@ -46,7 +46,7 @@ class Writer {
                                                         eprosima::fastdds::dds::StatusMask::all());
     if (writer_ == nullptr) {
       throw DdsError("cannot create DataWriter on topic \"" + topic_name_ +
-                     "\" (inconsistent QoS?)");
+                     "\"" + endpoint_refusal_hint(participant.settings()));
     }
     ++participant_.live_endpoints_;
   }

@@ -1,0 +1,198 @@
+// DDS-Security over real Fast DDS on UDP loopback, with credentials made by
+// launch_scripts/make_credentials.sh for this test process (docs/security.md): authenticated
+// participants exchange data; a participant without credentials sees nothing and reaches
+// nothing; a role cannot create endpoints its permissions do not grant; foreign, expired and
+// badly signed credentials are refused in one line that names the file.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "rdv/dds/dds.hpp"
+#include "rdv/dds/security.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using namespace rdv::dds;
+using rdv::msg::MissionAnnouncement;
+using rdv::msg::UavCommand;
+
+constexpr auto kTimeout = 20s;
+// How long a participant that must see nothing is watched, while the secure ones do match.
+constexpr auto kWatch = 3s;
+
+std::uint32_t test_domain() { return 100u + static_cast<std::uint32_t>((::getpid() + 37) % 100); }
+std::string test_team() { return "sec-" + std::to_string(::getpid()); }
+
+fs::path work() {
+  static const fs::path d = [] {
+    fs::path p = fs::temp_directory_path() / ("rdv-security-test-" + std::to_string(::getpid()));
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+/// Credentials made once per name by the project's script; extra arguments go to it.
+fs::path credentials(const std::string& name, const std::string& extra = "") {
+  const fs::path dir = work() / name;
+  if (fs::exists(dir / "governance.p7s")) return dir;
+  const std::string cmd = std::string(RDV_LAUNCH_SCRIPTS_DIR) + "/make_credentials.sh --out " + dir.string() +
+                          " --team " + test_team() + " " + extra + " > " + (work() / (name + ".log")).string() + " 2>&1";
+  if (std::system(cmd.c_str()) != 0) throw std::runtime_error("make_credentials.sh failed: " + cmd);
+  return dir;
+}
+
+DdsSettings secure(const std::string& identity, const fs::path& dir) {
+  DdsSettings s;
+  s.domain_id = test_domain();
+  s.participant_name = "rdv_" + identity;
+  s.security_dir = dir.string();
+  s.security_identity = identity;
+  return s;
+}
+
+DdsSettings insecure(const std::string& name) {
+  DdsSettings s;
+  s.domain_id = test_domain();
+  s.participant_name = name;
+  return s;
+}
+
+MissionAnnouncement announcement(std::uint64_t seq) {
+  MissionAnnouncement a;
+  a.team_id(test_team());
+  a.seq(seq);
+  a.scenario_name("toy");
+  a.planner_id("planner");
+  return a;
+}
+
+/// The one-line error of creating a participant with these settings ("" if it was created).
+std::string refusal(const DdsSettings& s) {
+  try {
+    Participant p(s);
+  } catch (const DdsError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Security, AuthenticatedParticipantsExchangeEncryptedData) {
+  const fs::path dir = credentials("team");
+  Participant planner(secure("planner", dir));
+  Participant uav(secure("uav", dir));
+  std::atomic<int> got{0};
+  Reader<MissionAnnouncement> reader(uav, [&](const MissionAnnouncement& m) {
+    if (m.team_id() == test_team()) ++got;
+  });
+  Writer<MissionAnnouncement> writer(planner);
+  ASSERT_TRUE(writer.wait_for_matched(1, kTimeout)) << "secure writer never matched the secure reader";
+  ASSERT_TRUE(writer.write(announcement(1)));
+  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  while (got.load() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(got.load(), 1);
+}
+
+TEST(Security, ParticipantWithoutCredentialsDiscoversAndReachesNothing) {
+  const fs::path dir = credentials("team");
+  Participant planner(secure("planner", dir));
+  Participant uav(secure("uav", dir));
+  Participant rogue(insecure("rogue"));
+
+  std::atomic<int> rogue_got{0}, uav_got{0};
+  Reader<MissionAnnouncement> rogue_reader(rogue, [&](const MissionAnnouncement&) { ++rogue_got; });
+  Writer<UavCommand> rogue_writer(rogue);
+  Reader<UavCommand> uav_commands(uav, [&](const UavCommand&) { ++uav_got; });
+  Reader<MissionAnnouncement> uav_reader(uav, [](const MissionAnnouncement&) {});
+  Writer<MissionAnnouncement> writer(planner);
+
+  ASSERT_TRUE(writer.wait_for_matched(1, kTimeout)) << "the secure pair never matched";
+  const auto until = std::chrono::steady_clock::now() + kWatch;
+  std::uint64_t seq = 1;
+  while (std::chrono::steady_clock::now() < until) {  // keep both sides talking while we watch
+    writer.write(announcement(seq++));
+    UavCommand c;
+    c.team_id(test_team());
+    c.vehicle_id("uav1");
+    c.action(3);
+    rogue_writer.write(c);
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(writer.matched_count(), 1u) << "the planner's writer matched a participant without credentials";
+  EXPECT_EQ(rogue_reader.matched_count(), 0u);
+  EXPECT_EQ(rogue_writer.matched_count(), 0u);
+  EXPECT_EQ(uav_commands.matched_count(), 0u);
+  EXPECT_EQ(rogue_got.load(), 0);
+  EXPECT_EQ(uav_got.load(), 0);
+}
+
+TEST(Security, RoleCannotCreateEndpointsItsPermissionsDoNotGrant) {
+  const fs::path dir = credentials("team");
+  Participant ugv(secure("ugv", dir));
+  for (const auto& make : {+[](Participant& p) { Writer<UavCommand> w(p); },
+                           +[](Participant& p) { Writer<MissionAnnouncement> w(p); }}) {
+    try {
+      make(ugv);
+      ADD_FAILURE() << "the UGV identity created a writer its permissions do not grant";
+    } catch (const DdsError& e) {
+      EXPECT_NE(std::string(e.what()).find("not permitted by the DDS-Security permissions of identity \"ugv\""),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  // What it is granted still works.
+  EXPECT_NO_THROW({ Reader<UavCommand> r(ugv, [](const UavCommand&) {}); });
+}
+
+TEST(Security, IdentityFromAnotherCaIsRefusedInOneLine) {
+  const fs::path ours = credentials("team");
+  const fs::path theirs = credentials("other-ca");
+  const fs::path mixed = work() / "mixed-ca";
+  fs::create_directories(mixed);
+  for (const auto& e : fs::directory_iterator(ours)) fs::copy_file(e.path(), mixed / e.path().filename(), fs::copy_options::overwrite_existing);
+  for (const char* f : {"uav.cert.pem", "uav.key.pem"})
+    fs::copy_file(theirs / f, mixed / f, fs::copy_options::overwrite_existing);
+  const std::string why = refusal(secure("uav", mixed));
+  EXPECT_EQ(why, "security: " + (mixed / "uav.cert.pem").string() +
+                     ": rejected: unable to get local issuer certificate (not issued by the identity CA " +
+                     (mixed / "identity_ca.pem").string() + ")");
+}
+
+TEST(Security, ExpiredCertificateIsRefusedInOneLine) {
+  const fs::path dir = credentials("expired", "--not-before 20200101000000Z --not-after 20200201000000Z");
+  EXPECT_EQ(refusal(secure("uav", dir)),
+            "security: " + (dir / "uav.cert.pem").string() + ": rejected: certificate has expired");
+}
+
+TEST(Security, PermissionsNotSignedByThePermissionsCaAreRefusedInOneLine) {
+  const fs::path ours = credentials("team");
+  const fs::path theirs = credentials("other-ca");
+  const fs::path mixed = work() / "mixed-permissions";
+  fs::create_directories(mixed);
+  for (const auto& e : fs::directory_iterator(ours)) fs::copy_file(e.path(), mixed / e.path().filename(), fs::copy_options::overwrite_existing);
+  fs::copy_file(theirs / "uav.permissions.p7s", mixed / "uav.permissions.p7s", fs::copy_options::overwrite_existing);
+  EXPECT_EQ(refusal(secure("uav", mixed)), "security: " + (mixed / "uav.permissions.p7s").string() +
+                                                ": is not signed by the permissions CA " +
+                                                (mixed / "permissions_ca.pem").string());
+}
+
+TEST(Security, MissingFileIsNamed) {
+  const fs::path dir = work() / "empty";
+  fs::create_directories(dir);
+  const std::string why = refusal(secure("uav", dir));
+  EXPECT_EQ(why, "security: " + (dir / "identity_ca.pem").string() +
+                     ": missing (make credentials with launch_scripts/make_credentials.sh)");
+}
+
+}  // namespace
