@@ -8,7 +8,8 @@
 # Usage (as root):
 #   netns_hosts.sh up      [--tag T] [--subnet A.B.C] [--dir D]  create; profiles in D (default out/netns-T)
 #   netns_hosts.sh down    [--tag T]                             remove every namespace of tag T
-#   netns_hosts.sh cut     HOST [--tag T]                        take HOST's link down (at the bridge)
+#   netns_hosts.sh cut     HOST [--tag T] [--for S]              take HOST's link down (at the bridge);
+#                                                                with --for, bring it back after S seconds
 #   netns_hosts.sh restore HOST [--tag T]                        bring it back up
 #   netns_hosts.sh exec    HOST [--tag T] -- CMD [ARGS...]       run CMD inside HOST's namespace
 #   netns_hosts.sh status  [--tag T]                             namespaces, addresses, link states
@@ -40,12 +41,14 @@ fi
 tag="rdv"
 subnet="10.213.0"
 dir=""
+cut_for=""
 exec_cmd=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --tag) [ $# -ge 2 ] || die_usage "--tag needs a value"; tag="$2"; shift 2 ;;
     --subnet) [ $# -ge 2 ] || die_usage "--subnet needs a value"; subnet="$2"; shift 2 ;;
     --dir) [ $# -ge 2 ] || die_usage "--dir needs a value"; dir="$2"; shift 2 ;;
+    --for) [ $# -ge 2 ] || die_usage "--for needs a value"; cut_for="$2"; shift 2 ;;
     --) shift; exec_cmd=("$@"); break ;;
     *) die_usage "unknown argument \"$1\"" ;;
   esac
@@ -53,6 +56,10 @@ done
 [[ "$tag" =~ ^[A-Za-z0-9][A-Za-z0-9_-]{0,30}$ ]] || die_usage "bad --tag \"$tag\" (letters, digits, - and _, at most 31)"
 [[ "$subnet" =~ ^(10|172|192)\.[0-9]{1,3}\.[0-9]{1,3}$ ]] || die_usage "bad --subnet \"$subnet\" (three octets of a private range, e.g. 10.213.0)"
 [ -n "$dir" ] || dir="$root/out/netns-$tag"
+if [ -n "$cut_for" ]; then
+  [ "$cmd" = cut ] || die_usage "--for goes with cut"
+  [[ "$cut_for" =~ ^[0-9]+(\.[0-9]+)?$ ]] || die_usage "bad --for \"$cut_for\" (seconds)"
+fi
 
 ns() { echo "$tag-$1"; }
 addr_of() {
@@ -162,7 +169,14 @@ link() {  # $1 = up|down: the bridge side of the host's veth, as if its cable we
 case "$cmd" in
   up) need_root; up ;;
   down) need_root; down ;;
-  cut) need_root; link down ;;
+  cut)
+    need_root
+    link down
+    if [ -n "$cut_for" ]; then
+      sleep "$cut_for"
+      link up
+    fi
+    ;;
   restore) need_root; link up ;;
   exec)
     need_root

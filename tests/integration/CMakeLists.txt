@@ -24,21 +24,33 @@ gtest_discover_tests(test_mission_integration
   DISCOVERY_TIMEOUT 30
   PROPERTIES ${RDV_INTEGRATION_PROPERTIES})
 
-# The same mission across three network namespaces (launch_scripts/netns_hosts.sh): needs root
-# and ip netns, skipped with the reason otherwise. RUN_SERIAL: the tests create and cut links.
-add_executable(test_netns_integration netns_test.cpp)
-target_link_libraries(test_netns_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
-                                                     Threads::Threads)
-add_dependencies(test_netns_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
-target_compile_definitions(test_netns_integration PRIVATE
-  RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
-  RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
-  RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
-  RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
-  RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
-  RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts"
-  RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+# The mission in other settings, on the shared fixture (mission_fixture.hpp): across three
+# network namespaces (launch_scripts/netns_hosts.sh; needs root and ip netns, skipped with the
+# reason otherwise; RUN_SERIAL as they create and cut links), and with DDS-Security.
+foreach(t netns security)
+  if(t STREQUAL "netns")
+    set(src netns_test.cpp)
+  else()
+    set(src security_mission_test.cpp)
+  endif()
+  add_executable(test_${t}_integration ${src})
+  target_link_libraries(test_${t}_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+                                                      Threads::Threads)
+  add_dependencies(test_${t}_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
+  target_compile_definitions(test_${t}_integration PRIVATE
+    RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
+    RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
+    RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
+    RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
+    RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+    RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts"
+    RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+endforeach()
 gtest_discover_tests(test_netns_integration
   TEST_PREFIX "integration.netns."
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS "integration;netns" TIMEOUT 180 RUN_SERIAL TRUE)
+gtest_discover_tests(test_security_integration
+  TEST_PREFIX "integration.security."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS "integration;security" TIMEOUT 180)
