@@ -4,7 +4,10 @@
 // with intra-process delivery off, so every message goes through the UDP loopback transport.
 // Reports the median and the 99th percentile per run (counters median_us, p99_us).
 //
-// Run: build/tests/bench/bench_dds [--benchmark_repetitions=3]
+// Run: build/tests/bench/bench_dds [--security DIR] [--benchmark_repetitions=3]
+// With --security DIR (credentials from launch_scripts/make_credentials.sh) the same round trip
+// also runs between a planner and a UAV identity with DDS-Security on (authenticated, access
+// controlled, encrypted), in the same run: BM_DecisionRoundTripLoopback/secure.
 // The wall time of a whole event-driven isr_paper mission (three processes) is measured by the
 // integration test integration.Mission.IsrPaperCompletesEventDrivenInSeconds and written to
 // summary.json (wall_time_s, uav.decision_round_trip_ms) by every mission.
@@ -27,16 +30,22 @@ namespace {
 using namespace rdv::dds;
 using namespace std::chrono_literals;
 
-DdsSettings settings(const std::string& name) {
+std::string g_security_dir;  // --security DIR, empty: the insecure benchmark only
+
+DdsSettings settings(const std::string& name, const std::string& identity, bool secure) {
   DdsSettings s;
   s.domain_id = 180u + static_cast<std::uint32_t>(::getpid() % 20);
   s.participant_name = name;
+  if (secure) {
+    s.security_dir = g_security_dir;
+    s.security_identity = identity;
+  }
   return s;
 }
 
-void BM_DecisionRoundTripLoopback(benchmark::State& state) {
-  Participant uav(settings("bench-uav"));
-  Participant planner(settings("bench-planner"));
+void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure) {
+  Participant uav(settings("bench-uav", "uav", secure));
+  Participant planner(settings("bench-planner", "planner", secure));
   const std::string team = "bench-" + std::to_string(::getpid());
 
   // Planner side: answer every decision point at once (a write from the listener: the
@@ -104,12 +113,27 @@ void BM_DecisionRoundTripLoopback(benchmark::State& state) {
     state.counters["max_us"] = rtt_us.back();
   }
 }
-BENCHMARK(BM_DecisionRoundTripLoopback)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 
 }  // namespace
 
 int main(int argc, char** argv) {
   set_intraprocess_delivery(false);  // through the UDP loopback transport, as between processes
+  for (int i = 1; i + 1 < argc; ++i) {  // --security DIR is ours; the rest goes to Google Benchmark
+    if (std::string(argv[i]) == "--security") {
+      g_security_dir = argv[i + 1];
+      for (int j = i; j + 2 <= argc; ++j) argv[j] = argv[j + 2];
+      argc -= 2;
+      break;
+    }
+  }
+  benchmark::RegisterBenchmark("BM_DecisionRoundTripLoopback/insecure", BM_DecisionRoundTripLoopback, false)
+      ->Unit(benchmark::kMicrosecond)
+      ->Iterations(2000);
+  if (!g_security_dir.empty()) {
+    benchmark::RegisterBenchmark("BM_DecisionRoundTripLoopback/secure", BM_DecisionRoundTripLoopback, true)
+        ->Unit(benchmark::kMicrosecond)
+        ->Iterations(2000);
+  }
   ::benchmark::Initialize(&argc, argv);
   if (::benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   ::benchmark::RunSpecifiedBenchmarks();
