@@ -2,7 +2,10 @@
 # The README's main command: install, build, then fly one distributed mission (rdv_planner,
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
+#                                      [--security DIR | --insecure]
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
+#   Secure by default (docs/security.md): throw-away DDS-Security credentials are made for the
+#   mission in DIR/credentials; --security DIR uses existing ones; --insecure runs without.
 # Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
@@ -14,6 +17,8 @@ delta=""
 seed=1
 time_scale=0
 out="$root/out/mission"
+security=""
+insecure=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -21,11 +26,18 @@ while [ $# -gt 0 ]; do
     --seed) seed="$2"; shift 2 ;;
     --time-scale) time_scale="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --security) security="$2"; shift 2 ;;
+    --insecure) insecure=1; shift ;;
+    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+if [ -n "$security" ] && [ "$insecure" = 1 ]; then echo "run_mission: --security and --insecure exclude each other" >&2; exit 2; fi
+if [ -n "$security" ]; then
+  [ -d "$security" ] || { echo "run_mission: --security $security: no such folder" >&2; exit 2; }
+  security="$(cd "$security" && pwd)"
+fi
 
 ./launch_scripts/setup.sh
 build="${RDV_BUILD_DIR:-$root/build}"
@@ -74,9 +86,20 @@ trap cleanup EXIT
 trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
 
 common=(--scenario "$scenario" --team "$team" --domain "$domain")
+if [ "$insecure" = 1 ]; then
+  security_note="insecure"
+else
+  if [ -z "$security" ]; then  # throw-away credentials for this mission only
+    security="$out/credentials"
+    rm -rf "$security"
+    ./launch_scripts/make_credentials.sh --out "$security" --team "$team" --days 2 | sed 's/^/  /'
+  fi
+  common+=(--security "$security")
+  security_note="DDS-Security on ($security)"
+fi
 timeout_args=()
 if [ "$time_scale" = "0" ]; then timeout_args=(--timeout 300); fi
-echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), output $out"
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), $security_note, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 setsid "$uav" "${common[@]}" --planner-wait 120 > "$out/uav.log" 2>&1 &
 pids+=($!)
