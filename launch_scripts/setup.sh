@@ -13,6 +13,7 @@ PACKAGES=(
   gnuplot-nox
   iproute2
   openssl libssl-dev
+  cyclonedds-dev
 )
 
 missing=()

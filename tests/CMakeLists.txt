@@ -22,6 +22,7 @@ if(RDV_BUILD_DDS)
 endif()
 if(RDV_BUILD_DDS)
   add_subdirectory(integration)
+  add_subdirectory(interop)
 endif()
 
 if(RDV_BUILD_BENCH)

@@ -1,0 +1,186 @@
+// A foreign DDS stack in a mission: the Cyclone DDS client (cyclone_client.c, types from the
+// project's IDL by Cyclone's idlc) reads every topic of an insecure mission and its samples agree
+// with the planner's mission log; as a foreign UAV bridge its rendezvous request is honoured; with
+// DDS-Security on it discovers nothing, receives nothing and its request changes nothing.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mission_fixture.hpp"
+
+namespace {
+
+using namespace rdv::itest;
+
+// Cyclone on loopback with unicast discovery of the participant indices Fast DDS uses.
+const char* kCycloneConfig =
+    "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+    "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    "<MaxAutoParticipantIndex>30</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+    "</Domain></CycloneDDS>";
+
+const std::vector<std::string> kTopics = {"rdv/mission_announcement", "rdv/uav_state",        "rdv/ugv_state",
+                                          "rdv/uav_command",          "rdv/rendezvous_plan",  "rdv/rendezvous_status",
+                                          "rdv/rendezvous_request",   "rdv/mission_event"};
+
+MissionOptions mission(std::uint64_t seed, double time_scale, const std::string& security_dir = "") {
+  MissionOptions o;
+  o.scenario = "isr_paper";
+  o.seed = seed;
+  o.time_scale = time_scale;
+  o.team = "cy-" + std::to_string(::getpid());
+  o.domain = 130u + static_cast<std::uint32_t>(::getpid() % 16);
+  o.extra = [security_dir](const std::string& role) {
+    std::vector<std::string> a;
+    if (!security_dir.empty()) a = {"--security", security_dir};
+    // The UAV asks for a rendezvous itself below 35 % (so that rdv/rendezvous_request carries samples).
+    if (role == "uav" && security_dir.empty()) {
+      a.push_back("--request-rendezvous-below");
+      a.push_back("0.35");
+    }
+    return a;
+  };
+  return o;
+}
+
+/// The client's JSON lines; the last one is the summary.
+struct ClientRun {
+  std::vector<json> samples;
+  json summary;
+  bool request_sent = false;
+};
+
+ClientRun parse_client(const std::string& out) {
+  ClientRun r;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] != '{') continue;
+    const json j = json::parse(line);
+    if (j.contains("summary")) {
+      r.summary = j.at("summary");
+      r.request_sent = j.at("request_sent").get<bool>();
+    } else if (j.contains("topic")) {
+      r.samples.push_back(j);
+    }
+  }
+  return r;
+}
+
+std::unique_ptr<Child> start_client(const MissionOptions& o, const fs::path& dir, double seconds,
+                                    std::vector<std::string> extra = {}) {
+  ::setenv("CYCLONEDDS_URI", kCycloneConfig, 1);
+  std::vector<std::string> a{RDV_CYCLONE_CLIENT_EXE, "--domain", std::to_string(o.domain), "--team", o.team,
+                             "--seconds",            std::to_string(seconds)};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return std::make_unique<Child>("cyclone", a, dir);
+}
+
+fs::path credentials(const std::string& team) {
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / ("credentials-" + std::to_string(::getpid())) / team;
+  if (fs::exists(dir / "governance.p7s")) return dir;
+  std::string out;
+  if (run("make_credentials",
+          {std::string(RDV_LAUNCH_SCRIPTS_DIR) + "/make_credentials.sh", "--out", dir.string(), "--team", team},
+          fs::path(RDV_TEST_WORK_DIR), &out) != 0)
+    throw std::runtime_error("make_credentials.sh failed: " + out);
+  return dir;
+}
+
+TEST(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
+  const fs::path dir = test_work_dir("interop");
+  policy_for("isr_paper");
+  const MissionOptions o = mission(3, 500.0);  // ~15 s of wall time: the client joins well before the end
+  auto client = start_client(o, dir, 90.0);
+  Mission m(dir / "m", o);
+  m.start();
+  m.expect_exit(0);
+  ASSERT_TRUE(client->wait_exit(30s).has_value()) << client->output();
+  const ClientRun seen = parse_client(client->output());
+  ASSERT_TRUE(seen.summary.is_object()) << client->output();
+  for (const std::string& t : kTopics) {
+    SCOPED_TRACE(t);
+    EXPECT_GT(seen.summary.at(t).at("samples").get<int>(), 0) << client->output();
+    EXPECT_GT(seen.summary.at(t).at("matched_total").get<int>(), 0);
+  }
+  // Every decision point the client read is one the planner logged, field for field.
+  std::map<std::uint64_t, json> logged;
+  for (const json& r : m.mission_log())
+    if (r.value("kind", "") == "decision_point") logged[r.at("request_id").get<std::uint64_t>()] = r;
+  int checked = 0;
+  for (const json& s : seen.samples) {
+    if (s.at("topic") != "rdv/uav_state" || s.at("request_id").get<std::uint64_t>() == 0) continue;
+    const auto it = logged.find(s.at("request_id").get<std::uint64_t>());
+    ASSERT_NE(it, logged.end()) << s.dump();
+    EXPECT_EQ(s.at("k"), it->second.at("k"));
+    EXPECT_DOUBLE_EQ(s.at("sim_time_s").get<double>(), it->second.at("t_s").get<double>());
+    EXPECT_DOUBLE_EQ(s.at("energy_j").get<double>(), it->second.at("energy_j").get<double>());
+    ++checked;
+  }
+  EXPECT_GE(checked, 10) << "the client read too few decision points";
+}
+
+// The foreign bridge asks for a rendezvous at a tour node where the policy flies on: the planner
+// honours it at the first undecided decision point at or after that node.
+TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
+  const fs::path dir = test_work_dir("interop");
+  policy_for("isr_paper");
+  MissionOptions o = mission(3, 500.0);
+  o.extra = nullptr;  // no rendezvous requests of the UAV's own
+  const json plain = simulate("isr_paper", 3, dir);
+  int k_forward = -1;
+  for (const json& e : plain.at("events"))
+    if (e.at("k").get<int>() >= 9 && e.at("rendezvous").is_null()) {
+      k_forward = e.at("k").get<int>();
+      break;
+    }
+  ASSERT_GE(k_forward, 9) << "seed 3 has no forward decision after node 9";
+
+  auto client = start_client(o, dir, 90.0, {"--request-k", std::to_string(k_forward), "--lease", "1"});
+  Mission m(dir / "m", o);
+  m.start();
+  m.expect_exit(0);
+  ASSERT_TRUE(client->wait_exit(30s).has_value());
+  EXPECT_TRUE(parse_client(client->output()).request_sent) << client->output();
+  bool request_logged = false, forced = false;
+  for (const json& r : m.mission_log()) {
+    if (r.value("kind", "") == "rendezvous_request" && r.at("k") == k_forward) request_logged = true;
+    if (r.value("kind", "") == "decision" && r.value("forced_by_request", false) && r.at("k").get<int>() >= k_forward)
+      forced = true;
+  }
+  EXPECT_TRUE(request_logged) << "the planner did not log the foreign request";
+  EXPECT_TRUE(forced) << "no decision was forced by the request";
+  EXPECT_GT(m.summary().at("rendezvous_count").get<int>(), plain.at("rendezvous_count").get<int>());
+}
+
+// With DDS-Security the same client (no credentials) sees nothing and changes nothing.
+TEST(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
+  const fs::path dir = test_work_dir("interop");
+  policy_for("isr_paper");
+  const fs::path cred = credentials("cy-" + std::to_string(::getpid()));
+  const MissionOptions o = mission(3, 1000.0, cred.string());
+  auto client = start_client(o, dir, 12.0, {"--request-k", "9", "--lease", "1"});
+  Mission m(dir / "m", o);
+  m.start();
+  m.expect_exit(0);
+  ASSERT_TRUE(client->wait_exit(30s).has_value());
+  const ClientRun seen = parse_client(client->output());
+  ASSERT_TRUE(seen.summary.is_object()) << client->output();
+  for (const std::string& t : kTopics) {
+    SCOPED_TRACE(t);
+    EXPECT_EQ(seen.summary.at(t).at("samples").get<int>(), 0);
+    EXPECT_EQ(seen.summary.at(t).at("matched_total").get<int>(), 0);
+  }
+  EXPECT_FALSE(seen.request_sent);
+  expect_same_mission(m.summary(), simulate("isr_paper", 3, dir));
+}
+
+}  // namespace
