@@ -1,20 +1,23 @@
 #pragma once
 
-// One distributed mission for the integration tests that run the three processes in other
-// settings (three network namespaces, DDS-Security): its command lines, its outputs, and the
-// comparison with `rdv_plan simulate --json`. Needs RDV_PLANNER_EXE, RDV_UAV_EXE, RDV_UGV_EXE,
-// RDV_PLAN_EXE, RDV_SCENARIOS_DIR and RDV_TEST_WORK_DIR.
+// What the integration tests share: the test's work folder, scenarios and cached policies,
+// `rdv_plan simulate` as the reference, the three processes of one mission (started,
+// killed, restarted with the very same command line) and the comparison of two missions.
+// Every test uses its own DDS domain and team ids; children are killed with their process
+// group when a test ends, so no test leaves a process behind.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,20 +29,20 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using nlohmann::json;
 
-/// A fresh folder for the current test: RDV_TEST_WORK_DIR/<prefix>.<suite>.<name>.
-inline fs::path test_work_dir(const std::string& prefix) {
+inline constexpr double kLease = 1.0;  // liveliness lease of every process in these tests [s]
+
+inline std::uint32_t test_domain() { return 200u + static_cast<std::uint32_t>(::getpid() % 32); }
+inline std::string test_team() { return "it-" + std::to_string(::getpid()); }
+
+inline fs::path work_dir(const std::string& suffix = {}) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string name = prefix + "." + info->test_suite_name() + "." + info->name();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name() + suffix;
   for (char& c : name)
     if (c == '/') c = '_';
   const fs::path d = fs::path(RDV_TEST_WORK_DIR) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-inline std::string scenario_file(const std::string& name) {
-  return std::string(RDV_SCENARIOS_DIR) + "/" + name + ".json";
 }
 
 /// Runs a command to completion; its exit code (-1: still running at the timeout, then killed).
@@ -51,65 +54,131 @@ inline int run(const std::string& name, std::vector<std::string> args, const fs:
   return rc ? *rc : -1;
 }
 
-/// The solved policy of a scenario, solved once per test binary run (written atomically).
+inline std::string scenario(const std::string& name) { return std::string(RDV_SCENARIOS_DIR) + "/" + name + ".json"; }
+
+/// The solved policy of a scenario, solved once and cached (keyed by the scenario's content).
 inline std::string policy_for(const std::string& name) {
-  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / ("policies-" + std::to_string(::getpid()));
+  const std::string text = read_file(scenario(name));
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / "policies";
   fs::create_directories(dir);
-  const fs::path p = dir / (name + ".json");
+  const fs::path p = dir / (name + "-" + std::to_string(std::hash<std::string>{}(text)) + ".json");
   if (fs::exists(p)) return p.string();
-  std::string out;
-  const fs::path tmp = dir / (name + ".json.tmp");
-  if (run("solve-" + name, {RDV_PLAN_EXE, "solve", "--scenario", scenario_file(name), "--out", tmp.string()}, dir, &out,
-          120s) != 0)
-    throw std::runtime_error("rdv_plan solve failed: " + out);
+  const fs::path tmp = p.string() + "." + std::to_string(::getpid()) + ".tmp";  // tests run in parallel
+  Child solve("solve-" + name + "-" + std::to_string(::getpid()),
+              {RDV_PLAN_EXE, "solve", "--scenario", scenario(name), "--out", tmp.string()}, dir);
+  const auto rc = solve.wait_exit(120s);
+  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan solve failed: " + solve.output());
   fs::rename(tmp, p);
   return p.string();
 }
 
+#ifdef RDV_LAUNCH_SCRIPTS_DIR
+/// DDS-Security credentials for `team` (launch_scripts/make_credentials.sh), made once per test process.
+inline fs::path credentials(const std::string& team) {
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / ("credentials-" + std::to_string(::getpid())) / team;
+  if (fs::exists(dir / "governance.p7s")) return dir;
+  std::string out;
+  if (run("make_credentials",
+          {std::string(RDV_LAUNCH_SCRIPTS_DIR) + "/make_credentials.sh", "--out", dir.string(), "--team", team},
+          fs::path(RDV_TEST_WORK_DIR), &out) != 0)
+    throw std::runtime_error("make_credentials.sh failed: " + out);
+  return dir;
+}
+#endif
+
 /// `rdv_plan simulate --json` for trial 0 of `seed`.
 inline json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir) {
-  std::string out;
-  if (run("simulate", {RDV_PLAN_EXE, "simulate", "--scenario", scenario_file(name), "--policy", policy_for(name),
-                       "--seed", std::to_string(seed), "--json"},
-          dir, &out) != 0)
-    throw std::runtime_error("rdv_plan simulate failed: " + out);
-  return json::parse(out);
+  Child sim("simulate-" + std::to_string(seed), {RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy",
+                                                 policy_for(name), "--seed", std::to_string(seed), "--json"},
+            dir);
+  const auto rc = sim.wait_exit(60s);
+  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan simulate failed: " + sim.output());
+  return json::parse(sim.output());
 }
 
-struct MissionOptions {
+struct MissionSpec {
   std::string scenario = "toy";
   std::uint64_t seed = 1;
   double time_scale = 0.0;
-  double lease_s = 1.0;
-  std::string team = "it-" + std::to_string(::getpid());
-  std::uint32_t domain = 170u + static_cast<std::uint32_t>(::getpid() % 16);
-  /// Extra arguments of each process: role ("planner", "uav", "ugv") -> arguments.
-  std::function<std::vector<std::string>(const std::string& role)> extra;
-  /// Wraps a role's command line (e.g. to run it in a network namespace); identity if empty.
+  double timeout_s = 60.0;
+  std::vector<std::string> uav_extra;      ///< extra rdv_uav_agent arguments
+  std::vector<std::string> ugv_extra;      ///< extra rdv_ugv_agent arguments
+  std::vector<std::string> planner_extra;  ///< extra rdv_planner arguments
+  std::vector<std::string> agent_extra;    ///< extra arguments of both agents
+  double lease_s = kLease;                 ///< --lease of every process
+  /// Wraps a role's command line ("planner", "uav", "ugv"), e.g. to run it in a network
+  /// namespace; the command line as it is when empty.
   std::function<std::vector<std::string>(const std::string& role, std::vector<std::string>)> wrap;
 };
 
-/// One mission's three processes.
+inline MissionSpec spec(std::string scenario_name, std::uint64_t seed, double time_scale = 0.0,
+                        std::vector<std::string> uav_extra = {}) {
+  MissionSpec s;
+  s.scenario = std::move(scenario_name);
+  s.seed = seed;
+  s.time_scale = time_scale;
+  s.uav_extra = std::move(uav_extra);
+  return s;
+}
+
+/// The three processes of one mission. Each is started with a command line fixed at
+/// construction; restart_*() starts it again with exactly that command line (its output goes
+/// to "<name>.runN.log").
 class Mission {
  public:
-  Mission(fs::path dir, MissionOptions o) : dir_(std::move(dir)), o_(std::move(o)) { fs::create_directories(dir_); }
-
-  void start() {
-    planner = launch("planner", RDV_PLANNER_EXE,
-                     {"--policy", policy_for(o_.scenario), "--seed", std::to_string(o_.seed), "--time-scale",
-                      std::to_string(o_.time_scale), "--out", dir_.string(), "--timeout", "120"});
-    uav = launch("uav", RDV_UAV_EXE, {"--planner-wait", "60"});
-    ugv = launch("ugv", RDV_UGV_EXE, {"--planner-wait", "60"});
+  explicit Mission(MissionSpec spec, std::string team_suffix = {})
+      : spec_(std::move(spec)),
+        dir_(work_dir(team_suffix.empty() ? std::string() : "." + team_suffix)),
+        policy_(policy_for(spec_.scenario)),
+        team_(test_team() + team_suffix) {
+    auto common = std::vector<std::string>{"--scenario", scenario(spec_.scenario), "--team", team_, "--domain",
+                                           std::to_string(domain_), "--lease", std::to_string(spec_.lease_s)};
+    planner_args_ = {RDV_PLANNER_EXE};
+    planner_args_.insert(planner_args_.end(), common.begin(), common.end());
+    for (const std::string& s : {std::string("--policy"), policy_, std::string("--seed"), std::to_string(spec_.seed),
+                                 std::string("--time-scale"), std::to_string(spec_.time_scale), std::string("--out"),
+                                 dir_.string(), std::string("--timeout"), std::to_string(spec_.timeout_s)})
+      planner_args_.push_back(s);
+    planner_args_.insert(planner_args_.end(), spec_.planner_extra.begin(), spec_.planner_extra.end());
+    auto agent = common;
+    agent.insert(agent.end(), {"--state-dir", (dir_ / "state").string()});
+    agent.insert(agent.end(), spec_.agent_extra.begin(), spec_.agent_extra.end());
+    uav_args_ = {RDV_UAV_EXE};
+    uav_args_.insert(uav_args_.end(), agent.begin(), agent.end());
+    uav_args_.insert(uav_args_.end(), spec_.uav_extra.begin(), spec_.uav_extra.end());
+    ugv_args_ = {RDV_UGV_EXE};
+    ugv_args_.insert(ugv_args_.end(), agent.begin(), agent.end());
+    ugv_args_.insert(ugv_args_.end(), spec_.ugv_extra.begin(), spec_.ugv_extra.end());
   }
-  /// Every process exits with `code` within `timeout`.
-  void expect_exit(int code, std::chrono::milliseconds timeout = 120s) {
+
+  void start_planner() { planner = start("planner", planner_args_); }
+  void start_uav() { uav = start("uav", uav_args_); }
+  void start_ugv() { ugv = start("ugv", ugv_args_); }
+  void start_all() {
+    start_planner();
+    start_uav();
+    start_ugv();
+  }
+  /// The process of `role` ("planner", "uav", "ugv").
+  std::unique_ptr<Child>& process(const std::string& role) { return role == "planner" ? planner : role == "uav" ? uav : ugv; }
+  /// Starts `role` again with the same command line (the old process must have exited).
+  void restart(const std::string& role) {
+    auto& p = process(role);
+    if (p) previous_.push_back(std::move(p));
+    p = start(role, role == "planner" ? planner_args_ : role == "uav" ? uav_args_ : ugv_args_);
+  }
+
+  /// Waits for all three to exit; their exit codes (nullopt: still running at the timeout).
+  void expect_clean_exit(std::chrono::milliseconds timeout = 60s) {
     for (Child* c : {planner.get(), uav.get(), ugv.get()}) {
       const auto rc = c->wait_exit(timeout);
       ASSERT_TRUE(rc.has_value()) << c->name() << " did not exit; its output:\n" << c->output();
-      EXPECT_EQ(*rc, code) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
+      EXPECT_EQ(*rc, 0) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
     }
   }
   json summary() const { return json::parse(read_file(dir_ / "summary.json")); }
+  bool has_summary() const { return fs::exists(dir_ / "summary.json"); }
+  /// Every line of the mission log, parsed (throws if a line is not JSON).
   std::vector<json> mission_log() const {
     std::vector<json> out;
     std::istringstream in(read_file(dir_ / "mission_log.jsonl"));
@@ -118,56 +187,77 @@ class Mission {
       if (!line.empty()) out.push_back(json::parse(line));
     return out;
   }
-  /// The number of decisions the planner has logged so far (counts whole lines only).
-  int decisions_logged() const {
+  bool log_has(const std::function<bool(const json&)>& pred) const {
+    if (!fs::exists(dir_ / "mission_log.jsonl")) return false;
+    try {
+      for (const auto& r : mission_log())
+        if (pred(r)) return true;
+    } catch (const json::exception&) {  // a line being written
+    }
+    return false;
+  }
+  bool log_has_kind(const std::string& kind) const {
+    return log_has([&](const json& r) { return r.value("kind", "") == kind; });
+  }
+  /// How many records of `kind` the mission log has so far (whole lines only).
+  int log_count(const std::string& kind) const {
+    if (!fs::exists(dir_ / "mission_log.jsonl")) return 0;
     int n = 0;
     std::istringstream in(read_file(dir_ / "mission_log.jsonl"));
     std::string line;
     while (std::getline(in, line))
-      if (line.find("\"kind\":\"decision\"") != std::string::npos) ++n;
+      if (line.find("\"kind\":\"" + kind + "\"") != std::string::npos) ++n;
     return n;
   }
-  const MissionOptions& options() const { return o_; }
+
+  const MissionSpec& spec() const { return spec_; }
   const fs::path& dir() const { return dir_; }
+  const std::string& team() const { return team_; }
+  std::uint32_t domain() const { return domain_; }
 
   std::unique_ptr<Child> planner, uav, ugv;
 
  private:
-  std::unique_ptr<Child> launch(const std::string& role, const std::string& exe, std::vector<std::string> own) {
-    std::vector<std::string> a{exe,      "--scenario", scenario_file(o_.scenario), "--team", o_.team, "--domain",
-                               std::to_string(o_.domain), "--lease", std::to_string(o_.lease_s)};
-    a.insert(a.end(), own.begin(), own.end());
-    if (o_.extra) {
-      const auto e = o_.extra(role);
-      a.insert(a.end(), e.begin(), e.end());
-    }
-    if (o_.wrap) a = o_.wrap(role, std::move(a));
-    return std::make_unique<Child>(role, a, dir_);
+  std::unique_ptr<Child> start(const std::string& role, const std::vector<std::string>& args) {
+    const int run = ++runs_[role];
+    return std::make_unique<Child>(run == 1 ? role : role + ".run" + std::to_string(run),
+                                   spec_.wrap ? spec_.wrap(role, args) : args, dir_);
   }
 
+  MissionSpec spec_;
   fs::path dir_;
-  MissionOptions o_;
+  std::string policy_;
+  std::string team_;
+  std::uint32_t domain_ = test_domain();
+  std::vector<std::string> planner_args_, uav_args_, ugv_args_;
+  std::map<std::string, int> runs_;
+  std::vector<std::unique_ptr<Child>> previous_;
 };
 
-/// Same outcome, time and distance (1e-6), rendezvous, and the same action, time and
-/// rendezvous point at every decision.
-inline void expect_same_mission(const json& a, const json& b) {
-  EXPECT_EQ(a.at("outcome"), b.at("outcome"));
-  EXPECT_NEAR(a.at("total_time_s").get<double>(), b.at("total_time_s").get<double>(), 1e-6);
-  EXPECT_NEAR(a.at("distance_m").get<double>(), b.at("distance_m").get<double>(), 1e-6);
-  EXPECT_EQ(a.at("rendezvous_count"), b.at("rendezvous_count"));
-  ASSERT_EQ(a.at("events").size(), b.at("events").size());
-  for (std::size_t i = 0; i < a.at("events").size(); ++i) {
-    const json& x = a["events"][i];
-    const json& y = b["events"][i];
-    SCOPED_TRACE("decision " + std::to_string(i));
-    EXPECT_EQ(x.at("k"), y.at("k"));
-    EXPECT_EQ(x.at("action"), y.at("action"));
-    EXPECT_NEAR(x.at("time_s").get<double>(), y.at("time_s").get<double>(), 1e-6);
-    EXPECT_EQ(x.at("rendezvous").is_null(), y.at("rendezvous").is_null());
-    if (x.at("rendezvous").is_object() && y.at("rendezvous").is_object()) {
-      EXPECT_EQ(x["rendezvous"].at("node"), y["rendezvous"].at("node"));
-      EXPECT_EQ(x["rendezvous"].at("ugv_path"), y["rendezvous"].at("ugv_path"));
+/// Same actions at every node, same rendezvous points, total time and distance to 1e-6,
+/// same outcome.
+inline void expect_same_mission(const json& dist, const json& sim) {
+  EXPECT_EQ(dist.at("outcome"), sim.at("outcome"));
+  EXPECT_NEAR(dist.at("total_time_s").get<double>(), sim.at("total_time_s").get<double>(), 1e-6);
+  EXPECT_NEAR(dist.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 1e-6);
+  EXPECT_EQ(dist.at("rendezvous_count"), sim.at("rendezvous_count"));
+  EXPECT_EQ(dist.at("decisions"), sim.at("decisions"));
+  const auto& de = dist.at("events");
+  const auto& se = sim.at("events");
+  ASSERT_EQ(de.size(), se.size());
+  for (std::size_t i = 0; i < de.size(); ++i) {
+    SCOPED_TRACE("tour node " + std::to_string(i));
+    EXPECT_EQ(de[i].at("k"), se[i].at("k"));
+    EXPECT_EQ(de[i].at("action"), se[i].at("action"));
+    EXPECT_EQ(de[i].at("off_model"), se[i].at("off_model"));
+    EXPECT_NEAR(de[i].at("time_s").get<double>(), se[i].at("time_s").get<double>(), 1e-6);
+    EXPECT_NEAR(de[i].at("energy_j").get<double>(), se[i].at("energy_j").get<double>(), 1e-6);
+    EXPECT_EQ(de[i].at("rendezvous").is_null(), se[i].at("rendezvous").is_null());
+    if (de[i].at("rendezvous").is_object() && se[i].at("rendezvous").is_object()) {
+      EXPECT_EQ(de[i]["rendezvous"].at("node"), se[i]["rendezvous"].at("node"));
+      EXPECT_NEAR(de[i]["rendezvous"].at("meet_after_s").get<double>(), se[i]["rendezvous"].at("meet_after_s").get<double>(),
+                  1e-6);
+      EXPECT_EQ(de[i]["rendezvous"].at("ugv_path"), se[i]["rendezvous"].at("ugv_path"));
     }
   }
 }

@@ -104,14 +104,11 @@ class ThreeHosts {
 };
 
 /// A mission of this test's three hosts (hosts == nullptr: on loopback).
-MissionOptions on_hosts(const ThreeHosts* hosts, std::string scenario_name, std::uint64_t seed, double time_scale,
-                        double lease_s = kLease) {
-  MissionOptions o;
-  o.scenario = std::move(scenario_name);
-  o.seed = seed;
-  o.time_scale = time_scale;
+MissionSpec on_hosts(const ThreeHosts* hosts, std::string scenario_name, std::uint64_t seed, double time_scale,
+                     double lease_s = kLease) {
+  MissionSpec o = spec(std::move(scenario_name), seed, time_scale);
   o.lease_s = lease_s;
-  o.team = "nt-" + std::to_string(::getpid());
+  o.timeout_s = 120.0;
   if (hosts) o.wrap = [hosts](const std::string& role, std::vector<std::string> a) { return hosts->on(role, a); };
   return o;
 }
@@ -120,7 +117,7 @@ class ThreeHostsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (const std::string why = skip_reason(); !why.empty()) GTEST_SKIP() << why;
-    dir_ = test_work_dir("netns");
+    dir_ = work_dir(".hosts");
     hosts_ = std::make_unique<ThreeHosts>(dir_);
   }
   void TearDown() override {
@@ -139,12 +136,12 @@ class ThreeHostsTest : public ::testing::Test {
 
 TEST_F(ThreeHostsTest, IsrPaperMissionEqualsLoopbackAndSimulator) {
   const std::uint64_t seed = 3;
-  Mission across(dir_ / "hosts", on_hosts(hosts_.get(), "isr_paper", seed, 0.0));
-  across.start();
-  across.expect_exit(0);
-  Mission loopback(dir_ / "loopback", on_hosts(nullptr, "isr_paper", seed, 0.0));
-  loopback.start();
-  loopback.expect_exit(0);
+  Mission across(on_hosts(hosts_.get(), "isr_paper", seed, 0.0), "across");
+  across.start_all();
+  across.expect_clean_exit(120s);
+  Mission loopback(on_hosts(nullptr, "isr_paper", seed, 0.0), "loopback");
+  loopback.start_all();
+  loopback.expect_clean_exit(120s);
   const json sim = simulate("isr_paper", seed, dir_);
   expect_same_mission(across.summary(), loopback.summary());
   expect_same_mission(across.summary(), sim);
@@ -161,15 +158,15 @@ TEST_F(ThreeHostsTest, IsrPaperMissionEqualsLoopbackAndSimulator) {
 TEST_F(ThreeHostsTest, CutShorterThanLeaseChangesNothing) {
   const std::uint64_t seed = 3;
   const double lease = 2.0;
-  Mission m(dir_ / "m", on_hosts(hosts_.get(), "isr_paper", seed, 400.0, lease));  // ~19 s of wall time
-  m.start();
+  Mission m(on_hosts(hosts_.get(), "isr_paper", seed, 400.0, lease), "m");  // ~19 s of wall time
+  m.start_all();
   int decisions = 3;
   for (const std::string host : {"uav", "ugv", "planner"}) {
-    ASSERT_TRUE(wait_until([&] { return m.decisions_logged() >= decisions; }, 60s)) << m.planner->output();
+    ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= decisions; }, 60s)) << m.planner->output();
     hosts_->cut_for(host, 0.25 * lease);
     decisions += 3;
   }
-  m.expect_exit(0);
+  m.expect_clean_exit(120s);
   expect_same_mission(m.summary(), simulate("isr_paper", seed, dir_));
   for (const json& r : m.mission_log()) EXPECT_NE(r.value("kind", ""), "liveliness") << r.dump();
 }
@@ -177,9 +174,9 @@ TEST_F(ThreeHostsTest, CutShorterThanLeaseChangesNothing) {
 // A cut longer than the lease: the peer behind the cut link is declared lost within lease + 1 s,
 // by its team's planner, with the right cause.
 TEST_F(ThreeHostsTest, CutLongerThanLeaseDeclaresThePeerLost) {
-  Mission m(dir_ / "m", on_hosts(hosts_.get(), "isr_paper", 3, 400.0));
-  m.start();
-  ASSERT_TRUE(wait_until([&] { return m.decisions_logged() >= 3; }, 60s)) << m.planner->output();
+  Mission m(on_hosts(hosts_.get(), "isr_paper", 3, 400.0), "m");
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
   hosts_->cut("ugv");
   const auto cut_at = Clock::now();
   auto lost = [&] {

@@ -31,23 +31,15 @@ const std::vector<std::string> kTopics = {"rdv/mission_announcement", "rdv/uav_s
                                           "rdv/uav_command",          "rdv/rendezvous_plan",  "rdv/rendezvous_status",
                                           "rdv/rendezvous_request",   "rdv/mission_event"};
 
-MissionOptions mission(std::uint64_t seed, double time_scale, const std::string& security_dir = "") {
-  MissionOptions o;
-  o.scenario = "isr_paper";
-  o.seed = seed;
-  o.time_scale = time_scale;
-  o.team = "cy-" + std::to_string(::getpid());
-  o.domain = 130u + static_cast<std::uint32_t>(::getpid() % 16);
-  o.extra = [security_dir](const std::string& role) {
-    std::vector<std::string> a;
-    if (!security_dir.empty()) a = {"--security", security_dir};
+MissionSpec mission(std::uint64_t seed, double time_scale, const std::string& security_dir = "") {
+  MissionSpec o = spec("isr_paper", seed, time_scale);
+  o.timeout_s = 120.0;
+  if (!security_dir.empty()) {
+    o.planner_extra = o.agent_extra = {"--security", security_dir};
+  } else {
     // The UAV asks for a rendezvous itself below 35 % (so that rdv/rendezvous_request carries samples).
-    if (role == "uav" && security_dir.empty()) {
-      a.push_back("--request-rendezvous-below");
-      a.push_back("0.35");
-    }
-    return a;
-  };
+    o.uav_extra = {"--request-rendezvous-below", "0.35"};
+  }
   return o;
 }
 
@@ -75,34 +67,21 @@ ClientRun parse_client(const std::string& out) {
   return r;
 }
 
-std::unique_ptr<Child> start_client(const MissionOptions& o, const fs::path& dir, double seconds,
-                                    std::vector<std::string> extra = {}) {
+/// The client on the mission's domain, reading its team (start it before the mission).
+std::unique_ptr<Child> start_client(const Mission& m, double seconds, std::vector<std::string> extra = {}) {
   ::setenv("CYCLONEDDS_URI", kCycloneConfig, 1);
-  std::vector<std::string> a{RDV_CYCLONE_CLIENT_EXE, "--domain", std::to_string(o.domain), "--team", o.team,
+  std::vector<std::string> a{RDV_CYCLONE_CLIENT_EXE, "--domain", std::to_string(m.domain()), "--team", m.team(),
                              "--seconds",            std::to_string(seconds)};
   a.insert(a.end(), extra.begin(), extra.end());
-  return std::make_unique<Child>("cyclone", a, dir);
+  return std::make_unique<Child>("cyclone", a, m.dir());
 }
 
-fs::path credentials(const std::string& team) {
-  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / ("credentials-" + std::to_string(::getpid())) / team;
-  if (fs::exists(dir / "governance.p7s")) return dir;
-  std::string out;
-  if (run("make_credentials",
-          {std::string(RDV_LAUNCH_SCRIPTS_DIR) + "/make_credentials.sh", "--out", dir.string(), "--team", team},
-          fs::path(RDV_TEST_WORK_DIR), &out) != 0)
-    throw std::runtime_error("make_credentials.sh failed: " + out);
-  return dir;
-}
 
 TEST(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
-  const fs::path dir = test_work_dir("interop");
-  policy_for("isr_paper");
-  const MissionOptions o = mission(3, 500.0);  // ~15 s of wall time: the client joins well before the end
-  auto client = start_client(o, dir, 90.0);
-  Mission m(dir / "m", o);
-  m.start();
-  m.expect_exit(0);
+  Mission m(mission(3, 500.0));  // ~15 s of wall time: the client joins well before the end
+  auto client = start_client(m, 90.0);
+  m.start_all();
+  m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value()) << client->output();
   const ClientRun seen = parse_client(client->output());
   ASSERT_TRUE(seen.summary.is_object()) << client->output();
@@ -131,11 +110,10 @@ TEST(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
 // The foreign bridge asks for a rendezvous at a tour node where the policy flies on: the planner
 // honours it at the first undecided decision point at or after that node.
 TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
-  const fs::path dir = test_work_dir("interop");
-  policy_for("isr_paper");
-  MissionOptions o = mission(3, 500.0);
-  o.extra = nullptr;  // no rendezvous requests of the UAV's own
-  const json plain = simulate("isr_paper", 3, dir);
+  MissionSpec o = mission(3, 500.0);
+  o.uav_extra.clear();  // no rendezvous requests of the UAV's own
+  Mission m(o);
+  const json plain = simulate("isr_paper", 3, m.dir());
   int k_forward = -1;
   for (const json& e : plain.at("events"))
     if (e.at("k").get<int>() >= 9 && e.at("rendezvous").is_null()) {
@@ -144,10 +122,9 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
     }
   ASSERT_GE(k_forward, 9) << "seed 3 has no forward decision after node 9";
 
-  auto client = start_client(o, dir, 90.0, {"--request-k", std::to_string(k_forward), "--lease", "1"});
-  Mission m(dir / "m", o);
-  m.start();
-  m.expect_exit(0);
+  auto client = start_client(m, 90.0, {"--request-k", std::to_string(k_forward), "--lease", "1"});
+  m.start_all();
+  m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value());
   EXPECT_TRUE(parse_client(client->output()).request_sent) << client->output();
   bool request_logged = false, forced = false;
@@ -163,14 +140,11 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
 
 // With DDS-Security the same client (no credentials) sees nothing and changes nothing.
 TEST(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
-  const fs::path dir = test_work_dir("interop");
-  policy_for("isr_paper");
-  const fs::path cred = credentials("cy-" + std::to_string(::getpid()));
-  const MissionOptions o = mission(3, 1000.0, cred.string());
-  auto client = start_client(o, dir, 12.0, {"--request-k", "9", "--lease", "1"});
-  Mission m(dir / "m", o);
-  m.start();
-  m.expect_exit(0);
+  const fs::path cred = credentials(test_team());
+  Mission m(mission(3, 1000.0, cred.string()));
+  auto client = start_client(m, 12.0, {"--request-k", "9", "--lease", "1"});
+  m.start_all();
+  m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value());
   const ClientRun seen = parse_client(client->output());
   ASSERT_TRUE(seen.summary.is_object()) << client->output();
@@ -180,7 +154,7 @@ TEST(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
     EXPECT_EQ(seen.summary.at(t).at("matched_total").get<int>(), 0);
   }
   EXPECT_FALSE(seen.request_sent);
-  expect_same_mission(m.summary(), simulate("isr_paper", 3, dir));
+  expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
 }
 
 }  // namespace
