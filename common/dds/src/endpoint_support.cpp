@@ -1,5 +1,7 @@
 #include "rdv/dds/detail/endpoint_support.hpp"
 
+#include <fastdds/dds/core/policy/QosPolicies.hpp>
+
 #include <spdlog/spdlog.h>
 
 namespace rdv::dds::detail {
@@ -18,6 +20,26 @@ void log_warning(std::string_view topic, std::string_view message) noexcept {
     spdlog::warn("dds: topic \"{}\": {}", topic, message);
   } catch (...) {
   }
+}
+
+std::string incompatible_qos_message(std::string_view what, std::uint32_t policy_id, std::int32_t total) {
+  namespace fdds = eprosima::fastdds::dds;
+  const char* name = nullptr;
+  switch (static_cast<fdds::QosPolicyId_t>(policy_id)) {
+    case fdds::DURABILITY_QOS_POLICY_ID: name = "DURABILITY"; break;
+    case fdds::PRESENTATION_QOS_POLICY_ID: name = "PRESENTATION"; break;
+    case fdds::DEADLINE_QOS_POLICY_ID: name = "DEADLINE"; break;
+    case fdds::LATENCYBUDGET_QOS_POLICY_ID: name = "LATENCY_BUDGET"; break;
+    case fdds::OWNERSHIP_QOS_POLICY_ID: name = "OWNERSHIP"; break;
+    case fdds::LIVELINESS_QOS_POLICY_ID: name = "LIVELINESS (kind or lease)"; break;
+    case fdds::RELIABILITY_QOS_POLICY_ID: name = "RELIABILITY"; break;
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID: name = "DESTINATION_ORDER"; break;
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID: name = "DATA_REPRESENTATION"; break;
+    case fdds::DISABLEPOSITIVEACKS_QOS_POLICY_ID: name = "DISABLE_POSITIVE_ACKS"; break;
+    default: break;
+  }
+  const std::string policy = name != nullptr ? name : "QoS policy " + std::to_string(policy_id);
+  return std::string(what) + " (" + policy + "; " + std::to_string(total) + " so far)";
 }
 
 }  // namespace rdv::dds::detail

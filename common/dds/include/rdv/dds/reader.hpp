@@ -159,8 +159,9 @@ class Reader {
 
     void on_requested_incompatible_qos(
         eprosima::fastdds::dds::DataReader*,
-        const eprosima::fastdds::dds::RequestedIncompatibleQosStatus&) override {
-      detail::log_warning(owner_.topic_name_, "a writer offers an incompatible QoS");
+        const eprosima::fastdds::dds::RequestedIncompatibleQosStatus& status) override {
+      detail::log_warning(owner_.topic_name_, detail::incompatible_qos_message("a writer offers an incompatible QoS", status.last_policy_id,
+                                                                               status.total_count));
     }
 
     void on_sample_rejected(eprosima::fastdds::dds::DataReader*,

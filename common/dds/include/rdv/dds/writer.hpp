@@ -105,8 +105,9 @@ class Writer {
     }
     void on_offered_incompatible_qos(
         eprosima::fastdds::dds::DataWriter*,
-        const eprosima::fastdds::dds::OfferedIncompatibleQosStatus&) override {
-      detail::log_warning(owner_.topic_name_, "a reader requested an incompatible QoS");
+        const eprosima::fastdds::dds::OfferedIncompatibleQosStatus& status) override {
+      detail::log_warning(owner_.topic_name_, detail::incompatible_qos_message("a reader requested an incompatible QoS", status.last_policy_id,
+                                                                               status.total_count));
     }
     void on_liveliness_lost(eprosima::fastdds::dds::DataWriter*,
                             const eprosima::fastdds::dds::LivelinessLostStatus&) override {

@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <exception>
 #include <mutex>
+#include <cstdint>
+#include <string>
 #include <string_view>
 
 namespace rdv::dds::detail {
@@ -17,6 +19,10 @@ void log_callback_exception(std::string_view topic, std::string_view callback,
 
 /// Logs (spdlog, warning level) a DDS event worth knowing about. Never throws.
 void log_warning(std::string_view topic, std::string_view message) noexcept;
+
+/// "a writer offers an incompatible QoS (LIVELINESS; 2 so far)": which policy failed, for the
+/// incompatible-QoS warnings (`policy_id` is Fast DDS's QosPolicyId_t, `what` the sentence).
+std::string incompatible_qos_message(std::string_view what, std::uint32_t policy_id, std::int32_t total);
 
 /// Runs `fn` and swallows (and logs) anything it throws: a listener callback must never
 /// let an exception escape into Fast DDS.
