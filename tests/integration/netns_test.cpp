@@ -168,32 +168,66 @@ TEST_F(ThreeHostsTest, CutShorterThanLeaseChangesNothing) {
   }
   m.expect_clean_exit(120s);
   expect_same_mission(m.summary(), simulate("isr_paper", seed, dir_));
-  for (const json& r : m.mission_log()) EXPECT_NE(r.value("kind", ""), "liveliness") << r.dump();
+  for (const json& r : m.mission_log()) EXPECT_NE(r.value("kind", ""), "peer_lost") << r.dump();
 }
 
-// A cut longer than the lease: the peer behind the cut link is declared lost within lease + 1 s,
-// by its team's planner, with the right cause.
-TEST_F(ThreeHostsTest, CutLongerThanLeaseDeclaresThePeerLost) {
-  Mission m(on_hosts(hosts_.get(), "isr_paper", 3, 400.0), "m");
+bool lost_logged(const Mission& m, const std::string& role) {
+  return m.log_has([&](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == role; });
+}
+
+// A cut longer than the lease, restored within the recovery timeout: the peer behind it is
+// declared lost by its team's planner within lease + 1 s, comes back, and the mission goes on to
+// exactly the uninterrupted result.
+TEST_F(ThreeHostsTest, CutLongerThanLeaseIsDetectedAndTheMissionResumes) {
+  const std::uint64_t seed = 3;
+  Mission m(on_hosts(hosts_.get(), "isr_paper", seed, 400.0), "m");
+  m.start_all();
+  int decisions = 3;
+  for (const std::string role : {"ugv", "uav"}) {
+    ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= decisions; }, 60s)) << m.planner->output();
+    hosts_->cut(role);
+    const auto cut_at = Clock::now();
+    ASSERT_TRUE(wait_until([&] { return lost_logged(m, role); }, std::chrono::milliseconds(static_cast<int>((kLease + 1.0) * 1000))))
+        << "the " << role << " was not declared lost within lease + 1 s of the cut\n" << m.planner->output();
+    const double detect_s = std::chrono::duration<double>(Clock::now() - cut_at).count();
+    std::cout << "[netns] " << role << " link cut -> peer_lost after " << detect_s << " s (lease " << kLease << " s)\n";
+    EXPECT_GE(detect_s, 0.5 * kLease) << "declared lost before its lease could have expired";
+    hosts_->restore(role);
+    ASSERT_TRUE(wait_until([&] { return m.log_has([&](const json& r) { return r.value("kind", "") == "peer_back" && r.value("peer", "") == role; }); }, 20s))
+        << m.planner->output();
+    decisions += 4;
+  }
+  m.expect_clean_exit(120s);
+  expect_same_mission(m.summary(), simulate("isr_paper", seed, dir_));
+}
+
+// A cut past the recovery timeout ends the mission within lease + recovery timeout + 1 s,
+// naming the peer that was lost.
+TEST_F(ThreeHostsTest, CutPastTheRecoveryTimeoutEndsTheMissionNamingThePeer) {
+  const double recovery = 3.0;
+  MissionSpec o = on_hosts(hosts_.get(), "isr_paper", 3, 400.0);
+  o.planner_extra = o.agent_extra = {"--recovery-timeout", std::to_string(recovery)};
+  Mission m(o, "m");
   m.start_all();
   ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
   hosts_->cut("ugv");
   const auto cut_at = Clock::now();
-  auto lost = [&] {
-    for (const json& r : m.mission_log())
-      if (r.value("kind", "") == "liveliness" && r.value("vehicle", "") == "ugv1" && !r.value("alive", true)) return true;
-    return false;
-  };
-  ASSERT_TRUE(wait_until(lost, std::chrono::milliseconds(static_cast<int>((kLease + 1.0) * 1000))))
-      << "the UGV was not declared lost within lease + 1 s of the cut\n" << m.planner->output();
-  const double detect_s = std::chrono::duration<double>(Clock::now() - cut_at).count();
-  std::cout << "[netns] UGV link cut -> declared lost after " << detect_s << " s (lease " << kLease << " s)\n";
-  EXPECT_GE(detect_s, kLease * 0.5);
-  const auto rc = m.planner->wait_exit(30s);
-  ASSERT_TRUE(rc.has_value());
+  const auto rc = m.planner->wait_exit(std::chrono::milliseconds(static_cast<int>((kLease + recovery + 1.0) * 1000)));
+  ASSERT_TRUE(rc.has_value()) << "the planner did not end the mission within lease + recovery timeout + 1 s\n"
+                              << m.planner->output();
+  std::cout << "[netns] ugv link cut for good -> mission ended after "
+            << std::chrono::duration<double>(Clock::now() - cut_at).count() << " s\n";
   EXPECT_EQ(*rc, 2);
-  EXPECT_EQ(m.summary().at("outcome"), "ugv_lost");
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "ugv_lost");
+  EXPECT_EQ(s.at("lost_peer"), "ugv");
+  // The UGV, cut off from its planner, gives up within its own recovery timeout.
+  const auto ugv_rc = m.ugv->wait_exit(std::chrono::milliseconds(static_cast<int>((kLease + recovery + 2.0) * 1000)));
+  ASSERT_TRUE(ugv_rc.has_value()) << m.ugv->output();
+  EXPECT_EQ(*ugv_rc, 3);
   hosts_->restore("ugv");
+  const auto uav_rc = m.uav->wait_exit(30s);
+  ASSERT_TRUE(uav_rc.has_value()) << m.uav->output();
 }
 
 }  // namespace
