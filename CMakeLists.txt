@@ -31,6 +31,7 @@ if(RDV_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
   find_package(Boost REQUIRED)
+  find_package(OpenSSL REQUIRED)
 endif()
 
 # Cores (no DDS): common, the solver (planner/), the vehicle executors (uav_agent/, ugv_agent/)

@@ -2,10 +2,12 @@
 # The README's main command: install, build, then fly one distributed mission (rdv_planner,
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
-#                                      [--domain N] [--timeout S]
+#                                      [--domain N] [--timeout S] [--security DIR | --insecure]
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
+#   Secure by default (docs/security.md): throw-away DDS-Security credentials are made for the
+#   mission in DIR/credentials; --security DIR uses existing ones; --insecure runs without.
 # Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
@@ -19,6 +21,8 @@ time_scale=0
 out="$root/out/mission"
 domain=""
 timeout=""
+security=""
+insecure=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -28,11 +32,18 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --timeout) timeout="$2"; shift 2 ;;
-    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
+    --security) security="$2"; shift 2 ;;
+    --insecure) insecure=1; shift ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
+if [ -n "$security" ] && [ "$insecure" = 1 ]; then echo "run_mission: --security and --insecure exclude each other" >&2; exit 2; fi
+if [ -n "$security" ]; then
+  [ -d "$security" ] || { echo "run_mission: --security $security: no such folder" >&2; exit 2; }
+  security="$(cd "$security" && pwd)"
+fi
 if [ -n "$domain" ]; then
   case "$domain" in *[!0-9]*) echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2 ;; esac
   [ "$domain" -le 232 ] || { echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2; }
@@ -87,6 +98,17 @@ trap cleanup EXIT
 trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
 
 common=(--scenario "$scenario" --team "$team" --domain "$domain")
+if [ "$insecure" = 1 ]; then
+  security_note="insecure"
+else
+  if [ -z "$security" ]; then  # throw-away credentials for this mission only
+    security="$out/credentials"
+    rm -rf "$security"
+    ./launch_scripts/make_credentials.sh --out "$security" --team "$team" --days 2 | sed 's/^/  /'
+  fi
+  common+=(--security "$security")
+  security_note="DDS-Security on ($security)"
+fi
 # Always a wall-clock limit: event-driven 300 s; paced 4 x the policy's expected mission time
 # at this pace + 120 s for start-up and discovery (a mission never waits forever).
 if [ -z "$timeout" ]; then
@@ -98,7 +120,7 @@ if [ -z "$timeout" ]; then
   fi
 fi
 timeout_args=(--timeout "$timeout")
-echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), timeout ${timeout} s, output $out"
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)

@@ -20,6 +20,7 @@ add_subdirectory(unit/mission)
 if(RDV_BUILD_DDS)
   add_subdirectory(unit/dds)
   add_subdirectory(integration)
+  add_subdirectory(interop)
 endif()
 
 if(RDV_BUILD_BENCH)

@@ -45,6 +45,15 @@ inline fs::path work_dir(const std::string& suffix = {}) {
   return d;
 }
 
+/// Runs a command to completion; its exit code (-1: still running at the timeout, then killed).
+inline int run(const std::string& name, std::vector<std::string> args, const fs::path& dir, std::string* out = nullptr,
+               std::chrono::milliseconds timeout = 60s) {
+  Child c(name, std::move(args), dir);
+  const auto rc = c.wait_exit(timeout);
+  if (out) *out = c.output();
+  return rc ? *rc : -1;
+}
+
 inline std::string scenario(const std::string& name) { return std::string(RDV_SCENARIOS_DIR) + "/" + name + ".json"; }
 
 /// The solved policy of a scenario, solved once and cached (keyed by the scenario's content).
@@ -62,6 +71,20 @@ inline std::string policy_for(const std::string& name) {
   fs::rename(tmp, p);
   return p.string();
 }
+
+#ifdef RDV_LAUNCH_SCRIPTS_DIR
+/// DDS-Security credentials for `team` (launch_scripts/make_credentials.sh), made once per test process.
+inline fs::path credentials(const std::string& team) {
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / ("credentials-" + std::to_string(::getpid())) / team;
+  if (fs::exists(dir / "governance.p7s")) return dir;
+  std::string out;
+  if (run("make_credentials",
+          {std::string(RDV_LAUNCH_SCRIPTS_DIR) + "/make_credentials.sh", "--out", dir.string(), "--team", team},
+          fs::path(RDV_TEST_WORK_DIR), &out) != 0)
+    throw std::runtime_error("make_credentials.sh failed: " + out);
+  return dir;
+}
+#endif
 
 /// `rdv_plan simulate --json` for trial 0 of `seed`.
 inline json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir) {
@@ -82,6 +105,10 @@ struct MissionSpec {
   std::vector<std::string> ugv_extra;      ///< extra rdv_ugv_agent arguments
   std::vector<std::string> planner_extra;  ///< extra rdv_planner arguments
   std::vector<std::string> agent_extra;    ///< extra arguments of both agents
+  double lease_s = kLease;                 ///< --lease of every process
+  /// Wraps a role's command line ("planner", "uav", "ugv"), e.g. to run it in a network
+  /// namespace; the command line as it is when empty.
+  std::function<std::vector<std::string>(const std::string& role, std::vector<std::string>)> wrap;
 };
 
 inline MissionSpec spec(std::string scenario_name, std::uint64_t seed, double time_scale = 0.0,
@@ -105,7 +132,7 @@ class Mission {
         policy_(policy_for(spec_.scenario)),
         team_(test_team() + team_suffix) {
     auto common = std::vector<std::string>{"--scenario", scenario(spec_.scenario), "--team", team_, "--domain",
-                                           std::to_string(domain_), "--lease", std::to_string(kLease)};
+                                           std::to_string(domain_), "--lease", std::to_string(spec_.lease_s)};
     planner_args_ = {RDV_PLANNER_EXE};
     planner_args_.insert(planner_args_.end(), common.begin(), common.end());
     for (const std::string& s : {std::string("--policy"), policy_, std::string("--seed"), std::to_string(spec_.seed),
@@ -172,6 +199,16 @@ class Mission {
   bool log_has_kind(const std::string& kind) const {
     return log_has([&](const json& r) { return r.value("kind", "") == kind; });
   }
+  /// How many records of `kind` the mission log has so far (whole lines only).
+  int log_count(const std::string& kind) const {
+    if (!fs::exists(dir_ / "mission_log.jsonl")) return 0;
+    int n = 0;
+    std::istringstream in(read_file(dir_ / "mission_log.jsonl"));
+    std::string line;
+    while (std::getline(in, line))
+      if (line.find("\"kind\":\"" + kind + "\"") != std::string::npos) ++n;
+    return n;
+  }
 
   const MissionSpec& spec() const { return spec_; }
   const fs::path& dir() const { return dir_; }
@@ -183,7 +220,8 @@ class Mission {
  private:
   std::unique_ptr<Child> start(const std::string& role, const std::vector<std::string>& args) {
     const int run = ++runs_[role];
-    return std::make_unique<Child>(run == 1 ? role : role + ".run" + std::to_string(run), args, dir_);
+    return std::make_unique<Child>(run == 1 ? role : role + ".run" + std::to_string(run),
+                                   spec_.wrap ? spec_.wrap(role, args) : args, dir_);
   }
 
   MissionSpec spec_;
