@@ -87,7 +87,8 @@ std::string MissionPlanner::on_ugv_state(const UgvReport& r) {
   return {};
 }
 
-std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason) {
+std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason,
+                                                  const std::string& sender) {
   const int K = world().scenario.legs();
   if (finished_) return reject("rendezvous_request", "the mission is over");
   if (k < 0 || k >= K || !std::isfinite(t_s) || !std::isfinite(energy_j))
@@ -96,7 +97,7 @@ std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double ener
   if (!forced_rendezvous_from_k_ || from < *forced_rendezvous_from_k_) forced_rendezvous_from_k_ = from;
   if (logs())
     cb_.log({{"kind", "rendezvous_request"}, {"t_s", t_s}, {"k", k}, {"energy_j", energy_j}, {"reason", reason},
-             {"honoured_at_k", from}});
+             {"honoured_at_k", from}, {"sender", sender}});
   return {};
 }
 

@@ -72,15 +72,15 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   plan_writer_ = &table_->writer<msg::RendezvousPlan>(
       {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"ugv"}, .watch = {}});
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"uav"}, .watch = "uav"},
-                                [this](const msg::UavState& x) { handle(x); });
+                                [this](const msg::UavState& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"ugv"}, .watch = "ugv"},
-                                [this](const msg::UgvState& x) { handle(x); });
+                                [this](const msg::UgvState& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::RendezvousStatus>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"uav", "ugv"},
                                          .watch = {}},
-                                        [this](const msg::RendezvousStatus& x) { handle(x); });
-  table_->reader<msg::RendezvousRequest>({}, [this](const msg::RendezvousRequest& x) { handle(x); });
+                                        [this](const msg::RendezvousStatus& x, const dds::Sender& from) { handle(x, from); });
+  table_->reader<msg::RendezvousRequest>({}, [this](const msg::RendezvousRequest& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"uav"}, .watch = {}},
-                                    [this](const msg::MissionEvent& x) { handle(x); });
+                                    [this](const msg::MissionEvent& x, const dds::Sender& from) { handle(x, from); });
   // A restarted agent may have missed the last command or plan: send them again.
   table_->on_peer_joined = [this](const std::string& role) {
     log({{"kind", "peer_joined"}, {"peer", role}});
@@ -313,13 +313,24 @@ void PlannerNode::on_finished(const json& summary) {
   lifecycle_->finish(exit_code_);
 }
 
-void PlannerNode::handle(const msg::UavState& m) {
+// Statuses, requests and events count only from the team's own vehicles, by the participant
+// that wrote them (docs/security.md); anything else is logged with its sender and dropped.
+bool PlannerNode::from_member(const dds::Sender& from, const std::string& member_id, const char* topic) {
+  if (from.is(opt_.mission.team_id, member_id)) return true;
+  const std::string why = "not from " + dds::member_name(opt_.mission.team_id, member_id) + ": sent by " + from.describe();
+  planner_.note({{"kind", "rejected"}, {"message", topic}, {"reason", why}, {"sender", from.participant}, {"writer", from.guid}});
+  spdlog::warn("planner: rejected {}: {}", topic, why);
+  return false;
+}
+
+void PlannerNode::handle(const msg::UavState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "uav_state")) return;
   if (m.vehicle_id() != opt_.mission.uav_id) {
     planner_.note({{"kind", "rejected"}, {"message", "uav_state"}, {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
     spdlog::warn("planner: rejected UavState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
+  if (!from_member(from, opt_.mission.uav_id, "uav_state")) return;
   if (m.request_id() == 0) {  // a phase change: log only
     planner_.note(to_json(m));
     return;
@@ -343,13 +354,14 @@ void PlannerNode::handle(const msg::UavState& m) {
   if (!why.empty()) spdlog::warn("planner: rejected UavState (request {}, k {}): {}", m.request_id(), m.k(), why);
 }
 
-void PlannerNode::handle(const msg::UgvState& m) {
+void PlannerNode::handle(const msg::UgvState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "ugv_state")) return;
   if (m.vehicle_id() != opt_.mission.ugv_id) {
     planner_.note({{"kind", "rejected"}, {"message", "ugv_state"}, {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
     spdlog::warn("planner: rejected UgvState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
+  if (!from_member(from, opt_.mission.ugv_id, "ugv_state")) return;
   try {
     const UgvReport r = to_ugv_report(m, planner_.world());
     planner_.note({{"kind", "ugv_state"}, {"t_s", r.t_s}, {"edge", {m.edge_from(), m.edge_to()}}, {"offset_m", m.offset_m()},
@@ -362,13 +374,14 @@ void PlannerNode::handle(const msg::UgvState& m) {
   }
 }
 
-void PlannerNode::handle(const msg::RendezvousStatus& m) {
+void PlannerNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_status")) return;
   if (m.vehicle_id() != opt_.mission.uav_id && m.vehicle_id() != opt_.mission.ugv_id) {
     planner_.note({{"kind", "rejected"}, {"message", "rendezvous_status"},
                    {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
     return;
   }
+  if (!from_member(from, m.vehicle_id(), "rendezvous_status")) return;
   if (!planner_.issued_plan(m.plan_id())) {
     planner_.note({{"kind", "rejected"}, {"message", "rendezvous_status"},
                    {"reason", "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission"}});
@@ -384,25 +397,27 @@ void PlannerNode::handle(const msg::RendezvousStatus& m) {
   progress(buf);
 }
 
-void PlannerNode::handle(const msg::RendezvousRequest& m) {
+void PlannerNode::handle(const msg::RendezvousRequest& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_request")) return;
   if (m.vehicle_id() != opt_.mission.uav_id) {
     planner_.note({{"kind", "rejected"}, {"message", "rendezvous_request"},
                    {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
     return;
   }
+  if (!from_member(from, opt_.mission.uav_id, "rendezvous_request")) return;
   const std::string why = planner_.on_rendezvous_request(static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)),
-                                                         m.sim_time_s(), m.energy_j(), m.reason());
+                                                         m.sim_time_s(), m.energy_j(), m.reason(), from.describe());
   if (!why.empty()) spdlog::warn("planner: rejected RendezvousRequest: {}", why);
 }
 
-void PlannerNode::handle(const msg::MissionEvent& m) {
+void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (m.source_id() == opt_.mission.planner_id) return;  // our own events
   if (!our_team(m.team_id(), "mission_event")) return;
   if (m.source_id() != opt_.mission.uav_id && m.source_id() != opt_.mission.ugv_id) {
     planner_.note({{"kind", "rejected"}, {"message", "mission_event"}, {"reason", "unknown source id \"" + m.source_id() + "\""}});
     return;
   }
+  if (!from_member(from, m.source_id(), "mission_event")) return;
   if (m.kind() == "outcome" && m.source_id() == opt_.mission.uav_id) {
     try {
       const std::string why = planner_.on_uav_outcome(to_uav_outcome(m));

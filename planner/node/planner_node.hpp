@@ -56,11 +56,12 @@ class PlannerNode {
   void peer_timed_out(const std::string& role, double down_s);
   bool our_team(const std::string& team, const char* topic);
 
-  void handle(const msg::UavState& m);
-  void handle(const msg::UgvState& m);
-  void handle(const msg::RendezvousStatus& m);
-  void handle(const msg::RendezvousRequest& m);
-  void handle(const msg::MissionEvent& m);
+  bool from_member(const dds::Sender& from, const std::string& member_id, const char* topic);
+  void handle(const msg::UavState& m, const dds::Sender& from);
+  void handle(const msg::UgvState& m, const dds::Sender& from);
+  void handle(const msg::RendezvousStatus& m, const dds::Sender& from);
+  void handle(const msg::RendezvousRequest& m, const dds::Sender& from);
+  void handle(const msg::MissionEvent& m, const dds::Sender& from);
 
   boost::asio::io_context& io_;
   PlannerOptions opt_;

@@ -312,12 +312,16 @@ TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
   EXPECT_TRUE(m.log_has([](const json& r) {
     return r.value("kind", "") == "rejected" && r.value("reason", "").find("unknown team") != std::string::npos;
   }));
+  // The peer is not a member of the team: what it writes under the team's ids is rejected by
+  // its sender (docs/security.md), and the log names it.
   EXPECT_TRUE(m.log_has([](const json& r) {
-    return r.value("kind", "") == "rejected" && r.value("reason", "").find("unknown road node") != std::string::npos;
-  }));
+    return r.value("kind", "") == "rejected" && r.value("message", "") == "ugv_state" &&
+           r.value("sender", "") == "faulty-peer";
+  })) << read_file(m.dir() / "mission_log.jsonl");
   EXPECT_TRUE(m.uav->output_contains("rejected UavCommand")) << m.uav->output();
-  EXPECT_TRUE(m.uav->output_contains("rendezvous command without a plan_id")) << m.uav->output();
-  EXPECT_TRUE(m.ugv->output_contains("rejected RendezvousPlan")) << m.ugv->output();
+  EXPECT_TRUE(m.uav->output_contains("not from the team's planner: sent by participant \"faulty-peer\"")) << m.uav->output();
+  EXPECT_TRUE(m.ugv->output_contains("RendezvousPlan")) << m.ugv->output();
+  EXPECT_TRUE(m.ugv->output_contains("faulty-peer")) << m.ugv->output();
 }
 
 }  // namespace

@@ -7,7 +7,11 @@
  * team's announcement says FINISHED or ABORTED.
  *
  *   cyclone_client --domain D --team T --seconds S [--request-k K --uav-id ID --lease L]
+ *                  [--participant-name NAME]
  *
+ * The rdv processes obey a team member only by its participant name ("uav1@team1", see
+ * docs/security.md): a bridge for the team's UAV names its participant so; without a name (or
+ * with another) its requests are rejected and logged.
  * Cyclone must be told to use loopback and unicast peers (docs/distributed.md, "Joining a
  * mission from another DDS"); the tests pass that configuration in CYCLONEDDS_URI.
  * Exit: 0 ran, 1 a DDS call failed, 2 bad arguments. */
@@ -111,6 +115,7 @@ int main(int argc, char** argv) {
   long request_k = -1;
   const char* uav_id = "uav1";
   double lease = 1.0;
+  const char* participant_name = NULL;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (strcmp(argv[i], "--domain") == 0) domain = strtol(argv[i + 1], NULL, 10);
     else if (strcmp(argv[i], "--team") == 0) team = argv[i + 1];
@@ -118,6 +123,7 @@ int main(int argc, char** argv) {
     else if (strcmp(argv[i], "--request-k") == 0) request_k = strtol(argv[i + 1], NULL, 10);
     else if (strcmp(argv[i], "--uav-id") == 0) uav_id = argv[i + 1];
     else if (strcmp(argv[i], "--lease") == 0) lease = strtod(argv[i + 1], NULL);
+    else if (strcmp(argv[i], "--participant-name") == 0) participant_name = argv[i + 1];
     else {
       fprintf(stderr, "cyclone_client: unknown argument %s\n", argv[i]);
       return 2;
@@ -128,7 +134,10 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  const dds_entity_t pp = dds_create_participant((dds_domainid_t)domain, NULL, NULL);
+  dds_qos_t* pq = dds_create_qos();
+  if (participant_name != NULL) dds_qset_entity_name(pq, participant_name);
+  const dds_entity_t pp = dds_create_participant((dds_domainid_t)domain, pq, NULL);
+  dds_delete_qos(pq);
   if (pp < 0) return fail("dds_create_participant", pp);
   dds_entity_t readers[kTopics];
   dds_entity_t topics[kTopics];

@@ -122,7 +122,10 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
     }
   ASSERT_GE(k_forward, 9) << "seed 3 has no forward decision after node 9";
 
-  auto client = start_client(m, 90.0, {"--request-k", std::to_string(k_forward), "--lease", "1"});
+  // A bridge for the team's UAV names its participant as the team's UAV ("uav1@<team>").
+  auto client = start_client(m, 90.0,
+                             {"--request-k", std::to_string(k_forward), "--lease", "1", "--participant-name",
+                              "uav1@" + m.team()});
   m.start_all();
   m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value());
@@ -136,6 +139,29 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
   EXPECT_TRUE(request_logged) << "the planner did not log the foreign request";
   EXPECT_TRUE(forced) << "no decision was forced by the request";
   EXPECT_GT(m.summary().at("rendezvous_count").get<int>(), plain.at("rendezvous_count").get<int>());
+}
+
+// A foreign participant that only copies the team and UAV ids into its request (the injection
+// attack of docs/security.md) is not the team's UAV: its request is rejected and logged with its
+// sender, and the mission flies exactly as without it.
+TEST(Interop, ForeignRequestWithTheTeamsIdsIsRejectedWithItsSender) {
+  MissionSpec o = mission(3, 500.0);
+  o.uav_extra.clear();
+  Mission m(o);
+  auto client = start_client(m, 90.0, {"--request-k", "9", "--lease", "1", "--participant-name", "intruder"});
+  m.start_all();
+  m.expect_clean_exit(120s);
+  ASSERT_TRUE(client->wait_exit(30s).has_value());
+  ASSERT_TRUE(parse_client(client->output()).request_sent) << client->output();
+  bool rejected = false;
+  for (const json& r : m.mission_log()) {
+    EXPECT_NE(r.value("kind", ""), "rendezvous_request") << r.dump();
+    if (r.value("kind", "") == "rejected" && r.value("message", "") == "rendezvous_request" &&
+        r.value("sender", "") == "intruder")
+      rejected = true;
+  }
+  EXPECT_TRUE(rejected) << "no rejection naming the sender in the mission log";
+  expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
 }
 
 // With DDS-Security the same client (no credentials) sees nothing and changes nothing.

@@ -46,9 +46,9 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
   table_->reader<msg::MissionAnnouncement>(
       {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
-      [this](const msg::MissionAnnouncement& m) { handle(m); });
+      [this](const msg::MissionAnnouncement& m, const dds::Sender& from) { handle(m, from); });
   table_->reader<msg::UavCommand>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
-                                  [this](const msg::UavCommand& m) { handle(m); });
+                                  [this](const msg::UavCommand& m, const dds::Sender& from) { handle(m, from); });
   // A (re)started planner or UGV may not have what the mission waits on: send it again.
   table_->on_peer_joined = [this](const std::string&) { resend_pending(); };
 
@@ -81,7 +81,7 @@ void UavNode::event(const std::string& kind, const std::string& text, double t_s
     spdlog::error("uav: MissionEvent {} not written", kind);
 }
 
-void UavNode::handle(const msg::MissionAnnouncement& m) {
+void UavNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from) {
   if (m.team_id() != opt_.ids.team_id) {
     spdlog::info("uav: ignoring the announcement of team \"{}\"", m.team_id());
     return;
@@ -98,6 +98,13 @@ void UavNode::handle(const msg::MissionAnnouncement& m) {
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
     spdlog::warn("uav: rejected announcement with time scale {}", m.time_scale());
+    return;
+  }
+  // Only the planner an announcement names may send it, and a mission keeps its planner
+  // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
+  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id())) {
+    spdlog::warn("uav: rejected announcement (state {}) naming planner \"{}\": sent by {}", static_cast<int>(m.state()),
+                 m.planner_id(), from.describe());
     return;
   }
   if (!dds::supersedes(m, mission_)) return;  // stale or duplicate
@@ -281,10 +288,18 @@ void UavNode::publish(const uav::StateReport& s) {
   }
 }
 
-void UavNode::handle(const msg::UavCommand& m) {
+void UavNode::handle(const msg::UavCommand& m, const dds::Sender& from) {
   if (m.team_id() != opt_.ids.team_id || m.vehicle_id() != opt_.ids.uav_id) {
     spdlog::warn("uav: rejected UavCommand for team \"{}\" vehicle \"{}\" (this is {} / {})", m.team_id(), m.vehicle_id(),
                  opt_.ids.team_id, opt_.ids.uav_id);
+    return;
+  }
+  // Only the announced planner commands this UAV (docs/security.md).
+  if (!mission_ || !from.is(mission_->team_id(), mission_->planner_id())) {
+    const std::string why = "not from the team's planner: sent by " + from.describe();
+    spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", m.request_id(), m.k(), why);
+    event("rejected", "UavCommand: " + why, executor_ ? vehicle_->sim_time_s() : 0.0,
+          static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)), {{"sender", from.describe()}});
     return;
   }
   if (!executor_) {

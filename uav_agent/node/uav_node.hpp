@@ -47,8 +47,8 @@ class UavNode {
   int run();
 
  private:
-  void handle(const msg::MissionAnnouncement& m);
-  void handle(const msg::UavCommand& m);
+  void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
+  void handle(const msg::UavCommand& m, const dds::Sender& from);
   void start();
   void apply(const uav::Command& c, std::uint64_t plan_id, bool replayed);
   void publish(const uav::StateReport& s);

@@ -1,5 +1,7 @@
 #include "rdv/uav/mission_executor.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 #include <utility>
 
@@ -33,6 +35,30 @@ const char* to_string(Action a) {
 MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks)
     : sc_(scenario), vehicle_(vehicle), cb_(std::move(callbacks)) {
   if (sc_.legs() < 1) throw InputError("UAV mission: the tour has no legs");
+  for (const auto& e : sc_.road_edges) road_length_m_ += e.length_m;
+}
+
+// A rendezvous command must be one the planner can have computed (docs/security.md): the point
+// a road node of the scenario, and the meeting neither before the UAV can fly there nor later
+// than the UGV could drive anywhere on the road network (Problem 2 meets at
+// max(drive / v_ugv, flight / v), and no shortest road path is longer than all roads together).
+std::string MissionExecutor::check_rendezvous(const Command& c, double v) const {
+  const common::RoadNode* node = nullptr;
+  for (const auto& n : sc_.road_nodes)
+    if (n.id == c.rendezvous_node) node = &n;
+  if (node == nullptr) return "rendezvous point \"" + c.rendezvous_node + "\" is not a road node of the scenario";
+  const double tol = 1e-6 * std::max(1.0, std::max(std::abs(node->xy.x), std::abs(node->xy.y)));
+  if (std::abs(node->xy.x - c.rendezvous_xy.x) > tol || std::abs(node->xy.y - c.rendezvous_xy.y) > tol)
+    return "rendezvous point (" + std::to_string(c.rendezvous_xy.x) + ", " + std::to_string(c.rendezvous_xy.y) +
+           ") is not where road node " + node->id + " is";
+  const double flight_s = common::distance(vehicle_.position(), node->xy) / v;
+  const double earliest = decision_time_s_ + flight_s;
+  const double latest = decision_time_s_ + std::max(flight_s, road_length_m_ / sc_.ugv.speed_mps);
+  const double slack = 1e-6 * std::max(1.0, latest);
+  if (c.meet_time_s < earliest - slack || c.meet_time_s > latest + slack)
+    return "meet time " + std::to_string(c.meet_time_s) + " s is outside what the scenario allows for node " + node->id +
+           " ([" + std::to_string(earliest) + ", " + std::to_string(latest) + "] s)";
+  return {};
 }
 
 void MissionExecutor::start() {
@@ -86,12 +112,15 @@ std::string MissionExecutor::on_command(const Command& c) {
                       std::isfinite(c.meet_time_s) && c.meet_time_s >= decision_time_s_))
     return "rendezvous command with a non-finite point or a meet time before the decision";
   if (stopped_) return "the mission was stopped";
+  const bool br = c.action == Action::kForwardBr || c.action == Action::kRendezvousBr;
+  const double v = br ? sc_.uav.speed_br_mps : sc_.uav.speed_be_mps;
+  if (rendezvous) {
+    if (const std::string why = check_rendezvous(c, v); !why.empty()) return why;
+  }
 
   pending_request_ = 0;
   NodeRecord rec{k_, decision_time_s_, vehicle_.energy_j(), c.action, c.rendezvous_node, c.meet_time_s, c.off_model};
   result_.nodes.push_back(rec);
-  const bool br = c.action == Action::kForwardBr || c.action == Action::kRendezvousBr;
-  const double v = br ? sc_.uav.speed_br_mps : sc_.uav.speed_be_mps;
   const common::Vec2 next = sc_.tour_point(k_ + 1);
   if (!rendezvous) {
     report(Phase::kFlying);

@@ -31,16 +31,16 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
   event_writer_ = &table_->writer<msg::MissionEvent>({});
   table_->reader<msg::MissionAnnouncement>(
       {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
-      [this](const msg::MissionAnnouncement& m) { handle(m); });
+      [this](const msg::MissionAnnouncement& m, const dds::Sender& from) { handle(m, from); });
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = false, .reach = {}, .watch = {}},
-                                [this](const msg::UavState& m) {
-                                  if (m.request_id() != 0) handle(Input(m));  // phase changes ask nothing
+                                [this](const msg::UavState& m, const dds::Sender& from) {
+                                  if (m.request_id() != 0) handle(Input(m), from);  // phase changes ask nothing
                                 });
   table_->reader<msg::UavCommand>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
-                                  [this](const msg::UavCommand& m) { handle(Input(m)); });
+                                  [this](const msg::UavCommand& m, const dds::Sender& from) { handle(Input(m), from); });
   table_->reader<msg::RendezvousPlan>(
       {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
-      [this](const msg::RendezvousPlan& m) { handle(Input(m)); });
+      [this](const msg::RendezvousPlan& m, const dds::Sender& from) { handle(Input(m), from); });
   // A (re)started planner may not have our last answer: send it again.
   table_->on_peer_joined = [this](const std::string& role) {
     if (role == "planner" && last_answer_ && !replaying_ && lifecycle_->state() == dds::NodeState::kActive)
@@ -81,7 +81,7 @@ void UgvNode::reject(const std::string& what, const std::string& why, int k) {
   event_writer_->write(e);
 }
 
-void UgvNode::handle(const msg::MissionAnnouncement& m) {
+void UgvNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from) {
   if (m.team_id() != opt_.ids.team_id) {
     spdlog::info("ugv: ignoring the announcement of team \"{}\"", m.team_id());
     return;
@@ -99,6 +99,13 @@ void UgvNode::handle(const msg::MissionAnnouncement& m) {
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
     spdlog::warn("ugv: rejected announcement with time scale {}", m.time_scale());
+    return;
+  }
+  // Only the planner an announcement names may send it, and a mission keeps its planner
+  // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
+  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id())) {
+    spdlog::warn("ugv: rejected announcement (state {}) naming planner \"{}\": sent by {}", static_cast<int>(m.state()),
+                 m.planner_id(), from.describe());
     return;
   }
   if (!dds::supersedes(m, mission_)) return;
@@ -187,19 +194,19 @@ void UgvNode::start() {
   progress("[ugv] mission announced: seed " + std::to_string(mission_->seed()) + ", time scale " +
            std::to_string(mission_->time_scale()));
   while (!before_start_.empty()) {
-    const Input in = before_start_.front();
+    const auto [in, from] = before_start_.front();
     before_start_.pop_front();
-    dispatch(in);
+    dispatch(in, from);
   }
 }
 
-void UgvNode::handle(const Input& in) {
+void UgvNode::handle(const Input& in, const dds::Sender& from) {
   if (lifecycle_->state() == dds::NodeState::kFinishing || lifecycle_->state() == dds::NodeState::kDone) return;
   if (!executor_) {
-    if (before_start_.size() < 10000) before_start_.push_back(in);
+    if (before_start_.size() < 10000) before_start_.emplace_back(in, from);
     return;
   }
-  dispatch(in);
+  dispatch(in, from);
 }
 
 std::string UgvNode::apply(const json& order) {
@@ -233,8 +240,17 @@ std::string UgvNode::apply(const json& order) {
   return why;
 }
 
-void UgvNode::dispatch(const Input& in) {
+void UgvNode::dispatch(const Input& in, const dds::Sender& from) {
   try {
+    // Only the announced team members are obeyed (docs/security.md): decision points from the
+    // team's UAV, commands and plans from the planner the announcement names.
+    const bool from_planner = from.is(mission_->team_id(), mission_->planner_id());
+    if (const auto* s = std::get_if<msg::UavState>(&in); s && !from.is(mission_->team_id(), mission_->uav_id()))
+      return reject("UavState", "not from the team's UAV: sent by " + from.describe(), -1);
+    if (std::holds_alternative<msg::UavCommand>(in) && !from_planner)
+      return reject("UavCommand", "not from the team's planner: sent by " + from.describe(), -1);
+    if (std::holds_alternative<msg::RendezvousPlan>(in) && !from_planner)
+      return reject("RendezvousPlan", "not from the team's planner: sent by " + from.describe(), -1);
     if (const auto* s = std::get_if<msg::UavState>(&in)) {
       if (s->team_id() != opt_.ids.team_id || s->vehicle_id() != opt_.ids.uav_id)
         return reject("UavState", "unknown team \"" + s->team_id() + "\" or vehicle \"" + s->vehicle_id() + "\"", -1);

@@ -46,10 +46,10 @@ class UgvNode {
 
  private:
   using Input = std::variant<msg::UavState, msg::UavCommand, msg::RendezvousPlan>;
-  void handle(const msg::MissionAnnouncement& m);
-  void handle(const Input& in);
+  void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
+  void handle(const Input& in, const dds::Sender& from);
   void start();
-  void dispatch(const Input& in);
+  void dispatch(const Input& in, const dds::Sender& from);
   /// Applies one order to the executor; returns why it was rejected (empty: accepted, journaled).
   std::string apply(const nlohmann::json& order);
   void answer(const ugv::StateAnswer& a);
@@ -64,7 +64,7 @@ class UgvNode {
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<ugv::SimulatedUgv> vehicle_;
   std::unique_ptr<ugv::UgvExecutor> executor_;
-  std::deque<Input> before_start_;  ///< inputs received before the node is active
+  std::deque<std::pair<Input, dds::Sender>> before_start_;  ///< inputs received before the node is active
   bool origin_set_ = false;
   std::uint64_t seq_ = 0;
 

@@ -50,6 +50,25 @@ void EndpointTable::set_peers(std::vector<Peer> peers) {
   examine_liveliness();
 }
 
+std::string Sender::describe() const {
+  if (participant.empty()) return "unknown participant (writer " + guid + ")";
+  return "participant \"" + participant + "\" (writer " + guid + ")";
+}
+
+Sender EndpointTable::sender_of(const EndpointGuid& writer) const {
+  Sender s;
+  const ParticipantPrefix p = participant_of(writer);
+  s.participant = participant_.directory().name_of(p).value_or("");
+  s.role = role_of(p);
+  static const char* kHex = "0123456789abcdef";
+  for (std::size_t i = 0; i < writer.size(); ++i) {
+    if (i == 12) s.guid += '.';
+    s.guid += kHex[writer[i] >> 4];
+    s.guid += kHex[writer[i] & 15];
+  }
+  return s;
+}
+
 std::string EndpointTable::role_of(const ParticipantPrefix& p) const {
   const auto name = participant_.directory().name_of(p);
   if (!name) return {};

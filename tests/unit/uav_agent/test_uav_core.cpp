@@ -427,18 +427,38 @@ TEST(MissionExecutor, RendezvousLandsWaitsChargesAndLeavesFromAFullBattery) {
   EXPECT_EQ(h.uav.legs_flown(), 2u);
 }
 
-TEST(MissionExecutor, RendezvousWhoseMeetTimeIsBeforeArrivalChargesOnArrival) {
+TEST(MissionExecutor, RendezvousMeetingWhenTheUavLandsChargesOnArrival) {
   Harness h(toy(), 4);
   const common::Vec2 p{1000.0, 0.0};
-  h.exec->start();
-  // The meeting is at the decision time: the UGV waits for the UAV, charging starts on landing.
-  ASSERT_EQ(h.exec->on_command(h.rendezvous(p, 0.0, "n1", Action::kRendezvousBr)), "");
   const auto leg0 = reference_leg(h.sc, 4, 0, h.sc.tour_point(0), p, h.sc.uav.speed_br_mps, h.sc.uav.battery_j);
+  h.exec->start();
+  // The UGV is there first: the meeting is the UAV's arrival, charging starts on landing.
+  ASSERT_EQ(h.exec->on_command(h.rendezvous(p, leg0.duration_s, "n1", Action::kRendezvousBr)), "");
   h.sched.run_one();
   EXPECT_DOUBLE_EQ(h.sched.run_one(), leg0.duration_s);
   ASSERT_EQ(h.events.size(), 6u);
   expect_status(h.events[4], RendezvousStatus::kCharging, 0, leg0.duration_s, "n1");
-  EXPECT_DOUBLE_EQ(h.sched.run_one(), leg0.duration_s + h.sc.recharge_s);
+}
+
+// A rendezvous command is checked against the scenario before it is flown (docs/security.md):
+// the point must be the road node it names, the meeting neither before the UAV can be there nor
+// after the UGV could have driven anywhere.
+TEST(MissionExecutor, RendezvousCommandsThePlannerCannotHaveComputedAreRejected) {
+  Harness h(toy(), 4);
+  const common::Vec2 p{1000.0, 0.0};  // road node n1
+  const auto leg0 = reference_leg(h.sc, 4, 0, h.sc.tour_point(0), p, h.sc.uav.speed_be_mps, h.sc.uav.battery_j);
+  h.exec->start();
+  EXPECT_EQ(h.exec->on_command(h.rendezvous(p, 400.0, "r99")),
+            "rendezvous point \"r99\" is not a road node of the scenario");
+  EXPECT_EQ(h.exec->on_command(h.rendezvous({5e6, 5e6}, 400.0, "n1")),
+            "rendezvous point (5000000.000000, 5000000.000000) is not where road node n1 is");
+  const std::string before = h.exec->on_command(h.rendezvous(p, 0.5 * leg0.duration_s, "n1"));
+  EXPECT_NE(before.find("is outside what the scenario allows for node n1"), std::string::npos) << before;
+  // The roads of toy are 4 km long in all; at 4.5 m/s no UGV drive takes longer than 889 s.
+  const std::string after = h.exec->on_command(h.rendezvous(p, 2000.0, "n1"));
+  EXPECT_NE(after.find("is outside what the scenario allows for node n1"), std::string::npos) << after;
+  EXPECT_EQ(h.exec->pending_request(), 1u);  // nothing was flown
+  EXPECT_EQ(h.exec->on_command(h.rendezvous(p, 880.0, "n1")), "");
 }
 
 TEST(MissionExecutor, ForwardOnlyMissionCompletesWithTheTourTotals) {
@@ -541,7 +561,7 @@ TEST(MissionExecutor, DepletionOnTheWayToARendezvousAbortsIt) {
   sc.uav.battery_j = 0.5 * need.energy_j;
   Harness h(sc, 6);
   h.exec->start();
-  ASSERT_EQ(h.exec->on_command(h.rendezvous(p, 1000.0, "n3")), "");
+  ASSERT_EQ(h.exec->on_command(h.rendezvous(p, 800.0, "n3")), "");
   h.sched.run_one();
   const double t_empty = 0.5 * need.duration_s;
   ASSERT_EQ(h.events.size(), 5u);

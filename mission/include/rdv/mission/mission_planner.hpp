@@ -126,7 +126,9 @@ class MissionPlanner {
   std::string on_ugv_state(const UgvReport& r);
   /// The UAV asks for a rendezvous at tour node k (honoured at the first undecided decision
   /// point at or after k).
-  std::string on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason);
+  /// `sender` (who wrote the request) goes into the mission log's record.
+  std::string on_rendezvous_request(int k, double t_s, double energy_j, const std::string& reason,
+                                    const std::string& sender = {});
   /// A vehicle's rendezvous status: rejected unless it comes from this mission's UAV or UGV
   /// and names a plan this planner issued.
   std::string on_rendezvous_status(const RendezvousStatusIn& s);

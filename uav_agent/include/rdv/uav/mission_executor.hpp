@@ -113,6 +113,7 @@ class MissionExecutor {
   void after_leg(const FlightResult& r, bool to_next_node);
   void report(Phase phase, std::uint64_t request_id = 0);
   void finish(const std::string& outcome);
+  std::string check_rendezvous(const Command& c, double v) const;
 
   const common::Scenario& sc_;
   VehicleInterface& vehicle_;
@@ -125,6 +126,7 @@ class MissionExecutor {
   bool finished_ = false;
   bool stopped_ = false;
   MissionResult result_;
+  double road_length_m_ = 0.0;  ///< all road edges together: no UGV drive is longer
 };
 
 }  // namespace rdv::uav

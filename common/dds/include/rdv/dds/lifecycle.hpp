@@ -48,6 +48,20 @@ struct Peer {
   std::string participant;
 };
 
+/// The writer of a sample, as the node's team sees it.
+struct Sender {
+  std::string role;         ///< "planner", "uav", "ugv"; empty: not a member of this node's team
+  std::string participant;  ///< its participant name; empty if unknown
+  std::string guid;         ///< the writer's GUID, hex (for the logs)
+  /// "participant \"planner@t1\" (writer 0f12…)" or "unknown participant (writer 0f12…)".
+  std::string describe() const;
+  /// Whether the sample comes from member `member_id` of team `team_id` (its participant name;
+  /// docs/security.md: the checks that hold without DDS-Security).
+  bool is(const std::string& team_id, const std::string& member_id) const {
+    return !participant.empty() && participant == member_name(team_id, member_id);
+  }
+};
+
 /// How an endpoint of the table is declared.
 struct EndpointSpec {
   QosKind qos = QosKind::kEvent;     ///< qos_for(kind)
@@ -85,6 +99,12 @@ class EndpointTable {
   /// A reader whose samples are posted onto the io_context and handed to `handler` there.
   template <class T>
   void reader(EndpointSpec spec, std::function<void(const T&)> handler) {
+    reader<T>(std::move(spec), std::function<void(const T&, const Sender&)>(
+                                   [handler = std::move(handler)](const T& m, const Sender&) { handler(m); }));
+  }
+  /// The same, with who wrote each sample (resolved on the io_context when it is handled).
+  template <class T>
+  void reader(EndpointSpec spec, std::function<void(const T&, const Sender&)> handler) {
     const std::size_t id = add(spec);
     ReaderOptions o;
     o.qos = qos_of(spec);
@@ -93,10 +113,17 @@ class EndpointTable {
       o.on_liveliness = [this, id](const LivelinessChange& c) { post_liveliness(id, c); };
     auto r = std::make_shared<Reader<T>>(
         participant_,
-        [this, handler = std::move(handler)](const T& m) { boost::asio::post(io_, [handler, m] { handler(m); }); },
+        typename Reader<T>::SampleFromCallback(
+            [this, handler = std::move(handler)](const T& m, const EndpointGuid& writer) {
+              boost::asio::post(io_, [this, handler, m, writer] { handler(m, sender_of(writer)); });
+            }),
         std::move(o));
     endpoints_.push_back(std::move(r));
   }
+
+  /// Who wrote a sample: its role in this node's team (empty: not one of the team's members)
+  /// and its participant name (empty: not discovered, e.g. already gone).
+  Sender sender_of(const EndpointGuid& writer) const;
 
   /// Every endpoint has matched an endpoint of every role in its `reach`.
   bool reaches_all() const;

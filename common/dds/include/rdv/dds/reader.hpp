@@ -63,10 +63,19 @@ class Reader {
 
  public:
   using SampleCallback = std::function<void(const T&)>;
+  /// The same with the GUID of the writer that sent the sample (who sent it).
+  using SampleFromCallback = std::function<void(const T&, const EndpointGuid& writer)>;
 
   /// Throws DdsError if `on_sample` is empty or the topic/DataReader cannot be created.
   /// Samples may arrive before the constructor returns (e.g. latched data).
   Reader(Participant& participant, SampleCallback on_sample, ReaderOptions options = {})
+      : Reader(participant,
+               on_sample ? SampleFromCallback([f = std::move(on_sample)](const T& m, const EndpointGuid&) { f(m); })
+                         : SampleFromCallback(),
+               std::move(options)) {}
+
+  /// As above, with the writer of each sample.
+  Reader(Participant& participant, SampleFromCallback on_sample, ReaderOptions options = {})
       : participant_(participant),
         topic_name_(options.topic_name.empty() ? std::string(TopicTraits<T>::kName)
                                                : std::move(options.topic_name)),
@@ -128,7 +137,7 @@ class Reader {
           if (!info.valid_data) continue;  // dispose / unregister notifications
           // One failing sample must not stop the others from being delivered.
           detail::guarded(owner_.topic_name_, "sample callback",
-                          [&] { owner_.on_sample_(sample); });
+                          [&] { owner_.on_sample_(sample, writer_of(info)); });
         }
       });
     }
@@ -185,7 +194,15 @@ class Reader {
 
   Participant& participant_;
   std::string topic_name_;
-  SampleCallback on_sample_;
+  static EndpointGuid writer_of(const eprosima::fastdds::dds::SampleInfo& info) {
+    EndpointGuid g{};
+    const auto& guid = info.sample_identity.writer_guid();
+    for (std::size_t i = 0; i < 12; ++i) g[i] = guid.guidPrefix.value[i];
+    for (std::size_t i = 0; i < 4; ++i) g[12 + i] = guid.entityId.value[i];
+    return g;
+  }
+
+  SampleFromCallback on_sample_;
   std::function<void(const LivelinessChange&)> on_liveliness_;
   std::function<void(std::int32_t)> on_deadline_missed_;
   std::function<void(const EndpointGuid&, bool)> on_matched_;
