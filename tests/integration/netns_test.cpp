@@ -151,6 +151,18 @@ TEST_F(ThreeHostsTest, IsrPaperMissionEqualsLoopbackAndSimulator) {
     EXPECT_NE(read_file(dir_ / "profiles" / (h + ".xml")).find("<useBuiltinTransports>false"), std::string::npos);
 }
 
+// DDS-Security across the three hosts: the secure mission flies exactly the insecure one.
+TEST_F(ThreeHostsTest, SecureMissionAcrossThreeHostsEqualsTheSimulator) {
+  const std::uint64_t seed = 3;
+  MissionSpec o = on_hosts(hosts_.get(), "isr_paper", seed, 0.0);
+  const fs::path cred = credentials(test_team());
+  o.planner_extra = o.agent_extra = {"--security", cred.string()};
+  Mission m(o, "secure");
+  m.start_all();
+  m.expect_clean_exit(120s);
+  expect_same_mission(m.summary(), simulate("isr_paper", seed, dir_));
+}
+
 // A cut shorter than the lease: reliable delivery catches up, nothing is declared lost and the
 // mission flies exactly as the simulator says. The lease here is the processes' default (2 s);
 // each cut lasts lease/4 (down and up in one command), so with liveliness asserted every lease/4

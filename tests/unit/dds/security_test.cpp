@@ -155,6 +155,49 @@ TEST(Security, RoleCannotCreateEndpointsItsPermissionsDoNotGrant) {
   EXPECT_NO_THROW({ Reader<UavCommand> r(ugv, [](const UavCommand&) {}); });
 }
 
+// A UGV whose own node was tampered with: its genuine identity, but a permissions document that
+// grants it the UAV command topic, signed (with a re-signed governance) by a permissions CA of
+// the attacker's. Its own participant accepts that, so it gets a writer past the local check;
+// the mission's participants check its permissions against the real permissions CA and never
+// match it.
+TEST(Security, WriterForcedPastTheLocalCheckIsNotMatchedByOthers) {
+  const fs::path team = credentials("team");
+  const fs::path attacker = credentials("other-ca");
+  const fs::path forced = work() / "forced";
+  fs::create_directories(forced);
+  for (const char* f : {"identity_ca.pem", "ugv.cert.pem", "ugv.key.pem", "governance.xml"})
+    fs::copy_file(team / f, forced / f, fs::copy_options::overwrite_existing);
+  fs::copy_file(attacker / "permissions_ca.pem", forced / "permissions_ca.pem", fs::copy_options::overwrite_existing);
+  const std::string key = (attacker / "permissions_ca.key.pem").string();
+  const std::string ca = (attacker / "permissions_ca.pem").string();
+  const std::string f = forced.string();
+  const std::string cmd =
+      "sed 's|<topic>rdv/ugv_state</topic>|<topic>rdv/ugv_state</topic><topic>rdv/uav_command</topic>|' " +
+      (team / "ugv.permissions.xml").string() + " > " + f + "/ugv.permissions.xml && " +
+      "openssl smime -sign -in " + f + "/ugv.permissions.xml -text -out " + f + "/ugv.permissions.p7s -signer " + ca +
+      " -inkey " + key + " && openssl smime -sign -in " + f + "/governance.xml -text -out " + f +
+      "/governance.p7s -signer " + ca + " -inkey " + key;
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+
+  Participant uav(secure("uav", team));
+  std::atomic<int> got{0};
+  Reader<UavCommand> commands(uav, [&](const UavCommand&) { ++got; });
+  Participant ugv(secure("ugv", forced));
+  Writer<UavCommand> w(ugv);  // past its own (tampered) access control
+  const auto until = std::chrono::steady_clock::now() + kWatch;
+  while (std::chrono::steady_clock::now() < until) {
+    UavCommand c;
+    c.team_id(test_team());
+    c.vehicle_id("uav1");
+    c.action(3);
+    w.write(c);
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_EQ(w.matched_count(), 0u);
+  EXPECT_EQ(commands.matched_count(), 0u);
+  EXPECT_EQ(got.load(), 0);
+}
+
 TEST(Security, IdentityFromAnotherCaIsRefusedInOneLine) {
   const fs::path ours = credentials("team");
   const fs::path theirs = credentials("other-ca");
