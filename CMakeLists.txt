@@ -13,10 +13,21 @@ option(RDV_BUILD_TESTS "Build unit and integration tests" ON)
 option(RDV_BUILD_BENCH "Build Google Benchmark binaries" ON)
 option(RDV_BUILD_DDS "Build the Fast DDS layer and the agent processes" ON)
 option(RDV_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(RDV_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; ASan + UBSan everywhere)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(RDV_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(RDV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RDV_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++); see launch_scripts/run_fuzz.sh")
+  endif()
+  # Every library is instrumented for coverage and checked by ASan + UBSan (UBSan findings
+  # abort, so the fuzzer reports them); only the fuzz executables link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -37,6 +48,10 @@ if(RDV_BUILD_DDS)
   add_subdirectory(common/dds)
   add_subdirectory(uav_agent)
   add_subdirectory(ugv_agent)
+endif()
+
+if(RDV_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(RDV_BUILD_TESTS)

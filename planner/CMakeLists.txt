@@ -1,6 +1,10 @@
 add_library(rdv_planner_core
   src/cmdp.cpp
   src/decision.cpp
+  src/decide_stream.cpp
+  src/model_size.cpp
+  src/lp_checks.cpp
+  src/risk_bound.cpp
   src/evaluation.cpp
   src/greedy.cpp
   src/lagrangian.cpp

@@ -14,6 +14,7 @@ endfunction()
 # Unit tests: each links only the core library it tests.
 add_subdirectory(unit/common)
 add_subdirectory(unit/planner)
+add_subdirectory(cli)
 if(RDV_BUILD_DDS)
   add_subdirectory(unit/dds)
   # The vehicle cores have no DDS, but they are only built with the agents (RDV_BUILD_DDS).

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -30,6 +31,20 @@ std::string type_name(const json& v) {
   return "an object";
 }
 
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// Checks lo <= v <= hi (lo < v with lo_open); the message states the range and its unit.
+double in_range(double v, const std::string& path, double lo, double hi, const char* unit, bool lo_open = false) {
+  if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+    fail(path, std::string("must be in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "]" + unit + ", got " +
+                   json(v).dump());
+  return v;
+}
+
 std::string child(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 std::string elem(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
@@ -53,6 +68,10 @@ class Obj {
   double number_or(const std::string& k, double dflt) const { return has(k) ? number(k) : dflt; }
   double positive(const std::string& k) const { return as_positive(get(k), path(k)); }
   double positive_or(const std::string& k, double dflt) const { return has(k) ? positive(k) : dflt; }
+  /// A positive number that must also be within the physical range of scenario_limits.
+  double positive_in(const std::string& k, double lo, double hi, const char* unit) const {
+    return in_range(positive(k), path(k), lo, hi, unit, lo == 0.0);
+  }
   std::string string(const std::string& k) const { return as_string(get(k), path(k)); }
   std::string string_or(const std::string& k, const std::string& dflt) const { return has(k) ? string(k) : dflt; }
   Obj object(const std::string& k) const { return Obj(get(k), path(k)); }
@@ -100,9 +119,43 @@ class Obj {
   mutable std::set<std::string> used_;
 };
 
+double coordinate(const json& v, const std::string& path) {
+  return in_range(Obj::as_number(v, path), path, -limits::kCoordinateMaxM, limits::kCoordinateMaxM, " m");
+}
+
 Vec2 parse_point(const json& v, const std::string& path) {
   if (!v.is_array() || v.size() != 2) fail(path, "expected a point [x, y]");
-  return {Obj::as_number(v[0], elem(path, 0)), Obj::as_number(v[1], elem(path, 1))};
+  return {coordinate(v[0], elem(path, 0)), coordinate(v[1], elem(path, 1))};
+}
+
+/// Power is a cubic in the airspeed and linear in the weight: its extremes over a box are at
+/// the box's corners or where dP/dv = 0 (at the extreme weights).
+std::pair<double, double> power_range(const EnergyParams& e, double v_lo, double v_hi, double w_lo, double w_hi) {
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (const double w : {w_lo, w_hi}) {
+    std::vector<double> vs{v_lo, v_hi};
+    // dP/dv = (b1 + b5 w) + 2 b2 v + 3 b3 v^2
+    const double a = 3.0 * e.b[3];
+    const double b = 2.0 * e.b[2];
+    const double c = e.b[1] + e.b[5] * w;
+    if (a != 0.0) {
+      const double disc = b * b - 4.0 * a * c;
+      if (disc >= 0.0) {
+        vs.push_back((-b + std::sqrt(disc)) / (2.0 * a));
+        vs.push_back((-b - std::sqrt(disc)) / (2.0 * a));
+      }
+    } else if (b != 0.0) {
+      vs.push_back(-c / b);
+    }
+    for (const double v : vs) {
+      if (!(v >= v_lo && v <= v_hi)) continue;
+      const double p = power_w(e, v, w);
+      lo = std::min(lo, p);
+      hi = std::max(hi, p);
+    }
+  }
+  return {lo, hi};
 }
 
 std::uint64_t fnv1a(const std::string& s) {
@@ -169,7 +222,7 @@ Scenario parse_scenario(const json& j) {
       RoadNode rn;
       rn.id = n.string("id");
       if (rn.id.empty()) fail(n.path("id"), "must not be empty");
-      rn.xy = {n.number("x"), n.number("y")};
+      rn.xy = {coordinate(n.get("x"), n.path("x")), coordinate(n.get("y"), n.path("y"))};
       n.reject_unknown();
       if (!index.emplace(rn.id, static_cast<int>(i)).second) fail(n.path("id"), "duplicate road node id \"" + rn.id + "\"");
       s.road_nodes.push_back(rn);
@@ -192,6 +245,8 @@ Scenario parse_scenario(const json& j) {
       const double len = distance(s.road_nodes[static_cast<std::size_t>(ends[0])].xy,
                                   s.road_nodes[static_cast<std::size_t>(ends[1])].xy);
       if (!(len > 0.0)) fail(p, "edge joins two nodes at the same position");
+      if (len < limits::kMinLengthM)
+        fail(p, "edge is " + num(len) + " m long, below the shortest road segment of " + num(limits::kMinLengthM) + " m");
       s.road_edges.push_back({ends[0], ends[1], len});
     }
     road.reject_unknown();
@@ -210,17 +265,25 @@ Scenario parse_scenario(const json& j) {
         fail(elem(uav.path("tour"), i), "unknown task point index " + std::to_string(t) + " (there are " +
                                             std::to_string(s.uav.task_points.size()) + ")");
       s.uav.tour.push_back(t);
+      if (i > 0) {
+        const double leg = distance(s.uav.task_points[static_cast<std::size_t>(s.uav.tour[i - 1])],
+                                    s.uav.task_points[static_cast<std::size_t>(t)]);
+        if (!(leg >= limits::kMinLengthM))
+          fail(elem(uav.path("tour"), i), "leg " + std::to_string(i - 1) + " is " + num(leg) +
+                                              " m long: consecutive tour points must be at least " +
+                                              num(limits::kMinLengthM) + " m apart");
+      }
     }
-    s.uav.battery_j = uav.positive("battery_j");
-    s.uav.speed_be_mps = uav.positive("speed_best_endurance_mps");
-    s.uav.speed_br_mps = uav.positive("speed_best_range_mps");
+    s.uav.battery_j = uav.positive_in("battery_j", limits::kBatteryMinJ, limits::kBatteryMaxJ, " J");
+    s.uav.speed_be_mps = uav.positive_in("speed_best_endurance_mps", limits::kUavSpeedMinMps, limits::kUavSpeedMaxMps, " m/s");
+    s.uav.speed_br_mps = uav.positive_in("speed_best_range_mps", limits::kUavSpeedMinMps, limits::kUavSpeedMaxMps, " m/s");
     uav.reject_unknown();
   }
 
   // UGV.
   {
     const Obj ugv = root.object("ugv");
-    s.ugv.speed_mps = ugv.positive("speed_mps");
+    s.ugv.speed_mps = ugv.positive_in("speed_mps", limits::kUgvSpeedMinMps, limits::kUgvSpeedMaxMps, " m/s");
     const json& tasks = ugv.array("task_nodes");
     if (tasks.empty()) fail(ugv.path("task_nodes"), "must not be empty");
     for (std::size_t i = 0; i < tasks.size(); ++i) {
@@ -241,24 +304,46 @@ Scenario parse_scenario(const json& j) {
     ugv.reject_unknown();
   }
 
-  s.recharge_s = root.positive("recharge_s");
+  s.recharge_s = root.positive_in("recharge_s", limits::kRechargeMinS, limits::kRechargeMaxS, " s");
 
   // Energy model.
   {
     const Obj e = root.object("energy_model");
     const json& b = e.array("power_coefficients");
     if (b.size() != 6) fail(e.path("power_coefficients"), "expected 6 coefficients b0..b5, got " + std::to_string(b.size()));
-    for (std::size_t i = 0; i < 6; ++i) s.energy.b[i] = Obj::as_number(b[i], elem(e.path("power_coefficients"), i));
+    for (std::size_t i = 0; i < 6; ++i) {
+      const std::string pi = elem(e.path("power_coefficients"), i);
+      s.energy.b[i] = in_range(Obj::as_number(b[i], pi), pi, -limits::kPowerCoefficientMax, limits::kPowerCoefficientMax, "");
+    }
     const Obj w = e.object("weight_kg");
-    s.energy.weight_mean_kg = w.positive("mean");
+    s.energy.weight_mean_kg = w.positive_in("mean", limits::kWeightMinKg, limits::kWeightMaxKg, " kg");
     s.energy.weight_sd_kg = w.number("std");
     if (s.energy.weight_sd_kg < 0.0) fail(w.path("std"), "must be >= 0");
+    in_range(s.energy.weight_sd_kg, w.path("std"), 0.0, s.energy.weight_mean_kg * limits::kWeightSdMaxFraction,
+             " kg (a fifth of the mean: the weight stays positive)");
     w.reject_unknown();
     const Obj wind = e.object("wind_speed_weibull");
-    s.energy.wind_scale_mps = wind.positive("scale_mps");
-    s.energy.wind_shape = wind.positive("shape");
+    s.energy.wind_scale_mps = wind.positive_in("scale_mps", limits::kWindScaleMinMps, limits::kWindScaleMaxMps, " m/s");
+    s.energy.wind_shape = wind.positive_in("shape", limits::kWindShapeMin, limits::kWindShapeMax, "");
     wind.reject_unknown();
     e.reject_unknown();
+    // The power the model can draw: every airspeed the wind can make of either ground speed
+    // (up to the wind's 1 - 1e-12 quantile), every weight within 7.5 sd of the mean.
+    const double xi = s.energy.wind_scale_mps * std::pow(-std::log(1e-12), 1.0 / s.energy.wind_shape);
+    const double v_min = std::min(s.uav.speed_be_mps, s.uav.speed_br_mps);
+    const double v_max = std::max(s.uav.speed_be_mps, s.uav.speed_br_mps);
+    const auto [p_lo, p_hi] = power_range(s.energy, std::max(0.0, v_min - xi), v_max + xi,
+                                          s.energy.weight_mean_kg - 7.5 * s.energy.weight_sd_kg,
+                                          s.energy.weight_mean_kg + 7.5 * s.energy.weight_sd_kg);
+    if (!(p_lo >= limits::kPowerMinW))
+      fail(e.path("power_coefficients"),
+           "the power P(v, w) falls to " + num(p_lo) + " W at some airspeed in [" + num(std::max(0.0, v_min - xi)) + ", " +
+               num(v_max + xi) + "] m/s and weight in the model's range; it must stay >= " + num(limits::kPowerMinW) +
+               " W (a flying UAV draws power)");
+    if (!(p_hi <= limits::kPowerMaxW))
+      fail(e.path("power_coefficients"), "the power P(v, w) reaches " + num(p_hi) + " W at some airspeed in [" +
+                                             num(std::max(0.0, v_min - xi)) + ", " + num(v_max + xi) +
+                                             "] m/s; it must stay <= " + num(limits::kPowerMaxW) + " W");
   }
 
   // Planning settings (all optional).
@@ -273,7 +358,9 @@ Scenario parse_scenario(const json& j) {
       if (n < 2 || n > 100000) fail(p.path("battery_levels"), "must be in [2, 100000]");
       s.planning.battery_levels = static_cast<int>(n);
     }
-    s.planning.ugv_position_resolution_m = p.positive_or("ugv_position_resolution_m", s.planning.ugv_position_resolution_m);
+    if (p.has("ugv_position_resolution_m"))
+      s.planning.ugv_position_resolution_m = p.positive_in("ugv_position_resolution_m", limits::kResolutionMinM,
+                                                           limits::kResolutionMaxM, " m");
     if (p.has("ugv_position_model"))
       s.planning.ugv_position_model = parse_model(p.string("ugv_position_model"), p.path("ugv_position_model"));
     if (p.has("battery_rounding")) {

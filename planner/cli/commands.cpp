@@ -12,10 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
+#include "rdv/planner/decide_stream.hpp"
 #include "rdv/planner/decision.hpp"
 #include "rdv/planner/model_monte_carlo.hpp"
+#include "rdv/planner/model_size.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace rdv::cli {
@@ -42,6 +45,7 @@ struct Options {
   bool cold = false;
   int mc_trials = 0;
   std::uint64_t seed = 1;
+  std::string max_memory;
 };
 
 Options g_opt;
@@ -51,11 +55,11 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
   auto* o = cmd->add_option("--scenario", a.scenario, "Scenario JSON file (see docs/scenario.md)");
   if (required) o->required();
   cmd->add_option("--delta", a.delta, "Risk tolerance: P(UAV runs out of energy) <= delta, in [0, 1]")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(common::finite_range(0.0, 1.0));
   cmd->add_option("--battery-levels", a.battery_levels, "Battery grid size B (levels i E/(B-1)); 26 is the paper's 4% grid")
       ->check(CLI::Range(2, 100000));
   cmd->add_option("--ugv-resolution", a.ugv_resolution_m, "Resolution [m] at which equal UGV positions merge")
-      ->check(CLI::PositiveNumber);
+      ->check(common::finite_range(common::limits::kResolutionMinM, common::limits::kResolutionMaxM, " m"));
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option("--battery-rounding", a.battery_rounding,
@@ -134,6 +138,7 @@ int cmd_solve() {
   opt.delta = world->scenario.planning.delta;
   opt.disc = pl::discretization_of(world->scenario);
   opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
+  opt.max_memory_bytes = max_memory_bytes(g_opt.max_memory);
   const auto r = pl::solve(world, opt);
   std::optional<pl::MonteCarloSummary> mc;
   if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal)
@@ -153,7 +158,8 @@ int cmd_solve() {
                 to_string(r.status), i.solver.c_str(), to_string(r.lagrangian.status), r.lagrangian.iterations, i.lambda,
                 to_string(r.lp_status), i.lp_iterations);
     std::printf("delta           %.6g\n", i.delta);
-    std::printf("risk            %.9f   (smallest achievable %.9f)\n", i.risk, i.min_risk);
+    // %.9g, not %.9f: a risk of 4.5e-11 must not print as 0.000000000 (the message below agrees).
+    std::printf("risk            %.9g   (smallest achievable %.9g)\n", i.risk, i.min_risk);
     std::printf("expected time   %.3f s   (Lagrangian lower bound %.3f s)\n", i.expected_time_s, i.lagrangian_lower_bound);
     std::printf("rendezvous      %.4f expected\n", i.expected_rendezvous);
     std::printf("timings [s]     transitions %.3f  lp_load %.3f  lagrangian %.3f  lp_solve %.3f  total %.3f\n",
@@ -163,8 +169,8 @@ int cmd_solve() {
                   mc->trials, mc->failure_rate, mc->failure_rate_se, mc->mean_time_s, mc->time_se_s, mc->mean_rendezvous);
   }
   if (r.status == pl::SolveStatus::kInfeasible) {
-    std::cerr << "rdv_plan: infeasible: delta = " << i.delta << " is below the smallest achievable risk " << i.min_risk
-              << (g_opt.out.empty() ? "" : "; no policy written") << '\n';
+    std::fprintf(stderr, "rdv_plan: infeasible: delta = %.9g is below the smallest achievable risk %.9g%s\n", i.delta,
+                 i.min_risk, g_opt.out.empty() ? "" : "; no policy written");
     return kExitInfeasible;
   }
   if (r.status != pl::SolveStatus::kOptimal) {
@@ -193,24 +199,33 @@ int cmd_decide() {
   std::string line;
   long line_no = 0;
   while (std::getline(std::cin, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json out;
-    try {
-      const json in = json::parse(line);
-      const auto d = service.decide(pl::situation_from_json(in, *policy->world));
-      out = pl::to_json(d, *policy);
-    } catch (const json::parse_error& e) {
-      out = {{"error", std::string("line ") + std::to_string(line_no) + ": invalid JSON: " + e.what()}};
-    } catch (const rdv::Error& e) {
-      out = {{"error", std::string("line ") + std::to_string(line_no) + ": " + e.what()}};
-    }
-    std::cout << out.dump() << std::endl;
+    const std::string answer = pl::decide_line(service, *policy, line, ++line_no);
+    if (!answer.empty()) std::cout << answer << std::endl;
   }
   return kExitOk;
 }
 
 }  // namespace
+
+void add_max_memory_option(CLI::App* cmd, std::string& value) {
+  cmd->add_option("--max-memory", value,
+                  "Stop before building a model, or holding trial results, estimated above this size (e.g. 8G, "
+                  "512M; default 80 % of the available memory)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            try {
+              (void)pl::parse_memory_size(text);
+            } catch (const rdv::Error& e) {
+              return e.what();
+            }
+            return {};
+          },
+          "SIZE"));
+}
+
+std::uint64_t max_memory_bytes(const std::string& value) {
+  return value.empty() ? pl::default_max_memory_bytes() : pl::parse_memory_size(value);
+}
 
 void register_commands(CLI::App& app) {
   auto* validate = app.add_subcommand("validate", "Check a scenario file; print a one-line summary");
@@ -223,8 +238,9 @@ void register_commands(CLI::App& app) {
   solve->add_flag("--json", g_opt.json, "Print one JSON object instead of the summary");
   solve->add_flag("--cold", g_opt.cold, "Solve the LP with a cold-started CLP (slow; for cross-checks)");
   solve->add_option("--mc-trials", g_opt.mc_trials, "Also run a model Monte Carlo check with this many trials")
-      ->check(CLI::NonNegativeNumber);
-  solve->add_option("--seed", g_opt.seed, "Seed of the model Monte Carlo check");
+      ->check(common::count_range(0, kMaxTrials));
+  solve->add_option("--seed", g_opt.seed, "Seed of the model Monte Carlo check")->check(common::count_range(0, kMaxIndex));
+  add_max_memory_option(solve, g_opt.max_memory);
   g_run[solve] = cmd_solve;
 
   auto* decide = app.add_subcommand("decide", "Answer JSON situations from stdin, one JSON decision per line on stdout");

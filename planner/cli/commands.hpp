@@ -1,13 +1,36 @@
 #pragma once
 
+#include <cstdint>
+#include <string>
+
 #include <CLI/CLI.hpp>
+
+#include "rdv/common/error.hpp"
 
 namespace rdv::cli {
 
 /// Exit codes of rdv_plan.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;
+inline constexpr int kExitUsage = 2;  ///< bad command line (also every CLI11 parse error)
 inline constexpr int kExitInfeasible = 3;
+
+/// A bad command line found after parsing (e.g. an unparsable --deltas list): exit kExitUsage.
+class UsageError : public rdv::Error {
+ public:
+  using rdv::Error::Error;
+};
+
+/// Ranges of the counting options (docs/input_validation.md).
+inline constexpr long long kMaxIndex = 9'223'372'036'854'775'807LL;  ///< --seed, --trial: no wrap from "-1"
+inline constexpr long long kMaxTrials = 2'147'483'647LL;             ///< the type's limit; memory is checked too
+inline constexpr long long kMaxThreads = 1024;
+inline constexpr int kMaxSweepPoints = 1000;  ///< each point is a solve and a trial batch
+
+/// --max-memory on `cmd` (a size such as 8G; default 80 % of the available memory).
+void add_max_memory_option(CLI::App* cmd, std::string& value);
+/// The parsed --max-memory in bytes (the machine's default when empty).
+std::uint64_t max_memory_bytes(const std::string& value);
 
 void register_commands(CLI::App& app);
 /// Runs the subcommand that was parsed; returns the exit code.

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,10 +20,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/planner/evaluation.hpp"
 #include "rdv/planner/greedy.hpp"
+#include "rdv/planner/model_size.hpp"
 #include "rdv/planner/reporting.hpp"
 #include "rdv/planner/simulation.hpp"
 #include "rdv/planner/solve.hpp"
@@ -67,6 +70,7 @@ struct EvalArgs {
   std::string deltas = "0.01:0.5:0.01";
   std::string out;
   std::string solver = "lp";
+  std::string max_memory;
 };
 
 EvalArgs g_a;
@@ -75,9 +79,10 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
   cmd->add_option("--scenario", g_a.scenario, "Scenario JSON file");
   if (allow_policy)
     cmd->add_option("--policy", g_a.policy, "Policy file from `rdv_plan solve --out` (instead of solving)");
-  cmd->add_option("--delta", g_a.delta, "Solve the CMDP at this risk tolerance")->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--delta", g_a.delta, "Solve the CMDP at this risk tolerance")->check(common::finite_range(0.0, 1.0));
   cmd->add_option("--battery-levels", g_a.battery_levels, "Battery grid size B")->check(CLI::Range(2, 100000));
-  cmd->add_option("--ugv-resolution", g_a.ugv_resolution_m, "UGV position resolution [m]")->check(CLI::PositiveNumber);
+  cmd->add_option("--ugv-resolution", g_a.ugv_resolution_m, "UGV position resolution [m]")
+      ->check(common::finite_range(common::limits::kResolutionMinM, common::limits::kResolutionMaxM, " m"));
   cmd->add_option("--ugv-model", g_a.ugv_model, "UGV position model: exact or snap_to_node")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option(
@@ -87,8 +92,9 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
   if (allow_greedy)
     cmd->add_option("--greedy", g_a.greedy,
                     "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")
-        ->check(CLI::Range(0.0, 1.0));
-  cmd->add_option("--seed", g_a.seed, "Seed of the counter-based streams");
+        ->check(common::finite_range(0.0, 1.0));
+  cmd->add_option("--seed", g_a.seed, "Seed of the counter-based streams")->check(common::count_range(0, kMaxIndex));
+  add_max_memory_option(cmd, g_a.max_memory);
   cmd->add_option("--solver", g_a.solver,
                   "lp (Lagrangian + CLP certificate, default) or lagrangian (the Lagrangian policy alone: for grids "
                   "too large for CLP)")
@@ -96,7 +102,7 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
 }
 
 common::Scenario load_with_overrides() {
-  if (g_a.scenario.empty()) throw InputError("--scenario is required (or --policy)");
+  if (g_a.scenario.empty()) throw UsageError("--scenario is required (or --policy)");
   common::Scenario s = common::load_scenario(g_a.scenario);
   if (g_a.delta) s.planning.delta = *g_a.delta;
   if (g_a.battery_levels) s.planning.battery_levels = *g_a.battery_levels;
@@ -123,11 +129,12 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
   opt.delta = delta;
   opt.disc = pl::discretization_of(world->scenario);
   const auto t = Clock::now();
+  opt.max_memory_bytes = max_memory_bytes(g_a.max_memory);
   auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
   if (solve_s) *solve_s = since(t);
   if (r.status == pl::SolveStatus::kInfeasible) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "infeasible: delta = %g is below the smallest achievable risk %.9g", delta,
+    std::snprintf(buf, sizeof buf, "infeasible: delta = %.9g is below the smallest achievable risk %.9g", delta,
                   r.policy->info.min_risk);
     throw Infeasible(buf);
   }
@@ -140,7 +147,7 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
 Planned plan(bool allow_greedy = true) {
   Planned p;
   if (!g_a.policy.empty()) {
-    if (g_a.delta || g_a.greedy) throw InputError("give either --policy or --delta/--greedy, not both");
+    if (g_a.delta || g_a.greedy) throw UsageError("give either --policy or --delta/--greedy, not both");
     p.policy = std::make_shared<const pl::Policy>(pl::Policy::load(g_a.policy));
     p.world = p.policy->world;
     if (!g_a.scenario.empty()) {
@@ -259,22 +266,33 @@ std::vector<int> parse_int_list(const std::string& s) {
   std::stringstream ss(s);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    try {
-      const int v = std::stoi(item);
-      if (v <= 0) throw InputError("");
-      out.push_back(v);
-    } catch (const std::exception&) {
-      throw InputError("--convergence: \"" + item + "\" is not a positive trial count");
-    }
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (ec != std::errc() || end != item.data() + item.size() || v <= 0 || v > kMaxTrials)
+      throw UsageError("--convergence: \"" + item + "\" is not a trial count in [1, " + std::to_string(kMaxTrials) + "]");
+    out.push_back(static_cast<int>(v));
   }
-  if (out.empty()) throw InputError("--convergence needs a comma-separated list of trial counts");
+  if (out.empty()) throw UsageError("--convergence needs a comma-separated list of trial counts");
   return out;
+}
+
+/// The results of `n` trials are held in memory (one TrialResult each): checked against
+/// --max-memory before they are allocated.
+void check_trials(const char* option, int n) {
+  pl::check_batch_size(std::string(option) + " " + std::to_string(n), n, sizeof(pl::TrialResult),
+                       max_memory_bytes(g_a.max_memory), "use fewer trials, or raise --max-memory");
 }
 
 int cmd_evaluate() {
   const bool model_mode = g_a.mode == "model";
+  if (!g_a.convergence.empty()) {
+    const auto c = parse_int_list(g_a.convergence);
+    check_trials("--convergence", *std::max_element(c.begin(), c.end()));
+  } else {
+    check_trials("--trials", g_a.trials);
+  }
   Planned p = plan();
-  if (model_mode && !p.policy) throw InputError("--mode model needs a CMDP policy (not --greedy)");
+  if (model_mode && !p.policy) throw UsageError("--mode model needs a CMDP policy (not --greedy)");
   if (model_mode && !p.model) {
     auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc));
     if (m->state_count() != p.policy->state_count())
@@ -371,22 +389,23 @@ std::vector<double> parse_double_list(const std::string& s, const char* what) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (end == item.c_str() || *end != '\0' || !std::isfinite(v))
-      throw InputError(std::string(what) + ": bad number \"" + item + "\"");
+      throw UsageError(std::string(what) + ": bad number \"" + item + "\"");
     out.push_back(v);
   }
-  if (out.empty()) throw InputError(std::string(what) + ": empty list");
+  if (out.empty()) throw UsageError(std::string(what) + ": empty list");
   return out;
 }
 
 std::string out_prefix(const std::string& fallback) { return g_a.out.empty() ? fallback : g_a.out; }
 
 int cmd_compare() {
+  check_trials("--trials", g_a.cmp_trials);
   auto world = std::make_shared<const common::World>(load_with_overrides());
   const double delta = g_a.delta.value_or(0.1);
   auto thresholds = parse_double_list(g_a.thresholds, "--thresholds");
   for (double& t : thresholds) {
     if (t > 1.0) t /= 100.0;  // 40 means 40 %
-    if (!(t >= 0.0 && t <= 1.0)) throw InputError("--thresholds: a threshold must be in [0, 1] (or a percentage)");
+    if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--thresholds: a threshold must be in [0, 1] (or a percentage)");
   }
   struct Row {
     std::string name;
@@ -481,18 +500,27 @@ std::vector<double> parse_range(const std::string& s) {
       }(),
       "--deltas");
   if (parts.size() != 3 || !(parts[2] > 0.0) || parts[1] < parts[0])
-    throw InputError("--deltas: expected lo:hi:step with step > 0 and hi >= lo, or a comma-separated list");
+    throw UsageError("--deltas: expected lo:hi:step with step > 0 and hi >= lo, or a comma-separated list");
+  // Each point is a full solve and a batch of trials: the count is checked before it is used.
+  const double steps = std::floor((parts[1] - parts[0]) / parts[2] + 1e-9) + 1.0;
+  if (!(steps <= kMaxSweepPoints))
+    throw UsageError("--deltas " + s + " gives " + fmtd("%.6g", steps) + " points, more than " +
+                     std::to_string(kMaxSweepPoints) + "; use a larger step");
   std::vector<double> out;
-  const int n = static_cast<int>(std::floor((parts[1] - parts[0]) / parts[2] + 1e-9));
+  const int n = static_cast<int>(steps) - 1;
   for (int i = 0; i <= n; ++i) out.push_back(std::round((parts[0] + i * parts[2]) * 1e12) / 1e12);
   return out;
 }
 
 int cmd_sweep() {
-  auto world = std::make_shared<const common::World>(load_with_overrides());
   const auto deltas = parse_range(g_a.deltas);
+  if (deltas.size() > static_cast<std::size_t>(kMaxSweepPoints))
+    throw UsageError("--deltas: " + std::to_string(deltas.size()) + " points, more than " +
+                     std::to_string(kMaxSweepPoints));
   for (double d : deltas)
-    if (!(d >= 0.0 && d <= 1.0)) throw InputError("--deltas: every delta must be in [0, 1]");
+    if (!(d >= 0.0 && d <= 1.0)) throw UsageError("--deltas: every delta must be in [0, 1]");
+  check_trials("--trials", g_a.sweep_trials);
+  auto world = std::make_shared<const common::World>(load_with_overrides());
   const std::string prefix = out_prefix("sweep_" + world->scenario.name);
   const fs::path csv = prefix + ".csv";
   std::ofstream o(csv);
@@ -666,17 +694,18 @@ std::function<int()> guarded(int (*f)()) {
 void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::function<int()>>& run) {
   auto* sim = app.add_subcommand("simulate", "Fly one physical trial and print its outcome and events");
   add_plan_options(sim, true, true);
-  sim->add_option("--trial", g_a.trial, "Trial index t (its draws depend only on seed and t)");
+  sim->add_option("--trial", g_a.trial, "Trial index t (its draws depend only on seed and t)")
+      ->check(common::count_range(0, kMaxIndex));
   sim->add_flag("--json", g_a.json, "Print one JSON object");
   run[sim] = guarded(cmd_simulate);
 
   auto* ev = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
   add_plan_options(ev, true, true);
-  ev->add_option("--trials", g_a.trials, "Number of trials")->check(CLI::PositiveNumber);
+  ev->add_option("--trials", g_a.trials, "Number of trials")->check(common::count_range(1, kMaxTrials));
   ev->add_option("--mode", g_a.mode, "physical (continuous simulation) or model (the CMDP's own transitions)")
       ->check(CLI::IsMember({"physical", "model"}));
   ev->add_option("--threads", g_a.threads, "Worker threads (0: all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(common::count_range(0, kMaxThreads));
   ev->add_option("--convergence", g_a.convergence,
                  "Also report the failure rate over the first N trials, e.g. 500,1000,3000,5000");
   ev->add_option("--paper-results", g_a.paper_results,
@@ -687,23 +716,24 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
   auto* cmp = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG");
   add_plan_options(cmp, false, false);
   cmp->add_option("--trials", g_a.cmp_trials, "Physical trials per policy (default 2000, as the paper)")
-      ->check(CLI::PositiveNumber);
+      ->check(common::count_range(1, kMaxTrials));
   cmp->add_option("--thresholds", g_a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages)");
-  cmp->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  cmp->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
   cmp->add_option("--out", g_a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
   run[cmp] = guarded(cmd_compare);
 
   auto* sw = app.add_subcommand("sweep", "delta sweep: CSV and PNG (Pareto curve, failure rate vs delta)");
   add_plan_options(sw, false, false);
   sw->add_option("--deltas", g_a.deltas, "lo:hi:step or a comma-separated list");
-  sw->add_option("--trials", g_a.sweep_trials, "Physical trials per delta (default 1000)")->check(CLI::PositiveNumber);
-  sw->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  sw->add_option("--trials", g_a.sweep_trials, "Physical trials per delta (default 1000)")
+      ->check(common::count_range(1, kMaxTrials));
+  sw->add_option("--threads", g_a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
   sw->add_option("--out", g_a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
   run[sw] = guarded(cmd_sweep);
 
   auto* rd = app.add_subcommand("render", "Draw one sample mission (paper Fig. 2/5) as PNG with gnuplot");
   add_plan_options(rd, true, true);
-  rd->add_option("--trial", g_a.trial, "Trial index t");
+  rd->add_option("--trial", g_a.trial, "Trial index t")->check(common::count_range(0, kMaxIndex));
   rd->add_option("--out", g_a.out, "Output prefix: PREFIX.png and PREFIX.gp");
   run[rd] = guarded(cmd_render);
 }

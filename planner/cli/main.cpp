@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/common/error.hpp"
 
 int main(int argc, char** argv) {
@@ -16,9 +17,15 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     return rdv::cli::run_selected(app);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return rdv::common::usage_exit(app, e);  // CLI11's message; exit 2 (README), 0 for --help
+  } catch (const rdv::cli::UsageError& e) {
+    std::cerr << "rdv_plan: error: " << e.what() << '\n';
+    return rdv::cli::kExitUsage;
   } catch (const rdv::Error& e) {
     std::cerr << "rdv_plan: error: " << e.what() << '\n';
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "rdv_plan: error: out of memory (see --max-memory and docs/input_validation.md)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "rdv_plan: internal error: " << e.what() << '\n';

@@ -27,23 +27,19 @@ int main(int argc, char** argv) {
   rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file")->required();
   app.add_option("--policy", policy_file, "Policy file from `rdv_plan solve --out` (default: solve the scenario now)");
-  app.add_option("--delta", delta, "Risk bound when solving")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--delta", delta, "Risk bound when solving")->check(rdv::common::finite_range(0.0, 1.0));
   app.add_option("--battery-levels", battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
   app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)");
   app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time")
-      ->check(CLI::NonNegativeNumber);
+      ->check(rdv::dds::time_scale());
   app.add_option("--team", opt.mission.team_id, "Team id (DDS key)");
   app.add_option("--uav-id", opt.mission.uav_id, "UAV vehicle id");
   app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id");
   app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/");
-  app.add_option("--timeout", opt.timeout_s, "Wall-clock limit of the mission [s] (0: none)")->check(CLI::NonNegativeNumber);
+  app.add_option("--timeout", opt.timeout_s, "Wall-clock limit of the mission [s] (0: none)")->check(rdv::dds::wait_seconds());
   rdv::dds::add_process_options(app, opt.dds, dds_cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+  if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
     rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);

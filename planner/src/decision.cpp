@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <string>
 
 #include "rdv/common/error.hpp"
 
@@ -179,37 +181,70 @@ const json& need(const json& j, const char* key, const std::string& where) {
   return j.at(key);
 }
 
+/// A JSON integer in [lo, hi], range-checked before it is narrowed (4294967297 is not 1).
+int bounded_int(const json& v, const std::string& name, long long lo, long long hi) {
+  if (!v.is_number_integer()) bad(name + " must be an integer");
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(hi))
+      bad(name + " = " + std::to_string(u) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(u);
+  }
+  const auto i = v.get<std::int64_t>();
+  if (i < lo || i > hi)
+    bad(name + " = " + std::to_string(i) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(i);
+}
+
+std::string quoted(const json& id) {
+  std::string q(1, '"');
+  q += id.get<std::string>();
+  q += '"';
+  return q;
+}
+
 }  // namespace
 
 Situation situation_from_json(const json& j, const common::World& world) {
   if (!j.is_object()) bad("a situation must be a JSON object");
+  const auto& sc = world.scenario;
   Situation s;
-  const json& k = need(j, "k", "");
-  if (!k.is_number_integer()) bad("k must be an integer");
-  s.k = k.get<int>();
+  s.k = bounded_int(need(j, "k", ""), "k", 0, sc.legs() - 1);
   const json& e = need(j, "energy_j", "");
   if (!e.is_number()) bad("energy_j must be a number");
   s.energy_j = e.get<double>();
+  // A measured energy below 0 or above the battery is no state of the model (nor of a vehicle):
+  // answering it would be off-model guesswork, so it is rejected with the reason.
+  if (!(s.energy_j >= 0.0 && s.energy_j <= sc.uav.battery_j))
+    bad("energy_j = " + e.dump() + " J is outside [0, " + json(sc.uav.battery_j).dump() +
+        "] J (a measured energy cannot be negative or above the battery's capacity)");
   if (j.contains("u")) {
     if (!j["u"].is_number()) bad("u must be a number");
     s.u = j["u"].get<double>();
+    if (!(s.u >= 0.0 && s.u < 1.0)) bad("u = " + j["u"].dump() + " is outside [0, 1)");
   }
   const json& ugv = need(j, "ugv", "");
   if (!ugv.is_object()) bad("ugv must be an object");
   const json& edge = need(ugv, "edge", "ugv.");
   if (!edge.is_array() || edge.size() != 2 || !edge[0].is_string() || !edge[1].is_string())
     bad("ugv.edge must be [from, to] road node ids");
-  const int from = world.scenario.node_index(edge[0].get<std::string>());
-  const int to = world.scenario.node_index(edge[1].get<std::string>());
-  if (from < 0) bad("ugv.edge[0]: unknown road node \"" + edge[0].get<std::string>() + "\"");
-  if (to < 0) bad("ugv.edge[1]: unknown road node \"" + edge[1].get<std::string>() + "\"");
+  const int from = sc.node_index(edge[0].get<std::string>());
+  const int to = sc.node_index(edge[1].get<std::string>());
+  if (from < 0) bad("ugv.edge[0]: unknown road node " + quoted(edge[0]));
+  if (to < 0) bad("ugv.edge[1]: unknown road node " + quoted(edge[1]));
+  if (from != to && !world.graph.has_edge(from, to))
+    bad("ugv.edge: no road joins " + quoted(edge[0]) + " and " + quoted(edge[1]));
   const json& off = need(ugv, "offset_m", "ugv.");
   if (!off.is_number()) bad("ugv.offset_m must be a number");
-  const json& h = need(ugv, "heading_task", "ugv.");
-  if (!h.is_number_integer()) bad("ugv.heading_task must be an integer");
-  s.ugv.heading_task = h.get<int>();
+  const double offset = off.get<double>();
+  const double len = from == to ? 0.0 : world.graph.edge_length(from, to);
+  if (!(offset >= 0.0 && offset <= len * (1.0 + 1e-12) + 1e-9))
+    bad("ugv.offset_m = " + off.dump() + " is outside [0, " + json(len).dump() + "] m, the length of " +
+        (from == to ? "a position at node " + quoted(edge[0]) : "road " + quoted(edge[0]) + "-" + quoted(edge[1])));
+  s.ugv.heading_task =
+      bounded_int(need(ugv, "heading_task", "ugv."), "ugv.heading_task", 0, static_cast<long long>(sc.ugv.task_nodes.size()) - 1);
   try {
-    s.ugv.position = world.graph.normalize({from, to, off.get<double>()});
+    s.ugv.position = world.graph.normalize({from, to, offset});
   } catch (const InputError& ex) {
     bad(std::string("ugv: ") + ex.what());
   }

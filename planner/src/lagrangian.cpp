@@ -148,8 +148,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
   PurePolicy p0 = best_response(m, 0.0);
   ++res.iterations;
   res.lower_bound = dual(p0, 0.0);
-  // Risks are sums of many products: allow rounding error when comparing with delta.
-  constexpr double kRiskTol = 1e-12;
+  // Feasibility is decided on the risks as computed, without a tolerance: a policy is only ever
+  // called feasible when its risk is <= delta (delta = 0 needs a policy of risk exactly 0).
+  constexpr double kRiskTol = 0.0;
   if (p0.value.risk <= delta + kRiskTol) {
     res.status = LagrangianStatus::kUnconstrained;
     res.feasible = std::move(p0);
@@ -214,7 +215,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol) {
       }
     }
   }
-  res.lambda = hi;
+  // When no finite multiplier reaches delta (the min-risk policy is the only feasible one, e.g.
+  // delta = 0), lambda is the largest multiplier tried: finite, so a policy file can hold it.
+  res.lambda = std::isfinite(hi) ? hi : lo;
   // The bracketing pair is optimal at lambda* where it goes, but not necessarily in states it
   // (almost) never reaches; as the LP's warm basis it is then primal optimal but not dual
   // feasible, and CLP pivots degenerately to repair it (seconds on the default grid). The

@@ -82,6 +82,19 @@ std::string str(const json& j, const char* key, const std::string& where = "") {
   if (!v.is_string()) throw InputError("policy file: field " + where + key + " must be a string");
   return v.get<std::string>();
 }
+/// An integer in [lo, hi], checked before it is narrowed to int.
+int bounded(const json& v, long long lo, long long hi, const std::string& what) {
+  if (!v.is_number_integer()) throw InputError(what + " must be an integer");
+  const bool ok = v.is_number_unsigned() ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                                         : (v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi);
+  if (!ok) throw InputError(what + " = " + v.dump() + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v.get<std::int64_t>());
+}
+
+/// The largest dense (UGV state, level) table a policy file may ask for (4 bytes an entry).
+constexpr std::size_t kMaxDenseEntries = 500'000'000;
+
+Policy policy_from_json(const json& j);
 
 }  // namespace
 
@@ -114,6 +127,18 @@ json Policy::to_json() const {
 }
 
 Policy Policy::from_json(const json& j) {
+  // Every field is checked by name; a JSON type or range error the checks did not foresee is
+  // still one InputError, never an exception of another kind.
+  try {
+    return policy_from_json(j);
+  } catch (const json::exception& e) {
+    throw InputError(std::string("policy file: ") + e.what());
+  }
+}
+
+namespace {
+
+Policy policy_from_json(const json& j) {
   if (!j.is_object() || j.value("format", "") != "rdv-policy") throw InputError("policy file: not an rdv policy (field format)");
   if (j.value("version", 0) != 1) throw InputError("policy file: unsupported version");
   Policy p;
@@ -127,8 +152,12 @@ Policy Policy::from_json(const json& j) {
     throw InputError("policy file: scenario_hash " + str(j, "scenario_hash") +
                      " does not match its embedded scenario (" + sc.hash + ")");
   const json& d = field(j, "discretization", "");
-  p.disc.battery_levels = static_cast<int>(num(d, "battery_levels", "discretization."));
+  p.disc.battery_levels = bounded(field(d, "battery_levels", "discretization."), 2, 100000,
+                                  "policy file: discretization.battery_levels");
   p.disc.ugv_resolution_m = num(d, "ugv_position_resolution_m", "discretization.");
+  if (!(p.disc.ugv_resolution_m >= common::limits::kResolutionMinM &&
+        p.disc.ugv_resolution_m <= common::limits::kResolutionMaxM))
+    throw InputError("policy file: discretization.ugv_position_resolution_m is outside its range (docs/scenario.md)");
   const std::string model = str(d, "ugv_position_model", "discretization.");
   if (model != "exact" && model != "snap_to_node") throw InputError("policy file: discretization.ugv_position_model is invalid");
   p.disc.ugv_model = model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
@@ -176,7 +205,7 @@ Policy Policy::from_json(const json& j) {
         !r[3].is_number() || !r[4].is_number_integer())
       throw InputError(where + ": expected [k, from, to, offset_m, heading_task]");
     ModelUgvState u;
-    u.k = r[0].get<int>();
+    u.k = bounded(r[0], 0, p.legs - 1, where + ": k");
     const int from = world->scenario.node_index(r[1].get<std::string>());
     const int to = world->scenario.node_index(r[2].get<std::string>());
     if (from < 0 || to < 0) throw InputError(where + ": unknown road node");
@@ -185,9 +214,8 @@ Policy Policy::from_json(const json& j) {
     } catch (const InputError& e) {
       throw InputError(where + ": " + e.what());
     }
-    u.ugv.heading_task = r[4].get<int>();
-    if (u.ugv.heading_task < 0 || u.ugv.heading_task >= static_cast<int>(world->scenario.ugv.task_nodes.size()))
-      throw InputError(where + ": heading_task out of range");
+    u.ugv.heading_task =
+        bounded(r[4], 0, static_cast<long long>(world->scenario.ugv.task_nodes.size()) - 1, where + ": heading_task");
     const int prev_k = p.ugv.empty() ? 0 : p.ugv.back().k;
     if (u.k < prev_k || u.k >= p.legs) throw InputError(where + ": k must be non-decreasing and in [0, legs)");
     while (static_cast<int>(p.layer_g_begin.size()) <= u.k) p.layer_g_begin.push_back(static_cast<int>(p.ugv.size()));
@@ -196,6 +224,9 @@ Policy Policy::from_json(const json& j) {
   while (static_cast<int>(p.layer_g_begin.size()) <= p.legs) p.layer_g_begin.push_back(static_cast<int>(p.ugv.size()));
 
   const int B = p.battery.levels;
+  if (p.ugv.size() > kMaxDenseEntries / static_cast<std::size_t>(B))
+    throw InputError("policy file: " + std::to_string(p.ugv.size()) + " UGV states at " + std::to_string(B) +
+                     " battery levels are more than a policy can index");
   p.g_level_state.assign(p.ugv.size() * static_cast<std::size_t>(B), -1);
   const json& states = field(j, "states", "");
   if (!states.is_array() || states.empty()) throw InputError("policy file: states must be a non-empty array");
@@ -205,11 +236,9 @@ Policy Policy::from_json(const json& j) {
     if (!r.is_array() || (r.size() != 3 && r.size() != 7)) throw InputError(where + ": expected [g, b, a] or [g, b, a, p0, p1, p2, p3]");
     for (const auto& v : r)
       if (!v.is_number()) throw InputError(where + ": entries must be numbers");
-    const int g = r[0].get<int>();
-    const int b = r[1].get<int>();
-    const int a = r[2].get<int>();
-    if (g < 0 || g >= static_cast<int>(p.ugv.size()) || b < 0 || b >= B || a < 0 || a >= kNumActions)
-      throw InputError(where + ": index out of range");
+    const int g = bounded(r[0], 0, static_cast<long long>(p.ugv.size()) - 1, where + ": g");
+    const int b = bounded(r[1], 0, B - 1, where + ": b");
+    const int a = bounded(r[2], 0, kNumActions - 1, where + ": a");
     auto& slot = p.g_level_state[static_cast<std::size_t>(g) * B + b];
     if (slot >= 0) throw InputError(where + ": duplicate state");
     slot = static_cast<std::int32_t>(p.state_g.size());
@@ -235,6 +264,8 @@ Policy Policy::from_json(const json& j) {
   p.world = std::move(world);
   return p;
 }
+
+}  // namespace
 
 void Policy::save(const std::filesystem::path& path) const {
   const std::string text = to_json().dump();
@@ -263,7 +294,7 @@ Policy Policy::load(const std::filesystem::path& path) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number such as 1e400
     throw InputError(path.string() + ": invalid JSON: " + e.what());
   }
   try {

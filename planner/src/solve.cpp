@@ -8,6 +8,9 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/planner/lp.hpp"
+#include "rdv/planner/lp_checks.hpp"
+#include "rdv/planner/model_size.hpp"
+#include "rdv/planner/risk_bound.hpp"
 
 namespace rdv::planner {
 
@@ -73,7 +76,19 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
   info.expected_rendezvous = v.expected_rendezvous;
   info.timings.total_s = since(t0);
   res.lagrangian = std::move(lag);
-  res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, res.lagrangian.min_risk, info));
+  auto policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, res.lagrangian.min_risk, info));
+  if (!infeasible) {  // risk <= delta exactly as computed (risk_bound.hpp)
+    v = enforce_risk_bound(*model, info.delta, policy->probs, policy->min_risk_action);
+    policy->info.risk = v.risk;
+    policy->info.expected_time_s = v.expected_time_s;
+    policy->info.expected_rendezvous = v.expected_rendezvous;
+    if (v.risk > info.delta) {
+      res.status = SolveStatus::kInfeasible;
+      policy->info.status = "infeasible";
+      policy->info.min_risk = v.risk;
+    }
+  }
+  res.policy = std::move(policy);
   return res;
 }
 
@@ -81,6 +96,7 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
 
 SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
   if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  guard_model_size(world, opt.disc, opt.max_memory_bytes);
   const auto t0 = Clock::now();
   PolicyInfo info;
   info.delta = opt.delta;
@@ -95,6 +111,7 @@ SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, co
 
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
   if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  guard_model_size(world, opt.disc, opt.max_memory_bytes);
   const auto t_start = Clock::now();
   SolveResult res;
   PolicyInfo info;
@@ -105,16 +122,20 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   res.model = model;
   info.timings.transitions_s = since(t);
 
+  check_lp_coefficients(*model);  // a clear error instead of CLP's assertion abort
   const std::int64_t nnz = CmdpLp::nonzeros(*model);
-  if (nnz > CmdpLp::kMaxNonzeros) {
-    // Too large for CLP (see kMaxNonzeros): the Lagrangian's dual bound is the certificate.
+  if (nnz > CmdpLp::kMaxNonzeros || opt.delta < kMinClpDelta) {
+    // Too large for CLP (see kMaxNonzeros), or delta below CLP's tolerance (kMinClpDelta): the
+    // Lagrangian's dual bound is the certificate.
     t = Clock::now();
     auto lag = solve_lagrangian(*model, opt.delta);
     info.timings.lagrangian_s = since(t);
     const int sinks = static_cast<int>(model->ugv.size());
     info.lp = {model->state_count() + sinks + 1, static_cast<int>(model->column_count()) + sinks, nnz};
-    info.solver = "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
-                  std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)";
+    info.solver = nnz > CmdpLp::kMaxNonzeros
+                      ? "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
+                            std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)"
+                      : "lagrangian (delta below CLP's tolerance, certified by the dual bound)";
     auto out = lagrangian_result(model, std::move(lag), info, t_start);
     const double value = out.policy->info.expected_time_s;
     if (out.status == SolveStatus::kOptimal &&
@@ -209,14 +230,20 @@ SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions
   } else {
     policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
   }
-  // The policy's own value, from a forward pass over pi (not the LP's occupancy).
-  const PolicyValue v = evaluate(*model, policy->probs);
+  // The policy's own value, from a forward pass over pi (not the LP's occupancy), made <= delta
+  // exactly as computed when CLP's tolerances or the mix's rounding left it above (risk_bound.hpp).
+  const PolicyValue v = enforce_risk_bound(*model, opt.delta, policy->probs, policy->min_risk_action);
   policy->info.risk = v.risk;
   policy->info.expected_time_s = v.expected_time_s;
   policy->info.expected_rendezvous = v.expected_rendezvous;
   policy->info.status = "optimal";
   policy->info.timings.total_s = since(t_start);
   res.status = SolveStatus::kOptimal;
+  if (v.risk > opt.delta) {  // even the min-risk policy is above delta as computed
+    res.status = SolveStatus::kInfeasible;
+    policy->info.status = "infeasible";
+    policy->info.min_risk = v.risk;
+  }
   res.policy = std::move(policy);
   return res;
 }

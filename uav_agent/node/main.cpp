@@ -15,8 +15,8 @@ int main(int argc, char** argv) {
   app.add_option("--uav-id", opt.ids.uav_id, "This UAV's vehicle id");
   app.add_option("--request-rendezvous-below", opt.request_rendezvous_below_soc,
                  "Ask the planner for a rendezvous at a decision point below this state of charge (0: never)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(rdv::common::finite_range(0.0, 1.0));
   rdv::dds::add_agent_options(app, opt.planner_wait_s, opt.quiet, opt.dds, dds_cli);
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::run_agent<rdv::uav_node::UavNode>("rdv_uav_agent", dds_cli, opt, scenario_file);
 }

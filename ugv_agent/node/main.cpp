@@ -15,6 +15,6 @@ int main(int argc, char** argv) {
   app.add_option("--ugv-id", opt.ids.ugv_id, "This UGV's vehicle id");
   app.add_option("--uav-id", opt.ids.uav_id, "The UAV this UGV serves");
   rdv::dds::add_agent_options(app, opt.planner_wait_s, opt.quiet, opt.dds, dds_cli);
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::run_agent<rdv::ugv_node::UgvNode>("rdv_ugv_agent", dds_cli, opt, scenario_file);
 }

@@ -37,6 +37,10 @@ void validate(const DdsSettings& settings) {
     throw DdsError("DDS liveliness lease must be positive, got " +
                    std::to_string(settings.liveliness_lease_s) + " s");
   }
+  if (!(settings.liveliness_lease_s >= kMinLeaseS && settings.liveliness_lease_s <= kMaxLeaseS)) {
+    throw DdsError("DDS liveliness lease must be in [" + std::to_string(kMinLeaseS) + ", " +
+                   std::to_string(kMaxLeaseS) + "] s, got " + std::to_string(settings.liveliness_lease_s) + " s");
+  }
   if (settings.transport == Transport::kXmlProfile) {
     if (settings.xml_profile_file.empty()) {
       throw DdsError("DDS transport xml needs an XML profile file");

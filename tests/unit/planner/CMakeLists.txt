@@ -3,15 +3,15 @@
 rdv_add_unit_test(test_planner PREFIX "planner." LIBS rdv::planner_core GTest::gmock
   SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp)
 
+# Input validation behind the parser (docs/input_validation.md): planner.<Suite>.<Test>.
+rdv_add_unit_test(test_input_validation PREFIX "planner." LIBS rdv::planner_core SOURCES test_input_validation.cpp)
+
 # The rdv_plan command line: exit codes and one-line errors on bad input.
 set(RDV_PLAN $<TARGET_FILE:rdv_plan>)
 set(SC ${PROJECT_SOURCE_DIR}/scenarios)
 add_test(NAME cli.validate_ok COMMAND ${RDV_PLAN} validate --scenario ${SC}/isr_paper.json)
 set_tests_properties(cli.validate_ok PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "valid scenario \"isr_paper\"")
-add_test(NAME cli.validate_missing_file COMMAND ${RDV_PLAN} validate --scenario ${SC}/no_such_file.json)
-set_tests_properties(cli.validate_missing_file PROPERTIES LABELS unit WILL_FAIL TRUE)
-add_test(NAME cli.solve_bad_delta COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta 1.5)
-set_tests_properties(cli.solve_bad_delta PROPERTIES LABELS unit WILL_FAIL TRUE)
+# (A missing file and a bad --delta, with their exact exit codes: tests/cli.)
 add_test(NAME cli.cli_checks
   COMMAND ${CMAKE_COMMAND} -DRDV_PLAN=${RDV_PLAN} -DSC=${SC} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)

@@ -12,13 +12,41 @@
 
 namespace rdv::common {
 
-/// How the CMDP represents the UGV's position (DESIGN §2).
+/// The physical range of every scenario number (docs/scenario.md gives the reason for each).
+/// Within them no scenario can make a time, an energy or an LP coefficient overflow, or hand
+/// CLP a coefficient it refuses (its objective must stay below 1e25).
+namespace limits {
+inline constexpr double kCoordinateMaxM = 1e7;       ///< |x|, |y|: a planar frame of +-10 000 km
+inline constexpr double kMinLengthM = 0.01;          ///< shortest road edge and UAV leg
+inline constexpr double kBatteryMinJ = 1.0;
+inline constexpr double kBatteryMaxJ = 1e10;         ///< 2.8 MWh
+inline constexpr double kUavSpeedMinMps = 0.1;
+inline constexpr double kUavSpeedMaxMps = 1000.0;
+inline constexpr double kUgvSpeedMinMps = 0.01;
+inline constexpr double kUgvSpeedMaxMps = 100.0;
+inline constexpr double kRechargeMinS = 0.0;         ///< exclusive: recharge_s > 0
+inline constexpr double kRechargeMaxS = 86400.0;     ///< one day
+inline constexpr double kPowerCoefficientMax = 1e6;  ///< |b_i|
+inline constexpr double kPowerMinW = 1.0;            ///< over the model's airspeeds and weights
+inline constexpr double kPowerMaxW = 1e6;
+inline constexpr double kWeightMinKg = 1e-3;
+inline constexpr double kWeightMaxKg = 1e4;
+inline constexpr double kWeightSdMaxFraction = 0.2;  ///< std <= mean / 5
+inline constexpr double kWindScaleMinMps = 1e-3;
+inline constexpr double kWindScaleMaxMps = 100.0;
+inline constexpr double kWindShapeMin = 0.5;
+inline constexpr double kWindShapeMax = 20.0;
+inline constexpr double kResolutionMinM = 1e-3;
+inline constexpr double kResolutionMaxM = 1e4;
+}  // namespace limits
+
+/// How the CMDP represents the UGV's position (docs/solver.md, "Model as built").
 enum class UgvPositionModel {
   kExact,       ///< continuous road position quantized to `ugv_position_resolution_m`
   kSnapToNode,  ///< the paper's choice: snap to the nearest road node after every leg
 };
 
-/// How the CMDP maps the energy left after a leg to a battery level (DESIGN §2).
+/// How the CMDP maps the energy left after a leg to a battery level (docs/solver.md, "Model as built").
 enum class BatteryRounding {
   kFloor,        ///< floor: the model never believes it has more energy than it has (conservative)
   kInterpolate,  ///< split between the two neighbouring levels so the expected energy is exact

@@ -12,7 +12,7 @@
 
 namespace rdv::planner {
 
-/// A live decision point (DESIGN §2, "Decision service").
+/// A live decision point (docs/solver.md, "Decision service").
 struct Situation {
   int k = 0;               ///< tour index the UAV stands on
   double energy_j = 0.0;   ///< measured battery energy

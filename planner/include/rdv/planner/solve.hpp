@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include "rdv/planner/policy.hpp"
@@ -15,6 +16,9 @@ struct SolveOptions {
   double delta = 0.1;
   Discretization disc;
   SolveMethod method = SolveMethod::kWarm;
+  /// Model-size guard (model_size.hpp): the solve stops with ModelTooLarge, before allocating
+  /// the model, when its estimated peak memory exceeds this. 0: no guard.
+  std::uint64_t max_memory_bytes = 0;
 };
 
 enum class SolveStatus { kOptimal, kInfeasible, kLpFailed };

@@ -21,7 +21,7 @@ namespace rdv::dds {
 inline void add_agent_options(CLI::App& app, double& planner_wait_s, bool& quiet, DdsSettings& dds,
                               ProcessCliOptions& cli) {
   app.add_option("--planner-wait", planner_wait_s, "Exit if no mission is announced within this time [s] (0: wait)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(wait_seconds());
   add_process_options(app, dds, cli);
   app.add_flag("--quiet", quiet, "No progress lines");
 }

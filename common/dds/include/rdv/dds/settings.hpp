@@ -35,6 +35,11 @@ enum class Transport {
   kXmlProfile,
 };
 
+/// The liveliness lease's range [s]: a shorter lease spins a core on heartbeats (1e-9 s did),
+/// a longer one detects a lost peer only after an hour.
+inline constexpr double kMinLeaseS = 0.1;
+inline constexpr double kMaxLeaseS = 3600.0;
+
 /// Settings for one DomainParticipant.
 struct DdsSettings {
   std::uint32_t domain_id = 0;
@@ -68,8 +73,8 @@ Transport parse_transport(std::string_view text);
 /// Canonical CLI name of a transport ("udp", "udp+shm", "builtin", "xml").
 std::string_view to_string(Transport transport) noexcept;
 
-/// Throws DdsError if the settings cannot work (e.g. kXmlProfile without a file, a
-/// non-positive lease, a domain id above 232).
+/// Throws DdsError if the settings cannot work (e.g. kXmlProfile without a file, a lease
+/// outside [kMinLeaseS, kMaxLeaseS] or NaN, a domain id above 232).
 void validate(const DdsSettings& settings);
 
 }  // namespace rdv::dds

@@ -1,0 +1,81 @@
+#pragma once
+
+// Command-line checks every rdv program shares (rdv_plan and the DDS processes): finite ranges
+// for real-valued options and the one exit code of a bad command line. Header-only: include it
+// only from a program's command-line code, which links CLI11 (rdv_common itself does not).
+//
+// Why not CLI::Range / CLI::NonNegativeNumber: they compare with < and >, so NaN passes both
+// tests ("--time-scale nan" was accepted), and ±inf passes a one-sided bound.
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace rdv::common {
+
+/// The exit code of every bad command line (README): CLI11's own codes (104-114) are not used.
+inline constexpr int kExitUsage = 2;
+
+/// Parses a double the way CLI11 does, but rejects what is not finite. Returns false and sets
+/// `why` when the text is not a finite number.
+inline bool parse_finite(const std::string& text, double& value, std::string& why) {
+  double v = 0.0;
+  if (!CLI::detail::lexical_cast(text, v)) {
+    why = "\"" + text + "\" is not a number";
+    return false;
+  }
+  if (!std::isfinite(v)) {
+    why = "must be a finite number, got " + text;
+    return false;
+  }
+  value = v;
+  return true;
+}
+
+inline std::string format_bound(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+/// A finite value in [lo, hi]; with `zero_allowed`, also exactly 0 (an "off" value below lo).
+/// `unit` is appended to the bounds in the message, e.g. " s".
+inline CLI::Validator finite_range(double lo, double hi, const std::string& unit = "", bool zero_allowed = false) {
+  std::string desc = (zero_allowed ? "0 or " : "") + std::string("in [") + format_bound(lo) + ", " + format_bound(hi) +
+                     "]" + unit;
+  return CLI::Validator(
+      [lo, hi, unit, zero_allowed, desc](std::string& text) -> std::string {
+        double v = 0.0;
+        std::string why;
+        if (!parse_finite(text, v, why)) return why;
+        if (zero_allowed && v == 0.0) return {};
+        if (!(v >= lo && v <= hi)) return "must be " + desc + ", got " + text;
+        return {};
+      },
+      "FINITE " + desc);
+}
+
+/// A non-negative integer count in [lo, hi] (parsed as a signed 64-bit integer first, so that
+/// "-1" is refused instead of wrapping into an unsigned option).
+inline CLI::Validator count_range(long long lo, long long hi) {
+  const std::string desc = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return CLI::Validator(
+      [lo, hi, desc](std::string& text) -> std::string {
+        long long v = 0;
+        if (!CLI::detail::lexical_cast(text, v)) return "must be " + desc + ", got \"" + text + "\"";
+        if (v < lo || v > hi) return "must be " + desc + ", got " + text;
+        return {};
+      },
+      desc);
+}
+
+/// Prints CLI11's message (or the help) and returns the exit code: 0 for --help, else kExitUsage.
+inline int usage_exit(const CLI::App& app, const CLI::ParseError& e) {
+  const int cli11 = app.exit(e);
+  return cli11 == 0 ? 0 : kExitUsage;
+}
+
+}  // namespace rdv::common

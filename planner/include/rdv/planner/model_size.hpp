@@ -1,0 +1,66 @@
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/world.hpp"
+#include "rdv/planner/cmdp.hpp"
+
+namespace rdv::planner {
+
+/// A model, a trial batch or a sweep that would need more memory than allowed (--max-memory).
+/// The message says the size, the estimate and how to proceed.
+class ModelTooLarge : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+/// The size of the CMDP and LP that build_cmdp + solve would make, estimated before the model
+/// is allocated (docs/input_validation.md, "Model-size guard"): two pilot models at coarse grids
+/// (21 and 41 levels) are built and counted, the states are extrapolated linearly in the number
+/// of levels and the transitions per column linearly too (a leg's energy spread covers a fixed
+/// share of the battery, so a column's successors grow with the levels). With 41 levels or
+/// fewer the model itself is counted.
+struct ModelSizeEstimate {
+  int battery_levels = 0;
+  double ugv_states = 0.0;
+  double states = 0.0;
+  double columns = 0.0;
+  double transitions = 0.0;
+  double lp_nonzeros = 0.0;
+  double bytes = 0.0;     ///< peak memory of a solve (model, LP arrays, CLP's copies, policy)
+  bool exact = false;     ///< counted on the model itself (41 levels or fewer)
+  double estimate_s = 0.0;
+};
+
+ModelSizeEstimate estimate_model_size(std::shared_ptr<const common::World> world, const Discretization& disc);
+
+/// Peak bytes of a solve for a model of these counts (the structural formula of the guard).
+double solve_bytes(double states, double ugv_states, int battery_levels, double transitions, double lp_nonzeros);
+
+/// The default --max-memory: 80 % of the memory the machine has available now
+/// (MemAvailable in /proc/meminfo; 4 GiB when that cannot be read).
+std::uint64_t default_max_memory_bytes();
+
+/// Parses a memory size: "12G", "512M", "2.5GiB", "1000000" (bytes). Throws InputError.
+std::uint64_t parse_memory_size(const std::string& text);
+
+/// "1.23 GiB" etc.
+std::string format_bytes(double bytes);
+
+/// Throws ModelTooLarge when `e.bytes` exceeds `max_bytes`.
+void check_model_size(const ModelSizeEstimate& e, std::uint64_t max_bytes);
+
+/// The hook solve() calls before building anything: estimate, then check (no-op when
+/// max_bytes is 0).
+void guard_model_size(const std::shared_ptr<const common::World>& world, const Discretization& disc,
+                      std::uint64_t max_bytes);
+
+/// Throws ModelTooLarge when `count` items of `bytes_each` exceed `max_bytes`; `what` names the
+/// option (e.g. "--trials 2000000000").
+void check_batch_size(const std::string& what, double count, double bytes_each, std::uint64_t max_bytes,
+                      const std::string& how);
+
+}  // namespace rdv::planner

@@ -1,0 +1,170 @@
+# Every bad input of docs/input_validation.md as a test: the exact exit code and the one-line
+# message (no WILL_FAIL: a test passes only on the documented code). Label `unit`.
+set(RDV_PLAN $<TARGET_FILE:rdv_plan>)
+set(SC ${PROJECT_SOURCE_DIR}/scenarios)
+set(CASES ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+set(WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${WORK})
+
+# rdv_cli_case(<name> <exit code> [ERR <regex>] [OUT <regex>] [STDIN <file>] [LINES <n>] [FIXTURE <f>]
+#              COMMAND <program> <args...>)
+function(rdv_cli_case name code)
+  cmake_parse_arguments(C "" "ERR;OUT;STDIN;LINES;FIXTURE;TIMEOUT" "COMMAND" ${ARGN})
+  set(defs -DCODE=${code})
+  if(DEFINED C_ERR)
+    list(APPEND defs "-DERR=${C_ERR}")
+  endif()
+  if(DEFINED C_OUT)
+    list(APPEND defs "-DOUT=${C_OUT}")
+  endif()
+  if(DEFINED C_STDIN)
+    list(APPEND defs -DSTDIN=${C_STDIN})
+  endif()
+  if(DEFINED C_LINES)
+    list(APPEND defs -DLINES=${C_LINES})
+  endif()
+  add_test(NAME cli.input.${name}
+           COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake -- ${C_COMMAND})
+  set_tests_properties(cli.input.${name} PROPERTIES LABELS unit)
+  if(DEFINED C_FIXTURE)
+    set_tests_properties(cli.input.${name} PROPERTIES FIXTURES_REQUIRED ${C_FIXTURE})
+  endif()
+  if(DEFINED C_TIMEOUT)
+    set_tests_properties(cli.input.${name} PROPERTIES TIMEOUT ${C_TIMEOUT})
+  endif()
+endfunction()
+
+# ---- Scenarios that validate accepted before: now one line naming the field, exit 1.
+rdv_cli_case(recharge_1e300_validate 1 ERR "recharge_s: must be in \\(0, 86400\\] s, got 1e\\+300"
+  COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_recharge_1e300.json)
+rdv_cli_case(recharge_1e300_solve 1 ERR "recharge_s: must be in \\(0, 86400\\] s, got 1e\\+300"
+  COMMAND ${RDV_PLAN} solve --scenario ${CASES}/toy_recharge_1e300.json)
+rdv_cli_case(recharge_1e300_simulate 1 ERR "recharge_s: must be in \\(0, 86400\\] s, got 1e\\+300"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_recharge_1e300.json)
+rdv_cli_case(speed_1e-300 1 ERR "uav.speed_best_endurance_mps: must be in \\[0.1, 1000\\] m/s, got 1e-300"
+  COMMAND ${RDV_PLAN} solve --scenario ${CASES}/toy_speed_1e-300.json)
+rdv_cli_case(zero_length_legs 1 ERR "uav.tour\\[1\\]: leg 0 is 0 m long: consecutive tour points must be at least 0.01 m apart"
+  COMMAND ${RDV_PLAN} solve --scenario ${CASES}/toy_zero_legs.json)
+rdv_cli_case(zero_power 1 ERR "energy_model.power_coefficients: the power P\\(v, w\\) falls to 0 W .* it must stay >= 1 W"
+  COMMAND ${RDV_PLAN} solve --scenario ${CASES}/toy_zero_power.json)
+rdv_cli_case(resolution_1e-300 1 ERR "planning.ugv_position_resolution_m: must be in \\[0.001, 10000\\] m, got 1e-300"
+  COMMAND ${RDV_PLAN} solve --scenario ${CASES}/toy_resolution_1e-300.json)
+rdv_cli_case(coordinate_1e300 1 ERR "road_network.nodes\\[4\\].x: must be in \\[-1e\\+07, 1e\\+07\\] m, got 1e\\+300"
+  COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_coordinate_1e300.json)
+
+# ---- Sizes: estimated before anything is allocated, one line with the size and the way out.
+rdv_cli_case(battery_levels_100000 1
+  ERR "model too large: 100000 battery levels give an estimated .* states and .* LP nonzeros, about .* GiB to solve, above --max-memory 4.00 GiB; use fewer --battery-levels, or raise --max-memory"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_paper.json --battery-levels 100000 --max-memory 4G)
+rdv_cli_case(trials_2e9 1 ERR "--trials 2000000000 needs about .* GiB for its results, above --max-memory .*; use fewer trials"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 2000000000 --max-memory 4G)
+rdv_cli_case(convergence_1e9 1 ERR "--convergence 1000000000 needs about .* GiB for its results, above --max-memory"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --convergence 1000,1000000000 --max-memory 4G)
+rdv_cli_case(convergence_not_a_count 2 ERR "--convergence: \"1e9\" is not a trial count in \\[1, 2147483647\\]"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --convergence 1e9)
+rdv_cli_case(max_memory_bad 2 ERR "--max-memory: unknown unit \"X\""
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --max-memory 12X)
+rdv_cli_case(sweep_steps_1e12 2 ERR "--deltas 0:1:1e-12 gives 1e\\+12 points, more than 1000; use a larger step"
+  COMMAND ${RDV_PLAN} sweep --scenario ${SC}/toy.json --deltas 0:1:1e-12)
+
+# ---- delta at the edges: a policy of risk <= delta as computed, or exit 3 with the smallest
+# achievable risk, the same number in the summary and the message.
+rdv_cli_case(toy_delta_0_infeasible 3
+  OUT "smallest achievable 4.48[0-9]*e-11" ERR "infeasible: delta = 0 is below the smallest achievable risk 4.48[0-9]*e-11"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta 0 --out ${WORK}/never.json)
+
+rdv_cli_case(validate_missing_file 1 ERR "no_such_file.json: cannot open scenario file"
+  COMMAND ${RDV_PLAN} validate --scenario ${SC}/no_such_file.json)
+
+# ---- Bad command lines: exit 2 with CLI11's (or our) one-line message.
+rdv_cli_case(unknown_option 2 ERR "The following argument was not expected: --no-such-option"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --no-such-option)
+rdv_cli_case(missing_subcommand 2 ERR "A subcommand is required" COMMAND ${RDV_PLAN})
+rdv_cli_case(missing_required 2 ERR "--scenario is required" COMMAND ${RDV_PLAN} solve)
+rdv_cli_case(delta_nan 2 ERR "--delta: must be a finite number, got nan"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta nan)
+rdv_cli_case(delta_inf 2 ERR "--delta: must be a finite number, got inf"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta inf)
+rdv_cli_case(delta_1.5 2 ERR "--delta: must be in \\[0, 1\\], got 1.5"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --delta 1.5)
+rdv_cli_case(battery_levels_1e400 2 ERR "--battery-levels"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --battery-levels 1e400)
+rdv_cli_case(trial_minus_1 2 ERR "--trial: must be an integer in \\[0, 9223372036854775807\\], got -1"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --trial -1)
+rdv_cli_case(seed_minus_1 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got -1"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --seed -1)
+rdv_cli_case(trials_0 2 ERR "--trials: must be an integer in \\[1, 2147483647\\], got 0"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 0)
+rdv_cli_case(ugv_resolution_nan 2 ERR "--ugv-resolution: must be a finite number, got nan"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --ugv-resolution nan)
+rdv_cli_case(policy_and_delta 2 ERR "give either --policy or --delta/--greedy, not both"
+  COMMAND ${RDV_PLAN} simulate --policy ${WORK}/toy_policy.json --delta 0.1 FIXTURE toy_policy)
+rdv_cli_case(help 0 OUT "Usage:" COMMAND ${RDV_PLAN} solve --help)
+
+# ---- decide: every line answered, the stream goes on to the end of input (exit 0).
+add_test(NAME cli.input.fixture_toy_policy
+         COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --out ${WORK}/toy_policy.json)
+set_tests_properties(cli.input.fixture_toy_policy PROPERTIES LABELS unit FIXTURES_SETUP toy_policy)
+set(POLICY ${WORK}/toy_policy.json)
+rdv_cli_case(decide_ok 0 LINES 1 STDIN ${CASES}/decide_ok.jsonl OUT "\"action\":\"" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_energy_1e400 0 LINES 1 STDIN ${CASES}/decide_energy_1e400.jsonl
+  OUT "\"error\":\"line 1: number out of range: .*1e400" FIXTURE toy_policy COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_invalid_utf8 0 LINES 1 STDIN ${CASES}/decide_invalid_utf8.jsonl
+  OUT "\"error\":\"line 1: invalid JSON: .*invalid string: ill-formed UTF-8" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_k_2p32plus1 0 LINES 1 STDIN ${CASES}/decide_k_2p32plus1.jsonl
+  OUT "\"error\":\"line 1: k = 4294967297 is outside \\[0, 3\\]\"" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_k_2p31 0 LINES 1 STDIN ${CASES}/decide_k_2p31.jsonl
+  OUT "\"error\":\"line 1: k = 2147483648 is outside \\[0, 3\\]\"" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_heading_2p32plus1 0 LINES 1 STDIN ${CASES}/decide_heading_2p32plus1.jsonl
+  OUT "\"error\":\"line 1: ugv.heading_task = 4294967297 is outside \\[0, 1\\]\"" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_energy_negative 0 LINES 1 STDIN ${CASES}/decide_energy_negative.jsonl
+  OUT "\"error\":\"line 1: energy_j = -1.0 J is outside \\[0, 60000.0\\] J \\(a measured energy cannot be negative or above the battery's capacity\\)\""
+  FIXTURE toy_policy COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_energy_above_battery 0 LINES 1 STDIN ${CASES}/decide_energy_above_battery.jsonl
+  OUT "\"error\":\"line 1: energy_j = 60000.5 J is outside \\[0, 60000.0\\] J" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_no_road 0 LINES 1 STDIN ${CASES}/decide_no_road.jsonl
+  OUT "\"error\":\"line 1: ugv.edge: no road joins \\\\\"n0\\\\\" and \\\\\"n3\\\\\"\"" FIXTURE toy_policy
+  COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_offset_beyond_edge 0 LINES 1 STDIN ${CASES}/decide_offset_beyond_edge.jsonl
+  OUT "\"error\":\"line 1: ugv.offset_m = 5000 is outside \\[0, 1000.0\\] m, the length of road \\\\\"n0\\\\\"-\\\\\"n1\\\\\"\""
+  FIXTURE toy_policy COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+rdv_cli_case(decide_all_lines_answered 0 LINES 10 STDIN ${CASES}/decide_all.jsonl OUT "\n\\{\"action\":\"[a-z_]+\"[^\n]*\n$"
+  FIXTURE toy_policy COMMAND ${RDV_PLAN} decide --policy ${POLICY})
+
+# ---- Process options of the DDS programs: finite and in range, exit 2 before any DDS set-up.
+if(RDV_BUILD_DDS)
+  set(PLANNER $<TARGET_FILE:rdv_planner>)
+  set(UAV $<TARGET_FILE:rdv_uav_agent>)
+  set(UGV $<TARGET_FILE:rdv_ugv_agent>)
+  rdv_cli_case(planner_time_scale_nan 2 ERR "--time-scale: must be a finite number, got nan"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --time-scale nan)
+  rdv_cli_case(planner_time_scale_1e-9 2 ERR "--time-scale: must be 0 or in \\[0.001, 1000\\], got 1e-9"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --time-scale 1e-9)
+  rdv_cli_case(planner_timeout_1e300 2 ERR "--timeout: must be in \\[0, 1e\\+06\\] s, got 1e300"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout 1e300)
+  rdv_cli_case(planner_timeout_nan 2 ERR "--timeout: must be a finite number, got nan"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout nan)
+  rdv_cli_case(planner_timeout_negative 2 ERR "--timeout: must be in \\[0, 1e\\+06\\] s, got -1"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout -1)
+  rdv_cli_case(planner_lease_1e-9 2 ERR "--lease: must be in \\[0.1, 3600\\] s, got 1e-9"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --lease 1e-9)
+  rdv_cli_case(planner_unknown_option 2 ERR "The following argument was not expected: --bogus"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --bogus)
+  rdv_cli_case(uav_planner_wait_1e300 2 ERR "--planner-wait: must be in \\[0, 1e\\+06\\] s, got 1e300"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --planner-wait 1e300)
+  rdv_cli_case(uav_planner_wait_nan 2 ERR "--planner-wait: must be a finite number, got nan"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --planner-wait nan)
+  rdv_cli_case(uav_lease_inf 2 ERR "--lease: must be a finite number, got inf"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --lease inf)
+  rdv_cli_case(uav_request_below_nan 2 ERR "--request-rendezvous-below: must be a finite number, got nan"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --request-rendezvous-below nan)
+  rdv_cli_case(ugv_planner_wait_minus_inf 2 ERR "--planner-wait: must be a finite number, got -inf"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --planner-wait -inf)
+  rdv_cli_case(ugv_missing_scenario 2 ERR "--scenario is required" COMMAND ${UGV})
+endif()
