@@ -320,7 +320,7 @@ Scenario parse_scenario(const json& j) {
     s.energy.weight_sd_kg = w.number("std");
     if (s.energy.weight_sd_kg < 0.0) fail(w.path("std"), "must be >= 0");
     in_range(s.energy.weight_sd_kg, w.path("std"), 0.0, s.energy.weight_mean_kg * limits::kWeightSdMaxFraction,
-             " kg (a fifth of the mean: the weight stays positive)");
+             " kg (mean / 7.5: the weight stays positive within the model's 7.5 sd)");
     w.reject_unknown();
     const Obj wind = e.object("wind_speed_weibull");
     s.energy.wind_scale_mps = wind.positive_in("scale_mps", limits::kWindScaleMinMps, limits::kWindScaleMaxMps, " m/s");

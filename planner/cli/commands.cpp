@@ -87,7 +87,8 @@ int cmd_validate() {
   return kExitOk;
 }
 
-json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSummary>& mc) {
+json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSummary>& mc,
+               const std::optional<pl::ModelSizeEstimate>& est) {
   const auto& i = r.policy->info;
   const auto& m = *r.model;
   json j = {{"scenario", m.world->scenario.name},
@@ -116,6 +117,13 @@ json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSumm
             {"lp_objective", i.lp_objective},
             {"lp_iterations", i.lp_iterations},
             {"solver", i.solver},
+            {"size_estimate",
+             est ? json{{"states", est->states},
+                        {"lp_nonzeros", est->lp_nonzeros},
+                        {"bytes", est->bytes},
+                        {"exact", est->exact},
+                        {"estimate_s", est->estimate_s}}
+                 : json(nullptr)},
             {"timings",
              {{"transitions_s", i.timings.transitions_s},
               {"lp_load_s", i.timings.lp_load_s},
@@ -138,14 +146,19 @@ int cmd_solve() {
   opt.delta = world->scenario.planning.delta;
   opt.disc = pl::discretization_of(world->scenario);
   opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
-  opt.max_memory_bytes = max_memory_bytes(g_opt.max_memory);
+  // The model-size guard, here rather than inside solve() so that the estimate is printed.
+  std::optional<pl::ModelSizeEstimate> est;
+  if (const auto limit = model_guard_bytes(g_opt.max_memory, opt.disc.battery_levels); limit > 0) {
+    est = pl::estimate_model_size(world, opt.disc);
+    pl::check_model_size(*est, limit);
+  }
   const auto r = pl::solve(world, opt);
   std::optional<pl::MonteCarloSummary> mc;
   if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal)
     mc = pl::model_monte_carlo(*r.model, r.policy->probs, g_opt.mc_trials, g_opt.seed);
   const auto& i = r.policy->info;
   if (g_opt.json) {
-    std::cout << solve_json(r, mc).dump() << std::endl;
+    std::cout << solve_json(r, mc, est).dump() << std::endl;
   } else {
     const auto& m = *r.model;
     std::printf("scenario        %s (hash %s), %d legs\n", world->scenario.name.c_str(), world->scenario.hash.c_str(), m.legs);
@@ -154,6 +167,10 @@ int cmd_solve() {
     std::printf("model           %d states (%zu UGV states), %lld transitions\n", m.state_count(), m.ugv.size(),
                 static_cast<long long>(m.transition_count()));
     std::printf("LP              %d rows, %d cols, %lld nonzeros\n", i.lp.rows, i.lp.cols, static_cast<long long>(i.lp.nonzeros));
+    if (est)
+      std::printf("size estimate   %.0f states, %.0f LP nonzeros, peak memory %s (%s, %.2f s; docs/input_validation.md)\n",
+                  est->states, est->lp_nonzeros, pl::format_bytes(est->bytes).c_str(),
+                  est->exact ? "counted" : "extrapolated", est->estimate_s);
     std::printf("status          %s (solver %s, lagrangian %s, %d passes, lambda %.6g, LP %s, %d iterations)\n",
                 to_string(r.status), i.solver.c_str(), to_string(r.lagrangian.status), r.lagrangian.iterations, i.lambda,
                 to_string(r.lp_status), i.lp_iterations);
@@ -225,6 +242,10 @@ void add_max_memory_option(CLI::App* cmd, std::string& value) {
 
 std::uint64_t max_memory_bytes(const std::string& value) {
   return value.empty() ? pl::default_max_memory_bytes() : pl::parse_memory_size(value);
+}
+
+std::uint64_t model_guard_bytes(const std::string& value, int battery_levels) {
+  return value.empty() && battery_levels <= kGuardFreeLevels ? 0 : max_memory_bytes(value);
 }
 
 void register_commands(CLI::App& app) {

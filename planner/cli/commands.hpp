@@ -31,6 +31,11 @@ inline constexpr int kMaxSweepPoints = 1000;  ///< each point is a solve and a t
 void add_max_memory_option(CLI::App* cmd, std::string& value);
 /// The parsed --max-memory in bytes (the machine's default when empty).
 std::uint64_t max_memory_bytes(const std::string& value);
+/// The model-size guard's limit for a solve at `battery_levels`, 0 for none: the guard runs when
+/// --max-memory is given, or for grids finer than kGuardFreeLevels (the pilots cost about a
+/// second; the shipped grids, at most 101 levels, peak below 1 GiB: docs/input_validation.md).
+inline constexpr int kGuardFreeLevels = 101;
+std::uint64_t model_guard_bytes(const std::string& value, int battery_levels);
 
 void register_commands(CLI::App& app);
 /// Runs the subcommand that was parsed; returns the exit code.

@@ -129,7 +129,7 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
   opt.delta = delta;
   opt.disc = pl::discretization_of(world->scenario);
   const auto t = Clock::now();
-  opt.max_memory_bytes = max_memory_bytes(g_a.max_memory);
+  opt.max_memory_bytes = model_guard_bytes(g_a.max_memory, opt.disc.battery_levels);
   auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
   if (solve_s) *solve_s = since(t);
   if (r.status == pl::SolveStatus::kInfeasible) {

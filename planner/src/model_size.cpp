@@ -13,8 +13,8 @@ namespace rdv::planner {
 
 namespace {
 
-constexpr int kPilotLo = 21;
-constexpr int kPilotHi = 41;
+constexpr int kPilotLo = 41;
+constexpr int kPilotHi = 61;
 
 struct Counts {
   int levels = 0;

@@ -2,7 +2,6 @@
 // (planner/node/conversions.cpp): UavState, UgvState and the UAV's outcome event, with every
 // field arbitrary (NaN, inf, huge integers, unknown ids, any bytes in strings).
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,14 +11,8 @@
 #include "fuzz_support.hpp"
 #include "rdv/common/error.hpp"
 
-namespace {
-std::unique_ptr<rdv::common::World> g_world;
-std::vector<std::string> g_ids;
-}  // namespace
-
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  g_world = std::make_unique<rdv::common::World>(rdv::common::load_scenario(rdv::fuzz::toy_scenario_path()));
-  for (const auto& n : g_world->scenario.road_nodes) g_ids.push_back(n.id);
+  (void)rdv::fuzz::toy_world();
   return 0;
 }
 
@@ -28,6 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   namespace pn = rdv::planner_node;
   using rdv::fuzz::any_double;
   FuzzedDataProvider in(data, size);
+  const auto& toy = rdv::fuzz::toy_world();
   try {
     switch (in.ConsumeIntegralInRange<int>(0, 2)) {
       case 0: {
@@ -52,14 +46,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         m.vehicle_id(in.ConsumeRandomLengthString(16));
         m.sim_time_s(any_double(in));
         m.seq(in.ConsumeIntegral<std::uint64_t>());
-        m.edge_from(rdv::fuzz::any_id(in, g_ids));
-        m.edge_to(rdv::fuzz::any_id(in, g_ids));
+        m.edge_from(rdv::fuzz::any_id(in, toy.ids));
+        m.edge_to(rdv::fuzz::any_id(in, toy.ids));
         m.offset_m(any_double(in));
         m.heading_task(rdv::fuzz::any_int<std::uint32_t>(in));
         m.x(any_double(in));
         m.y(any_double(in));
         m.phase(static_cast<msg::UgvPhase>(in.ConsumeIntegral<std::uint32_t>()));
-        (void)pn::to_ugv_report(m, *g_world);
+        (void)pn::to_ugv_report(m, toy.world);
         break;
       }
       default: {

@@ -4,18 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fuzz_support.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/planner/decision.hpp"
 #include "rdv/planner/policy.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using nlohmann::json;
-  json j;
-  try {
-    j = json::parse(data, data + size);
-  } catch (const json::exception&) {
-    return 0;
-  }
+  nlohmann::json j;
+  if (!rdv::fuzz::parse_json(data, size, j)) return 0;
   try {
     auto p = std::make_shared<const rdv::planner::Policy>(rdv::planner::Policy::from_json(j));
     // A loaded policy must be usable: the decision service indexes it.

@@ -6,17 +6,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fuzz_support.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using nlohmann::json;
-  json j;
-  try {
-    j = json::parse(data, data + size);
-  } catch (const json::exception&) {
-    return 0;  // not JSON: load_scenario reports it as invalid JSON
-  }
+  nlohmann::json j;
+  if (!rdv::fuzz::parse_json(data, size, j)) return 0;
   try {
     const auto s = rdv::common::parse_scenario(j);
     const auto again = rdv::common::parse_scenario(rdv::common::to_json(s));

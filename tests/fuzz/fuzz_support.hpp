@@ -7,8 +7,12 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <fuzzer/FuzzedDataProvider.h>
+#include <nlohmann/json.hpp>
+
+#include "rdv/common/world.hpp"
 
 namespace rdv::fuzz {
 
@@ -38,7 +42,31 @@ T any_int(FuzzedDataProvider& in) {
   return in.ConsumeBool() ? static_cast<T>(in.ConsumeIntegralInRange<int>(0, 40)) : in.ConsumeIntegral<T>();
 }
 
-/// The scenario the node targets use (the toy scenario of the repository).
+/// The scenario the targets use (the toy scenario of the repository).
 inline std::string toy_scenario_path() { return std::string(RDV_SCENARIO_DIR) + "/toy.json"; }
+
+/// The toy world and its road node ids, loaded once.
+struct ToyWorld {
+  common::World world{common::load_scenario(toy_scenario_path())};
+  std::vector<std::string> ids = [this] {
+    std::vector<std::string> out;
+    for (const auto& n : world.scenario.road_nodes) out.push_back(n.id);
+    return out;
+  }();
+};
+inline const ToyWorld& toy_world() {
+  static const ToyWorld w;
+  return w;
+}
+
+/// The input as JSON, or false when it is not JSON (the loaders report that as invalid JSON).
+inline bool parse_json(const std::uint8_t* data, std::size_t size, nlohmann::json& out) {
+  try {
+    out = nlohmann::json::parse(data, data + size);
+    return true;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
 
 }  // namespace rdv::fuzz

@@ -1,7 +1,6 @@
 // libFuzzer target: the UGV node's message -> domain conversions (ugv_agent/node/conversions.cpp):
 // RendezvousPlan -> Plan and UavCommand -> rendezvous or not, with every field arbitrary.
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,20 +10,15 @@
 #include "fuzz_support.hpp"
 #include "rdv/common/error.hpp"
 
-namespace {
-std::unique_ptr<rdv::common::World> g_world;
-std::vector<std::string> g_ids;
-}  // namespace
-
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  g_world = std::make_unique<rdv::common::World>(rdv::common::load_scenario(rdv::fuzz::toy_scenario_path()));
-  for (const auto& n : g_world->scenario.road_nodes) g_ids.push_back(n.id);
+  (void)rdv::fuzz::toy_world();
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using rdv::fuzz::any_double;
   FuzzedDataProvider in(data, size);
+  const auto& toy = rdv::fuzz::toy_world();
   try {
     if (in.ConsumeBool()) {
       rdv::msg::RendezvousPlan m;
@@ -35,26 +29,26 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       m.plan_id(rdv::fuzz::any_int<std::uint64_t>(in));
       m.uav_id(in.ConsumeRandomLengthString(16));
       m.k(rdv::fuzz::any_int<std::uint32_t>(in));
-      m.node_id(rdv::fuzz::any_id(in, g_ids));
+      m.node_id(rdv::fuzz::any_id(in, toy.ids));
       m.x(any_double(in));
       m.y(any_double(in));
       m.meet_time_s(any_double(in));
       m.recharge_s(any_double(in));
       std::vector<std::string> path;
       const int n = in.ConsumeIntegralInRange<int>(0, 12);
-      for (int i = 0; i < n; ++i) path.push_back(rdv::fuzz::any_id(in, g_ids));
+      for (int i = 0; i < n; ++i) path.push_back(rdv::fuzz::any_id(in, toy.ids));
       m.detour_path(path);
-      m.ugv_start_edge_from(rdv::fuzz::any_id(in, g_ids));
-      m.ugv_start_edge_to(rdv::fuzz::any_id(in, g_ids));
+      m.ugv_start_edge_from(rdv::fuzz::any_id(in, toy.ids));
+      m.ugv_start_edge_to(rdv::fuzz::any_id(in, toy.ids));
       m.ugv_start_offset_m(any_double(in));
       m.ugv_start_x(any_double(in));
       m.ugv_start_y(any_double(in));
-      (void)rdv::ugv_node::to_plan(m, *g_world);
+      (void)rdv::ugv_node::to_plan(m, toy.world);
     } else {
       rdv::msg::UavCommand m;
       m.action(in.ConsumeIntegral<std::int32_t>());
       m.k(rdv::fuzz::any_int<std::uint32_t>(in));
-      m.rendezvous_node(rdv::fuzz::any_id(in, g_ids));
+      m.rendezvous_node(rdv::fuzz::any_id(in, toy.ids));
       (void)rdv::ugv_node::is_rendezvous_command(m);
     }
   } catch (const rdv::Error&) {

@@ -689,5 +689,75 @@ TEST_F(ScenarioFile, ValidFileLoadsLikeParse) {
   EXPECT_EQ(load_scenario(path_).hash, parse_scenario(toy()).hash);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Physical ranges (docs/scenario.md, "Physical ranges"): each bound, just outside and just inside.
+
+TEST(ScenarioRanges, EveryNumberOutsideItsRangeIsRejectedWithTheRange) {
+  struct Case {
+    const char* ptr;
+    double value;
+    const char* path;
+    const char* problem;
+  };
+  const Case cases[] = {
+      {"/recharge_s", 1e300, "recharge_s", "must be in (0, 86400] s, got 1e+300"},
+      {"/recharge_s", 86400.5, "recharge_s", "must be in (0, 86400] s"},
+      {"/uav/speed_best_endurance_mps", 1e-300, "uav.speed_best_endurance_mps", "must be in [0.1, 1000] m/s, got 1e-300"},
+      {"/uav/speed_best_range_mps", 1001.0, "uav.speed_best_range_mps", "must be in [0.1, 1000] m/s"},
+      {"/uav/battery_j", 0.5, "uav.battery_j", "must be in [1, 1e+10] J"},
+      {"/uav/battery_j", 2e10, "uav.battery_j", "must be in [1, 1e+10] J"},
+      {"/ugv/speed_mps", 1e-3, "ugv.speed_mps", "must be in [0.01, 100] m/s"},
+      {"/ugv/speed_mps", 1e3, "ugv.speed_mps", "must be in [0.01, 100] m/s"},
+      {"/road_network/nodes/4/x", 1e300, "road_network.nodes[4].x", "must be in [-1e+07, 1e+07] m, got 1e+300"},
+      {"/road_network/nodes/4/y", -2e7, "road_network.nodes[4].y", "must be in [-1e+07, 1e+07] m"},
+      {"/uav/task_points/1/0", 1e8, "uav.task_points[1][0]", "must be in [-1e+07, 1e+07] m"},
+      {"/energy_model/power_coefficients/2", 2e6, "energy_model.power_coefficients[2]", "must be in [-1e+06, 1e+06]"},
+      {"/energy_model/weight_kg/mean", 2e4, "energy_model.weight_kg.mean", "must be in [0.001, 10000] kg"},
+      {"/energy_model/weight_kg/std", 0.31, "energy_model.weight_kg.std", "must be in [0, 0.306667] kg"},
+      {"/energy_model/wind_speed_weibull/scale_mps", 150.0, "energy_model.wind_speed_weibull.scale_mps", "must be in [0.001, 100] m/s"},
+      {"/energy_model/wind_speed_weibull/shape", 0.25, "energy_model.wind_speed_weibull.shape", "must be in [0.5, 20]"},
+      {"/energy_model/wind_speed_weibull/shape", 25.0, "energy_model.wind_speed_weibull.shape", "must be in [0.5, 20]"},
+      {"/planning/ugv_position_resolution_m", 1e-300, "planning.ugv_position_resolution_m", "must be in [0.001, 10000] m, got 1e-300"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(std::string(c.path) + " = " + std::to_string(c.value));
+    json j = toy();
+    j[json::json_pointer(c.ptr)] = c.value;
+    expect_rejected(j, c.path, c.problem);
+  }
+}
+
+TEST(ScenarioRanges, BoundsThemselvesAreAccepted) {
+  json j = toy();
+  j["recharge_s"] = 86400.0;
+  j["ugv"]["speed_mps"] = 0.01;
+  j["uav"]["battery_j"] = 1e10;
+  j["energy_model"]["weight_kg"]["std"] = 0.1;  // twice the paper's; the power stays positive
+  j["planning"]["ugv_position_resolution_m"] = 1e-3;
+  EXPECT_NO_THROW(parse_scenario(j));
+}
+
+TEST(ScenarioRanges, ZeroLengthLegsAndEdgesAreRejected) {
+  json j = toy();
+  j["uav"]["tour"] = {0, 1, 1, 2};
+  expect_rejected(j, "uav.tour[2]", "leg 1 is 0 m long: consecutive tour points must be at least 0.01 m apart");
+  j = toy();
+  j["road_network"]["nodes"][4]["x"] = 2000.0;
+  j["road_network"]["nodes"][4]["y"] = 0.001;  // 1 mm from n2
+  expect_rejected(j, "road_network.edges[3]", "edge is 0.001 m long, below the shortest road segment of 0.01 m");
+}
+
+TEST(ScenarioRanges, PowerMustBePositiveWhereTheModelFlies) {
+  json j = toy();
+  j["energy_model"]["power_coefficients"] = {0, 0, 0, 0, 0, 0};
+  expect_rejected(j, "energy_model.power_coefficients",
+                  "the power P(v, w) falls to 0 W at some airspeed in [5.26521, 18.5348] m/s");
+  // Negative only at high airspeed: the cubic's minimum inside the range is found, not just the ends.
+  j["energy_model"]["power_coefficients"] = {200.0, 0.0, 0.0, -0.05, 0.0, 0.0};
+  expect_rejected(j, "energy_model.power_coefficients", "falls to");
+  j["energy_model"]["power_coefficients"] = {1e6, 0, 0, 100.0, 0, 0};
+  expect_rejected(j, "energy_model.power_coefficients", "reaches");
+}
+
 }  // namespace
 }  // namespace rdv::common

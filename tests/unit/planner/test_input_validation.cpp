@@ -63,7 +63,7 @@ TEST(ModelSize, ExactForSmallGridsAndCloseForLargeOnes) {
   EXPECT_TRUE(small.exact);
   EXPECT_EQ(small.states, m21.state_count());
   EXPECT_EQ(small.transitions, static_cast<double>(m21.transition_count()));
-  // Extrapolated from the 21 and 41 level pilots: within 25 % of the model built at 121 levels.
+  // Extrapolated from the 41 and 61 level pilots: within 25 % of the model built at 121 levels.
   const auto big = estimate_model_size(w, test::disc(*w, 121));
   const Cmdp m121 = build_cmdp(w, test::disc(*w, 121));
   EXPECT_FALSE(big.exact);
@@ -120,7 +120,7 @@ TEST_F(DecideLine, EveryBadLineIsAnsweredWithItsReason) {
   EXPECT_EQ(error(R"({"k": 1, "energy_j": -0.5, )" + ugv + "}"),
             "line 7: energy_j = -0.5 J is outside [0, 60000.0] J (a measured energy cannot be negative or above the "
             "battery's capacity)");
-  EXPECT_EQ(error(R"({"k": 1, "energy_j": 60001, )" + ugv + "}").substr(0, 48), "line 7: energy_j = 60001 J is outside [0, 60000.0");
+  EXPECT_EQ(error(R"({"k": 1, "energy_j": 60001, )" + ugv + "}").rfind("line 7: energy_j = 60001 J is outside [0, 60000.0] J", 0), 0u);
   EXPECT_EQ(error(R"({"k": 1, "energy_j": 1.0, "ugv": {"edge": ["n0", "n3"], "offset_m": 1, "heading_task": 1}})"),
             "line 7: ugv.edge: no road joins \"n0\" and \"n3\"");
   EXPECT_EQ(error(R"({"k": 1, "energy_j": 1.0, "u": 1.0, )" + ugv + "}"), "line 7: u = 1.0 is outside [0, 1)");

@@ -31,7 +31,7 @@ inline constexpr double kPowerMinW = 1.0;            ///< over the model's airsp
 inline constexpr double kPowerMaxW = 1e6;
 inline constexpr double kWeightMinKg = 1e-3;
 inline constexpr double kWeightMaxKg = 1e4;
-inline constexpr double kWeightSdMaxFraction = 0.2;  ///< std <= mean / 5
+inline constexpr double kWeightSdMaxFraction = 1.0 / 7.5;  ///< std <= mean / 7.5
 inline constexpr double kWindScaleMinMps = 1e-3;
 inline constexpr double kWindScaleMaxMps = 100.0;
 inline constexpr double kWindShapeMin = 0.5;

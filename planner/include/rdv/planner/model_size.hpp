@@ -19,9 +19,9 @@ class ModelTooLarge : public InputError {
 
 /// The size of the CMDP and LP that build_cmdp + solve would make, estimated before the model
 /// is allocated (docs/input_validation.md, "Model-size guard"): two pilot models at coarse grids
-/// (21 and 41 levels) are built and counted, the states are extrapolated linearly in the number
+/// (41 and 61 levels) are built and counted, the states are extrapolated linearly in the number
 /// of levels and the transitions per column linearly too (a leg's energy spread covers a fixed
-/// share of the battery, so a column's successors grow with the levels). With 41 levels or
+/// share of the battery, so a column's successors grow with the levels). With 61 levels or
 /// fewer the model itself is counted.
 struct ModelSizeEstimate {
   int battery_levels = 0;
@@ -31,7 +31,7 @@ struct ModelSizeEstimate {
   double transitions = 0.0;
   double lp_nonzeros = 0.0;
   double bytes = 0.0;     ///< peak memory of a solve (model, LP arrays, CLP's copies, policy)
-  bool exact = false;     ///< counted on the model itself (41 levels or fewer)
+  bool exact = false;     ///< counted on the model itself (61 levels or fewer)
   double estimate_s = 0.0;
 };
 
