@@ -233,7 +233,9 @@ void add_max_memory_option(CLI::App* cmd, std::string& value) {
             try {
               (void)pl::parse_memory_size(text);
             } catch (const rdv::Error& e) {
-              return e.what();
+              const std::string m = e.what();  // CLI11 names the option itself
+              const std::string own = "--max-memory: ";
+              return m.rfind(own, 0) == 0 ? m.substr(own.size()) : m;
             }
             return {};
           },
