@@ -14,6 +14,7 @@ PACKAGES=(
   iproute2
   openssl libssl-dev
   cyclonedds-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

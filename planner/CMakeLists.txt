@@ -3,6 +3,10 @@
 add_library(rdv_planner_core
   src/cmdp.cpp
   src/decision.cpp
+  src/decide_stream.cpp
+  src/model_size.cpp
+  src/lp_checks.cpp
+  src/risk_bound.cpp
   src/lagrangian.cpp
   src/lp.cpp
   src/model_monte_carlo.cpp

@@ -9,6 +9,9 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/planner/lp.hpp"
+#include "rdv/planner/lp_checks.hpp"
+#include "rdv/planner/model_size.hpp"
+#include "rdv/planner/risk_bound.hpp"
 
 namespace rdv::planner {
 
@@ -74,7 +77,19 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
   info.expected_rendezvous = v.expected_rendezvous;
   info.timings.total_s = since(t0);
   res.lagrangian = std::move(lag);
-  res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, res.lagrangian.min_risk, info));
+  auto policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, res.lagrangian.min_risk, info));
+  if (!infeasible) {  // risk <= delta exactly as computed (risk_bound.hpp)
+    v = enforce_risk_bound(*model, info.delta, policy->probs, policy->min_risk_action);
+    policy->info.risk = v.risk;
+    policy->info.expected_time_s = v.expected_time_s;
+    policy->info.expected_rendezvous = v.expected_rendezvous;
+    if (v.risk > info.delta) {
+      res.status = SolveStatus::kInfeasible;
+      policy->info.status = "infeasible";
+      policy->info.min_risk = v.risk;
+    }
+  }
+  res.policy = std::move(policy);
   return res;
 }
 
@@ -82,6 +97,7 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
 
 SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
   if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  guard_model_size(world, opt.disc, opt.max_memory_bytes);
   const auto t0 = Clock::now();
   PolicyInfo info;
   info.delta = opt.delta;
@@ -95,9 +111,11 @@ SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, co
 }
 
 ModelSolver::ModelSolver(std::shared_ptr<const common::World> world, const SolveOptions& opt) : opt_(opt) {
+  guard_model_size(world, opt.disc, opt.max_memory_bytes);  // before anything large is allocated
   const auto t = Clock::now();
   model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc));
   build_s_ = since(t);
+  check_lp_coefficients(*model_);  // a clear error instead of CLP's assertion abort
 }
 
 ModelSolver::~ModelSolver() = default;
@@ -116,14 +134,17 @@ SolveResult ModelSolver::solve(double delta) {
 
   auto t = Clock::now();
   const std::int64_t nnz = CmdpLp::nonzeros(*model);
-  if (nnz > CmdpLp::kMaxNonzeros) {
-    // Too large for CLP (see kMaxNonzeros): the Lagrangian's dual bound is the certificate.
+  if (nnz > CmdpLp::kMaxNonzeros || delta < kMinClpDelta) {
+    // Too large for CLP (see kMaxNonzeros), or delta below CLP's tolerance (kMinClpDelta): the
+    // Lagrangian's dual bound is the certificate.
     t = Clock::now();
     auto lag = solve_lagrangian(*model, delta, 1e-12, &cache_);
     info.timings.lagrangian_s = since(t);
     info.lp = CmdpLp::shape(*model);
-    info.solver = "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
-                  std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)";
+    info.solver = nnz > CmdpLp::kMaxNonzeros
+                      ? "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
+                            std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)"
+                      : "lagrangian (delta below CLP's tolerance, certified by the dual bound)";
     auto out = lagrangian_result(model, std::move(lag), info, t_start);
     const double value = out.policy->info.expected_time_s;
     if (out.status == SolveStatus::kOptimal &&
@@ -223,14 +244,20 @@ SolveResult ModelSolver::solve(double delta) {
   } else {
     policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
   }
-  // The policy's own value, from a forward pass over pi (not the LP's occupancy).
-  const PolicyValue v = evaluate(*model, policy->probs);
+  // The policy's own value, from a forward pass over pi (not the LP's occupancy), made <= delta
+  // exactly as computed when CLP's tolerances or the mix's rounding left it above (risk_bound.hpp).
+  const PolicyValue v = enforce_risk_bound(*model, delta, policy->probs, policy->min_risk_action);
   policy->info.risk = v.risk;
   policy->info.expected_time_s = v.expected_time_s;
   policy->info.expected_rendezvous = v.expected_rendezvous;
   policy->info.status = "optimal";
   policy->info.timings.total_s = since(t_start);
   res.status = SolveStatus::kOptimal;
+  if (v.risk > delta) {  // even the min-risk policy is above delta as computed
+    res.status = SolveStatus::kInfeasible;
+    policy->info.status = "infeasible";
+    policy->info.min_risk = v.risk;
+  }
   res.policy = std::move(policy);
   return res;
 }

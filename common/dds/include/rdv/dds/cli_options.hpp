@@ -6,41 +6,32 @@
 #include <cmath>
 #include <string>
 
+
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
 #include "rdv/dds/lifecycle.hpp"
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/dds/settings.hpp"
 
 namespace rdv::dds {
 
-/// CLI11 check for a time or scale option: a finite number in [lo, hi]; 0 is also accepted when
-/// `zero_means` is given (and that meaning is stated in the error). NaN, inf, negative and huge
-/// values are refused with one clear line ("--lease: 1e9 is outside [0.05, 3600]").
-inline CLI::Validator finite_in(double lo, double hi, std::string zero_means = {}) {
-  return CLI::Validator(
-      [lo, hi, zero_means](std::string& text) -> std::string {
-        double v = 0.0;
-        std::size_t used = 0;
-        try {
-          v = std::stod(text, &used);
-        } catch (const std::exception&) {
-          return "\"" + text + "\" is not a number";
-        }
-        if (used != text.size()) return "\"" + text + "\" is not a number";
-        if (!std::isfinite(v)) return text + " is not a finite number";
-        if (v == 0.0 && !zero_means.empty()) return {};
-        if (v < lo || v > hi)
-          return text + " is outside [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]" +
-                 (zero_means.empty() ? std::string() : " (or 0: " + zero_means + ")");
-        return {};
-      },
-      "FINITE in [" + CLI::detail::to_string(lo) + ", " + CLI::detail::to_string(hi) + "]");
-}
-
-/// The bounds every wait option shares [s]: at least 1 ms, at most a week.
+/// The bounds every wait option shares [s]: at least 1 ms, at most a week (docs/input_validation.md).
 inline constexpr double kMinWaitS = 0.001;
 inline constexpr double kMaxWaitS = 7 * 24 * 3600.0;
+/// --time-scale: 0 (event-driven) or x times real time in [kMinTimeScale, kMaxTimeScale].
+inline constexpr double kMinTimeScale = 1e-3;
+inline constexpr double kMaxTimeScale = 1e3;
+
+/// A time or scale option: a finite number in [lo, hi]; with `zero_means` (what 0 stands for),
+/// also exactly 0. NaN, inf, negative and huge values are one clear error (exit 2).
+inline CLI::Validator finite_in(double lo, double hi, const std::string& zero_means = {}) {
+  return common::finite_range(lo, hi, "", !zero_means.empty());
+}
+/// A duration option [s] where 0 means "none" (--timeout).
+inline CLI::Validator wait_seconds() { return common::finite_range(kMinWaitS, kMaxWaitS, " s", true); }
+/// The pacing option: 0 (event-driven) or x times real time.
+inline CLI::Validator time_scale() { return common::finite_range(kMinTimeScale, kMaxTimeScale, "", true); }
 
 struct ProcessCliOptions;
 
@@ -52,6 +43,17 @@ inline void add_bound_options(CLI::App& app, LifecycleBounds& b, const std::stri
                  "A lost peer (liveliness) must be back within this [s] or the mission ends naming it (0: at once)")
       ->check(finite_in(kMinWaitS, kMaxWaitS, "end at once"))
       ->capture_default_str();
+}
+
+/// Parses the command line; returns the exit code to end with (0 after --help, 2 for a bad
+/// command line with CLI11's message), or -1 to go on.
+inline int parse_command_line(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return common::usage_exit(app, e);
+  }
+  return -1;
 }
 
 struct ProcessCliOptions {
@@ -82,7 +84,7 @@ inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptio
                  "Identity in --security to use instead of the process's role (planner, uav, ugv)")
       ->needs("--security");
   app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s] (a peer silent this long is lost)")
-      ->check(finite_in(0.05, 3600.0));
+      ->check(common::finite_range(kMinLeaseS, kMaxLeaseS, " s"));
   app.add_option("--log-level", o.log_level, "spdlog level (trace, debug, info, warn, error)");
 }
 
