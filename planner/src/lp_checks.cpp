@@ -29,10 +29,9 @@ void check_lp_coefficients(const Cmdp& m) {
     if (!(t >= 0.0 && t <= kMaxLpCost)) reject(m, c, "the duration [s]", t, "outside [0, 1e15] s");
     const double f = m.p_fail[c];
     if (!(f >= 0.0 && f <= 1.0 + 1e-9)) reject(m, c, "the failure probability", f, "outside [0, 1]");
-    for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i) {
-      const double p = m.succ_prob[static_cast<std::size_t>(i)];
+    m.for_each_successor(static_cast<std::int64_t>(c), [&](std::int32_t, double p) {
       if (!(p >= 0.0 && p <= 1.0 + 1e-9)) reject(m, c, "a transition probability", p, "outside [0, 1]");
-    }
+    });
   }
 }
 

@@ -44,9 +44,11 @@ double lerp_at(double x1, double y1, double x2, double y2, double x) { return y1
 
 double solve_bytes(double states, double ugv_states, int battery_levels, double transitions, double lp_nonzeros) {
   const double columns = kNumActions * states;
-  // The model (cmdp.hpp): state_g/state_b, the dense (g, b) table, cost/p_fail/succ_begin per
-  // column, succ_state/succ_prob per transition, twice for the copy when the arrays grow.
-  double b = 8.0 * states + 4.0 * ugv_states * battery_levels + 24.0 * columns + 24.0 * transitions;
+  // The model (cmdp.hpp): state_g/state_b, the dense (g, b) table, cost/p_fail/kernel/scale per
+  // column (transitions are not stored: one kernel per leg and speed), twice for the copy when
+  // the arrays grow.
+  (void)transitions;
+  double b = 8.0 * states + 4.0 * ugv_states * battery_levels + 2.0 * 28.0 * columns;
   // The solve: Lagrangian passes (time/risk/count to go and a few pure policies), occupancies,
   // the policy's probabilities and metadata.
   b += (40.0 + 8.0 + 50.0) * states + 2.0 * 8.0 * columns + 32.0 * states;

@@ -17,8 +17,8 @@ std::vector<double> column_risk_to_go(const Cmdp& m, const StochasticPolicy& pro
     for (std::size_t a = 0; a < kNumActions; ++a) {
       const std::size_t c = s * kNumActions + a;
       double ra = m.p_fail[c];
-      for (auto i = m.succ_begin[c]; i < m.succ_begin[c + 1]; ++i)
-        ra += m.succ_prob[static_cast<std::size_t>(i)] * state_risk[static_cast<std::size_t>(m.succ_state[static_cast<std::size_t>(i)])];
+      m.for_each_successor(static_cast<std::int64_t>(c),
+                           [&](std::int32_t t, double p) { ra += p * state_risk[static_cast<std::size_t>(t)]; });
       col[c] = ra;
       r += probs[s][a] * ra;
     }

@@ -146,17 +146,17 @@ if(RDV_BUILD_DDS)
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --time-scale nan)
   rdv_cli_case(planner_time_scale_1e-9 2 ERR "--time-scale: must be 0 or in \\[0.001, 1000\\], got 1e-9"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --time-scale 1e-9)
-  rdv_cli_case(planner_timeout_1e300 2 ERR "--timeout: must be in \\[0, 1e\\+06\\] s, got 1e300"
+  rdv_cli_case(planner_timeout_1e300 2 ERR "--timeout: must be 0 or in \\[0.001, 604800\\] s, got 1e300"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout 1e300)
   rdv_cli_case(planner_timeout_nan 2 ERR "--timeout: must be a finite number, got nan"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout nan)
-  rdv_cli_case(planner_timeout_negative 2 ERR "--timeout: must be in \\[0, 1e\\+06\\] s, got -1"
+  rdv_cli_case(planner_timeout_negative 2 ERR "--timeout: must be 0 or in \\[0.001, 604800\\] s, got -1"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --timeout -1)
   rdv_cli_case(planner_lease_1e-9 2 ERR "--lease: must be in \\[0.1, 3600\\] s, got 1e-9"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --lease 1e-9)
   rdv_cli_case(planner_unknown_option 2 ERR "The following argument was not expected: --bogus"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --bogus)
-  rdv_cli_case(uav_planner_wait_1e300 2 ERR "--planner-wait: must be in \\[0, 1e\\+06\\] s, got 1e300"
+  rdv_cli_case(uav_planner_wait_1e300 2 ERR "--planner-wait: must be in \\[0.001, 604800\\], got 1e300"
     COMMAND ${UAV} --scenario ${SC}/toy.json --planner-wait 1e300)
   rdv_cli_case(uav_planner_wait_nan 2 ERR "--planner-wait: must be a finite number, got nan"
     COMMAND ${UAV} --scenario ${SC}/toy.json --planner-wait nan)

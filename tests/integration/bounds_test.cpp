@@ -182,7 +182,7 @@ TEST_P(BadValues, AreRejectedAtOnceWithAClearError) {
   Child c(b.process, args, dir);
   const auto rc = c.wait_exit(5s);
   ASSERT_TRUE(rc.has_value()) << "still running: " << c.output();
-  EXPECT_NE(*rc, 0);
+  EXPECT_EQ(*rc, 2) << "a bad command line exits 2 (docs/input_validation.md)";
   EXPECT_TRUE(c.output_contains(b.option)) << "the error names the option:\n" << c.output();
   EXPECT_FALSE(fs::exists(dir / "mission_log.jsonl")) << "nothing started";
 }

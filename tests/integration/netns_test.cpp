@@ -224,11 +224,16 @@ TEST_F(ThreeHostsTest, CutPastTheRecoveryTimeoutEndsTheMissionNamingThePeer) {
   ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
   hosts_->cut("ugv");
   const auto cut_at = Clock::now();
-  const auto rc = m.planner->wait_exit(std::chrono::milliseconds(static_cast<int>((kLease + recovery + 1.0) * 1000)));
-  ASSERT_TRUE(rc.has_value()) << "the planner did not end the mission within lease + recovery timeout + 1 s\n"
-                              << m.planner->output();
-  std::cout << "[netns] ugv link cut for good -> mission ended after "
-            << std::chrono::duration<double>(Clock::now() - cut_at).count() << " s\n";
+  // The outcome within lease (the loss seen) + recovery timeout + 1 s; the process then exits
+  // after its finishing phase (at most 2 s more).
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); },
+                         std::chrono::milliseconds(static_cast<int>((kLease + recovery + 1.0) * 1000))))
+      << "no outcome within lease + recovery timeout + 1 s\n" << m.planner->output();
+  std::cout << "[netns] ugv link cut for good -> outcome after "
+            << std::chrono::duration<double>(Clock::now() - cut_at).count() << " s (lease " << kLease << " s, recovery "
+            << recovery << " s)\n";
+  const auto rc = m.planner->wait_exit(4s);
+  ASSERT_TRUE(rc.has_value()) << m.planner->output();
   EXPECT_EQ(*rc, 2);
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "ugv_lost");

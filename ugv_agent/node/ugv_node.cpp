@@ -86,6 +86,13 @@ void UgvNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from)
     spdlog::info("ugv: ignoring the announcement of team \"{}\"", m.team_id());
     return;
   }
+  // Only the planner an announcement names may send it, and a mission keeps its planner
+  // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
+  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id())) {
+    spdlog::warn("ugv: rejected announcement (state {}) naming planner \"{}\": sent by {}", static_cast<int>(m.state()),
+                 m.planner_id(), from.describe());
+    return;
+  }
   if (m.ugv_id() != opt_.ids.ugv_id || m.uav_id() != opt_.ids.uav_id) {
     spdlog::warn("ugv: rejected announcement naming UGV \"{}\" / UAV \"{}\"", m.ugv_id(), m.uav_id());
     return;
@@ -99,13 +106,6 @@ void UgvNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from)
   }
   if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0) {
     spdlog::warn("ugv: rejected announcement with time scale {}", m.time_scale());
-    return;
-  }
-  // Only the planner an announcement names may send it, and a mission keeps its planner
-  // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
-  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id())) {
-    spdlog::warn("ugv: rejected announcement (state {}) naming planner \"{}\": sent by {}", static_cast<int>(m.state()),
-                 m.planner_id(), from.describe());
     return;
   }
   if (!dds::supersedes(m, mission_)) return;

@@ -194,9 +194,11 @@ TEST(MissionPlanner, RejectsWhatThisMissionNeverAskedFor) {
   EXPECT_EQ(h.planner.on_decision_point(point(1, 0, 0.0, kFull)), "");
   ASSERT_EQ(h.planner.on_ugv_state(ugv_at(0.0)), "");
   ASSERT_EQ(h.commands.size(), 1u);
-  // The decided request again: a duplicate, answered by nothing.
+  // The decided request again (a restarted UAV asks again): answered with the same command.
   EXPECT_EQ(h.planner.on_decision_point(point(1, 0, 0.0, kFull)), "");
-  EXPECT_EQ(h.commands.size(), 1u);
+  ASSERT_EQ(h.commands.size(), 2u);
+  EXPECT_EQ(h.commands[1].request_id, h.commands[0].request_id);
+  EXPECT_EQ(h.commands[1].action, h.commands[0].action);
   // Sim time before the last decision; an outcome that does not fit the mission.
   EXPECT_NE(h.planner.on_ugv_state(ugv_at(-1.0)), "");
   EXPECT_NE(h.planner.on_uav_outcome({"landed", 10.0, 100.0, kFull, 0, {}}), "");

@@ -2,6 +2,8 @@
 // model-size guard, the decide line handler, the policy loader, delta at the edges.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -52,8 +54,10 @@ TEST(LpCoefficients, ProbabilitiesOutsideTheUnitIntervalAreRejected) {
   m.p_fail[0] = 1.5;
   EXPECT_NE(error_of([&] { check_lp_coefficients(m); }).find("the failure probability 1.5"), std::string::npos);
   m.p_fail[0] = 0.0;
-  m.succ_prob[0] = -0.25;
-  EXPECT_NE(error_of([&] { check_lp_coefficients(m); }).find("a transition probability -0.25"), std::string::npos);
+  // Column 0's leg kernel, corrupted: its largest term now gives a successor probability 1.5.
+  auto& k = m.kernels[static_cast<std::size_t>(m.col_kernel[0])];
+  *std::max_element(k.p.begin(), k.p.end()) = 1.5;
+  EXPECT_NE(error_of([&] { check_lp_coefficients(m); }).find("a transition probability 1.5"), std::string::npos);
 }
 
 TEST(ModelSize, ExactForSmallGridsAndCloseForLargeOnes) {
