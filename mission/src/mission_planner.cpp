@@ -218,12 +218,12 @@ void MissionPlanner::resend_last() {
 }
 
 int MissionPlanner::restore(const std::vector<json>& records) {
-  const auto& w = world();
-  auto node_index = [&w](const json& id) {
+  const auto& sc = world().scenario;
+  auto node_index = [&sc](const json& id) {
     const std::string name = id.get<std::string>();
-    for (int n = 0; n < w.graph.node_count(); ++n)
-      if (w.graph.id(n) == name) return n;
-    throw InputError("mission log: unknown road node \"" + name + "\"");
+    const int n = sc.node_index(name);
+    if (n < 0) throw InputError("mission log: unknown road node \"" + name + "\"");
+    return n;
   };
   replaying_ = true;
   std::optional<json> outcome;
@@ -253,6 +253,9 @@ int MissionPlanner::restore(const std::vector<json>& records) {
   } catch (const json::exception& e) {
     replaying_ = false;
     throw InputError(std::string("mission log: malformed record: ") + e.what());
+  } catch (...) {
+    replaying_ = false;
+    throw;
   }
   if (outcome) {
     std::optional<UavOutcome> uav;

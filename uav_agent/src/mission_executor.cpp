@@ -43,10 +43,9 @@ MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterf
 // than the UGV could drive anywhere on the road network (Problem 2 meets at
 // max(drive / v_ugv, flight / v), and no shortest road path is longer than all roads together).
 std::string MissionExecutor::check_rendezvous(const Command& c, double v) const {
-  const common::RoadNode* node = nullptr;
-  for (const auto& n : sc_.road_nodes)
-    if (n.id == c.rendezvous_node) node = &n;
-  if (node == nullptr) return "rendezvous point \"" + c.rendezvous_node + "\" is not a road node of the scenario";
+  const int index = sc_.node_index(c.rendezvous_node);
+  if (index < 0) return "rendezvous point \"" + c.rendezvous_node + "\" is not a road node of the scenario";
+  const common::RoadNode* node = &sc_.road_nodes[static_cast<std::size_t>(index)];
   const double tol = 1e-6 * std::max(1.0, std::max(std::abs(node->xy.x), std::abs(node->xy.y)));
   if (std::abs(node->xy.x - c.rendezvous_xy.x) > tol || std::abs(node->xy.y - c.rendezvous_xy.y) > tol)
     return "rendezvous point (" + std::to_string(c.rendezvous_xy.x) + ", " + std::to_string(c.rendezvous_xy.y) +

@@ -53,6 +53,14 @@ fs::path credentials(const std::string& name, const std::string& extra = "") {
   return dir;
 }
 
+/// A copy of credentials folder `from` as work()/name, to tamper with.
+fs::path copy_of(const fs::path& from, const std::string& name) {
+  const fs::path to = work() / name;
+  fs::create_directories(to);
+  fs::copy(from, to, fs::copy_options::overwrite_existing | fs::copy_options::recursive);
+  return to;
+}
+
 DdsSettings secure(const std::string& identity, const fs::path& dir) {
   DdsSettings s;
   s.domain_id = test_domain();
@@ -201,9 +209,7 @@ TEST(Security, WriterForcedPastTheLocalCheckIsNotMatchedByOthers) {
 TEST(Security, IdentityFromAnotherCaIsRefusedInOneLine) {
   const fs::path ours = credentials("team");
   const fs::path theirs = credentials("other-ca");
-  const fs::path mixed = work() / "mixed-ca";
-  fs::create_directories(mixed);
-  for (const auto& e : fs::directory_iterator(ours)) fs::copy_file(e.path(), mixed / e.path().filename(), fs::copy_options::overwrite_existing);
+  const fs::path mixed = copy_of(ours, "mixed-ca");
   for (const char* f : {"uav.cert.pem", "uav.key.pem"})
     fs::copy_file(theirs / f, mixed / f, fs::copy_options::overwrite_existing);
   const std::string why = refusal(secure("uav", mixed));
@@ -221,9 +227,7 @@ TEST(Security, ExpiredCertificateIsRefusedInOneLine) {
 TEST(Security, PermissionsNotSignedByThePermissionsCaAreRefusedInOneLine) {
   const fs::path ours = credentials("team");
   const fs::path theirs = credentials("other-ca");
-  const fs::path mixed = work() / "mixed-permissions";
-  fs::create_directories(mixed);
-  for (const auto& e : fs::directory_iterator(ours)) fs::copy_file(e.path(), mixed / e.path().filename(), fs::copy_options::overwrite_existing);
+  const fs::path mixed = copy_of(ours, "mixed-permissions");
   fs::copy_file(theirs / "uav.permissions.p7s", mixed / "uav.permissions.p7s", fs::copy_options::overwrite_existing);
   EXPECT_EQ(refusal(secure("uav", mixed)), "security: " + (mixed / "uav.permissions.p7s").string() +
                                                 ": is not signed by the permissions CA " +
