@@ -42,12 +42,11 @@ double lerp_at(double x1, double y1, double x2, double y2, double x) { return y1
 
 }  // namespace
 
-double solve_bytes(double states, double ugv_states, int battery_levels, double transitions, double lp_nonzeros) {
+double solve_bytes(double states, double ugv_states, int battery_levels, double lp_nonzeros) {
   const double columns = kNumActions * states;
   // The model (cmdp.hpp): state_g/state_b, the dense (g, b) table, cost/p_fail/kernel/scale per
   // column (transitions are not stored: one kernel per leg and speed), twice for the copy when
   // the arrays grow.
-  (void)transitions;
   double b = 8.0 * states + 4.0 * ugv_states * battery_levels + 2.0 * 28.0 * columns;
   // The solve: Lagrangian passes (time/risk/count to go and a few pure policies), occupancies,
   // the policy's probabilities and metadata.
@@ -87,7 +86,7 @@ ModelSizeEstimate estimate_model_size(std::shared_ptr<const common::World> world
   e.columns = at.columns;
   e.transitions = at.transitions;
   e.lp_nonzeros = at.columns + at.transitions + at.failing_columns + 2.0 * at.ugv;
-  e.bytes = solve_bytes(e.states, e.ugv_states, B, e.transitions, e.lp_nonzeros);
+  e.bytes = solve_bytes(e.states, e.ugv_states, B, e.lp_nonzeros);
   e.estimate_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
 }

@@ -38,7 +38,7 @@ struct ModelSizeEstimate {
 ModelSizeEstimate estimate_model_size(std::shared_ptr<const common::World> world, const Discretization& disc);
 
 /// Peak bytes of a solve for a model of these counts (the structural formula of the guard).
-double solve_bytes(double states, double ugv_states, int battery_levels, double transitions, double lp_nonzeros);
+double solve_bytes(double states, double ugv_states, int battery_levels, double lp_nonzeros);
 
 /// The default --max-memory: 80 % of the memory the machine has available now
 /// (MemAvailable in /proc/meminfo; 4 GiB when that cannot be read).
