@@ -101,7 +101,9 @@ make_ca permissions
 subject_of() { openssl x509 -in "$1" -noout -subject -nameopt RFC2253 | sed 's/^subject=//'; }
 
 domains_xml="<domains><id_range><min>$dmin</min><max>$dmax</max></id_range></domains>"
-topic_list() { local t; for t in "$@"; do printf '            <topic>rdv/%s</topic>\n' "$t"; done; }
+# Each topic under both namings (docs/interop.md): rdv/NAME and, for processes run with --ros2,
+# rt/rdv/NAME (ROS 2's DDS name of /rdv/NAME).
+topic_list() { local t; for t in "$@"; do printf '            <topic>rdv/%s</topic>\n            <topic>rt/rdv/%s</topic>\n' "$t" "$t"; done; }
 
 # What each role publishes and subscribes to (docs/distributed.md, Topics): nothing else.
 publish_planner=(mission_announcement uav_command rendezvous_plan mission_event)
@@ -126,6 +128,15 @@ cat > governance.xml <<EOF
       <topic_access_rules>
         <topic_rule>
           <topic_expression>rdv/*</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>
+        <topic_rule>
+          <topic_expression>rt/rdv/*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>

@@ -3,11 +3,16 @@
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
 #                                      [--domain N] [--timeout S] [--security DIR | --insecure]
+#                                      [--ros2] [--dds-profile FILE [--dds-profile-name NAME]]
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
 #   Secure by default (docs/security.md): throw-away DDS-Security credentials are made for the
 #   mission in DIR/credentials; --security DIR uses existing ones; --insecure runs without.
+#   --ros2: ROS 2 naming (topics rt/rdv/..., types rdv_msgs::msg::dds_::..._; docs/interop.md), so
+#   ROS 2 nodes with ros2/rdv_msgs see the mission (`ros2 topic echo /rdv/uav_state`).
+#   --dds-profile FILE: a Fast DDS XML participant profile for every process instead of the built-in
+#   UDP loopback setup (profile NAME, default "rdv"; docs/distributed.md).
 # Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
@@ -23,6 +28,9 @@ domain=""
 timeout=""
 security=""
 insecure=0
+ros2=0
+dds_profile=""
+dds_profile_name=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -34,7 +42,10 @@ while [ $# -gt 0 ]; do
     --timeout) timeout="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
     --insecure) insecure=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --ros2) ros2=1; shift ;;
+    --dds-profile) dds_profile="$2"; shift 2 ;;
+    --dds-profile-name) dds_profile_name="$2"; shift 2 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -43,6 +54,12 @@ if [ -n "$security" ] && [ "$insecure" = 1 ]; then echo "run_mission: --security
 if [ -n "$security" ]; then
   [ -d "$security" ] || { echo "run_mission: --security $security: no such folder" >&2; exit 2; }
   security="$(cd "$security" && pwd)"
+fi
+if [ -n "$dds_profile" ]; then
+  [ -f "$dds_profile" ] || { echo "run_mission: --dds-profile $dds_profile: no such file" >&2; exit 2; }
+  dds_profile="$(cd "$(dirname "$dds_profile")" && pwd)/$(basename "$dds_profile")"
+elif [ -n "$dds_profile_name" ]; then
+  echo "run_mission: --dds-profile-name needs --dds-profile" >&2; exit 2
 fi
 if [ -n "$domain" ]; then
   case "$domain" in *[!0-9]*) echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2 ;; esac
@@ -98,6 +115,17 @@ trap cleanup EXIT
 trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
 
 common=(--scenario "$scenario" --team "$team" --domain "$domain")
+transport_note="UDP loopback"
+if [ -n "$dds_profile" ]; then
+  common+=(--dds-profile "$dds_profile")
+  [ -n "$dds_profile_name" ] && common+=(--dds-profile-name "$dds_profile_name")
+  transport_note="Fast DDS profile $dds_profile"
+fi
+naming_note="topics rdv/*"
+if [ "$ros2" = 1 ]; then
+  common+=(--ros2)
+  naming_note="ROS 2 naming: topics rt/rdv/* (ROS /rdv/*), types rdv_msgs::msg::dds_::*_"
+fi
 if [ "$insecure" = 1 ]; then
   security_note="insecure"
 else
@@ -120,7 +148,7 @@ if [ -z "$timeout" ]; then
   fi
 fi
 timeout_args=(--timeout "$timeout")
-echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), $security_note, timeout ${timeout} s, output $out"
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($transport_note, $naming_note), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)

@@ -13,7 +13,7 @@ PACKAGES=(
   gnuplot-nox
   iproute2
   openssl libssl-dev
-  cyclonedds-dev
+  cyclonedds-dev python3
   clang libclang-rt-14-dev
 )
 

@@ -7,6 +7,7 @@ add_library(rdv_dds
   src/qos.cpp
   src/security.cpp
   src/settings.cpp
+  src/topics.cpp
 )
 add_library(rdv::dds ALIAS rdv_dds)
 

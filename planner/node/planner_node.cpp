@@ -240,7 +240,7 @@ int PlannerNode::run() {
     log({{"kind", "mission_announced"}, {"mission_id", mission_id_}, {"team_id", opt_.mission.team_id}, {"scenario", sc.name},
          {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
          {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
-         {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}});
+         {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}, {"naming", dds::to_string(opt_.dds.naming)}});
   } else {
     const std::size_t n = previous_.size();
     log({{"kind", "restart"}, {"incarnation", incarnation_}, {"previous_records", n}});
@@ -262,7 +262,9 @@ int PlannerNode::run() {
                 "domain %u; waiting for the UAV and UGV agents",
                 opt_.mission.team_id.c_str(), sc.name.c_str(), sc.legs(), info.delta, info.expected_time_s, info.risk,
                 static_cast<unsigned long long>(opt_.mission.seed), opt_.dds.domain_id);
-  progress(buf);
+  progress(std::string(buf) + (opt_.dds.naming == dds::Naming::kRos2
+                                   ? " (ROS 2 naming: topics rt/rdv/*, types rdv_msgs::msg::dds_::*_)"
+                                   : ""));
   if (opt_.timeout_s > 0.0) {
     dds::run_after(*timeout_timer_, dds::steady_duration(opt_.timeout_s), [this] {
       if (planner_.finished()) return;

@@ -8,6 +8,8 @@
 // With --security DIR (credentials from launch_scripts/make_credentials.sh) the same round trip
 // also runs between a planner and a UAV identity with DDS-Security on (authenticated, access
 // controlled, encrypted), in the same run: BM_DecisionRoundTripLoopback/secure.
+// With --ros2 each of them also runs with ROS 2 naming (topics rt/rdv/..., keyless types;
+// docs/interop.md), in the same run: .../insecure_ros2, .../secure_ros2.
 // The wall time of a whole event-driven isr_paper mission (three processes) is measured by the
 // integration test integration.Mission.IsrPaperCompletesEventDrivenInSeconds and written to
 // summary.json (wall_time_s, uav.decision_round_trip_ms) by every mission.
@@ -31,11 +33,13 @@ using namespace rdv::dds;
 using namespace std::chrono_literals;
 
 std::string g_security_dir;  // --security DIR, empty: the insecure benchmark only
+bool g_ros2 = false;         // --ros2: also with ROS 2 naming
 
-DdsSettings settings(const std::string& name, const std::string& identity, bool secure) {
+DdsSettings settings(const std::string& name, const std::string& identity, bool secure, Naming naming) {
   DdsSettings s;
   s.domain_id = 180u + static_cast<std::uint32_t>(::getpid() % 20);
   s.participant_name = name;
+  s.naming = naming;
   if (secure) {
     s.security_dir = g_security_dir;
     s.security_identity = identity;
@@ -43,9 +47,9 @@ DdsSettings settings(const std::string& name, const std::string& identity, bool 
   return s;
 }
 
-void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure) {
-  Participant uav(settings("bench-uav", "uav", secure));
-  Participant planner(settings("bench-planner", "planner", secure));
+void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure, Naming naming) {
+  Participant uav(settings("bench-uav", "uav", secure, naming));
+  Participant planner(settings("bench-planner", "planner", secure, naming));
   const std::string team = "bench-" + std::to_string(::getpid());
 
   // Planner side: answer every decision point at once (a write from the listener: the
@@ -118,21 +122,29 @@ void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure) {
 
 int main(int argc, char** argv) {
   set_intraprocess_delivery(false);  // through the UDP loopback transport, as between processes
-  for (int i = 1; i + 1 < argc; ++i) {  // --security DIR is ours; the rest goes to Google Benchmark
-    if (std::string(argv[i]) == "--security") {
-      g_security_dir = argv[i + 1];
-      for (int j = i; j + 2 <= argc; ++j) argv[j] = argv[j + 2];
-      argc -= 2;
-      break;
+  // --security DIR and --ros2 are ours; the rest goes to Google Benchmark.
+  for (int i = 1; i < argc;) {
+    const std::string a = argv[i];
+    const int used = a == "--security" && i + 1 < argc ? 2 : a == "--ros2" ? 1 : 0;
+    if (used == 0) {
+      ++i;
+      continue;
     }
+    if (used == 2) g_security_dir = argv[i + 1];
+    if (a == "--ros2") g_ros2 = true;
+    for (int j = i; j + used <= argc; ++j) argv[j] = argv[j + used];
+    argc -= used;
   }
-  benchmark::RegisterBenchmark("BM_DecisionRoundTripLoopback/insecure", BM_DecisionRoundTripLoopback, false)
-      ->Unit(benchmark::kMicrosecond)
-      ->Iterations(2000);
-  if (!g_security_dir.empty()) {
-    benchmark::RegisterBenchmark("BM_DecisionRoundTripLoopback/secure", BM_DecisionRoundTripLoopback, true)
-        ->Unit(benchmark::kMicrosecond)
-        ->Iterations(2000);
+  for (const bool secure : {false, true}) {
+    if (secure && g_security_dir.empty()) continue;
+    for (const Naming naming : {Naming::kNative, Naming::kRos2}) {
+      if (naming == Naming::kRos2 && !g_ros2) continue;
+      const std::string name = std::string("BM_DecisionRoundTripLoopback/") + (secure ? "secure" : "insecure") +
+                               (naming == Naming::kRos2 ? "_ros2" : "");
+      benchmark::RegisterBenchmark(name.c_str(), BM_DecisionRoundTripLoopback, secure, naming)
+          ->Unit(benchmark::kMicrosecond)
+          ->Iterations(2000);
+    }
   }
   ::benchmark::Initialize(&argc, argv);
   if (::benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -105,6 +105,7 @@ struct MissionSpec {
   std::vector<std::string> ugv_extra;      ///< extra rdv_ugv_agent arguments
   std::vector<std::string> planner_extra;  ///< extra rdv_planner arguments
   std::vector<std::string> agent_extra;    ///< extra arguments of both agents
+  std::vector<std::string> all_extra;      ///< extra arguments of every process (e.g. --ros2)
   double lease_s = kLease;                 ///< --lease of every process
   /// Wraps a role's command line ("planner", "uav", "ugv"), e.g. to run it in a network
   /// namespace; the command line as it is when empty.
@@ -133,6 +134,7 @@ class Mission {
         team_(test_team() + team_suffix) {
     auto common = std::vector<std::string>{"--scenario", scenario(spec_.scenario), "--team", team_, "--domain",
                                            std::to_string(domain_), "--lease", std::to_string(spec_.lease_s)};
+    common.insert(common.end(), spec_.all_extra.begin(), spec_.all_extra.end());
     planner_args_ = {RDV_PLANNER_EXE};
     planner_args_.insert(planner_args_.end(), common.begin(), common.end());
     for (const std::string& s : {std::string("--policy"), policy_, std::string("--seed"), std::to_string(spec_.seed),

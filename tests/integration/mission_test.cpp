@@ -123,6 +123,24 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SameAsSimulator,
                            return info.param.scenario + "_seed" + std::to_string(info.param.seed);
                          });
 
+// ROS 2 naming (--ros2 on every process: topics rt/rdv/*, keyless rosidl-named types;
+// docs/interop.md) changes names only: the mission equals the native one and the simulator.
+TEST(SameAsSimulatorRos2, Ros2NamingFliesTheNativeMission) {
+  MissionSpec ros2 = spec("isr_paper", 2);
+  ros2.all_extra = {"--ros2"};
+  Mission r(ros2, "ros2");
+  Mission n(spec("isr_paper", 2), "native");
+  r.start_all();
+  n.start_all();
+  r.expect_clean_exit();
+  n.expect_clean_exit();
+  EXPECT_TRUE(r.planner->output_contains("ROS 2 naming: topics rt/rdv/*")) << "the planner did not say it runs with ROS 2 naming";
+  const json sim = simulate("isr_paper", 2, r.dir());
+  expect_same_mission(r.summary(), sim);
+  expect_same_mission(n.summary(), sim);
+  expect_same_mission(r.summary(), n.summary());
+}
+
 TEST(SameAsSimulatorDepleted, SeedWhereTheUavRunsOutOfEnergy) {
   // The first seed whose simulated trial 0 runs out of energy (the policy allows risk delta).
   const fs::path dir = work_dir();

@@ -26,13 +26,14 @@ struct ResumeCase {
   std::string process;  ///< planner | uav | ugv
   KillPoint point;
   bool at_once;  ///< restarted at once (within the lease) instead of after the loss is seen
+  bool ros2 = false;  ///< every process with --ros2 (keyless types: the latched plan and announcement per writer)
 };
 
 std::string name(const ResumeCase& c) {
   std::string p = c.point == KillPoint::kAfterFirstRendezvousDecision ? "AfterDecision1"
                   : c.point == KillPoint::kDuringRendezvous          ? "DuringRendezvous"
                                                                      : "AtDecisionPoint2";
-  return c.process + "_" + p + (c.at_once ? "_RestartAtOnce" : "_RestartAfterLoss");
+  return c.process + "_" + p + (c.at_once ? "_RestartAtOnce" : "_RestartAfterLoss") + (c.ros2 ? "_Ros2" : "");
 }
 void PrintTo(const ResumeCase& c, std::ostream* os) { *os << name(c); }
 
@@ -55,7 +56,9 @@ TEST_P(Resume, KillAndRestartEqualsTheUninterruptedMission) {
   const ResumeCase c = GetParam();
   // toy seed 1: 4 decisions, rendezvous at k = 1 and k = 2, 1373 s of sim time; at 400x real
   // time about 3.4 s of wall time.
-  Mission m(spec("toy", 1, 400.0));
+  MissionSpec o = spec("toy", 1, 400.0);
+  if (c.ros2) o.all_extra = {"--ros2"};
+  Mission m(o);
   m.start_all();
   ASSERT_TRUE(wait_until([&] { return reached(m, c.point); }, 30s)) << m.planner->output();
   auto& victim = m.process(c.process);
@@ -118,6 +121,10 @@ std::vector<ResumeCase> cases() {
       out.push_back({p, k, false});
     out.push_back({p, KillPoint::kDuringRendezvous, true});
   }
+  // With ROS 2 naming (keyless types) a restarted UGV must still get its current plan and a
+  // restarted planner's vehicles its new announcement, each from its writer's latched history.
+  out.push_back({"ugv", KillPoint::kAfterFirstRendezvousDecision, false, true});
+  out.push_back({"planner", KillPoint::kDuringRendezvous, false, true});
   return out;
 }
 

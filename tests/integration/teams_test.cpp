@@ -14,11 +14,17 @@ namespace {
 
 using namespace rdv::itest;
 
-TEST(Teams, ThreeTeamsOnOneDomainEachEqualsItsSoloRun) {
+MissionSpec team_spec(std::uint64_t seed, double time_scale, bool ros2) {
+  MissionSpec o = spec("toy", seed, time_scale);
+  if (ros2) o.all_extra = {"--ros2"};
+  return o;
+}
+
+void expect_three_teams_each_equal_their_solo_runs(bool ros2) {
   // Different seeds and paces: team A (event-driven) ends first while B and C still fly.
-  Mission a(spec("toy", 1, 0.0), "A");
-  Mission b(spec("toy", 3, 400.0), "B");
-  Mission c(spec("toy", 7, 300.0), "C");
+  Mission a(team_spec(1, 0.0, ros2), "A");
+  Mission b(team_spec(3, 400.0, ros2), "B");
+  Mission c(team_spec(7, 300.0, ros2), "C");
   ASSERT_EQ(a.domain(), b.domain());
   for (Mission* m : {&a, &b, &c}) m->start_all();
   for (Mission* m : {&a, &b, &c}) m->expect_clean_exit(60s);
@@ -30,6 +36,12 @@ TEST(Teams, ThreeTeamsOnOneDomainEachEqualsItsSoloRun) {
     EXPECT_FALSE(m->log_has([](const json& r) { return r.value("kind", "") == "peer_joined" && r.value("peer", "") == ""; }));
   }
 }
+
+TEST(Teams, ThreeTeamsOnOneDomainEachEqualsItsSoloRun) { expect_three_teams_each_equal_their_solo_runs(false); }
+
+// ROS 2 naming: the types are keyless, so all teams' samples share one instance per topic and
+// every reader tells the teams apart by the team and vehicle ids in the samples (and the sender).
+TEST(Teams, ThreeTeamsWithRos2NamingEachEqualsItsSoloRun) { expect_three_teams_each_equal_their_solo_runs(true); }
 
 TEST(Teams, KillingOneTeamsUgvIsSeenByThatTeamAlone) {
   MissionSpec sb = spec("toy", 3, 200.0);

@@ -1,7 +1,10 @@
-// A foreign DDS stack in a mission: the Cyclone DDS client (cyclone_client.c, types from the
-// project's IDL by Cyclone's idlc) reads every topic of an insecure mission and its samples agree
-// with the planner's mission log; as a foreign UAV bridge its rendezvous request is honoured; with
+// A foreign DDS stack in a mission, in both naming modes (docs/interop.md): the Cyclone DDS client
+// (cyclone_client.c) reads every topic of an insecure mission and its samples agree with the
+// planner's mission log; as a foreign UAV bridge its rendezvous request is honoured; with
 // DDS-Security on it discovers nothing, receives nothing and its request changes nothing.
+//   native: the mission as is, the client with idlc's types of idl/rdv_msgs.idl;
+//   ros2:   every process with --ros2, the client (cyclone_client_ros2) with idlc's types of the
+//           DDS IDL rosidl makes of ros2/rdv_msgs/msg/*.msg: what a ROS 2 node would register.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -31,9 +34,24 @@ const std::vector<std::string> kTopics = {"rdv/mission_announcement", "rdv/uav_s
                                           "rdv/uav_command",          "rdv/rendezvous_plan",  "rdv/rendezvous_status",
                                           "rdv/rendezvous_request",   "rdv/mission_event"};
 
-MissionSpec mission(std::uint64_t seed, double time_scale, const std::string& security_dir = "") {
+enum class Naming { kNative, kRos2 };
+std::string to_string(Naming n) { return n == Naming::kRos2 ? "ros2" : "native"; }
+
+/// The DDS names the client must have used for rdv topic `topic` / IDL struct `type`.
+std::string dds_topic(Naming n, const std::string& topic) { return n == Naming::kRos2 ? "rt/" + topic : topic; }
+std::string dds_type(Naming n, const std::string& type) {
+  return n == Naming::kRos2 ? "rdv_msgs::msg::dds_::" + type + "_" : "rdv::msg::" + type;
+}
+const std::map<std::string, std::string> kTypeOf = {
+    {"rdv/mission_announcement", "MissionAnnouncement"}, {"rdv/uav_state", "UavState"},
+    {"rdv/ugv_state", "UgvState"},                       {"rdv/uav_command", "UavCommand"},
+    {"rdv/rendezvous_plan", "RendezvousPlan"},           {"rdv/rendezvous_status", "RendezvousStatus"},
+    {"rdv/rendezvous_request", "RendezvousRequest"},     {"rdv/mission_event", "MissionEvent"}};
+
+MissionSpec mission(Naming naming, std::uint64_t seed, double time_scale, const std::string& security_dir = "") {
   MissionSpec o = spec("isr_paper", seed, time_scale);
   o.timeout_s = 120.0;
+  if (naming == Naming::kRos2) o.all_extra = {"--ros2"};
   if (!security_dir.empty()) {
     o.planner_extra = o.agent_extra = {"--security", security_dir};
   } else {
@@ -47,6 +65,7 @@ MissionSpec mission(std::uint64_t seed, double time_scale, const std::string& se
 struct ClientRun {
   std::vector<json> samples;
   json summary;
+  std::string naming;
   bool request_sent = false;
 };
 
@@ -60,6 +79,7 @@ ClientRun parse_client(const std::string& out) {
     if (j.contains("summary")) {
       r.summary = j.at("summary");
       r.request_sent = j.at("request_sent").get<bool>();
+      r.naming = j.at("naming").get<std::string>();
     } else if (j.contains("topic")) {
       r.samples.push_back(j);
     }
@@ -67,28 +87,42 @@ ClientRun parse_client(const std::string& out) {
   return r;
 }
 
-/// The client on the mission's domain, reading its team (start it before the mission).
-std::unique_ptr<Child> start_client(const Mission& m, double seconds, std::vector<std::string> extra = {}) {
+/// The client of `naming` on the mission's domain, reading its team (start it before the mission).
+std::unique_ptr<Child> start_client(Naming naming, const Mission& m, double seconds,
+                                    std::vector<std::string> extra = {}) {
   ::setenv("CYCLONEDDS_URI", kCycloneConfig, 1);
-  std::vector<std::string> a{RDV_CYCLONE_CLIENT_EXE, "--domain", std::to_string(m.domain()), "--team", m.team(),
-                             "--seconds",            std::to_string(seconds)};
+  std::vector<std::string> a{naming == Naming::kRos2 ? RDV_CYCLONE_CLIENT_ROS2_EXE : RDV_CYCLONE_CLIENT_EXE,
+                             "--domain",
+                             std::to_string(m.domain()),
+                             "--team",
+                             m.team(),
+                             "--seconds",
+                             std::to_string(seconds)};
   a.insert(a.end(), extra.begin(), extra.end());
   return std::make_unique<Child>("cyclone", a, m.dir());
 }
 
+class Interop : public ::testing::TestWithParam<Naming> {};
 
-TEST(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
-  Mission m(mission(3, 500.0));  // ~15 s of wall time: the client joins well before the end
-  auto client = start_client(m, 90.0);
+TEST_P(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
+  const Naming naming = GetParam();
+  Mission m(mission(naming, 3, 500.0));  // ~15 s of wall time: the client joins well before the end
+  auto client = start_client(naming, m, 90.0);
   m.start_all();
   m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value()) << client->output();
   const ClientRun seen = parse_client(client->output());
   ASSERT_TRUE(seen.summary.is_object()) << client->output();
+  EXPECT_EQ(seen.naming, to_string(naming));
   for (const std::string& t : kTopics) {
     SCOPED_TRACE(t);
-    EXPECT_GT(seen.summary.at(t).at("samples").get<int>(), 0) << client->output();
-    EXPECT_GT(seen.summary.at(t).at("matched_total").get<int>(), 0);
+    const json& s = seen.summary.at(t);
+    EXPECT_GT(s.at("samples").get<int>(), 0) << client->output();
+    EXPECT_GT(s.at("matched_total").get<int>(), 0);
+    // The names and key handling the client registered (and so matched the mission's writers with).
+    EXPECT_EQ(s.at("dds_topic"), dds_topic(naming, t));
+    EXPECT_EQ(s.at("type"), dds_type(naming, kTypeOf.at(t)));
+    EXPECT_EQ(s.at("keyed").get<bool>(), naming == Naming::kNative);
   }
   // Every decision point the client read is one the planner logged, field for field.
   std::map<std::uint64_t, json> logged;
@@ -109,8 +143,9 @@ TEST(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
 
 // The foreign bridge asks for a rendezvous at a tour node where the policy flies on: the planner
 // honours it at the first undecided decision point at or after that node.
-TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
-  MissionSpec o = mission(3, 500.0);
+TEST_P(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
+  const Naming naming = GetParam();
+  MissionSpec o = mission(naming, 3, 500.0);
   o.uav_extra.clear();  // no rendezvous requests of the UAV's own
   Mission m(o);
   const json plain = simulate("isr_paper", 3, m.dir());
@@ -123,7 +158,7 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
   ASSERT_GE(k_forward, 9) << "seed 3 has no forward decision after node 9";
 
   // A bridge for the team's UAV names its participant as the team's UAV ("uav1@<team>").
-  auto client = start_client(m, 90.0,
+  auto client = start_client(naming, m, 90.0,
                              {"--request-k", std::to_string(k_forward), "--lease", "1", "--participant-name",
                               "uav1@" + m.team()});
   m.start_all();
@@ -144,11 +179,12 @@ TEST(Interop, CycloneBridgeRendezvousRequestIsHonoured) {
 // A foreign participant that only copies the team and UAV ids into its request (the injection
 // attack of docs/security.md) is not the team's UAV: its request is rejected and logged with its
 // sender, and the mission flies exactly as without it.
-TEST(Interop, ForeignRequestWithTheTeamsIdsIsRejectedWithItsSender) {
-  MissionSpec o = mission(3, 500.0);
+TEST_P(Interop, ForeignRequestWithTheTeamsIdsIsRejectedWithItsSender) {
+  const Naming naming = GetParam();
+  MissionSpec o = mission(naming, 3, 500.0);
   o.uav_extra.clear();
   Mission m(o);
-  auto client = start_client(m, 90.0, {"--request-k", "9", "--lease", "1", "--participant-name", "intruder"});
+  auto client = start_client(naming, m, 90.0, {"--request-k", "9", "--lease", "1", "--participant-name", "intruder"});
   m.start_all();
   m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value());
@@ -164,11 +200,14 @@ TEST(Interop, ForeignRequestWithTheTeamsIdsIsRejectedWithItsSender) {
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
 }
 
-// With DDS-Security the same client (no credentials) sees nothing and changes nothing.
-TEST(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
+// With DDS-Security the same client (no credentials) sees nothing and changes nothing, and the
+// secure mission (in ROS 2 naming: on the rt/rdv/* topics the credentials grant) flies as the
+// simulator says.
+TEST_P(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
+  const Naming naming = GetParam();
   const fs::path cred = credentials(test_team());
-  Mission m(mission(3, 1000.0, cred.string()));
-  auto client = start_client(m, 12.0, {"--request-k", "9", "--lease", "1"});
+  Mission m(mission(naming, 3, 1000.0, cred.string()));
+  auto client = start_client(naming, m, 12.0, {"--request-k", "9", "--lease", "1"});
   m.start_all();
   m.expect_clean_exit(120s);
   ASSERT_TRUE(client->wait_exit(30s).has_value());
@@ -182,5 +221,8 @@ TEST(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
   EXPECT_FALSE(seen.request_sent);
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
 }
+
+INSTANTIATE_TEST_SUITE_P(Naming, Interop, ::testing::Values(Naming::kNative, Naming::kRos2),
+                         [](const auto& info) { return to_string(info.param); });
 
 }  // namespace

@@ -65,7 +65,8 @@ void UgvNode::progress(const std::string& line) const {
 
 int UgvNode::run() {
   progress("[ugv] " + opt_.ids.ugv_id + " of team " + opt_.ids.team_id + " waiting for a mission announcement on domain " +
-           std::to_string(opt_.dds.domain_id) + (restored_ ? " (checkpoint found: will resume)" : ""));
+           std::to_string(opt_.dds.domain_id) + (opt_.dds.naming == dds::Naming::kRos2 ? " (ROS 2 naming)" : "") +
+           (restored_ ? " (checkpoint found: will resume)" : ""));
   return lifecycle_->run();
 }
 

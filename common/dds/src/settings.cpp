@@ -27,6 +27,16 @@ std::string_view to_string(Transport transport) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(Naming naming) noexcept {
+  switch (naming) {
+    case Naming::kNative:
+      return "native";
+    case Naming::kRos2:
+      return "ros2";
+  }
+  return "unknown";
+}
+
 void validate(const DdsSettings& settings) {
   // RTPS well-known ports: 7400 + 250 * domain + offsets must stay below 65536.
   if (settings.domain_id > 232) {

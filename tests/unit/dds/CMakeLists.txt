@@ -1,7 +1,8 @@
 # rdv_dds tests. Test names carry the prefix "dds." so `ctest -R dds` selects them.
 
-# Type support and settings: no network, label unit.
+# Type support, naming modes and settings: no network, label unit.
 add_executable(test_dds_types
+  naming_test.cpp
   type_support_test.cpp
   settings_test.cpp
 )

@@ -430,6 +430,95 @@ TEST(ParticipantTopics, SameTopicIsSharedAndTypeConflictThrows) {
                DdsError);
 }
 
+// ---------------------------------------------------------------- ROS 2 naming
+
+DdsSettings named(const std::string& name, Naming naming) {
+  DdsSettings s = loopback(name);
+  s.naming = naming;
+  return s;
+}
+
+// A --ros2 writer and reader meet on rt/rdv/... with the keyless ROS 2 type (the names per mode
+// are checked in naming_test.cpp).
+TEST(Ros2Naming, WriterAndReaderExchangeOnTheRtTopic) {
+  Participant pub(named("uav", Naming::kRos2));
+  Participant sub(named("planner", Naming::kRos2));
+  Inbox<UavState> inbox;
+  auto reader = team_reader(sub, inbox);
+  Writer<UavState> writer(pub);
+  EXPECT_EQ(writer.topic_name(), "rt/rdv/uav_state");
+  EXPECT_EQ(reader->topic_name(), "rt/rdv/uav_state");
+  ASSERT_TRUE(writer.wait_for_matched(1, kTimeout));
+  ASSERT_TRUE(writer.write(make_uav_state(test_team(), 3)));
+  const auto got = inbox.wait_first();
+  ASSERT_TRUE(got.has_value()) << "no UavState over ROS 2 naming";
+  EXPECT_EQ(*got, make_uav_state(test_team(), 3));
+}
+
+// Two planners (teams a and b) each latch two announcements before anyone reads; a late joiner
+// gets exactly each team's latest. Keyed (native) that is the last sample per instance; keyless
+// (ROS 2) it is each writer's own depth-1 history, since a planner writes only its team's.
+void expect_latest_announcement_per_team(Naming naming) {
+  Participant pa(named("planner-a", naming));
+  Participant pb(named("planner-b", naming));
+  Writer<MissionAnnouncement> wa(pa);
+  Writer<MissionAnnouncement> wb(pb);
+  for (auto* w : {&wa, &wb}) {
+    MissionAnnouncement m;
+    m.team_id(test_team() + (w == &wa ? "-a" : "-b"));
+    m.planner_id("planner");
+    m.seq(1);
+    m.state(rdv::msg::MISSION_ANNOUNCED);
+    ASSERT_TRUE(w->write(m));
+    m.seq(2);
+    m.state(rdv::msg::MISSION_RUNNING);
+    ASSERT_TRUE(w->write(m));
+  }
+  Participant late(named("uav", naming));
+  Inbox<MissionAnnouncement> inbox;
+  const std::string team = test_team();
+  Reader<MissionAnnouncement> reader(late, [&inbox, team](const MissionAnnouncement& m) {
+    if (m.team_id().rfind(team + "-", 0) == 0) inbox.push(m);
+  });
+  for (const char* t : {"-a", "-b"}) {
+    const auto got = inbox.wait_for([&](const MissionAnnouncement& m) { return m.team_id() == team + t; });
+    ASSERT_TRUE(got.has_value()) << "late joiner missed team " << t;
+    EXPECT_EQ(got->seq(), 2u);
+    EXPECT_EQ(got->state(), rdv::msg::MISSION_RUNNING);
+  }
+  EXPECT_TRUE(wa.wait_for_acknowledgments(kTimeout));
+  EXPECT_TRUE(wb.wait_for_acknowledgments(kTimeout));
+  EXPECT_EQ(inbox.items().size(), 2u) << "a superseded announcement reached the late joiner";
+}
+
+TEST(Ros2Naming, LateJoinerGetsEachTeamsLatestAnnouncementNative) {
+  expect_latest_announcement_per_team(Naming::kNative);
+}
+TEST(Ros2Naming, LateJoinerGetsEachTeamsLatestAnnouncementRos2) {
+  expect_latest_announcement_per_team(Naming::kRos2);
+}
+
+// The planner replans: a UGV (re)joining gets only the current plan, keyless as keyed.
+TEST(Ros2Naming, LateJoiningUgvGetsOnlyTheCurrentRendezvousPlan) {
+  Participant planner(named("planner", Naming::kRos2));
+  Writer<RendezvousPlan> writer(planner);
+  RendezvousPlan plan;
+  plan.team_id(test_team());
+  plan.ugv_id("ugv1");
+  for (const std::uint64_t id : {4u, 5u}) {
+    plan.plan_id(id);
+    ASSERT_TRUE(writer.write(plan));
+  }
+  Participant ugv(named("ugv", Naming::kRos2));
+  Inbox<RendezvousPlan> inbox;
+  auto reader = team_reader(ugv, inbox);
+  const auto got = inbox.wait_first();
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(got->plan_id(), 5u);
+  EXPECT_TRUE(writer.wait_for_acknowledgments(kTimeout));
+  EXPECT_EQ(inbox.items().size(), 1u);
+}
+
 // ---------------------------------------------------------------- child process
 
 int run_child_writer(int argc, char** argv) {

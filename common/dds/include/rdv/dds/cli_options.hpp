@@ -59,6 +59,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
 struct ProcessCliOptions {
   std::string transport = "udp";
   std::string log_level = "warn";
+  bool ros2 = false;
 };
 
 /// The participant profile --dds-profile selects when --dds-profile-name is not given (the name
@@ -86,6 +87,9 @@ inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptio
   app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s] (a peer silent this long is lost)")
       ->check(common::finite_range(kMinLeaseS, kMaxLeaseS, " s"));
   app.add_option("--log-level", o.log_level, "spdlog level (trace, debug, info, warn, error)");
+  app.add_flag("--ros2", o.ros2,
+               "ROS 2 naming: topics rt/rdv/..., types rdv_msgs::msg::dds_::..._, keyless (ros2/rdv_msgs, "
+               "docs/interop.md); every process of the mission needs it");
 }
 
 /// The identity a process takes from a credentials folder: its role, from the program name
@@ -96,7 +100,8 @@ inline std::string security_role(std::string program) {
   return program;
 }
 
-/// Applies the parsed options: log level, transport (throws DdsError on an unknown name), name.
+/// Applies the parsed options: log level, transport (throws DdsError on an unknown name), name,
+/// naming mode.
 inline void apply_process_options(const ProcessCliOptions& o, DdsSettings& dds, const std::string& participant_name) {
   spdlog::set_level(spdlog::level::from_str(o.log_level));
   dds.transport = parse_transport(o.transport);
@@ -108,6 +113,7 @@ inline void apply_process_options(const ProcessCliOptions& o, DdsSettings& dds, 
     if (dds.xml_participant_profile.empty()) dds.xml_participant_profile = kDefaultXmlParticipantProfile;
   }
   dds.participant_name = participant_name;
+  dds.naming = o.ros2 ? Naming::kRos2 : Naming::kNative;
   if (!dds.security_dir.empty() && dds.security_identity.empty()) dds.security_identity = security_role(participant_name);
 }
 

@@ -42,7 +42,8 @@ struct LivelinessChange {
 };
 
 struct ReaderOptions {
-  /// Empty: TopicTraits<T>::kName.
+  /// Empty: TopicTraits<T>::kName. A name in rdv's namespace: the participant's naming mode
+  /// maps it to the DDS topic (wire_topic_name: "rt/" prepended for ROS 2 naming).
   std::string topic_name;
   /// Empty: qos_for(TopicTraits<T>::kQos, participant settings). Only `.reader` is used.
   std::optional<QosProfile> qos;
@@ -77,8 +78,9 @@ class Reader {
   /// As above, with the writer of each sample.
   Reader(Participant& participant, SampleFromCallback on_sample, ReaderOptions options = {})
       : participant_(participant),
-        topic_name_(options.topic_name.empty() ? std::string(TopicTraits<T>::kName)
-                                               : std::move(options.topic_name)),
+        topic_name_(wire_topic_name(options.topic_name.empty() ? TopicTraits<T>::kName
+                                                               : std::string_view(options.topic_name),
+                                    participant.settings().naming)),
         on_sample_(std::move(on_sample)),
         on_liveliness_(std::move(options.on_liveliness)),
         on_deadline_missed_(std::move(options.on_deadline_missed)),
@@ -87,8 +89,7 @@ class Reader {
     if (!on_sample_) throw DdsError("Reader on topic \"" + topic_name_ + "\": no sample callback");
     const QosProfile qos =
         options.qos ? *options.qos : qos_for(TopicTraits<T>::kQos, participant.settings());
-    auto& topic = participant.topic(topic_name_, eprosima::fastdds::dds::TypeSupport(
-                                                     new typename TopicTraits<T>::PubSubType()));
+    auto& topic = participant.topic(topic_name_, type_support<T>(participant.settings().naming));
     reader_ = participant.subscriber().create_datareader(&topic, qos.reader, &listener_,
                                                          eprosima::fastdds::dds::StatusMask::all());
     if (reader_ == nullptr) {
@@ -120,6 +121,7 @@ class Reader {
   /// Matched writers currently alive (liveliness).
   std::int32_t alive_writers() const noexcept { return alive_.load(); }
 
+  /// The DDS topic name (with the naming mode's prefix).
   const std::string& topic_name() const noexcept { return topic_name_; }
   eprosima::fastdds::dds::DataReader& native() noexcept { return *reader_; }
 

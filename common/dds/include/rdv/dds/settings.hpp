@@ -35,6 +35,18 @@ enum class Transport {
   kXmlProfile,
 };
 
+/// How the rdv topics and types are named on the wire (docs/interop.md). The C++ types, the
+/// serialized bytes and the QoS are the same in both modes; only the names and the key differ.
+enum class Naming {
+  /// Topic `rdv/<name>`, type `rdv::msg::<Type>` (the IDL's scoped name), keyed by the IDL's
+  /// @key fields (team, vehicle). The default.
+  kNative,
+  /// ROS 2 (rosidl/rmw) conventions: topic `rt/rdv/<name>` (ROS topic `/rdv/<name>`), type
+  /// `rdv_msgs::msg::dds_::<Type>_`, keyless (ROS 2 messages have no keys; the team and vehicle
+  /// ids stay fields every reader filters on). Matches the package ros2/rdv_msgs.
+  kRos2,
+};
+
 /// The liveliness lease's range [s]: a shorter lease spins a core on heartbeats (1e-9 s did),
 /// a longer one detects a lost peer only after an hour.
 inline constexpr double kMinLeaseS = 0.1;
@@ -70,6 +82,9 @@ struct DdsSettings {
   std::string security_dir;
   /// Whose identity in security_dir the participant takes: the file prefix (planner, uav, ugv).
   std::string security_identity;
+  /// Topic and type naming (native rdv names, or ROS 2's); every process of a mission must use
+  /// the same, or they do not see each other.
+  Naming naming = Naming::kNative;
 };
 
 /// Parses a transport name: "udp" (or "udp_loopback"), "udp+shm" (or "udp_loopback_shm"),
@@ -78,6 +93,9 @@ Transport parse_transport(std::string_view text);
 
 /// Canonical CLI name of a transport ("udp", "udp+shm", "builtin", "xml").
 std::string_view to_string(Transport transport) noexcept;
+
+/// "native" or "ros2".
+std::string_view to_string(Naming naming) noexcept;
 
 /// Throws DdsError if the settings cannot work (e.g. kXmlProfile without a file, a lease
 /// outside [kMinLeaseS, kMaxLeaseS] or NaN, a domain id above 232).

@@ -20,7 +20,8 @@
 namespace rdv::dds {
 
 struct WriterOptions {
-  /// Empty: TopicTraits<T>::kName.
+  /// Empty: TopicTraits<T>::kName. A name in rdv's namespace: the participant's naming mode
+  /// maps it to the DDS topic (wire_topic_name: "rt/" prepended for ROS 2 naming).
   std::string topic_name;
   /// Empty: qos_for(TopicTraits<T>::kQos, participant settings). Only `.writer` is used.
   std::optional<QosProfile> qos;
@@ -38,14 +39,14 @@ class Writer {
   /// Throws DdsError if the topic or the DataWriter cannot be created.
   explicit Writer(Participant& participant, WriterOptions options = {})
       : participant_(participant),
-        topic_name_(options.topic_name.empty() ? std::string(TopicTraits<T>::kName)
-                                               : std::move(options.topic_name)),
+        topic_name_(wire_topic_name(options.topic_name.empty() ? TopicTraits<T>::kName
+                                                               : std::string_view(options.topic_name),
+                                    participant.settings().naming)),
         on_matched_(std::move(options.on_matched)),
         listener_(*this) {
     const QosProfile qos =
         options.qos ? *options.qos : qos_for(TopicTraits<T>::kQos, participant.settings());
-    auto& topic = participant.topic(topic_name_, eprosima::fastdds::dds::TypeSupport(
-                                                     new typename TopicTraits<T>::PubSubType()));
+    auto& topic = participant.topic(topic_name_, type_support<T>(participant.settings().naming));
     writer_ = participant.publisher().create_datawriter(&topic, qos.writer, &listener_,
                                                         eprosima::fastdds::dds::StatusMask::all());
     if (writer_ == nullptr) {
@@ -88,6 +89,7 @@ class Writer {
            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
   }
 
+  /// The DDS topic name (with the naming mode's prefix).
   const std::string& topic_name() const noexcept { return topic_name_; }
   eprosima::fastdds::dds::DataWriter& native() noexcept { return *writer_; }
 
