@@ -1,11 +1,12 @@
 /* A foreign DDS participant for the interop and security tests: Eclipse Cyclone DDS (C API).
  * Built twice from this one source (cyclone_types.h): cyclone_client with the types idlc makes of
  * the project's idl/rdv_msgs.idl (native naming), cyclone_client_ros2 with the types idlc makes
- * of the DDS IDL rosidl would generate from ros2/rdv_msgs/msg/*.msg (ROS 2 naming: topics
+ * of the DDS IDL rosidl would generate from ros2/rdv_msgs/msg/<Msg>.msg (ROS 2 naming: topics
  * rt/rdv/..., keyless types rdv_msgs::msg::dds_::..._), i.e. what a ROS 2 node sees. It joins a
  * mission's domain, reads all eight topics for a while, prints every sample of the team as one
  * JSON line ("topic": the rdv name) and, at the end, per topic the DDS topic and type names, the
- * samples seen and the writers matched. Optionally it acts as
+ * samples seen and the writers matched (all, and those of the team's participants, named
+ * "<id>@<team>": other missions may share the domain). Optionally it acts as
  * a foreign UAV bridge: once the announcement says the mission runs, it sends one
  * RendezvousRequest for tour node K. It stops after S seconds, or half a second after the
  * team's announcement says FINISHED or ABORTED.
@@ -28,65 +29,74 @@
 
 enum { kTopics = 8, kMaxSamples = 16 };
 
-typedef void (*print_fn)(const void* sample, const char* team);
+/* Prints the sample if it is of `team`; returns whether it was. */
+typedef int (*print_fn)(const void* sample, const char* team);
 
 static void print_head(const char* topic, const char* team, double t, unsigned long long seq) {
   printf("{\"topic\":\"%s\",\"team\":\"%s\",\"sim_time_s\":%.17g,\"seq\":%llu", topic, team, t, seq);
 }
 
-static void p_announcement(const void* s, const char* team) {
+static int p_announcement(const void* s, const char* team) {
   const RDV_T(MissionAnnouncement)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/mission_announcement", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"state\":%d,\"uav_id\":\"%s\",\"ugv_id\":\"%s\",\"planner_id\":\"%s\"}\n", (int)m->RDV_F(state), m->RDV_F(uav_id),
          m->RDV_F(ugv_id), m->RDV_F(planner_id));
+  return 1;
 }
-static void p_uav_state(const void* s, const char* team) {
+static int p_uav_state(const void* s, const char* team) {
   const RDV_T(UavState)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/uav_state", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"vehicle_id\":\"%s\",\"k\":%u,\"energy_j\":%.17g,\"phase\":%d,\"request_id\":%llu}\n", m->RDV_F(vehicle_id),
          (unsigned)m->RDV_F(k), m->RDV_F(energy_j), (int)m->RDV_F(phase), (unsigned long long)m->RDV_F(request_id));
+  return 1;
 }
-static void p_ugv_state(const void* s, const char* team) {
+static int p_ugv_state(const void* s, const char* team) {
   const RDV_T(UgvState)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/ugv_state", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"vehicle_id\":\"%s\",\"edge\":[\"%s\",\"%s\"],\"offset_m\":%.17g}\n", m->RDV_F(vehicle_id), m->RDV_F(edge_from),
          m->RDV_F(edge_to), m->RDV_F(offset_m));
+  return 1;
 }
-static void p_command(const void* s, const char* team) {
+static int p_command(const void* s, const char* team) {
   const RDV_T(UavCommand)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/uav_command", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"k\":%u,\"action\":%d,\"rendezvous_node\":\"%s\",\"request_id\":%llu}\n", (unsigned)m->RDV_F(k), (int)m->RDV_F(action),
          m->RDV_F(rendezvous_node), (unsigned long long)m->RDV_F(request_id));
+  return 1;
 }
-static void p_plan(const void* s, const char* team) {
+static int p_plan(const void* s, const char* team) {
   const RDV_T(RendezvousPlan)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/rendezvous_plan", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"plan_id\":%llu,\"k\":%u,\"node_id\":\"%s\"}\n", (unsigned long long)m->RDV_F(plan_id), (unsigned)m->RDV_F(k),
          m->RDV_F(node_id));
+  return 1;
 }
-static void p_status(const void* s, const char* team) {
+static int p_status(const void* s, const char* team) {
   const RDV_T(RendezvousStatus)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/rendezvous_status", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"vehicle_id\":\"%s\",\"plan_id\":%llu,\"status\":%d}\n", m->RDV_F(vehicle_id), (unsigned long long)m->RDV_F(plan_id),
          (int)m->RDV_F(status));
+  return 1;
 }
-static void p_request(const void* s, const char* team) {
+static int p_request(const void* s, const char* team) {
   const RDV_T(RendezvousRequest)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/rendezvous_request", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"vehicle_id\":\"%s\",\"k\":%u}\n", m->RDV_F(vehicle_id), (unsigned)m->RDV_F(k));
+  return 1;
 }
-static void p_event(const void* s, const char* team) {
+static int p_event(const void* s, const char* team) {
   const RDV_T(MissionEvent)* m = s;
-  if (strcmp(m->RDV_F(team_id), team) != 0) return;
+  if (strcmp(m->RDV_F(team_id), team) != 0) return 0;
   print_head("rdv/mission_event", m->RDV_F(team_id), m->RDV_F(sim_time_s), (unsigned long long)m->RDV_F(seq));
   printf(",\"source_id\":\"%s\",\"kind\":\"%s\",\"k\":%u}\n", m->RDV_F(source_id), m->RDV_F(kind), (unsigned)m->RDV_F(k));
+  return 1;
 }
 
 struct TopicSpec {
@@ -107,6 +117,50 @@ static const struct TopicSpec kSpecs[kTopics] = {
     {"rdv/rendezvous_request", RDV_TOPIC_PREFIX "rdv/rendezvous_request", &RDV_DESC(RendezvousRequest), 0, p_request},
     {"rdv/mission_event", RDV_TOPIC_PREFIX "rdv/mission_event", &RDV_DESC(MissionEvent), 0, p_event},
 };
+
+enum { kMaxWriters = 16, kMaxParticipants = 256 };
+
+/* Whether the participant `key` (from the DCPSParticipant reader `participants`) is named as a
+ * member of `team`: "<member id>@<team>", the names the rdv processes give their participants. */
+static int member_of_team(dds_entity_t participants, const dds_guid_t* key, const char* team) {
+  void* buf[kMaxParticipants] = {0};
+  dds_sample_info_t si[kMaxParticipants];
+  const dds_return_t n = dds_read(participants, buf, si, kMaxParticipants, kMaxParticipants);
+  int member = 0;
+  for (int i = 0; i < n; ++i) {
+    const dds_builtintopic_participant_t* p = buf[i];
+    char* name = NULL;
+    if (!si[i].valid_data || memcmp(&p->key, key, sizeof *key) != 0) continue;
+    if (dds_qget_entity_name(p->qos, &name) && name != NULL) {
+      const char* at = strrchr(name, '@');
+      member = at != NULL && strcmp(at + 1, team) == 0;
+      dds_free(name);
+    }
+  }
+  if (n > 0) dds_return_loan(participants, buf, n);
+  return member;
+}
+
+/* The writers of one topic seen matched so far that belong to the team (by instance handle). */
+struct TeamWriters {
+  dds_instance_handle_t seen[kMaxWriters];
+  int n;
+};
+
+/* Adds the reader's currently matched writers that belong to `team` to `w`. */
+static void note_team_writers(dds_entity_t reader, dds_entity_t participants, const char* team, struct TeamWriters* w) {
+  dds_instance_handle_t handles[kMaxWriters];
+  const dds_return_t n = dds_get_matched_publications(reader, handles, kMaxWriters);
+  for (int i = 0; i < n && i < kMaxWriters; ++i) {
+    int known = 0;
+    for (int j = 0; j < w->n; ++j) known |= w->seen[j] == handles[i];
+    if (known || w->n == kMaxWriters) continue;
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, handles[i]);
+    if (ep == NULL) continue;
+    if (member_of_team(participants, &ep->participant_key, team)) w->seen[w->n++] = handles[i];
+    dds_builtintopic_free_endpoint(ep);
+  }
+}
 
 static int fail(const char* what, dds_return_t rc) {
   fprintf(stderr, "cyclone_client: %s: %s\n", what, dds_strretcode(rc));
@@ -147,6 +201,12 @@ int main(int argc, char** argv) {
   dds_entity_t readers[kTopics];
   dds_entity_t topics[kTopics];
   long samples[kTopics] = {0};
+  long team_samples[kTopics] = {0};
+  struct TeamWriters team_writers[kTopics];
+  uint32_t matched_seen[kTopics] = {0};
+  memset(team_writers, 0, sizeof team_writers);
+  const dds_entity_t participants = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, NULL, NULL);
+  if (participants < 0) return fail("DCPSParticipant reader", participants);
   for (int t = 0; t < kTopics; ++t) {
     topics[t] = dds_create_topic(pp, kSpecs[t].desc, kSpecs[t].dds_name, NULL, NULL);
     if (topics[t] < 0) return fail(kSpecs[t].dds_name, topics[t]);
@@ -176,6 +236,7 @@ int main(int argc, char** argv) {
   int request_sent = 0;
   int running = 0;
   dds_time_t stop_at = 0; /* set when the mission is over */
+  dds_time_t next_scan = 0;
 
   void* buf[kMaxSamples];
   dds_sample_info_t info[kMaxSamples];
@@ -188,7 +249,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < n; ++i) {
         if (!info[i].valid_data) continue;
         ++samples[t];
-        kSpecs[t].print(buf[i], team);
+        team_samples[t] += kSpecs[t].print(buf[i], team);
         if (t == 0) {
           const RDV_T(MissionAnnouncement)* a = buf[i];
           if (strcmp(a->RDV_F(team_id), team) == 0 && a->RDV_F(state) == RDV_C(MissionAnnouncement, MISSION_RUNNING)) running = 1;
@@ -198,6 +259,14 @@ int main(int argc, char** argv) {
         }
       }
       if (n > 0) dds_return_loan(readers[t], buf, n);
+      /* On every new match, and every 100 ms (a writer may match before its participant's
+         name is readable). */
+      dds_subscription_matched_status_t ms;
+      if (dds_get_subscription_matched_status(readers[t], &ms) == 0 &&
+          (ms.total_count != matched_seen[t] || dds_time() >= next_scan)) {
+        matched_seen[t] = ms.total_count;
+        note_team_writers(readers[t], participants, team, &team_writers[t]);
+      }
     }
     if (request_writer > 0 && running && !request_sent) {
       dds_publication_matched_status_t st;
@@ -215,6 +284,7 @@ int main(int argc, char** argv) {
         printf("{\"sent\":\"rdv/rendezvous_request\",\"k\":%ld}\n", request_k);
       }
     }
+    if (dds_time() >= next_scan) next_scan = dds_time() + DDS_MSECS(100);
     fflush(stdout);
     dds_sleepfor(DDS_MSECS(5));
   }
@@ -224,9 +294,11 @@ int main(int argc, char** argv) {
     dds_subscription_matched_status_t st;
     memset(&st, 0, sizeof st);
     dds_get_subscription_matched_status(readers[t], &st);
-    printf("%s\"%s\":{\"dds_topic\":\"%s\",\"type\":\"%s\",\"keyed\":%s,\"samples\":%ld,\"matched_total\":%u}",
+    printf("%s\"%s\":{\"dds_topic\":\"%s\",\"type\":\"%s\",\"keyed\":%s,\"samples\":%ld,\"team_samples\":%ld,"
+           "\"matched_total\":%u,\"team_writers\":%d}",
            t ? "," : "", kSpecs[t].name, kSpecs[t].dds_name, kSpecs[t].desc->m_typename,
-           kSpecs[t].desc->m_nkeys > 0 ? "true" : "false", samples[t], (unsigned)st.total_count);
+           kSpecs[t].desc->m_nkeys > 0 ? "true" : "false", samples[t], team_samples[t], (unsigned)st.total_count,
+           team_writers[t].n);
   }
   printf("},\"naming\":\"%s\",\"request_sent\":%s}\n", RDV_NAMING, request_sent ? "true" : "false");
   dds_delete(pp);

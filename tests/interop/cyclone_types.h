@@ -2,7 +2,7 @@
  * cyclone_client.c is one source for both:
  *  - native (default): idlc's C types of idl/rdv_msgs.idl (rdv::msg::UavState, keyed by
  *    team_id and the vehicle id), topics rdv/<name>;
- *  - RDV_ROS2_NAMING: idlc's C types of the DDS IDL rosidl makes of ros2/rdv_msgs/msg/*.msg
+ *  - RDV_ROS2_NAMING: idlc's C types of the DDS IDL rosidl makes of ros2/rdv_msgs/msg/<Msg>.msg
  *    (rdv_msgs::msg::dds_::UavState_, keyless, members and constants with a trailing
  *    underscore; written by ros2_dds_idl.py), topics rt/rdv/<name>.
  * RDV_T(Type): the C struct; RDV_DESC(Type): its topic descriptor; RDV_F(field): a member;

@@ -36,6 +36,7 @@ const std::vector<std::string> kTopics = {"rdv/mission_announcement", "rdv/uav_s
 
 enum class Naming { kNative, kRos2 };
 std::string to_string(Naming n) { return n == Naming::kRos2 ? "ros2" : "native"; }
+void PrintTo(Naming n, std::ostream* os) { *os << to_string(n); }
 
 /// The DDS names the client must have used for rdv topic `topic` / IDL struct `type`.
 std::string dds_topic(Naming n, const std::string& topic) { return n == Naming::kRos2 ? "rt/" + topic : topic; }
@@ -117,8 +118,8 @@ TEST_P(Interop, CycloneReadsEveryTopicAndAgreesWithTheMissionLog) {
   for (const std::string& t : kTopics) {
     SCOPED_TRACE(t);
     const json& s = seen.summary.at(t);
-    EXPECT_GT(s.at("samples").get<int>(), 0) << client->output();
-    EXPECT_GT(s.at("matched_total").get<int>(), 0);
+    EXPECT_GT(s.at("team_samples").get<int>(), 0) << client->output();
+    EXPECT_GT(s.at("team_writers").get<int>(), 0) << "no writer of the team's participants matched";
     // The names and key handling the client registered (and so matched the mission's writers with).
     EXPECT_EQ(s.at("dds_topic"), dds_topic(naming, t));
     EXPECT_EQ(s.at("type"), dds_type(naming, kTypeOf.at(t)));
@@ -213,10 +214,12 @@ TEST_P(Interop, CycloneWithoutCredentialsSeesNothingOfASecureMission) {
   ASSERT_TRUE(client->wait_exit(30s).has_value());
   const ClientRun seen = parse_client(client->output());
   ASSERT_TRUE(seen.summary.is_object()) << client->output();
+  // Counted by the team's own participants and samples: another test's insecure mission may
+  // share the domain.
   for (const std::string& t : kTopics) {
     SCOPED_TRACE(t);
-    EXPECT_EQ(seen.summary.at(t).at("samples").get<int>(), 0);
-    EXPECT_EQ(seen.summary.at(t).at("matched_total").get<int>(), 0);
+    EXPECT_EQ(seen.summary.at(t).at("team_samples").get<int>(), 0);
+    EXPECT_EQ(seen.summary.at(t).at("team_writers").get<int>(), 0);
   }
   EXPECT_FALSE(seen.request_sent);
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
