@@ -206,6 +206,39 @@ TEST(Security, WriterForcedPastTheLocalCheckIsNotMatchedByOthers) {
   EXPECT_EQ(got.load(), 0);
 }
 
+// With ROS 2 naming (topics rt/rdv/*, docs/interop.md) the same grants hold: the credentials name
+// each topic both ways, and still only what the role needs.
+TEST(Security, Ros2NamesAreGrantedPerRoleAsTheNativeOnes) {
+  const fs::path dir = credentials("team");
+  auto ros2 = [&](const std::string& identity) {
+    DdsSettings s = secure(identity, dir);
+    s.naming = Naming::kRos2;
+    return s;
+  };
+  Participant planner(ros2("planner"));
+  Participant uav(ros2("uav"));
+  std::atomic<int> got{0};
+  Reader<MissionAnnouncement> reader(uav, [&](const MissionAnnouncement& m) {
+    if (m.team_id() == test_team()) ++got;
+  });
+  Writer<MissionAnnouncement> writer(planner);
+  EXPECT_EQ(writer.topic_name(), "rt/rdv/mission_announcement");
+  ASSERT_TRUE(writer.wait_for_matched(1, kTimeout)) << "secure ROS 2-named writer never matched";
+  ASSERT_TRUE(writer.write(announcement(1)));
+  const auto deadline = std::chrono::steady_clock::now() + kTimeout;
+  while (got.load() == 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(got.load(), 1);
+
+  Participant ugv(ros2("ugv"));
+  try {
+    Writer<UavCommand> w(ugv);
+    ADD_FAILURE() << "the UGV identity created a writer of rt/rdv/uav_command";
+  } catch (const DdsError& e) {
+    EXPECT_NE(std::string(e.what()).find("rt/rdv/uav_command"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW({ Reader<UavCommand> r(ugv, [](const UavCommand&) {}); });
+}
+
 TEST(Security, IdentityFromAnotherCaIsRefusedInOneLine) {
   const fs::path ours = credentials("team");
   const fs::path theirs = credentials("other-ca");
