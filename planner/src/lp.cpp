@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 #include <coin/ClpSimplex.hpp>
 #include <coin/CoinPackedMatrix.hpp>
@@ -30,14 +31,107 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-const char* to_string(LpForm f) { return f == LpForm::kPaper ? "paper" : "sparse-risk"; }
+const char* to_string(LpForm f) {
+  switch (f) {
+    case LpForm::kPaper: return "paper";
+    case LpForm::kSparseRisk: return "sparse-risk";
+    case LpForm::kHubs: return "hubs";
+  }
+  return "?";
+}
+
+namespace {
+/// Failure sinks of the sparse forms: one per UGV state, then one per epoch (docs/solver.md).
+int sink_count(const Cmdp& m, LpForm form) {
+  return form == LpForm::kPaper ? 0 : static_cast<int>(m.ugv.size()) + m.legs;
+}
+
+/// The rendezvous hubs of LpForm::kHubs: a rendezvous column (s, a) goes through the hub of
+/// (g(s), a), which goes through the hub of (next UGV state, return-leg kernel), whose column
+/// spreads the mass over the levels. A column whose kernel entries would be folded at its
+/// scale (below Cmdp::kMinProb) keeps its own successors: a hub's spread does not depend on it.
+struct Hubs {
+  std::vector<std::int32_t> col;   ///< per state and rendezvous action (2 s + a - 2): level-1 hub, or -1
+  std::vector<std::int32_t> up;    ///< per level-1 hub: its level-2 hub
+  std::vector<std::int32_t> kid;   ///< per level-2 hub: the kernel
+  std::vector<std::int32_t> next_g;  ///< per level-2 hub: the UGV state it leads to
+  std::vector<std::int32_t> width;   ///< per level-2 hub: its successor count
+  std::int64_t nonzeros_saved = 0;   ///< successor entries of the routed columns, less their hub entry
+
+  int level1() const { return static_cast<int>(up.size()); }
+  int count() const { return static_cast<int>(up.size() + kid.size()); }
+  std::int64_t own_nonzeros() const {  // hub columns: +1 and -1 (level 1), +1 and the spread (level 2)
+    std::int64_t nnz = 2 * static_cast<std::int64_t>(up.size());
+    for (const int w : width) nnz += 1 + w;
+    return nnz;
+  }
+  int hub_of(std::int64_t c) const {
+    const int a = static_cast<int>(c % kNumActions);
+    if (col.empty() || !is_rendezvous(static_cast<Action>(a))) return -1;
+    return col[static_cast<std::size_t>(c / kNumActions * 2 + (a - 2))];
+  }
+};
+
+Hubs plan_hubs(const Cmdp& m, LpForm form) {
+  Hubs h;
+  if (form != LpForm::kHubs) return h;
+  const int full = m.battery.levels - 1;
+  const auto n = static_cast<std::size_t>(m.state_count());
+  h.col.assign(2 * n, -1);
+  std::vector<double> min_p(m.kernels.size(), -1.0);  // per kernel from the full level; -1: not yet
+  std::vector<int> spread(m.kernels.size(), 0);
+  std::vector<std::int32_t> level1(2 * m.ugv.size(), -1);  // per (g, rendezvous action)
+  std::unordered_map<std::int64_t, std::int32_t> level2;   // (next_g, kernel) -> hub
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto g = static_cast<std::size_t>(m.state_g[s]);
+    for (int a = 2; a < kNumActions; ++a) {
+      const std::size_t c = s * kNumActions + static_cast<std::size_t>(a);
+      const int kid = m.col_kernel[c];
+      if (kid < 0) continue;
+      const int next_g = m.ugv_steps[g][static_cast<std::size_t>(a)].next_g;
+      auto& mp = min_p[static_cast<std::size_t>(kid)];
+      if (mp < 0.0) {
+        mp = 1.0;
+        m.for_each_kernel_successor(kid, full, next_g, 1.0, [&](std::int32_t, double p) {
+          mp = std::min(mp, p);
+          ++spread[static_cast<std::size_t>(kid)];
+        });
+      }
+      if (m.col_scale[c] * mp < Cmdp::kMinProb) continue;  // some entry folded at this scale
+      const std::int64_t key = static_cast<std::int64_t>(next_g) * static_cast<std::int64_t>(m.kernels.size()) + kid;
+      auto [it, fresh] = level2.try_emplace(key, static_cast<std::int32_t>(h.kid.size()));
+      if (fresh) {
+        h.kid.push_back(kid);
+        h.next_g.push_back(next_g);
+        h.width.push_back(spread[static_cast<std::size_t>(kid)]);
+      }
+      auto& h1 = level1[g * 2 + static_cast<std::size_t>(a - 2)];
+      if (h1 < 0) {
+        h1 = static_cast<std::int32_t>(h.up.size());
+        h.up.push_back(it->second);
+      }
+      if (h.up[static_cast<std::size_t>(h1)] != it->second) continue;  // (g, a) has one kernel; never taken
+      h.col[s * 2 + static_cast<std::size_t>(a - 2)] = h1;
+      h.nonzeros_saved += spread[static_cast<std::size_t>(kid)] - 1;
+    }
+  }
+  return h;
+}
+
+std::int64_t count_nonzeros(const Cmdp& m, LpForm form, const Hubs& h) {
+  std::int64_t nnz = m.column_count() + m.transition_count();  // own row + successors
+  for (const double p : m.p_fail) nnz += p > 0.0;               // its sink (or the risk row)
+  return nnz + 2 * static_cast<std::int64_t>(sink_count(m, form)) + h.own_nonzeros() - h.nonzeros_saved;
+}
+}  // namespace
 
 struct CmdpLp::Impl {
   ClpSimplex model;
   LpForm form = LpForm::kSparseRisk;
   int states = 0;
   int y_cols = 0;      ///< occupancy columns 4 n
-  int sinks = 0;       ///< failure-sink columns/rows (sparse form)
+  int sinks = 0;       ///< failure-sink columns/rows (sparse forms)
+  int hubs = 0;        ///< rendezvous-hub columns/rows (kHubs), after the sinks
   int risk_row = 0;    ///< the row bounded by delta
   bool solved = false;  ///< a warm solve has run: its work areas are kept
 
@@ -59,37 +153,31 @@ struct CmdpLp::Impl {
   }
 };
 
-namespace {
-/// Failure sinks of the sparse form: one per UGV state, then one per epoch (docs/solver.md).
-int sink_count(const Cmdp& m, LpForm form) {
-  return form == LpForm::kSparseRisk ? static_cast<int>(m.ugv.size()) + m.legs : 0;
-}
-}  // namespace
-
-std::int64_t CmdpLp::nonzeros(const Cmdp& m, LpForm form) {
-  std::int64_t nnz = m.column_count() + m.transition_count();  // own row + successors
-  for (const double p : m.p_fail) nnz += p > 0.0;               // its sink (or the risk row)
-  return nnz + 2 * static_cast<std::int64_t>(sink_count(m, form));
-}
+std::int64_t CmdpLp::nonzeros(const Cmdp& m, LpForm form) { return count_nonzeros(m, form, plan_hubs(m, form)); }
 
 LpSize CmdpLp::shape(const Cmdp& m, LpForm form) {
   const int sinks = sink_count(m, form);
-  return {m.state_count() + sinks + 1, static_cast<int>(m.column_count()) + sinks, nonzeros(m, form)};
+  const Hubs h = plan_hubs(m, form);
+  return {m.state_count() + sinks + h.count() + 1, static_cast<int>(m.column_count()) + sinks + h.count(),
+          count_nonzeros(m, form, h)};
 }
 
 CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
   const int n = m.state_count();
   const auto ny = m.column_count();
-  const bool sparse = form == LpForm::kSparseRisk;
+  const bool sparse = form != LpForm::kPaper;
   const int sinks = sink_count(m, form);
+  const Hubs hubs = plan_hubs(m, form);
+  const int nhubs = hubs.count();
+  const int hub_row = n + sinks;  // level-1 hubs, then level-2 hubs
   const int ugv_sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;  // then one per epoch
-  if (ny + sinks > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
-  const std::int64_t nnz = nonzeros(m, form);
+  if (ny + sinks + nhubs > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
+  const std::int64_t nnz = count_nonzeros(m, form, hubs);
   if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
-  const int rows = n + sinks + 1;
+  const int rows = n + sinks + nhubs + 1;
   const int risk_row = rows - 1;
-  const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks);
+  const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks) + static_cast<std::size_t>(nhubs);
   // The column-major arrays are written once, in the exact size, and handed to CLP, which
   // takes them over (CoinPackedMatrix::assignMatrix): no copy of the matrix is ever made.
   std::unique_ptr<CoinBigIndex[]> start_own(new CoinBigIndex[ncols + 1]);
@@ -105,10 +193,15 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
     const int s = static_cast<int>(c / kNumActions);
     index[pos] = s;
     value[pos++] = 1.0;
-    m.for_each_successor(c, [&](std::int32_t s2, double p) {
-      index[pos] = s2;
-      value[pos++] = -p;
-    });
+    if (const int h = hubs.hub_of(c); h >= 0) {
+      index[pos] = hub_row + h;
+      value[pos++] = -m.col_scale[cu];
+    } else {
+      m.for_each_successor(c, [&](std::int32_t s2, double p) {
+        index[pos] = s2;
+        value[pos++] = -p;
+      });
+    }
     if (m.p_fail[cu] > 0.0) {
       index[pos] = sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row;
       value[pos++] = m.p_fail[cu];
@@ -122,6 +215,24 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
     value[pos++] = -1.0;
     index[pos] = i < ugv_sinks ? n + ugv_sinks + m.ugv[static_cast<std::size_t>(i)].k : risk_row;
     value[pos++] = 1.0;
+  }
+  // Hubs: level 1 passes its mass to its level-2 hub, which spreads it by the kernel from the
+  // full level (the scale was applied by the rendezvous column).
+  const int full = m.battery.levels - 1;
+  for (int h = 0; h < nhubs; ++h) {
+    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks) + static_cast<std::size_t>(h)] = pos;
+    index[pos] = hub_row + h;
+    value[pos++] = 1.0;
+    if (h < hubs.level1()) {
+      index[pos] = hub_row + hubs.level1() + hubs.up[static_cast<std::size_t>(h)];
+      value[pos++] = -1.0;
+    } else {
+      const auto h2 = static_cast<std::size_t>(h - hubs.level1());
+      m.for_each_kernel_successor(hubs.kid[h2], full, hubs.next_g[h2], 1.0, [&](std::int32_t s2, double p) {
+        index[pos] = s2;
+        value[pos++] = -p;
+      });
+    }
   }
   start[ncols] = pos;
   if (pos != nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
@@ -155,6 +266,7 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   impl_->states = n;
   impl_->y_cols = static_cast<int>(ny);
   impl_->sinks = sinks;
+  impl_->hubs = nhubs;
   impl_->risk_row = risk_row;
   size_ = {rows, static_cast<int>(ncols), nnz};
   load_s_ = seconds_since(t0);
@@ -169,9 +281,9 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   auto& model = impl_->model;
   if (static_cast<int>(actions.size()) != impl_->states) throw InputError("warm start: wrong policy size");
   model.createStatus();
-  const int ncols = impl_->y_cols + impl_->sinks;
+  const int ncols = impl_->y_cols + impl_->sinks + impl_->hubs;
   for (int c = 0; c < impl_->y_cols; ++c) model.setColumnStatus(c, ClpSimplex::atLowerBound);
-  for (int g = 0; g < impl_->sinks; ++g) {  // the sinks are determined by y: always basic
+  for (int g = 0; g < impl_->sinks + impl_->hubs; ++g) {  // sinks and hubs are determined by y: always basic
     model.setColumnStatus(impl_->y_cols + g, ClpSimplex::basic);
     model.setRowStatus(impl_->states + g, ClpSimplex::atLowerBound);
   }

@@ -133,7 +133,8 @@ SolveResult ModelSolver::solve(double delta) {
   info.timings.transitions_s = build_s;
 
   auto t = Clock::now();
-  const std::int64_t nnz = CmdpLp::nonzeros(*model);
+  // The limit is on the LP CLP was measured with (kSparseRisk): the hub form loads fewer nonzeros.
+  const std::int64_t nnz = CmdpLp::nonzeros(*model, LpForm::kSparseRisk);
   if (nnz > CmdpLp::kMaxNonzeros || delta < kMinClpDelta) {
     // Too large for CLP (see kMaxNonzeros), or delta below CLP's tolerance (kMinClpDelta): the
     // Lagrangian's dual bound is the certificate.

@@ -99,9 +99,58 @@ TEST(Solver, NonzeroCountWithoutBuildingTheLpIsExact) {
   for (const char* name : {"toy", "isr_paper_short"}) {
     const auto w = test::world(name);
     const Cmdp m = build_cmdp(w, test::disc(*w, 26));
-    for (const auto form : {LpForm::kSparseRisk, LpForm::kPaper}) {
+    for (const auto form : {LpForm::kHubs, LpForm::kSparseRisk, LpForm::kPaper}) {
       const CmdpLp lp(m, 0.1, form);
       EXPECT_EQ(CmdpLp::nonzeros(m, form), lp.size().nonzeros) << name << " " << to_string(form);
+      const LpSize shape = CmdpLp::shape(m, form);
+      EXPECT_EQ(shape.rows, lp.size().rows) << name << " " << to_string(form);
+      EXPECT_EQ(shape.cols, lp.size().cols) << name << " " << to_string(form);
+    }
+    // The hubs replace each routed rendezvous column's spread by one entry.
+    EXPECT_LT(CmdpLp::nonzeros(m, LpForm::kHubs), CmdpLp::nonzeros(m, LpForm::kSparseRisk)) << name;
+  }
+}
+
+/// The three LP forms are the same LP in y: warm (from the Lagrangian's basis) and cold CLP
+/// reach the same optimum on each, warm in 0 pivots, and the occupancies of the warm solves
+/// agree column by column.
+TEST(Solver, LpFormsHaveTheSameOptimum) {
+  struct Case {
+    const char* scenario;
+    int levels;
+    double delta;
+  };
+  for (const Case c : {Case{"toy", 0, 0.1}, Case{"toy", 101, 0.3}, Case{"isr_paper_short", 26, 0.1}}) {
+    const auto w = test::world(c.scenario);
+    const Cmdp m = build_cmdp(w, test::disc(*w, c.levels));
+    const auto lag = solve_lagrangian(m, c.delta);
+    ASSERT_GE(lag.mixed.mix_state, 0) << c.scenario;
+    std::vector<double> y_ref;
+    double obj_ref = 0.0;
+    for (const auto form : {LpForm::kSparseRisk, LpForm::kHubs, LpForm::kPaper}) {
+      const auto label = std::string(c.scenario) + " " + std::to_string(c.levels) + " " + to_string(form);
+      CmdpLp warm_lp(m, c.delta, form);
+      const auto warm = warm_lp.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+      CmdpLp cold_lp(m, c.delta, form);
+      const auto cold = cold_lp.solve_cold();
+      ASSERT_EQ(warm.status, LpStatus::kOptimal) << label;
+      ASSERT_EQ(cold.status, LpStatus::kOptimal) << label;
+      if (form != LpForm::kPaper) {
+        EXPECT_EQ(warm.iterations, 0) << label;
+      }
+      EXPECT_NEAR(warm.objective, cold.objective, 1e-6 * std::abs(cold.objective)) << label;
+      if (y_ref.empty()) {
+        y_ref = warm.y;
+        obj_ref = warm.objective;
+        continue;
+      }
+      EXPECT_NEAR(warm.objective, obj_ref, 1e-9 * std::abs(obj_ref)) << label;
+      ASSERT_EQ(warm.y.size(), y_ref.size()) << label;
+      double max_diff = 0.0;
+      for (std::size_t i = 0; i < y_ref.size(); ++i) max_diff = std::max(max_diff, std::abs(warm.y[i] - y_ref[i]));
+      if (form != LpForm::kPaper) {
+        EXPECT_LT(max_diff, 1e-9) << label;
+      }
     }
   }
 }

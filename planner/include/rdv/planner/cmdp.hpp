@@ -119,13 +119,19 @@ class Cmdp {
     if (kid < 0) return;
     const auto s = cu / kNumActions;
     const int a = static_cast<int>(cu % kNumActions);
-    const auto& st = ugv_steps[static_cast<std::size_t>(state_g[s])][static_cast<std::size_t>(a)];
-    const LegKernel& k = kernels[static_cast<std::size_t>(kid)];
+    const int next_g = ugv_steps[static_cast<std::size_t>(state_g[s])][static_cast<std::size_t>(a)].next_g;
     const int from = is_rendezvous(static_cast<Action>(a)) ? battery.levels - 1 : state_b[s];
+    for_each_kernel_successor(kid, from, next_g, col_scale[cu], f);
+  }
+  /// Calls f(state, scale * probability) for kernel `kid` flown from level `from` into the
+  /// levels of UGV state `next_g`, skipping (as the build folded them) probabilities below
+  /// kMinProb; the order is that of for_each_successor.
+  template <class F>
+  void for_each_kernel_successor(int kid, int from, int next_g, double scale, F&& f) const {
+    const LegKernel& k = kernels[static_cast<std::size_t>(kid)];
     const int j0 = from - k.d_min;
     const int n = std::min(static_cast<int>(k.p.size()), j0 + 1);
-    const double scale = col_scale[cu];
-    const std::int32_t* row = g_level_state_.data() + static_cast<std::size_t>(st.next_g) * battery.levels;
+    const std::int32_t* row = g_level_state_.data() + static_cast<std::size_t>(next_g) * battery.levels;
     if (k.level0.empty() && scale * k.p_min >= kMinProb) {  // nothing to skip: the same terms, no tests
       for (int i = 0; i < n; ++i) f(row[j0 - i], scale * k.p[static_cast<std::size_t>(i)]);
       return;

@@ -34,6 +34,14 @@ enum class LpForm {
   /// Equivalent (the sinks are determined by y); it keeps every row short, which
   /// CoinFactorization needs: its singleton phase is quadratic in a row's length (docs/solver.md).
   kSparseRisk,
+  /// kSparseRisk, and every rendezvous column sends its mass through hub rows instead of
+  /// straight to its successors: y(s,a) scale(s,a) into the hub of (g, a), that hub into the hub
+  /// of (next UGV state, return-leg kernel), which alone spreads it over the levels by the
+  /// kernel. The hubs are determined by y, so the feasible set in y and the optimum are
+  /// unchanged; a near-full level no longer has one entry per rendezvous column reaching it
+  /// (up to 3 672 at 101 levels), which CoinFactorization's row singletons paid for
+  /// quadratically, and the LP has 40 % fewer nonzeros (docs/solver.md).
+  kHubs,
 };
 const char* to_string(LpForm f);
 
@@ -41,16 +49,16 @@ const char* to_string(LpForm f);
 /// built state, then the risk constraint. Held in COIN-OR CLP, loaded column-major in one call.
 class CmdpLp {
  public:
-  CmdpLp(const Cmdp& m, double delta, LpForm form = LpForm::kSparseRisk);
+  CmdpLp(const Cmdp& m, double delta, LpForm form = LpForm::kHubs);
   ~CmdpLp();
   CmdpLp(const CmdpLp&) = delete;
   CmdpLp& operator=(const CmdpLp&) = delete;
 
   LpSize size() const { return size_; }
   /// The nonzeros the LP of `m` will have, without building it.
-  static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kSparseRisk);
+  static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kHubs);
   /// Rows, columns and nonzeros of the LP of `m`, without building it.
-  static LpSize shape(const Cmdp& m, LpForm form = LpForm::kSparseRisk);
+  static LpSize shape(const Cmdp& m, LpForm form = LpForm::kHubs);
   /// The largest LP CLP is given. Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451
   /// floor levels, 28 s, 6.7 GB) and crashed (SIGSEGV in ClpPackedMatrix::fillBasis, warm
   /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
