@@ -1,6 +1,7 @@
 add_library(rdv_common
   src/durable_file.cpp
   src/energy_model.cpp
+  src/huge_pages.cpp
   src/mission_physics.cpp
   src/rendezvous.cpp
   src/road_graph.cpp

@@ -8,8 +8,10 @@
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/huge_pages.hpp"
 
 int main(int argc, char** argv) {
+  rdv::common::reexec_with_huge_pages(argv);  // the solver's arrays on huge pages (docs/solver.md)
   CLI::App app{"rdv_plan: risk-aware UAV-UGV rendezvous planning (chance-constrained MDP solved with CLP)"};
   app.require_subcommand(1);
   rdv::cli::register_commands(app);
