@@ -40,7 +40,7 @@ enum class LpForm {
   /// kernel. The hubs are determined by y, so the feasible set in y and the optimum are
   /// unchanged; a near-full level no longer has one entry per rendezvous column reaching it
   /// (up to 3 672 at 101 levels), which CoinFactorization's row singletons paid for
-  /// quadratically, and the LP has 40 % fewer nonzeros (docs/solver.md).
+  /// quadratically, and the LP has 30 % fewer nonzeros (docs/solver.md).
   kHubs,
 };
 const char* to_string(LpForm f);
@@ -62,7 +62,7 @@ class CmdpLp {
   /// The largest LP CLP is given. Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451
   /// floor levels, 28 s, 6.7 GB) and crashed (SIGSEGV in ClpPackedMatrix::fillBasis, warm
   /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
-  /// the Lagrangian's dual bound instead.
+  /// the Lagrangian's dual bound instead. Counted in the kSparseRisk form, the LP those were.
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
   /// Moves the risk row's bound to delta (a sweep re-uses the LP).
   void set_delta(double delta);
