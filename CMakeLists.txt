@@ -57,6 +57,7 @@ add_subdirectory(planner)
 add_subdirectory(uav_agent)
 add_subdirectory(ugv_agent)
 add_subdirectory(mission)
+add_subdirectory(view)  # the view model always; its server and rdv_view with the DDS build (Boost)
 
 if(RDV_FUZZ)
   add_subdirectory(tests/fuzz)

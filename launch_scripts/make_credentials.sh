@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # DDS-Security 1.1 credentials for one team (docs/security.md), made with the openssl command:
 #   identity_ca.pem / permissions_ca.pem    two CAs (ECDSA P-256, self-signed), keys beside them
-#   ROLE.cert.pem ROLE.key.pem              one identity per role (planner, uav, ugv), signed by the identity CA
+#   ROLE.cert.pem ROLE.key.pem              one identity per role (planner, uav, ugv, view), signed by the identity CA
 #   governance.xml governance.p7s           domain rules, S/MIME-signed by the permissions CA
 #   ROLE.permissions.xml / .p7s             what each role may publish and subscribe, signed likewise
 # A process given `--security DIR` uses DIR/identity_ca.pem, DIR/permissions_ca.pem,
@@ -110,6 +110,10 @@ publish_uav=(uav_state rendezvous_status rendezvous_request mission_event)
 subscribe_uav=(mission_announcement uav_command)
 publish_ugv=(ugv_state rendezvous_status mission_event)
 subscribe_ugv=(mission_announcement uav_state uav_command rendezvous_plan)
+# rdv_view (docs/view.md): reads every topic, writes none.
+publish_view=()
+subscribe_view=(mission_announcement uav_state ugv_state uav_command rendezvous_plan rendezvous_status rendezvous_request
+                mission_event)
 
 cat > governance.xml <<EOF
 <?xml version="1.0" encoding="utf-8"?>
@@ -144,12 +148,21 @@ sign() {  # $1 = document.xml -> document.p7s, S/MIME-signed by the permissions 
 }
 sign governance.xml
 
-for role in planner uav ugv; do
+for role in planner uav ugv view; do
   quiet openssl req -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -sha256 \
     -subj "/O=rdv/CN=rdv-$role-$team" -keyout "$role.key.pem" -out "$role.csr.pem"
   quiet openssl ca -batch -config ca.cnf -extensions identity -cert identity_ca.pem -keyfile identity_ca.key.pem \
     -startdate "$not_before" -enddate "$not_after" -in "$role.csr.pem" -out "$role.cert.pem" -notext
   pub="publish_$role[@]"; sub="subscribe_$role[@]"
+  publish_rule=""  # a role that publishes nothing has no <publish> rule at all
+  pubs=("${!pub}")
+  if [ "${#pubs[@]}" -gt 0 ]; then
+    publish_rule="<publish>
+          <topics>
+$(topic_list "${!pub}")
+          </topics>
+        </publish>"
+  fi
   cat > "$role.permissions.xml" <<EOF
 <?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -163,11 +176,7 @@ for role in planner uav ugv; do
       </validity>
       <allow_rule>
         $domains_xml
-        <publish>
-          <topics>
-$(topic_list "${!pub}")
-          </topics>
-        </publish>
+        $publish_rule
         <subscribe>
           <topics>
 $(topic_list "${!sub}")
@@ -182,7 +191,7 @@ EOF
   sign "$role.permissions.xml"
   rm -f "$role.csr.pem"
 done
-rm -f ca.cnf index.txt* serial* ./*.pem.old 1000.pem 1001.pem 1002.pem openssl.log
+rm -f ca.cnf index.txt* serial* ./*.pem.old 1000.pem 1001.pem 1002.pem 1003.pem openssl.log
 chmod 600 ./*.key.pem
 cd - >/dev/null
 mkdir -p "$out"

@@ -3,12 +3,16 @@
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
 #                                      [--domain N] [--timeout S] [--security DIR | --insecure]
+#                                      [--view [--view-port P] [--view-linger S]]
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
 #   Secure by default (docs/security.md): throw-away DDS-Security credentials are made for the
 #   mission in DIR/credentials; --security DIR uses existing ones; --insecure runs without.
-# Leaves in DIR: planner.log uav.log ugv.log, mission_log.jsonl, summary.json, policy.json, route.png.
+#   --view also starts rdv_view, the live web view (docs/view.md), and prints its URL; P is its
+#   port (default 8765; 0: any free port). After the mission it keeps serving the replay for S
+#   seconds (--view-linger S), by default until Ctrl-C when run from a terminal, not at all otherwise.
+# Leaves in DIR: planner.log uav.log ugv.log (view.log), mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
 set -euo pipefail
@@ -23,6 +27,9 @@ domain=""
 timeout=""
 security=""
 insecure=0
+view=0
+view_port=8765
+view_linger=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -34,7 +41,10 @@ while [ $# -gt 0 ]; do
     --timeout) timeout="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
     --insecure) insecure=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --view) view=1; shift ;;
+    --view-port) view_port="$2"; shift 2 ;;
+    --view-linger) view_linger="$2"; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -49,12 +59,20 @@ if [ -n "$domain" ]; then
   [ "$domain" -le 232 ] || { echo "run_mission: --domain must be 0..232, got $domain" >&2; exit 2; }
 fi
 
+case "$view_port" in ''|*[!0-9]*) echo "run_mission: --view-port must be 0..65535, got $view_port" >&2; exit 2 ;; esac
+[ "$view_port" -le 65535 ] || { echo "run_mission: --view-port must be 0..65535, got $view_port" >&2; exit 2; }
+if [ -n "$view_linger" ]; then
+  case "$view_linger" in *[!0-9]*|'') echo "run_mission: --view-linger must be whole seconds, got $view_linger" >&2; exit 2 ;; esac
+fi
+
 ./launch_scripts/setup.sh
 build="${RDV_BUILD_DIR:-$root/build}"
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}"
 fi
-cmake --build "$build" -j2 --target rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent
+targets=(rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent)
+[ "$view" = 1 ] && targets+=(rdv_view)
+cmake --build "$build" -j2 --target "${targets[@]}"
 plan="$build/planner/cli/rdv_plan"
 planner="$build/planner/node/rdv_planner"
 uav="$build/uav_agent/node/rdv_uav_agent"
@@ -62,7 +80,7 @@ ugv="$build/ugv_agent/node/rdv_ugv_agent"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state"
+rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state" "$out/view.log"
 
 # A fresh DDS domain unless --domain says which: one whose RTPS discovery port
 # (7400 + 250 d + 10) nobody has bound.
@@ -122,6 +140,26 @@ fi
 timeout_args=(--timeout "$timeout")
 echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
+view_url=""
+view_pid=""
+if [ "$view" = 1 ]; then
+  # The view first: it must be listening before the planner's first mission-log record.
+  : > "$out/view.log"
+  setsid "$build/view/node/rdv_view" "${common[@]}" --port "$view_port" > "$out/view.log" 2>&1 &
+  view_pid=$!
+  pids+=($view_pid)
+  for _ in $(seq 1 600); do
+    view_url=$(grep -o 'http://[^ ]*' "$out/view.log" | head -1 || true)
+    [ -n "$view_url" ] && break
+    kill -0 "$view_pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  if [ -z "$view_url" ]; then
+    echo "run_mission: rdv_view did not start: $(tail -1 "$out/view.log")" >&2
+    exit 1
+  fi
+  echo "run_mission: live view at $view_url"
+fi
 setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)
 setsid "$ugv" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
@@ -170,6 +208,16 @@ rt=$(grep -A4 '"decision_round_trip_ms"' "$out/summary.json" | grep -E '"(median
 [ -n "$rt" ] && echo "run_mission: decision round trip (UAV state sent -> command received) [ms]: $rt"
 echo "run_mission: route map $map"
 echo "run_mission: logs planner.log uav.log ugv.log mission_log.jsonl in $out"
+if [ -n "$view_pid" ] && kill -0 "$view_pid" 2>/dev/null; then
+  if [ -n "$view_linger" ]; then
+    echo "run_mission: the view keeps serving the replay at $view_url for $view_linger s"
+    sleep "$view_linger"
+  elif [ -t 0 ]; then
+    echo "run_mission: the view keeps serving the replay at $view_url; Ctrl-C to stop it"
+    trap 'echo "run_mission: view stopped"' INT
+    wait "$view_pid" || true
+  fi
+fi
 case "$planner_rc" in
   0) exit 0 ;;
   2) exit 2 ;;

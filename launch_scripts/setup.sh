@@ -14,6 +14,7 @@ PACKAGES=(
   iproute2
   openssl libssl-dev
   cyclonedds-dev
+  chromium fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 

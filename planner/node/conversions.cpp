@@ -184,4 +184,19 @@ json to_json(const msg::UavState& m) {
           {"x", m.x()},          {"y", m.y()},            {"phase", to_string(m.phase())}};
 }
 
+msg::MissionEvent log_event(const json& record, const MissionConfig& cfg, std::uint64_t seq) {
+  msg::MissionEvent m;
+  m.team_id(cfg.team_id);
+  m.source_id(cfg.planner_id);
+  const auto t = record.find("t_s");
+  m.sim_time_s(t != record.end() && t->is_number() ? t->get<double>() : 0.0);
+  m.seq(seq);
+  m.kind(kLogEventKind);
+  m.text(record.value("kind", ""));
+  const auto k = record.find("k");
+  m.k(k != record.end() && k->is_number_unsigned() ? k->get<std::uint32_t>() : 0u);
+  m.json_payload(record.dump());
+  return m;
+}
+
 }  // namespace rdv::planner_node

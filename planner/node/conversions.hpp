@@ -39,6 +39,13 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
                                       msg::MissionState state, double sim_time_s, std::uint64_t seq,
                                       std::uint32_t incarnation, std::uint64_t mission_id);
 
+/// MissionEvent.kind of the planner's mission-log records on rdv/mission_event: json_payload is
+/// one record of mission_log.jsonl, exactly as written there (read by rdv_view, docs/view.md).
+inline constexpr const char* kLogEventKind = "log";
+/// One mission-log record as a MissionEvent of kind kLogEventKind (sim time and k from the
+/// record's "t_s" / "k" when it has them, else 0; text: the record's kind).
+msg::MissionEvent log_event(const nlohmann::json& record, const MissionConfig& cfg, std::uint64_t seq);
+
 /// Printable names of the message enums.
 const char* to_string(msg::UavPhase p);
 const char* to_string(msg::RendezvousStatusKind s);

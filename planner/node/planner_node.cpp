@@ -71,6 +71,9 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                                                       .reach = {"uav", "ugv"}, .watch = {}});
   plan_writer_ = &table_->writer<msg::RendezvousPlan>(
       {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"ugv"}, .watch = {}});
+  // Every mission-log record, also published (kind "log") for read-only watchers such as rdv_view.
+  event_writer_ = &table_->writer<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {},
+                                                      .watch = {}});
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"uav"}, .watch = "uav"},
                                 [this](const msg::UavState& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"ugv"}, .watch = "ugv"},
@@ -184,6 +187,8 @@ void PlannerNode::log(json record) {
   if (incarnation_ > 1) record["run"] = incarnation_;
   log_file_ << record.dump() << '\n';
   log_file_.flush();
+  if (event_writer_ && !event_writer_->write(log_event(record, opt_.mission, ++seq_)))
+    spdlog::warn("planner: mission-log record \"{}\" not published", record.value("kind", ""));
 }
 
 void PlannerNode::progress(const std::string& line) {

@@ -86,6 +86,7 @@ class PlannerNode {
   dds::Writer<msg::MissionAnnouncement>* announce_writer_ = nullptr;
   dds::Writer<msg::UavCommand>* command_writer_ = nullptr;
   dds::Writer<msg::RendezvousPlan>* plan_writer_ = nullptr;
+  dds::Writer<msg::MissionEvent>* event_writer_ = nullptr;  ///< every mission-log record, for rdv_view
   std::unique_ptr<dds::Lifecycle> lifecycle_;
   std::unique_ptr<boost::asio::steady_timer> timeout_timer_;
 };

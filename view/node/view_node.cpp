@@ -1,0 +1,119 @@
+#include "view_node.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <utility>
+
+#include "conversions.hpp"
+#include "rdv/common/error.hpp"
+
+namespace rdv::view_node {
+
+using nlohmann::json;
+
+ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNodeOptions opt,
+                   std::function<double()> wall_s)
+    : model_(model), opt_(std::move(opt)), wall_s_(std::move(wall_s)) {
+  opt_.dds.participant_name = dds::member_name(opt_.team_id, "view");
+  participant_ = std::make_unique<dds::Participant>(opt_.dds);
+  table_ = std::make_unique<dds::EndpointTable>(io, *participant_);
+  using dds::QosKind;
+  // Readers only, with the QoS the team's own readers of these topics request; the view is no
+  // peer of anyone (it reaches and watches nobody), so the mission never waits for it.
+  table_->reader<msg::MissionAnnouncement>(
+      {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {}, .watch = {}},
+      [this](const msg::MissionAnnouncement& m, const dds::Sender& from) { handle(m, from); });
+  table_->reader<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {}, .watch = {}},
+                                    [this](const msg::MissionEvent& m, const dds::Sender& from) { handle(m, from); });
+  table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
+                                [this](const msg::UavState& m, const dds::Sender& from) { handle(m, from); });
+  table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
+                                [this](const msg::UgvState& m, const dds::Sender& from) { handle(m, from); });
+}
+
+ViewNode::~ViewNode() = default;
+
+void ViewNode::progress(const std::string& line) const {
+  if (opt_.quiet) return;
+  std::printf("rdv_view: %s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+void ViewNode::reject(const std::string& what, const std::string& why) {
+  ++rejected_;
+  spdlog::warn("rdv_view: ignored {}: {}", what, why);
+}
+
+bool ViewNode::from_member(const dds::Sender& from, const std::string& member_id) const {
+  return from.is(opt_.team_id, member_id);
+}
+
+void ViewNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from) {
+  if (m.team_id() != opt_.team_id) return;  // another team's mission
+  if (!from_member(from, m.planner_id()))
+    return reject("a mission announcement", "not from " + dds::member_name(opt_.team_id, m.planner_id()) + ": sent by " +
+                                                from.describe());
+  planner_id_ = m.planner_id();
+  uav_id_ = m.uav_id();
+  ugv_id_ = m.ugv_id();
+  if (announced_) return;  // the planner's own record (richer) came first
+  try {
+    model_.ingest(to_record(m), wall_s_());
+    announced_ = true;
+  } catch (const Error& e) {
+    // Another scenario than --scenario: nothing the view shows would be right.
+    spdlog::error("rdv_view: {}", e.what());
+    ++rejected_;
+    return;
+  }
+  progress("mission of team " + m.team_id() + " announced: scenario " + m.scenario_name() + ", time scale " +
+             std::to_string(m.time_scale()));
+}
+
+void ViewNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
+  if (m.team_id() != opt_.team_id) return;
+  if (m.source_id() != planner_id_) return;  // the vehicles' own events reach the view through the planner's log
+  if (!from_member(from, planner_id_))
+    return reject("a mission_event record", "not from " + dds::member_name(opt_.team_id, planner_id_) + ": sent by " +
+                                                from.describe());
+  try {
+    const auto record = to_record(m);
+    if (!record) return;
+    if (record->value("kind", "") == "mission_announced") {
+      if (announced_ && record->value("from_topic", false)) return;
+      announced_ = true;
+    }
+    model_.ingest(*record, wall_s_());
+  } catch (const Error& e) {
+    return reject("a mission_event record", e.what());
+  }
+  if (model_.finished() && !outcome_reported_) {
+    outcome_reported_ = true;
+    const json o = model_.state(*model_.end_time())["outcome"];
+    progress("outcome " + o.value("outcome", std::string("?")) + " at t = " + std::to_string(*model_.end_time()) +
+             " s; the page now replays the mission");
+  }
+}
+
+void ViewNode::handle(const msg::UavState& m, const dds::Sender& from) {
+  if (m.team_id() != opt_.team_id || m.vehicle_id() != uav_id_) return;
+  if (!from_member(from, uav_id_)) return reject("a UAV state", "sent by " + from.describe());
+  try {
+    model_.observe(to_record(m), wall_s_());
+  } catch (const Error& e) {
+    reject("a UAV state", e.what());
+  }
+}
+
+void ViewNode::handle(const msg::UgvState& m, const dds::Sender& from) {
+  if (m.team_id() != opt_.team_id || m.vehicle_id() != ugv_id_) return;
+  if (!from_member(from, ugv_id_)) return reject("a UGV state", "sent by " + from.describe());
+  try {
+    model_.observe(to_record(m), wall_s_());
+  } catch (const Error& e) {
+    reject("a UGV state", e.what());
+  }
+}
+
+}  // namespace rdv::view_node

@@ -1,0 +1,58 @@
+#pragma once
+
+// The DDS side of rdv_view: a read-only participant of the team (participant name
+// view@TEAM, DDS-Security identity "view") that subscribes through the shared endpoint table
+// (rdv/dds/lifecycle.hpp) to the announcement, the planner's mission-log records
+// (rdv/mission_event, kind "log") and the vehicles' states, and feeds them to the MissionView.
+// It writes nothing. Samples count only from the announced planner and vehicles of --team
+// (docs/security.md); DDS callbacks post onto the io_context, where all of this runs.
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <boost/asio/io_context.hpp>
+
+#include "rdv/dds/dds.hpp"
+#include "rdv/dds/lifecycle.hpp"
+#include "rdv/view/mission_view.hpp"
+
+namespace rdv::view_node {
+
+struct ViewNodeOptions {
+  std::string team_id = "team1";
+  dds::DdsSettings dds;
+  bool quiet = false;
+};
+
+class ViewNode {
+ public:
+  ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNodeOptions opt, std::function<double()> wall_s);
+  ~ViewNode();
+
+  /// Samples dropped (another team, another sender, a malformed record), for the logs.
+  std::size_t rejected() const { return rejected_; }
+
+ private:
+  void progress(const std::string& line) const;
+  void reject(const std::string& what, const std::string& why);
+  bool from_member(const dds::Sender& from, const std::string& member_id) const;
+  void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
+  void handle(const msg::MissionEvent& m, const dds::Sender& from);
+  void handle(const msg::UavState& m, const dds::Sender& from);
+  void handle(const msg::UgvState& m, const dds::Sender& from);
+
+  view::MissionView& model_;
+  ViewNodeOptions opt_;
+  std::function<double()> wall_s_;
+  std::string planner_id_ = "planner", uav_id_ = "uav1", ugv_id_ = "ugv1";  ///< until the announcement names them
+  bool announced_ = false;       ///< a mission_announced record was ingested (from the log or the topic)
+  bool outcome_reported_ = false;
+  std::size_t rejected_ = 0;
+
+  // DDS: declared last so they are destroyed first (endpoints before the participant).
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::EndpointTable> table_;
+};
+
+}  // namespace rdv::view_node
