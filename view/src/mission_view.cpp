@@ -246,6 +246,15 @@ const MissionView::Decision* MissionView::decision_at(double t_s) const {
   return it == decisions_.begin() ? nullptr : &*std::prev(it);
 }
 
+bool MissionView::pending_at(double t_s) const {
+  if (finished()) return false;
+  if (decisions_.empty()) return t_s > 0.0;
+  const Decision& d = decisions_.back();
+  const double leg_end = d.rendezvous ? d.t_s + d.detour.depart_s + d.rp.return_s
+                                      : d.t_s + common::distance(d.from, d.to) / d.speed_mps;
+  return t_s > leg_end;
+}
+
 Pose MissionView::uav_at(double t_s) const {
   const auto end = end_time();
   if (!end || t_s < *end) return uav_flight_at(t_s);
@@ -350,6 +359,7 @@ json MissionView::state(double t_s) const {
             {"time_scale", time_scale_},
             {"records", records_.size()},
             {"announced", announcement_.has_value()},
+            {"pending", pending_at(t_s)},
             {"uav", {{"x", uav.xy.x}, {"y", uav.xy.y}, {"phase", uav.phase}, {"soc", soc_at(t_s)}}},
             {"ugv",
              {{"x", ugv_xy.x},

@@ -42,7 +42,9 @@ ViewService::ViewService(asio::io_context& io, const MissionView& model, Service
   server_ = std::make_unique<HttpServer>(
       io_, options_.bind, options_.port, [this](const HttpRequest& r) { return handle(r); }, "/api/stream",
       [this](std::uint64_t id, const HttpRequest& r) {
-        clients_[id] = {0, r.param("once").value_or("0") == "1"};
+        std::size_t since = 0;  // the records the client has already
+        if (const auto p = r.param("since"); p && number(*p) && *number(*p) >= 0) since = static_cast<std::size_t>(*number(*p));
+        clients_[id] = {since, r.param("once").value_or("0") == "1"};
         asio::post(io_, [this, id, alive = std::weak_ptr<int>(alive_)] {
           if (!alive.expired()) send(id);  // the first message at once
         });
@@ -80,7 +82,8 @@ json ViewService::tick_message(std::size_t& cursor) const {
             {"replay", !options_.live},
             {"tick_s", options_.tick_s},
             {"state", model_.state(t)},
-            {"ahead", {{"t_s", t2}, {"uav", xy(model_.uav_at(t2))}, {"ugv", xy(model_.ugv_at(t2))}}}};
+            {"ahead",
+             {{"t_s", t2}, {"uav", xy(model_.uav_at(t2))}, {"ugv", xy(model_.ugv_at(t2))}, {"pending", model_.pending_at(t2)}}}};
   const std::size_t n = model_.record_count();
   const std::size_t upto = std::min(n, cursor + options_.max_records_per_message);
   json recs = model_.records(cursor);

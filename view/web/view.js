@@ -20,6 +20,7 @@
   let endT = 0, shownT = null, inflight = false, wantT = null;
   const clock = { t: 0, playing: false, speed: 100, last: 0 };
   let lastState = null;
+  let nextRecord = 0;  // index of the next record not yet shown
   let size = 10;
 
   function el(tag, attrs, parent) {
@@ -72,12 +73,14 @@
     $('rdvpoint').setAttribute('stroke-width', size * 0.4);
   }
 
-  function placeMarkers(t, uav, ugv) {
+  // pending: the positions wait on a decision not yet received (see /api/state "pending").
+  function placeMarkers(t, uav, ugv, pending) {
     const u = $('uav'), g = $('ugv');
     u.setAttribute('cx', uav.x); u.setAttribute('cy', -uav.y);
     g.setAttribute('x', ugv.x - size * 1.2); g.setAttribute('y', -ugv.y - size * 1.2);
     for (const [m, p] of [[u, uav], [g, ugv]]) {
       m.dataset.x = p.x.toFixed(3); m.dataset.y = p.y.toFixed(3); m.dataset.simTime = t.toFixed(3);
+      m.dataset.pending = pending ? 'true' : 'false';
     }
     $('simtime').textContent = fmt(t, 1);
     $('uavxy').textContent = '(' + fmt(uav.x, 0) + ', ' + fmt(uav.y, 0) + ') m';
@@ -158,6 +161,10 @@
   }
 
   function addRecord(r) {
+    if (r.i !== undefined) {
+      if (r.i < nextRecord) return;  // already shown (a reconnect)
+      nextRecord = r.i + 1;
+    }
     const li = document.createElement('li');
     li.textContent = (r.t_s !== undefined ? 't = ' + fmt(r.t_s, 1) + ' s · ' : '') + r.kind + ' · ' + describe(r);
     const log = $('log');
@@ -193,7 +200,7 @@
       if (mode !== 'live') setMode('live');
       cur = m.state; ahead = m.ahead; gotAt = performance.now();
       showState(m.state);
-      placeMarkers(cur.sim_time_s, cur.uav, cur.ugv);  // exact at the tick; frame() glides on from here
+      placeMarkers(cur.sim_time_s, cur.uav, cur.ugv, cur.pending);  // exact at the tick; frame() glides on from here
     } else if (mode !== 'replay') {
       enterReplay(m.state);
     }
@@ -204,7 +211,7 @@
     fetch('api/state?t=' + t).then((r) => r.json()).then((s) => {
       shownT = s.sim_time_s;
       showState(s);
-      placeMarkers(s.sim_time_s, s.uav, s.ugv);
+      placeMarkers(s.sim_time_s, s.uav, s.ugv, s.pending);
     }).catch(() => {}).finally(() => { inflight = false; });
   }
 
@@ -215,7 +222,8 @@
       const span = tickS * 1000;
       const tau = Math.max(0, Math.min(1, (now - gotAt) / span));
       const lerp = (a, b) => ({ x: a.x + (b.x - a.x) * tau, y: a.y + (b.y - a.y) * tau });
-      placeMarkers(cur.sim_time_s + tau * (ahead.t_s - cur.sim_time_s), lerp(cur.uav, ahead.uav), lerp(cur.ugv, ahead.ugv));
+      placeMarkers(cur.sim_time_s + tau * (ahead.t_s - cur.sim_time_s), lerp(cur.uav, ahead.uav), lerp(cur.ugv, ahead.ugv),
+        cur.pending || ahead.pending);
     } else if (mode === 'replay') {
       if (clock.playing) {
         clock.t = Math.min(endT, clock.t + dt * clock.speed);
@@ -239,11 +247,15 @@
   }
 
   function connect() {
-    // ?once=1: one message per connection, the browser reconnecting after each (for headless
-    // browsers whose virtual time stands still while a response is open).
-    const es = new EventSource('api/stream' + (params.get('once') === '1' ? '?once=1' : ''));
-    es.onmessage = (e) => onTick(JSON.parse(e.data));
-    es.onerror = () => { if (mode === 'live') $('mode').textContent = 'live (reconnecting)'; };
+    // ?once=1: one message per connection, the page reconnecting after each with the records
+    // it has (for headless browsers whose virtual time stands still while a response is open).
+    const once = params.get('once') === '1';
+    const es = new EventSource('api/stream?since=' + nextRecord + (once ? '&once=1' : ''));
+    es.onmessage = (e) => {
+      onTick(JSON.parse(e.data));
+      if (once) { es.close(); setTimeout(connect, 100); }
+    };
+    es.onerror = () => { if (!once && mode === 'live') $('mode').textContent = 'live (reconnecting)'; };
   }
 
   controls();

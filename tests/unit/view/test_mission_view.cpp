@@ -172,6 +172,21 @@ TEST(MissionView, LiveClockRunsAtTheMissionsPaceFromTheEarliestOrigin) {
   EXPECT_DOUBLE_EQ(fast.live_sim_time(500.0), 77.0);  // event-driven: the latest sim time
 }
 
+TEST(MissionView, PositionsPastTheLastDecidedLegArePending) {
+  MissionView v(toy());
+  EXPECT_FALSE(v.pending_at(0.0));
+  EXPECT_TRUE(v.pending_at(1.0));  // the first decision has not come
+  v.ingest(announcement());
+  v.ingest(forward0());
+  EXPECT_FALSE(v.pending_at(kT1 - 1e-6));
+  EXPECT_TRUE(v.pending_at(kT1 + 1e-6));  // at P1, the decision there not yet received
+  expect_at(v.uav_at(kT1 + 5.0), 1500.0, 1500.0, "at_task_node");
+  v.ingest(rendezvous1());
+  EXPECT_FALSE(v.pending_at(kT2 - 1e-6));
+  EXPECT_TRUE(v.pending_at(kT2 + 1e-6));
+  EXPECT_FALSE(mission().pending_at(kT2 + 1e6));  // over: nothing more to come
+}
+
 TEST(MissionView, ResumedPlannerRecordsAreNotCountedTwice) {
   MissionView v = mission();
   v.ingest(forward0());  // a restarted planner logs its restored decisions again

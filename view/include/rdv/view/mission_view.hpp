@@ -66,6 +66,11 @@ class MissionView {
   /// 1 after a recharge ended).
   double soc_at(double t_s) const;
 
+  /// Whether the positions at `t_s` wait on a decision not yet received: the mission is not
+  /// over and `t_s` is past the end of the last decided leg (or no decision came yet). The
+  /// positions are then the vehicles' course without it (the UAV at its task node, the UGV on
+  /// its patrol), which the decision may change in hindsight.
+  bool pending_at(double t_s) const;
   /// The latest sim time any record reports (0 before any).
   double latest_sim_time() const { return latest_t_; }
   /// The mission's end time (the outcome's total time), if the outcome came.
