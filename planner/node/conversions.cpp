@@ -184,18 +184,19 @@ json to_json(const msg::UavState& m) {
           {"x", m.x()},          {"y", m.y()},            {"phase", to_string(m.phase())}};
 }
 
-msg::MissionEvent log_event(const json& record, const MissionConfig& cfg, std::uint64_t seq) {
+msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no) {
+  const json record = json::parse(line);
   msg::MissionEvent m;
   m.team_id(cfg.team_id);
   m.source_id(cfg.planner_id);
   const auto t = record.find("t_s");
   m.sim_time_s(t != record.end() && t->is_number() ? t->get<double>() : 0.0);
-  m.seq(seq);
+  m.seq(line_no);
   m.kind(kLogEventKind);
   m.text(record.value("kind", ""));
   const auto k = record.find("k");
   m.k(k != record.end() && k->is_number_unsigned() ? k->get<std::uint32_t>() : 0u);
-  m.json_payload(record.dump());
+  m.json_payload(line);
   return m;
 }
 

@@ -42,9 +42,11 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
 /// MissionEvent.kind of the planner's mission-log records on rdv/mission_event: json_payload is
 /// one record of mission_log.jsonl, exactly as written there (read by rdv_view, docs/view.md).
 inline constexpr const char* kLogEventKind = "log";
-/// One mission-log record as a MissionEvent of kind kLogEventKind (sim time and k from the
-/// record's "t_s" / "k" when it has them, else 0; text: the record's kind).
-msg::MissionEvent log_event(const nlohmann::json& record, const MissionConfig& cfg, std::uint64_t seq);
+/// Line `line_no` (1-based, counting earlier runs' lines) of the mission log as a MissionEvent
+/// of kind kLogEventKind: seq = line_no, so a reader can order the records and drop the ones it
+/// already has when the planner publishes its journal again; sim time and k from the record's
+/// "t_s" / "k" when it has them, else 0; text: the record's kind.
+msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no);
 
 /// Printable names of the message enums.
 const char* to_string(msg::UavPhase p);

@@ -22,6 +22,9 @@ using namespace std::chrono_literals;
 
 namespace {
 
+/// The most mission-log records re-published at once (half the event topic's limit).
+constexpr std::size_t kJournalResendMax = dds::kEventMaxSamplesPerInstance / 2;
+
 void write_json_atomically(const std::filesystem::path& path, const json& j) {
   common::write_file_atomically(path, j.dump(2) + "\n");
 }
@@ -72,8 +75,9 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   plan_writer_ = &table_->writer<msg::RendezvousPlan>(
       {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"ugv"}, .watch = {}});
   // Every mission-log record, also published (kind "log") for read-only watchers such as rdv_view.
-  event_writer_ = &table_->writer<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {},
-                                                      .watch = {}});
+  event_writer_ = &table_->writer<msg::MissionEvent>(
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {}, .watch = {}},
+      [this](const dds::EndpointGuid&) { publish_journal(); });
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"uav"}, .watch = "uav"},
                                 [this](const msg::UavState& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"ugv"}, .watch = "ugv"},
@@ -146,6 +150,7 @@ void PlannerNode::open_log() {
       if (!line.empty()) {
         try {
           previous_.push_back(json::parse(line));
+          journal_.push_back(line);
         } catch (const json::exception&) {
           throw InputError("the mission log " + path.string() + " has an invalid line at byte " + std::to_string(pos));
         }
@@ -185,10 +190,24 @@ void PlannerNode::open_log() {
 void PlannerNode::log(json record) {
   record["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   if (incarnation_ > 1) record["run"] = incarnation_;
-  log_file_ << record.dump() << '\n';
+  const std::string line = record.dump();
+  log_file_ << line << '\n';
   log_file_.flush();
-  if (event_writer_ && !event_writer_->write(log_event(record, opt_.mission, ++seq_)))
+  journal_.push_back(line);
+  if (event_writer_ && !event_writer_->write(log_event(line, opt_.mission, journal_.size())))
     spdlog::warn("planner: mission-log record \"{}\" not published", record.value("kind", ""));
+}
+
+void PlannerNode::publish_journal() {
+  // Bounded by the event topic's unacknowledged-sample limit (write() would block past it):
+  // a reader joining a very long mission gets its latest records.
+  const std::size_t n = journal_.size();
+  const std::size_t from = n > kJournalResendMax ? n - kJournalResendMax : 0;
+  for (std::size_t i = from; i < n; ++i)
+    if (!event_writer_->write(log_event(journal_[i], opt_.mission, i + 1))) {
+      spdlog::warn("planner: mission-log journal not re-published from record {}", i + 1);
+      return;
+    }
 }
 
 void PlannerNode::progress(const std::string& line) {

@@ -49,6 +49,7 @@ class PlannerNode {
  private:
   void open_log();
   void log(nlohmann::json record);
+  void publish_journal();
   void progress(const std::string& line);
   void announce(msg::MissionState state);
   void on_active();
@@ -69,6 +70,10 @@ class PlannerNode {
   MissionPlanner planner_;
   std::ofstream log_file_;
   std::vector<nlohmann::json> previous_;  ///< records of earlier runs of this mission (resume)
+  /// Every record of the mission log so far (earlier runs too), as written: published again
+  /// (same seq) whenever a reader of rdv/mission_event joins, so a view that joins late or
+  /// matched after the first records still gets the whole log (docs/view.md).
+  std::vector<std::string> journal_;
   std::uint32_t incarnation_ = 1;
   std::uint64_t mission_id_ = 0;
   std::chrono::steady_clock::time_point wall0_ = std::chrono::steady_clock::now();

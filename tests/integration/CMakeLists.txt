@@ -54,3 +54,23 @@ gtest_discover_tests(test_security_integration
   TEST_PREFIX "integration.security."
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS "integration;security" TIMEOUT 180)
+
+# rdv_view beside a paced mission, read by headless Chromium (Debian's chromium,
+# launch_scripts/setup.sh); screenshots go to build/test-artifacts/view/ (docs/view.md).
+add_executable(test_view_integration view_test.cpp)
+target_link_libraries(test_view_integration PRIVATE rdv::view_core nlohmann_json::nlohmann_json GTest::gtest
+                                                    GTest::gtest_main Threads::Threads)
+add_dependencies(test_view_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan rdv_view)
+target_compile_definitions(test_view_integration PRIVATE
+  RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
+  RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
+  RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
+  RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
+  RDV_VIEW_EXE="$<TARGET_FILE:rdv_view>"
+  RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  RDV_TEST_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/test-artifacts/view")
+gtest_discover_tests(test_view_integration
+  TEST_PREFIX "integration.view."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS integration TIMEOUT 300)

@@ -12,9 +12,14 @@ namespace rdv::view_node {
 
 using nlohmann::json;
 
+namespace {
+constexpr double kGapWaitS = 3.0;              ///< how long a missing mission-log record is waited for
+constexpr std::size_t kMaxHeld = 20000;        ///< records held behind a gap at most
+}  // namespace
+
 ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNodeOptions opt,
                    std::function<double()> wall_s)
-    : model_(model), opt_(std::move(opt)), wall_s_(std::move(wall_s)) {
+    : model_(model), opt_(std::move(opt)), wall_s_(std::move(wall_s)), gap_timer_(io) {
   opt_.dds.participant_name = dds::member_name(opt_.team_id, "view");
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   table_ = std::make_unique<dds::EndpointTable>(io, *participant_);
@@ -77,14 +82,49 @@ void ViewNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (!from_member(from, planner_id_))
     return reject("a mission_event record", "not from " + dds::member_name(opt_.team_id, planner_id_) + ": sent by " +
                                                 from.describe());
+  std::optional<json> record;
   try {
-    const auto record = to_record(m);
-    if (!record) return;
-    if (record->value("kind", "") == "mission_announced") {
-      if (announced_ && record->value("from_topic", false)) return;
-      announced_ = true;
-    }
-    model_.ingest(*record, wall_s_());
+    record = to_record(m);
+  } catch (const Error& e) {
+    return reject("a mission_event record", e.what());
+  }
+  if (record) take(m.seq(), std::move(*record));
+}
+
+void ViewNode::take(std::uint64_t seq, json record) {
+  if (seq < next_seq_ || held_.count(seq)) return;  // had it already (the journal re-sent)
+  held_.emplace(seq, std::move(record));
+  flush();
+  if (held_.empty() || gap_timer_armed_) return;
+  if (held_.size() > kMaxHeld) {
+    next_seq_ = held_.begin()->first;
+    return flush();
+  }
+  gap_timer_armed_ = true;
+  const std::uint64_t waiting_for = next_seq_;
+  gap_timer_.expires_after(dds::steady_duration(kGapWaitS));
+  gap_timer_.async_wait([this, waiting_for](const boost::system::error_code& ec) {
+    gap_timer_armed_ = false;
+    if (ec || held_.empty() || next_seq_ != waiting_for) return flush();
+    spdlog::warn("rdv_view: mission-log records {}..{} never arrived; going on without them", next_seq_,
+                 held_.begin()->first - 1);
+    next_seq_ = held_.begin()->first;
+    flush();
+  });
+}
+
+void ViewNode::flush() {
+  while (!held_.empty() && held_.begin()->first == next_seq_) {
+    ingest(held_.begin()->second);
+    held_.erase(held_.begin());
+    ++next_seq_;
+  }
+}
+
+void ViewNode::ingest(const json& record) {
+  try {
+    if (record.value("kind", "") == "mission_announced") announced_ = true;
+    model_.ingest(record, wall_s_());
   } catch (const Error& e) {
     return reject("a mission_event record", e.what());
   }

@@ -7,11 +7,16 @@
 // It writes nothing. Samples count only from the announced planner and vehicles of --team
 // (docs/security.md); DDS callbacks post onto the io_context, where all of this runs.
 
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <nlohmann/json.hpp>
 
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
@@ -37,6 +42,12 @@ class ViewNode {
   void progress(const std::string& line) const;
   void reject(const std::string& what, const std::string& why);
   bool from_member(const dds::Sender& from, const std::string& member_id) const;
+  /// Mission-log records in log order (MissionEvent.seq = line number): held back while an
+  /// earlier one is missing, which the planner's journal (re-sent when this reader matched it)
+  /// fills; a gap still open after kGapWaitS is passed over with a warning.
+  void take(std::uint64_t seq, nlohmann::json record);
+  void flush();
+  void ingest(const nlohmann::json& record);
   void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
   void handle(const msg::MissionEvent& m, const dds::Sender& from);
   void handle(const msg::UavState& m, const dds::Sender& from);
@@ -49,6 +60,10 @@ class ViewNode {
   bool announced_ = false;       ///< a mission_announced record was ingested (from the log or the topic)
   bool outcome_reported_ = false;
   std::size_t rejected_ = 0;
+  std::uint64_t next_seq_ = 1;               ///< the next mission-log line to ingest
+  std::map<std::uint64_t, nlohmann::json> held_;  ///< records after a gap, by line
+  boost::asio::steady_timer gap_timer_;
+  bool gap_timer_armed_ = false;
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
   std::unique_ptr<dds::Participant> participant_;

@@ -35,6 +35,7 @@ std::size_t EndpointTable::add(const EndpointSpec& spec) {
   specs_.push_back(spec);
   matched_.emplace_back();
   alive_.emplace_back();
+  matched_hooks_.emplace_back();
   return specs_.size() - 1;
 }
 
@@ -86,6 +87,7 @@ void EndpointTable::post_matched(std::size_t id, const EndpointGuid& g, bool mat
       matched_[id].erase(g);
     }
     examine_joins();
+    if (matched && matched_hooks_[id]) matched_hooks_[id](g);
   });
 }
 

@@ -82,9 +82,12 @@ class EndpointTable {
   /// names them); peers already matched are re-examined.
   void set_peers(std::vector<Peer> peers);
 
+  /// A writer; `on_matched` (if any) is called on the io_context each time a remote reader
+  /// matches it (e.g. the planner re-sends its mission-log journal to a reader that joined).
   template <class T>
-  Writer<T>& writer(EndpointSpec spec) {
+  Writer<T>& writer(EndpointSpec spec, std::function<void(const EndpointGuid& reader)> on_matched = {}) {
     const std::size_t id = add(spec);
+    matched_hooks_[id] = std::move(on_matched);
     WriterOptions o;
     o.qos = qos_of(spec);
     o.on_matched = [this, id](const EndpointGuid& g, bool m) { post_matched(id, g, m); };
@@ -157,6 +160,7 @@ class EndpointTable {
   Participant& participant_;
   std::vector<Peer> peers_;
   std::vector<EndpointSpec> specs_;
+  std::vector<std::function<void(const EndpointGuid&)>> matched_hooks_;  ///< per endpoint (writer(..., on_matched))
   std::vector<std::set<EndpointGuid>> matched_;  ///< per endpoint: remote endpoints matched
   std::vector<std::set<EndpointGuid>> alive_;    ///< per watched reader: remote writers alive
   std::set<ParticipantPrefix> seen_;             ///< participants that matched us at least once
