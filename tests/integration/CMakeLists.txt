@@ -69,6 +69,7 @@ target_compile_definitions(test_view_integration PRIVATE
   RDV_VIEW_EXE="$<TARGET_FILE:rdv_view>"
   RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
   RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work"
+  RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts"
   RDV_TEST_ARTIFACTS_DIR="${CMAKE_BINARY_DIR}/test-artifacts/view")
 gtest_discover_tests(test_view_integration
   TEST_PREFIX "integration.view."

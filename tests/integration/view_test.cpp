@@ -265,6 +265,35 @@ TEST(View, ChromiumSeesAPacedMissionWhereTheLogPutsTheVehicles) {
   EXPECT_EQ(*rc, 130) << view.output();  // kExitSignal
 }
 
+TEST(View, WithDdsSecurityItReadsTheWholeLogAsTheViewIdentity) {
+  MissionSpec sp = spec("toy", 1);
+  const fs::path cred = credentials(test_team());
+  for (auto* extra : {&sp.planner_extra, &sp.agent_extra}) *extra = {"--security", cred.string()};
+  Mission m(sp);
+  Child view("view", {RDV_VIEW_EXE, "--scenario", scenario("toy"), "--team", m.team(), "--domain", std::to_string(m.domain()),
+                      "--lease", std::to_string(kLease), "--port", "0", "--security", cred.string()},
+             m.dir());
+  ASSERT_TRUE(wait_until([&] { return view.output_contains("rdv_view: http://127.0.0.1:"); }, 30s)) << view.output();
+  std::smatch u;
+  const std::string out = view.output();
+  ASSERT_TRUE(std::regex_search(out, u, std::regex("127\\.0\\.0\\.1:([0-9]+)/")));
+  const int port = std::stoi(u[1]);
+  m.start_all();
+  m.expect_clean_exit();
+  const std::size_t lines = m.mission_log().size();
+  json st;
+  EXPECT_TRUE(wait_until(
+      [&] {
+        st = json::parse(http_get(port, "/api/state"));
+        return st.at("records").get<std::size_t>() >= lines;
+      },
+      10s))
+      << st.dump();
+  EXPECT_EQ(st.at("records").get<std::size_t>(), lines);
+  EXPECT_EQ(st.at("outcome").at("outcome"), m.summary().at("outcome"));
+  EXPECT_TRUE(view.output_contains("rdv_view: outcome completed")) << view.output();
+}
+
 TEST(View, ReplaysAMissionLogAndRefusesAMalformedOne) {
   Mission m(spec("toy", 1));
   m.start_all();
