@@ -14,6 +14,7 @@ PACKAGES=(
   iproute2
   openssl libssl-dev
   cyclonedds-dev python3
+  chromium fonts-dejavu-core
   clang libclang-rt-14-dev
 )
 
