@@ -11,6 +11,9 @@ set(RDV_IDL_FILES
 )
 
 set(RDV_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
+# fastddsgen's own temporary directory (its preprocessed copy of the IDL): one per build tree, so
+# two builds generating the same IDL at once (two checkouts on one machine) cannot collide in /tmp.
+set(RDV_IDL_TMP_DIR ${CMAKE_CURRENT_BINARY_DIR}/fastddsgen_tmp)
 file(MAKE_DIRECTORY ${RDV_IDL_GEN_DIR})
 
 set(RDV_IDL_GEN_SOURCES)
@@ -24,8 +27,8 @@ foreach(idl IN LISTS RDV_IDL_FILES)
     ${RDV_IDL_GEN_DIR}/${stem}PubSubTypes.cxx)
   add_custom_command(
     OUTPUT ${outputs}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${RDV_IDL_GEN_DIR}
-    COMMAND ${FASTDDSGEN_EXECUTABLE} -d ${RDV_IDL_GEN_DIR} -replace
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${RDV_IDL_GEN_DIR} ${RDV_IDL_TMP_DIR}
+    COMMAND ${FASTDDSGEN_EXECUTABLE} -d ${RDV_IDL_GEN_DIR} -t ${RDV_IDL_TMP_DIR} -replace
             ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
     MAIN_DEPENDENCY ${CMAKE_CURRENT_SOURCE_DIR}/${idl}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
