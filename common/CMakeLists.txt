@@ -1,4 +1,5 @@
 add_library(rdv_common
+  src/disturbance.cpp
   src/durable_file.cpp
   src/energy_model.cpp
   src/mission_physics.cpp

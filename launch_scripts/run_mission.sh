@@ -3,6 +3,10 @@
 # rdv_uav_agent, rdv_ugv_agent over Fast DDS on UDP loopback, a fresh domain) and show it.
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
 #                                      [--domain N] [--timeout S] [--security DIR | --insecure]
+#                                      [--disturbance SPEC ...]
+#   --disturbance SPEC (repeatable): a change to the simulated world the planner does not know
+#   (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, uav_energy_bias:F; docs/simulation.md), passed
+#   to both vehicle processes (each applies its own) and to the route map's `rdv_plan render`.
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
@@ -23,6 +27,7 @@ domain=""
 timeout=""
 security=""
 insecure=0
+disturbances=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -34,7 +39,8 @@ while [ $# -gt 0 ]; do
     --timeout) timeout="$2"; shift 2 ;;
     --security) security="$2"; shift 2 ;;
     --insecure) insecure=1; shift ;;
-    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+    --disturbance) disturbances+=(--disturbance "$2"); shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -120,11 +126,12 @@ if [ -z "$timeout" ]; then
   fi
 fi
 timeout_args=(--timeout "$timeout")
+[ ${#disturbances[@]} -gt 0 ] && echo "run_mission: disturbances (the vehicles apply them; the planner does not know them): ${disturbances[*]}"
 echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain (UDP loopback), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
-setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
+setsid "$uav" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)
-setsid "$ugv" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
+setsid "$ugv" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
 pids+=($!)
 setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
   --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
@@ -154,7 +161,8 @@ fi
 
 # Route map of the mission flown.
 if "$plan" render --help >/dev/null 2>&1 &&
-   "$plan" render --scenario "$scenario" --policy "$out/policy.json" --seed "$seed" --out "$out/route" >/dev/null 2>&1 &&
+   "$plan" render --scenario "$scenario" --policy "$out/policy.json" --seed "$seed" \
+     ${disturbances[@]+"${disturbances[@]}"} --out "$out/route" >/dev/null 2>&1 &&
    [ -f "$out/route.png" ]; then
   map="$out/route.png (rdv_plan render)"
 elif command -v gnuplot >/dev/null 2>&1 && gnuplot "$out/map/route.gp" 2>/dev/null && [ -f "$out/route.png" ]; then

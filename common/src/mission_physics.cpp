@@ -7,7 +7,7 @@
 namespace rdv::common {
 
 LegFlight fly_leg(const EnergyParams& p, const Vec2& from, const Vec2& to, double speed_mps, double energy_before_j,
-                  const LegDraw& draw) {
+                  const LegDraw& draw, double energy_factor) {
   if (!(speed_mps > 0.0)) throw InputError("fly_leg: speed must be > 0");
   LegFlight f;
   f.from = from;
@@ -15,7 +15,7 @@ LegFlight fly_leg(const EnergyParams& p, const Vec2& from, const Vec2& to, doubl
   f.length_m = distance(from, to);
   f.speed_mps = speed_mps;
   f.duration_s = f.length_m / speed_mps;
-  f.energy_j = leg_energy_j(p, speed_mps, f.length_m, draw);
+  f.energy_j = energy_factor * leg_energy_j(p, speed_mps, f.length_m, draw);
   f.energy_before_j = energy_before_j;
   if (f.energy_j > energy_before_j) {
     f.depleted = true;

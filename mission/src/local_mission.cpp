@@ -10,16 +10,6 @@ namespace rdv::mission {
 
 namespace {
 
-uav::SimulatedUavConfig uav_config(const common::Scenario& sc, std::uint64_t seed, std::uint64_t trial) {
-  uav::SimulatedUavConfig c;
-  c.energy = sc.energy;
-  c.battery_j = sc.uav.battery_j;
-  c.start = sc.tour_point(0);
-  c.seed = seed;
-  c.trial = trial;
-  return c;
-}
-
 MissionConfig mission_config(const LocalMissionOptions& opt) {
   MissionConfig c;
   c.seed = opt.seed;
@@ -33,7 +23,7 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
     : w_(decider.world()),
       opt_(std::move(opt)),
       cfg_(mission_config(opt_)),
-      uav_vehicle_(uav_config(w_.scenario, opt_.seed, opt_.trial), scheduler_),
+      uav_vehicle_(uav::simulated_uav_config(w_.scenario, opt_.seed, opt_.trial, opt_.disturbances), scheduler_),
       recorder_(*this),
       uav_(w_.scenario, opt_.record_legs ? static_cast<uav::VehicleInterface&>(recorder_) : uav_vehicle_,
            {.on_state = [this](const uav::StateReport& s) { bus_.publish(s); },
@@ -46,7 +36,7 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
                   // What the UAV node's outcome event carries (uav_agent/node/conversions.cpp).
                   bus_.publish(UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}});
                 }}),
-      ugv_vehicle_(w_),
+      ugv_vehicle_(w_, opt_.disturbances),
       ugv_(w_, ugv_vehicle_, scheduler_,
            {.on_state = [this](const ugv::StateAnswer& a) { bus_.publish(a); },
             .on_rendezvous_status =
@@ -69,13 +59,11 @@ void LocalMission::broken(const char* core, const char* message, const std::stri
 
 void LocalMission::LegRecorder::fly_to(const common::Vec2& target, double speed_mps,
                                        std::function<void(const uav::FlightResult&)> done) {
-  // The leg the simulated UAV is about to fly, from its own inputs (uav::simulate_leg).
-  const auto& sc = m_.w_.scenario;
+  // The leg as the simulated UAV flies it (one straight part, or two through an extra task point).
   const std::uint64_t j = m_.uav_vehicle_.legs_flown();
-  const common::LegFlight f = common::fly_leg(sc.energy, position(), target, speed_mps, energy_j(),
-                                              common::leg_draw(sc.energy, m_.opt_.seed, m_.opt_.trial, j));
-  m_.legs_.at(static_cast<std::size_t>(m_.uav_.k())).push_back({static_cast<int>(j), f});
   m_.uav_vehicle_.fly_to(target, speed_mps, std::move(done));
+  for (const common::LegFlight& f : m_.uav_vehicle_.last_leg_parts())
+    m_.legs_.at(static_cast<std::size_t>(m_.uav_.k())).push_back({static_cast<int>(j), f});
 }
 
 // The subscriptions mirror the nodes: what each process reads and hands to its core.

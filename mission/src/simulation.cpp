@@ -18,11 +18,13 @@ using planner::to_string;
 
 using nlohmann::json;
 
-TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events) {
+TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events,
+                           const common::Disturbances& disturbances) {
   LocalMissionOptions opt;
   opt.seed = seed;
   opt.trial = trial;
   opt.record_legs = record_events;
+  opt.disturbances = disturbances;
   LocalMission m(decider, std::move(opt));
   m.run();
   const MissionPlanner& pl = m.planner();
@@ -76,7 +78,7 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
         const int end = std::min(n, begin + kChunk);
         for (int i = begin; i < end; ++i)
           out[static_cast<std::size_t>(i)] =
-              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i));
+              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i), false, opt.disturbances);
         done.fetch_add(end - begin);
       }
     } catch (...) {

@@ -21,6 +21,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/mission/evaluation.hpp"
@@ -72,6 +73,7 @@ struct EvalArgs {
   std::string out;
   std::string solver = "lp";
   std::string max_memory;
+  common::Disturbances disturbances;  ///< --disturbance (common/disturbance.hpp)
 };
 
 EvalArgs g_a;
@@ -100,6 +102,27 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
                   "lp (Lagrangian + CLP certificate, default) or lagrangian (the Lagrangian policy alone: for grids "
                   "too large for CLP)")
       ->check(CLI::IsMember({"lp", "lagrangian"}));
+}
+
+/// --disturbance SPEC (repeatable): the world changes the policy does not know about.
+void add_disturbance_option(CLI::App* cmd) {
+  common::add_disturbance_option(*cmd, g_a.disturbances);
+}
+
+/// The --disturbance specs, checked against the scenario (a bad one: exit 2).
+common::Disturbances disturbances_for(const common::Scenario& s) {
+  try {
+    common::check_disturbances(g_a.disturbances, s);
+  } catch (const InputError& e) {
+    throw UsageError(std::string("--disturbance: ") + e.what());
+  }
+  return g_a.disturbances;
+}
+
+std::string disturbance_text(const common::Disturbances& d) {
+  std::string out;
+  for (const auto& spec : d.specs()) out += (out.empty() ? "" : ", ") + spec;
+  return out.empty() ? "none" : out;
 }
 
 common::Scenario load_with_overrides() {
@@ -187,8 +210,9 @@ std::function<void(int, int)> progress_bar(const std::string& label) {
 }
 
 std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::uint64_t seed, const std::string& label,
-                                        double* elapsed) {
+                                        double* elapsed, const common::Disturbances& disturbances = {}) {
   ms::BatchOptions opt;
+  opt.disturbances = disturbances;
   opt.seed = seed;
   opt.trials = trials;
   opt.threads = g_a.threads;
@@ -224,18 +248,21 @@ fs::path default_paper_file() {
 
 int cmd_simulate() {
   const Planned p = plan();
-  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
   const auto& w = *p.world;
+  const common::Disturbances dist = disturbances_for(w.scenario);
+  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true, dist);
   if (g_a.json) {
     json j = ms::to_json(r, w);
     j["scenario"] = w.scenario.name;
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
+    j["disturbances"] = common::to_json(dist);
     std::cout << j.dump() << std::endl;
     return kExitOk;
   }
-  std::printf("scenario %s, %s, seed %llu, trial %llu\n", w.scenario.name.c_str(), p.decider->name().c_str(),
-              static_cast<unsigned long long>(g_a.seed), static_cast<unsigned long long>(g_a.trial));
+  std::printf("scenario %s, %s, seed %llu, trial %llu, disturbances: %s\n", w.scenario.name.c_str(),
+              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed),
+              static_cast<unsigned long long>(g_a.trial), disturbance_text(dist).c_str());
   for (const auto& e : r.events) {
     const auto& d = e.decision;
     std::printf("k=%-2d t=%8.1f s  E=%7.0f J (%5.1f %%)  UGV %s\n", e.k, e.time_s, e.energy_j,
@@ -299,6 +326,9 @@ int cmd_evaluate() {
   }
   Planned p = plan();
   if (model_mode && !p.policy) throw UsageError("--mode model needs a CMDP policy (not --greedy)");
+  const common::Disturbances dist = disturbances_for(p.world->scenario);
+  if (model_mode && !dist.empty())
+    throw UsageError("--disturbance changes the physical world: it needs --mode physical (the model knows none)");
   if (model_mode && !p.model) {
     auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc));
     if (m->state_count() != p.policy->state_count())
@@ -318,7 +348,7 @@ int cmd_evaluate() {
     trials = ms::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads);
     elapsed = since(t);
   } else {
-    trials = run_trials(*p.decider, n, g_a.seed, "evaluate", &elapsed);
+    trials = run_trials(*p.decider, n, g_a.seed, "evaluate", &elapsed, dist);
   }
   const auto& sc = p.world->scenario;
   const auto base = ms::tour_baseline(sc);
@@ -334,6 +364,7 @@ int cmd_evaluate() {
     j["scenario"] = sc.name;
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
+    j["disturbances"] = common::to_json(dist);
     if (p.policy) {
       j["battery_levels"] = p.policy->disc.battery_levels;
       j["ugv_position_model"] = common::to_string(p.policy->disc.ugv_model);
@@ -359,8 +390,9 @@ int cmd_evaluate() {
     std::cout << j.dump() << std::endl;
     return kExitOk;
   }
-  std::printf("scenario %s (hash %s), %s, seed %llu, %s mode\n", sc.name.c_str(), sc.hash.c_str(),
-              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), ms::to_string(mode));
+  std::printf("scenario %s (hash %s), %s, seed %llu, %s mode, disturbances: %s\n", sc.name.c_str(), sc.hash.c_str(),
+              p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), ms::to_string(mode),
+              disturbance_text(dist).c_str());
   if (p.policy)
     std::printf("policy   %d states, %d battery levels (%s), UGV %s%s\n", p.policy->state_count(),
                 p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
@@ -607,8 +639,9 @@ int cmd_sweep() {
 
 int cmd_render() {
   const Planned p = plan();
-  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true);
   const auto& w = *p.world;
+  const common::Disturbances dist = disturbances_for(w.scenario);
+  const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true, dist);
   const auto& sc = w.scenario;
   const auto& g = w.graph;
   const std::string prefix = out_prefix("route_" + sc.name);
@@ -662,11 +695,20 @@ int cmd_render() {
     const int steps = std::max(2, static_cast<int>(span / 10.0));
     for (int i = 0; i <= steps; ++i) {
       const double tau = span * i / steps;
-      const auto st = e.detour ? common::detour_state_at(w, *e.detour, tau) : w.patrol.advance(e.ugv, tau);
+      // As the simulated UGV drives: its patrol advanced by the disturbed driving time.
+      common::UgvState st;
+      if (e.detour && tau <= e.detour->depart_s)
+        st = common::detour_state_at(w, *e.detour, tau);
+      else if (e.detour)
+        st = w.patrol.advance(e.detour->after, dist.ugv_drive_s(e.time_s + e.detour->depart_s, e.time_s + tau));
+      else
+        st = w.patrol.advance(e.ugv, dist.ugv_drive_s(e.time_s, e.time_s + tau));
       const auto xy = g.position_xy(st.position);
       o << xy.x << ' ' << xy.y << '\n';
     }
   }
+  o << "EOD\n$extra << EOD\n";
+  for (const auto& x : dist.extra_tasks) o << x.xy.x << ' ' << x.xy.y << '\n';
   o << "EOD\n";
   if (r.outcome == pl::TrialOutcome::kUavDepleted && !r.events.empty() && !r.events.back().legs.empty()) {
     const auto& l = r.events.back().legs.back().flight;
@@ -675,7 +717,8 @@ int cmd_render() {
   }
   o << "set title \"" << sc.name << ": " << p.decider->name() << ", seed " << g_a.seed << " trial " << g_a.trial
     << " - " << pl::to_string(r.outcome) << fmtd(", %.0f s", r.total_time_s) << fmtd(", %.1f km", r.distance_m / 1000.0)
-    << ", " << r.rendezvous_count << " rendezvous\"\n"
+    << ", " << r.rendezvous_count << " rendezvous" << (dist.empty() ? "" : "\\ndisturbances: " + disturbance_text(dist))
+    << "\"\n"
     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
     << "plot $roads with lines lc rgb '#999999' lw 2 title 'road network', \\\n"
     << "  $nodes using 1:2 with points pt 7 ps 0.5 lc rgb 'black' title 'road node', \\\n"
@@ -688,6 +731,8 @@ int cmd_render() {
     << "  $tasks using 1:2:3 with labels offset -1.2,-1.2 tc rgb '#1f5fbf' notitle, \\\n"
     << "  $stars using 1:2 with points pt 3 ps 3 lw 2 lc rgb '#ff8c00' title 'rendezvous point', \\\n"
     << "  $soc using 1:2:3 with labels offset 0,-1.3 tc rgb 'red' notitle";
+  if (!dist.extra_tasks.empty())
+    o << ", \\\n  $extra using 1:2 with points pt 6 ps 2.5 lw 2 lc rgb '#9400d3' title 'extra task point (disturbance)'";
   if (r.outcome == pl::TrialOutcome::kUavDepleted)
     o << ", \\\n  $crash using 1:2 with points pt 2 ps 3 lw 3 lc rgb 'black' title 'battery empty'";
   o << "\n";
@@ -715,6 +760,7 @@ std::function<int()> guarded(int (*f)()) {
 void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::function<int()>>& run) {
   auto* sim = app.add_subcommand("simulate", "Fly one physical trial and print its outcome and events");
   add_plan_options(sim, true, true);
+  add_disturbance_option(sim);
   sim->add_option("--trial", g_a.trial, "Trial index t (its draws depend only on seed and t)")
       ->check(common::count_range(0, kMaxIndex));
   sim->add_flag("--json", g_a.json, "Print one JSON object");
@@ -722,6 +768,7 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
 
   auto* ev = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
   add_plan_options(ev, true, true);
+  add_disturbance_option(ev);
   ev->add_option("--trials", g_a.trials, "Number of trials")->check(common::count_range(1, kMaxTrials));
   ev->add_option("--mode", g_a.mode, "physical (continuous simulation) or model (the CMDP's own transitions)")
       ->check(CLI::IsMember({"physical", "model"}));
@@ -754,6 +801,7 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
 
   auto* rd = app.add_subcommand("render", "Draw one sample mission (paper Fig. 2/5) as PNG with gnuplot");
   add_plan_options(rd, true, true);
+  add_disturbance_option(rd);
   rd->add_option("--trial", g_a.trial, "Trial index t")->check(common::count_range(0, kMaxIndex));
   rd->add_option("--out", g_a.out, "Output prefix: PREFIX.png and PREFIX.gp");
   run[rd] = guarded(cmd_render);

@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   app.add_option("--request-rendezvous-below", opt.request_rendezvous_below_soc,
                  "Ask the planner for a rendezvous at a decision point below this state of charge (0: never)")
       ->check(rdv::common::finite_range(0.0, 1.0));
+  rdv::common::add_disturbance_option(app, opt.disturbances)
+      ->description(std::string(rdv::common::kDisturbanceHelp) + ". This process applies the UAV's ones");
   rdv::dds::add_agent_options(app, opt.bounds, opt.state_dir, opt.quiet, opt.dds, dds_cli);
   if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::run_agent<rdv::uav_node::UavNode>("rdv_uav_agent", dds_cli, opt, scenario_file);

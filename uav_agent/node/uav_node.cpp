@@ -31,6 +31,8 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
       sc_(std::move(scenario)),
       opt_(std::move(opt)),
       checkpoint_(opt_.state_dir, dds::member_name(opt_.ids.team_id, opt_.ids.uav_id)) {
+  opt_.disturbances = opt_.disturbances.uav_part();
+  common::check_disturbances(opt_.disturbances, sc_);
   restored_ = checkpoint_.load();
   opt_.dds.participant_name = dds::member_name(opt_.ids.team_id, opt_.ids.uav_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
@@ -142,6 +144,7 @@ void UavNode::save() {
                     {"commands", commands_},
                     {"reports_sent", reports_sent_},
                     {"round_trip_s", round_trip_s_},
+                    {"disturbances", common::to_json(opt_.disturbances)},
                     {"finished", outcome_.has_value()}});
 }
 
@@ -169,6 +172,14 @@ void UavNode::start() {
                      restored_->value("seed", std::uint64_t{0}) == mission_->seed() &&
                      restored_->value("scenario_hash", "") == sc_.hash))
     restored_.reset();
+  // A checkpoint is the journal of one world: resumed under other disturbances the replayed
+  // flights would not be the ones flown.
+  if (restored_ && common::disturbances_from_json(restored_->value("disturbances", json::array())) != opt_.disturbances) {
+    spdlog::error("uav: the checkpoint was written under disturbances {}, this run has {}: not resuming",
+                  restored_->value("disturbances", json::array()).dump(), common::to_json(opt_.disturbances).dump());
+    lifecycle_->finish(dds::kExitError);
+    return;
+  }
   scheduler_ = std::make_unique<AsioScheduler>(io_, mission_->time_scale());
   if (restored_) {
     origin_unix_ns_ = restored_->at("origin_unix_ns").get<std::int64_t>();
@@ -180,13 +191,8 @@ void UavNode::start() {
     origin_unix_ns_ = dds::unix_now_ns();
     scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
   }
-  uav::SimulatedUavConfig cfg;
-  cfg.energy = sc_.energy;
-  cfg.battery_j = sc_.uav.battery_j;
-  cfg.start = sc_.tour_point(0);
-  cfg.seed = mission_->seed();
-  cfg.trial = 0;
-  vehicle_ = std::make_unique<uav::SimulatedUav>(cfg, *scheduler_);
+  vehicle_ = std::make_unique<uav::SimulatedUav>(
+      uav::simulated_uav_config(sc_, mission_->seed(), 0, opt_.disturbances), *scheduler_);
   uav::MissionExecutor::Callbacks cb;
   cb.on_state = [this](const uav::StateReport& s) {
     if (s.request_id != 0) {
@@ -216,6 +222,7 @@ void UavNode::start() {
   };
   cb.on_finished = [this](const uav::MissionResult& r) {
     json payload = outcome_payload(r);
+    payload["disturbances"] = common::to_json(opt_.disturbances);
     const auto [median, p99] = median_p99(round_trip_s_);
     payload["decision_round_trip_ms"] = {{"n", round_trip_s_.size()}, {"median", 1e3 * median}, {"p99", 1e3 * p99}};
     outcome_ = payload;
@@ -228,6 +235,13 @@ void UavNode::start() {
     // Stay until the planner announces the end (or is lost).
   };
   executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb);
+  if (!opt_.disturbances.empty()) {
+    // Into the planner's mission log (a vehicle_event): the world this mission flies in.
+    std::string text;
+    for (const auto& spec : opt_.disturbances.specs()) text += (text.empty() ? "" : " ") + spec;
+    if (!restored_) event("disturbances", text, 0.0, 0, common::to_json(opt_.disturbances));
+    progress("[uav] disturbances in force: " + text);
+  }
   progress("[uav] mission running: seed " + std::to_string(mission_->seed()) + ", time scale " +
            std::to_string(mission_->time_scale()) +
            (restored_ ? ", resuming from the checkpoint (" + std::to_string(commands_.size()) + " commands)" : ""));

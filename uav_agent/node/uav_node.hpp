@@ -18,6 +18,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "conversions.hpp"
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
@@ -34,6 +35,7 @@ using AsioScheduler = dds::PacedScheduler<uav::Scheduler>;
 struct UavOptions {
   Ids ids{"team1", "uav1"};
   double request_rendezvous_below_soc = 0.0;  ///< ask for a rendezvous below this state of charge (0: never)
+  common::Disturbances disturbances;          ///< --disturbance: this process applies the UAV's part
   dds::LifecycleBounds bounds;                ///< --planner-wait (peer wait), --recovery-timeout
   std::string state_dir = "state";            ///< the vehicle checkpoint's folder
   bool quiet = false;

@@ -123,6 +123,7 @@ std::string MissionExecutor::on_command(const Command& c) {
   const common::Vec2 next = sc_.tour_point(k_ + 1);
   if (!rendezvous) {
     report(Phase::kFlying);
+    vehicle_.flying_into_tour_node(k_ + 1);
     vehicle_.fly_to(next, v, [this](const FlightResult& r) { after_leg(r, true); });
     return {};
   }
@@ -152,6 +153,7 @@ std::string MissionExecutor::on_command(const Command& c) {
         if (cb_.on_rendezvous_status)
           cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, node});
         report(Phase::kFlying);
+        vehicle_.flying_into_tour_node(k_ + 1);
         vehicle_.fly_to(next, v, [this](const FlightResult& r2) { after_leg(r2, true); });
       });
     });

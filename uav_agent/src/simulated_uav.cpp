@@ -3,24 +3,48 @@
 #include <utility>
 
 #include "rdv/common/error.hpp"
-#include "rdv/common/mission_physics.hpp"
 #include "rdv/common/streams.hpp"
 
 namespace rdv::uav {
+
+namespace {
+
+FlightResult result_of(const std::vector<common::LegFlight>& parts, double start_time_s) {
+  FlightResult r;
+  r.end_time_s = start_time_s;
+  for (const auto& f : parts) {
+    r.leg_energy_j += f.energy_j;
+    r.end_time_s += f.depleted ? f.flown_s : f.duration_s;
+    r.distance_m += f.flown_m;
+    r.energy_j = f.energy_after_j;
+    r.depleted = f.depleted;
+    r.position = f.depleted ? common::lerp(f.from, f.to, f.length_m > 0.0 ? f.flown_m / f.length_m : 0.0) : f.to;
+    if (f.depleted) break;
+  }
+  return r;
+}
+
+}  // namespace
+
+SimulatedUavConfig simulated_uav_config(const common::Scenario& sc, std::uint64_t seed, std::uint64_t trial,
+                                        const common::Disturbances& disturbances) {
+  common::check_disturbances(disturbances, sc);
+  SimulatedUavConfig c;
+  c.energy = sc.energy;
+  c.battery_j = sc.uav.battery_j;
+  c.start = sc.tour_point(0);
+  c.seed = seed;
+  c.trial = trial;
+  c.disturbances = disturbances.uav_part();
+  return c;
+}
 
 FlightResult simulate_leg(const common::EnergyParams& p, std::uint64_t seed, std::uint64_t trial,
                           std::uint64_t leg, double start_time_s, double energy_j,
                           const common::Vec2& from, const common::Vec2& to, double speed_mps) {
   // The physical simulator's leg physics (common/mission_physics), with leg j's draws.
-  const common::LegFlight f = common::fly_leg(p, from, to, speed_mps, energy_j, common::leg_draw(p, seed, trial, leg));
-  FlightResult r;
-  r.leg_energy_j = f.energy_j;
-  r.depleted = f.depleted;
-  r.end_time_s = start_time_s + (f.depleted ? f.flown_s : f.duration_s);
-  r.energy_j = f.energy_after_j;
-  r.distance_m = f.flown_m;
-  r.position = f.depleted ? common::lerp(from, to, f.length_m > 0.0 ? f.flown_m / f.length_m : 0.0) : to;
-  return r;
+  return result_of({common::fly_leg(p, from, to, speed_mps, energy_j, common::leg_draw(p, seed, trial, leg))},
+                   start_time_s);
 }
 
 SimulatedUav::SimulatedUav(SimulatedUavConfig cfg, Scheduler& scheduler)
@@ -32,8 +56,20 @@ void SimulatedUav::fly_to(const common::Vec2& target, double speed_mps,
                           std::function<void(const FlightResult&)> done) {
   if (depleted_) throw InputError("simulated UAV: cannot fly, the battery is depleted");
   if (!(speed_mps > 0.0)) throw InputError("simulated UAV: speed must be > 0");
-  const FlightResult r =
-      simulate_leg(cfg_.energy, cfg_.seed, cfg_.trial, leg_++, t_, energy_, pos_, target, speed_mps);
+  const common::LegDraw draw = common::leg_draw(cfg_.energy, cfg_.seed, cfg_.trial, leg_++);
+  const double bias = cfg_.disturbances.uav_energy_bias;
+  const common::ExtraTask* extra = into_node_ >= 1 ? cfg_.disturbances.extra_task_after(into_node_ - 1) : nullptr;
+  into_node_ = -1;
+  parts_.clear();
+  if (extra) {
+    // One leg in two straight parts through the extra point, both with leg j's draw.
+    parts_.push_back(common::fly_leg(cfg_.energy, pos_, extra->xy, speed_mps, energy_, draw, bias));
+    parts_.push_back(common::fly_leg(cfg_.energy, extra->xy, target, speed_mps, parts_[0].energy_after_j, draw, bias));
+    if (parts_[0].depleted) parts_.pop_back();
+  } else {
+    parts_.push_back(common::fly_leg(cfg_.energy, pos_, target, speed_mps, energy_, draw, bias));
+  }
+  const FlightResult r = result_of(parts_, t_);
   t_ = r.end_time_s;
   energy_ = r.energy_j;
   pos_ = r.position;

@@ -18,6 +18,7 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
       world_(std::make_unique<common::World>(std::move(scenario))),
       opt_(std::move(opt)),
       checkpoint_(opt_.state_dir, dds::member_name(opt_.ids.team_id, opt_.ids.ugv_id)) {
+  opt_.disturbances = opt_.disturbances.ugv_part();
   restored_ = checkpoint_.load();
   opt_.dds.participant_name = dds::member_name(opt_.ids.team_id, opt_.ids.ugv_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
@@ -133,6 +134,7 @@ void UgvNode::save() {
                     {"scenario_hash", world_->scenario.hash},
                     {"origin_unix_ns", origin_set_ ? json(origin_unix_ns_) : json(nullptr)},
                     {"orders", orders_},
+                    {"disturbances", common::to_json(opt_.disturbances)},
                     {"reports_sent", reports_sent_}});
 }
 
@@ -153,8 +155,16 @@ void UgvNode::start() {
   if (restored_ && !(restored_->value("mission_id", std::uint64_t{0}) == mission_->mission_id() &&
                      restored_->value("scenario_hash", "") == world_->scenario.hash))
     restored_.reset();
+  // The checkpoint replays the orders through the vehicle: only under the same disturbances do
+  // they put it where it was (a UGV restarted inside a ugv_stop window is still stopped).
+  if (restored_ && common::disturbances_from_json(restored_->value("disturbances", json::array())) != opt_.disturbances) {
+    spdlog::error("ugv: the checkpoint was written under disturbances {}, this run has {}: not resuming",
+                  restored_->value("disturbances", json::array()).dump(), common::to_json(opt_.disturbances).dump());
+    lifecycle_->finish(dds::kExitError);
+    return;
+  }
   scheduler_ = std::make_unique<AsioScheduler>(io_, mission_->time_scale());
-  vehicle_ = std::make_unique<ugv::SimulatedUgv>(*world_);
+  vehicle_ = std::make_unique<ugv::SimulatedUgv>(*world_, opt_.disturbances);
   ugv::UgvExecutor::Callbacks cb;
   cb.on_state = [this](const ugv::StateAnswer& a) { answer(a); };
   cb.on_rendezvous_status = [this](const ugv::StatusReport& s) {
@@ -190,6 +200,21 @@ void UgvNode::start() {
     progress("[ugv] resumed from the checkpoint: " + std::to_string(orders_.size()) + " orders, " +
              std::to_string(executor_->decisions_applied()) + " decisions carried out");
     if (last_answer_) answer(*last_answer_);  // the planner may be waiting for it
+  }
+  if (!opt_.disturbances.empty()) {
+    std::string text;
+    for (const auto& spec : opt_.disturbances.specs()) text += (text.empty() ? "" : " ") + spec;
+    if (!restored_) {
+      // Into the planner's mission log (a vehicle_event): the world this mission drives in.
+      msg::MissionEvent e;
+      e.team_id(opt_.ids.team_id);
+      e.source_id(opt_.ids.ugv_id);
+      e.seq(++seq_);
+      e.kind("disturbances");
+      e.text(text);
+      event_writer_->write(e);
+    }
+    progress("[ugv] disturbances in force: " + text);
   }
   progress("[ugv] mission announced: seed " + std::to_string(mission_->seed()) + ", time scale " +
            std::to_string(mission_->time_scale()));

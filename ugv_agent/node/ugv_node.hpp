@@ -18,6 +18,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "conversions.hpp"
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
@@ -32,6 +33,7 @@ using AsioScheduler = dds::PacedScheduler<ugv::Scheduler>;
 
 struct UgvOptions {
   Ids ids{"team1", "ugv1", "uav1"};
+  common::Disturbances disturbances;  ///< --disturbance: this process applies the UGV's part
   dds::LifecycleBounds bounds;      ///< --planner-wait (peer wait), --recovery-timeout
   std::string state_dir = "state";  ///< the vehicle checkpoint's folder
   bool quiet = false;

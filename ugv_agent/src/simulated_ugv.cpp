@@ -18,11 +18,12 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
-SimulatedUgv::SimulatedUgv(const common::World& world) : w_(world), cursor_(world.ugv_start()) {}
+SimulatedUgv::SimulatedUgv(const common::World& world, const common::Disturbances& disturbances)
+    : w_(world), dist_(disturbances.ugv_part()), cursor_(world.ugv_start()) {}
 
 common::UgvState SimulatedUgv::patrol_state_at(double t_s) const {
   if (t_s <= cursor_t_) return cursor_;
-  return w_.patrol.advance(cursor_, t_s - cursor_t_);
+  return w_.patrol.advance(cursor_, dist_.ugv_drive_s(cursor_t_, t_s));
 }
 
 common::UgvState SimulatedUgv::state_at(double t_s) {
@@ -35,7 +36,10 @@ common::UgvState SimulatedUgv::state_at(double t_s) {
     // the time since departure in one step (as the simulator does after a rendezvous).
     cursor_ = detour_->after;
     cursor_t_ = detour_t0_ + detour_->depart_s;
-    const common::UgvState s = w_.patrol.advance(detour_->after, rel - detour_->depart_s);
+    // (Without UGV disturbances exactly rel - depart_s, the simulator's own sum.)
+    const double drive_s = dist_.affects_ugv() ? dist_.ugv_drive_s(detour_t0_ + detour_->depart_s, t_s)
+                                               : rel - detour_->depart_s;
+    const common::UgvState s = w_.patrol.advance(detour_->after, drive_s);
     detour_.reset();
     cursor_ = s;
     cursor_t_ = t_s;

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/common/scenario.hpp"
@@ -58,14 +59,8 @@ common::LegFlight reference_leg(const common::Scenario& sc, std::uint64_t seed, 
   return common::fly_leg(sc.energy, from, to, v, energy_j, common::leg_draw(sc.energy, seed, 0, leg));
 }
 
-SimulatedUavConfig config(const common::Scenario& sc, std::uint64_t seed) {
-  SimulatedUavConfig c;
-  c.energy = sc.energy;
-  c.battery_j = sc.uav.battery_j;
-  c.start = sc.tour_point(0);
-  c.seed = seed;
-  c.trial = 0;
-  return c;
+SimulatedUavConfig config(const common::Scenario& sc, std::uint64_t seed, const common::Disturbances& d = {}) {
+  return simulated_uav_config(sc, seed, 0, d);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -213,7 +208,8 @@ struct Event {
 
 /// A toy mission with the simulated UAV, recording every callback.
 struct Harness {
-  explicit Harness(common::Scenario s, std::uint64_t seed = 1) : sc(std::move(s)), uav(config(sc, seed), sched) {
+  explicit Harness(common::Scenario s, std::uint64_t seed = 1, const common::Disturbances& d = {})
+      : sc(std::move(s)), uav(config(sc, seed, d), sched) {
     MissionExecutor::Callbacks cb;
     cb.on_state = [this](const StateReport& r) {
       events.push_back({Event::kState, r.t_s, r.k, r.energy_j, r.phase, {}, r.request_id, {}});
@@ -604,6 +600,112 @@ TEST(MissionExecutor, StopEndsReportingMidLegAndRefusesAPendingDecision) {
     h.sched.run_all();
     EXPECT_EQ(h.events.size(), n);
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// SimulatedUav under disturbances (docs/simulation.md, "Disturbances")
+
+TEST(SimulatedUav, ExtraTaskPointIsFlownOnTheLegIntoTheNextTourNodeWithThatLegsDraw) {
+  const auto sc = toy();
+  const common::Vec2 a = sc.tour_point(0);
+  const common::Vec2 b = sc.tour_point(1);
+  const common::Vec2 x{a.x + 300.0, a.y + 400.0};
+  const double v = sc.uav.speed_be_mps;
+  ManualScheduler sched;
+  SimulatedUav uav(config(sc, 9, common::parse_disturbances({"extra_task:0:" + std::to_string(x.x) + ":" +
+                                                             std::to_string(x.y)})),
+                   sched);
+  uav.flying_into_tour_node(1);
+  FlightResult got;
+  uav.fly_to(b, v, [&](const FlightResult& r) { got = r; });
+  sched.run_one();
+  // Two straight parts a -> x -> b, both with leg 0's draw (the energy model of one leg).
+  const common::LegDraw draw = common::leg_draw(sc.energy, 9, 0, 0);
+  const double l1 = common::distance(a, x), l2 = common::distance(x, b);
+  const double e1 = common::leg_energy_j(sc.energy, v, l1, draw), e2 = common::leg_energy_j(sc.energy, v, l2, draw);
+  ASSERT_EQ(uav.last_leg_parts().size(), 2u);
+  EXPECT_FALSE(got.depleted);
+  EXPECT_DOUBLE_EQ(got.distance_m, l1 + l2);
+  EXPECT_DOUBLE_EQ(got.end_time_s, l1 / v + l2 / v);
+  EXPECT_DOUBLE_EQ(got.leg_energy_j, e1 + e2);
+  EXPECT_DOUBLE_EQ(uav.energy_j(), sc.uav.battery_j - e1 - e2);
+  EXPECT_EQ(uav.position().x, b.x);
+  EXPECT_EQ(uav.position().y, b.y);
+  // The extra distance over the planned leg, and its time and energy.
+  const auto planned = reference_leg(sc, 9, 0, a, b, v, sc.uav.battery_j);
+  EXPECT_GT(got.distance_m - planned.length_m, 0.0);
+  EXPECT_NEAR((got.end_time_s - planned.duration_s) * v, got.distance_m - planned.length_m, 1e-9);
+  EXPECT_NEAR(got.leg_energy_j / got.distance_m, planned.energy_j / planned.length_m, 1e-9);
+  // It is still one leg: the next one draws stream 1, as without the disturbance.
+  EXPECT_EQ(uav.legs_flown(), 1u);
+  uav.flying_into_tour_node(2);
+  uav.fly_to(sc.tour_point(2), v, [&](const FlightResult& r) { got = r; });
+  sched.run_one();
+  EXPECT_EQ(uav.last_leg_parts().size(), 1u);
+  EXPECT_DOUBLE_EQ(got.leg_energy_j, reference_leg(sc, 9, 1, b, sc.tour_point(2), v, 1e12).energy_j);
+}
+
+TEST(SimulatedUav, ExtraTaskIsNotFlownOnTheWayToARendezvousAndCanDeplete) {
+  const auto sc = toy();
+  const auto d = common::parse_disturbances({"extra_task:0:0:50000"});
+  ManualScheduler sched;
+  SimulatedUav uav(config(sc, 3, d), sched);
+  const common::Vec2 p{1000.0, 0.0};
+  uav.fly_to(p, sc.uav.speed_be_mps, [](const FlightResult&) {});  // no flying_into_tour_node: a meeting point
+  sched.run_one();
+  EXPECT_EQ(uav.last_leg_parts().size(), 1u);
+  EXPECT_EQ(uav.position().x, p.x);
+  // From p into tour node 1 through (0, 50 km): empty on the way out, part-way along the first part.
+  uav.flying_into_tour_node(1);
+  FlightResult got;
+  uav.fly_to(sc.tour_point(1), sc.uav.speed_be_mps, [&](const FlightResult& r) { got = r; });
+  sched.run_one();
+  ASSERT_EQ(uav.last_leg_parts().size(), 1u);
+  const auto& part = uav.last_leg_parts()[0];
+  EXPECT_TRUE(got.depleted);
+  EXPECT_EQ(part.to.y, 50000.0);
+  EXPECT_DOUBLE_EQ(got.distance_m, part.flown_m);
+  EXPECT_LT(got.distance_m, common::distance(p, part.to));
+  EXPECT_EQ(uav.energy_j(), 0.0);
+}
+
+TEST(SimulatedUav, EnergyBiasScalesEveryLegsEnergy) {
+  const auto sc = toy();
+  ManualScheduler sched;
+  SimulatedUav uav(config(sc, 5, common::parse_disturbances({"uav_energy_bias:1.25"})), sched);
+  const auto ref = reference_leg(sc, 5, 0, sc.tour_point(0), sc.tour_point(1), sc.uav.speed_br_mps, sc.uav.battery_j);
+  FlightResult got;
+  uav.fly_to(sc.tour_point(1), sc.uav.speed_br_mps, [&](const FlightResult& r) { got = r; });
+  sched.run_one();
+  EXPECT_DOUBLE_EQ(got.leg_energy_j, 1.25 * ref.energy_j);
+  EXPECT_DOUBLE_EQ(got.end_time_s, ref.duration_s);  // time is not disturbed
+  // A UGV disturbance does not touch the UAV; an extra task outside the scenario's tour is refused.
+  SimulatedUav plain(config(sc, 5, common::parse_disturbances({"ugv_speed:0.5"})), sched);
+  plain.fly_to(sc.tour_point(1), sc.uav.speed_br_mps, [&](const FlightResult& r) { got = r; });
+  sched.run_one();
+  EXPECT_DOUBLE_EQ(got.leg_energy_j, ref.energy_j);
+  EXPECT_THROW(config(sc, 5, common::parse_disturbances({"extra_task:" + std::to_string(sc.legs()) + ":0:0"})),
+               InputError);
+}
+
+TEST(MissionExecutor, TheNextDecisionPointReportsTheExtraTasksTimeAndEnergy) {
+  const auto sc = toy();
+  const common::Vec2 x{sc.tour_point(1).x, sc.tour_point(1).y + 500.0};
+  Harness h(sc, 2, common::parse_disturbances({"extra_task:0:" + std::to_string(x.x) + ":" + std::to_string(x.y)}));
+  h.exec->start();
+  ASSERT_EQ(h.exec->on_command(h.forward()), "");
+  h.sched.run_one();
+  const common::LegDraw draw = common::leg_draw(sc.energy, 2, 0, 0);
+  const double v = sc.uav.speed_be_mps;
+  const double l1 = common::distance(sc.tour_point(0), x), l2 = common::distance(x, sc.tour_point(1));
+  ASSERT_TRUE(h.exec->waiting_for_command());
+  EXPECT_EQ(h.exec->k(), 1);
+  const Event& e = h.events.back();
+  EXPECT_EQ(e.k, 1);
+  EXPECT_DOUBLE_EQ(e.t_s, l1 / v + l2 / v);
+  EXPECT_DOUBLE_EQ(e.energy_j, sc.uav.battery_j - common::leg_energy_j(sc.energy, v, l1, draw) -
+                                   common::leg_energy_j(sc.energy, v, l2, draw));
+  EXPECT_DOUBLE_EQ(h.exec->result().distance_m, l1 + l2);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/common/world.hpp"
@@ -157,6 +158,48 @@ TEST(SimulatedUgv, RefusesOrdersItCannotDrive) {
   // Nothing was taken: the UGV still patrols.
   EXPECT_EQ(ugv.phase_at(300.0), Phase::kPatrolling);
   EXPECT_AT(*w, ugv.state_at(300.0), 1350.0, 0.0, 1);
+}
+
+// ---------------------------------------------------------------------------------------
+// SimulatedUgv under disturbances (docs/simulation.md, "Disturbances")
+
+TEST(SimulatedUgv, StandsStillDuringAStopAndIsBehindByItsLengthAfterwards) {
+  const auto w = toy_world();
+  SimulatedUgv ugv(*w, common::parse_disturbances({"ugv_stop:100:50"}));
+  EXPECT_AT(*w, ugv.state_at(60.0), 270.0, 0.0, 1);    // as planned before the stop
+  EXPECT_AT(*w, ugv.state_at(100.0), 450.0, 0.0, 1);   // the stop begins
+  EXPECT_AT(*w, ugv.state_at(130.0), 450.0, 0.0, 1);   // stands still
+  EXPECT_AT(*w, ugv.state_at(150.0), 450.0, 0.0, 1);   // the stop ends
+  EXPECT_AT(*w, ugv.state_at(250.0), 900.0, 0.0, 1);   // 50 s behind: where the plan has it at 200 s
+  // n3 reached at 3000 / 4.5 + 50 s, then back toward n0.
+  EXPECT_AT(*w, ugv.state_at(1050.0), 1500.0, 0.0, 0);
+  // Asked once, at the end, it is where it is when asked step by step.
+  SimulatedUgv once(*w, common::parse_disturbances({"ugv_stop:100:50"}));
+  EXPECT_AT(*w, once.state_at(1050.0), 1500.0, 0.0, 0);
+}
+
+TEST(SimulatedUgv, PatrolsAtTheSpeedFactor) {
+  const auto w = toy_world();
+  SimulatedUgv ugv(*w, common::parse_disturbances({"ugv_speed:0.5"}));
+  EXPECT_AT(*w, ugv.state_at(100.0), 225.0, 0.0, 1);
+  EXPECT_AT(*w, ugv.state_at(1000.0), 2250.0, 0.0, 1);
+  // The UAV's disturbances do not move the UGV.
+  SimulatedUgv plain(*w, common::parse_disturbances({"extra_task:0:5:5", "uav_energy_bias:2"}));
+  EXPECT_AT(*w, plain.state_at(100.0), 450.0, 0.0, 1);
+}
+
+TEST(SimulatedUgv, DrivesAnOrderedDetourAsPlannedAndIsDisturbedOnThePatrolAfterIt) {
+  const auto w = toy_world();
+  // A stop inside the detour (the UGV is committed to the meeting) and one after it.
+  SimulatedUgv ugv(*w, common::parse_disturbances({"ugv_stop:300:100", "ugv_stop:1150:100"}));
+  EXPECT_AT(*w, ugv.state_at(100.0), 450.0, 0.0, 1);
+  ugv.execute({100.0, kN4, {kN1, kN2, kN4}, 800.0, 1100.0});
+  EXPECT_AT(*w, ugv.state_at(300.0), 1350.0, 0.0, 1);    // as without disturbances
+  EXPECT_AT(*w, ugv.state_at(500.0), 2000.0, 250.0, 1);
+  EXPECT_AT(*w, ugv.state_at(1100.0), 2000.0, 1000.0, 1);
+  // Resumes from n4 at 1100 s, stands still in [1150, 1250] s.
+  EXPECT_AT(*w, ugv.state_at(1200.0), 2000.0, 775.0, 1);
+  EXPECT_AT(*w, ugv.state_at(1300.0), 2000.0, 550.0, 1);  // 100 s behind the undisturbed 1200 s
 }
 
 // ---------------------------------------------------------------------------------------

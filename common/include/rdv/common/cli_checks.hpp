@@ -11,8 +11,12 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "rdv/common/disturbance.hpp"
+#include "rdv/common/error.hpp"
 
 namespace rdv::common {
 
@@ -70,6 +74,46 @@ inline CLI::Validator count_range(long long lo, long long hi) {
         return {};
       },
       desc);
+}
+
+/// One --disturbance spec (rdv/common/disturbance.hpp): a bad one is a bad command line,
+/// with the parser's message naming the field.
+inline CLI::Validator disturbance_spec() {
+  return CLI::Validator(
+      [](std::string& spec) -> std::string {
+        try {
+          Disturbances d;
+          add_disturbance(d, spec);
+        } catch (const Error& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "SPEC");
+}
+
+/// The help text of --disturbance, the same in every program.
+inline constexpr const char* kDisturbanceHelp =
+    "Change the simulated world, not the model (repeatable): ugv_stop:T:N (the UGV stands still N s from sim time "
+    "T), ugv_speed:F (the UGV patrols at F x its speed, 0 < F <= 1), extra_task:K:X:Y (the UAV flies through (X, Y) "
+    "on its way into tour node K+1), uav_energy_bias:F (every leg needs F x the modelled energy); docs/simulation.md";
+
+/// Adds --disturbance SPEC (repeatable) to `app`, parsed into `out` during parsing: a bad spec,
+/// or two that do not go together (ugv_speed twice, two extra tasks at one tour node), is a bad
+/// command line (kExitUsage) with the parser's message.
+inline CLI::Option* add_disturbance_option(CLI::App& app, Disturbances& out) {
+  return app
+      .add_option_function<std::vector<std::string>>(
+          "--disturbance",
+          [&out](const std::vector<std::string>& specs) {
+            try {
+              out = parse_disturbances(specs);
+            } catch (const Error& e) {
+              throw CLI::ValidationError("--disturbance", e.what());
+            }
+          },
+          kDisturbanceHelp)
+      ->check(disturbance_spec());
 }
 
 /// Prints CLI11's message (or the help) and returns the exit code: 0 for --help, else kExitUsage.

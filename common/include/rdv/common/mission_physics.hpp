@@ -28,11 +28,12 @@ struct LegFlight {
   double energy_after_j = 0.0;  ///< energy_before_j - energy_j, or 0 when depleted
 };
 
-/// Flies the leg with the random inputs `draw` (DESIGN §2: e = P(v_inf, w) l / v). When
+/// Flies the leg with the random inputs `draw` (docs/simulation.md: e = P(v_inf, w) l / v,
+/// times `energy_factor`, which only the uav_energy_bias disturbance sets). When
 /// e > energy_before_j the battery empties after the fraction energy_before_j / e of the leg
 /// (power is constant along a leg), so flown_s = (energy_before_j / e) duration_s.
 LegFlight fly_leg(const EnergyParams& p, const Vec2& from, const Vec2& to, double speed_mps, double energy_before_j,
-                  const LegDraw& draw);
+                  const LegDraw& draw, double energy_factor = 1.0);
 
 /// The UGV's side of one rendezvous, in time relative to the decision (t = 0 when the UAV
 /// decides at its task node): drive the shortest road path to p, wait for the UAV, recharge

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/mission/decider.hpp"
 #include "rdv/mission/mission_planner.hpp"
 #include "rdv/mission/sync_bus.hpp"
@@ -32,6 +33,9 @@ struct LocalMissionOptions {
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;
   bool record_legs = false;  ///< keep every leg the UAV flies, by tour node (legs())
+  /// Changes to the world the planner does not know: the simulated UAV applies the UAV's
+  /// part, the simulated UGV the UGV's, as the two agent processes do (docs/simulation.md).
+  common::Disturbances disturbances;
   /// The planner's mission log; unset: no log record is built.
   std::function<void(const nlohmann::json&)> log;
 };
@@ -66,6 +70,7 @@ class LocalMission {
     void recharge(double duration_s, std::function<void()> done) override {
       m_.uav_vehicle_.recharge(duration_s, std::move(done));
     }
+    void flying_into_tour_node(int k) override { m_.uav_vehicle_.flying_into_tour_node(k); }
 
    private:
     LocalMission& m_;

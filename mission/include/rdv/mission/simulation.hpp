@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/mission/decider.hpp"
 #include "rdv/planner/trial.hpp"
@@ -29,7 +30,9 @@ using planner::TrialResult;
 /// Leg j uses common::leg_draw(energy, seed, trial, j); the decision at tour node k uses
 /// u = common::decision_uniform(seed, trial, k) and level_u = common::level_uniform(seed, trial, k)
 /// (used by policies with interpolated battery levels).
-TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events = false);
+/// `disturbances` change the simulated world, never the decider (docs/simulation.md).
+TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events = false,
+                           const common::Disturbances& disturbances = {});
 
 /// Runs trials [first, first + count) on `threads` threads (0: all hardware threads); the
 /// results are in trial order and identical for any thread count. `progress(done, total)`
@@ -40,6 +43,7 @@ struct BatchOptions {
   int trials = 1000;
   int threads = 0;
   std::function<void(int, int)> progress;
+  common::Disturbances disturbances;  ///< applied to every trial
 };
 std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt);
 

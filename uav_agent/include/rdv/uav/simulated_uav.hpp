@@ -1,15 +1,25 @@
 #pragma once
 
-// The simulated UAV: the physics of the in-process physical simulator (DESIGN §2/§3).
+// The simulated UAV: the physics of the in-process physical simulator (docs/simulation.md).
 // Leg j (0-based count of every leg flown: a forward action is one leg, a rendezvous two)
 // draws its weight and wind with common::leg_draw(energy, seed, trial, j); its energy is
 // common::leg_energy_j; it depletes when that exceeds the energy left, at
 // leg start + (left / leg energy) * leg duration. Waiting on the ground costs nothing;
 // recharging fills the battery.
+//
+// Disturbances (the UAV's part of common::Disturbances, unknown to the planner): with
+// extra_task:K:X:Y the flight into tour node K+1 goes through (X, Y) first — still one leg j,
+// flown as two straight parts with leg j's draw, so the energy of the extra distance follows
+// the same model and no later leg's stream shifts; uav_energy_bias:F multiplies every leg's
+// energy by F.
 
 #include <cstdint>
+#include <vector>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/energy_model.hpp"
+#include "rdv/common/mission_physics.hpp"
+#include "rdv/common/scenario.hpp"
 #include "rdv/uav/vehicle_interface.hpp"
 
 namespace rdv::uav {
@@ -20,7 +30,13 @@ struct SimulatedUavConfig {
   common::Vec2 start;
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;
+  common::Disturbances disturbances;  ///< only the UAV's part is applied
 };
+
+/// The simulated UAV of `scenario` (energy, battery, start at tour node 0) for trial `trial`
+/// of `seed`, under `disturbances` (checked against the scenario; InputError).
+SimulatedUavConfig simulated_uav_config(const common::Scenario& scenario, std::uint64_t seed, std::uint64_t trial,
+                                        const common::Disturbances& disturbances = {});
 
 /// Pure physics of one leg (used by SimulatedUav and by the tests' reference).
 FlightResult simulate_leg(const common::EnergyParams& p, std::uint64_t seed, std::uint64_t trial,
@@ -40,11 +56,17 @@ class SimulatedUav final : public VehicleInterface {
   void wait_until(double t_s, std::function<void()> done) override;
   void recharge(double duration_s, std::function<void()> done) override;
 
+  void flying_into_tour_node(int k) override { into_node_ = k; }
+
   /// Legs flown so far (the next leg's index).
   std::uint64_t legs_flown() const { return leg_; }
+  /// The straight parts of the last leg flown (two with an extra task point, else one).
+  const std::vector<common::LegFlight>& last_leg_parts() const { return parts_; }
 
  private:
   SimulatedUavConfig cfg_;
+  int into_node_ = -1;  ///< the next fly_to ends at this tour node (-1: a rendezvous point)
+  std::vector<common::LegFlight> parts_;
   Scheduler& scheduler_;
   double t_ = 0.0;
   double energy_;

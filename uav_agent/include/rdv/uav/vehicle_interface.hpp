@@ -38,6 +38,10 @@ class VehicleInterface {
   /// Fly straight to `target` at ground speed `speed_mps`, starting now.
   virtual void fly_to(const common::Vec2& target, double speed_mps,
                       std::function<void(const FlightResult&)> done) = 0;
+  /// Said just before the fly_to that ends at tour node `k` (the forward leg, or the return
+  /// leg of a rendezvous). The simulated vehicle flies an extra task point there when one is
+  /// set (docs/simulation.md, "Disturbances"); a real vehicle's bridge may ignore it.
+  virtual void flying_into_tour_node(int k) { (void)k; }
   /// Land where the vehicle is and stay on the ground (no energy used) until sim time `t_s`.
   virtual void wait_until(double t_s, std::function<void()> done) = 0;
   /// Recharge on the ground for `duration_s`; the battery is full afterwards.
