@@ -86,11 +86,13 @@ inline fs::path credentials(const std::string& team) {
 }
 #endif
 
-/// `rdv_plan simulate --json` for trial 0 of `seed`.
-inline json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir) {
-  Child sim("simulate-" + std::to_string(seed), {RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy",
-                                                 policy_for(name), "--seed", std::to_string(seed), "--json"},
-            dir);
+/// `rdv_plan simulate --json` for trial 0 of `seed` (with `extra` arguments, e.g. --disturbance).
+inline json simulate(const std::string& name, std::uint64_t seed, const fs::path& dir,
+                     const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args{RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy",
+                                policy_for(name), "--seed", std::to_string(seed), "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child sim("simulate-" + std::to_string(seed) + (extra.empty() ? "" : "-extra"), std::move(args), dir);
   const auto rc = sim.wait_exit(60s);
   if (!rc || *rc != 0) throw std::runtime_error("rdv_plan simulate failed: " + sim.output());
   return json::parse(sim.output());

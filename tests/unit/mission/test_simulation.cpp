@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/energy_model.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/common/rendezvous.hpp"
@@ -177,6 +178,90 @@ TEST(Simulation, ForwardOnlyTrialFollowsTheLegRules) {
   // Both outcomes must occur (about half each).
   EXPECT_GT(completed, 50);
   EXPECT_GT(depleted, 50);
+}
+
+// ------------------------------------------------------------------ disturbances
+
+/// The toy world with a battery no tour empties: a forward-only UAV flies every leg.
+std::shared_ptr<const common::World> big_battery_toy() {
+  auto j = nlohmann::json::parse(std::ifstream(std::filesystem::path(RDV_SCENARIO_DIR) / "toy.json"));
+  j["uav"]["battery_j"] = 1e9;
+  return std::make_shared<const common::World>(common::parse_scenario(j));
+}
+
+TEST(Disturbances, AStoppedUgvIsReportedWhereTheDisturbedPatrolHasIt) {
+  const auto world = big_battery_toy();
+  const GreedyDecider never(world, 0.0);  // forward at best range: the UGV only patrols
+  const auto d = common::parse_disturbances({"ugv_stop:150:400"});
+  const auto plain = simulate_trial(never, 3, 0, true);
+  const auto r = simulate_trial(never, 3, 0, true, d);
+  ASSERT_EQ(r.events.size(), plain.events.size());
+  EXPECT_EQ(r.total_time_s, plain.total_time_s);  // the UAV flies as before
+  bool moved = false;
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    const auto& e = r.events[i];
+    SCOPED_TRACE("k = " + std::to_string(e.k) + ", t = " + std::to_string(e.time_s));
+    EXPECT_EQ(e.time_s, plain.events[i].time_s);
+    // Where the scenario's patrol is after the time the UGV could drive: t, minus the stop.
+    const double drive_s = e.time_s <= 150.0 ? e.time_s : std::max(150.0, e.time_s - 400.0);
+    const common::UgvState want = world->patrol.advance(world->ugv_start(), drive_s);
+    const auto got_xy = world->graph.position_xy(e.ugv.position);
+    const auto want_xy = world->graph.position_xy(want.position);
+    EXPECT_NEAR(got_xy.x, want_xy.x, 1e-6);
+    EXPECT_NEAR(got_xy.y, want_xy.y, 1e-6);
+    EXPECT_EQ(e.ugv.heading_task, want.heading_task);
+    if (common::distance(got_xy, world->graph.position_xy(plain.events[i].ugv.position)) > 1.0) moved = true;
+  }
+  EXPECT_TRUE(moved) << "the stop changed no reported UGV position";
+}
+
+TEST(Disturbances, AnExtraTaskPointAddsItsDistanceTimeAndEnergyToOneLeg) {
+  const auto world = big_battery_toy();
+  const auto& sc = world->scenario;
+  ASSERT_GE(sc.legs(), 2);
+  const GreedyDecider never(world, 0.0);
+  const common::Vec2 a = sc.tour_point(1), b = sc.tour_point(2);
+  const common::Vec2 x{0.5 * (a.x + b.x), 0.5 * (a.y + b.y) + 700.0};
+  const auto d = common::parse_disturbances({"extra_task:1:" + std::to_string(x.x) + ":" + std::to_string(x.y)});
+  const auto plain = simulate_trial(never, 4, 2, true);
+  const auto r = simulate_trial(never, 4, 2, true, d);
+  ASSERT_EQ(r.outcome, TrialOutcome::kCompleted);
+  const double extra_m = common::distance(a, x) + common::distance(x, b) - common::distance(a, b);
+  const double v = sc.uav.speed_br_mps;
+  EXPECT_NEAR(r.distance_m - plain.distance_m, extra_m, 1e-6);
+  EXPECT_NEAR(r.total_time_s - plain.total_time_s, extra_m / v, 1e-6);
+  ASSERT_EQ(r.events.size(), plain.events.size());
+  // Leg 1 is flown in two parts with one draw; every decision before it is unchanged, every one
+  // after it comes extra / v later with the extra energy spent.
+  ASSERT_EQ(r.events[1].legs.size(), 2u);
+  EXPECT_EQ(r.events[1].legs[0].j, 1);
+  EXPECT_EQ(r.events[1].legs[1].j, 1);
+  const common::LegDraw draw = common::leg_draw(sc.energy, 4, 2, 1);
+  const double extra_j = r.events[1].legs[0].flight.energy_j + r.events[1].legs[1].flight.energy_j -
+                         common::leg_energy_j(sc.energy, v, common::distance(a, b), draw);
+  EXPECT_NEAR(extra_j, common::leg_energy_j(sc.energy, v, extra_m, draw), 1e-6);
+  for (std::size_t i = 0; i < r.events.size(); ++i) {
+    SCOPED_TRACE("k = " + std::to_string(i));
+    if (i <= 1) {
+      EXPECT_EQ(r.events[i].time_s, plain.events[i].time_s);
+      EXPECT_EQ(r.events[i].energy_j, plain.events[i].energy_j);
+    } else {
+      EXPECT_NEAR(r.events[i].time_s - plain.events[i].time_s, extra_m / v, 1e-6);
+      EXPECT_NEAR(plain.events[i].energy_j - r.events[i].energy_j, extra_j, 1e-6);
+      EXPECT_EQ(r.events[i].legs.size(), 1u);
+    }
+  }
+  // The same batch with the disturbance is the same on any number of threads.
+  BatchOptions opt;
+  opt.seed = 4;
+  opt.trials = 64;
+  opt.disturbances = d;
+  opt.threads = 1;
+  const auto one = simulate_batch(never, opt);
+  opt.threads = 2;
+  const auto two = simulate_batch(never, opt);
+  for (std::size_t i = 0; i < one.size(); ++i) expect_same(one[i], two[i]);
+  expect_same(one[2], r);
 }
 
 /// Rendezvous at every node after the first: check the timeline against the rules

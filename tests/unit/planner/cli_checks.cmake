@@ -87,3 +87,25 @@ expect_run(1 ARGS decide --policy ${WORK}/toy_policy.json --scenario ${SC}/isr_p
            EXPECT_STDERR "was solved for scenario \"toy\"")
 # A missing policy file.
 expect_run(1 ARGS decide --policy ${WORK}/nope.json STDIN ${WORK}/situations.jsonl EXPECT_STDERR "cannot open policy file")
+
+# --disturbance (docs/simulation.md): a bad spec is a bad command line (exit 2) whose message names
+# the field; an extra task outside the scenario's tour too; the world changes, the output names it.
+expect_run(2 ARGS simulate --policy ${WORK}/toy_policy.json --disturbance ugv_stop:600:-5
+           EXPECT_STDERR "N \\(stop duration \\[s\\]\\) must be > 0, got -5")
+expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --trials 10 --disturbance ugv_speed:0.5 --disturbance ugv_speed:0.6
+           EXPECT_STDERR "ugv_speed is given twice")
+expect_run(2 ARGS render --policy ${WORK}/toy_policy.json --disturbance warp:3 EXPECT_STDERR "unknown kind \"warp\"")
+expect_run(2 ARGS simulate --policy ${WORK}/toy_policy.json --disturbance extra_task:99:0:0
+           EXPECT_STDERR "K \\(tour node the UAV leaves\\) must be in \\[0, ")
+expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --mode model --trials 10 --disturbance ugv_speed:0.5
+           EXPECT_STDERR "needs --mode physical")
+expect_run(0 ARGS simulate --policy ${WORK}/toy_policy.json --seed 3 --json)
+string(REGEX MATCH "\"total_time_s\":[0-9.e+]+" plain_time "${LAST_OUT}")
+expect_run(0 ARGS simulate --policy ${WORK}/toy_policy.json --seed 3 --json --disturbance ugv_stop:0:300
+           --disturbance extra_task:0:500:500 EXPECT_STDOUT "\"disturbances\":\\[\"ugv_stop:0:300\",\"extra_task:0:500:500\"\\]")
+string(REGEX MATCH "\"total_time_s\":[0-9.e+]+" disturbed_time "${LAST_OUT}")
+if(plain_time STREQUAL "" OR plain_time STREQUAL disturbed_time)
+  message(FATAL_ERROR "the disturbances changed nothing: ${plain_time} vs ${disturbed_time}")
+endif()
+expect_run(0 ARGS evaluate --policy ${WORK}/toy_policy.json --trials 20 --disturbance uav_energy_bias:1.1
+           EXPECT_STDOUT "disturbances: uav_energy_bias:1.1")
