@@ -109,14 +109,14 @@ void add_disturbance_option(CLI::App* cmd) {
   common::add_disturbance_option(*cmd, g_a.disturbances);
 }
 
-/// The --disturbance specs, checked against the scenario (a bad one: exit 2).
-common::Disturbances disturbances_for(const common::Scenario& s) {
+/// The --disturbance specs, checked against the scenario before anything is solved (a bad one:
+/// exit 2).
+void check_disturbance_option(const common::Scenario& s) {
   try {
     common::check_disturbances(g_a.disturbances, s);
   } catch (const InputError& e) {
     throw UsageError(std::string("--disturbance: ") + e.what());
   }
-  return g_a.disturbances;
 }
 
 std::string disturbance_text(const common::Disturbances& d) {
@@ -179,6 +179,7 @@ Planned plan(bool allow_greedy = true) {
     if (g_a.delta || g_a.greedy) throw UsageError("give either --policy or --delta/--greedy, not both");
     p.policy = std::make_shared<const pl::Policy>(pl::Policy::load(g_a.policy));
     p.world = p.policy->world;
+    check_disturbance_option(p.world->scenario);
     if (!g_a.scenario.empty()) {
       const auto s = common::load_scenario(g_a.scenario);
       if (s.hash != p.world->scenario.hash)
@@ -187,6 +188,7 @@ Planned plan(bool allow_greedy = true) {
     }
   } else {
     p.world = std::make_shared<const common::World>(load_with_overrides());
+    check_disturbance_option(p.world->scenario);
     if (allow_greedy && g_a.greedy) {
       p.decider = std::make_unique<ms::GreedyDecider>(p.world, *g_a.greedy);
       return p;
@@ -249,7 +251,7 @@ fs::path default_paper_file() {
 int cmd_simulate() {
   const Planned p = plan();
   const auto& w = *p.world;
-  const common::Disturbances dist = disturbances_for(w.scenario);
+  const common::Disturbances& dist = g_a.disturbances;
   const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true, dist);
   if (g_a.json) {
     json j = ms::to_json(r, w);
@@ -326,7 +328,7 @@ int cmd_evaluate() {
   }
   Planned p = plan();
   if (model_mode && !p.policy) throw UsageError("--mode model needs a CMDP policy (not --greedy)");
-  const common::Disturbances dist = disturbances_for(p.world->scenario);
+  const common::Disturbances& dist = g_a.disturbances;
   if (model_mode && !dist.empty())
     throw UsageError("--disturbance changes the physical world: it needs --mode physical (the model knows none)");
   if (model_mode && !p.model) {
@@ -640,7 +642,7 @@ int cmd_sweep() {
 int cmd_render() {
   const Planned p = plan();
   const auto& w = *p.world;
-  const common::Disturbances dist = disturbances_for(w.scenario);
+  const common::Disturbances& dist = g_a.disturbances;
   const auto r = ms::simulate_trial(*p.decider, g_a.seed, g_a.trial, true, dist);
   const auto& sc = w.scenario;
   const auto& g = w.graph;

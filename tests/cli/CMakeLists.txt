@@ -35,6 +35,14 @@ function(rdv_cli_case name code)
 endfunction()
 
 # ---- Scenarios that validate accepted before: now one line naming the field, exit 1.
+# ---- --disturbance of simulate | evaluate | render: a bad spec, or one outside the scenario, exit 2.
+rdv_cli_case(disturbance_bad_number 2 ERR "--disturbance: disturbance \"ugv_stop:abc:60\": T \\(stop start, sim time \\[s\\]\\) must be a number, got \"abc\""
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance ugv_stop:abc:60)
+rdv_cli_case(disturbance_speed_nan 2 ERR "F \\(speed factor\\) must be a finite number, got nan"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance ugv_speed:nan)
+rdv_cli_case(disturbance_outside_tour 2 ERR "--disturbance: disturbance \"extra_task:4:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\]"
+  COMMAND ${RDV_PLAN} render --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)
+
 rdv_cli_case(recharge_1e300_validate 1 ERR "recharge_s: must be in .0, 86400. s, got 1e\\+300"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_recharge_1e300.json)
 rdv_cli_case(recharge_1e300_solve 1 ERR "recharge_s: must be in .0, 86400. s, got 1e\\+300"
@@ -167,4 +175,12 @@ if(RDV_BUILD_DDS)
   rdv_cli_case(ugv_planner_wait_minus_inf 2 ERR "--planner-wait: must be a finite number, got -inf"
     COMMAND ${UGV} --scenario ${SC}/toy.json --planner-wait -inf)
   rdv_cli_case(ugv_missing_scenario 2 ERR "--scenario is required" COMMAND ${UGV})
+  # --disturbance: one parser (common/disturbance.hpp) in every program; a bad spec names its field.
+  rdv_cli_case(uav_disturbance_bad_field 2 ERR "disturbance \"extra_task:x:0:0\": K \\(tour node the UAV leaves\\) must be an integer"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:x:0:0)
+  rdv_cli_case(ugv_disturbance_twice 2 ERR "disturbance \"ugv_speed:0.8\": ugv_speed is given twice"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --disturbance ugv_speed:0.9 --disturbance ugv_speed:0.8)
+  # Against the scenario, once it is loaded (before any DDS entity): exit 1 like a bad scenario.
+  rdv_cli_case(uav_disturbance_outside_tour 1 ERR "K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)
 endif()
