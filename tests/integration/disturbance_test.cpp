@@ -77,10 +77,16 @@ TEST(DisturbedMission, UgvRestartedDuringItsStopIsStillStopped) {
   EXPECT_TRUE(m.ugv->output_contains("disturbances in force: ugv_stop:545:170")) << m.ugv->output();
   const json sim = simulate("toy", 1, m.dir(), disturbance_args(specs));
   ASSERT_TRUE(differ(sim, simulate("toy", 1, m.dir()))) << "the stop changed nothing in trial 0 of seed 1";
-  expect_same_mission(m.summary(), sim);
-  // The k = 2 answer is the stopped UGV's: 170 s of patrol behind the undisturbed one.
-  const auto& e2 = m.summary().at("events").at(2);
-  EXPECT_EQ(e2.at("ugv"), sim.at("events").at(2).at("ugv"));
+  // The UGV was killed after its first rendezvous ended (541.7 s) and restarted: its checkpoint
+  // replayed under the stop.
+  const json dist = m.summary();
+  expect_same_mission(dist, sim);
+  // The k = 2 answer is the stopped UGV's: 170 s of patrol (765 m) behind the undisturbed one.
+  const json plain = simulate("toy", 1, m.dir());
+  EXPECT_NEAR(dist.at("events").at(2).at("ugv").at("x").get<double>(), sim.at("events").at(2).at("ugv").at("x").get<double>(),
+              1e-6);
+  EXPECT_NEAR(plain.at("events").at(2).at("ugv").at("x").get<double>() - dist.at("events").at(2).at("ugv").at("x").get<double>(),
+              170.0 * 4.5, 1e-6);
 }
 
 TEST(DisturbedMission, ACheckpointOfAnotherWorldIsNotResumed) {
