@@ -31,18 +31,21 @@ bool differ(const json& a, const json& b) {
 }
 
 TEST(DisturbedMission, EqualsSimulateWithTheSameSeedAndDisturbances) {
-  // isr_paper, seed 7: a 2-minute UGV stop at 5 min and an extra task point on the leg 11 -> 12
-  // (the magnitudes of docs/evaluation.md's disturbance table).
+  // isr_paper, seed 9: a 2-minute UGV stop at 5 min and an extra task point on the leg 11 -> 12
+  // (the magnitudes of docs/evaluation.md's disturbance table); trial 0 of seed 9 reaches node 12,
+  // and each of the two changes the mission.
   const std::vector<std::string> specs{"ugv_stop:300:120", "extra_task:11:17000:4500"};
-  MissionSpec s = spec("isr_paper", 7);
+  MissionSpec s = spec("isr_paper", 9);
   s.agent_extra = disturbance_args(specs);
   Mission m(s);
   m.start_all();
   m.expect_clean_exit(90s);
   const json dist = m.summary();
-  const json sim = simulate("isr_paper", 7, m.dir(), disturbance_args(specs));
-  const json plain = simulate("isr_paper", 7, m.dir());
-  ASSERT_TRUE(differ(sim, plain)) << "the disturbances changed nothing in trial 0 of seed 7";
+  const json sim = simulate("isr_paper", 9, m.dir(), disturbance_args(specs));
+  ASSERT_TRUE(differ(sim, simulate("isr_paper", 9, m.dir(), disturbance_args({specs[0]}))))
+      << "the UAV's extra task changed nothing in trial 0 of seed 9";
+  ASSERT_TRUE(differ(sim, simulate("isr_paper", 9, m.dir(), disturbance_args({specs[1]}))))
+      << "the UGV's stop changed nothing in trial 0 of seed 9";
   expect_same_mission(dist, sim);
   EXPECT_EQ(sim.at("disturbances"), json(specs));
   // Each vehicle applied and reported its own part; the UAV's is in the summary.
