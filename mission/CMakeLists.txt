@@ -8,6 +8,7 @@ add_library(rdv_mission
   src/greedy.cpp
   src/local_mission.cpp
   src/mission_planner.cpp
+  src/replanning.cpp
   src/reporting.cpp
   src/simulation.cpp
 )

@@ -12,6 +12,7 @@ add_library(rdv_planner_core
   src/model_monte_carlo.cpp
   src/policy.cpp
   src/solve.cpp
+  src/replan.cpp
 )
 add_library(rdv::planner_core ALIAS rdv_planner_core)
 target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,7 +4,7 @@
 
 namespace rdv::mission {
 
-CmdpDecider::CmdpDecider(std::shared_ptr<const planner::Policy> policy) : service_(std::move(policy)) {}
+CmdpDecider::CmdpDecider(std::shared_ptr<const planner::Policy> policy) : policy_(policy), service_(std::move(policy)) {}
 
 std::string CmdpDecider::name() const {
   const auto& i = service_.policy().info;

@@ -8,6 +8,7 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/streams.hpp"
+#include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
 
 namespace rdv::mission {
@@ -25,6 +26,11 @@ MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, Mi
 
 MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb)
     : decider_(&decider), cfg_(std::move(cfg)), cb_(std::move(cb)) {
+  // The summary names the policy of a CMDP decider.
+  if (const ReplanningDecider* rd = decider.replanning())
+    policy_ = rd->initial()->policy;
+  else if (const auto* c = dynamic_cast<const CmdpDecider*>(&decider))
+    policy_ = c->policy();
   records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
 }
 
@@ -130,8 +136,15 @@ void MissionPlanner::try_decide() {
   const double level_u = common::level_uniform(cfg_.seed, cfg_.trial, p.k);
   const auto wall0 = std::chrono::steady_clock::now();
   planner::Decision d;
+  const planner::Situation situation{p.k, p.energy_j, ugv.state, u, level_u};
   try {
-    d = decider_->decide({p.k, p.energy_j, ugv.state, u, level_u});
+    if (const ReplanningDecider* rd = decider_->replanning()) {
+      if (!plan_) plan_ = rd->initial();
+      d = plan_->service.decide(situation);
+      maybe_replan(situation, p.t_s, d);
+    } else {
+      d = decider_->decide(situation);
+    }
   } catch (const Error& e) {
     reject("decision", std::string("the decision service refused the situation: ") + e.what());
     abort("aborted", std::string("decision failed: ") + e.what());
@@ -145,6 +158,15 @@ void MissionPlanner::try_decide() {
     forced = true;
   }
   if (forced_rendezvous_from_k_ && p.k >= *forced_rendezvous_from_k_) forced_rendezvous_from_k_.reset();
+  if (plan_) {
+    // The step flown on the current plan, for the next replan's budget (planner/replan.hpp).
+    if (d.state >= 0 && !d.off_model)
+      last_step_ = planner::PlanStep{d.state, d.action};
+    else
+      last_step_.reset();
+    last_step_k_ = p.k;
+    if (forced) replan_owed_ = "rendezvous_request";  // the request changed the plan: replan at the next node
+  }
   decide_wall_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   if (planner::is_rendezvous(d.action) && (!d.rendezvous || d.rendezvous->node < 0)) {
     abort("aborted", "rendezvous decided without a reachable rendezvous point");
@@ -209,6 +231,60 @@ void MissionPlanner::try_decide() {
     cb_.log(r);
   }
   resend_last();
+}
+
+void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, planner::Decision& d) {
+  const ReplanningDecider& rd = *decider_->replanning();
+  const int every = rd.options().every;
+  std::string reason;
+  if (d.off_model)
+    reason = "off_model";
+  else if (replan_owed_)
+    reason = *replan_owed_;
+  else if (every > 0 && s.k > 0 && s.k % every == 0)
+    reason = "every";
+  if (reason.empty()) return;
+  replan_owed_.reset();
+  const std::optional<planner::PlanStep> last = last_step_k_ == s.k - 1 ? last_step_ : std::nullopt;
+  const planner::Budget b = planner::replan_budget(*plan_, d, last);
+  planner::ReplanResult r;
+  try {
+    // On-model: from the built state decided in (the new model is the old one's sub-model from
+    // it, as the budget rule assumes); off-model: from the live situation.
+    r = d.off_model || d.state < 0 ? rd.replanner().solve(s, b.budget)
+                                   : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
+  } catch (const Error& e) {  // keep flying the current plan
+    if (logs()) cb_.log({{"kind", "replan_failed"}, {"t_s", t_s}, {"k", s.k}, {"reason", reason}, {"message", e.what()}});
+    return;
+  }
+  const planner::Decision old = d;
+  plan_ = r.plan;
+  last_step_.reset();
+  d = plan_->service.decide(s);
+  ++replans_;
+  if (!logs()) return;
+  const auto& info = plan_->policy->info;
+  const auto& w = world();
+  json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
+                {"old_state", old.state}, {"old_off_model", old.off_model}};
+  cb_.log({{"kind", "replan"},
+           {"t_s", t_s},
+           {"k", s.k},
+           {"reason", reason},
+           {"state", state},
+           {"budget_rule", planner::to_string(b.rule)},
+           {"budget_state", b.state},
+           {"old_risk_to_go", b.state >= 0 ? json(b.risk_to_go) : json(nullptr)},
+           {"budget", b.budget},
+           {"status", planner::to_string(r.status)},
+           {"risk", info.risk},
+           {"min_risk", r.min_risk},
+           {"expected_time_s", info.expected_time_s},
+           {"expected_end_s", t_s + info.expected_time_s},
+           {"states", plan_->policy->state_count()},
+           {"solve_s", r.solve_s},
+           {"cached", r.cached},
+           {"replan", replans_}});
 }
 
 void MissionPlanner::resend_last() {
@@ -348,6 +424,7 @@ json MissionPlanner::summary() const {
             {"rendezvous_count", rendezvous_},
             {"decisions", static_cast<int>(records_.size())},
             {"off_model_decisions", off_model_},
+            {"replans", replans_},
             {"final_energy_j", uav ? json(uav->final_energy_j) : json(nullptr)},
             {"events", std::move(events)}};
   if (!reason_.empty()) s["reason"] = reason_;

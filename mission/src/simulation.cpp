@@ -38,6 +38,7 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
   r.rendezvous_count = pl.rendezvous_count();
   r.decisions = pl.decisions();
   r.off_model = pl.off_model_count();
+  r.replans = pl.replan_count();
   for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
   if (r.outcome == TrialOutcome::kUavDepleted) {
     r.depleted_at_k = pl.records().back().event.k;
@@ -189,6 +190,7 @@ json to_json(const TrialResult& r, const common::World& w) {
               {"rendezvous_count", r.rendezvous_count},
               {"decisions", r.decisions},
               {"off_model_decisions", r.off_model},
+              {"replans", r.replans},
               {"final_energy_j", r.final_energy_j},
               {"events", events}};
   if (r.outcome == TrialOutcome::kUavDepleted) out["depleted_at_k"] = r.depleted_at_k;

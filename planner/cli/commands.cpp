@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -19,6 +20,7 @@
 #include "rdv/planner/decision.hpp"
 #include "rdv/planner/model_monte_carlo.hpp"
 #include "rdv/planner/model_size.hpp"
+#include "rdv/planner/replan.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace rdv::cli {
@@ -46,6 +48,7 @@ struct Options {
   int mc_trials = 0;
   std::uint64_t seed = 1;
   std::string max_memory;
+  std::string from;
 };
 
 Options g_opt;
@@ -140,11 +143,35 @@ json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSumm
   return j;
 }
 
+/// --from: the situation file (docs/solver.md, "Replanning").
+pl::SituationFile read_situation_file(const std::string& path, const common::World& world) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("situation file " + path + ": cannot open");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError("situation file " + path + ": invalid JSON: " + e.what());
+  }
+  try {
+    return pl::situation_file_from_json(j, world);
+  } catch (const InputError& e) {
+    throw InputError("situation file " + path + ": " + e.what());
+  }
+}
+
 int cmd_solve() {
   auto world = std::make_shared<const common::World>(load_with_overrides(g_opt.sc));
   pl::SolveOptions opt;
   opt.delta = world->scenario.planning.delta;
   opt.disc = pl::discretization_of(world->scenario);
+  std::optional<pl::SituationFile> from;
+  if (!g_opt.from.empty()) {
+    if (g_opt.sc.delta) throw UsageError("--from takes the risk budget from the situation file's risk_budget, not --delta");
+    from = read_situation_file(g_opt.from, *world);
+    opt.delta = from->risk_budget;
+    opt.start = pl::model_start(from->situation, *world, opt.disc);
+  }
   opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
   // The model-size guard, here rather than inside solve() so that the estimate is printed.
   std::optional<pl::ModelSizeEstimate> est;
@@ -157,9 +184,23 @@ int cmd_solve() {
   if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal)
     mc = pl::model_monte_carlo(*r.model, r.policy->probs, g_opt.mc_trials, g_opt.seed);
   const auto& i = r.policy->info;
+  json from_j = nullptr;
+  if (from)
+    from_j = {{"k", opt.start.k},
+              {"time_s", from->time_s},
+              {"energy_j", from->situation.energy_j},
+              {"battery_level", opt.start.battery_level},
+              {"risk_budget", from->risk_budget},
+              {"expected_end_s", from->time_s + i.expected_time_s}};
   if (g_opt.json) {
-    std::cout << solve_json(r, mc, est).dump() << std::endl;
+    json j = solve_json(r, mc, est);
+    j["from"] = from_j;
+    std::cout << j.dump() << std::endl;
   } else {
+    if (from)
+      std::printf("from            k = %d at %.3f s, %.1f J (level %d), risk budget %.9g; expected end %.3f s\n",
+                  opt.start.k, from->time_s, from->situation.energy_j, opt.start.battery_level, from->risk_budget,
+                  from->time_s + i.expected_time_s);
     const auto& m = *r.model;
     std::printf("scenario        %s (hash %s), %d legs\n", world->scenario.name.c_str(), world->scenario.hash.c_str(), m.legs);
     std::printf("discretization  %d battery levels, UGV %s (%.3g m)\n", m.disc.battery_levels,
@@ -186,8 +227,9 @@ int cmd_solve() {
                   mc->trials, mc->failure_rate, mc->failure_rate_se, mc->mean_time_s, mc->time_se_s, mc->mean_rendezvous);
   }
   if (r.status == pl::SolveStatus::kInfeasible) {
-    std::fprintf(stderr, "rdv_plan: infeasible: delta = %.9g is below the smallest achievable risk %.9g%s\n", i.delta,
-                 i.min_risk, g_opt.out.empty() ? "" : "; no policy written");
+    std::fprintf(stderr, "rdv_plan: infeasible: %s = %.9g is below the smallest achievable risk %.9g%s%s\n",
+                 from ? "risk_budget" : "delta", i.delta, i.min_risk, from ? " from that state" : "",
+                 g_opt.out.empty() ? "" : "; no policy written");
     return kExitInfeasible;
   }
   if (r.status != pl::SolveStatus::kOptimal) {
@@ -264,6 +306,9 @@ void register_commands(CLI::App& app) {
       ->check(common::count_range(0, kMaxTrials));
   solve->add_option("--seed", g_opt.seed, "Seed of the model Monte Carlo check")->check(common::count_range(0, kMaxIndex));
   add_max_memory_option(solve, g_opt.max_memory);
+  solve->add_option("--from", g_opt.from,
+                    "Solve the rest of the tour from a live situation: a JSON file with the `decide` situation's fields, "
+                    "time_s and risk_budget (docs/solver.md, \"Replanning\")");
   g_run[solve] = cmd_solve;
 
   auto* decide = app.add_subcommand("decide", "Answer JSON situations from stdin, one JSON decision per line on stdout");

@@ -27,6 +27,7 @@
 #include "rdv/mission/greedy.hpp"
 #include "rdv/planner/model_size.hpp"
 #include "rdv/mission/reporting.hpp"
+#include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
@@ -72,9 +73,21 @@ struct EvalArgs {
   std::string out;
   std::string solver = "lp";
   std::string max_memory;
+  std::string replan = "on";
+  int replan_every = 0;
 };
 
 EvalArgs g_a;
+
+/// --replan and --replan-every (docs/solver.md, "Replanning").
+void add_replan_options(CLI::App* cmd) {
+  cmd->add_option("--replan", g_a.replan,
+                  "on (default): replan from the live state when a decision point is off-model, after a UAV "
+                  "rendezvous request, and on --replan-every; off: fly the initial policy throughout")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--replan-every", g_a.replan_every, "Also replan at every K-th tour node (0: off, the default)")
+      ->check(common::count_range(0, 100000));
+}
 
 void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
   cmd->add_option("--scenario", g_a.scenario, "Scenario JSON file");
@@ -150,7 +163,7 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
   return policy_of(r, delta, model);
 }
 
-Planned plan(bool allow_greedy = true) {
+Planned plan(bool allow_greedy = true, bool replan = true) {
   Planned p;
   if (!g_a.policy.empty()) {
     if (g_a.delta || g_a.greedy) throw UsageError("give either --policy or --delta/--greedy, not both");
@@ -170,8 +183,20 @@ Planned plan(bool allow_greedy = true) {
     }
     p.policy = solve_policy(p.world, p.world->scenario.planning.delta, &p.model, &p.solve_s);
   }
-  p.decider = std::make_unique<ms::CmdpDecider>(p.policy);
+  if (replan && g_a.replan == "on")
+    p.decider = std::make_unique<ms::ReplanningDecider>(p.policy, p.model, ms::ReplanOptions{g_a.replan_every});
+  else
+    p.decider = std::make_unique<ms::CmdpDecider>(p.policy);
   return p;
+}
+
+/// Replans over a batch: how many, and how many solves the replan cache did not save.
+json replan_json(const Planned& p, const std::vector<pl::TrialResult>& trials) {
+  const auto* rd = p.decider ? p.decider->replanning() : nullptr;
+  if (!rd) return nullptr;
+  long long replans = 0;
+  for (const auto& t : trials) replans += t.replans;
+  return {{"replans", replans}, {"solves", rd->replanner().solves()}, {"every", rd->options().every}};
 }
 
 std::function<void(int, int)> progress_bar(const std::string& label) {
@@ -297,7 +322,7 @@ int cmd_evaluate() {
   } else {
     check_trials("--trials", g_a.trials);
   }
-  Planned p = plan();
+  Planned p = plan(true, !model_mode);
   if (model_mode && !p.policy) throw UsageError("--mode model needs a CMDP policy (not --greedy)");
   if (model_mode && !p.model) {
     auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc));
@@ -334,6 +359,7 @@ int cmd_evaluate() {
     j["scenario"] = sc.name;
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
+    j["replanning"] = replan_json(p, trials);
     if (p.policy) {
       j["battery_levels"] = p.policy->disc.battery_levels;
       j["ugv_position_model"] = common::to_string(p.policy->disc.ugv_model);
@@ -366,6 +392,9 @@ int cmd_evaluate() {
                 p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
                 common::to_string(p.policy->disc.ugv_model),
                 p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
+  if (const json rj = replan_json(p, trials); !rj.is_null())
+    std::printf("replans  %lld in %d trials (%zu solved, the rest from the cache of replans by discrete start state)\n",
+                rj["replans"].get<long long>(), n, rj["solves"].get<std::size_t>());
   std::printf("\n%s", ms::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
   if (!counts.empty()) {
     const bool with_paper =
@@ -718,6 +747,7 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
   sim->add_option("--trial", g_a.trial, "Trial index t (its draws depend only on seed and t)")
       ->check(common::count_range(0, kMaxIndex));
   sim->add_flag("--json", g_a.json, "Print one JSON object");
+  add_replan_options(sim);
   run[sim] = guarded(cmd_simulate);
 
   auto* ev = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
@@ -732,6 +762,7 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
   ev->add_option("--paper-results", g_a.paper_results,
                  "The paper's numbers (default: <scenario dir>/reference/paper_results.json)");
   ev->add_flag("--json", g_a.json, "Print one JSON object");
+  add_replan_options(ev);
   run[ev] = guarded(cmd_evaluate);
 
   auto* cmp = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG");
@@ -756,6 +787,7 @@ void register_eval_commands(CLI::App& app, std::map<const CLI::App*, std::functi
   add_plan_options(rd, true, true);
   rd->add_option("--trial", g_a.trial, "Trial index t")->check(common::count_range(0, kMaxIndex));
   rd->add_option("--out", g_a.out, "Output prefix: PREFIX.png and PREFIX.gp");
+  add_replan_options(rd);
   run[rd] = guarded(cmd_render);
 }
 

@@ -12,6 +12,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
+#include "rdv/mission/replanning.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace pl = rdv::planner;
@@ -44,6 +45,14 @@ int main(int argc, char** argv) {
                               "this time [s]");
   rdv::dds::add_process_options(app, opt.dds, dds_cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
+  std::string replan = "on";
+  int replan_every = 0;
+  app.add_option("--replan", replan,
+                 "on (default): replan from the live state when a decision point is off-model, after a UAV rendezvous "
+                 "request, and on --replan-every (docs/solver.md, \"Replanning\"); off: fly the initial policy throughout")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--replan-every", replan_every, "Also replan at every K-th tour node (0: off, the default)")
+      ->check(CLI::Range(0, 100000));
   if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
@@ -51,6 +60,7 @@ int main(int argc, char** argv) {
     if (delta) sc.planning.delta = *delta;
     if (battery_levels) sc.planning.battery_levels = *battery_levels;
     std::shared_ptr<const pl::Policy> policy;
+    std::shared_ptr<const pl::Cmdp> model;  // the policy's model, when solved here (replanning reuses it)
     if (!policy_file.empty()) {
       policy = std::make_shared<const pl::Policy>(pl::Policy::load(policy_file));
       if (policy->world->scenario.hash != sc.hash)
@@ -70,13 +80,21 @@ int main(int argc, char** argv) {
                                    ? " (smallest achievable risk " + std::to_string(r.policy->info.min_risk) + ")"
                                    : std::string()));
       policy = r.policy;
+      model = r.model;
       if (!opt.quiet)
         std::printf("[planner] solved %s: expected time %.1f s, risk %.5f (%.2f s)\n", sc.name.c_str(),
                     policy->info.expected_time_s, policy->info.risk, policy->info.timings.total_s);
     }
     boost::asio::io_context io;
     rdv::dds::StopOnSignal signals(io);
-    pn::PlannerNode node(io, opt, policy);
+    // Replanning needs the policy's model (its risk-to-go): built here, before the mission starts.
+    std::shared_ptr<const rdv::mission::Decider> decider;
+    if (replan == "on")
+      decider = std::make_shared<const rdv::mission::ReplanningDecider>(policy, model,
+                                                                      rdv::mission::ReplanOptions{replan_every});
+    else
+      decider = std::make_shared<const rdv::mission::CmdpDecider>(policy);
+    pn::PlannerNode node(io, opt, policy, decider);
     return signals.exit_code(node.run());
   });
 }

@@ -28,11 +28,13 @@ void write_json_atomically(const std::filesystem::path& path, const json& j) {
 
 }  // namespace
 
-PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy)
+PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy,
+                         std::shared_ptr<const Decider> decider)
     : io_(io),
       opt_(std::move(opt)),
       policy_(std::move(policy)),
-      planner_(policy_, opt_.mission,
+      decider_(std::move(decider)),
+      planner_(*decider_, opt_.mission,
                {
                    .send_command = [this](const CommandOut& c) {
                      if (!command_writer_->write(to_msg(c, opt_.mission, planner_.world(), ++seq_)))

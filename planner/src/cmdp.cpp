@@ -200,7 +200,7 @@ struct RdvKernel {
 
 }  // namespace
 
-Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc) {
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start) {
   if (!world) throw InputError("build_cmdp: no scenario");
   if (disc.battery_levels < 2) throw InputError("battery levels must be >= 2");
   if (!(disc.ugv_resolution_m > 0.0)) throw InputError("UGV position resolution must be > 0");
@@ -212,19 +212,24 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   m.legs = sc.legs();
   const int B = disc.battery_levels;
   const int K = m.legs;
+  if (start.k < 0 || start.k >= K) throw InputError("model start: k outside the decision points [0, " + std::to_string(K) + ")");
+  if (start.battery_level < -1 || start.battery_level >= B) throw InputError("model start: battery level outside [0, B-1]");
+  const int k0 = start.k;
+  const int b0 = start.battery_level < 0 ? B - 1 : start.battery_level;
   const std::array<double, 2> speeds{sc.uav.speed_be_mps, sc.uav.speed_br_mps};
   // The two speeds' distributions are independent quadratures (0.05 s each): one per core.
   auto br = std::async(std::launch::async, [&] { return common::PowerDistribution(sc.energy, speeds[1]); });
   const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]), br.get()};
 
   UgvCandidates cand(*world, disc);
-  m.ugv.push_back({0, cand.canonical(world->ugv_start())});
-  m.layer_g_begin = {0, 1};
-  m.layer_state_begin = {0, 1};
+  m.ugv.push_back({k0, cand.canonical(start.ugv ? *start.ugv : world->ugv_start())});
+  m.layer_g_begin.assign(static_cast<std::size_t>(k0) + 1, 0);  // epochs before k0 are empty
+  m.layer_g_begin.push_back(1);
+  m.layer_state_begin = m.layer_g_begin;
   m.g_level_state_.assign(static_cast<std::size_t>(B), -1);
-  m.g_level_state_[static_cast<std::size_t>(B - 1)] = 0;
+  m.g_level_state_[static_cast<std::size_t>(b0)] = 0;
   m.state_g = {0};
-  m.state_b = {B - 1};
+  m.state_b = {b0};
 
   std::vector<char> reached;
   // Kernel ids: the forward legs of this epoch (the cell row and the full level's row), and
@@ -233,7 +238,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     m.kernels.push_back({row.d_min, row.p, level0, row.p_min});
     return static_cast<std::int32_t>(m.kernels.size() - 1);
   };
-  for (int k = 0; k < K; ++k) {
+  for (int k = k0; k < K; ++k) {
     const int g_begin = m.layer_g_begin[static_cast<std::size_t>(k)];
     const int g_end = m.layer_g_begin[static_cast<std::size_t>(k) + 1];
     const bool last = (k + 1 == K);

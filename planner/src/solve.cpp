@@ -102,7 +102,7 @@ SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, co
   PolicyInfo info;
   info.delta = opt.delta;
   info.solver = "lagrangian";
-  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc));
+  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc, opt.start));
   info.timings.transitions_s = since(t0);
   const auto t1 = Clock::now();
   auto lag = solve_lagrangian(*model, opt.delta);
@@ -113,7 +113,7 @@ SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, co
 ModelSolver::ModelSolver(std::shared_ptr<const common::World> world, const SolveOptions& opt) : opt_(opt) {
   guard_model_size(world, opt.disc, opt.max_memory_bytes);  // before anything large is allocated
   const auto t = Clock::now();
-  model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc));
+  model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc, opt.start));
   build_s_ = since(t);
   check_lp_coefficients(*model_);  // a clear error instead of CLP's assertion abort
 }

@@ -52,6 +52,22 @@ rdv_cli_case(resolution_1e-300 1 ERR "planning.ugv_position_resolution_m: must b
 rdv_cli_case(coordinate_1e300 1 ERR "road_network.nodes\\[4\\].x: must be in \\[-1e\\+07, 1e\\+07\\] m, got 1e\\+300"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_coordinate_1e300.json)
 
+# ---- solve --from (docs/solver.md, "Replanning"): the situation file's fields, one line naming the field.
+rdv_cli_case(from_ok 0 OUT "from            k = 2 at 400.000 s, 30000.0 J .level 10., risk budget 0.05"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json)
+rdv_cli_case(from_budget_1p5 1 ERR "situation file .*from_toy_budget_1p5.json: risk_budget = 1.5 is outside \\[0, 1\\]"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_budget_1p5.json)
+rdv_cli_case(from_no_time 1 ERR "situation file .*: missing field time_s"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_no_time.json)
+rdv_cli_case(from_bad_node 1 ERR "situation file .*: ugv.edge\\[1\\]: unknown road node \"r99\""
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_bad_node.json)
+rdv_cli_case(from_missing_file 1 ERR "situation file .*no_such_situation.json: cannot open"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/no_such_situation.json)
+rdv_cli_case(from_with_delta 2 ERR "--from takes the risk budget from the situation file's risk_budget, not --delta"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json --delta 0.1)
+rdv_cli_case(from_budget_0_infeasible 3 ERR "infeasible: risk_budget = 0 is below the smallest achievable risk [0-9.e-]+ from that state"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_budget_0.json)
+
 # ---- Sizes: estimated before anything is allocated, one line with the size and the way out.
 rdv_cli_case(battery_levels_100000 1
   ERR "model too large: 100000 battery levels give an estimated .* states and .* LP nonzeros, about .* GiB to solve, above --max-memory 4.00 GiB; use fewer --battery-levels, or raise --max-memory"

@@ -1,7 +1,8 @@
 # Multi-process integration tests: rdv_planner, rdv_uav_agent and rdv_ugv_agent as real
 # processes on real Fast DDS (UDP loopback only), a unique domain and team per test.
 
-add_executable(test_mission_integration mission_test.cpp resume_test.cpp bounds_test.cpp teams_test.cpp attacks_test.cpp)
+add_executable(test_mission_integration mission_test.cpp resume_test.cpp bounds_test.cpp teams_test.cpp attacks_test.cpp
+                                        replan_test.cpp)
 target_link_libraries(test_mission_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest
                                                        GTest::gtest_main Threads::Threads)
 add_dependencies(test_mission_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)

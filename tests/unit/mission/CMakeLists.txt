@@ -5,4 +5,4 @@ rdv_add_unit_test(test_mission_sim PREFIX "mission_sim." LIBS rdv::mission SOURC
 
 # MissionPlanner on its own and the bus-composed mission against the simulator's rules:
 # mission.<Suite>.<Test>.
-rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp)
+rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp test_replanning.cpp)

@@ -12,6 +12,8 @@
 
 namespace rdv::mission {
 
+class ReplanningDecider;
+
 /// Anything that answers live situations. Implementations must be pure functions of the
 /// situation (const, thread-safe), so trials can run in parallel.
 class Decider {
@@ -20,6 +22,8 @@ class Decider {
   virtual planner::Decision decide(const planner::Situation& s) const = 0;
   virtual std::string name() const = 0;
   virtual const common::World& world() const = 0;
+  /// A decider whose MissionPlanner replans from the live state (replanning.hpp); null: none.
+  virtual const ReplanningDecider* replanning() const { return nullptr; }
 };
 
 /// The CMDP policy, through the one DecisionService (docs/solver.md, "Decision service").
@@ -30,8 +34,10 @@ class CmdpDecider final : public Decider {
   std::string name() const override;
   const common::World& world() const override { return *service_.policy().world; }
   const planner::DecisionService& service() const { return service_; }
+  const std::shared_ptr<const planner::Policy>& policy() const { return policy_; }
 
  private:
+  std::shared_ptr<const planner::Policy> policy_;
   planner::DecisionService service_;
 };
 

@@ -20,6 +20,7 @@
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/mission/decider.hpp"
 #include "rdv/planner/decision.hpp"
+#include "rdv/planner/replan.hpp"
 #include "rdv/planner/trial.hpp"
 
 namespace rdv::mission {
@@ -118,7 +119,7 @@ class MissionPlanner {
   /// and expected time.
   MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb);
   /// Decides through `decider` (which must outlive the planner); the summary's policy fields
-  /// are null.
+  /// are those of a CMDP decider's (initial) policy, null for a baseline.
   MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb);
 
   /// Each returns an empty string when accepted, otherwise the rejection reason (also logged).
@@ -164,6 +165,8 @@ class MissionPlanner {
   int decisions() const { return static_cast<int>(records_.size()); }
   int rendezvous_count() const { return rendezvous_; }
   int off_model_count() const { return off_model_; }
+  /// Replans made (deciding through a ReplanningDecider; docs/solver.md, "Replanning").
+  int replan_count() const { return replans_; }
   /// The decisions taken, in order.
   const std::vector<DecisionRecord>& records() const { return records_; }
   /// The summary of the mission so far (the one passed to Callbacks::finished at the end).
@@ -175,6 +178,9 @@ class MissionPlanner {
 
  private:
   void try_decide();
+  /// Replans from `s` when the decider replans and a reason holds (off-model decision, a plan
+  /// changed by a request, the --replan-every schedule): `d` becomes the new plan's decision.
+  void maybe_replan(const planner::Situation& s, double t_s, planner::Decision& d);
   /// Records are built and logged: a log sink is set and restore() is not replaying.
   bool logs() const { return cb_.log && !replaying_; }
   std::string reject(const std::string& what, const std::string& reason);
@@ -206,6 +212,13 @@ class MissionPlanner {
   int rendezvous_ = 0;
   int off_model_ = 0;
   std::vector<double> decide_wall_s_;
+  // Replanning (a ReplanningDecider): the plan flown now, the last decision on it (its state
+  // and action, at tour node last_step_k_), and a replan owed to a request that changed the plan.
+  std::shared_ptr<const planner::PlanContext> plan_;
+  std::optional<planner::PlanStep> last_step_;
+  int last_step_k_ = -1;
+  std::optional<std::string> replan_owed_;
+  int replans_ = 0;
 };
 
 }  // namespace rdv::mission

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -149,7 +150,17 @@ class Cmdp {
   std::int64_t transitions_ = 0;
 };
 
-/// Builds the states reachable from s0 = (0, g0, B-1) under any action.
-Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc);
+/// Where the model starts: by default the mission's start, (k = 0, the UGV's start, a full
+/// battery). A later start gives the model of the rest of the tour from that state, for
+/// replanning (docs/solver.md, "Replanning"): its epochs before k are empty, its state 0 is
+/// the start, and from there it equals the sub-model of the full model reachable from that state.
+struct ModelStart {
+  int k = 0;
+  std::optional<common::UgvState> ugv;  ///< empty: the UGV's start (world.ugv_start())
+  int battery_level = -1;               ///< -1: full (B - 1)
+};
+
+/// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start = {});
 
 }  // namespace rdv::planner

@@ -16,6 +16,8 @@ struct SolveOptions {
   double delta = 0.1;
   Discretization disc;
   SolveMethod method = SolveMethod::kWarm;
+  /// The model's start (cmdp.hpp): the mission's start by default; a later state for a replan.
+  ModelStart start;
   /// Model-size guard (model_size.hpp): the solve stops with ModelTooLarge, before allocating
   /// the model, when its estimated peak memory exceeds this. 0: no guard.
   std::uint64_t max_memory_bytes = 0;

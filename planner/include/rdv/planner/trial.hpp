@@ -53,6 +53,7 @@ struct TrialResult {
   int rendezvous_count = 0;   ///< rendezvous started (decided), including one that failed on the way to p
   int decisions = 0;
   int off_model = 0;  ///< decisions the decider marked off_model
+  int replans = 0;    ///< replans from the live state (docs/solver.md, "Replanning")
   double ugv_match_sum_m = 0.0;
   int depleted_at_k = -1;  ///< tour index whose action ran out of energy
   double final_energy_j = 0.0;

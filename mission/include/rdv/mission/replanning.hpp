@@ -1,0 +1,49 @@
+#pragma once
+
+// The CMDP policy with replanning from the live state (docs/solver.md, "Replanning"): the
+// MissionPlanner flies the initial policy and, when a decision point is off-model, after a
+// vehicle's rendezvous request changed the plan, or every K tour nodes, solves the model of
+// the rest of the tour from the live situation with the risk budget of planner/replan.hpp and
+// flies the new policy from there. The decider itself holds no mission state (each mission's
+// current plan lives in its MissionPlanner), so one ReplanningDecider serves parallel trials;
+// its Replanner caches the replans by discrete start state and budget.
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "rdv/mission/decider.hpp"
+#include "rdv/planner/replan.hpp"
+
+namespace rdv::mission {
+
+/// --replan on|off and --replan-every K.
+struct ReplanOptions {
+  int every = 0;                    ///< also replan at tour nodes k = K, 2K, ... (0: never on a schedule)
+  std::size_t cache_entries = 256;  ///< plans the Replanner keeps (by discrete start state and budget)
+};
+
+class ReplanningDecider final : public Decider {
+ public:
+  /// `model`: the model `policy` was solved on; null: built again from the policy's scenario
+  /// and discretization (deterministic: the same states, checked).
+  ReplanningDecider(std::shared_ptr<const planner::Policy> policy, std::shared_ptr<const planner::Cmdp> model,
+                    ReplanOptions opt = {});
+
+  /// The initial policy's decision (the MissionPlanner decides through its current plan).
+  planner::Decision decide(const planner::Situation& s) const override { return initial_->service.decide(s); }
+  std::string name() const override;
+  const common::World& world() const override { return *initial_->policy->world; }
+  const ReplanningDecider* replanning() const override { return this; }
+
+  const std::shared_ptr<const planner::PlanContext>& initial() const { return initial_; }
+  planner::Replanner& replanner() const { return *replanner_; }
+  const ReplanOptions& options() const { return opt_; }
+
+ private:
+  std::shared_ptr<const planner::PlanContext> initial_;
+  std::unique_ptr<planner::Replanner> replanner_;  ///< thread-safe; mutable through a const decider
+  ReplanOptions opt_;
+};
+
+}  // namespace rdv::mission

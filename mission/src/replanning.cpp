@@ -1,0 +1,34 @@
+#include "rdv/mission/replanning.hpp"
+
+#include <cstdio>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::mission {
+
+namespace {
+std::shared_ptr<const planner::PlanContext> initial_plan(std::shared_ptr<const planner::Policy> policy,
+                                                         std::shared_ptr<const planner::Cmdp> model) {
+  if (!policy) throw InputError("replanning needs a policy");
+  if (!model) model = std::make_shared<const planner::Cmdp>(planner::build_cmdp(policy->world, policy->disc));
+  return std::make_shared<const planner::PlanContext>(policy, *model);
+}
+}  // namespace
+
+ReplanningDecider::ReplanningDecider(std::shared_ptr<const planner::Policy> policy,
+                                     std::shared_ptr<const planner::Cmdp> model, ReplanOptions opt)
+    : initial_(initial_plan(policy, std::move(model))), opt_(opt) {
+  if (opt_.every < 0) throw InputError("--replan-every must be >= 0");
+  planner::SolveOptions base;
+  base.disc = policy->disc;
+  replanner_ = std::make_unique<planner::Replanner>(policy->world, base, opt_.cache_entries);
+}
+
+std::string ReplanningDecider::name() const {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "cmdp(delta=%g, replanning%s)", initial_->policy->info.delta,
+                opt_.every > 0 ? (", every " + std::to_string(opt_.every)).c_str() : "");
+  return buf;
+}
+
+}  // namespace rdv::mission

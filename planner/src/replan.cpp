@@ -1,0 +1,185 @@
+#include "rdv/planner/replan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "rdv/common/error.hpp"
+
+namespace rdv::planner {
+
+using nlohmann::json;
+
+std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) {
+  if (probs.size() != static_cast<std::size_t>(m.state_count())) throw InputError("risk_to_go: policy and model differ");
+  std::vector<double> r(probs.size(), 0.0);
+  // States are numbered topologically (every successor has a larger index): one pass backwards.
+  for (int s = m.state_count() - 1; s >= 0; --s) {
+    double acc = 0.0;
+    for (int a = 0; a < kNumActions; ++a) {
+      const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
+      if (pa == 0.0) continue;
+      const std::int64_t c = static_cast<std::int64_t>(s) * kNumActions + a;
+      double ra = m.p_fail[static_cast<std::size_t>(c)];
+      m.for_each_successor(c, [&](std::int32_t s2, double p) { ra += p * r[static_cast<std::size_t>(s2)]; });
+      acc += pa * ra;
+    }
+    r[static_cast<std::size_t>(s)] = std::min(1.0, acc);
+  }
+  return r;
+}
+
+ModelStart model_start(const Situation& s, const common::World& world, const Discretization& disc) {
+  const auto& g = world.graph;
+  ModelStart st;
+  st.k = s.k;
+  common::RoadPosition p = g.normalize(s.ugv.position);
+  if (!p.at_node()) {
+    // On the edge's lower-to-upper orientation, the offset rounded to the resolution (as the
+    // model merges positions), so a start is a function of the discrete state.
+    if (p.from > p.to) p = {p.to, p.from, g.edge_length(p.from, p.to) - p.offset_m};
+    const double len = g.edge_length(p.from, p.to);
+    p.offset_m = std::clamp(static_cast<double>(std::llround(p.offset_m / disc.ugv_resolution_m)) * disc.ugv_resolution_m,
+                            0.0, len);
+    p = g.normalize(p);
+  }
+  st.ugv = world.patrol.normalize({p, s.ugv.heading_task});
+  st.battery_level = BatteryGrid{disc.battery_levels, world.scenario.uav.battery_j}.level_of(s.energy_j);
+  return st;
+}
+
+ModelStart state_start(const Policy& policy, int state) {
+  if (state < 0 || state >= policy.state_count()) throw InputError("state_start: no such state");
+  const auto& u = policy.ugv[static_cast<std::size_t>(policy.state_g[static_cast<std::size_t>(state)])];
+  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)]};
+}
+
+PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {
+  if (policy->state_count() != m.state_count() || policy->ugv.size() != m.ugv.size())
+    throw InputError("replanning: the policy (" + std::to_string(policy->state_count()) + " states) was not solved on this model (" +
+                     std::to_string(m.state_count()) + " states)");
+  risk_to_go = planner::risk_to_go(m, policy->probs);
+  next_g.resize(m.ugv_steps.size());
+  for (std::size_t g = 0; g < m.ugv_steps.size(); ++g)
+    for (std::size_t a = 0; a < kNumActions; ++a) next_g[g][a] = m.ugv_steps[g][a].next_g;
+}
+
+const char* to_string(BudgetRule r) {
+  switch (r) {
+    case BudgetRule::kRiskToGo: return "risk_to_go";
+    case BudgetRule::kPredictedState: return "predicted_state";
+    case BudgetRule::kPredictedLower: return "predicted_state_lower_level";
+    case BudgetRule::kMinRisk: return "min_risk";
+  }
+  return "?";
+}
+
+Budget replan_budget(const PlanContext& plan, const Decision& d, const std::optional<PlanStep>& last) {
+  const Policy& p = *plan.policy;
+  auto at = [&](BudgetRule rule, int st) {
+    const double r = plan.risk_to_go[static_cast<std::size_t>(st)];
+    return Budget{rule, r, std::min(1.0, r * (1.0 + kBudgetSlack)), st};
+  };
+  if (!d.off_model && d.state >= 0) return at(BudgetRule::kRiskToGo, d.state);
+  if (last && last->state >= 0 && last->state < p.state_count()) {
+    const int g_prev = p.state_g[static_cast<std::size_t>(last->state)];
+    const int g = plan.next_g[static_cast<std::size_t>(g_prev)][static_cast<std::size_t>(last->action)];
+    if (g >= 0 && p.ugv[static_cast<std::size_t>(g)].k == d.k) {
+      for (int b = std::min(d.battery_level, p.battery.levels - 1); b >= 0; --b) {
+        const int st = p.state_index(g, b);
+        if (st < 0) continue;
+        return at(b == d.battery_level ? BudgetRule::kPredictedState : BudgetRule::kPredictedLower, st);
+      }
+    }
+  }
+  return {BudgetRule::kMinRisk, 0.0, 0.0, -1};
+}
+
+Replanner::Replanner(std::shared_ptr<const common::World> world, SolveOptions base, std::size_t cache_entries)
+    : world_(std::move(world)), base_(std::move(base)), cache_entries_(cache_entries) {
+  if (!world_) throw InputError("replanner: no scenario");
+}
+
+std::size_t Replanner::solves() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return solves_;
+}
+
+ReplanResult Replanner::solve_now(const ModelStart& start, double budget) {
+  SolveOptions opt = base_;
+  opt.delta = budget;
+  opt.start = start;
+  const auto t0 = std::chrono::steady_clock::now();
+  const SolveResult res = planner::solve(world_, opt);
+  if (res.status == SolveStatus::kLpFailed)
+    throw Error("replanning: the solve from k = " + std::to_string(start.k) + " did not prove optimality (" +
+                res.policy->info.status + ")");
+  ReplanResult r;
+  r.plan = std::make_shared<const PlanContext>(res.policy, *res.model);
+  r.status = res.status;
+  r.min_risk = res.policy->info.min_risk;
+  r.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+ReplanResult Replanner::solve(const Situation& s, double budget) {
+  return solve(model_start(s, *world_, base_.disc), budget);
+}
+
+ReplanResult Replanner::solve(const ModelStart& start, double budget) {
+  if (!std::isfinite(budget)) throw InputError("replanning: the risk budget is not finite");
+  if (!start.ugv) throw InputError("replanning: the model start needs the UGV state");
+  budget = std::clamp(budget, 0.0, 1.0);
+  const auto& pos = start.ugv->position;
+  // Live starts are quantized (model_start), built ones are the model's own: equal keys, equal models.
+  const Key key{start.k, pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget};
+  std::promise<ReplanResult> promise;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (const auto it = cache_.find(key); it != cache_.end()) {
+      const auto done = it->second;  // another thread may still be solving it
+      lock.unlock();
+      ReplanResult r = done.get();
+      r.solve_s = 0.0;
+      r.cached = true;
+      return r;
+    }
+    ++solves_;
+    if (cache_entries_ > 0) {
+      cache_.emplace(key, promise.get_future().share());
+      order_.push_back(key);
+      if (order_.size() > cache_entries_) {  // a thread waiting on it holds its own future
+        cache_.erase(order_.front());
+        order_.erase(order_.begin());
+      }
+    }
+  }
+  if (cache_entries_ == 0) return solve_now(start, budget);
+  try {
+    ReplanResult r = solve_now(start, budget);
+    promise.set_value(r);
+    return r;
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+    std::lock_guard<std::mutex> lock(mutex_);
+    cache_.erase(key);
+    order_.erase(std::remove(order_.begin(), order_.end(), key), order_.end());
+    throw;
+  }
+}
+
+SituationFile situation_file_from_json(const json& j, const common::World& world) {
+  SituationFile f;
+  f.situation = situation_from_json(j, world);
+  if (!j.contains("time_s")) throw InputError("missing field time_s (the sim time of the situation [s])");
+  if (!j["time_s"].is_number()) throw InputError("time_s must be a number");
+  f.time_s = j["time_s"].get<double>();
+  if (!(std::isfinite(f.time_s) && f.time_s >= 0.0)) throw InputError("time_s = " + j["time_s"].dump() + " must be finite and >= 0");
+  if (!j.contains("risk_budget")) throw InputError("missing field risk_budget (the risk the rest of the tour may take, in [0, 1])");
+  if (!j["risk_budget"].is_number()) throw InputError("risk_budget must be a number");
+  f.risk_budget = j["risk_budget"].get<double>();
+  if (!(f.risk_budget >= 0.0 && f.risk_budget <= 1.0)) throw InputError("risk_budget = " + j["risk_budget"].dump() + " is outside [0, 1]");
+  return f;
+}
+
+}  // namespace rdv::planner

@@ -1,0 +1,100 @@
+// Replanning in the distributed mission (docs/solver.md, "Replanning"): the planner process
+// replans from the live state (here on --replan-every, and after a UAV rendezvous request),
+// logs each replan with its budget and the new policy's risk, and the mission equals
+// `rdv_plan simulate` with the same seed and options.
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "mission_fixture.hpp"
+
+namespace {
+
+using namespace rdv::itest;
+
+/// `rdv_plan simulate --json` for trial 0 of `seed`, with `extra` options.
+json simulate_with(const std::string& name, std::uint64_t seed, const fs::path& dir, const std::vector<std::string>& extra) {
+  std::vector<std::string> args{RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy", policy_for(name),
+                                "--seed",     std::to_string(seed), "--json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child sim("simulate-replan-" + std::to_string(seed), args, dir);
+  const auto rc = sim.wait_exit(120s);
+  if (!rc || *rc != 0) throw std::runtime_error("rdv_plan simulate failed: " + sim.output());
+  return json::parse(sim.output());
+}
+
+/// The replan records of a mission log, each checked for the fields docs/solver.md names.
+std::vector<json> replans_in(const std::vector<json>& log) {
+  std::vector<json> out;
+  for (const auto& r : log) {
+    if (r.value("kind", "") != "replan") continue;
+    for (const char* key : {"k", "t_s", "reason", "state", "budget_rule", "budget", "old_risk_to_go", "status", "risk",
+                            "expected_time_s", "solve_s"})
+      EXPECT_TRUE(r.contains(key)) << key << " missing in " << r.dump();
+    if (r.at("status") == "optimal") EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>()) << r.dump();
+    out.push_back(r);
+  }
+  return out;
+}
+
+struct ReplanCase {
+  std::string scenario;
+  std::uint64_t seed;
+  int every;
+};
+void PrintTo(const ReplanCase& c, std::ostream* os) { *os << c.scenario << " seed " << c.seed << " every " << c.every; }
+
+class ReplanMission : public ::testing::TestWithParam<ReplanCase> {};
+
+TEST_P(ReplanMission, ReplansAreLoggedAndTheMissionEqualsRdvPlanSimulate) {
+  const ReplanCase c = GetParam();
+  MissionSpec sp = spec(c.scenario, c.seed);
+  sp.planner_extra = {"--replan-every", std::to_string(c.every)};
+  Mission m(sp);
+  m.start_all();
+  m.expect_clean_exit(90s);
+  const json dist = m.summary();
+  const auto replans = replans_in(m.mission_log());
+  ASSERT_FALSE(replans.empty()) << "no replan in the mission log";
+  EXPECT_EQ(dist.at("replans").get<std::size_t>(), replans.size());
+  for (const auto& r : replans) {
+    EXPECT_EQ(r.at("k").get<int>() % c.every, 0);
+    EXPECT_EQ(r.at("reason"), "every");
+    EXPECT_EQ(r.at("budget_rule"), "risk_to_go") << "an on-model replan budgets the current policy's risk-to-go";
+    std::printf("[replan] %s seed %llu: k = %d, old risk-to-go %.6g, budget %.6g, new risk %.6g, expected time %.1f s, "
+                "solve %.3f s\n",
+                c.scenario.c_str(), static_cast<unsigned long long>(c.seed), r["k"].get<int>(),
+                r["old_risk_to_go"].get<double>(), r["budget"].get<double>(), r["risk"].get<double>(),
+                r["expected_time_s"].get<double>(), r["solve_s"].get<double>());
+  }
+  const json sim = simulate_with(c.scenario, c.seed, m.dir(), {"--replan-every", std::to_string(c.every)});
+  EXPECT_EQ(sim.at("replans"), dist.at("replans"));
+  expect_same_mission(dist, sim);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, ReplanMission,
+                         ::testing::Values(ReplanCase{"toy", 3, 1}, ReplanCase{"toy", 5, 2}, ReplanCase{"isr_paper", 1, 6}),
+                         [](const auto& info) {
+                           return info.param.scenario + "_seed" + std::to_string(info.param.seed) + "_every" +
+                                  std::to_string(info.param.every);
+                         });
+
+TEST(ReplanMission, ARendezvousRequestChangesThePlanAndTheNextNodeReplans) {
+  // The UAV asks for a rendezvous below 99 % state of charge: the forced rendezvous is not the
+  // policy's plan, so the planner replans at the next decision point from the state it led to.
+  Mission m(spec("toy", 3, 0.0, {"--request-rendezvous-below", "0.99"}));
+  m.start_all();
+  m.expect_clean_exit(90s);
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "completed");
+  const auto replans = replans_in(m.mission_log());
+  int after_request = 0;
+  for (const auto& r : replans)
+    if (r.at("reason") == "rendezvous_request") ++after_request;
+  EXPECT_GE(after_request, 1) << "no replan after a forced rendezvous";
+  EXPECT_EQ(s.at("replans").get<std::size_t>(), replans.size());
+}
+
+}  // namespace
