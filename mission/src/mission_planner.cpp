@@ -249,21 +249,26 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const planner::Budget b = planner::replan_budget(*plan_, d, last);
   planner::ReplanResult r;
   try {
-    // On-model: from the built state decided in (the new model is the old one's sub-model from
-    // it, as the budget rule assumes); off-model: from the live situation.
-    r = d.off_model || d.state < 0 ? rd.replanner().solve(s, b.budget)
-                                   : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
+    if (auto reused = planner::reuse_restriction(plan_, b)) {
+      r = std::move(*reused);  // an on-model replan at an occupied state: the current policy is optimal
+    } else {
+      // On-model: from the built state decided in (the new model is the old one's sub-model from
+      // it, as the budget rule assumes); off-model: from the live situation.
+      r = d.off_model || d.state < 0 ? rd.replanner().solve(s, b.budget)
+                                     : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
+    }
   } catch (const Error& e) {  // keep flying the current plan
     if (logs()) cb_.log({{"kind", "replan_failed"}, {"t_s", t_s}, {"k", s.k}, {"reason", reason}, {"message", e.what()}});
     return;
   }
   const planner::Decision old = d;
-  plan_ = r.plan;
-  last_step_.reset();
-  d = plan_->service.decide(s);
+  if (!r.reused) {
+    plan_ = r.plan;
+    last_step_.reset();
+    d = plan_->service.decide(s);
+  }
   ++replans_;
   if (!logs()) return;
-  const auto& info = plan_->policy->info;
   const auto& w = world();
   json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
                 {"old_state", old.state}, {"old_off_model", old.off_model}};
@@ -277,13 +282,15 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
            {"old_risk_to_go", b.state >= 0 ? json(b.risk_to_go) : json(nullptr)},
            {"budget", b.budget},
            {"status", planner::to_string(r.status)},
-           {"risk", info.risk},
-           {"min_risk", r.min_risk},
-           {"expected_time_s", info.expected_time_s},
-           {"expected_end_s", t_s + info.expected_time_s},
+           {"risk", r.risk},
+           {"min_risk", r.reused ? json(nullptr) : json(r.min_risk)},
+           {"expected_time_s", r.expected_time_s},
+           {"expected_end_s", t_s + r.expected_time_s},
            {"states", plan_->policy->state_count()},
+           {"solver", r.solver},
            {"solve_s", r.solve_s},
            {"cached", r.cached},
+           {"reused", r.reused},
            {"replan", replans_}});
 }
 

@@ -29,7 +29,7 @@ void write_json_atomically(const std::filesystem::path& path, const json& j) {
 }  // namespace
 
 PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy,
-                         std::shared_ptr<const Decider> decider)
+                         std::shared_ptr<const mission::Decider> decider)
     : io_(io),
       opt_(std::move(opt)),
       policy_(std::move(policy)),

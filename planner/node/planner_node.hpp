@@ -42,7 +42,7 @@ class PlannerNode {
  public:
   /// `decider` decides for `policy` (a CmdpDecider, or a ReplanningDecider with --replan on).
   PlannerNode(boost::asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy,
-              std::shared_ptr<const Decider> decider);
+              std::shared_ptr<const mission::Decider> decider);
   ~PlannerNode();
 
   /// Announces (or resumes) the mission, runs it to an outcome, writes the summary; returns the exit code.
@@ -68,7 +68,7 @@ class PlannerNode {
   boost::asio::io_context& io_;
   PlannerOptions opt_;
   std::shared_ptr<const planner::Policy> policy_;
-  std::shared_ptr<const Decider> decider_;
+  std::shared_ptr<const mission::Decider> decider_;
   MissionPlanner planner_;
   std::ofstream log_file_;
   std::vector<nlohmann::json> previous_;  ///< records of earlier runs of this mission (resume)

@@ -218,8 +218,13 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   const int b0 = start.battery_level < 0 ? B - 1 : start.battery_level;
   const std::array<double, 2> speeds{sc.uav.speed_be_mps, sc.uav.speed_br_mps};
   // The two speeds' distributions are independent quadratures (0.05 s each): one per core.
-  auto br = std::async(std::launch::async, [&] { return common::PowerDistribution(sc.energy, speeds[1]); });
-  const std::array<common::PowerDistribution, 2> dists{common::PowerDistribution(sc.energy, speeds[0]), br.get()};
+  auto power = start.power;
+  if (!power) {
+    auto br = std::async(std::launch::async, [&] { return common::PowerDistribution(sc.energy, speeds[1]); });
+    power = std::make_shared<const std::array<common::PowerDistribution, 2>>(
+        std::array<common::PowerDistribution, 2>{common::PowerDistribution(sc.energy, speeds[0]), br.get()});
+  }
+  const std::array<common::PowerDistribution, 2>& dists = *power;
 
   UgvCandidates cand(*world, disc);
   m.ugv.push_back({k0, cand.canonical(start.ugv ? *start.ugv : world->ugv_start())});

@@ -10,9 +10,14 @@ namespace rdv::planner {
 
 using nlohmann::json;
 
-std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) {
-  if (probs.size() != static_cast<std::size_t>(m.state_count())) throw InputError("risk_to_go: policy and model differ");
-  std::vector<double> r(probs.size(), 0.0);
+namespace {
+
+/// One backward pass over the acyclic model: v(s) = sum_a pi(a | s) (own(c) + sum_s' P v(s')).
+template <class Own>
+std::vector<double> to_go(const Cmdp& m, const StochasticPolicy& probs, Own own) {
+  if (probs.size() != static_cast<std::size_t>(m.state_count()))
+    throw InputError("replanning: policy and model differ");
+  std::vector<double> v(probs.size(), 0.0);
   // States are numbered topologically (every successor has a larger index): one pass backwards.
   for (int s = m.state_count() - 1; s >= 0; --s) {
     double acc = 0.0;
@@ -20,13 +25,25 @@ std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) {
       const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
       if (pa == 0.0) continue;
       const std::int64_t c = static_cast<std::int64_t>(s) * kNumActions + a;
-      double ra = m.p_fail[static_cast<std::size_t>(c)];
-      m.for_each_successor(c, [&](std::int32_t s2, double p) { ra += p * r[static_cast<std::size_t>(s2)]; });
-      acc += pa * ra;
+      double va = own(static_cast<std::size_t>(c));
+      m.for_each_successor(c, [&](std::int32_t s2, double p) { va += p * v[static_cast<std::size_t>(s2)]; });
+      acc += pa * va;
     }
-    r[static_cast<std::size_t>(s)] = std::min(1.0, acc);
+    v[static_cast<std::size_t>(s)] = acc;
   }
+  return v;
+}
+
+}  // namespace
+
+std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) {
+  auto r = to_go(m, probs, [&](std::size_t c) { return m.p_fail[c]; });
+  for (double& x : r) x = std::min(1.0, x);
   return r;
+}
+
+std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs) {
+  return to_go(m, probs, [&](std::size_t c) { return m.cost[c]; });
 }
 
 ModelStart model_start(const Situation& s, const common::World& world, const Discretization& disc) {
@@ -39,8 +56,8 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
     // model merges positions), so a start is a function of the discrete state.
     if (p.from > p.to) p = {p.to, p.from, g.edge_length(p.from, p.to) - p.offset_m};
     const double len = g.edge_length(p.from, p.to);
-    p.offset_m = std::clamp(static_cast<double>(std::llround(p.offset_m / disc.ugv_resolution_m)) * disc.ugv_resolution_m,
-                            0.0, len);
+    p.offset_m = std::clamp(
+        static_cast<double>(std::llround(p.offset_m / disc.ugv_resolution_m)) * disc.ugv_resolution_m, 0.0, len);
     p = g.normalize(p);
   }
   st.ugv = world.patrol.normalize({p, s.ugv.heading_task});
@@ -56,9 +73,10 @@ ModelStart state_start(const Policy& policy, int state) {
 
 PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {
   if (policy->state_count() != m.state_count() || policy->ugv.size() != m.ugv.size())
-    throw InputError("replanning: the policy (" + std::to_string(policy->state_count()) + " states) was not solved on this model (" +
-                     std::to_string(m.state_count()) + " states)");
+    throw InputError("replanning: the policy (" + std::to_string(policy->state_count()) +
+                     " states) was not solved on this model (" + std::to_string(m.state_count()) + " states)");
   risk_to_go = planner::risk_to_go(m, policy->probs);
+  time_to_go = planner::time_to_go(m, policy->probs);
   next_g.resize(m.ugv_steps.size());
   for (std::size_t g = 0; g < m.ugv_steps.size(); ++g)
     for (std::size_t a = 0; a < kNumActions; ++a) next_g[g][a] = m.ugv_steps[g][a].next_g;
@@ -66,10 +84,14 @@ PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : polic
 
 const char* to_string(BudgetRule r) {
   switch (r) {
-    case BudgetRule::kRiskToGo: return "risk_to_go";
-    case BudgetRule::kPredictedState: return "predicted_state";
-    case BudgetRule::kPredictedLower: return "predicted_state_lower_level";
-    case BudgetRule::kMinRisk: return "min_risk";
+    case BudgetRule::kRiskToGo:
+      return "risk_to_go";
+    case BudgetRule::kPredictedState:
+      return "predicted_state";
+    case BudgetRule::kPredictedLower:
+      return "predicted_state_lower_level";
+    case BudgetRule::kMinRisk:
+      return "min_risk";
   }
   return "?";
 }
@@ -95,9 +117,25 @@ Budget replan_budget(const PlanContext& plan, const Decision& d, const std::opti
   return {BudgetRule::kMinRisk, 0.0, 0.0, -1};
 }
 
+std::optional<ReplanResult> reuse_restriction(const std::shared_ptr<const PlanContext>& plan, const Budget& b) {
+  if (b.rule != BudgetRule::kRiskToGo || b.state < 0 || !plan->policy->occupied[static_cast<std::size_t>(b.state)])
+    return std::nullopt;
+  ReplanResult r;
+  r.plan = plan;
+  r.risk = plan->risk_to_go[static_cast<std::size_t>(b.state)];
+  r.expected_time_s = plan->time_to_go[static_cast<std::size_t>(b.state)];
+  r.solver = "restriction of the current policy (optimal from an occupied state)";
+  r.reused = true;
+  return r;
+}
+
 Replanner::Replanner(std::shared_ptr<const common::World> world, SolveOptions base, std::size_t cache_entries)
     : world_(std::move(world)), base_(std::move(base)), cache_entries_(cache_entries) {
   if (!world_) throw InputError("replanner: no scenario");
+  const auto& sc = world_->scenario;
+  power_ = std::make_shared<const std::array<common::PowerDistribution, 2>>(
+      std::array<common::PowerDistribution, 2>{common::PowerDistribution(sc.energy, sc.uav.speed_be_mps),
+                                               common::PowerDistribution(sc.energy, sc.uav.speed_br_mps)});
 }
 
 std::size_t Replanner::solves() const {
@@ -105,19 +143,36 @@ std::size_t Replanner::solves() const {
   return solves_;
 }
 
-ReplanResult Replanner::solve_now(const ModelStart& start, double budget) {
+ReplanResult Replanner::solve_now(ModelStart start, double budget) {
   SolveOptions opt = base_;
   opt.delta = budget;
+  start.power = power_;
   opt.start = start;
   const auto t0 = std::chrono::steady_clock::now();
-  const SolveResult res = planner::solve(world_, opt);
+  // The Lagrangian alone first: when its dual bound meets its policy's value (1e-9 relative),
+  // that is the LP optimum, certified without CLP (as ModelSolver certifies LPs too large for
+  // CLP); otherwise the full solve, CLP's certificate included.
+  SolveResult res = solve_lagrangian_only(world_, opt);
+  bool certified = res.status == SolveStatus::kInfeasible;
+  if (res.status == SolveStatus::kOptimal) {
+    const double value = res.policy->info.expected_time_s;
+    certified = std::abs(value - res.lagrangian.lower_bound) <= 1e-9 * std::abs(value);
+  }
+  std::string solver = "lagrangian (certified by the dual bound)";
+  if (!certified) {
+    res = planner::solve(world_, opt);
+    solver = res.policy->info.solver;
+  }
   if (res.status == SolveStatus::kLpFailed)
     throw Error("replanning: the solve from k = " + std::to_string(start.k) + " did not prove optimality (" +
                 res.policy->info.status + ")");
   ReplanResult r;
   r.plan = std::make_shared<const PlanContext>(res.policy, *res.model);
   r.status = res.status;
+  r.risk = res.policy->info.risk;
+  r.expected_time_s = res.policy->info.expected_time_s;
   r.min_risk = res.policy->info.min_risk;
+  r.solver = solver;
   r.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
@@ -174,11 +229,14 @@ SituationFile situation_file_from_json(const json& j, const common::World& world
   if (!j.contains("time_s")) throw InputError("missing field time_s (the sim time of the situation [s])");
   if (!j["time_s"].is_number()) throw InputError("time_s must be a number");
   f.time_s = j["time_s"].get<double>();
-  if (!(std::isfinite(f.time_s) && f.time_s >= 0.0)) throw InputError("time_s = " + j["time_s"].dump() + " must be finite and >= 0");
-  if (!j.contains("risk_budget")) throw InputError("missing field risk_budget (the risk the rest of the tour may take, in [0, 1])");
+  if (!(std::isfinite(f.time_s) && f.time_s >= 0.0))
+    throw InputError("time_s = " + j["time_s"].dump() + " must be finite and >= 0");
+  if (!j.contains("risk_budget"))
+    throw InputError("missing field risk_budget (the risk the rest of the tour may take, in [0, 1])");
   if (!j["risk_budget"].is_number()) throw InputError("risk_budget must be a number");
   f.risk_budget = j["risk_budget"].get<double>();
-  if (!(f.risk_budget >= 0.0 && f.risk_budget <= 1.0)) throw InputError("risk_budget = " + j["risk_budget"].dump() + " is outside [0, 1]");
+  if (!(f.risk_budget >= 0.0 && f.risk_budget <= 1.0))
+    throw InputError("risk_budget = " + j["risk_budget"].dump() + " is outside [0, 1]");
   return f;
 }
 

@@ -13,3 +13,8 @@ if(RDV_BUILD_DDS)
   add_executable(bench_dds bench_dds.cpp)
   target_link_libraries(bench_dds PRIVATE rdv::dds benchmark::benchmark Threads::Threads)
 endif()
+
+# Replanning latency: the re-solve from a state at tour node k (docs/solver.md, "Replanning").
+add_executable(bench_replan bench_replan.cpp)
+target_link_libraries(bench_replan PRIVATE rdv::planner_core benchmark::benchmark)
+target_compile_definitions(bench_replan PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -15,9 +15,10 @@ namespace {
 using namespace rdv::itest;
 
 /// `rdv_plan simulate --json` for trial 0 of `seed`, with `extra` options.
-json simulate_with(const std::string& name, std::uint64_t seed, const fs::path& dir, const std::vector<std::string>& extra) {
-  std::vector<std::string> args{RDV_PLAN_EXE, "simulate", "--scenario", scenario(name), "--policy", policy_for(name),
-                                "--seed",     std::to_string(seed), "--json"};
+json simulate_with(const std::string& name, std::uint64_t seed, const fs::path& dir,
+                   const std::vector<std::string>& extra) {
+  std::vector<std::string> args{RDV_PLAN_EXE,     "simulate", "--scenario",         scenario(name), "--policy",
+                                policy_for(name), "--seed",   std::to_string(seed), "--json"};
   args.insert(args.end(), extra.begin(), extra.end());
   Child sim("simulate-replan-" + std::to_string(seed), args, dir);
   const auto rc = sim.wait_exit(120s);
@@ -33,7 +34,9 @@ std::vector<json> replans_in(const std::vector<json>& log) {
     for (const char* key : {"k", "t_s", "reason", "state", "budget_rule", "budget", "old_risk_to_go", "status", "risk",
                             "expected_time_s", "solve_s"})
       EXPECT_TRUE(r.contains(key)) << key << " missing in " << r.dump();
-    if (r.at("status") == "optimal") EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>()) << r.dump();
+    if (r.at("status") == "optimal") {
+      EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>()) << r.dump();
+    }
     out.push_back(r);
   }
   return out;
@@ -63,11 +66,12 @@ TEST_P(ReplanMission, ReplansAreLoggedAndTheMissionEqualsRdvPlanSimulate) {
     EXPECT_EQ(r.at("k").get<int>() % c.every, 0);
     EXPECT_EQ(r.at("reason"), "every");
     EXPECT_EQ(r.at("budget_rule"), "risk_to_go") << "an on-model replan budgets the current policy's risk-to-go";
-    std::printf("[replan] %s seed %llu: k = %d, old risk-to-go %.6g, budget %.6g, new risk %.6g, expected time %.1f s, "
-                "solve %.3f s\n",
-                c.scenario.c_str(), static_cast<unsigned long long>(c.seed), r["k"].get<int>(),
-                r["old_risk_to_go"].get<double>(), r["budget"].get<double>(), r["risk"].get<double>(),
-                r["expected_time_s"].get<double>(), r["solve_s"].get<double>());
+    std::printf(
+        "[replan] %s seed %llu: k = %d, old risk-to-go %.6g, budget %.6g, new risk %.6g, expected time %.1f s, "
+        "solve %.3f s\n",
+        c.scenario.c_str(), static_cast<unsigned long long>(c.seed), r["k"].get<int>(),
+        r["old_risk_to_go"].get<double>(), r["budget"].get<double>(), r["risk"].get<double>(),
+        r["expected_time_s"].get<double>(), r["solve_s"].get<double>());
   }
   const json sim = simulate_with(c.scenario, c.seed, m.dir(), {"--replan-every", std::to_string(c.every)});
   EXPECT_EQ(sim.at("replans"), dist.at("replans"));
@@ -75,7 +79,8 @@ TEST_P(ReplanMission, ReplansAreLoggedAndTheMissionEqualsRdvPlanSimulate) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, ReplanMission,
-                         ::testing::Values(ReplanCase{"toy", 3, 1}, ReplanCase{"toy", 5, 2}, ReplanCase{"isr_paper", 1, 6}),
+                         ::testing::Values(ReplanCase{"toy", 3, 1}, ReplanCase{"toy", 5, 2},
+                                           ReplanCase{"isr_paper", 1, 6}),
                          [](const auto& info) {
                            return info.param.scenario + "_seed" + std::to_string(info.param.seed) + "_every" +
                                   std::to_string(info.param.every);

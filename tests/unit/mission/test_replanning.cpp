@@ -67,7 +67,9 @@ TEST(Replanning, EveryNodeReplansAreLoggedWithTheirBudget) {
     EXPECT_EQ(r.at("reason"), "every");
     EXPECT_EQ(r.at("budget_rule"), "risk_to_go");
     EXPECT_EQ(r.at("budget").get<double>(), r.at("old_risk_to_go").get<double>() * (1.0 + planner::kBudgetSlack));
-    if (r.at("status") == "optimal") EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>());
+    if (r.at("status") == "optimal") {
+      EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>());
+    }
     EXPECT_GT(r.at("expected_time_s").get<double>(), 0.0);
     EXPECT_GE(r.at("solve_s").get<double>(), 0.0);
   }

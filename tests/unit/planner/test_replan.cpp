@@ -33,7 +33,9 @@ struct Case {
   int levels;
   common::BatteryRounding rounding;
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << " B=" << c.levels << " " << common::to_string(c.rounding); }
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << c.scenario << " B=" << c.levels << " " << common::to_string(c.rounding);
+}
 
 class ModelFrom : public ::testing::TestWithParam<Case> {};
 
@@ -85,7 +87,11 @@ StateKey key_of(const Cmdp& m, int s) {
   auto p = u.ugv.position;
   const auto& g = m.world->graph;
   if (!p.at_node() && p.from > p.to) p = {p.to, p.from, g.edge_length(p.from, p.to) - p.offset_m};
-  return {u.k, p.from, p.to, std::llround(p.offset_m / m.disc.ugv_resolution_m), u.ugv.heading_task,
+  return {u.k,
+          p.from,
+          p.to,
+          std::llround(p.offset_m / m.disc.ugv_resolution_m),
+          u.ugv.heading_task,
           m.state_b[static_cast<std::size_t>(s)]};
 }
 
@@ -103,7 +109,9 @@ SubModelDiff g_diff;
 /// resolution step (merged positions with different representatives).
 std::vector<int> expect_sub_model(const Cmdp& m, int s, const Cmdp& sub, bool exact = true) {
   const auto reach = reachable_from(m, s);
-  if (exact) EXPECT_EQ(static_cast<int>(reach.size()), sub.state_count());
+  if (exact) {
+    EXPECT_EQ(static_cast<int>(reach.size()), sub.state_count());
+  }
   std::size_t missing = 0;
   std::map<StateKey, int> sub_index;
   for (int i = 0; i < sub.state_count(); ++i) sub_index[key_of(sub, i)] = i;
@@ -120,10 +128,11 @@ std::vector<int> expect_sub_model(const Cmdp& m, int s, const Cmdp& sub, bool ex
     const common::ShortestPathTree tree(m.world->graph, a);
     g_diff.ugv_m = std::max(g_diff.ugv_m, tree.distance_to(b));
   }
-  if (exact)
+  if (exact) {
     EXPECT_EQ(missing, 0u);
-  else
+  } else {
     EXPECT_LE(missing, reach.size() / 200) << "of " << reach.size();
+  }
   for (int i : reach) {
     const int j = map[static_cast<std::size_t>(i)];
     if (j < 0) continue;
@@ -152,11 +161,13 @@ std::vector<std::pair<int, double>> occupied_states(const Cmdp& m, const Stochas
   std::vector<double> x;
   evaluate(m, probs, &x);
   std::vector<std::pair<int, double>> out;
-  for (int s = m.layer_state_begin[static_cast<std::size_t>(k)]; s < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++s)
+  for (int s = m.layer_state_begin[static_cast<std::size_t>(k)];
+       s < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++s)
     if (x[static_cast<std::size_t>(s)] > 0.0) out.emplace_back(s, x[static_cast<std::size_t>(s)]);
   if (count > 0 && static_cast<int>(out.size()) > count) {  // spread over the epoch
     std::vector<std::pair<int, double>> pick;
-    for (int i = 0; i < count; ++i) pick.push_back(out[out.size() * static_cast<std::size_t>(i) / static_cast<std::size_t>(count)]);
+    for (int i = 0; i < count; ++i)
+      pick.push_back(out[out.size() * static_cast<std::size_t>(i) / static_cast<std::size_t>(count)]);
     out = pick;
   }
   return out;
@@ -186,14 +197,17 @@ TEST_P(ModelFrom, ALaterStateGivesTheSubModelReachableFromIt) {
       // The old policy flown on the sub-model from its start has the old risk-to-go.
       StochasticPolicy moved(static_cast<std::size_t>(sub.state_count()));
       for (int i = 0; i < m.state_count(); ++i)
-        if (map[static_cast<std::size_t>(i)] >= 0) moved[static_cast<std::size_t>(map[static_cast<std::size_t>(i)])] = full.policy->probs[static_cast<std::size_t>(i)];
+        if (map[static_cast<std::size_t>(i)] >= 0)
+          moved[static_cast<std::size_t>(map[static_cast<std::size_t>(i)])] =
+              full.policy->probs[static_cast<std::size_t>(i)];
       risk_diff = std::max(risk_diff, std::abs(evaluate(sub, moved).risk - r[static_cast<std::size_t>(s)]));
       EXPECT_NEAR(risk_to_go(sub, moved)[0], evaluate(sub, moved).risk, 1e-12);
     }
   }
-  std::printf("[sub-model] %s B=%d: largest difference to the full model: UGV %.3g m, cost %.3g s, probability %.3g, "
-              "old policy's risk-to-go %.3g\n",
-              c.scenario, c.levels, g_diff.ugv_m, g_diff.cost_s, g_diff.prob, risk_diff);
+  std::printf(
+      "[sub-model] %s B=%d: largest difference to the full model: UGV %.3g m, cost %.3g s, probability %.3g, "
+      "old policy's risk-to-go %.3g\n",
+      c.scenario, c.levels, g_diff.ugv_m, g_diff.cost_s, g_diff.prob, risk_diff);
   // The representatives of merged UGV positions may differ by less than the resolution; all
   // else follows from the positions.
   EXPECT_LT(g_diff.ugv_m, o.disc.ugv_resolution_m);
@@ -228,7 +242,8 @@ TEST(ReplanBudget, TheRiskToGoIsAFeasibleBudgetAndNoSlower) {
     for (const auto& [s, occ] : occupied_states(m, full.policy->probs, k, 4)) {
       SCOPED_TRACE("k = " + std::to_string(k) + ", state " + std::to_string(s));
       auto ob = o;
-      ob.delta = std::min(1.0, r[static_cast<std::size_t>(s)] * (1.0 + kBudgetSlack));  // the rule's budget (replan.hpp)
+      ob.delta =
+          std::min(1.0, r[static_cast<std::size_t>(s)] * (1.0 + kBudgetSlack));  // the rule's budget (replan.hpp)
       ob.start = start_of(m, s);
       const auto re = solve(w, ob);
       // The old policy from s is feasible for this budget, so the new one exists, keeps it,
@@ -241,7 +256,9 @@ TEST(ReplanBudget, TheRiskToGoIsAFeasibleBudgetAndNoSlower) {
         const auto map = expect_sub_model(m, s, sub);
         StochasticPolicy moved(static_cast<std::size_t>(sub.state_count()));
         for (int i = 0; i < m.state_count(); ++i)
-          if (map[static_cast<std::size_t>(i)] >= 0) moved[static_cast<std::size_t>(map[static_cast<std::size_t>(i)])] = full.policy->probs[static_cast<std::size_t>(i)];
+          if (map[static_cast<std::size_t>(i)] >= 0)
+            moved[static_cast<std::size_t>(map[static_cast<std::size_t>(i)])] =
+                full.policy->probs[static_cast<std::size_t>(i)];
         const double old_time = evaluate(sub, moved).expected_time_s;
         EXPECT_LE(re.policy->info.expected_time_s, old_time * (1.0 + 1e-9));
         ++checked;
@@ -327,9 +344,11 @@ double risk_with_replans(const std::shared_ptr<const common::World>& w, const So
   double risk = 0.0;
   for (int s = 0; s < m.layer_state_begin[static_cast<std::size_t>(k)]; ++s)  // failures before epoch k
     for (int a = 0; a < kNumActions; ++a)
-      risk += x[static_cast<std::size_t>(s)] * r.policy->probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)] *
+      risk += x[static_cast<std::size_t>(s)] *
+              r.policy->probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)] *
               m.p_fail[static_cast<std::size_t>(s) * kNumActions + static_cast<std::size_t>(a)];
-  for (int s = m.layer_state_begin[static_cast<std::size_t>(k)]; s < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++s) {
+  for (int s = m.layer_state_begin[static_cast<std::size_t>(k)];
+       s < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++s) {
     if (x[static_cast<std::size_t>(s)] <= 0.0) continue;
     auto os = o;
     os.start = start_of(m, s);

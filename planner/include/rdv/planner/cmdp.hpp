@@ -158,6 +158,9 @@ struct ModelStart {
   int k = 0;
   std::optional<common::UgvState> ugv;  ///< empty: the UGV's start (world.ugv_start())
   int battery_level = -1;               ///< -1: full (B - 1)
+  /// The power distributions at best-endurance and best-range speed, when already computed for
+  /// this scenario (replanning reuses them; each is a quadrature of about 0.05 s); null: computed.
+  std::shared_ptr<const std::array<common::PowerDistribution, 2>> power;
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.

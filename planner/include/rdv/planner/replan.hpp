@@ -28,6 +28,8 @@ namespace rdv::planner {
 /// the probability of failing from s on, flying `probs` (one backward pass; R[0] is the
 /// policy's risk).
 std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs);
+/// The expected time-to-go of every state, flying `probs` (T[0] is the policy's expected time).
+std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs);
 
 /// The model's start for a live situation: its tour node, its UGV state (quantized to the
 /// model's resolution, so that situations the model cannot tell apart share one start), and
@@ -44,7 +46,8 @@ ModelStart state_start(const Policy& policy, int state);
 struct PlanContext {
   std::shared_ptr<const Policy> policy;
   DecisionService service;
-  std::vector<double> risk_to_go;                      ///< per state
+  std::vector<double> risk_to_go;                             ///< per state
+  std::vector<double> time_to_go;                             ///< per state [s]
   std::vector<std::array<std::int32_t, kNumActions>> next_g;  ///< per UGV state: after action a (-1: the tour ends)
 
   /// `m` must be the model `policy` was solved on (same states; checked).
@@ -60,7 +63,8 @@ inline constexpr double kBudgetSlack = 1e-12;
 /// Which risk budget a replan gets (docs/solver.md, "Replanning", names each rule).
 enum class BudgetRule {
   kRiskToGo,        ///< the live situation maps to a built state s: R(s)
-  kPredictedState,  ///< off-model: R at the state the model predicted (the last decision's UGV successor, the live level)
+  kPredictedState,  ///< off-model: R at the state the model predicted (the last decision's UGV successor, the live
+                    ///< level)
   kPredictedLower,  ///< off-model, the live level not built there: R at the highest built level below it
   kMinRisk,         ///< no risk-to-go known: the least risk achievable from the live state
 };
@@ -69,7 +73,8 @@ const char* to_string(BudgetRule r);
 struct Budget {
   BudgetRule rule = BudgetRule::kMinRisk;
   double risk_to_go = 0.0;  ///< R at `state` (0 for kMinRisk)
-  double budget = 0.0;      ///< risk_to_go (1 + kBudgetSlack); 0 for kMinRisk (the solve reports the min risk as infeasible and flies the min-risk policy)
+  double budget = 0.0;  ///< risk_to_go (1 + kBudgetSlack); 0 for kMinRisk (the solve reports the min risk as infeasible
+                        ///< and flies the min-risk policy)
   int state = -1;       ///< the state of plan.policy whose risk-to-go it is
 };
 
@@ -86,10 +91,20 @@ Budget replan_budget(const PlanContext& plan, const Decision& d, const std::opti
 struct ReplanResult {
   std::shared_ptr<const PlanContext> plan;  ///< the new policy (the min-risk one when the budget is infeasible)
   SolveStatus status = SolveStatus::kOptimal;
-  double min_risk = 0.0;
-  double solve_s = 0.0;  ///< wall time of the solve (0 when cached)
+  double risk = 0.0;             ///< the new policy's risk from the replan state
+  double expected_time_s = 0.0;  ///< and its expected time to the end of the tour
+  double min_risk = 0.0;         ///< the least risk achievable from the replan state (solves only)
+  std::string solver;            ///< how it was certified
+  double solve_s = 0.0;          ///< wall time of the solve (0 when cached or reused)
   bool cached = false;
+  bool reused = false;  ///< the current policy's own restriction (reuse_restriction)
 };
+
+/// An on-model replan at a state the current policy occupies, with budget = its risk-to-go
+/// there, has the current policy's restriction as an optimum (docs/solver.md, "Replanning": the
+/// LP's duals certify it from every occupied state), so it needs no solve: the result keeps
+/// `plan`. Empty for any other budget rule or an unoccupied state.
+std::optional<ReplanResult> reuse_restriction(const std::shared_ptr<const PlanContext>& plan, const Budget& b);
 
 /// Solves models of the rest of the tour, caching them by discrete start state and budget
 /// (`evaluate` replans the same states in many trials). Thread-safe; a key being solved by one
@@ -112,9 +127,10 @@ class Replanner {
 
  private:
   using Key = std::tuple<int, int, int, double, int, int, double>;  // k, edge, offset, heading, level, budget
-  ReplanResult solve_now(const ModelStart& start, double budget);
+  ReplanResult solve_now(ModelStart start, double budget);
   std::shared_ptr<const common::World> world_;
   SolveOptions base_;
+  std::shared_ptr<const std::array<common::PowerDistribution, 2>> power_;  ///< computed once
   std::size_t cache_entries_;
   mutable std::mutex mutex_;
   std::map<Key, std::shared_future<ReplanResult>> cache_;

@@ -1,0 +1,75 @@
+// Replanning latency on isr_paper (docs/solver.md, "Replanning"): the re-solve from a state at
+// tour node k of the default policy (delta 0.1), as the planner makes it (Replanner: the model
+// of the rest of the tour with the cached power distributions, the Lagrangian certified by its
+// dual bound, CLP only when it is not), with budget = the policy's risk-to-go there and no
+// replan cache. Run: build/tests/bench/bench_replan [--benchmark_repetitions=3]
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "rdv/planner/lagrangian.hpp"
+#include "rdv/planner/replan.hpp"
+#include "rdv/planner/solve.hpp"
+
+namespace {
+
+using namespace rdv;
+
+struct Solved {
+  std::shared_ptr<const common::World> world;
+  planner::SolveResult result;
+  std::vector<double> risk_to_go;
+  std::vector<double> occupancy;
+};
+
+const Solved& solved() {
+  static const Solved s = [] {
+    Solved out;
+    out.world = std::make_shared<const common::World>(
+        common::load_scenario(std::string(RDV_SCENARIO_DIR) + "/isr_paper.json"));
+    planner::SolveOptions o;
+    o.delta = 0.1;
+    o.disc = planner::discretization_of(out.world->scenario);
+    out.result = planner::solve(out.world, o);
+    out.risk_to_go = planner::risk_to_go(*out.result.model, out.result.policy->probs);
+    planner::evaluate(*out.result.model, out.result.policy->probs, &out.occupancy);
+    return out;
+  }();
+  return s;
+}
+
+/// The state of epoch k the policy occupies most.
+int busiest_state(const Solved& s, int k) {
+  const auto& m = *s.result.model;
+  int best = -1;
+  for (int st = m.layer_state_begin[static_cast<std::size_t>(k)]; st < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++st)
+    if (best < 0 || s.occupancy[static_cast<std::size_t>(st)] > s.occupancy[static_cast<std::size_t>(best)]) best = st;
+  return best;
+}
+
+void BM_Replan(benchmark::State& state) {
+  const Solved& s = solved();
+  const int k = static_cast<int>(state.range(0));
+  const int st = busiest_state(s, k);
+  const auto start = planner::state_start(*s.result.policy, st);
+  const double budget = s.risk_to_go[static_cast<std::size_t>(st)] * (1.0 + planner::kBudgetSlack);
+  planner::SolveOptions base;
+  base.disc = s.result.policy->disc;
+  planner::Replanner rp(s.world, base, 0);  // no cache: every iteration solves
+  planner::ReplanResult r;
+  for (auto _ : state) {
+    r = rp.solve(start, budget);
+    benchmark::DoNotOptimize(r.plan);
+  }
+  state.counters["states"] = r.plan->policy->state_count();
+  state.counters["risk"] = r.risk;
+  state.counters["budget"] = budget;
+  state.SetLabel(r.solver);
+}
+BENCHMARK(BM_Replan)->Arg(1)->Arg(3)->Arg(6)->Arg(10)->Arg(15)->Arg(18)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
