@@ -160,7 +160,7 @@ void MissionPlanner::try_decide() {
   if (forced_rendezvous_from_k_ && p.k >= *forced_rendezvous_from_k_) forced_rendezvous_from_k_.reset();
   if (plan_) {
     // The step flown on the current plan, for the next replan's budget (planner/replan.hpp).
-    if (d.state >= 0 && !d.off_model)
+    if (planner::on_model(*plan_->policy, d))
       last_step_ = planner::PlanStep{d.state, d.action};
     else
       last_step_.reset();
@@ -239,6 +239,8 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   std::string reason;
   if (d.off_model)
     reason = "off_model";
+  else if (!planner::on_model(*plan_->policy, d))
+    reason = "ugv_off_model";  // matched to a built UGV state farther than the model's resolution
   else if (replan_owed_)
     reason = *replan_owed_;
   else if (every > 0 && s.k > 0 && s.k % every == 0)
@@ -254,8 +256,9 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     } else {
       // On-model: from the built state decided in (the new model is the old one's sub-model from
       // it, as the budget rule assumes); off-model: from the live situation.
-      r = d.off_model || d.state < 0 ? rd.replanner().solve(s, b.budget)
-                                     : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
+      r = !planner::on_model(*plan_->policy, d)
+              ? rd.replanner().solve(s, b.budget)
+              : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
     }
   } catch (const Error& e) {  // keep flying the current plan
     if (logs()) cb_.log({{"kind", "replan_failed"}, {"t_s", t_s}, {"k", s.k}, {"reason", reason}, {"message", e.what()}});

@@ -68,7 +68,7 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 ModelStart state_start(const Policy& policy, int state) {
   if (state < 0 || state >= policy.state_count()) throw InputError("state_start: no such state");
   const auto& u = policy.ugv[static_cast<std::size_t>(policy.state_g[static_cast<std::size_t>(state)])];
-  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)]};
+  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr};
 }
 
 PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {
@@ -80,6 +80,10 @@ PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : polic
   next_g.resize(m.ugv_steps.size());
   for (std::size_t g = 0; g < m.ugv_steps.size(); ++g)
     for (std::size_t a = 0; a < kNumActions; ++a) next_g[g][a] = m.ugv_steps[g][a].next_g;
+}
+
+bool on_model(const Policy& p, const Decision& d) {
+  return !d.off_model && d.state >= 0 && d.ugv_match_m <= p.disc.ugv_resolution_m;
 }
 
 const char* to_string(BudgetRule r) {
@@ -102,7 +106,7 @@ Budget replan_budget(const PlanContext& plan, const Decision& d, const std::opti
     const double r = plan.risk_to_go[static_cast<std::size_t>(st)];
     return Budget{rule, r, std::min(1.0, r * (1.0 + kBudgetSlack)), st};
   };
-  if (!d.off_model && d.state >= 0) return at(BudgetRule::kRiskToGo, d.state);
+  if (on_model(p, d)) return at(BudgetRule::kRiskToGo, d.state);
   if (last && last->state >= 0 && last->state < p.state_count()) {
     const int g_prev = p.state_g[static_cast<std::size_t>(last->state)];
     const int g = plan.next_g[static_cast<std::size_t>(g_prev)][static_cast<std::size_t>(last->action)];

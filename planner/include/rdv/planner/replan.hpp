@@ -84,6 +84,12 @@ struct PlanStep {
   Action action = Action::kForwardBe;
 };
 
+/// Whether decision `d` of `p` stands on a built state: not off-model, and the live UGV within
+/// the model's resolution of the built UGV state it was matched to. (The decision service
+/// answers a UGV far from every built state through the nearest one, of another time history:
+/// for replanning that situation is off the model too.)
+bool on_model(const Policy& p, const Decision& d);
+
 /// The budget rule: `d` is plan.service's decision for the live situation, `last` the previous
 /// decision on the same plan (if any).
 Budget replan_budget(const PlanContext& plan, const Decision& d, const std::optional<PlanStep>& last);
