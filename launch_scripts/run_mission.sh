@@ -5,6 +5,10 @@
 #                                      [--domain N] [--timeout S] [--security DIR | --insecure]
 #                                      [--ros2] [--dds-profile FILE [--dds-profile-name NAME]]
 #                                      [--view [--view-port P] [--view-linger S]]
+#                                      [--disturbance SPEC ...]
+#   --disturbance SPEC (repeatable): a change to the simulated world the planner does not know
+#   (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, uav_energy_bias:F; docs/simulation.md), passed
+#   to both vehicle processes (each applies its own) and to the route map's `rdv_plan render`.
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
@@ -38,6 +42,7 @@ dds_profile_name=""
 view=0
 view_port=8765
 view_linger=""
+disturbances=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --scenario) scenario="$2"; shift 2 ;;
@@ -55,7 +60,8 @@ while [ $# -gt 0 ]; do
     --view) view=1; shift ;;
     --view-port) view_port="$2"; shift 2 ;;
     --view-linger) view_linger="$2"; shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    --disturbance) disturbances+=(--disturbance "$2"); shift 2 ;;
+    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -166,6 +172,7 @@ if [ -z "$timeout" ]; then
   fi
 fi
 timeout_args=(--timeout "$timeout")
+[ ${#disturbances[@]} -gt 0 ] && echo "run_mission: disturbances (the vehicles apply them; the planner does not know them): ${disturbances[*]}"
 echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($transport_note, $naming_note), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 view_url=""
@@ -188,9 +195,9 @@ if [ "$view" = 1 ]; then
   fi
   echo "run_mission: live view at $view_url"
 fi
-setsid "$uav" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
+setsid "$uav" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
 pids+=($!)
-setsid "$ugv" "${common[@]}" --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
+setsid "$ugv" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
 pids+=($!)
 setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
   --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
@@ -220,7 +227,8 @@ fi
 
 # Route map of the mission flown.
 if "$plan" render --help >/dev/null 2>&1 &&
-   "$plan" render --scenario "$scenario" --policy "$out/policy.json" --seed "$seed" --out "$out/route" >/dev/null 2>&1 &&
+   "$plan" render --scenario "$scenario" --policy "$out/policy.json" --seed "$seed" \
+     ${disturbances[@]+"${disturbances[@]}"} --out "$out/route" >/dev/null 2>&1 &&
    [ -f "$out/route.png" ]; then
   map="$out/route.png (rdv_plan render)"
 elif command -v gnuplot >/dev/null 2>&1 && gnuplot "$out/map/route.gp" 2>/dev/null && [ -f "$out/route.png" ]; then

@@ -18,11 +18,13 @@ using planner::to_string;
 
 using nlohmann::json;
 
-TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events) {
+TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events,
+                           const common::Disturbances& disturbances) {
   LocalMissionOptions opt;
   opt.seed = seed;
   opt.trial = trial;
   opt.record_legs = record_events;
+  opt.disturbances = disturbances;
   LocalMission m(decider, std::move(opt));
   m.run();
   const MissionPlanner& pl = m.planner();
@@ -38,6 +40,7 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
   r.rendezvous_count = pl.rendezvous_count();
   r.decisions = pl.decisions();
   r.off_model = pl.off_model_count();
+  r.replans = pl.replan_count();
   for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
   if (r.outcome == TrialOutcome::kUavDepleted) {
     r.depleted_at_k = pl.records().back().event.k;
@@ -76,7 +79,7 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
         const int end = std::min(n, begin + kChunk);
         for (int i = begin; i < end; ++i)
           out[static_cast<std::size_t>(i)] =
-              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i));
+              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i), false, opt.disturbances);
         done.fetch_add(end - begin);
       }
     } catch (...) {
@@ -189,6 +192,7 @@ json to_json(const TrialResult& r, const common::World& w) {
               {"rendezvous_count", r.rendezvous_count},
               {"decisions", r.decisions},
               {"off_model_decisions", r.off_model},
+              {"replans", r.replans},
               {"final_energy_j", r.final_energy_j},
               {"events", events}};
   if (r.outcome == TrialOutcome::kUavDepleted) out["depleted_at_k"] = r.depleted_at_k;
