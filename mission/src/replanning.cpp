@@ -10,7 +10,12 @@ namespace {
 std::shared_ptr<const planner::PlanContext> initial_plan(std::shared_ptr<const planner::Policy> policy,
                                                          std::shared_ptr<const planner::Cmdp> model) {
   if (!policy) throw InputError("replanning needs a policy");
-  if (!model) model = std::make_shared<const planner::Cmdp>(planner::build_cmdp(policy->world, policy->disc));
+  if (!model) {
+    // The policy's own start: s0 for a mission's policy, the live state for one of
+    // `solve --from` (its first UGV state and its state 0).
+    const planner::ModelStart start{policy->ugv.front().k, policy->ugv.front().ugv, policy->state_b.front(), nullptr};
+    model = std::make_shared<const planner::Cmdp>(planner::build_cmdp(policy->world, policy->disc, start));
+  }
   return std::make_shared<const planner::PlanContext>(policy, *model);
 }
 }  // namespace

@@ -108,5 +108,22 @@ TEST(Replanning, TheModelIsRebuiltFromAPolicyFile) {
   EXPECT_NEAR(from_file.initial()->risk_to_go[0], s.result.policy->info.risk, 1e-12);
 }
 
+TEST(Replanning, APolicyOfTheRestOfTheTourFliesFromItsStart) {
+  // A `solve --from` policy: its model is rebuilt from its own start, and a mission decided
+  // through it replans when it meets decision points its model never built.
+  const auto s = solved("toy", 0.1);
+  planner::SolveOptions o;
+  o.delta = 1.0;  // feasible from any state
+  o.disc = s.result.policy->disc;
+  o.start = planner::state_start(*s.result.policy, s.result.model->layer_state_begin[2]);
+  const auto rest = planner::solve(s.world, o);
+  ASSERT_EQ(rest.status, planner::SolveStatus::kOptimal);
+  const ReplanningDecider d(rest.policy, nullptr);
+  EXPECT_EQ(d.initial()->risk_to_go.size(), static_cast<std::size_t>(rest.policy->state_count()));
+  EXPECT_NEAR(d.initial()->risk_to_go[0], rest.policy->info.risk, 1e-12);
+  const auto t = simulate_trial(d, 3, 0);
+  EXPECT_GE(t.replans, 1) << "k = 0 and 1 are not in its model";
+}
+
 }  // namespace
 }  // namespace rdv::mission
