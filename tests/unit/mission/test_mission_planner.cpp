@@ -206,8 +206,11 @@ TEST(MissionPlanner, RejectsWhatThisMissionNeverAskedFor) {
   EXPECT_NE(h.planner.on_uav_outcome({"uav_depleted", nan, 100.0, 0.0, 0, {}}), "");
   EXPECT_EQ(h.rejected("outcome").size(), 3u);
   EXPECT_FALSE(h.planner.finished());
-  for (const auto& r : h.log)
-    if (r.at("kind") == "rejected") EXPECT_FALSE(r.at("reason").get<std::string>().empty());
+  for (const auto& r : h.log) {
+    if (r.at("kind") == "rejected") {
+      EXPECT_FALSE(r.at("reason").get<std::string>().empty());
+    }
+  }
 }
 
 TEST(MissionPlanner, ARendezvousRequestIsHonouredAtTheFirstUndecidedNodeOnce) {
@@ -334,7 +337,10 @@ TEST(MissionPlanner, WithAPolicyTheSummaryNamesItAndDecisionsComeFromItsService)
   const auto solved = planner::solve(toy(), opt);
   ASSERT_EQ(solved.status, planner::SolveStatus::kOptimal);
   std::vector<CommandOut> commands;
-  MissionPlanner p(solved.policy, {}, {.send_command = [&](const CommandOut& c) { commands.push_back(c); }});
+  MissionPlanner p(solved.policy, {}, {.send_command = [&](const CommandOut& c) { commands.push_back(c); },
+                                             .send_plan = {},
+                                             .log = {},
+                                             .finished = {}});
   ASSERT_EQ(p.on_ugv_state(ugv_at(0.0)), "");
   ASSERT_EQ(p.on_decision_point(point(1, 0, 0.0, kFull)), "");
   ASSERT_EQ(commands.size(), 1u);
