@@ -180,7 +180,7 @@ TEST(ShortestPathTree, MidpointOfTheSpur) {
 // builds one from the UGV position it is given) does not validate its source. An offset
 // beyond the edge length seeds the far end with a negative distance (300 - 1000 = -700 m
 // here) and Dijkstra propagates it: distances and rendezvous drives come out negative instead
-// of the InputError that RoadGraph::normalize throws for the same position (DESIGN §6: bad
+// of the InputError that RoadGraph::normalize throws for the same position (the project's rule: bad
 // input throws a typed exception).
 TEST(ShortestPathTree, OutOfRangeSourceThrows) {
   const Scenario s = rectangle();

@@ -485,7 +485,7 @@ TEST(ScenarioValidation, UnknownRoadNodeInTaskNodes) {
   json j = toy();
   j["ugv"]["task_nodes"] = {"n0", "n3", "r99"};
   expect_rejected(j, "ugv.task_nodes[2]", "unknown road node \"r99\"");
-  // The exact message of DESIGN §5.
+  // The exact message of docs/scenario.md.
   EXPECT_EQ(scenario_error(j), "ugv.task_nodes[2]: unknown road node \"r99\"");
 }
 

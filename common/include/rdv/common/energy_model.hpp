@@ -7,7 +7,7 @@
 
 namespace rdv::common {
 
-/// Parameters of the stochastic power model (paper §V-B, DESIGN §2).
+/// Parameters of the stochastic power model (paper §V-B; docs/simulation.md).
 struct EnergyParams {
   /// P(v, w) = b0 + b1 v + b2 v^2 + b3 v^3 + b4 w + b5 v w  [W], v airspeed [m/s], w weight [kg].
   std::array<double, 6> b{-88.77, 3.53, -0.42, 0.043, 107.5, -2.74};

@@ -7,7 +7,7 @@
 
 namespace rdv::common {
 
-/// The random streams of one trial (DESIGN §3). Every draw of trial t is a pure function of
+/// The random streams of one trial (docs/simulation.md, "Random streams"). Every draw of trial t is a pure function of
 /// (seed, t, stream), so a trial is reproducible alone, in parallel, or across processes
 /// (the distributed UAV agent draws its legs with the same function).
 ///
