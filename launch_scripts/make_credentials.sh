@@ -117,6 +117,21 @@ publish_view=()
 subscribe_view=(mission_announcement uav_state ugv_state uav_command rendezvous_plan rendezvous_status rendezvous_request
                 mission_event)
 
+# One protected topic rule per naming mode: the native names rdv/* and ROS 2's rt/rdv/* (docs/interop.md).
+topic_rules_xml=""
+for expression in 'rdv/*' 'rt/rdv/*'; do
+  topic_rules_xml+="
+        <topic_rule>
+          <topic_expression>$expression</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <data_protection_kind>ENCRYPT</data_protection_kind>
+        </topic_rule>"
+done
+
 cat > governance.xml <<EOF
 <?xml version="1.0" encoding="utf-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -130,24 +145,7 @@ cat > governance.xml <<EOF
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
       <topic_access_rules>
-        <topic_rule>
-          <topic_expression>rdv/*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
-        <topic_rule>
-          <topic_expression>rt/rdv/*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
+$topic_rules_xml
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
