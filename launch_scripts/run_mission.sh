@@ -195,14 +195,32 @@ if [ "$view" = 1 ]; then
   fi
   echo "run_mission: live view at $view_url"
 fi
-setsid "$uav" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
-pids+=($!)
-setsid "$ugv" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
-pids+=($!)
-setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
-  --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
-planner_pid=$!
-pids+=($planner_pid)
+start_vehicles() {
+  setsid "$uav" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
+  pids+=($!)
+  setsid "$ugv" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
+  pids+=($!)
+}
+start_planner() {
+  setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
+    --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
+  planner_pid=$!
+  pids+=($planner_pid)
+}
+if [ "$view" = 1 ]; then
+  # The vehicles only once the view has the planner's announcement: an event-driven mission takes
+  # well under a second, less than discovery (and, with DDS-Security, the handshake) of the view.
+  start_planner
+  for _ in $(seq 1 600); do
+    grep -q ' announced' "$out/view.log" && break
+    sleep 0.05
+  done
+  grep -q ' announced' "$out/view.log" || echo "run_mission: the view has not seen the planner's announcement after 30 s; starting the vehicles anyway" >&2
+  start_vehicles
+else
+  start_vehicles
+  start_planner
+fi
 
 # Live progress: tour node, state of charge, every rendezvous (the planner's progress lines).
 # (in the background: `wait` is interruptible, so Ctrl-C reaches the trap at once).

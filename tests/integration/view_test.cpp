@@ -278,7 +278,13 @@ TEST(View, WithDdsSecurityItReadsTheWholeLogAsTheViewIdentity) {
   const std::string out = view.output();
   ASSERT_TRUE(std::regex_search(out, u, std::regex("127\\.0\\.0\\.1:([0-9]+)/")));
   const int port = std::stoi(u[1]);
-  m.start_all();
+  // The vehicles only once the view holds the planner's announcement: the event-driven mission
+  // takes less time than the secure handshake, and a record published before the view's reader
+  // matched and after the planner exited can reach no one (docs/view.md).
+  m.start_planner();
+  ASSERT_TRUE(wait_until([&] { return view.output_contains(" announced"); }, 30s)) << view.output();
+  m.start_uav();
+  m.start_ugv();
   m.expect_clean_exit();
   const std::size_t lines = m.mission_log().size();
   json st;

@@ -122,12 +122,15 @@ void ViewNode::flush() {
 }
 
 void ViewNode::ingest(const json& record) {
+  const bool first_announcement = !announced_ && record.value("kind", "") == "mission_announced";
   try {
-    if (record.value("kind", "") == "mission_announced") announced_ = true;
+    if (first_announcement) announced_ = true;
     model_.ingest(record, wall_s_());
   } catch (const Error& e) {
     return reject("a mission_event record", e.what());
   }
+  // The same line as for the announcement itself, whichever of the two came first.
+  if (first_announcement) progress("mission of team " + opt_.team_id + " announced (the planner's mission log)");
   if (model_.finished() && !outcome_reported_) {
     outcome_reported_ = true;
     const json o = model_.state(*model_.end_time())["outcome"];
