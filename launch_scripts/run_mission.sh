@@ -177,18 +177,23 @@ echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($tran
 : > "$out/planner.log"  # exists before tail follows it
 view_url=""
 view_pid=""
+# wait_for_line FILE PATTERN PID: true once PATTERN is in FILE; false after 30 s or once PID has exited.
+wait_for_line() {
+  for _ in $(seq 1 600); do
+    grep -q "$2" "$1" && return 0
+    kill -0 "$3" 2>/dev/null || break
+    sleep 0.05
+  done
+  grep -q "$2" "$1"
+}
 if [ "$view" = 1 ]; then
   # The view first: it must be listening before the planner's first mission-log record.
   : > "$out/view.log"
   setsid "$build/view/node/rdv_view" "${common[@]}" --port "$view_port" > "$out/view.log" 2>&1 &
   view_pid=$!
   pids+=($view_pid)
-  for _ in $(seq 1 600); do
-    view_url=$(grep -o 'http://[^ ]*' "$out/view.log" | head -1 || true)
-    [ -n "$view_url" ] && break
-    kill -0 "$view_pid" 2>/dev/null || break
-    sleep 0.05
-  done
+  wait_for_line "$out/view.log" 'http://' "$view_pid" || true
+  view_url=$(grep -o 'http://[^ ]*' "$out/view.log" | head -1 || true)
   if [ -z "$view_url" ]; then
     echo "run_mission: rdv_view did not start: $(tail -1 "$out/view.log")" >&2
     exit 1
@@ -211,11 +216,7 @@ if [ "$view" = 1 ]; then
   # The vehicles only once the view has the planner's announcement: an event-driven mission takes
   # well under a second, less than discovery (and, with DDS-Security, the handshake) of the view.
   start_planner
-  for _ in $(seq 1 600); do
-    grep -q ' announced' "$out/view.log" && break
-    sleep 0.05
-  done
-  grep -q ' announced' "$out/view.log" || echo "run_mission: the view has not seen the planner's announcement after 30 s; starting the vehicles anyway" >&2
+  wait_for_line "$out/view.log" ' announced' "$view_pid" || echo "run_mission: the view has not seen the planner's announcement (30 s, or it exited: see $out/view.log); starting the vehicles anyway" >&2
   start_vehicles
 else
   start_vehicles

@@ -10,6 +10,7 @@
 
 #include "planner_node.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/huge_pages.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
 #include "rdv/mission/replanning.hpp"
@@ -19,6 +20,7 @@ namespace pl = rdv::planner;
 namespace pn = rdv::planner_node;
 
 int main(int argc, char** argv) {
+  rdv::common::reexec_with_huge_pages(argv);  // the solves and replans on huge pages, as rdv_plan (docs/solver.md)
   CLI::App app{"rdv_planner: the planner process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
   std::string scenario_file;
   std::string policy_file;

@@ -173,6 +173,15 @@ void PlannerNode::open_log() {
       throw InputError("the mission log " + path.string() + " belongs to another mission (team " +
                        first.value("team_id", "?") + ", seed " + std::to_string(first.value("seed", std::uint64_t{0})) +
                        "): use another --out or remove it");
+    // A restart on another domain or in another naming would never reach the vehicles still flying it.
+    const std::string naming(dds::to_string(opt_.dds.naming));
+    const std::string logged_naming = first.value("naming", naming);
+    const auto logged_domain = first.value("domain", opt_.dds.domain_id);
+    if (logged_naming != naming || logged_domain != opt_.dds.domain_id)
+      throw InputError("the mission log " + path.string() + " was flown on DDS domain " + std::to_string(logged_domain) +
+                       " in " + logged_naming + " naming, this planner runs on domain " +
+                       std::to_string(opt_.dds.domain_id) + " in " + naming + " naming: restart it with --domain " +
+                       std::to_string(logged_domain) + (logged_naming == "ros2" ? " --ros2" : " without --ros2"));
     mission_id_ = first.value("mission_id", std::uint64_t{0});
     for (const json& r : previous_)
       if (r.value("kind", "") == "restart") incarnation_ = std::max(incarnation_, r.value("incarnation", 1u));

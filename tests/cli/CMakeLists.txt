@@ -196,6 +196,14 @@ if(RDV_BUILD_DDS)
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:x:0:0)
   rdv_cli_case(ugv_disturbance_twice 2 ERR "disturbance \"ugv_speed:0.8\": ugv_speed is given twice"
     COMMAND ${UGV} --scenario ${SC}/toy.json --disturbance ugv_speed:0.9 --disturbance ugv_speed:0.8)
+  # A restart (--out with a mission log) in another naming or on another domain than the log's is
+  # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
+  # written to the source tree.
+  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 DESTINATION ${WORK})
+  rdv_cli_case(planner_restart_other_naming 1 ERR "was flown on DDS domain 211 in ros2 naming, this planner runs on domain 211 in native naming: restart it with --domain 211 --ros2"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 211 --out ${WORK}/log_ros2_domain211)
+  rdv_cli_case(planner_restart_other_domain 1 ERR "was flown on DDS domain 212 in native naming, this planner runs on domain 0 in native naming: restart it with --domain 212 without --ros2"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --out ${WORK}/log_native_domain212)
   # Against the scenario, once it is loaded (before any DDS entity): exit 1 like a bad scenario.
   rdv_cli_case(uav_disturbance_outside_tour 1 ERR "K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)

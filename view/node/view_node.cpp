@@ -32,9 +32,13 @@ ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNo
   table_->reader<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {}, .watch = {}},
                                     [this](const msg::MissionEvent& m, const dds::Sender& from) { handle(m, from); });
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
-                                [this](const msg::UavState& m, const dds::Sender& from) { handle(m, from); });
+                                [this](const msg::UavState& m, const dds::Sender& from) {
+                                  observe_vehicle(m, from, uav_id_, "a UAV state");
+                                });
   table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
-                                [this](const msg::UgvState& m, const dds::Sender& from) { handle(m, from); });
+                                [this](const msg::UgvState& m, const dds::Sender& from) {
+                                  observe_vehicle(m, from, ugv_id_, "a UGV state");
+                                });
 }
 
 ViewNode::~ViewNode() = default;
@@ -64,7 +68,7 @@ void ViewNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from
   ugv_id_ = m.ugv_id();
   if (announced_) return;  // the planner's own record (richer) came first
   try {
-    model_.ingest(to_record(m), wall_s_());
+    model_.observe(to_record(m), wall_s_());
     announced_ = true;
   } catch (const Error& e) {
     // Another scenario than --scenario: nothing the view shows would be right.
@@ -139,23 +143,15 @@ void ViewNode::ingest(const json& record) {
   }
 }
 
-void ViewNode::handle(const msg::UavState& m, const dds::Sender& from) {
-  if (m.team_id() != opt_.team_id || m.vehicle_id() != uav_id_) return;
-  if (!from_member(from, uav_id_)) return reject("a UAV state", "sent by " + from.describe());
+template <class VehicleState>
+void ViewNode::observe_vehicle(const VehicleState& m, const dds::Sender& from, const std::string& id,
+                               const char* what) {
+  if (m.team_id() != opt_.team_id || m.vehicle_id() != id) return;
+  if (!from_member(from, id)) return reject(what, "sent by " + from.describe());
   try {
     model_.observe(to_record(m), wall_s_());
   } catch (const Error& e) {
-    reject("a UAV state", e.what());
-  }
-}
-
-void ViewNode::handle(const msg::UgvState& m, const dds::Sender& from) {
-  if (m.team_id() != opt_.team_id || m.vehicle_id() != ugv_id_) return;
-  if (!from_member(from, ugv_id_)) return reject("a UGV state", "sent by " + from.describe());
-  try {
-    model_.observe(to_record(m), wall_s_());
-  } catch (const Error& e) {
-    reject("a UGV state", e.what());
+    reject(what, e.what());
   }
 }
 

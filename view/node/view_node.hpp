@@ -50,8 +50,9 @@ class ViewNode {
   void ingest(const nlohmann::json& record);
   void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
   void handle(const msg::MissionEvent& m, const dds::Sender& from);
-  void handle(const msg::UavState& m, const dds::Sender& from);
-  void handle(const msg::UgvState& m, const dds::Sender& from);
+  /// A vehicle's state report (UavState, UgvState): this team's vehicle `id`, from its member.
+  template <class VehicleState>
+  void observe_vehicle(const VehicleState& m, const dds::Sender& from, const std::string& id, const char* what);
 
   view::MissionView& model_;
   ViewNodeOptions opt_;

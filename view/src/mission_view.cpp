@@ -141,13 +141,17 @@ void MissionView::add_decision(const json& r, const std::string& where) {
   d.t_s = r["t_s"].get<double>();
   d.k = r["k"].get<int>();
   if (d.k >= sc.legs()) bad(where, r, "\"k\": outside the tour of " + std::to_string(sc.legs()) + " legs");
-  if (!decisions_.empty() && d.k <= decisions_.back().k) return;  // a decision already held (a resumed planner logs it again)
-  if (!decisions_.empty() && d.t_s < decisions_.back().t_s) bad(where, r, "\"t_s\": before the previous decision");
+  if (!decisions_.empty()) {
+    const Decision& last = decisions_.back();
+    if (d.k <= last.k) return;  // a decision already held (a resumed planner logs it again)
+    if (d.t_s < last.t_s) bad(where, r, "\"t_s\": before the previous decision");
+  }
   const std::string action = r["action"].get<std::string>();
   d.rendezvous = action.rfind("rendezvous", 0) == 0;
   d.speed_mps = common::uav_speed(sc, action.size() > 3 && action.compare(action.size() - 3, 3, "_br") == 0);
   d.from = sc.tour_point(d.k);
   d.to = sc.tour_point(d.k + 1);
+  const common::UgvState ugv = ugv_state_of(r["ugv"], where + ": \"ugv\"");
   if (d.rendezvous) {
     const json& j = r["rendezvous"];
     auto& rp = d.rp;
@@ -164,9 +168,9 @@ void MissionView::add_decision(const json& r, const std::string& where) {
       if (i < 0) bad(where, r, "\"rendezvous\": \"ugv_path\": unknown road node \"" + n.get<std::string>() + "\"");
       rp.ugv_path.push_back(i);
     }
-    d.detour = common::plan_detour(*world_, ugv_state_of(r["ugv"], where + ": \"ugv\""), rp);
+    d.detour = common::plan_detour(*world_, ugv, rp);
   }
-  ugv_anchors_.push_back({d.t_s, ugv_state_of(r["ugv"], where + ": \"ugv\"")});
+  ugv_anchors_.push_back({d.t_s, ugv});
   std::stable_sort(ugv_anchors_.begin(), ugv_anchors_.end(),
                    [](const UgvAnchor& a, const UgvAnchor& b) { return a.t_s < b.t_s; });
   d.record = r;
@@ -183,11 +187,7 @@ void MissionView::ingest(const json& r, double wall_s) {
                 {t, soc});
   };
   if (kind == "mission_announced") {
-    if (r["scenario_hash"].get<std::string>() != world_->scenario.hash)
-      bad(where, r, "the mission flies scenario hash " + r["scenario_hash"].get<std::string>() + ", not the --scenario given (" +
-                        world_->scenario.hash + ")");
-    announcement_ = r;
-    time_scale_ = r["time_scale"].get<double>();
+    take_announcement(r, where);
   } else if (kind == "decision_point") {
     see_time(r["t_s"].get<double>(), wall_s);
     add_soc(r["t_s"].get<double>(), r["energy_j"].get<double>());
@@ -214,10 +214,20 @@ void MissionView::ingest(const json& r, double wall_s) {
   records_.push_back(r);
 }
 
+void MissionView::take_announcement(const json& r, const std::string& where) {
+  if (r["scenario_hash"].get<std::string>() != world_->scenario.hash)
+    bad(where, r, "the mission flies scenario hash " + r["scenario_hash"].get<std::string>() + ", not the --scenario given (" +
+                      world_->scenario.hash + ")");
+  announcement_ = r;
+  time_scale_ = r["time_scale"].get<double>();
+}
+
 void MissionView::observe(const json& sample, double wall_s) {
-  check_record(sample, "vehicle state sample");
+  check_record(sample, "live sample");
   const std::string kind = sample["kind"].get<std::string>();
-  if (kind == "uav_state") {
+  if (kind == "mission_announced") {
+    if (!announcement_) take_announcement(sample, "the mission announcement");
+  } else if (kind == "uav_state") {
     last_uav_report_ = sample;
     see_time(sample["t_s"].get<double>(), wall_s);
   } else if (kind == "ugv_state") {

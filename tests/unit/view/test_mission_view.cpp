@@ -194,6 +194,22 @@ TEST(MissionView, ResumedPlannerRecordsAreNotCountedTwice) {
   expect_at(v.uav_at(50.0), 1500.0 * 50.0 * kVbe / kLeg0, 500.0 + 1000.0 * 50.0 * kVbe / kLeg0, "flying");
 }
 
+TEST(MissionView, TheAnnouncementTopicIsNoRecordAndTheLogsAnnouncementReplacesIt) {
+  // The planner's announcement topic may reach the view before the log's own record: it paces the
+  // view until then, but only the log's lines are records (counted, served by /api/log).
+  MissionView v(toy());
+  v.observe(announcement(25.0), 1.0);
+  EXPECT_DOUBLE_EQ(v.time_scale(), 25.0);
+  EXPECT_EQ(v.state(0.0).at("records"), 0);
+  v.ingest(announcement(10.0), 2.0);
+  v.observe(announcement(25.0), 3.0);  // a late topic sample changes nothing
+  EXPECT_DOUBLE_EQ(v.time_scale(), 10.0);
+  EXPECT_EQ(v.state(0.0).at("records"), 1);
+  json other = announcement();
+  other["scenario_hash"] = "0000000000000000";
+  EXPECT_THROW(MissionView(toy()).observe(other), RecordError);
+}
+
 void expect_rejected(const std::string& text, const std::string& fragment) {
   try {
     rdv::view::parse_record(text, "line 3");

@@ -55,8 +55,10 @@ class MissionView {
   /// for a record that contradicts the scenario (unknown road node, k outside the tour,
   /// another scenario's announcement).
   void ingest(const nlohmann::json& record, double wall_s = 0.0);
-  /// A live state sample from a vehicle (a record of kind "uav_state" / "ugv_state" made by the
-  /// node's conversions): shown as the vehicle's last report, and its energy as the state of charge.
+  /// A live sample that is not a mission-log record, made by the node's conversions: a vehicle's
+  /// state ("uav_state" / "ugv_state"), shown as its last report; or the planner's announcement
+  /// topic ("mission_announced"), which stands in for the log's own announcement record until
+  /// that arrives. Neither is counted or served as a record.
   void observe(const nlohmann::json& sample, double wall_s = 0.0);
 
   /// Where the UAV / UGV is at sim time `t_s` by the records ingested so far.
@@ -114,6 +116,7 @@ class MissionView {
   common::UgvState ugv_state_of(const nlohmann::json& r, const std::string& where) const;
   void add_decision(const nlohmann::json& r, const std::string& where);
   void see_time(double t_s, double wall_s);
+  void take_announcement(const nlohmann::json& r, const std::string& where);
   const Decision* decision_at(double t_s) const;
   Pose uav_flight_at(double t_s) const;
   common::UgvState ugv_road_state_at(double t_s, std::string* phase) const;
