@@ -265,14 +265,14 @@ TEST(View, ChromiumSeesAPacedMissionWhereTheLogPutsTheVehicles) {
   EXPECT_EQ(*rc, 130) << view.output();  // kExitSignal
 }
 
-TEST(View, WithDdsSecurityItReadsTheWholeLogAsTheViewIdentity) {
-  MissionSpec sp = spec("toy", 1);
-  const fs::path cred = credentials(test_team());
-  for (auto* extra : {&sp.planner_extra, &sp.agent_extra}) *extra = {"--security", cred.string()};
+/// rdv_view (with `view_extra`) beside a mission `sp`: the view receives every record of the
+/// mission log, once, and the outcome.
+void expect_view_reads_the_whole_log(const MissionSpec& sp, const std::vector<std::string>& view_extra) {
   Mission m(sp);
-  Child view("view", {RDV_VIEW_EXE, "--scenario", scenario("toy"), "--team", m.team(), "--domain", std::to_string(m.domain()),
-                      "--lease", std::to_string(kLease), "--port", "0", "--security", cred.string()},
-             m.dir());
+  std::vector<std::string> args{RDV_VIEW_EXE, "--scenario", scenario("toy"), "--team", m.team(), "--domain",
+                                std::to_string(m.domain()), "--lease", std::to_string(kLease), "--port", "0"};
+  args.insert(args.end(), view_extra.begin(), view_extra.end());
+  Child view("view", args, m.dir());
   ASSERT_TRUE(wait_until([&] { return view.output_contains("rdv_view: http://127.0.0.1:"); }, 30s)) << view.output();
   std::smatch u;
   const std::string out = view.output();
@@ -298,6 +298,19 @@ TEST(View, WithDdsSecurityItReadsTheWholeLogAsTheViewIdentity) {
   EXPECT_EQ(st.at("records").get<std::size_t>(), lines);
   EXPECT_EQ(st.at("outcome").at("outcome"), m.summary().at("outcome"));
   EXPECT_TRUE(view.output_contains("rdv_view: outcome completed")) << view.output();
+}
+
+TEST(View, WithDdsSecurityItReadsTheWholeLogAsTheViewIdentity) {
+  MissionSpec sp = spec("toy", 1);
+  const fs::path cred = credentials(test_team());
+  for (auto* extra : {&sp.planner_extra, &sp.agent_extra}) *extra = {"--security", cred.string()};
+  expect_view_reads_the_whole_log(sp, {"--security", cred.string()});
+}
+
+TEST(View, InRos2NamingItReadsTheWholeLog) {
+  MissionSpec sp = spec("toy", 2);
+  sp.all_extra = {"--ros2"};
+  expect_view_reads_the_whole_log(sp, {"--ros2"});
 }
 
 TEST(View, ReplaysAMissionLogAndRefusesAMalformedOne) {
