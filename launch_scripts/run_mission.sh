@@ -6,9 +6,10 @@
 #                                      [--ros2] [--dds-profile FILE [--dds-profile-name NAME]]
 #                                      [--view [--view-port P] [--view-linger S]]
 #                                      [--disturbance SPEC ...]
-#   --disturbance SPEC (repeatable): a change to the simulated world the planner does not know
-#   (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, uav_energy_bias:F; docs/simulation.md), passed
-#   to both vehicle processes (each applies its own) and to the route map's `rdv_plan render`.
+#   --disturbance SPEC (repeatable): a change to the simulated world (ugv_stop:T:N, ugv_speed:F,
+#   extra_task:K:X:Y, new_task:K:X:Y, uav_energy_bias:F; docs/simulation.md), passed to the three
+#   processes (each applies its own part: the planner only the announced new_task) and to the
+#   route map's `rdv_plan render`.
 #   --time-scale 0 (default) runs event-driven, as fast as messages flow; X > 0 runs X times real time.
 #   --domain N: the DDS domain (default: a free one is picked); --timeout S: wall-clock limit of the
 #   mission (default 300 s event-driven; paced: 4 x the policy's expected time / X + 120 s).
@@ -172,7 +173,7 @@ if [ -z "$timeout" ]; then
   fi
 fi
 timeout_args=(--timeout "$timeout")
-[ ${#disturbances[@]} -gt 0 ] && echo "run_mission: disturbances (the vehicles apply them; the planner does not know them): ${disturbances[*]}"
+[ ${#disturbances[@]} -gt 0 ] && echo "run_mission: disturbances (the vehicles apply them; the planner is told only of new_task): ${disturbances[*]}"
 echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($transport_note, $naming_note), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 view_url=""
@@ -203,7 +204,7 @@ start_vehicles() {
 }
 start_planner() {
   setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
-    --out "$out" "${timeout_args[@]}" > "$out/planner.log" 2>&1 &
+    --out "$out" "${timeout_args[@]}" ${disturbances[@]+"${disturbances[@]}"} > "$out/planner.log" 2>&1 &
   planner_pid=$!
   pids+=($planner_pid)
 }

@@ -2,6 +2,7 @@
 # Monte Carlo). Simulation, evaluation and reporting are in rdv_mission (mission/).
 add_library(rdv_planner_core
   src/cmdp.cpp
+  src/known_changes.cpp
   src/decision.cpp
   src/decide_stream.cpp
   src/model_size.cpp

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <system_error>
+#include <utility>
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
@@ -55,6 +56,12 @@ int index_field(const SpecError& fail, const std::string& text, const std::strin
   return static_cast<int>(v);
 }
 
+/// extra_task:K:X:Y or new_task:K:X:Y.
+std::string task_spec(const ExtraTask& e) {
+  return std::string(e.announced ? "new_task:" : "extra_task:") + std::to_string(e.after_k) + ":" + number_text(e.xy.x) +
+         ":" + number_text(e.xy.y);
+}
+
 }  // namespace
 
 Disturbances Disturbances::ugv_part() const {
@@ -71,12 +78,18 @@ Disturbances Disturbances::uav_part() const {
   return d;
 }
 
+Disturbances Disturbances::planner_part() const {
+  Disturbances d;
+  for (const auto& e : extra_tasks)
+    if (e.announced) d.extra_tasks.push_back(e);
+  return d;
+}
+
 std::vector<std::string> Disturbances::specs() const {
   std::vector<std::string> out;
   for (const auto& s : ugv_stops) out.push_back("ugv_stop:" + number_text(s.at_s) + ":" + number_text(s.duration_s));
   if (ugv_speed_factor != 1.0) out.push_back("ugv_speed:" + number_text(ugv_speed_factor));
-  for (const auto& e : extra_tasks)
-    out.push_back("extra_task:" + std::to_string(e.after_k) + ":" + number_text(e.xy.x) + ":" + number_text(e.xy.y));
+  for (const auto& e : extra_tasks) out.push_back(task_spec(e));
   if (uav_energy_bias != 1.0) out.push_back("uav_energy_bias:" + number_text(uav_energy_bias));
   return out;
 }
@@ -108,6 +121,11 @@ const ExtraTask* Disturbances::extra_task_after(int k) const {
   return nullptr;
 }
 
+const ExtraTask* Disturbances::announced_task_after(int k) const {
+  const ExtraTask* e = extra_task_after(k);
+  return e && e->announced ? e : nullptr;
+}
+
 void add_disturbance(Disturbances& d, const std::string& spec) {
   const SpecError fail{spec};
   const auto f = split(spec, ':');
@@ -127,23 +145,24 @@ void add_disturbance(Disturbances& d, const std::string& spec) {
     arity(1, "ugv_speed:F");
     const double v = number_field(fail, f[1], "F (speed factor)");
     if (!(v > 0.0 && v <= 1.0)) fail("F (speed factor) must be in (0, 1], got " + f[1]);
-    if (d.ugv_speed_factor != 1.0) fail("ugv_speed is given twice");
+    if (std::exchange(d.ugv_speed_given, true)) fail("ugv_speed is given twice");
     d.ugv_speed_factor = v;
-  } else if (kind == "extra_task") {
-    arity(3, "extra_task:K:X:Y");
+  } else if (kind == "extra_task" || kind == "new_task") {
+    const bool announced = kind == "new_task";
+    arity(3, announced ? "new_task:K:X:Y" : "extra_task:K:X:Y");
     const int k = index_field(fail, f[1], "K (tour node the UAV leaves)");
     const double x = number_field(fail, f[2], "X [m]");
     const double y = number_field(fail, f[3], "Y [m]");
     if (d.extra_task_after(k)) fail("tour node " + f[1] + " already has an extra task point");
-    d.extra_tasks.push_back({k, {x, y}});
+    d.extra_tasks.push_back({k, {x, y}, announced});
   } else if (kind == "uav_energy_bias") {
     arity(1, "uav_energy_bias:F");
     const double v = number_field(fail, f[1], "F (energy factor)");
     if (!(v > 0.0 && v <= 10.0)) fail("F (energy factor) must be in (0, 10], got " + f[1]);
-    if (d.uav_energy_bias != 1.0) fail("uav_energy_bias is given twice");
+    if (std::exchange(d.uav_energy_bias_given, true)) fail("uav_energy_bias is given twice");
     d.uav_energy_bias = v;
   } else {
-    fail("unknown kind \"" + kind + "\" (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y or uav_energy_bias:F)");
+    fail("unknown kind \"" + kind + "\" (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, new_task:K:X:Y or uav_energy_bias:F)");
   }
 }
 
@@ -156,8 +175,7 @@ Disturbances parse_disturbances(const std::vector<std::string>& specs) {
 void check_disturbances(const Disturbances& d, const Scenario& s) {
   for (const auto& e : d.extra_tasks)
     if (e.after_k >= s.legs())
-      throw InputError("disturbance \"extra_task:" + std::to_string(e.after_k) + ":" + number_text(e.xy.x) + ":" +
-                       number_text(e.xy.y) + "\": K (tour node the UAV leaves) must be in [0, " +
+      throw InputError("disturbance \"" + task_spec(e) + "\": K (tour node the UAV leaves) must be in [0, " +
                        std::to_string(s.legs() - 1) + "] for scenario \"" + s.name + "\", got " +
                        std::to_string(e.after_k));
 }

@@ -1,5 +1,6 @@
 #include "rdv/common/ugv_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "rdv/common/error.hpp"
@@ -31,6 +32,24 @@ UgvState UgvPatrol::normalize(UgvState s) const {
 
 double UgvPatrol::distance_to_task(const UgvState& s) const {
   return trees_[static_cast<std::size_t>(s.heading_task)].distance_to(s.position);
+}
+
+double UgvPatrol::progress_m(const UgvState& from, const UgvState& to) const {
+  const UgvState a = normalize(from);
+  const UgvState b = normalize(to);
+  const double a_left = distance_to_task(a);
+  const double b_left = distance_to_task(b);
+  const int n = static_cast<int>(tasks_.size());
+  if (a.heading_task == b.heading_task && b_left <= a_left + kEpsM) return std::max(0.0, a_left - b_left);
+  if (n == 1) return 0.0;  // parked at its only task node
+  // To a's task node, then task to task until the one b heads to.
+  double d = a_left;
+  for (int i = a.heading_task;; i = (i + 1) % n) {
+    const int next = (i + 1) % n;
+    const double leg = trees_[static_cast<std::size_t>(next)].distance_to(tasks_[static_cast<std::size_t>(i)]);
+    if (next == b.heading_task) return d + std::max(0.0, leg - b_left);
+    d += leg;
+  }
 }
 
 UgvState UgvPatrol::advance(UgvState s, double dt_s) const {

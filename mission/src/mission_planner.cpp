@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <chrono>
-#include <algorithm>
 #include <cmath>
 #include <utility>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/mission_physics.hpp"
 #include "rdv/common/streams.hpp"
 #include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
@@ -233,32 +233,62 @@ void MissionPlanner::try_decide() {
   resend_last();
 }
 
+std::optional<double> MissionPlanner::observed_patrol_factor(const planner::Situation& s, double t_s) const {
+  if (records_.empty() || records_.back().event.k != s.k - 1) return std::nullopt;
+  const DecisionRecord& last = records_.back();
+  const planner::DecisionEvent& e = last.event;
+  const auto& w = world();
+  if (!planner::is_rendezvous(e.decision.action) || !e.decision.rendezvous)
+    return estimate_patrol_factor(w.patrol, e.ugv, s.ugv, t_s - e.time_s);
+  // Patrol time only: the detour is driven at the scenario's speed, the patrol resumes at the
+  // rendezvous node when the UAV departs.
+  const common::UgvDetour detour = common::plan_detour(w, e.ugv, *e.decision.rendezvous);
+  return estimate_patrol_factor(w.patrol, detour.after, s.ugv, t_s - (last.meet_time_s + w.scenario.recharge_s));
+}
+
 void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, planner::Decision& d) {
   const ReplanningDecider& rd = *decider_->replanning();
   const int every = rd.options().every;
+  const bool off = !planner::on_model(*plan_->policy, d);
+  const auto announced = std::find_if(cfg_.announced_tasks.begin(), cfg_.announced_tasks.end(),
+                                      [&](const common::ExtraTask& t) { return t.after_k == s.k; });
   std::string reason;
   if (d.off_model)
     reason = "off_model";
-  else if (!planner::on_model(*plan_->policy, d))
+  else if (off)
     reason = "ugv_off_model";  // matched to a built UGV state farther than the model's resolution
+  else if (announced != cfg_.announced_tasks.end())
+    reason = "new_task";  // an operator's tasking change reaches the planner at this node
   else if (replan_owed_)
     reason = *replan_owed_;
   else if (every > 0 && s.k > 0 && s.k % every == 0)
     reason = "every";
   if (reason.empty()) return;
   replan_owed_.reset();
+  // What the new model knows: the UGV's patrol speed factor (re-estimated where the UGV is not
+  // where the model put it) and the task points announced so far (those of legs from k on).
+  std::optional<double> estimate;
+  if (off && (estimate = observed_patrol_factor(s, t_s))) patrol_factor_ = *estimate;
+  planner::KnownChanges known{patrol_factor_, {}};
+  for (const auto& t : cfg_.announced_tasks)
+    if (t.after_k <= s.k) known.tasks.push_back(t);
+  known = known.from_node(s.k);
   const std::optional<planner::PlanStep> last = last_step_k_ == s.k - 1 ? last_step_ : std::nullopt;
   const planner::Budget b = planner::replan_budget(*plan_, d, last);
   planner::ReplanResult r;
   try {
-    if (auto reused = planner::reuse_restriction(plan_, b)) {
-      r = std::move(*reused);  // an on-model replan at an occupied state: the current policy is optimal
+    std::optional<planner::ReplanResult> reused;
+    if (known == plan_known_.from_node(s.k)) reused = planner::reuse_restriction(plan_, b);
+    if (reused) {
+      r = std::move(*reused);  // an on-model replan at an occupied state of the same model: the current policy is optimal
+    } else if (off) {
+      r = rd.replanner().solve(s, b.budget, known);  // from the live situation
     } else {
-      // On-model: from the built state decided in (the new model is the old one's sub-model from
-      // it, as the budget rule assumes); off-model: from the live situation.
-      r = !planner::on_model(*plan_->policy, d)
-              ? rd.replanner().solve(s, b.budget)
-              : rd.replanner().solve(planner::state_start(*plan_->policy, d.state), b.budget);
+      // From the built state decided in (with nothing new known, the new model is the old one's
+      // sub-model from it, as the budget rule assumes).
+      planner::ModelStart start = planner::state_start(*plan_->policy, d.state);
+      start.known = known;
+      r = rd.replanner().solve(start, b.budget);
     }
   } catch (const Error& e) {  // keep flying the current plan
     if (logs()) cb_.log({{"kind", "replan_failed"}, {"t_s", t_s}, {"k", s.k}, {"reason", reason}, {"message", e.what()}});
@@ -267,6 +297,7 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const planner::Decision old = d;
   if (!r.reused) {
     plan_ = r.plan;
+    plan_known_ = known;
     last_step_.reset();
     d = plan_->service.decide(s);
   }
@@ -275,17 +306,26 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const auto& w = world();
   json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
                 {"old_state", old.state}, {"old_off_model", old.off_model}};
+  common::Disturbances tasks;
+  tasks.extra_tasks = known.tasks;
+  const json known_json = {{"ugv_patrol_factor", known.ugv_patrol_factor},
+                           {"patrol_factor_estimate", estimate ? json(*estimate) : json(nullptr)},
+                           {"tasks", tasks.specs()}};
+  // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
+  const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
   cb_.log({{"kind", "replan"},
            {"t_s", t_s},
            {"k", s.k},
            {"reason", reason},
            {"state", state},
+           {"known", known_json},
            {"budget_rule", planner::to_string(b.rule)},
            {"budget_state", b.state},
            {"old_risk_to_go", b.state >= 0 ? json(b.risk_to_go) : json(nullptr)},
            {"budget", b.budget},
            {"status", planner::to_string(r.status)},
            {"risk", r.risk},
+           {"excess", infeasible ? json(std::max(0.0, r.risk - b.budget)) : json(nullptr)},
            {"min_risk", r.reused ? json(nullptr) : json(r.min_risk)},
            {"expected_time_s", r.expected_time_s},
            {"expected_end_s", t_s + r.expected_time_s},

@@ -9,6 +9,8 @@
 #include <string>
 
 #include "planner_node.hpp"
+#include "rdv/common/cli_checks.hpp"
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
@@ -53,12 +55,18 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--replan-every", replan_every, "Also replan at every K-th tour node (0: off, the default)")
       ->check(CLI::Range(0, 100000));
+  rdv::common::Disturbances disturbances;
+  rdv::common::add_disturbance_option(app, disturbances)
+      ->description(std::string(rdv::common::kDisturbanceHelp) +
+                    ". This process applies the planner's ones: the announced task points (new_task)");
   if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
     rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);
     if (delta) sc.planning.delta = *delta;
     if (battery_levels) sc.planning.battery_levels = *battery_levels;
+    rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
+    opt.mission.announced_tasks = disturbances.planner_part().extra_tasks;
     std::shared_ptr<const pl::Policy> policy;
     std::shared_ptr<const pl::Cmdp> model;  // the policy's model, when solved here (replanning reuses it)
     if (!policy_file.empty()) {

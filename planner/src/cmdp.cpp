@@ -249,7 +249,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     const bool last = (k + 1 == K);
     const auto a = sc.tour_point(k);
     const auto a_next = sc.tour_point(k + 1);
-    const double leg = common::distance(a, a_next);
+    const double leg = start.known.flight_into_m(k, a, a_next);
     cand.clear();
 
     // Deterministic steps of every UGV state of this epoch; next_g holds candidate indices for now.
@@ -270,10 +270,12 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         UgvStep& f = steps[sp];
         f.duration_s = leg / speeds[sp];
         f.first_leg_m = leg;
-        if (!last) f.next_g = cand.intern(world->patrol.advance(ug, f.duration_s));
+        if (!last) f.next_g = cand.intern(world->patrol.advance(ug, start.known.patrol_s(f.duration_s)));
 
         UgvStep& r = steps[2 + sp];
-        const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position, speeds[sp], sc.ugv.speed_mps);
+        const auto rp = start.known.return_through_task(
+            k, common::solve_rendezvous(world->graph, a, a_next, ug.position, speeds[sp], sc.ugv.speed_mps), speeds[sp],
+            a_next);
         r.duration_s = rp.meet_after_s + sc.recharge_s + rp.return_s;
         r.first_leg_m = rp.uav_flight_m;
         r.second_leg_m = rp.return_flight_m;
@@ -281,7 +283,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         r.meet_after_s = rp.meet_after_s;
         if (!last) {
           const UgvState at_p = world->patrol.normalize({RoadPosition::at(rp.node), ug.heading_task});
-          r.next_g = cand.intern(world->patrol.advance(at_p, rp.return_s));
+          r.next_g = cand.intern(world->patrol.advance(at_p, start.known.patrol_s(rp.return_s)));
         }
         const auto kkey = std::make_pair(rp.node, static_cast<int>(sp));
         auto it = rdv_kernels.find(kkey);

@@ -68,7 +68,7 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 ModelStart state_start(const Policy& policy, int state) {
   if (state < 0 || state >= policy.state_count()) throw InputError("state_start: no such state");
   const auto& u = policy.ugv[static_cast<std::size_t>(policy.state_g[static_cast<std::size_t>(state)])];
-  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr};
+  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr, {}};
 }
 
 PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {
@@ -181,8 +181,10 @@ ReplanResult Replanner::solve_now(ModelStart start, double budget) {
   return r;
 }
 
-ReplanResult Replanner::solve(const Situation& s, double budget) {
-  return solve(model_start(s, *world_, base_.disc), budget);
+ReplanResult Replanner::solve(const Situation& s, double budget, const KnownChanges& known) {
+  ModelStart start = model_start(s, *world_, base_.disc);
+  start.known = known;
+  return solve(start, budget);
 }
 
 ReplanResult Replanner::solve(const ModelStart& start, double budget) {
@@ -191,7 +193,10 @@ ReplanResult Replanner::solve(const ModelStart& start, double budget) {
   budget = std::clamp(budget, 0.0, 1.0);
   const auto& pos = start.ugv->position;
   // Live starts are quantized (model_start), built ones are the model's own: equal keys, equal models.
-  const Key key{start.k, pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget};
+  // The known changes from k on: those of earlier legs do not change the model.
+  std::vector<double> known{start.known.ugv_patrol_factor};
+  for (const auto& t : start.known.from_node(start.k).tasks) known.insert(known.end(), {double(t.after_k), t.xy.x, t.xy.y});
+  const Key key{start.k, pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget, known};
   std::promise<ReplanResult> promise;
   {
     std::unique_lock<std::mutex> lock(mutex_);

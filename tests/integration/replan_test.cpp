@@ -1,10 +1,11 @@
 // Replanning in the distributed mission (docs/solver.md, "Replanning"): the planner process
-// replans from the live state (here on --replan-every, and after a UAV rendezvous request),
-// logs each replan with its budget and the new policy's risk, and the mission equals
-// `rdv_plan simulate` with the same seed and options.
+// replans from the live state (here on --replan-every, after a UAV rendezvous request, at an
+// announced task point and for a slower UGV), logs each replan with its budget and the new
+// policy's risk, and the mission equals `rdv_plan simulate` with the same seed and options.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -101,5 +102,57 @@ TEST(ReplanMission, ARendezvousRequestChangesThePlanAndTheNextNodeReplans) {
   EXPECT_GE(after_request, 1) << "no replan after a forced rendezvous";
   EXPECT_EQ(s.at("replans").get<std::size_t>(), replans.size());
 }
+
+struct DisturbedCase {
+  std::string scenario;
+  std::uint64_t seed;
+  std::vector<std::string> specs;
+  std::vector<std::string> reasons;  ///< replan reasons the mission must log
+};
+void PrintTo(const DisturbedCase& c, std::ostream* os) { *os << c.scenario << " seed " << c.seed; }
+
+class DisturbedReplanMission : public ::testing::TestWithParam<DisturbedCase> {};
+
+TEST_P(DisturbedReplanMission, TheAnnouncedTaskAndTheSlowerUgvAreReplannedAsSimulateDoes) {
+  // Every process gets the same --disturbance list (run_mission.sh passes it on): the vehicles
+  // fly their parts, the planner is told of the announced task point at its node and replans
+  // there with the leg through it; a slower UGV is replanned with its estimated patrol factor.
+  const DisturbedCase c = GetParam();
+  std::vector<std::string> args;
+  for (const auto& sp : c.specs) args.insert(args.end(), {"--disturbance", sp});
+  MissionSpec sp = spec(c.scenario, c.seed);
+  sp.all_extra = args;
+  Mission m(sp);
+  m.start_all();
+  m.expect_clean_exit(120s);
+  const json dist = m.summary();
+  const auto replans = replans_in(m.mission_log());
+  ASSERT_FALSE(replans.empty()) << "no replan in the mission log";
+  EXPECT_EQ(dist.at("replans").get<std::size_t>(), replans.size());
+  for (const auto& want : c.reasons) {
+    const auto it = std::find_if(replans.begin(), replans.end(), [&](const json& r) { return r.at("reason") == want; });
+    ASSERT_NE(it, replans.end()) << "no replan for " << want;
+    const json& r = *it;
+    EXPECT_TRUE(r.contains("known") && r.contains("excess")) << r.dump();
+    if (want == "new_task") {
+      EXPECT_EQ(r.at("budget_rule"), "risk_to_go");
+      EXPECT_EQ(r.at("known").at("tasks").size(), 1u) << r.dump();
+    }
+    std::printf("[replan] %s seed %llu: k = %d, %s, known %s, budget %.6g, new risk %.6g (%s), solve %.3f s\n",
+                c.scenario.c_str(), static_cast<unsigned long long>(c.seed), r["k"].get<int>(),
+                r["reason"].get<std::string>().c_str(), r["known"].dump().c_str(), r["budget"].get<double>(),
+                r["risk"].get<double>(), r["status"].get<std::string>().c_str(), r["solve_s"].get<double>());
+  }
+  const json sim = simulate_with(c.scenario, c.seed, m.dir(), args);
+  EXPECT_EQ(sim.at("disturbances"), json(c.specs));
+  EXPECT_EQ(sim.at("replans"), dist.at("replans"));
+  expect_same_mission(dist, sim);
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, DisturbedReplanMission,
+                         ::testing::Values(DisturbedCase{"toy", 5, {"ugv_speed:0.9", "new_task:2:3500:500"},
+                                                         {"ugv_off_model", "new_task"}},
+                                           DisturbedCase{"isr_paper", 1, {"new_task:11:17000:4500"}, {"new_task"}}),
+                         [](const auto& info) { return info.param.scenario + "_seed" + std::to_string(info.param.seed); });
 
 }  // namespace

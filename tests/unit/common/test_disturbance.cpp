@@ -70,11 +70,49 @@ TEST(Disturbance, BadSpecsNameTheSpecAndTheField) {
   EXPECT_EQ(parse_error({"uav_energy_bias:0"}),
             "disturbance \"uav_energy_bias:0\": F (energy factor) must be in (0, 10], got 0");
   EXPECT_EQ(parse_error({"wind:3"}), "disturbance \"wind:3\": unknown kind \"wind\" (ugv_stop:T:N, ugv_speed:F, "
-                                     "extra_task:K:X:Y or uav_energy_bias:F)");
+                                     "extra_task:K:X:Y, new_task:K:X:Y or uav_energy_bias:F)");
+  // "Given twice" does not depend on the first value (the neutral 1 included).
+  EXPECT_EQ(parse_error({"ugv_speed:1", "ugv_speed:1"}), "disturbance \"ugv_speed:1\": ugv_speed is given twice");
+  EXPECT_EQ(parse_error({"ugv_speed:1", "ugv_speed:0.9"}), "disturbance \"ugv_speed:0.9\": ugv_speed is given twice");
+  EXPECT_EQ(parse_error({"uav_energy_bias:1", "uav_energy_bias:1.1"}),
+            "disturbance \"uav_energy_bias:1.1\": uav_energy_bias is given twice");
+  EXPECT_EQ(parse_error({"new_task:2:0"}),
+            "disturbance \"new_task:2:0\": expected new_task:K:X:Y (3 fields after \"new_task:\"), got 2");
+  EXPECT_EQ(parse_error({"new_task:x:0:0"}),
+            "disturbance \"new_task:x:0:0\": K (tour node the UAV leaves) must be an integer in [0, 1000000], got \"x\"");
+  // One task point per tour node, announced or not.
+  EXPECT_EQ(parse_error({"extra_task:2:1:1", "new_task:2:5:5"}),
+            "disturbance \"new_task:2:5:5\": tour node 2 already has an extra task point");
   EXPECT_EQ(parse_error({"ugv_stop:600:300x"}),
             "disturbance \"ugv_stop:600:300x\": N (stop duration [s]) must be a number, got \"300x\"");
   EXPECT_THROW((void)disturbances_from_json(nlohmann::json{{"a", 1}}), InputError);
   EXPECT_THROW((void)disturbances_from_json(nlohmann::json::array({1})), InputError);
+}
+
+TEST(Disturbance, AnAnnouncedTaskIsTheUavsFlightAndThePlannersPart) {
+  const Disturbances d = parse_disturbances({"extra_task:1:10:20", "new_task:3:1500.5:-200", "ugv_speed:0.9"});
+  ASSERT_EQ(d.extra_tasks.size(), 2u);
+  EXPECT_FALSE(d.extra_tasks[0].announced);
+  EXPECT_TRUE(d.extra_tasks[1].announced);
+  EXPECT_EQ(d.specs(), (std::vector<std::string>{"ugv_speed:0.9", "extra_task:1:10:20", "new_task:3:1500.5:-200"}));
+  EXPECT_EQ(parse_disturbances(d.specs()), d);
+  // The UAV flies both; the planner is told only of the announced one; the UGV of neither.
+  EXPECT_EQ(d.uav_part().specs(), (std::vector<std::string>{"extra_task:1:10:20", "new_task:3:1500.5:-200"}));
+  EXPECT_EQ(d.planner_part().specs(), (std::vector<std::string>{"new_task:3:1500.5:-200"}));
+  EXPECT_EQ(d.ugv_part().specs(), (std::vector<std::string>{"ugv_speed:0.9"}));
+  EXPECT_EQ(d.extra_task_after(3), d.announced_task_after(3));
+  ASSERT_NE(d.extra_task_after(1), nullptr);
+  EXPECT_EQ(d.announced_task_after(1), nullptr);
+  EXPECT_EQ(d.extra_task_after(2), nullptr);
+  EXPECT_NE(parse_disturbances({"extra_task:3:1500.5:-200"}), parse_disturbances({"new_task:3:1500.5:-200"}));
+  const Scenario sc = load_scenario(test::scenario_path("toy"));
+  try {
+    check_disturbances(parse_disturbances({"new_task:" + std::to_string(sc.legs()) + ":0:0"}), sc);
+    ADD_FAILURE() << "K = legs accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("disturbance \"new_task:" + std::to_string(sc.legs()) + ":0:0\": K", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(Disturbance, ExtraTaskMustLeaveATourNodeWithANextOne) {

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/mission/local_mission.hpp"
 #include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
@@ -123,6 +124,116 @@ TEST(Replanning, APolicyOfTheRestOfTheTourFliesFromItsStart) {
   EXPECT_NEAR(d.initial()->risk_to_go[0], rest.policy->info.risk, 1e-12);
   const auto t = simulate_trial(d, 3, 0);
   EXPECT_GE(t.replans, 1) << "k = 0 and 1 are not in its model";
+}
+
+TEST(PatrolFactor, EstimatedFromTheObservedPatrolProgress) {
+  const auto s = solved("toy", 0.1);
+  const auto& p = s.world->patrol;  // n0 <-> n3, 3000 m each way at 4.5 m/s
+  const common::UgvState a = p.advance(s.world->ugv_start(), 100.0);
+  // Uniformly slower, within one task-to-task leg and across a task node (heading changes).
+  EXPECT_EQ(estimate_patrol_factor(p, a, p.advance(a, 0.9 * 300.0), 300.0), 0.9);
+  const common::UgvState far = p.advance(a, 0.73 * 1000.0);
+  ASSERT_NE(far.heading_task, a.heading_task);
+  EXPECT_EQ(estimate_patrol_factor(p, a, far, 1000.0), 0.73);
+  // As planned; a UGV that stood still the whole interval; one stopped for part of it.
+  EXPECT_EQ(estimate_patrol_factor(p, a, p.advance(a, 500.0), 500.0), 1.0);
+  EXPECT_EQ(estimate_patrol_factor(p, a, a, 500.0), 0.0);
+  EXPECT_EQ(estimate_patrol_factor(p, a, p.advance(a, 380.0), 500.0), 0.76);
+  // Rounded to 0.01 (the cache key): 0.904 and 0.896 are 0.9.
+  EXPECT_EQ(estimate_patrol_factor(p, a, p.advance(a, 0.904 * 300.0), 300.0), 0.9);
+  EXPECT_EQ(estimate_patrol_factor(p, a, p.advance(a, 0.896 * 300.0), 300.0), 0.9);
+  // Too short an interval of patrol tells nothing.
+  EXPECT_FALSE(estimate_patrol_factor(p, a, p.advance(a, 0.5), 0.5).has_value());
+  EXPECT_FALSE(estimate_patrol_factor(p, a, a, -20.0).has_value());
+}
+
+/// The mission-log records of one in-process trial.
+std::vector<nlohmann::json> trial_log(const Decider& d, std::uint64_t seed, std::uint64_t trial,
+                                      const std::vector<std::string>& disturbances, const MissionPlanner** out = nullptr) {
+  std::vector<nlohmann::json> log;
+  LocalMissionOptions opt;
+  opt.seed = seed;
+  opt.trial = trial;
+  opt.disturbances = common::parse_disturbances(disturbances);
+  opt.log = [&](const nlohmann::json& r) { log.push_back(r); };
+  LocalMission m(d, opt);
+  m.run();
+  (void)out;
+  return log;
+}
+
+std::vector<nlohmann::json> replans_of(const std::vector<nlohmann::json>& log) {
+  std::vector<nlohmann::json> out;
+  for (const auto& r : log)
+    if (r.value("kind", "") == "replan") out.push_back(r);
+  return out;
+}
+
+TEST(Replanning, AnAnnouncedTaskReplansAtItsNodeWithTheChangedLeg) {
+  const auto s = solved("toy", 0.1);
+  const ReplanningDecider d(s.result.policy, s.result.model);
+  int trials_on_model_after = 0;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    const auto rs = replans_of(trial_log(d, 5, t, {"new_task:1:2250:2000"}));
+    ASSERT_GE(rs.size(), 1u) << "trial " << t;
+    const auto& r = rs.front();
+    EXPECT_EQ(r.at("k"), 1);
+    EXPECT_EQ(r.at("reason"), "new_task");
+    EXPECT_EQ(r.at("known").at("tasks"), nlohmann::json::array({"new_task:1:2250:2000"}));
+    EXPECT_EQ(r.at("budget_rule"), "risk_to_go");
+    EXPECT_FALSE(r.at("reused").get<bool>());
+    if (r.at("status") == "optimal") {
+      EXPECT_LE(r.at("risk").get<double>(), r.at("budget").get<double>());
+      EXPECT_TRUE(r.at("excess").is_null());
+    } else {
+      EXPECT_EQ(r.at("status"), "infeasible");
+      EXPECT_GT(r.at("excess").get<double>(), 0.0);
+    }
+    // The model knew the leg: the next decision points are on it.
+    if (rs.size() == 1) ++trials_on_model_after;
+  }
+  EXPECT_GE(trials_on_model_after, 18);
+  // The same point unannounced is not a reason to replan at k = 1.
+  for (std::uint64_t t = 0; t < 20; ++t)
+    for (const auto& r : replans_of(trial_log(d, 5, t, {"extra_task:1:2250:2000"}))) EXPECT_NE(r.at("reason"), "new_task");
+  // Without replanning the announced task is flown as the unannounced one.
+  const CmdpDecider plain(s.result.policy);
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    const auto a = simulate_trial(plain, 5, t, false, common::parse_disturbances({"new_task:1:2250:2000"}));
+    const auto b = simulate_trial(plain, 5, t, false, common::parse_disturbances({"extra_task:1:2250:2000"}));
+    EXPECT_EQ(a.total_time_s, b.total_time_s);
+    EXPECT_EQ(a.outcome, b.outcome);
+  }
+}
+
+TEST(Replanning, ASlowerUgvIsOnTheModelAfterOneReplan) {
+  const auto s = solved("toy", 0.1);
+  const ReplanningDecider d(s.result.policy, s.result.model);
+  int with_replans = 0;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    const auto rs = replans_of(trial_log(d, 5, t, {"ugv_speed:0.9"}));
+    if (rs.empty()) continue;
+    ++with_replans;
+    const auto& first = rs.front();
+    EXPECT_EQ(first.at("reason"), "ugv_off_model");
+    EXPECT_EQ(first.at("known").at("patrol_factor_estimate"), 0.9);
+    EXPECT_EQ(first.at("known").at("ugv_patrol_factor"), 0.9);
+    EXPECT_EQ(rs.size(), 1u) << "trial " << t << ": on the model of a 0.9 x UGV after the first replan";
+  }
+  EXPECT_GE(with_replans, 10);
+}
+
+TEST(Replanning, AStoppedThenResumedUgvIsEstimatedAtFullSpeedAgain) {
+  const auto s = solved("toy", 0.1);
+  const ReplanningDecider d(s.result.policy, s.result.model);
+  int back_to_one = 0;
+  for (std::uint64_t t = 0; t < 20; ++t) {
+    const auto rs = replans_of(trial_log(d, 5, t, {"ugv_stop:100:120"}));
+    if (rs.size() < 2) continue;
+    EXPECT_LT(rs.front().at("known").at("ugv_patrol_factor").get<double>(), 1.0);
+    if (rs.back().at("known").at("ugv_patrol_factor") == 1.0) ++back_to_one;
+  }
+  EXPECT_GT(back_to_one, 0);
 }
 
 }  // namespace

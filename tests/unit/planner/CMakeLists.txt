@@ -1,7 +1,7 @@
 # Unit and property tests of the planning core (rdv::planner_core): CMDP, Lagrangian, CLP, policy,
 # decision service. Named planner.<Suite>.<Test> in ctest, label `unit`.
 rdv_add_unit_test(test_planner PREFIX "planner." LIBS rdv::planner_core GTest::gmock
-  SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp test_replan.cpp)
+  SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp test_replan.cpp test_known_changes.cpp)
 
 # Input validation behind the parser (docs/input_validation.md): planner.<Suite>.<Test>.
 rdv_add_unit_test(test_input_validation PREFIX "planner." LIBS rdv::planner_core SOURCES test_input_validation.cpp)

@@ -99,6 +99,19 @@ expect_run(2 ARGS simulate --policy ${WORK}/toy_policy.json --disturbance extra_
            EXPECT_STDERR "K \\(tour node the UAV leaves\\) must be in \\[0, ")
 expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --mode model --trials 10 --disturbance ugv_speed:0.5
            EXPECT_STDERR "needs --mode physical")
+# The announced task point (new_task): the same checks; "given twice" whatever the first value.
+expect_run(2 ARGS simulate --policy ${WORK}/toy_policy.json --disturbance new_task:99:0:0
+           EXPECT_STDERR "disturbance \"new_task:99:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, ")
+expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --trials 10 --disturbance new_task:1:0
+           EXPECT_STDERR "expected new_task:K:X:Y \\(3 fields after \"new_task:\"\\), got 2")
+expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --trials 10 --disturbance new_task:1:0:nan
+           EXPECT_STDERR "Y \\[m\\] must be a finite number, got nan")
+expect_run(2 ARGS simulate --policy ${WORK}/toy_policy.json --disturbance extra_task:1:0:0 --disturbance new_task:1:5:5
+           EXPECT_STDERR "tour node 1 already has an extra task point")
+expect_run(2 ARGS evaluate --policy ${WORK}/toy_policy.json --trials 10 --disturbance ugv_speed:1 --disturbance ugv_speed:1
+           EXPECT_STDERR "ugv_speed is given twice")
+expect_run(0 ARGS simulate --policy ${WORK}/toy_policy.json --seed 3 --json --disturbance new_task:1:2250:2000
+           EXPECT_STDOUT "\"disturbances\":\\[\"new_task:1:2250:2000\"\\]")
 expect_run(0 ARGS simulate --policy ${WORK}/toy_policy.json --seed 3 --json)
 string(REGEX MATCH "\"total_time_s\":[0-9.e+]+" plain_time "${LAST_OUT}")
 expect_run(0 ARGS simulate --policy ${WORK}/toy_policy.json --seed 3 --json --disturbance ugv_stop:0:300

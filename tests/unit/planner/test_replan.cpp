@@ -44,7 +44,7 @@ TEST_P(ModelFrom, TheInitialStateGivesTodaysModel) {
   const auto w = test::world(c.scenario);
   const auto d = options(*w, 0.1, c.levels, c.rounding).disc;
   const Cmdp a = build_cmdp(w, d);
-  const Cmdp b = build_cmdp(w, d, ModelStart{0, w->ugv_start(), d.battery_levels - 1, nullptr});
+  const Cmdp b = build_cmdp(w, d, ModelStart{0, w->ugv_start(), d.battery_levels - 1, nullptr, {}});
   ASSERT_EQ(a.state_count(), b.state_count());
   EXPECT_EQ(a.state_g, b.state_g);
   EXPECT_EQ(a.state_b, b.state_b);
@@ -53,7 +53,7 @@ TEST_P(ModelFrom, TheInitialStateGivesTodaysModel) {
   EXPECT_EQ(a.p_fail, b.p_fail);
   EXPECT_EQ(a.transition_count(), b.transition_count());
   const auto ra = solve(w, options(*w, 0.1, c.levels, c.rounding));
-  const auto rb = solve(w, options(*w, 0.1, c.levels, c.rounding, ModelStart{0, w->ugv_start(), d.battery_levels - 1, nullptr}));
+  const auto rb = solve(w, options(*w, 0.1, c.levels, c.rounding, ModelStart{0, w->ugv_start(), d.battery_levels - 1, nullptr, {}}));
   ASSERT_EQ(ra.status, SolveStatus::kOptimal);
   ASSERT_EQ(rb.status, SolveStatus::kOptimal);
   EXPECT_NEAR(ra.policy->info.risk, rb.policy->info.risk, 1e-9);
@@ -175,7 +175,7 @@ std::vector<std::pair<int, double>> occupied_states(const Cmdp& m, const Stochas
 
 ModelStart start_of(const Cmdp& m, int s) {
   const auto& u = m.ugv[static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s)])];
-  return {u.k, u.ugv, m.state_b[static_cast<std::size_t>(s)], nullptr};
+  return {u.k, u.ugv, m.state_b[static_cast<std::size_t>(s)], nullptr, {}};
 }
 
 TEST_P(ModelFrom, ALaterStateGivesTheSubModelReachableFromIt) {

@@ -96,7 +96,8 @@ inline CLI::Validator disturbance_spec() {
 inline constexpr const char* kDisturbanceHelp =
     "Change the simulated world, not the model (repeatable): ugv_stop:T:N (the UGV stands still N s from sim time "
     "T), ugv_speed:F (the UGV patrols at F x its speed, 0 < F <= 1), extra_task:K:X:Y (the UAV flies through (X, Y) "
-    "on its way into tour node K+1), uav_energy_bias:F (every leg needs F x the modelled energy); docs/simulation.md";
+    "on its way into tour node K+1), new_task:K:X:Y (the same, announced to the planner at tour node K, which replans "
+    "with it), uav_energy_bias:F (every leg needs F x the modelled energy); docs/simulation.md";
 
 /// Adds --disturbance SPEC (repeatable) to `app`, parsed into `out` during parsing: a bad spec,
 /// or two that do not go together (ugv_speed twice, two extra tasks at one tour node), is a bad

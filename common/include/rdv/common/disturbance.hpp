@@ -1,17 +1,21 @@
 #pragma once
 
 // Disturbances: changes to the simulated world that the model does not know (docs/simulation.md,
-// "Disturbances"). They act on the simulated vehicles only — the UGV's patrol (stopped, slower)
-// and the UAV's flights (an extra task point, a biased energy draw) — never on the CMDP, the
-// policy or the planner, which see them only through the vehicles' reported states.
+// "Disturbances"). They act on the simulated vehicles — the UGV's patrol (stopped, slower) and
+// the UAV's flights (an extra task point, a biased energy draw) — never on the CMDP or the
+// policy, which see them only through the vehicles' reported states. One kind is also told to
+// the planner: an announced task point (new_task), an operator's tasking change that reaches
+// the planner when the UAV is at node K; it replans there with the changed leg
+// (docs/solver.md, "Replanning").
 //
 // One representation and one parser for every program: `rdv_plan simulate | evaluate | render`
-// (`--disturbance SPEC`, repeatable), `rdv_uav_agent` / `rdv_ugv_agent` (the same option; each
-// applies its own vehicle's part) and the vehicles' checkpoints (the specs as strings).
+// (`--disturbance SPEC`, repeatable), `rdv_uav_agent` / `rdv_ugv_agent` / `rdv_planner` (the same
+// option; each applies its own part) and the vehicles' checkpoints (the specs as strings).
 //
 //   ugv_stop:T:N          the UGV stands still for N s from sim time T (while patrolling)
 //   ugv_speed:F           the UGV patrols at F times the scenario's speed, 0 < F <= 1
 //   extra_task:K:X:Y      the UAV's flight into tour node K+1 goes through (X, Y) first
+//   new_task:K:X:Y        the same flight, announced: the planner learns of it at decision point K
 //   uav_energy_bias:F     every leg needs F times the energy the energy model gives, F > 0
 
 #include <string>
@@ -33,13 +37,21 @@ struct UgvStop {
 struct ExtraTask {
   int after_k = 0;  ///< the flight into tour node after_k + 1 goes through `xy`
   Vec2 xy;
+  bool announced = false;  ///< new_task: the planner is told of it at decision point after_k
+  bool operator==(const ExtraTask& o) const {
+    return after_k == o.after_k && xy.x == o.xy.x && xy.y == o.xy.y && announced == o.announced;
+  }
 };
 
 struct Disturbances {
   std::vector<UgvStop> ugv_stops;     ///< in the order given
   double ugv_speed_factor = 1.0;      ///< patrol speed / scenario speed
-  std::vector<ExtraTask> extra_tasks; ///< at most one per tour node, in the order given
+  std::vector<ExtraTask> extra_tasks; ///< extra_task and new_task: at most one per tour node, in the order given
   double uav_energy_bias = 1.0;       ///< leg energy factor
+  /// Set by add_disturbance when ugv_speed (uav_energy_bias) was given, so that a second one is
+  /// refused even when the first was the neutral 1.
+  bool ugv_speed_given = false;
+  bool uav_energy_bias_given = false;
 
   bool affects_ugv() const { return !ugv_stops.empty() || ugv_speed_factor != 1.0; }
   bool affects_uav() const { return !extra_tasks.empty() || uav_energy_bias != 1.0; }
@@ -48,6 +60,8 @@ struct Disturbances {
   /// Only the UGV's (the UAV's) disturbances: what the rdv_ugv_agent (rdv_uav_agent) applies.
   Disturbances ugv_part() const;
   Disturbances uav_part() const;
+  /// Only what the planner is told of: the announced task points (what rdv_planner applies).
+  Disturbances planner_part() const;
 
   /// The canonical specs (one per disturbance, parse() gives the same value back).
   std::vector<std::string> specs() const;
@@ -57,8 +71,10 @@ struct Disturbances {
   /// without UGV disturbances.
   double ugv_drive_s(double a_s, double b_s) const;
 
-  /// The extra task point of the flight into tour node k + 1, or null.
+  /// The extra task point (announced or not) of the flight into tour node k + 1, or null.
   const ExtraTask* extra_task_after(int k) const;
+  /// The announced task point of the flight into tour node k + 1 (new_task), or null.
+  const ExtraTask* announced_task_after(int k) const;
 
   bool operator==(const Disturbances& o) const { return specs() == o.specs(); }
 };

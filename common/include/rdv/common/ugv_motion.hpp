@@ -27,6 +27,9 @@ class UgvPatrol {
   UgvState advance(UgvState s, double dt_s) const;
   /// Road distance from the state's position to its heading task node.
   double distance_to_task(const UgvState& s) const;
+  /// How far the patrol drives from `from` to reach `to` (a state on its way, less than one
+  /// patrol cycle ahead: the patrol's progress between two observed states).
+  double progress_m(const UgvState& from, const UgvState& to) const;
 
   const RoadGraph& graph() const { return *g_; }
   double speed_mps() const { return speed_; }

@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/mission/decider.hpp"
 #include "rdv/planner/decision.hpp"
@@ -33,6 +34,9 @@ struct MissionConfig {
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;  ///< a distributed mission is trial 0 of its seed
   double time_scale = 0.0;
+  /// Task points announced to the planner (new_task: Disturbances::planner_part): at decision
+  /// point after_k a replanning planner replans with the leg through the point.
+  std::vector<common::ExtraTask> announced_tasks;
 };
 
 /// A UAV decision point (UavState with a request id), already validated for types.
@@ -181,6 +185,9 @@ class MissionPlanner {
   /// Replans from `s` when the decider replans and a reason holds (off-model decision, a plan
   /// changed by a request, the --replan-every schedule): `d` becomes the new plan's decision.
   void maybe_replan(const planner::Situation& s, double t_s, planner::Decision& d);
+  /// The UGV's patrol speed factor over the interval since the last decision point (at k - 1),
+  /// from its logged state and the live one (estimate_patrol_factor); empty when unknown.
+  std::optional<double> observed_patrol_factor(const planner::Situation& s, double t_s) const;
   /// Records are built and logged: a log sink is set and restore() is not replaying.
   bool logs() const { return cb_.log && !replaying_; }
   std::string reject(const std::string& what, const std::string& reason);
@@ -219,6 +226,8 @@ class MissionPlanner {
   int last_step_k_ = -1;
   std::optional<std::string> replan_owed_;
   int replans_ = 0;
+  double patrol_factor_ = 1.0;       ///< the UGV's patrol speed factor as last estimated (1: as planned)
+  planner::KnownChanges plan_known_;  ///< the changes plan_ was built with
 };
 
 }  // namespace rdv::mission

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "rdv/mission/decider.hpp"
@@ -22,6 +23,19 @@ struct ReplanOptions {
   int every = 0;                    ///< also replan at tour nodes k = K, 2K, ... (0: never on a schedule)
   std::size_t cache_entries = 256;  ///< plans the Replanner keeps (by discrete start state and budget)
 };
+
+/// The UGV's patrol speed factor estimated from one interval between decision points
+/// (docs/solver.md, "Replanning"): its patrol progress from `from` (where its patrol resumed:
+/// its state at the last decision point, or the rendezvous node after the departure) to `to`
+/// over `patrol_s` seconds of patrol, over what the scenario's speed covers in that time,
+/// rounded to 1 / kPatrolFactorSteps (0.01: replans from a uniformly slower UGV share the cache;
+/// n / 100 is the double of the decimal "0.nn") and clamped to [0, kMaxPatrolFactor]. Empty when
+/// the patrol time is below kMinPatrolS.
+inline constexpr double kPatrolFactorSteps = 100.0;
+inline constexpr double kMaxPatrolFactor = 2.0;
+inline constexpr double kMinPatrolS = 1.0;
+std::optional<double> estimate_patrol_factor(const common::UgvPatrol& patrol, const common::UgvState& from,
+                                             const common::UgvState& to, double patrol_s);
 
 class ReplanningDecider final : public Decider {
  public:

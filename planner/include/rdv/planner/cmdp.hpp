@@ -10,6 +10,7 @@
 
 #include "rdv/common/energy_model.hpp"
 #include "rdv/common/world.hpp"
+#include "rdv/planner/known_changes.hpp"
 
 namespace rdv::planner {
 
@@ -167,6 +168,7 @@ struct ModelStart {
   /// The power distributions at best-endurance and best-range speed, when already computed for
   /// this scenario (replanning reuses them; each is a quadrature of about 0.05 s); null: computed.
   std::shared_ptr<const std::array<common::PowerDistribution, 2>> power;
+  KnownChanges known;  ///< the changes the model is built with (none by default)
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.

@@ -121,10 +121,10 @@ class Replanner {
   /// At most `cache_entries` plans are kept (the oldest dropped first; 0: no cache).
   Replanner(std::shared_ptr<const common::World> world, SolveOptions base, std::size_t cache_entries = 256);
 
-  /// The model from `s` solved with risk budget `budget` (clamped to [0, 1]). Throws Error
-  /// when CLP fails to prove optimality.
-  ReplanResult solve(const Situation& s, double budget);
-  /// The same from a model start (e.g. state_start of an on-model decision).
+  /// The model from `s` solved with risk budget `budget` (clamped to [0, 1]), built with the
+  /// changes `known`. Throws Error when CLP fails to prove optimality.
+  ReplanResult solve(const Situation& s, double budget, const KnownChanges& known = {});
+  /// The same from a model start (e.g. state_start of an on-model decision; its `known` is used).
   ReplanResult solve(const ModelStart& start, double budget);
 
   const common::World& world() const { return *world_; }
@@ -132,7 +132,8 @@ class Replanner {
   std::size_t solves() const;  ///< solves made (not cache hits)
 
  private:
-  using Key = std::tuple<int, int, int, double, int, int, double>;  // k, edge, offset, heading, level, budget
+  // k, edge, offset, heading, level, budget, the known changes from k (known_key)
+  using Key = std::tuple<int, int, int, double, int, int, double, std::vector<double>>;
   ReplanResult solve_now(ModelStart start, double budget);
   std::shared_ptr<const common::World> world_;
   SolveOptions base_;

@@ -1,0 +1,40 @@
+#pragma once
+
+// The changes to the world a replan knows of and builds its model with (docs/solver.md,
+// "Replanning"): read by build_cmdp where it takes a leg's length, a rendezvous's return leg and
+// the UGV's patrol progress; part of the Replanner's cache key.
+
+#include <vector>
+
+#include "rdv/common/disturbance.hpp"
+#include "rdv/common/geometry.hpp"
+#include "rdv/common/rendezvous.hpp"
+
+namespace rdv::planner {
+
+/// What a replan knows of the world beyond the scenario (docs/solver.md, "Replanning"): task
+/// points announced to the planner (the UAV's flight into tour node k+1 — the forward leg, or the
+/// return leg of a rendezvous decided at k — goes through the point, as the simulated UAV flies
+/// it) and the UGV's estimated patrol speed factor (its patrol, not its rendezvous detours).
+/// Default: nothing changed, the scenario's model bit for bit.
+struct KnownChanges {
+  double ugv_patrol_factor = 1.0;        ///< patrol speed / the scenario's UGV speed
+  std::vector<common::ExtraTask> tasks;  ///< at most one per tour node
+
+  bool empty() const { return ugv_patrol_factor == 1.0 && tasks.empty(); }
+  /// The patrol's driving time in `dt_s` of sim time.
+  double patrol_s(double dt_s) const { return ugv_patrol_factor * dt_s; }
+  /// The length of the flight from `from` into tour node k+1 at `to` (through the task point of
+  /// leg k, if one is known).
+  double flight_into_m(int k, const common::Vec2& from, const common::Vec2& to) const;
+  /// A rendezvous decided at k with its return leg through the task point of leg k (the point
+  /// p itself is chosen as the live decision chooses it: common::solve_rendezvous).
+  common::RendezvousPoint return_through_task(int k, common::RendezvousPoint rp, double uav_speed_mps,
+                                              const common::Vec2& to) const;
+  /// Without what lies before tour node k (a model from k never flies those legs): equal
+  /// values give equal models from k.
+  KnownChanges from_node(int k) const;
+  bool operator==(const KnownChanges&) const = default;
+};
+
+}  // namespace rdv::planner
