@@ -220,7 +220,8 @@ TEST_P(NewTaskBudget, TheMissionReplannedAtTheAnnouncementKeepsDeltaPlusTheState
   ASSERT_EQ(r.status, SolveStatus::kOptimal);
   const Cmdp& m = *r.model;
   const int k = 1;
-  const KnownChanges known = task_on(k, {2250.0, 2000.0});
+  // 52 m more on the leg 1 -> 2 (1500 m): feasible from some states, not from all.
+  const KnownChanges known = task_on(k, {2250.0, 1700.0});
   std::vector<double> x;
   evaluate(m, r.policy->probs, &x);
   const auto rtg = risk_to_go(m, r.policy->probs);
@@ -252,6 +253,7 @@ TEST_P(NewTaskBudget, TheMissionReplannedAtTheAnnouncementKeepsDeltaPlusTheState
     unchanged += xs * rtg[static_cast<std::size_t>(s)];
   }
   EXPECT_GT(reached, 1);
+  EXPECT_LT(infeasible, reached) << "no feasible budget: the bound's main case untested";
   EXPECT_NEAR(unchanged, r.policy->info.risk, 1e-9);  // the decomposition itself
   EXPECT_LE(replanned, r.policy->info.risk * (1.0 + 1e-9) + excess);
   EXPECT_LE(replanned, delta * (1.0 + 1e-9) + excess);
