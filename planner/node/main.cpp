@@ -67,6 +67,11 @@ int main(int argc, char** argv) {
     if (battery_levels) sc.planning.battery_levels = *battery_levels;
     rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
     opt.mission.announced_tasks = disturbances.planner_part().extra_tasks;
+    if (!opt.quiet && !opt.mission.announced_tasks.empty()) {
+      std::string specs;
+      for (const auto& t : disturbances.planner_part().specs()) specs += (specs.empty() ? "" : ", ") + t;
+      std::printf("[planner] announced task points (told at their nodes K): %s\n", specs.c_str());
+    }
     std::shared_ptr<const pl::Policy> policy;
     std::shared_ptr<const pl::Cmdp> model;  // the policy's model, when solved here (replanning reuses it)
     if (!policy_file.empty()) {

@@ -199,4 +199,11 @@ if(RDV_BUILD_DDS)
   # Against the scenario, once it is loaded (before any DDS entity): exit 1 like a bad scenario.
   rdv_cli_case(uav_disturbance_outside_tour 1 ERR "K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)
+  # The planner process takes the same option (it applies the announced task points, new_task).
+  rdv_cli_case(planner_disturbance_bad_field 2 ERR "disturbance \"new_task:1:0\": expected new_task:K:X:Y"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance new_task:1:0)
+  rdv_cli_case(planner_disturbance_twice 2 ERR "disturbance \"ugv_speed:1\": ugv_speed is given twice"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance ugv_speed:1 --disturbance ugv_speed:1)
+  rdv_cli_case(planner_disturbance_outside_tour 1 ERR "disturbance \"new_task:4:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance new_task:4:0:0)
 endif()

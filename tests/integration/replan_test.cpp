@@ -135,6 +135,8 @@ TEST_P(DisturbedReplanMission, TheAnnouncedTaskAndTheSlowerUgvAreReplannedAsSimu
     const json& r = *it;
     EXPECT_TRUE(r.contains("known") && r.contains("excess")) << r.dump();
     if (want == "new_task") {
+      EXPECT_TRUE(m.planner->output_contains("announced task points (told at their nodes K): new_task:"))
+          << m.planner->output();
       EXPECT_EQ(r.at("budget_rule"), "risk_to_go");
       EXPECT_EQ(r.at("known").at("tasks").size(), 1u) << r.dump();
     }
