@@ -236,25 +236,19 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_uniqu
   }
   start[ncols] = pos;
   if (pos != nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
-  std::vector<double> colub(ncols, COIN_DBL_MAX);
-  std::vector<double> obj(ncols, 0.0);
-  std::copy(m.cost.begin(), m.cost.end(), obj.begin());
-  std::vector<double> rowlb(static_cast<std::size_t>(rows), 0.0);
-  std::vector<double> rowub(static_cast<std::size_t>(rows), 0.0);
-  rowlb[static_cast<std::size_t>(m.initial_state())] = rowub[static_cast<std::size_t>(m.initial_state())] = 1.0;
-  rowlb[static_cast<std::size_t>(risk_row)] = -COIN_DBL_MAX;
-  rowub[static_cast<std::size_t>(risk_row)] = delta;
   auto& model = impl_->model;
   model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
-  {
-    // Bounds and costs through loadProblem with an empty matrix of the right shape, then the
-    // matrix itself, owned by CLP from here on.
-    std::vector<CoinBigIndex> empty_start(ncols + 1, 0);
-    int no_index = 0;
-    double no_value = 0.0;
-    model.loadProblem(static_cast<int>(ncols), rows, empty_start.data(), &no_index, &no_value, nullptr,
-                      colub.data(), obj.data(), rowlb.data(), rowub.data());
-  }
+  // CLP's own arrays in their default state (columns in [0, inf), rows free, costs 0), written
+  // in place: no bound or cost array of ours, no empty matrix, nothing copied.
+  model.resize(rows, static_cast<int>(ncols));
+  std::copy(m.cost.begin(), m.cost.end(), model.objective());
+  double* rowlb = model.rowLower();
+  double* rowub = model.rowUpper();
+  std::fill_n(rowlb, rows, 0.0);
+  std::fill_n(rowub, rows, 0.0);
+  rowlb[m.initial_state()] = rowub[m.initial_state()] = 1.0;
+  rowlb[risk_row] = -COIN_DBL_MAX;
+  rowub[risk_row] = delta;
   auto matrix = std::make_unique<CoinPackedMatrix>();
   int* length = nullptr;
   start = start_own.release();
