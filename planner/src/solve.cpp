@@ -210,6 +210,29 @@ SolveResult ModelSolver::solve(double delta) {
 
   info.lp = lp_->size();
 
+  // The Lagrangian's vertex (the policy randomizing in at most one state) is the answer whenever
+  // CLP certifies its value, which is every case measured: its policy and that policy's value
+  // are built on the second core while CLP runs, and dropped if CLP's optimum differs. Both
+  // threads only read the model. Declared before the thread, so that they outlive it.
+  const bool warm = opt_.method == SolveMethod::kWarm;
+  const bool lag_vertex = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0);
+  std::shared_ptr<Policy> vertex_policy;
+  PolicyValue vertex_value;
+  std::exception_ptr vertex_error;
+  std::jthread vertex_builder;  // joined when it goes out of scope, also on an exception
+  if (lag_vertex) {
+    vertex_builder = std::jthread([&] {
+      try {
+        const auto y = occupancy_columns(*model, lagrangian_probs(*model, lag), nullptr);
+        auto p = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, PolicyInfo{}));
+        vertex_value = enforce_risk_bound(*model, delta, p->probs, p->min_risk_action);
+        vertex_policy = std::move(p);
+      } catch (...) {
+        vertex_error = std::current_exception();
+      }
+    });
+  }
+
   LpSolution sol;
   if (opt_.method == SolveMethod::kCold)
     sol = lp_->solve_cold();
@@ -222,6 +245,7 @@ SolveResult ModelSolver::solve(double delta) {
   info.lp_objective = sol.objective;
   info.solver = opt_.method == SolveMethod::kWarm ? "lagrangian+clp-warm" : "clp-cold";
   res.lp_status = sol.status;
+  if (vertex_builder.joinable()) vertex_builder.join();
   if (sol.status != LpStatus::kOptimal) {
     res.status = SolveStatus::kLpFailed;
     info.status = to_string(sol.status);
@@ -229,25 +253,26 @@ SolveResult ModelSolver::solve(double delta) {
     res.policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
     return res;
   }
-  // CLP has certified the optimum. When it agrees with the Lagrangian's exact vertex (the
-  // policy randomizing in at most one state), that vertex is the policy: its risk is exactly
-  // delta, free of the simplex's tolerances. Otherwise CLP's occupancy is.
+  // CLP has certified the optimum. When it agrees with the Lagrangian's exact vertex, that
+  // vertex is the policy: its risk is exactly delta, free of the simplex's tolerances.
+  // Otherwise CLP's occupancy is.
   std::shared_ptr<Policy> policy;
-  const bool warm = opt_.method == SolveMethod::kWarm;
+  PolicyValue v;
   const double lag_value = lag.status == LagrangianStatus::kUnconstrained ? lag.feasible.value.expected_time_s
                                                                           : lag.mixed.value.expected_time_s;
-  const bool lag_exact = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0) &&
-                         std::abs(sol.objective - lag_value) <= 1e-7 * std::abs(lag_value);
+  const bool lag_exact = lag_vertex && std::abs(sol.objective - lag_value) <= 1e-7 * std::abs(lag_value);
   if (lag_exact) {
+    if (vertex_error) std::rethrow_exception(vertex_error);
     info.solver = "lagrangian+clp-warm (certified)";
-    const auto y = occupancy_columns(*model, lagrangian_probs(*model, lag), nullptr);
-    policy = std::make_shared<Policy>(Policy::from_occupancy(*model, y, lag.min_risk, info));
+    policy = std::move(vertex_policy);
+    policy->info = info;
+    v = vertex_value;
   } else {
     policy = std::make_shared<Policy>(Policy::from_occupancy(*model, sol.y, lag.min_risk, info));
+    // The policy's own value, from a forward pass over pi (not the LP's occupancy), made <= delta
+    // exactly as computed when CLP's tolerances left it above (risk_bound.hpp).
+    v = enforce_risk_bound(*model, delta, policy->probs, policy->min_risk_action);
   }
-  // The policy's own value, from a forward pass over pi (not the LP's occupancy), made <= delta
-  // exactly as computed when CLP's tolerances or the mix's rounding left it above (risk_bound.hpp).
-  const PolicyValue v = enforce_risk_bound(*model, delta, policy->probs, policy->min_risk_action);
   policy->info.risk = v.risk;
   policy->info.expected_time_s = v.expected_time_s;
   policy->info.expected_rendezvous = v.expected_rendezvous;
