@@ -212,8 +212,10 @@ SolveResult ModelSolver::solve(double delta) {
 
   // The Lagrangian's vertex (the policy randomizing in at most one state) is the answer whenever
   // CLP certifies its value, which is every case measured: its policy and that policy's value
-  // are built on the second core while CLP runs, and dropped if CLP's optimum differs. Both
-  // threads only read the model. Declared before the thread, so that they outlive it.
+  // are built on the second core while CLP runs, and dropped if CLP's optimum differs. The value
+  // is that of a forward pass over pi, made <= delta exactly as computed when the mix's rounding
+  // left it above (risk_bound.hpp). Both threads only read the model. Declared before the
+  // thread, so that they outlive it.
   const bool warm = opt_.method == SolveMethod::kWarm;
   const bool lag_vertex = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0);
   std::shared_ptr<Policy> vertex_policy;
