@@ -210,6 +210,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   m.disc = disc;
   m.battery = {disc.battery_levels, sc.uav.battery_j};
   m.legs = sc.legs();
+  m.lambda_hint = start.lambda_hint;
   const int B = disc.battery_levels;
   const int K = m.legs;
   if (start.k < 0 || start.k >= K) throw InputError("model start: k outside the decision points [0, " + std::to_string(K) + ")");

@@ -198,48 +198,145 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
     ++res.iterations;
     if (cache) cache->min_risk = res.min_risk;
   }
-  PurePolicy p0 = respond(0.0, false);
-  res.lower_bound = dual(p0, 0.0);
   // Feasibility is decided on the risks as computed, without a tolerance: a policy is only ever
   // called feasible when its risk is <= delta (delta = 0 needs a policy of risk exactly 0).
   constexpr double kRiskTol = 0.0;
-  if (p0.value.risk <= delta + kRiskTol) {
-    res.status = LagrangianStatus::kUnconstrained;
-    res.feasible = std::move(p0);
-    return res;
-  }
-  if (res.min_risk.value.risk > delta + kRiskTol) {
-    res.status = LagrangianStatus::kInfeasible;
-    res.feasible = res.min_risk;
-    return res;
-  }
-  res.status = LagrangianStatus::kConstrained;
-  // Bracket: risk(lo) > delta >= risk(hi). The tightest bracket among the cached responses
-  // (a risk that does not increase with lambda), else a geometric search.
+  // A replan's model names the multiplier of the policy it replans (Cmdp::lambda_hint). For an
+  // on-model replan that multiplier is optimal (docs/solver.md, "Replanning"): the best
+  // responses there, ties to the lower and to the higher risk, bracket delta exactly, or the
+  // lower-risk one is feasible with a duality gap within rel_tol (its risk is the budget up to
+  // the budget's slack). Otherwise one probe 1/64 away on the side the hint's response points
+  // to, then the intersections below (a far lambda* is found as from scratch). The risk of a best response does not increase with lambda,
+  // so a response above delta at some lambda > 0 proves that lambda = 0 is above delta too.
+  const double hint = m.lambda_hint;
   double lo = 0.0;
   double hi = std::numeric_limits<double>::infinity();
-  const PurePolicy* cached_lo = &p0;
-  const PurePolicy* cached_hi = nullptr;
-  if (cache)
-    for (const auto& [l, p] : cache->safe) {
-      if (p.value.risk > delta && l > lo) {
-        lo = l;
-        cached_lo = &p;
-      } else if (p.value.risk <= delta && l < hi) {
-        hi = l;
-        cached_hi = &p;
+  PurePolicy plo;
+  PurePolicy phi = res.min_risk;  // with hi = infinity: the dual's line as lambda grows
+  // The best responses at the final hi (ties to the lower, to the higher risk), when known.
+  std::optional<PurePolicy> response_at_hi, risky_at_hi;
+  bool have_lo = false;  // a response above delta at lo > 0: the constraint binds
+  const bool use_hint = hint > 0.0 && std::isfinite(hint) && !(cache && !cache->safe.empty()) &&
+                        res.min_risk.value.risk <= delta + kRiskTol;
+  auto probe = [&](double lambda) {
+    PurePolicy p = respond(lambda, false);
+    res.lower_bound = std::max(res.lower_bound, dual(p, lambda));
+    if (p.value.risk > delta) {
+      lo = lambda;
+      plo = std::move(p);
+      return have_lo = true;
+    }
+    hi = lambda;
+    phi = std::move(p);
+    return false;
+  };
+  constexpr double kStep = 1.0 / 64;
+  if (use_hint) {
+    res.lower_bound = -std::numeric_limits<double>::infinity();
+    if (probe(hint)) {
+      probe(hint * (1.0 + kStep));
+    } else {
+      PurePolicy risky = respond(hint, true);
+      if (risky.value.risk > delta) {  // both optimal at the hint, on either side of delta: lambda* = hint
+        lo = hint;
+        plo = std::move(risky);
+        response_at_hi = phi;
+        risky_at_hi = plo;
+        have_lo = true;
+      } else {
+        const PurePolicy& best = risky.value.expected_time_s < phi.value.expected_time_s ? risky : phi;
+        const double t = best.value.expected_time_s;
+        if (t - res.lower_bound <= rel_tol * std::abs(t)) {  // feasible and optimal to rel_tol
+          res.status = LagrangianStatus::kConstrained;
+          res.lambda = hint;
+          res.feasible = best;
+          return res;
+        }
+        probe(hint * (1.0 - kStep));
       }
     }
-  if (hi <= lo) {  // rounding broke the monotonicity: start from scratch
-    lo = 0.0;
-    hi = std::numeric_limits<double>::infinity();
-    cached_lo = &p0;
-    cached_hi = nullptr;
   }
-  PurePolicy plo = *cached_lo;
-  PurePolicy phi = cached_hi ? *cached_hi : PurePolicy{};
-  res.lower_bound = std::max(res.lower_bound, dual(plo, lo));
-  if (!std::isfinite(hi)) {
+  PurePolicy p0;
+  if (!have_lo) {
+    p0 = respond(0.0, false);
+    res.lower_bound = use_hint ? std::max(res.lower_bound, dual(p0, 0.0)) : dual(p0, 0.0);
+    if (p0.value.risk <= delta + kRiskTol) {
+      res.status = LagrangianStatus::kUnconstrained;
+      res.lower_bound = dual(p0, 0.0);
+      res.feasible = std::move(p0);
+      return res;
+    }
+    if (res.min_risk.value.risk > delta + kRiskTol) {
+      res.status = LagrangianStatus::kInfeasible;
+      res.feasible = res.min_risk;
+      return res;
+    }
+  }
+  res.status = LagrangianStatus::kConstrained;
+  if (!have_lo && !use_hint) {
+    // Bracket: risk(lo) > delta >= risk(hi). The tightest bracket among the cached responses
+    // (a risk that does not increase with lambda).
+    const PurePolicy* cached_lo = &p0;
+    const PurePolicy* cached_hi = nullptr;
+    if (cache)
+      for (const auto& [l, p] : cache->safe) {
+        if (p.value.risk > delta && l > lo) {
+          lo = l;
+          cached_lo = &p;
+        } else if (p.value.risk <= delta && l < hi) {
+          hi = l;
+          cached_hi = &p;
+        }
+      }
+    if (hi <= lo) {  // rounding broke the monotonicity: start from scratch
+      lo = 0.0;
+      hi = std::numeric_limits<double>::infinity();
+      cached_lo = &p0;
+      cached_hi = nullptr;
+    }
+    plo = *cached_lo;
+    res.lower_bound = std::max(res.lower_bound, dual(plo, lo));
+    if (cached_hi) {
+      phi = *cached_hi;
+      res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
+    }
+  } else if (!have_lo) {
+    plo = std::move(p0);  // lo = 0
+  }
+  // The dual g(lambda) = min_pi T + lambda (R - delta) is concave and piecewise linear; each
+  // pure policy is one of its lines. Intersect the lines of the two bracketing policies and ask
+  // for the best response there: either it is no better than the intersection (both lines
+  // support g at lambda*: done), or it is a new line that replaces one end. This converges in a
+  // handful of passes to the exact breakpoint, where bisection needs ~40. With hi = infinity
+  // the first intersection is with the min-risk policy's line; if hi is still infinite after
+  // `max_open` of them, the search goes geometric (below).
+  auto intersect = [&](int max_open) {
+    for (int guard = 0; guard < 200; ++guard) {
+      if (!std::isfinite(hi) && guard >= max_open) return;
+      const double slope_lo = plo.value.risk - delta;  // > 0
+      const double slope_hi = phi.value.risk - delta;  // <= 0
+      const double lx = (phi.value.expected_time_s - plo.value.expected_time_s) / (slope_lo - slope_hi);
+      if (!(lx > lo && lx < hi)) return;  // numerically converged
+      const double gx = plo.value.expected_time_s + lx * slope_lo;
+      PurePolicy p = respond(lx, false);
+      const double gp = dual(p, lx);
+      res.lower_bound = std::max(res.lower_bound, gp);
+      if (gp >= gx - rel_tol * std::abs(gx)) {
+        hi = lx;  // lambda* found; keep the bracketing pair (both optimal at lx)
+        response_at_hi = std::move(p);
+        return;
+      }
+      if (p.value.risk > delta) {
+        lo = lx;
+        plo = std::move(p);
+      } else {
+        hi = lx;
+        phi = std::move(p);
+      }
+    }
+  };
+  if (!response_at_hi) intersect(8);
+  if (!std::isfinite(hi)) {  // geometric search from lo
     hi = lo > 0.0 ? 16.0 * lo : 1.0;
     phi = respond(hi, false);
     while (phi.value.risk > delta) {
@@ -254,38 +351,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
       }
       phi = respond(hi, false);
     }
-  }
-  // The best response at the final hi (ties to the lower risk): phi, unless the loop below
-  // stops at a new breakpoint, where it is that pass's policy.
-  std::optional<PurePolicy> response_at_hi;
-  if (std::isfinite(hi)) {
-    res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
-    // The dual g(lambda) = min_pi T + lambda (R - delta) is concave and piecewise linear; each
-    // pure policy is one of its lines. Intersect the lines of the two bracketing policies and
-    // ask for the best response there: either it is no better than the intersection (both
-    // lines support g at lambda*: done), or it is a new line that replaces one end. This
-    // converges in a handful of passes to the exact breakpoint, where bisection needs ~40.
-    for (int guard = 0; guard < 200; ++guard) {
-      const double slope_lo = plo.value.risk - delta;  // > 0
-      const double slope_hi = phi.value.risk - delta;  // <= 0
-      const double lx = (phi.value.expected_time_s - plo.value.expected_time_s) / (slope_lo - slope_hi);
-      if (!(lx > lo && lx < hi)) break;  // numerically converged
-      const double gx = plo.value.expected_time_s + lx * slope_lo;
-      PurePolicy p = respond(lx, false);
-      const double gp = dual(p, lx);
-      res.lower_bound = std::max(res.lower_bound, gp);
-      if (gp >= gx - rel_tol * std::abs(gx)) {
-        hi = lx;  // lambda* found; keep the bracketing pair (both optimal at lx)
-        response_at_hi = std::move(p);
-        break;
-      }
-      if (p.value.risk > delta) {
-        lo = lx;
-        plo = std::move(p);
-      } else {
-        hi = lx;
-        phi = std::move(p);
-      }
+    if (std::isfinite(hi)) {
+      res.lower_bound = std::max(res.lower_bound, dual(phi, hi));
+      intersect(0);
     }
   }
   // When no finite multiplier reaches delta (the min-risk policy is the only feasible one, e.g.
@@ -299,7 +367,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
   std::vector<std::uint8_t> repair;
   if (std::isfinite(hi)) {
     PurePolicy safe = response_at_hi ? std::move(*response_at_hi) : phi;
-    PurePolicy risky = respond(hi, true);
+    PurePolicy risky = risky_at_hi ? std::move(*risky_at_hi) : respond(hi, true);
     if (safe.value.risk <= delta + kRiskTol && risky.value.risk > delta) {
       phi = std::move(safe);
       plo = std::move(risky);

@@ -68,7 +68,7 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 ModelStart state_start(const Policy& policy, int state) {
   if (state < 0 || state >= policy.state_count()) throw InputError("state_start: no such state");
   const auto& u = policy.ugv[static_cast<std::size_t>(policy.state_g[static_cast<std::size_t>(state)])];
-  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr};
+  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr, policy.info.lambda};
 }
 
 PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {
@@ -191,7 +191,8 @@ ReplanResult Replanner::solve(const ModelStart& start, double budget) {
   budget = std::clamp(budget, 0.0, 1.0);
   const auto& pos = start.ugv->position;
   // Live starts are quantized (model_start), built ones are the model's own: equal keys, equal models.
-  const Key key{start.k, pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget};
+  const Key key{start.k, pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget,
+                start.lambda_hint};
   std::promise<ReplanResult> promise;
   {
     std::unique_lock<std::mutex> lock(mutex_);

@@ -5,6 +5,8 @@
 // replan cache. Run: build/tests/bench/bench_replan [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,10 +67,58 @@ void BM_Replan(benchmark::State& state) {
   }
   state.counters["states"] = r.plan->policy->state_count();
   state.counters["risk"] = r.risk;
+  state.counters["time_s"] = r.expected_time_s;
   state.counters["budget"] = budget;
   state.SetLabel(r.solver);
 }
 BENCHMARK(BM_Replan)->Arg(1)->Arg(3)->Arg(6)->Arg(10)->Arg(15)->Arg(18)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+/// The same re-solve, phase by phase (the Replanner's steps as public calls): the model of the
+/// rest of the tour, the Lagrangian on it (its passes counted), the Lagrangian-only solve
+/// (model + Lagrangian + policy: the policy phase is its time minus the two before), and the
+/// PlanContext (risk-to-go and time-to-go).
+void BM_ReplanPhases(benchmark::State& state) {
+  const Solved& s = solved();
+  const int k = static_cast<int>(state.range(0));
+  const int st = busiest_state(s, k);
+  auto start = planner::state_start(*s.result.policy, st);
+  const auto& sc = s.world->scenario;
+  start.power = std::make_shared<const std::array<common::PowerDistribution, 2>>(
+      std::array<common::PowerDistribution, 2>{common::PowerDistribution(sc.energy, sc.uav.speed_be_mps),
+                                               common::PowerDistribution(sc.energy, sc.uav.speed_br_mps)});
+  planner::SolveOptions opt;
+  opt.disc = s.result.policy->disc;
+  opt.delta = s.risk_to_go[static_cast<std::size_t>(st)] * (1.0 + planner::kBudgetSlack);
+  opt.start = start;
+  using Clock = std::chrono::steady_clock;
+  auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  double build = 0, lag = 0, only = 0, ctx = 0;
+  int passes = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    const auto m = planner::build_cmdp(s.world, opt.disc, start);
+    const auto t1 = Clock::now();
+    const auto l = planner::solve_lagrangian(m, opt.delta);
+    const auto t2 = Clock::now();
+    const auto r = planner::solve_lagrangian_only(s.world, opt);
+    const auto t3 = Clock::now();
+    const planner::PlanContext c(r.policy, *r.model);
+    const auto t4 = Clock::now();
+    benchmark::DoNotOptimize(c.risk_to_go.data());
+    build += secs(t0, t1);
+    lag += secs(t1, t2);
+    only += secs(t2, t3);
+    ctx += secs(t3, t4);
+    passes = l.iterations;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["build_s"] = build / n;
+  state.counters["lagrangian_s"] = lag / n;
+  state.counters["policy_s"] = (only - build - lag) / n;
+  state.counters["context_s"] = ctx / n;
+  state.counters["passes"] = passes;
+}
+BENCHMARK(BM_ReplanPhases)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

@@ -268,6 +268,65 @@ TEST(ReplanBudget, TheRiskToGoIsAFeasibleBudgetAndNoSlower) {
   EXPECT_GE(checked, 6);
 }
 
+TEST(ReplanLagrangian, TheOldMultiplierAsStartGivesTheSameOptimum) {
+  // The Lagrangian started at the replanned policy's multiplier (ModelStart::lambda_hint, as
+  // state_start sets it) against the search from lambda = 0 on the same model, with the rule's
+  // budget and budgets around it (the probes on both sides): the same value and risk to 1e-9,
+  // both certified by their dual bounds, and at most 3 passes more. With the rule's budget the
+  // hint is (nearly) optimal: the hinted searches take at most 2/3 of the passes in all (measured:
+  // 77 against 131; 3 passes, min-risk and the two at the hint, at 13 of the 20 states).
+  int compared = 0;
+  int passes_plain = 0;
+  int passes_hinted = 0;
+  for (const auto& [name, levels] : {std::pair{"toy", 41}, std::pair{"isr_paper_short", 26}}) {
+    const auto w = test::world(name);
+    const auto o = options(*w, 0.1, levels, common::BatteryRounding::kCell);
+    const auto full = solve(w, o);
+    ASSERT_EQ(full.status, SolveStatus::kOptimal);
+    ASSERT_GT(full.policy->info.lambda, 0.0);
+    const Cmdp& m = *full.model;
+    const auto r = risk_to_go(m, full.policy->probs);
+    for (int k : {1, 2, 3, 5}) {
+      if (k >= m.legs) continue;
+      for (const auto& [s, occ] : occupied_states(m, full.policy->probs, k, 3)) {
+        const ModelStart hinted = state_start(*full.policy, s);
+        EXPECT_EQ(hinted.lambda_hint, full.policy->info.lambda);
+        ModelStart plain = hinted;
+        plain.lambda_hint = 0.0;
+        const double rule = std::min(1.0, r[static_cast<std::size_t>(s)] * (1.0 + kBudgetSlack));
+        for (double f : {1.0, 0.5, 0.9, 1.1, 2.0}) {
+          SCOPED_TRACE(std::string(name) + " k = " + std::to_string(k) + ", state " + std::to_string(s) +
+                       ", budget x " + std::to_string(f));
+          auto oa = o;
+          oa.delta = std::min(1.0, rule * f);
+          oa.start = plain;
+          auto ob = oa;
+          ob.start = hinted;
+          const auto a = solve_lagrangian_only(w, oa);
+          const auto b = solve_lagrangian_only(w, ob);
+          ASSERT_EQ(a.status, b.status);
+          if (a.status != SolveStatus::kOptimal) continue;
+          const auto& ia = a.policy->info;
+          const auto& ib = b.policy->info;
+          EXPECT_NEAR(ib.expected_time_s, ia.expected_time_s, 1e-9 * ia.expected_time_s);
+          EXPECT_NEAR(ib.risk, ia.risk, 1e-9 * ia.risk + 1e-15);
+          EXPECT_LE(ib.risk, oa.delta);
+          EXPECT_NEAR(ib.lagrangian_lower_bound, ib.expected_time_s, 1e-9 * ib.expected_time_s);
+          EXPECT_NEAR(ia.lagrangian_lower_bound, ia.expected_time_s, 1e-9 * ia.expected_time_s);
+          if (f == 1.0) {
+            passes_plain += a.lagrangian.iterations;
+            passes_hinted += b.lagrangian.iterations;
+          }
+          EXPECT_LE(b.lagrangian.iterations, a.lagrangian.iterations + 3);
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GE(compared, 30);
+  EXPECT_LE(3 * passes_hinted, 2 * passes_plain) << passes_hinted << " passes hinted, " << passes_plain << " from 0";
+}
+
 TEST(ReplanBudget, MonotoneInTheBudget) {
   const auto w = test::world("isr_paper_short");
   const auto o = options(*w, 0.1, 26, common::BatteryRounding::kCell);

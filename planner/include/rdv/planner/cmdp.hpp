@@ -110,6 +110,8 @@ class Cmdp {
   /// -1 when (g, b) was not built.
   int state_index(int g, int b) const { return g_level_state_[static_cast<std::size_t>(g) * battery.levels + b]; }
   int initial_state() const { return 0; }
+  /// Where the Lagrangian's search for the multiplier starts (ModelStart::lambda_hint; 0: none).
+  double lambda_hint = 0.0;
 
   /// Calls f(successor state, probability) for every successor of column c, in order of
   /// decreasing battery level (increasing state index within the next UGV state's levels).
@@ -167,6 +169,11 @@ struct ModelStart {
   /// The power distributions at best-endurance and best-range speed, when already computed for
   /// this scenario (replanning reuses them; each is a quadrature of about 0.05 s); null: computed.
   std::shared_ptr<const std::array<common::PowerDistribution, 2>> power;
+  /// The multiplier of the policy being replanned, where the Lagrangian's search starts
+  /// (lagrangian.hpp; 0: the search starts from lambda = 0). An on-model replan's budget is the
+  /// old policy's risk-to-go, for which that multiplier is optimal: the search then takes two
+  /// passes. It changes where the search starts, not the optimum it certifies.
+  double lambda_hint = 0.0;
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.

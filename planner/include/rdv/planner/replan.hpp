@@ -38,7 +38,7 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 
 /// The model's start at built state `state` of `policy` (a replan at an on-model decision point
 /// starts from the state the decision used, so the new model is exactly the old model's
-/// sub-model from it).
+/// sub-model from it), with the policy's multiplier as the Lagrangian's starting point.
 ModelStart state_start(const Policy& policy, int state);
 
 /// A policy with what replanning needs from its model: the risk-to-go of every state and the
@@ -132,7 +132,8 @@ class Replanner {
   std::size_t solves() const;  ///< solves made (not cache hits)
 
  private:
-  using Key = std::tuple<int, int, int, double, int, int, double>;  // k, edge, offset, heading, level, budget
+  // k, edge, offset, heading, level, budget, lambda hint (the search's start can decide ties)
+  using Key = std::tuple<int, int, int, double, int, int, double, double>;
   ReplanResult solve_now(ModelStart start, double budget);
   std::shared_ptr<const common::World> world_;
   SolveOptions base_;
