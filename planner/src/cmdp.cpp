@@ -234,8 +234,17 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
   m.layer_state_begin = m.layer_g_begin;
   m.g_level_state_.assign(static_cast<std::size_t>(B), -1);
   m.g_level_state_[static_cast<std::size_t>(b0)] = 0;
-  m.state_g = {0};
-  m.state_b = {b0};
+  if (start.expected_states > 0) {
+    const auto n = static_cast<std::size_t>(start.expected_states);
+    m.state_g.reserve(n);
+    m.state_b.reserve(n);
+    m.cost.reserve(n * kNumActions);
+    m.p_fail.reserve(n * kNumActions);
+    m.col_kernel.reserve(n * kNumActions);
+    m.col_scale.reserve(n * kNumActions);
+  }
+  m.state_g.push_back(0);
+  m.state_b.push_back(b0);
 
   std::vector<char> reached;
   // Kernel ids: the forward legs of this epoch (the cell row and the full level's row), and

@@ -68,7 +68,11 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 ModelStart state_start(const Policy& policy, int state) {
   if (state < 0 || state >= policy.state_count()) throw InputError("state_start: no such state");
   const auto& u = policy.ugv[static_cast<std::size_t>(policy.state_g[static_cast<std::size_t>(state)])];
-  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr, policy.info.lambda};
+  // The rest of the tour has at most about as many states as the policy's model from epoch k on
+  // (states are numbered by epoch, so their UGV states do not decrease).
+  const auto first_g = policy.layer_g_begin[static_cast<std::size_t>(u.k)];
+  const auto later = policy.state_g.end() - std::lower_bound(policy.state_g.begin(), policy.state_g.end(), first_g);
+  return {u.k, u.ugv, policy.state_b[static_cast<std::size_t>(state)], nullptr, policy.info.lambda, later};
 }
 
 PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : policy(p), service(p) {

@@ -6,7 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <chrono>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,10 +61,14 @@ void BM_Replan(benchmark::State& state) {
   base.disc = s.result.policy->disc;
   planner::Replanner rp(s.world, base, 0);  // no cache: every iteration solves
   planner::ReplanResult r;
+  double cpu = 0.0;  // both threads (the column CPU is the main thread's)
   for (auto _ : state) {
+    const std::clock_t c0 = std::clock();
     r = rp.solve(start, budget);
+    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     benchmark::DoNotOptimize(r.plan);
   }
+  state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
   state.counters["states"] = r.plan->policy->state_count();
   state.counters["risk"] = r.risk;
   state.counters["time_s"] = r.expected_time_s;
@@ -90,35 +94,35 @@ void BM_ReplanPhases(benchmark::State& state) {
   opt.disc = s.result.policy->disc;
   opt.delta = s.risk_to_go[static_cast<std::size_t>(st)] * (1.0 + planner::kBudgetSlack);
   opt.start = start;
-  using Clock = std::chrono::steady_clock;
-  auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  // Process CPU time (both threads) per phase; wall time is the benchmark's column.
+  auto cpu = [] { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; };
   double build = 0, lag = 0, only = 0, ctx = 0;
   int passes = 0;
   for (auto _ : state) {
-    const auto t0 = Clock::now();
+    const double t0 = cpu();
     const auto m = planner::build_cmdp(s.world, opt.disc, start);
-    const auto t1 = Clock::now();
+    const double t1 = cpu();
     const auto l = planner::solve_lagrangian(m, opt.delta);
-    const auto t2 = Clock::now();
+    const double t2 = cpu();
     const auto r = planner::solve_lagrangian_only(s.world, opt);
-    const auto t3 = Clock::now();
+    const double t3 = cpu();
     const planner::PlanContext c(r.policy, *r.model);
-    const auto t4 = Clock::now();
+    const double t4 = cpu();
     benchmark::DoNotOptimize(c.risk_to_go.data());
-    build += secs(t0, t1);
-    lag += secs(t1, t2);
-    only += secs(t2, t3);
-    ctx += secs(t3, t4);
+    build += t1 - t0;
+    lag += t2 - t1;
+    only += t3 - t2;
+    ctx += t4 - t3;
     passes = l.iterations;
   }
   const double n = static_cast<double>(state.iterations());
-  state.counters["build_s"] = build / n;
-  state.counters["lagrangian_s"] = lag / n;
-  state.counters["policy_s"] = (only - build - lag) / n;
-  state.counters["context_s"] = ctx / n;
+  state.counters["build_cpu_s"] = build / n;
+  state.counters["lagrangian_cpu_s"] = lag / n;
+  state.counters["policy_cpu_s"] = (only - build - lag) / n;
+  state.counters["context_cpu_s"] = ctx / n;
   state.counters["passes"] = passes;
 }
-BENCHMARK(BM_ReplanPhases)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_ReplanPhases)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -174,6 +174,10 @@ struct ModelStart {
   /// old policy's risk-to-go, for which that multiplier is optimal: the search then takes two
   /// passes. It changes where the search starts, not the optimum it certifies.
   double lambda_hint = 0.0;
+  /// The number of states the model is expected to have (0: unknown): its per-state and
+  /// per-column arrays are reserved for that many up front, instead of growing (and being
+  /// copied) epoch by epoch. Only memory: the model does not depend on it.
+  std::int64_t expected_states = 0;
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.
