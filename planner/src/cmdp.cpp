@@ -4,6 +4,7 @@
 #include <cmath>
 #include <future>
 #include <map>
+#include <thread>
 #include <tuple>
 
 #include "rdv/common/error.hpp"
@@ -172,9 +173,9 @@ class UgvCandidates {
     return {p.to, p.from, std::llround((len - p.offset_m) / d_.ugv_resolution_m), s.heading_task};
   }
 
-  /// Local index of `raw` among the candidates (the first state seen with a key represents it).
-  int intern(const UgvState& raw) {
-    const UgvState s = canonical(raw);
+  /// Local index of canonical state `s` among the candidates (the first state seen with a key
+  /// represents it).
+  int intern_canonical(const UgvState& s) {
     auto [it, inserted] = index_.emplace(key(s), static_cast<int>(states_.size()));
     if (inserted) states_.push_back(s);
     return it->second;
@@ -273,32 +274,60 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     std::map<std::pair<int, int>, RdvKernel> rdv_kernels;  // (node, speed) -> kernels
     std::vector<const RdvKernel*> g_rdv;                    // per (g, speed) of this epoch
     std::vector<std::int32_t> g_rdv_id;
-    for (int g = g_begin; g < g_end; ++g) {
+    // The UGV's part of each step (the rendezvous problems and the patrol's motion) is
+    // independent per UGV state: computed on both cores, then the successors are interned in
+    // UGV-state order, as one loop would (the candidates' numbering does not depend on threads).
+    struct Step {
       std::array<UgvStep, kNumActions> steps;
-      const UgvState ug = m.ugv[static_cast<std::size_t>(g)].ugv;
-      for (std::size_t sp = 0; sp < 2; ++sp) {
-        UgvStep& f = steps[sp];
-        f.duration_s = leg / speeds[sp];
-        f.first_leg_m = leg;
-        if (!last) f.next_g = cand.intern(world->patrol.advance(ug, f.duration_s));
+      std::array<UgvState, kNumActions> next;  ///< canonical successors (unused when `last`)
+    };
+    std::vector<Step> work(static_cast<std::size_t>(g_end - g_begin));
+    auto compute = [&](int w_begin, int w_end) {
+      for (int g = g_begin + w_begin; g < g_begin + w_end; ++g) {
+        auto& [steps, next] = work[static_cast<std::size_t>(g - g_begin)];
+        const UgvState ug = m.ugv[static_cast<std::size_t>(g)].ugv;
+        for (std::size_t sp = 0; sp < 2; ++sp) {
+          UgvStep& f = steps[sp];
+          f.duration_s = leg / speeds[sp];
+          f.first_leg_m = leg;
+          if (!last) next[sp] = cand.canonical(world->patrol.advance(ug, f.duration_s));
 
-        UgvStep& r = steps[2 + sp];
-        const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position, speeds[sp], sc.ugv.speed_mps);
-        r.duration_s = rp.meet_after_s + sc.recharge_s + rp.return_s;
-        r.first_leg_m = rp.uav_flight_m;
-        r.second_leg_m = rp.return_flight_m;
-        r.rendezvous_node = rp.node;
-        r.meet_after_s = rp.meet_after_s;
-        if (!last) {
-          const UgvState at_p = world->patrol.normalize({RoadPosition::at(rp.node), ug.heading_task});
-          r.next_g = cand.intern(world->patrol.advance(at_p, rp.return_s));
+          UgvStep& r = steps[2 + sp];
+          const auto rp = common::solve_rendezvous(world->graph, a, a_next, ug.position, speeds[sp], sc.ugv.speed_mps);
+          r.duration_s = rp.meet_after_s + sc.recharge_s + rp.return_s;
+          r.first_leg_m = rp.uav_flight_m;
+          r.second_leg_m = rp.return_flight_m;
+          r.rendezvous_node = rp.node;
+          r.meet_after_s = rp.meet_after_s;
+          if (!last) {
+            const UgvState at_p = world->patrol.normalize({RoadPosition::at(rp.node), ug.heading_task});
+            next[2 + sp] = cand.canonical(world->patrol.advance(at_p, rp.return_s));
+          }
         }
-        const auto kkey = std::make_pair(rp.node, static_cast<int>(sp));
+      }
+    };
+    constexpr int kMinParallel = 256;  // UGV states of an epoch worth a second thread
+    const int n_work = g_end - g_begin;
+    if (n_work < kMinParallel) {
+      compute(0, n_work);
+    } else {
+      std::thread other(compute, n_work / 2, n_work);
+      compute(0, n_work / 2);
+      other.join();
+    }
+    for (auto& [steps, next] : work) {
+      for (std::size_t sp = 0; sp < 2; ++sp) {
+        UgvStep& r = steps[2 + sp];
+        if (!last) {
+          steps[sp].next_g = cand.intern_canonical(next[sp]);
+          r.next_g = cand.intern_canonical(next[2 + sp]);
+        }
+        const auto kkey = std::make_pair(r.rendezvous_node, static_cast<int>(sp));
         auto it = rdv_kernels.find(kkey);
         if (it == rdv_kernels.end())
           it = rdv_kernels
-                   .emplace(kkey, RdvKernel{DropKernel(dists[sp], rp.uav_flight_m, m.battery, disc.rounding),
-                                            DropKernel(dists[sp], rp.return_flight_m, m.battery, disc.rounding), -1})
+                   .emplace(kkey, RdvKernel{DropKernel(dists[sp], r.first_leg_m, m.battery, disc.rounding),
+                                            DropKernel(dists[sp], r.second_leg_m, m.battery, disc.rounding), -1})
                    .first;
         if (it->second.id < 0) it->second.id = add_kernel(it->second.leg2.row_of(B - 1), it->second.leg2.level0);
         g_rdv.push_back(&it->second);

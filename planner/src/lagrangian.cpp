@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <thread>
 
 namespace rdv::planner {
 
@@ -63,25 +62,6 @@ PolicyValue evaluate(const Cmdp& m, const std::vector<std::uint8_t>& actions) {
 }
 
 namespace {
-
-/// Runs f(s_begin, s_end) over the states of each epoch, last epoch first, on both cores:
-/// an epoch's states depend only on the next epoch's (the model is acyclic and layered).
-template <class F>
-void backward_layers(const Cmdp& m, F&& f) {
-  constexpr int kMinHalf = 4096;  // below this a second thread costs more than it saves
-  for (int k = m.legs - 1; k >= 0; --k) {
-    const int b = m.layer_state_begin[static_cast<std::size_t>(k)];
-    const int e = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
-    if (e - b < 2 * kMinHalf) {
-      f(b, e);
-      continue;
-    }
-    const int mid = b + (e - b) / 2;
-    std::thread other([&] { f(mid, e); });
-    f(b, mid);
-    other.join();
-  }
-}
 
 /// Backward pass choosing, per state, the action minimizing `better`'s order over
 /// (time-to-go, risk-to-go) pairs; returns the policy and its value at s0.

@@ -12,39 +12,47 @@ using nlohmann::json;
 
 namespace {
 
-/// One backward pass over the acyclic model: v(s) = sum_a pi(a | s) (own(c) + sum_s' P v(s')).
-template <class Own>
-std::vector<double> to_go(const Cmdp& m, const StochasticPolicy& probs, Own own) {
+/// The risk-to-go and time-to-go of every state, flying `probs`: one backward pass over the
+/// acyclic model for both, v(s) = sum_a pi(a | s) (own(c) + sum_s' P v(s')) with own = P_fail
+/// and the cost, on both cores (backward_layers). The risk is clamped to 1 at the end.
+struct ToGo {
+  std::vector<double> risk;
+  std::vector<double> time;
+};
+ToGo to_go(const Cmdp& m, const StochasticPolicy& probs) {
   if (probs.size() != static_cast<std::size_t>(m.state_count()))
     throw InputError("replanning: policy and model differ");
-  std::vector<double> v(probs.size(), 0.0);
-  // States are numbered topologically (every successor has a larger index): one pass backwards.
-  for (int s = m.state_count() - 1; s >= 0; --s) {
-    double acc = 0.0;
-    for (int a = 0; a < kNumActions; ++a) {
-      const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
-      if (pa == 0.0) continue;
-      const std::int64_t c = static_cast<std::int64_t>(s) * kNumActions + a;
-      double va = own(static_cast<std::size_t>(c));
-      m.for_each_successor(c, [&](std::int32_t s2, double p) { va += p * v[static_cast<std::size_t>(s2)]; });
-      acc += pa * va;
+  ToGo v{std::vector<double>(probs.size(), 0.0), std::vector<double>(probs.size(), 0.0)};
+  backward_layers(m, [&](int s_begin, int s_end) {
+    for (int s = s_end - 1; s >= s_begin; --s) {
+      double risk = 0.0;
+      double time = 0.0;
+      for (int a = 0; a < kNumActions; ++a) {
+        const double pa = probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)];
+        if (pa == 0.0) continue;
+        const std::int64_t c = static_cast<std::int64_t>(s) * kNumActions + a;
+        double ra = m.p_fail[static_cast<std::size_t>(c)];
+        double ta = m.cost[static_cast<std::size_t>(c)];
+        m.for_each_successor(c, [&](std::int32_t s2, double p) {
+          ra += p * v.risk[static_cast<std::size_t>(s2)];
+          ta += p * v.time[static_cast<std::size_t>(s2)];
+        });
+        risk += pa * ra;
+        time += pa * ta;
+      }
+      v.risk[static_cast<std::size_t>(s)] = risk;
+      v.time[static_cast<std::size_t>(s)] = time;
     }
-    v[static_cast<std::size_t>(s)] = acc;
-  }
+  });
+  for (double& x : v.risk) x = std::min(1.0, x);
   return v;
 }
 
 }  // namespace
 
-std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) {
-  auto r = to_go(m, probs, [&](std::size_t c) { return m.p_fail[c]; });
-  for (double& x : r) x = std::min(1.0, x);
-  return r;
-}
+std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) { return to_go(m, probs).risk; }
 
-std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs) {
-  return to_go(m, probs, [&](std::size_t c) { return m.cost[c]; });
-}
+std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs) { return to_go(m, probs).time; }
 
 ModelStart model_start(const Situation& s, const common::World& world, const Discretization& disc) {
   const auto& g = world.graph;
@@ -79,8 +87,9 @@ PlanContext::PlanContext(std::shared_ptr<const Policy> p, const Cmdp& m) : polic
   if (policy->state_count() != m.state_count() || policy->ugv.size() != m.ugv.size())
     throw InputError("replanning: the policy (" + std::to_string(policy->state_count()) +
                      " states) was not solved on this model (" + std::to_string(m.state_count()) + " states)");
-  risk_to_go = planner::risk_to_go(m, policy->probs);
-  time_to_go = planner::time_to_go(m, policy->probs);
+  auto v = to_go(m, policy->probs);
+  risk_to_go = std::move(v.risk);
+  time_to_go = std::move(v.time);
   next_g.resize(m.ugv_steps.size());
   for (std::size_t g = 0; g < m.ugv_steps.size(); ++g)
     for (std::size_t a = 0; a < kNumActions; ++a) next_g[g][a] = m.ugv_steps[g][a].next_g;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rdv/common/energy_model.hpp"
@@ -157,6 +158,26 @@ class Cmdp {
   std::vector<std::int32_t> g_level_state_;  ///< dense (g, b) -> state index, -1 when not built
   std::int64_t transitions_ = 0;
 };
+
+/// Runs f(s_begin, s_end) over the states of each epoch of `m`, last epoch first, on both
+/// cores: an epoch's states depend only on the next epoch's (the model is acyclic and layered),
+/// so a backward pass may split each epoch in two halves.
+template <class F>
+void backward_layers(const Cmdp& m, F&& f) {
+  constexpr int kMinHalf = 4096;  // below this a second thread costs more than it saves
+  for (int k = m.legs - 1; k >= 0; --k) {
+    const int b = m.layer_state_begin[static_cast<std::size_t>(k)];
+    const int e = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
+    if (e - b < 2 * kMinHalf) {
+      f(b, e);
+      continue;
+    }
+    const int mid = b + (e - b) / 2;
+    std::thread other([&] { f(mid, e); });
+    f(b, mid);
+    other.join();
+  }
+}
 
 /// Where the model starts: by default the mission's start, (k = 0, the UGV's start, a full
 /// battery). A later start gives the model of the rest of the tour from that state, for
