@@ -186,8 +186,9 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
   // responses there, ties to the lower and to the higher risk, bracket delta exactly, or the
   // lower-risk one is feasible with a duality gap within rel_tol (its risk is the budget up to
   // the budget's slack). Otherwise one probe 1/64 away on the side the hint's response points
-  // to, then the intersections below (a far lambda* is found as from scratch). The risk of a best response does not increase with lambda,
-  // so a response above delta at some lambda > 0 proves that lambda = 0 is above delta too.
+  // to, then the intersections below (a far lambda* is found as from scratch). The risk of a
+  // best response does not increase with lambda, so a response above delta at some lambda > 0
+  // proves that lambda = 0 is above delta too.
   const double hint = m.lambda_hint;
   double lo = 0.0;
   double hi = std::numeric_limits<double>::infinity();

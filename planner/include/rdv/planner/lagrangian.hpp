@@ -75,9 +75,9 @@ struct LagrangianCache {
   std::map<double, PurePolicy> risky;  ///< lambda -> best response, ties to the higher risk
 };
 
-/// Finds the multiplier lambda* at which the best response's risk crosses delta
-/// (docs/solver.md): a geometric bracket, then intersections of the dual function's lines
-/// (exact breakpoint). `rel_tol` is the relative tolerance on the dual value at the breakpoint.
+/// Finds the multiplier lambda* at which the best response's risk crosses delta (docs/solver.md): intersections of the
+/// dual's lines from lambda = 0 and the min-risk policy, or from m.lambda_hint (a replan, docs/solver.md "Replanning").
+/// `rel_tol` is the relative tolerance on the dual value at the breakpoint (and on the gap of a response at the hint).
 /// `iterations` counts the passes made, not those found in `cache`.
 LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12,
                                   LagrangianCache* cache = nullptr);
