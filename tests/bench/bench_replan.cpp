@@ -80,12 +80,14 @@ BENCHMARK(BM_Replan)->Arg(1)->Arg(3)->Arg(6)->Arg(10)->Arg(15)->Arg(18)->Unit(be
 /// The same re-solve, phase by phase (the Replanner's steps as public calls): the model of the
 /// rest of the tour, the Lagrangian on it (its passes counted), the Lagrangian-only solve
 /// (model + Lagrangian + policy: the policy phase is its time minus the two before), and the
-/// PlanContext (risk-to-go and time-to-go).
+/// PlanContext (risk-to-go and time-to-go). The second argument 0 drops the multiplier hint
+/// (as a replan from a live situation, model_start, has none).
 void BM_ReplanPhases(benchmark::State& state) {
   const Solved& s = solved();
   const int k = static_cast<int>(state.range(0));
   const int st = busiest_state(s, k);
   auto start = planner::state_start(*s.result.policy, st);
+  if (state.range(1) == 0) start.lambda_hint = 0.0;
   const auto& sc = s.world->scenario;
   start.power = std::make_shared<const std::array<common::PowerDistribution, 2>>(
       std::array<common::PowerDistribution, 2>{common::PowerDistribution(sc.energy, sc.uav.speed_be_mps),
@@ -122,7 +124,13 @@ void BM_ReplanPhases(benchmark::State& state) {
   state.counters["context_cpu_s"] = ctx / n;
   state.counters["passes"] = passes;
 }
-BENCHMARK(BM_ReplanPhases)->Arg(1)->Arg(6)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ReplanPhases)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({6, 1})
+    ->Args({6, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace
 
