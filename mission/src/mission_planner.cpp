@@ -282,7 +282,8 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     if (reused) {
       r = std::move(*reused);  // an on-model replan at an occupied state of the same model: the current policy is optimal
     } else if (off) {
-      r = rd.replanner().solve(s, b.budget, known);  // from the live situation
+      // From the live situation; the search starts at the current policy's multiplier.
+      r = rd.replanner().solve(s, b.budget, known, plan_->policy->info.lambda);
     } else {
       // From the built state decided in (with nothing new known, the new model is the old one's
       // sub-model from it, as the budget rule assumes).

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "rdv/common/energy_model.hpp"
@@ -111,6 +112,8 @@ class Cmdp {
   /// -1 when (g, b) was not built.
   int state_index(int g, int b) const { return g_level_state_[static_cast<std::size_t>(g) * battery.levels + b]; }
   int initial_state() const { return 0; }
+  /// Where the Lagrangian's search for the multiplier starts (ModelStart::lambda_hint; 0: none).
+  double lambda_hint = 0.0;
 
   /// Calls f(successor state, probability) for every successor of column c, in order of
   /// decreasing battery level (increasing state index within the next UGV state's levels).
@@ -157,6 +160,26 @@ class Cmdp {
   std::int64_t transitions_ = 0;
 };
 
+/// Runs f(s_begin, s_end) over the states of each epoch of `m`, last epoch first, on both
+/// cores: an epoch's states depend only on the next epoch's (the model is acyclic and layered),
+/// so a backward pass may split each epoch in two halves.
+template <class F>
+void backward_layers(const Cmdp& m, F&& f) {
+  constexpr int kMinHalf = 4096;  // below this a second thread costs more than it saves
+  for (int k = m.legs - 1; k >= 0; --k) {
+    const int b = m.layer_state_begin[static_cast<std::size_t>(k)];
+    const int e = m.layer_state_begin[static_cast<std::size_t>(k) + 1];
+    if (e - b < 2 * kMinHalf) {
+      f(b, e);
+      continue;
+    }
+    const int mid = b + (e - b) / 2;
+    std::thread other([&] { f(mid, e); });
+    f(b, mid);
+    other.join();
+  }
+}
+
 /// Where the model starts: by default the mission's start, (k = 0, the UGV's start, a full
 /// battery). A later start gives the model of the rest of the tour from that state, for
 /// replanning (docs/solver.md, "Replanning"): its epochs before k are empty, its state 0 is
@@ -169,6 +192,15 @@ struct ModelStart {
   /// this scenario (replanning reuses them; each is a quadrature of about 0.05 s); null: computed.
   std::shared_ptr<const std::array<common::PowerDistribution, 2>> power;
   KnownChanges known;  ///< the changes the model is built with (none by default)
+  /// The multiplier of the policy being replanned, where the Lagrangian's search starts
+  /// (lagrangian.hpp; 0: the search starts from lambda = 0). An on-model replan's budget is the
+  /// old policy's risk-to-go, for which that multiplier is optimal: the search then takes two
+  /// passes. It changes where the search starts, not the optimum it certifies.
+  double lambda_hint = 0.0;
+  /// The number of states the model is expected to have (0: unknown): its per-state and
+  /// per-column arrays are reserved for that many up front, instead of growing (and being
+  /// copied) epoch by epoch. Only memory: the model does not depend on it.
+  std::int64_t expected_states = 0;
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.

@@ -38,7 +38,7 @@ ModelStart model_start(const Situation& s, const common::World& world, const Dis
 
 /// The model's start at built state `state` of `policy` (a replan at an on-model decision point
 /// starts from the state the decision used, so the new model is exactly the old model's
-/// sub-model from it).
+/// sub-model from it), with the policy's multiplier as the Lagrangian's starting point.
 ModelStart state_start(const Policy& policy, int state);
 
 /// A policy with what replanning needs from its model: the risk-to-go of every state and the
@@ -122,8 +122,10 @@ class Replanner {
   Replanner(std::shared_ptr<const common::World> world, SolveOptions base, std::size_t cache_entries = 256);
 
   /// The model from `s` solved with risk budget `budget` (clamped to [0, 1]), built with the
-  /// changes `known`. Throws Error when CLP fails to prove optimality.
-  ReplanResult solve(const Situation& s, double budget, const KnownChanges& known = {});
+  /// changes `known`; the Lagrangian's search starts at `lambda_hint` (ModelStart::lambda_hint:
+  /// e.g. the multiplier of the policy being replanned). Throws Error when CLP fails to prove
+  /// optimality.
+  ReplanResult solve(const Situation& s, double budget, const KnownChanges& known = {}, double lambda_hint = 0.0);
   /// The same from a model start (e.g. state_start of an on-model decision; its `known` is used).
   ReplanResult solve(const ModelStart& start, double budget);
 
@@ -132,8 +134,9 @@ class Replanner {
   std::size_t solves() const;  ///< solves made (not cache hits)
 
  private:
-  // k, edge, offset, heading, level, budget, the known changes from k (known_key)
-  using Key = std::tuple<int, int, int, double, int, int, double, std::vector<double>>;
+  // k, edge, offset, heading, level, budget, lambda hint (the search's start can decide ties),
+  // the known changes from k (known_key)
+  using Key = std::tuple<int, int, int, double, int, int, double, double, std::vector<double>>;
   ReplanResult solve_now(ModelStart start, double budget);
   std::shared_ptr<const common::World> world_;
   SolveOptions base_;
