@@ -282,8 +282,10 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     if (reused) {
       r = std::move(*reused);  // an on-model replan at an occupied state of the same model: the current policy is optimal
     } else if (off) {
-      // From the live situation; the search starts at the current policy's multiplier.
-      r = rd.replanner().solve(s, b.budget, known, plan_->policy->info.lambda);
+      // From the live situation. No multiplier hint: it is part of the cache key, and off-model
+      // replans from other plans would then miss each other's solves (isr_paper, ugv_stop:300:120,
+      // delta 0.1, 5000 trials: 377 solves and 83 s with it, 311 and 73 s without, same rates).
+      r = rd.replanner().solve(s, b.budget, known);
     } else {
       // From the built state decided in (with nothing new known, the new model is the old one's
       // sub-model from it, as the budget rule assumes).

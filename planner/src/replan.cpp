@@ -194,10 +194,9 @@ ReplanResult Replanner::solve_now(ModelStart start, double budget) {
   return r;
 }
 
-ReplanResult Replanner::solve(const Situation& s, double budget, const KnownChanges& known, double lambda_hint) {
+ReplanResult Replanner::solve(const Situation& s, double budget, const KnownChanges& known) {
   ModelStart start = model_start(s, *world_, base_.disc);
   start.known = known;
-  start.lambda_hint = lambda_hint;
   return solve(start, budget);
 }
 

@@ -122,10 +122,8 @@ class Replanner {
   Replanner(std::shared_ptr<const common::World> world, SolveOptions base, std::size_t cache_entries = 256);
 
   /// The model from `s` solved with risk budget `budget` (clamped to [0, 1]), built with the
-  /// changes `known`; the Lagrangian's search starts at `lambda_hint` (ModelStart::lambda_hint:
-  /// e.g. the multiplier of the policy being replanned). Throws Error when CLP fails to prove
-  /// optimality.
-  ReplanResult solve(const Situation& s, double budget, const KnownChanges& known = {}, double lambda_hint = 0.0);
+  /// changes `known`. Throws Error when CLP fails to prove optimality.
+  ReplanResult solve(const Situation& s, double budget, const KnownChanges& known = {});
   /// The same from a model start (e.g. state_start of an on-model decision; its `known` is used).
   ReplanResult solve(const ModelStart& start, double budget);
 
