@@ -1,5 +1,8 @@
-# Google Benchmark binaries (added below)
-add_executable(bench_planner bench_planner.cpp)
+# Google Benchmark binaries (added below). The solver benchmarks share one main() that
+# re-executes with huge pages, as rdv_plan does.
+add_library(rdv_bench_huge_pages_main OBJECT huge_pages_main.cpp)
+target_link_libraries(rdv_bench_huge_pages_main PRIVATE rdv::common benchmark::benchmark)
+add_executable(bench_planner bench_planner.cpp $<TARGET_OBJECTS:rdv_bench_huge_pages_main>)
 target_link_libraries(bench_planner PRIVATE rdv::planner_core benchmark::benchmark)
 target_compile_definitions(bench_planner PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 
@@ -15,6 +18,6 @@ if(RDV_BUILD_DDS)
 endif()
 
 # Replanning latency: the re-solve from a state at tour node k (docs/solver.md, "Replanning").
-add_executable(bench_replan bench_replan.cpp)
+add_executable(bench_replan bench_replan.cpp $<TARGET_OBJECTS:rdv_bench_huge_pages_main>)
 target_link_libraries(bench_replan PRIVATE rdv::planner_core benchmark::benchmark)
 target_compile_definitions(bench_replan PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -7,7 +7,6 @@
 #include <memory>
 #include <string>
 
-#include "rdv/common/huge_pages.hpp"
 #include "rdv/planner/lagrangian.hpp"
 #include "rdv/planner/lp.hpp"
 #include "rdv/planner/solve.hpp"
@@ -156,11 +155,3 @@ BENCHMARK(BM_ClpCold)->Arg(26)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  rdv::common::reexec_with_huge_pages(argv);  // as rdv_plan does (docs/solver.md); RDV_HUGE_PAGES=0: without
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

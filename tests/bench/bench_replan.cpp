@@ -11,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "rdv/common/huge_pages.hpp"
 #include "rdv/planner/lagrangian.hpp"
 #include "rdv/planner/replan.hpp"
 #include "rdv/planner/solve.hpp"
@@ -135,14 +134,3 @@ BENCHMARK(BM_ReplanPhases)
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  // As rdv_plan and rdv_planner do (docs/solver.md, "Huge pages"); RDV_HUGE_PAGES=0: without. Without
-  // huge pages a re-solve's fresh model arrays fault page by page, and how much of the heap the
-  // first solve left mapped decides the latency (k = 1: 120 ms or 330 ms, by the build).
-  rdv::common::reexec_with_huge_pages(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
