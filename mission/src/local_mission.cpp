@@ -14,7 +14,7 @@ MissionConfig mission_config(const LocalMissionOptions& opt) {
   MissionConfig c;
   c.seed = opt.seed;
   c.trial = opt.trial;
-  c.announced_tasks = opt.disturbances.planner_part().extra_tasks;  // what the planner is told
+  c.announced = opt.disturbances.planner_part();  // what the planner is told
   return c;
 }
 

@@ -250,14 +250,13 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const ReplanningDecider& rd = *decider_->replanning();
   const int every = rd.options().every;
   const bool off = !planner::on_model(*plan_->policy, d);
-  const auto announced = std::find_if(cfg_.announced_tasks.begin(), cfg_.announced_tasks.end(),
-                                      [&](const common::ExtraTask& t) { return t.after_k == s.k; });
+  const common::ExtraTask* announced = cfg_.announced.announced_task_after(s.k);
   std::string reason;
   if (d.off_model)
     reason = "off_model";
   else if (off)
     reason = "ugv_off_model";  // matched to a built UGV state farther than the model's resolution
-  else if (announced != cfg_.announced_tasks.end())
+  else if (announced)
     reason = "new_task";  // an operator's tasking change reaches the planner at this node
   else if (replan_owed_)
     reason = *replan_owed_;
@@ -266,13 +265,12 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   if (reason.empty()) return;
   replan_owed_.reset();
   // What the new model knows: the UGV's patrol speed factor (re-estimated where the UGV is not
-  // where the model put it) and the task points announced so far (those of legs from k on).
+  // where the model put it) and the task point announced for the leg from k, if any (those of
+  // earlier legs are flown, those of later ones not told yet).
   std::optional<double> estimate;
   if (off && (estimate = observed_patrol_factor(s, t_s))) patrol_factor_ = *estimate;
   planner::KnownChanges known{patrol_factor_, {}};
-  for (const auto& t : cfg_.announced_tasks)
-    if (t.after_k <= s.k) known.tasks.push_back(t);
-  known = known.from_node(s.k);
+  if (announced) known.tasks.push_back(*announced);
   const std::optional<planner::PlanStep> last = last_step_k_ == s.k - 1 ? last_step_ : std::nullopt;
   const planner::Budget b = planner::replan_budget(*plan_, d, last);
   planner::ReplanResult r;

@@ -68,10 +68,10 @@ int main(int argc, char** argv) {
     if (delta) sc.planning.delta = *delta;
     if (battery_levels) sc.planning.battery_levels = *battery_levels;
     rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
-    opt.mission.announced_tasks = disturbances.planner_part().extra_tasks;
-    if (!opt.quiet && !opt.mission.announced_tasks.empty()) {
+    opt.mission.announced = disturbances.planner_part();
+    if (!opt.quiet && !opt.mission.announced.empty()) {
       std::string specs;
-      for (const auto& t : disturbances.planner_part().specs()) specs += (specs.empty() ? "" : ", ") + t;
+      for (const auto& t : opt.mission.announced.specs()) specs += (specs.empty() ? "" : ", ") + t;
       std::printf("[planner] announced task points (told at their nodes K): %s\n", specs.c_str());
     }
     std::shared_ptr<const pl::Policy> policy;

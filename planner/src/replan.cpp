@@ -52,8 +52,6 @@ ToGo to_go(const Cmdp& m, const StochasticPolicy& probs) {
 
 std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs) { return to_go(m, probs).risk; }
 
-std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs) { return to_go(m, probs).time; }
-
 ModelStart model_start(const Situation& s, const common::World& world, const Discretization& disc) {
   const auto& g = world.graph;
   ModelStart st;

@@ -34,9 +34,9 @@ struct MissionConfig {
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;  ///< a distributed mission is trial 0 of its seed
   double time_scale = 0.0;
-  /// Task points announced to the planner (new_task: Disturbances::planner_part): at decision
-  /// point after_k a replanning planner replans with the leg through the point.
-  std::vector<common::ExtraTask> announced_tasks;
+  /// What the planner is told of (Disturbances::planner_part: the announced task points, new_task):
+  /// at decision point K of one a replanning planner replans with the leg through the point.
+  common::Disturbances announced;
 };
 
 /// A UAV decision point (UavState with a request id), already validated for types.

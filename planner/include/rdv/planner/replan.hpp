@@ -28,8 +28,6 @@ namespace rdv::planner {
 /// the probability of failing from s on, flying `probs` (one backward pass; R[0] is the
 /// policy's risk).
 std::vector<double> risk_to_go(const Cmdp& m, const StochasticPolicy& probs);
-/// The expected time-to-go of every state, flying `probs` (T[0] is the policy's expected time).
-std::vector<double> time_to_go(const Cmdp& m, const StochasticPolicy& probs);
 
 /// The model's start for a live situation: its tour node, its UGV state (quantized to the
 /// model's resolution, so that situations the model cannot tell apart share one start), and
