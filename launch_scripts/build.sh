@@ -1,10 +1,20 @@
 #!/usr/bin/env bash
-# Configures (once) and builds the project in ./build with both cores.
-# Usage: launch_scripts/build.sh [extra cmake -D options...]
+# Configures (once, and again after a configure that failed) and builds the project in ./build
+# with both cores.
+# Usage: launch_scripts/build.sh [--target T ...] [extra cmake -D options...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${RDV_BUILD_DIR:-$root/build}"
-if [ ! -f "$build/CMakeCache.txt" ] || [ $# -gt 0 ]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}" "$@"
+targets=()
+options=()
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --target) [ $# -ge 2 ] || { echo "build.sh: --target needs a name" >&2; exit 2; }; targets+=(--target "$2"); shift 2 ;;
+    *) options+=("$1"); shift ;;
+  esac
+done
+# A failed configure leaves CMakeCache.txt but no build system: configure again then.
+if { [ ! -f "$build/Makefile" ] && [ ! -f "$build/build.ninja" ]; } || [ ${#options[@]} -gt 0 ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}" "${options[@]}"
 fi
-cmake --build "$build" -j "$(nproc)"
+cmake --build "$build" -j "$(nproc)" "${targets[@]}"

@@ -15,7 +15,8 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-if [ ! -f "$build/CMakeCache.txt" ]; then
+# A failed configure leaves CMakeCache.txt but no build system: configure again then.
+if [ ! -f "$build/Makefile" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DRDV_FUZZ=ON \
     -DRDV_BUILD_TESTS=OFF -DRDV_BUILD_BENCH=OFF "${launcher[@]}"
 fi

@@ -91,12 +91,9 @@ fi
 
 ./launch_scripts/setup.sh
 build="${RDV_BUILD_DIR:-$root/build}"
-if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}"
-fi
-targets=(rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent)
-[ "$view" = 1 ] && targets+=(rdv_view)
-cmake --build "$build" -j2 --target "${targets[@]}"
+targets=(--target rdv_plan --target rdv_planner --target rdv_uav_agent --target rdv_ugv_agent)
+[ "$view" = 1 ] && targets+=(--target rdv_view)
+./launch_scripts/build.sh "${targets[@]}"
 plan="$build/planner/cli/rdv_plan"
 planner="$build/planner/node/rdv_planner"
 uav="$build/uav_agent/node/rdv_uav_agent"

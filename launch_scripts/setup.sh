@@ -13,7 +13,7 @@ PACKAGES=(
   gnuplot-nox
   iproute2
   openssl libssl-dev
-  cyclonedds-dev python3
+  cyclonedds-dev cyclonedds-tools python3
   chromium fonts-dejavu-core
   clang libclang-rt-14-dev
 )
