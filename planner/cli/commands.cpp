@@ -108,6 +108,9 @@ json solve_json(const pl::SolveResult& r, const std::optional<pl::MonteCarloSumm
             {"lp_rows", i.lp.rows},
             {"lp_cols", i.lp.cols},
             {"lp_nonzeros", i.lp.nonzeros},
+            {"lp_cols_loaded", i.lp_loaded.cols},
+            {"lp_nonzeros_loaded", i.lp_loaded.nonzeros},
+            {"lp_pricing_rounds", i.lp_pricing_rounds},
             {"expected_time_s", i.expected_time_s},
             {"risk", i.risk},
             {"expected_rendezvous", i.expected_rendezvous},
@@ -208,6 +211,9 @@ int cmd_solve() {
     std::printf("model           %d states (%zu UGV states), %lld transitions\n", m.state_count(), m.ugv.size(),
                 static_cast<long long>(m.transition_count()));
     std::printf("LP              %d rows, %d cols, %lld nonzeros\n", i.lp.rows, i.lp.cols, static_cast<long long>(i.lp.nonzeros));
+    if (i.lp_loaded.cols > 0 && i.lp_loaded.cols < i.lp.cols)
+      std::printf("                CLP held %d cols, %lld nonzeros; the others priced out (%d pricing rounds)\n",
+                  i.lp_loaded.cols, static_cast<long long>(i.lp_loaded.nonzeros), i.lp_pricing_rounds);
     if (est)
       std::printf("size estimate   %.0f states, %.0f LP nonzeros, peak memory %s (%s, %.2f s; docs/input_validation.md)\n",
                   est->states, est->lp_nonzeros, pl::format_bytes(est->bytes).c_str(),

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
+#include <thread>
 #include <unordered_map>
 
 #include <coin/ClpSimplex.hpp>
@@ -126,14 +127,201 @@ std::int64_t count_nonzeros(const Cmdp& m, LpForm form, const Hubs& h) {
 }  // namespace
 
 struct CmdpLp::Impl {
+  const Cmdp* m = nullptr;
   ClpSimplex model;
   LpForm form = LpForm::kSparseRisk;
+  LpColumns columns = LpColumns::kAll;
+  Hubs hubs;
   int states = 0;
   int y_cols = 0;      ///< occupancy columns 4 n
   int sinks = 0;       ///< failure-sink columns/rows (sparse forms)
-  int hubs = 0;        ///< rendezvous-hub columns/rows (kHubs), after the sinks
+  int ugv_sinks = 0;   ///< of which one per UGV state, then one per epoch
+  int nhubs = 0;       ///< rendezvous-hub columns/rows (kHubs), after the sinks
+  int hub_row = 0;     ///< the first hub row
   int risk_row = 0;    ///< the row bounded by delta
-  bool solved = false;  ///< a warm solve has run: its work areas are kept
+  int rows = 0;
+  /// CLP's column of each occupancy column, -1 when it holds none (kPriced; kAll: the identity).
+  std::vector<std::int32_t> lp_col;
+  /// Per CLP column: its occupancy column, or -1 for a sink or hub (kPriced).
+  std::vector<std::int64_t> y_of;
+  std::int64_t loaded_nonzeros = 0;
+  double delta_before_load = 0.0;  ///< kPriced: the risk row's bound until the rows are loaded
+  bool solved = false;  ///< a warm solve has run and CLP's columns have not changed since
+
+  int col_of(std::int64_t c) const {
+    return columns == LpColumns::kAll ? static_cast<int>(c) : lp_col[static_cast<std::size_t>(c)];
+  }
+  /// CLP's column of sink i and of hub h.
+  int sink_col(int i) const { return (columns == LpColumns::kAll ? y_cols : 0) + i; }
+  int hub_col(int h) const { return sink_col(sinks) + h; }
+
+  /// Calls f(row, value) for every entry of occupancy column c: +1 in its state's row, its
+  /// successors' -P (or -scale in its hub's row), P_fail in its failure sink (or the risk row).
+  template <class F>
+  void for_each_entry(std::int64_t c, F&& f) const {
+    const auto cu = static_cast<std::size_t>(c);
+    const int s = static_cast<int>(c / kNumActions);
+    f(s, 1.0);
+    if (const int h = hubs.hub_of(c); h >= 0) {
+      f(hub_row + h, -m->col_scale[cu]);
+    } else {
+      m->for_each_successor(c, [&](std::int32_t s2, double p) { f(s2, -p); });
+    }
+    if (m->p_fail[cu] > 0.0) f(form != LpForm::kPaper ? states + m->state_g[static_cast<std::size_t>(s)] : risk_row, m->p_fail[cu]);
+  }
+  /// The same for sink i: f_g -1 in its sink row, +1 in its epoch's row; h_k -1 in the epoch's
+  /// row, +1 in the risk row. Two levels keep every row short, also the risk row (docs/solver.md).
+  template <class F>
+  void for_each_sink_entry(int i, F&& f) const {
+    f(states + i, -1.0);
+    f(i < ugv_sinks ? states + ugv_sinks + m->ugv[static_cast<std::size_t>(i)].k : risk_row, 1.0);
+  }
+  /// The same for hub h: level 1 passes its mass to its level-2 hub, which spreads it by the
+  /// kernel from the full level (the scale was applied by the rendezvous column).
+  template <class F>
+  void for_each_hub_entry(int h, F&& f) const {
+    f(hub_row + h, 1.0);
+    if (h < hubs.level1()) {
+      f(hub_row + hubs.level1() + hubs.up[static_cast<std::size_t>(h)], -1.0);
+    } else {
+      const auto h2 = static_cast<std::size_t>(h - hubs.level1());
+      m->for_each_kernel_successor(hubs.kid[h2], m->battery.levels - 1, hubs.next_g[h2], 1.0,
+                                   [&](std::int32_t s2, double p) { f(s2, -p); });
+    }
+  }
+
+  /// Column-major arrays of the occupancy columns `ys`, then (with_rim) the sinks and hubs
+  /// (kAll) or the sinks and hubs first (kPriced), written once in their exact size.
+  struct Arrays {
+    std::unique_ptr<CoinBigIndex[]> start;
+    std::unique_ptr<int[]> index;
+    std::unique_ptr<double[]> value;
+    std::unique_ptr<double[]> cost;
+    int cols = 0;
+    CoinBigIndex nnz = 0;
+  };
+  Arrays arrays(const std::vector<std::int64_t>& ys, bool with_rim, std::int64_t nnz) const {
+    Arrays a;
+    const int rim = with_rim ? sinks + nhubs : 0;
+    a.cols = static_cast<int>(ys.size()) + rim;
+    if (nnz < 0) {  // counted here
+      nnz = 0;
+      for (const auto c : ys) for_each_entry(c, [&](int, double) { ++nnz; });
+      for (int i = 0; i < (with_rim ? sinks : 0); ++i) for_each_sink_entry(i, [&](int, double) { ++nnz; });
+      for (int h = 0; h < (with_rim ? nhubs : 0); ++h) for_each_hub_entry(h, [&](int, double) { ++nnz; });
+    }
+    if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
+    a.nnz = static_cast<CoinBigIndex>(nnz);
+    a.start.reset(new CoinBigIndex[static_cast<std::size_t>(a.cols) + 1]);
+    a.index.reset(new int[static_cast<std::size_t>(nnz)]);
+    a.value.reset(new double[static_cast<std::size_t>(nnz)]);
+    a.cost.reset(new double[static_cast<std::size_t>(a.cols)]);
+    CoinBigIndex pos = 0;
+    int col = 0;
+    const auto put = [&](int r, double v) {
+      a.index[pos] = r;
+      a.value[pos++] = v;
+    };
+    const auto occupancy = [&] {
+      for (const auto c : ys) {
+        a.cost[col] = m->cost[static_cast<std::size_t>(c)];
+        a.start[col++] = pos;
+        for_each_entry(c, put);
+      }
+    };
+    const auto rim_columns = [&] {
+      for (int i = 0; i < (with_rim ? sinks : 0); ++i) {
+        a.cost[col] = 0.0;
+        a.start[col++] = pos;
+        for_each_sink_entry(i, put);
+      }
+      for (int h = 0; h < (with_rim ? nhubs : 0); ++h) {
+        a.cost[col] = 0.0;
+        a.start[col++] = pos;
+        for_each_hub_entry(h, put);
+      }
+    };
+    if (columns == LpColumns::kAll) {
+      occupancy();
+      rim_columns();
+    } else {
+      rim_columns();
+      occupancy();
+    }
+    a.start[col] = pos;
+    if (pos != a.nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
+    return a;
+  }
+
+  /// Gives CLP its first columns: the rows in their bounds, and the matrix taken over from our
+  /// arrays (CoinPackedMatrix::assignMatrix: no copy of it is ever made).
+  void load(Arrays a, double delta) {
+    model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
+    // CLP's own arrays in their default state (columns in [0, inf), rows free, costs 0), written
+    // in place: no bound array of ours, no empty matrix, nothing else copied.
+    model.resize(rows, a.cols);
+    std::copy_n(a.cost.get(), a.cols, model.objective());
+    double* rowlb = model.rowLower();
+    double* rowub = model.rowUpper();
+    std::fill_n(rowlb, rows, 0.0);
+    std::fill_n(rowub, rows, 0.0);
+    rowlb[m->initial_state()] = rowub[m->initial_state()] = 1.0;
+    rowlb[risk_row] = -COIN_DBL_MAX;
+    rowub[risk_row] = delta;
+    auto matrix = std::make_unique<CoinPackedMatrix>();
+    int* length = nullptr;
+    CoinBigIndex* start = a.start.release();
+    int* index = a.index.release();
+    double* value = a.value.release();
+    matrix->assignMatrix(true, rows, a.cols, a.nnz, value, index, start, length);
+    model.replaceMatrix(matrix.release(), true);
+    loaded_nonzeros = a.nnz;
+  }
+
+  /// kPriced: makes CLP hold the occupancy columns `ys` (sorted, none held yet), appended.
+  void add(const std::vector<std::int64_t>& ys, double delta) {
+    if (ys.empty()) return;
+    const bool first = y_of.empty();
+    Arrays a = arrays(ys, first, -1);
+    const int base = model.numberColumns();
+    if (first) {
+      y_of.assign(static_cast<std::size_t>(sinks + nhubs), -1);
+      load(std::move(a), delta);
+    } else {
+      model.addColumns(a.cols, nullptr, nullptr, a.cost.get(), a.start.get(), a.index.get(), a.value.get());
+      loaded_nonzeros += a.nnz;
+    }
+    const int first_y = first ? sinks + nhubs : base;
+    for (std::size_t j = 0; j < ys.size(); ++j) {
+      lp_col[static_cast<std::size_t>(ys[j])] = first_y + static_cast<int>(j);
+      y_of.push_back(ys[j]);
+    }
+    solved = false;  // CLP re-creates its work areas for the new columns
+  }
+
+  /// The occupancy columns CLP does not hold whose reduced cost under CLP's row duals is below
+  /// -kDualTolerance, in increasing order; both cores, each over half of the states.
+  std::vector<std::int64_t> price_out() const {
+    const double* pi = model.dualRowSolution();
+    const auto scan = [&](int s0, int s1, std::vector<std::int64_t>& out) {
+      for (std::int64_t c = std::int64_t{s0} * kNumActions; c < std::int64_t{s1} * kNumActions; ++c) {
+        if (lp_col[static_cast<std::size_t>(c)] >= 0) continue;
+        if (reduced_cost(c, pi) < -kDualTolerance) out.push_back(c);
+      }
+    };
+    std::vector<std::int64_t> low, high;
+    const int mid = states / 2;
+    std::thread other([&] { scan(mid, states, high); });
+    scan(0, mid, low);
+    other.join();
+    low.insert(low.end(), high.begin(), high.end());
+    return low;
+  }
+  double reduced_cost(std::int64_t c, const double* pi) const {
+    double d = m->cost[static_cast<std::size_t>(c)];
+    for_each_entry(c, [&](int r, double v) { d -= v * pi[r]; });
+    return d;
+  }
 
   LpSolution finish(std::chrono::steady_clock::time_point t0) {
     LpSolution out;
@@ -147,8 +335,15 @@ struct CmdpLp::Impl {
       default: out.status = LpStatus::kError; break;
     }
     out.objective = model.objectiveValue();
-    const double* y = model.primalColumnSolution();
-    out.y.assign(y, y + y_cols);
+    const double* x = model.primalColumnSolution();
+    if (columns == LpColumns::kAll) {
+      out.y.assign(x, x + y_cols);
+    } else {
+      out.y.assign(static_cast<std::size_t>(y_cols), 0.0);
+      for (std::size_t j = 0; j < y_of.size(); ++j)
+        if (y_of[j] >= 0) out.y[static_cast<std::size_t>(y_of[j])] = x[j];
+    }
+    out.loaded = {rows, model.numberColumns(), loaded_nonzeros};
     return out;
   }
 };
@@ -162,134 +357,95 @@ LpSize CmdpLp::shape(const Cmdp& m, LpForm form) {
           count_nonzeros(m, form, h)};
 }
 
-CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form) : impl_(std::make_unique<Impl>()) {
+CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form, LpColumns columns) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
-  const int n = m.state_count();
+  auto& im = *impl_;
+  im.m = &m;
+  im.form = form;
+  im.columns = columns;
+  im.hubs = plan_hubs(m, form);
+  im.states = m.state_count();
   const auto ny = m.column_count();
-  const bool sparse = form != LpForm::kPaper;
-  const int sinks = sink_count(m, form);
-  const Hubs hubs = plan_hubs(m, form);
-  const int nhubs = hubs.count();
-  const int hub_row = n + sinks;  // level-1 hubs, then level-2 hubs
-  const int ugv_sinks = sparse ? static_cast<int>(m.ugv.size()) : 0;  // then one per epoch
-  if (ny + sinks + nhubs > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
-  const std::int64_t nnz = count_nonzeros(m, form, hubs);
+  im.sinks = sink_count(m, form);
+  im.ugv_sinks = form != LpForm::kPaper ? static_cast<int>(m.ugv.size()) : 0;
+  im.nhubs = im.hubs.count();
+  im.hub_row = im.states + im.sinks;  // level-1 hubs, then level-2 hubs
+  if (ny + im.sinks + im.nhubs > std::numeric_limits<int>::max() / 2) throw InputError("LP too large for CLP");
+  im.y_cols = static_cast<int>(ny);
+  im.rows = im.states + im.sinks + im.nhubs + 1;
+  im.risk_row = im.rows - 1;
+  const std::int64_t nnz = count_nonzeros(m, form, im.hubs);
   if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
-  const int rows = n + sinks + nhubs + 1;
-  const int risk_row = rows - 1;
-  const auto ncols = static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks) + static_cast<std::size_t>(nhubs);
-  // The column-major arrays are written once, in the exact size, and handed to CLP, which
-  // takes them over (CoinPackedMatrix::assignMatrix): no copy of the matrix is ever made.
-  std::unique_ptr<CoinBigIndex[]> start_own(new CoinBigIndex[ncols + 1]);
-  std::unique_ptr<int[]> index_own(new int[static_cast<std::size_t>(nnz)]);
-  std::unique_ptr<double[]> value_own(new double[static_cast<std::size_t>(nnz)]);
-  CoinBigIndex* start = start_own.get();
-  int* index = index_own.get();
-  double* value = value_own.get();
-  CoinBigIndex pos = 0;
-  for (std::int64_t c = 0; c < ny; ++c) {
-    const auto cu = static_cast<std::size_t>(c);
-    start[cu] = pos;
-    const int s = static_cast<int>(c / kNumActions);
-    index[pos] = s;
-    value[pos++] = 1.0;
-    if (const int h = hubs.hub_of(c); h >= 0) {
-      index[pos] = hub_row + h;
-      value[pos++] = -m.col_scale[cu];
-    } else {
-      m.for_each_successor(c, [&](std::int32_t s2, double p) {
-        index[pos] = s2;
-        value[pos++] = -p;
-      });
-    }
-    if (m.p_fail[cu] > 0.0) {
-      index[pos] = sparse ? n + m.state_g[static_cast<std::size_t>(s)] : risk_row;
-      value[pos++] = m.p_fail[cu];
-    }
+  size_ = {im.rows, im.y_cols + im.sinks + im.nhubs, nnz};
+  im.model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
+  if (columns == LpColumns::kAll) {
+    std::vector<std::int64_t> all(static_cast<std::size_t>(ny));
+    for (std::int64_t c = 0; c < ny; ++c) all[static_cast<std::size_t>(c)] = c;
+    im.load(im.arrays(all, true, nnz), delta);
+  } else {
+    im.lp_col.assign(static_cast<std::size_t>(ny), -1);
+    im.delta_before_load = delta;
   }
-  // f_g: -1 in its sink row, +1 in its epoch's row; h_k: -1 in the epoch's row, +1 in the risk
-  // row. Two levels keep every row short, also the risk row (docs/solver.md).
-  for (int i = 0; i < sinks; ++i) {
-    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(i)] = pos;
-    index[pos] = n + i;
-    value[pos++] = -1.0;
-    index[pos] = i < ugv_sinks ? n + ugv_sinks + m.ugv[static_cast<std::size_t>(i)].k : risk_row;
-    value[pos++] = 1.0;
-  }
-  // Hubs: level 1 passes its mass to its level-2 hub, which spreads it by the kernel from the
-  // full level (the scale was applied by the rendezvous column).
-  const int full = m.battery.levels - 1;
-  for (int h = 0; h < nhubs; ++h) {
-    start[static_cast<std::size_t>(ny) + static_cast<std::size_t>(sinks) + static_cast<std::size_t>(h)] = pos;
-    index[pos] = hub_row + h;
-    value[pos++] = 1.0;
-    if (h < hubs.level1()) {
-      index[pos] = hub_row + hubs.level1() + hubs.up[static_cast<std::size_t>(h)];
-      value[pos++] = -1.0;
-    } else {
-      const auto h2 = static_cast<std::size_t>(h - hubs.level1());
-      m.for_each_kernel_successor(hubs.kid[h2], full, hubs.next_g[h2], 1.0, [&](std::int32_t s2, double p) {
-        index[pos] = s2;
-        value[pos++] = -p;
-      });
-    }
-  }
-  start[ncols] = pos;
-  if (pos != nnz) throw std::logic_error("CmdpLp: nonzero count mismatch");
-  auto& model = impl_->model;
-  model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
-  // CLP's own arrays in their default state (columns in [0, inf), rows free, costs 0), written
-  // in place: no bound or cost array of ours, no empty matrix, nothing copied.
-  model.resize(rows, static_cast<int>(ncols));
-  std::copy(m.cost.begin(), m.cost.end(), model.objective());
-  double* rowlb = model.rowLower();
-  double* rowub = model.rowUpper();
-  std::fill_n(rowlb, rows, 0.0);
-  std::fill_n(rowub, rows, 0.0);
-  rowlb[m.initial_state()] = rowub[m.initial_state()] = 1.0;
-  rowlb[risk_row] = -COIN_DBL_MAX;
-  rowub[risk_row] = delta;
-  auto matrix = std::make_unique<CoinPackedMatrix>();
-  int* length = nullptr;
-  start = start_own.release();
-  index = index_own.release();
-  value = value_own.release();
-  matrix->assignMatrix(true, rows, static_cast<int>(ncols), nnz, value, index, start, length);
-  model.replaceMatrix(matrix.release(), true);
-  impl_->form = form;
-  impl_->states = n;
-  impl_->y_cols = static_cast<int>(ny);
-  impl_->sinks = sinks;
-  impl_->hubs = nhubs;
-  impl_->risk_row = risk_row;
-  size_ = {rows, static_cast<int>(ncols), nnz};
   load_s_ = seconds_since(t0);
 }
 
 CmdpLp::~CmdpLp() = default;
 
-void CmdpLp::set_delta(double delta) { impl_->model.setRowUpper(impl_->risk_row, delta); }
+void CmdpLp::set_delta(double delta) {
+  if (impl_->model.numberRows() == 0) {
+    impl_->delta_before_load = delta;
+    return;
+  }
+  impl_->model.setRowUpper(impl_->risk_row, delta);
+}
+
+std::vector<double> CmdpLp::reduced_costs() const {
+  const auto& im = *impl_;
+  std::vector<double> d(static_cast<std::size_t>(im.y_cols), 0.0);
+  if (im.model.numberRows() == 0) return d;
+  for (std::int64_t c = 0; c < im.y_cols; ++c) d[static_cast<std::size_t>(c)] = im.reduced_cost(c, im.model.dualRowSolution());
+  return d;
+}
 
 LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extra_state, int extra_action) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto& model = impl_->model;
-  if (static_cast<int>(actions.size()) != impl_->states) throw InputError("warm start: wrong policy size");
-  model.createStatus();
-  const int ncols = impl_->y_cols + impl_->sinks + impl_->hubs;
-  for (int c = 0; c < impl_->y_cols; ++c) model.setColumnStatus(c, ClpSimplex::atLowerBound);
-  for (int g = 0; g < impl_->sinks + impl_->hubs; ++g) {  // sinks and hubs are determined by y: always basic
-    model.setColumnStatus(impl_->y_cols + g, ClpSimplex::basic);
-    model.setRowStatus(impl_->states + g, ClpSimplex::atLowerBound);
+  auto& im = *impl_;
+  auto& model = im.model;
+  if (static_cast<int>(actions.size()) != im.states) throw InputError("warm start: wrong policy size");
+  double load_s = 0.0;
+  const auto add = [&](std::vector<std::int64_t> ys) {
+    const auto t = std::chrono::steady_clock::now();
+    im.add(ys, im.delta_before_load);
+    load_s += seconds_since(t);
+  };
+  if (im.columns == LpColumns::kPriced) {  // the basis's columns CLP does not hold yet
+    std::vector<std::int64_t> missing;
+    for (int s = 0; s < im.states; ++s) {
+      const std::int64_t c = std::int64_t{s} * kNumActions + actions[static_cast<std::size_t>(s)];
+      if (im.lp_col[static_cast<std::size_t>(c)] < 0) missing.push_back(c);
+      if (s == extra_state) {
+        const std::int64_t e = std::int64_t{s} * kNumActions + extra_action;
+        if (e != c && im.lp_col[static_cast<std::size_t>(e)] < 0) missing.push_back(e);
+      }
+    }
+    add(std::move(missing));
   }
-  for (int s = 0; s < impl_->states; ++s) {
-    model.setColumnStatus(s * kNumActions + actions[static_cast<std::size_t>(s)], ClpSimplex::basic);
+  model.createStatus();
+  const int ncols = model.numberColumns();
+  for (int j = 0; j < ncols; ++j) model.setColumnStatus(j, ClpSimplex::atLowerBound);
+  for (int g = 0; g < im.sinks + im.nhubs; ++g) {  // sinks and hubs are determined by y: always basic
+    model.setColumnStatus(im.sink_col(g), ClpSimplex::basic);
+    model.setRowStatus(im.states + g, ClpSimplex::atLowerBound);
+  }
+  for (int s = 0; s < im.states; ++s) {
+    model.setColumnStatus(im.col_of(std::int64_t{s} * kNumActions + actions[static_cast<std::size_t>(s)]), ClpSimplex::basic);
     model.setRowStatus(s, ClpSimplex::atLowerBound);
   }
   if (extra_state >= 0) {
-    model.setColumnStatus(extra_state * kNumActions + extra_action, ClpSimplex::basic);
-    model.setRowStatus(impl_->risk_row, ClpSimplex::atUpperBound);
+    model.setColumnStatus(im.col_of(std::int64_t{extra_state} * kNumActions + extra_action), ClpSimplex::basic);
+    model.setRowStatus(im.risk_row, ClpSimplex::atUpperBound);
   } else {
-    model.setRowStatus(impl_->risk_row, ClpSimplex::basic);
+    model.setRowStatus(im.risk_row, ClpSimplex::basic);
   }
   std::fill_n(model.primalColumnSolution(), ncols, 0.0);
   // The start is the exact optimum, CLP certifies it. Ties between actions at lambda* leave
@@ -297,22 +453,42 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   // 1e-7 would "repair" by degenerate pivots costing seconds; 1e-6 s on costs of thousands of
   // seconds bounds the objective's error far below 1e-9 relative.
   model.setPrimalTolerance(1e-7);
-  model.setDualTolerance(1e-6);
+  model.setDualTolerance(kDualTolerance);
   // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and scaling
   // 9 M nonzeros costs 0.2 s of a certificate that needs no pivot.
   model.scaling(0);
   // The matrix is built without duplicates or tiny entries (128: skip CLP's checks), and a
   // certificate without pivots has no use for a row copy (256: none is made, 9 M nonzeros less).
   model.setSpecialOptions(model.specialOptions() | 128 | 256);
-  // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
-  // what it can of their initialization (4): 50 delta at 26 levels 7 s of CPU instead of 31 s.
-  model.primal(0, impl_->solved ? 1 | 4 : 1);
-  impl_->solved = true;
-  return impl_->finish(t0);
+  int iterations = 0;
+  int rounds = 0;
+  for (;;) {
+    // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
+    // what it can of their initialization (4) while CLP's columns are the same: 50 delta at 26
+    // levels 7 s of CPU instead of 31 s.
+    model.primal(0, im.solved ? 1 | 4 : 1);
+    im.solved = true;
+    iterations += model.numberIterations();
+    if (im.columns == LpColumns::kAll || model.status() != 0) break;
+    ++rounds;
+    auto more = im.price_out();
+    if (more.empty()) break;
+    // Negative reduced costs: CLP goes on from its basis with these columns (atLowerBound).
+    const int before = model.numberColumns();
+    add(std::move(more));
+    for (int j = before; j < model.numberColumns(); ++j) model.setColumnStatus(j, ClpSimplex::atLowerBound);
+  }
+  auto out = im.finish(t0);
+  out.iterations = iterations;
+  out.pricing_rounds = rounds;
+  out.load_s = load_s;
+  out.solve_s -= load_s;
+  return out;
 }
 
 LpSolution CmdpLp::solve_cold() {
   const auto t0 = std::chrono::steady_clock::now();
+  if (impl_->columns != LpColumns::kAll) throw InputError("CmdpLp: a cold start needs every column (LpColumns::kAll)");
   // From scratch the simplex accumulates error over ~1e4 pivots: tighter tolerances keep its
   // objective within 1e-6 (relative) of the exact one (tests/unit/planner/test_solver.cpp).
   impl_->model.setPrimalTolerance(1e-9);
@@ -322,7 +498,8 @@ LpSolution CmdpLp::solve_cold() {
   // scaling the primal simplex stopped at a non-optimal vertex on toy (1.3 % above the optimum).
   impl_->model.scaling(0);
   impl_->model.primal();
-  return impl_->finish(t0);
+  auto out = impl_->finish(t0);
+  return out;
 }
 
 }  // namespace rdv::planner

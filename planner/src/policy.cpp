@@ -58,7 +58,13 @@ json info_json(const PolicyInfo& i) {
           {"lagrangian_lower_bound", i.lagrangian_lower_bound},
           {"lp_objective", i.lp_objective},
           {"lp_iterations", i.lp_iterations},
-          {"lp", {{"rows", i.lp.rows}, {"cols", i.lp.cols}, {"nonzeros", i.lp.nonzeros}}},
+          {"lp",
+           {{"rows", i.lp.rows},
+            {"cols", i.lp.cols},
+            {"nonzeros", i.lp.nonzeros},
+            {"loaded_cols", i.lp_loaded.cols},
+            {"loaded_nonzeros", i.lp_loaded.nonzeros},
+            {"pricing_rounds", i.lp_pricing_rounds}}},
           {"timings",
            {{"transitions_s", i.timings.transitions_s},
             {"lp_load_s", i.timings.lp_load_s},
@@ -186,6 +192,10 @@ Policy policy_from_json(const json& j) {
     p.info.lp.rows = inf["lp"].value("rows", 0);
     p.info.lp.cols = inf["lp"].value("cols", 0);
     p.info.lp.nonzeros = inf["lp"].value("nonzeros", std::int64_t{0});
+    p.info.lp_loaded.rows = p.info.lp.rows;
+    p.info.lp_loaded.cols = inf["lp"].value("loaded_cols", 0);
+    p.info.lp_loaded.nonzeros = inf["lp"].value("loaded_nonzeros", std::int64_t{0});
+    p.info.lp_pricing_rounds = inf["lp"].value("pricing_rounds", 0);
   }
   if (inf.contains("timings")) {
     const json& t = inf["timings"];

@@ -167,7 +167,8 @@ SolveResult ModelSolver::solve(double delta) {
     loader = std::thread([&] {
       try {
         const auto t_load = Clock::now();
-        lp_ = std::make_unique<CmdpLp>(*model, delta);
+        lp_ = std::make_unique<CmdpLp>(*model, delta, LpForm::kHubs,
+                                       opt_.method == SolveMethod::kWarm ? LpColumns::kPriced : LpColumns::kAll);
         info.timings.lp_load_s = since(t_load);
       } catch (...) {
         load_error = std::current_exception();
@@ -243,6 +244,9 @@ SolveResult ModelSolver::solve(double delta) {
   else
     sol = lp_->solve_warm(lag.feasible.action);
   info.timings.lp_solve_s = sol.solve_s;
+  info.timings.lp_load_s += sol.load_s;
+  info.lp_loaded = sol.loaded;
+  info.lp_pricing_rounds = sol.pricing_rounds;
   info.lp_iterations = sol.iterations;
   info.lp_objective = sol.objective;
   info.solver = opt_.method == SolveMethod::kWarm ? "lagrangian+clp-warm" : "clp-cold";

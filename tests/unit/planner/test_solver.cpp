@@ -2,8 +2,11 @@
 // Monte Carlo check of the LP's risk and expected time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
+#include "rdv/common/error.hpp"
 #include "rdv/planner/lagrangian.hpp"
 #include "rdv/planner/lp.hpp"
 #include "rdv/planner/model_monte_carlo.hpp"
@@ -153,6 +156,117 @@ TEST(Solver, LpFormsHaveTheSameOptimum) {
       }
     }
   }
+}
+
+/// The pricing's reduced costs are CLP's: after CLP certifies the full LP (every column held),
+/// the reduced cost c - a^T pi computed from CLP's row duals is 0 on the basis's columns and no
+/// column's is below the dual tolerance. A wrong sign or a missing entry breaks both.
+TEST(PricedLp, ReducedCostsFromClpsDualsCertifyTheFullLp) {
+  for (const auto form : {LpForm::kHubs, LpForm::kSparseRisk}) {
+    const auto w = test::world("isr_paper_short");
+    const Cmdp m = build_cmdp(w, test::disc(*w, 26));
+    const auto lag = solve_lagrangian(m, 0.1);
+    ASSERT_GE(lag.mixed.mix_state, 0);
+    CmdpLp lp(m, 0.1, form);
+    const auto sol = lp.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    ASSERT_EQ(sol.status, LpStatus::kOptimal) << to_string(form);
+    const auto d = lp.reduced_costs();
+    ASSERT_EQ(d.size(), static_cast<std::size_t>(m.column_count()));
+    double basic_max = 0.0;
+    double min_d = 0.0;
+    for (int s = 0; s < m.state_count(); ++s) {
+      basic_max = std::max(basic_max, std::abs(d[static_cast<std::size_t>(s) * kNumActions + lag.mixed.base[static_cast<std::size_t>(s)]]));
+      for (int a = 0; a < kNumActions; ++a) min_d = std::min(min_d, d[static_cast<std::size_t>(s) * kNumActions + a]);
+    }
+    EXPECT_LT(basic_max, 1e-6) << to_string(form);
+    EXPECT_GE(min_d, -CmdpLp::kDualTolerance) << to_string(form);
+    // And some are clearly positive: the test could fail.
+    EXPECT_GT(*std::max_element(d.begin(), d.end()), 1.0) << to_string(form);
+  }
+}
+
+/// With priced columns CLP holds the basis's columns only, and certifies the same optimum and
+/// occupancy as the full LP: one pricing round, nothing added.
+TEST(PricedLp, FromTheLagrangiansBasisItHoldsOneColumnPerStateAndAgreesWithTheFullLp) {
+  for (const auto& [name, levels, delta] : {std::tuple{"toy", 101, 0.3}, std::tuple{"isr_paper_short", 26, 0.1}}) {
+    const auto w = test::world(name);
+    const Cmdp m = build_cmdp(w, test::disc(*w, levels));
+    const auto lag = solve_lagrangian(m, delta);
+    ASSERT_GE(lag.mixed.mix_state, 0) << name;
+    CmdpLp full(m, delta);
+    const auto a = full.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    CmdpLp priced(m, delta, LpForm::kHubs, LpColumns::kPriced);
+    EXPECT_EQ(priced.size().cols, full.size().cols) << name;
+    EXPECT_EQ(priced.size().nonzeros, full.size().nonzeros) << name;
+    const auto b = priced.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    ASSERT_EQ(b.status, LpStatus::kOptimal) << name;
+    EXPECT_EQ(b.iterations, 0) << name;
+    EXPECT_EQ(b.pricing_rounds, 1) << name;
+    const int rim = full.size().cols - static_cast<int>(m.column_count());  // sinks and hubs
+    EXPECT_EQ(b.loaded.cols, m.state_count() + 1 + rim) << name;
+    EXPECT_LT(b.loaded.nonzeros, full.size().nonzeros / 2) << name;
+    EXPECT_NEAR(b.objective, a.objective, 1e-9 * std::abs(a.objective)) << name;
+    ASSERT_EQ(b.y.size(), a.y.size());
+    double max_diff = 0.0;
+    for (std::size_t i = 0; i < a.y.size(); ++i) max_diff = std::max(max_diff, std::abs(a.y[i] - b.y[i]));
+    EXPECT_LT(max_diff, 1e-9) << name;
+  }
+}
+
+/// From a basis that is not optimal (the min-risk policy, risk row slack basic) the pricing
+/// finds columns with negative reduced costs, CLP pivots with them, and the loop ends at the
+/// optimum of the full LP from a cold start.
+TEST(PricedLp, FromANonOptimalBasisThePricingAddsColumnsUntilTheFullLpsOptimum) {
+  for (const auto& [name, levels, delta] : {std::tuple{"toy", 0, 0.1}, std::tuple{"isr_paper_short", 26, 0.1}}) {
+    const auto w = test::world(name);
+    const Cmdp m = build_cmdp(w, test::disc(*w, levels));
+    const auto start = min_risk_policy(m);
+    ASSERT_LE(start.value.risk, delta) << name;
+    CmdpLp cold_lp(m, delta);
+    const auto cold = cold_lp.solve_cold();
+    ASSERT_EQ(cold.status, LpStatus::kOptimal) << name;
+    CmdpLp priced(m, delta, LpForm::kHubs, LpColumns::kPriced);
+    const auto sol = priced.solve_warm(start.action);
+    ASSERT_EQ(sol.status, LpStatus::kOptimal) << name;
+    EXPECT_GT(sol.pricing_rounds, 1) << name;
+    EXPECT_GT(sol.iterations, 0) << name;
+    EXPECT_GT(sol.loaded.cols, m.state_count() + 1) << name;
+    EXPECT_NEAR(sol.objective, cold.objective, 1e-6 * std::abs(cold.objective)) << name;
+    EXPECT_LT(sol.objective, start.value.expected_time_s - 1.0) << name;  // it did move
+    const auto d = priced.reduced_costs();
+    EXPECT_GE(*std::min_element(d.begin(), d.end()), -CmdpLp::kDualTolerance) << name;
+  }
+}
+
+/// A sweep re-uses the priced LP: each delta adds the columns of its basis CLP does not hold,
+/// and every delta's optimum equals a fresh full LP's.
+TEST(PricedLp, ASweepAddsEachDeltasBasisAndKeepsTheFullLpsOptimum) {
+  const auto w = test::world("isr_paper_short");
+  const Cmdp m = build_cmdp(w, test::disc(*w, 26));
+  CmdpLp priced(m, 0.05, LpForm::kHubs, LpColumns::kPriced);
+  int loaded = 0;
+  for (const double delta : {0.05, 0.1, 0.2, 0.3}) {
+    const auto lag = solve_lagrangian(m, delta);
+    ASSERT_GE(lag.mixed.mix_state, 0) << delta;
+    priced.set_delta(delta);
+    const auto b = priced.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    CmdpLp full(m, delta);
+    const auto a = full.solve_warm(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action);
+    ASSERT_EQ(b.status, LpStatus::kOptimal) << delta;
+    EXPECT_NEAR(b.objective, a.objective, 1e-9 * std::abs(a.objective)) << delta;
+    EXPECT_GE(b.loaded.cols, loaded) << delta;  // the columns only grow
+    loaded = b.loaded.cols;
+  }
+  EXPECT_GT(loaded, m.state_count() + 1 + (CmdpLp::shape(m).cols - static_cast<int>(m.column_count())))
+      << "the deltas' bases differ";
+}
+
+/// A cold start needs every column.
+TEST(PricedLp, ColdStartIsRefused) {
+  const auto w = test::world("toy");
+  const Cmdp m = build_cmdp(w, test::disc(*w, 0));
+  CmdpLp priced(m, 0.1, LpForm::kHubs, LpColumns::kPriced);
+  EXPECT_THROW(priced.solve_cold(), InputError);
 }
 
 TEST(Solver, RiskWithinDeltaAndTimeNonIncreasingInDelta) {

@@ -22,7 +22,12 @@ struct LpSolution {
   double objective = 0.0;
   std::vector<double> y;  ///< occupancy per column (4 s + a)
   int iterations = 0;
-  double solve_s = 0.0;
+  double solve_s = 0.0;   ///< CLP and the pricing, without load_s
+  double load_s = 0.0;    ///< building and adding the columns this solve gave CLP (LpColumns::kPriced)
+  /// LpColumns::kPriced: the pricing passes over the columns CLP did not hold (each after a CLP
+  /// solve; more than one when a pass found columns to add), and the columns CLP holds at the end.
+  int pricing_rounds = 0;
+  LpSize loaded;
 };
 
 /// How the risk constraint is written.
@@ -45,15 +50,30 @@ enum class LpForm {
 };
 const char* to_string(LpForm f);
 
+/// Which occupancy columns CLP holds (the failure sinks and hubs it always holds).
+enum class LpColumns {
+  kAll,  ///< every column: the LP as it is (the cold start, the cross-checks)
+  /// Those of the warm start's basis, and those the pricing adds: after each CLP solve every
+  /// column CLP does not hold is priced with CLP's row duals (reduced cost c - a^T pi, to CLP's
+  /// dual tolerance), and the ones below it are added and CLP solves again, until none is. The
+  /// duals are then feasible for every column of the LP and CLP's optimum is the LP's
+  /// (docs/solver.md, "Priced columns"). CLP's arrays scale with its columns: at 301 levels it
+  /// holds a quarter of them.
+  kPriced,
+};
+
 /// The occupancy-measure LP of the CMDP (paper eq. 15-18): one flow-conservation row per
 /// built state, then the risk constraint. Held in COIN-OR CLP, loaded column-major in one call.
 class CmdpLp {
  public:
-  CmdpLp(const Cmdp& m, double delta, LpForm form = LpForm::kHubs);
+  /// kPriced keeps a reference to `m`, which must outlive the LP. Its columns are loaded by the
+  /// first solve_warm (none is held before).
+  CmdpLp(const Cmdp& m, double delta, LpForm form = LpForm::kHubs, LpColumns columns = LpColumns::kAll);
   ~CmdpLp();
   CmdpLp(const CmdpLp&) = delete;
   CmdpLp& operator=(const CmdpLp&) = delete;
 
+  /// The LP's shape (every column, whichever CLP holds).
   LpSize size() const { return size_; }
   /// The nonzeros the LP of `m` will have, without building it.
   static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kHubs);
@@ -66,15 +86,23 @@ class CmdpLp {
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
   /// Moves the risk row's bound to delta (a sweep re-uses the LP).
   void set_delta(double delta);
-  /// Seconds spent building the arrays and loading them into CLP.
+  /// Seconds spent building the arrays and loading them into CLP (kPriced: the rows only).
   double load_s() const { return load_s_; }
+  /// The dual tolerance of the warm solve, also the pricing's: a column whose reduced cost is
+  /// at least -kDualTolerance leaves CLP's optimum optimal.
+  static constexpr double kDualTolerance = 1e-6;
+  /// The reduced cost of every occupancy column (4 s + a) under CLP's row duals of the last
+  /// solve, held or not (tests compare it with CLP's own for the held ones).
+  std::vector<double> reduced_costs() const;
 
   /// Primal simplex warm-started from the basis of a policy: `actions` basic in every state;
   /// then either the risk row's slack basic (extra_state < 0: the policy's risk must be
   /// <= delta), or the column (extra_state, extra_action) basic and the risk row at its bound
-  /// (the Lagrangian's policy randomizing in one state, docs/solver.md).
+  /// (the Lagrangian's policy randomizing in one state, docs/solver.md). With kPriced, the
+  /// basis's columns are added when CLP does not hold them yet, and the pricing runs after CLP.
   LpSolution solve_warm(const std::vector<std::uint8_t>& actions, int extra_state = -1, int extra_action = 0);
   /// Cold start (all-slack basis, primal simplex): slow on large models; kept to cross-check.
+  /// kAll only (InputError otherwise).
   LpSolution solve_cold();
 
  private:

@@ -36,7 +36,9 @@ struct PolicyInfo {
   double lagrangian_lower_bound = 0.0;
   double lp_objective = 0.0;
   int lp_iterations = 0;
-  LpSize lp;
+  LpSize lp;         ///< the LP (every column)
+  LpSize lp_loaded;  ///< the columns CLP held (LpColumns::kPriced; the rest priced out)
+  int lp_pricing_rounds = 0;
   SolveTimings timings;
 };
 
