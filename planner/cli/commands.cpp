@@ -212,8 +212,9 @@ int cmd_solve() {
                 static_cast<long long>(m.transition_count()));
     std::printf("LP              %d rows, %d cols, %lld nonzeros\n", i.lp.rows, i.lp.cols, static_cast<long long>(i.lp.nonzeros));
     if (i.lp_loaded.cols > 0 && i.lp_loaded.cols < i.lp.cols)
-      std::printf("                CLP held %d cols, %lld nonzeros; the others priced out (%d pricing rounds)\n",
-                  i.lp_loaded.cols, static_cast<long long>(i.lp_loaded.nonzeros), i.lp_pricing_rounds);
+      std::printf("                CLP held %d cols, %lld nonzeros; the others priced out (%d pricing round%s)\n",
+                  i.lp_loaded.cols, static_cast<long long>(i.lp_loaded.nonzeros), i.lp_pricing_rounds,
+                  i.lp_pricing_rounds == 1 ? "" : "s");
     if (est)
       std::printf("size estimate   %.0f states, %.0f LP nonzeros, peak memory %s (%s, %.2f s; docs/input_validation.md)\n",
                   est->states, est->lp_nonzeros, pl::format_bytes(est->bytes).c_str(),

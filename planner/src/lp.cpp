@@ -462,6 +462,7 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   model.setSpecialOptions(model.specialOptions() | 128 | 256);
   int iterations = 0;
   int rounds = 0;
+  double pricing_s = 0.0;
   for (;;) {
     // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
     // what it can of their initialization (4) while CLP's columns are the same: 50 delta at 26
@@ -471,7 +472,9 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     iterations += model.numberIterations();
     if (im.columns == LpColumns::kAll || model.status() != 0) break;
     ++rounds;
+    const auto t_price = std::chrono::steady_clock::now();
     auto more = im.price_out();
+    pricing_s += seconds_since(t_price);
     if (more.empty()) break;
     // Negative reduced costs: CLP goes on from its basis with these columns (atLowerBound).
     const int before = model.numberColumns();
@@ -481,6 +484,7 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
   auto out = im.finish(t0);
   out.iterations = iterations;
   out.pricing_rounds = rounds;
+  out.pricing_s = pricing_s;
   out.load_s = load_s;
   out.solve_s -= load_s;
   return out;

@@ -52,10 +52,12 @@ double solve_bytes(double states, double ugv_states, int battery_levels, double 
   // the policy's probabilities and metadata.
   b += (40.0 + 8.0 + 50.0) * states + 2.0 * 8.0 * columns + 32.0 * states;
   if (lp_nonzeros <= static_cast<double>(CmdpLp::kMaxNonzeros)) {
-    // CLP: its column copy and row copy of the matrix and the factorization (12 bytes per entry
-    // each), about ten doubles per row and column.
+    // CLP holds the warm start's basis, one column per state (LpColumns::kPriced): a quarter
+    // of the nonzeros measured at 101 and 301 levels, counted as half for the columns the
+    // pricing or a sweep adds. Per held nonzero its matrix and the factorization's copies (36
+    // bytes), about ten doubles per row and held column.
     const double rows = states + ugv_states + 1.0;
-    b += 36.0 * lp_nonzeros + 80.0 * (columns + ugv_states + rows);
+    b += 36.0 * 0.5 * lp_nonzeros + 80.0 * (states + ugv_states + rows);
   }
   return b + 32.0 * 1024 * 1024;  // the process itself: code, scenario, energy tables
 }

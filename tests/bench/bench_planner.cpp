@@ -97,6 +97,26 @@ void BM_ClpWarm(benchmark::State& st) {
   st.counters["clp_iterations"] = iterations;
 }
 
+/// What solve() runs after the Lagrangian: CLP holds the basis's columns only (LpColumns::kPriced),
+/// loaded here, then certifies, then every other column is priced with CLP's duals.
+void BM_ClpWarmPriced(benchmark::State& st) {
+  const auto& p = prepared(static_cast<int>(st.range(0)));
+  planner::LpSolution sol;
+  for (auto _ : st) {
+    st.PauseTiming();
+    planner::CmdpLp lp(p.model, kDelta, planner::LpForm::kHubs, planner::LpColumns::kPriced);
+    st.ResumeTiming();
+    sol = lp.solve_warm(p.lag.mixed.base, p.lag.mixed.mix_state, p.lag.mixed.mix_action);
+    if (sol.status != planner::LpStatus::kOptimal) st.SkipWithError("CLP did not prove optimality");
+  }
+  st.counters["clp_iterations"] = sol.iterations;
+  st.counters["pricing_rounds"] = sol.pricing_rounds;
+  st.counters["loaded_cols"] = sol.loaded.cols;
+  st.counters["loaded_nonzeros"] = static_cast<double>(sol.loaded.nonzeros);
+  st.counters["load_ms"] = sol.load_s * 1e3;
+  st.counters["pricing_ms"] = sol.pricing_s * 1e3;
+}
+
 void BM_ClpCold(benchmark::State& st) {
   const auto& p = prepared(static_cast<int>(st.range(0)));
   int iterations = 0;
@@ -149,6 +169,7 @@ BENCHMARK(BM_Transitions)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->Min
 BENCHMARK(BM_LpLoad)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Lagrangian)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_ClpWarm)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_ClpWarmPriced)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_SolveEndToEnd)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Sweep50)->Arg(26)->Arg(101)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(1);
 BENCHMARK(BM_ClpCold)->Arg(26)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -27,6 +27,7 @@ struct LpSolution {
   /// LpColumns::kPriced: the pricing passes over the columns CLP did not hold (each after a CLP
   /// solve; more than one when a pass found columns to add), and the columns CLP holds at the end.
   int pricing_rounds = 0;
+  double pricing_s = 0.0;  ///< of solve_s
   LpSize loaded;
 };
 
