@@ -151,9 +151,8 @@ struct CmdpLp::Impl {
   int col_of(std::int64_t c) const {
     return columns == LpColumns::kAll ? static_cast<int>(c) : lp_col[static_cast<std::size_t>(c)];
   }
-  /// CLP's column of sink i and of hub h.
+  /// CLP's column of sink i; hub h is sink_col(sinks + h).
   int sink_col(int i) const { return (columns == LpColumns::kAll ? y_cols : 0) + i; }
-  int hub_col(int h) const { return sink_col(sinks) + h; }
 
   /// Calls f(row, value) for every entry of occupancy column c: +1 in its state's row, its
   /// successors' -P (or -scale in its hub's row), P_fail in its failure sink (or the risk row).
@@ -190,8 +189,9 @@ struct CmdpLp::Impl {
     }
   }
 
-  /// Column-major arrays of the occupancy columns `ys`, then (with_rim) the sinks and hubs
-  /// (kAll) or the sinks and hubs first (kPriced), written once in their exact size.
+  /// Column-major arrays of the occupancy columns `ys` (null: all of them, in order), then
+  /// (with_rim) the sinks and hubs (kAll) or the sinks and hubs first (kPriced), written once
+  /// in their exact size (`nnz`, or counted here when negative).
   struct Arrays {
     std::unique_ptr<CoinBigIndex[]> start;
     std::unique_ptr<int[]> index;
@@ -200,13 +200,20 @@ struct CmdpLp::Impl {
     int cols = 0;
     CoinBigIndex nnz = 0;
   };
-  Arrays arrays(const std::vector<std::int64_t>& ys, bool with_rim, std::int64_t nnz) const {
+  Arrays arrays(const std::vector<std::int64_t>* ys, bool with_rim, std::int64_t nnz) const {
+    const auto each_y = [&](auto&& f) {
+      if (!ys) {
+        for (std::int64_t c = 0; c < y_cols; ++c) f(c);
+      } else {
+        for (const auto c : *ys) f(c);
+      }
+    };
     Arrays a;
     const int rim = with_rim ? sinks + nhubs : 0;
-    a.cols = static_cast<int>(ys.size()) + rim;
-    if (nnz < 0) {  // counted here
+    a.cols = (ys ? static_cast<int>(ys->size()) : y_cols) + rim;
+    if (nnz < 0) {
       nnz = 0;
-      for (const auto c : ys) for_each_entry(c, [&](int, double) { ++nnz; });
+      each_y([&](std::int64_t c) { for_each_entry(c, [&](int, double) { ++nnz; }); });
       for (int i = 0; i < (with_rim ? sinks : 0); ++i) for_each_sink_entry(i, [&](int, double) { ++nnz; });
       for (int h = 0; h < (with_rim ? nhubs : 0); ++h) for_each_hub_entry(h, [&](int, double) { ++nnz; });
     }
@@ -223,11 +230,11 @@ struct CmdpLp::Impl {
       a.value[pos++] = v;
     };
     const auto occupancy = [&] {
-      for (const auto c : ys) {
+      each_y([&](std::int64_t c) {
         a.cost[col] = m->cost[static_cast<std::size_t>(c)];
         a.start[col++] = pos;
         for_each_entry(c, put);
-      }
+      });
     };
     const auto rim_columns = [&] {
       for (int i = 0; i < (with_rim ? sinks : 0); ++i) {
@@ -256,7 +263,6 @@ struct CmdpLp::Impl {
   /// Gives CLP its first columns: the rows in their bounds, and the matrix taken over from our
   /// arrays (CoinPackedMatrix::assignMatrix: no copy of it is ever made).
   void load(Arrays a, double delta) {
-    model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
     // CLP's own arrays in their default state (columns in [0, inf), rows free, costs 0), written
     // in place: no bound array of ours, no empty matrix, nothing else copied.
     model.resize(rows, a.cols);
@@ -282,7 +288,7 @@ struct CmdpLp::Impl {
   void add(const std::vector<std::int64_t>& ys, double delta) {
     if (ys.empty()) return;
     const bool first = y_of.empty();
-    Arrays a = arrays(ys, first, -1);
+    Arrays a = arrays(&ys, first, -1);
     const int base = model.numberColumns();
     if (first) {
       y_of.assign(static_cast<std::size_t>(sinks + nhubs), -1);
@@ -379,9 +385,7 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form, LpColumns columns) : im
   size_ = {im.rows, im.y_cols + im.sinks + im.nhubs, nnz};
   im.model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
   if (columns == LpColumns::kAll) {
-    std::vector<std::int64_t> all(static_cast<std::size_t>(ny));
-    for (std::int64_t c = 0; c < ny; ++c) all[static_cast<std::size_t>(c)] = c;
-    im.load(im.arrays(all, true, nnz), delta);
+    im.load(im.arrays(nullptr, true, nnz), delta);
   } else {
     im.lp_col.assign(static_cast<std::size_t>(ny), -1);
     im.delta_before_load = delta;
