@@ -158,9 +158,11 @@ SolveResult ModelSolver::solve(double delta) {
     return out;
   }
 
-  // The first solve loads the LP on a second thread while the Lagrangian runs (both only read
-  // the model); later ones only move the risk row's bound. Each phase's time is its own
-  // duration; they overlap, so they add up to more than total_s.
+  // The first solve sets the LP up on a second thread while the Lagrangian runs (both only read
+  // the model): the cold LP whole; the warm one's rows and hubs, its columns being the
+  // Lagrangian's basis (LpColumns::kPriced: loaded by solve_warm, its time added to lp_load_s).
+  // Later solves move the risk row's bound. Each phase's time is its own duration; they
+  // overlap, so they add up to more than total_s.
   std::exception_ptr load_error;
   std::thread loader;
   if (!lp_) {
