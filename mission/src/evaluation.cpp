@@ -40,6 +40,9 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
     s.decisions += r.decisions;
     off += r.off_model;
     match += r.ugv_match_sum_m;
+    s.replans += r.replans;
+    s.infeasible_replans += r.infeasible_replans;
+    s.max_replan_excess = std::max(s.max_replan_excess, r.max_replan_excess);
     if (r.outcome == TrialOutcome::kCompleted) {
       ++s.successes;
       t_ok += r.total_time_s;

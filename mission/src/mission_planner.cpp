@@ -303,6 +303,13 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     d = plan_->service.decide(s);
   }
   ++replans_;
+  // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
+  const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
+  const double excess = infeasible ? std::max(0.0, r.risk - b.budget) : 0.0;
+  if (infeasible) {
+    ++infeasible_replans_;
+    max_replan_excess_ = std::max(max_replan_excess_, excess);
+  }
   if (!logs()) return;
   const auto& w = world();
   json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
@@ -312,8 +319,6 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const json known_json = {{"ugv_patrol_factor", known.ugv_patrol_factor},
                            {"patrol_factor_estimate", estimate ? json(*estimate) : json(nullptr)},
                            {"tasks", tasks.specs()}};
-  // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
-  const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
   cb_.log({{"kind", "replan"},
            {"t_s", t_s},
            {"k", s.k},
@@ -326,7 +331,7 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
            {"budget", b.budget},
            {"status", planner::to_string(r.status)},
            {"risk", r.risk},
-           {"excess", infeasible ? json(std::max(0.0, r.risk - b.budget)) : json(nullptr)},
+           {"excess", infeasible ? json(excess) : json(nullptr)},
            {"min_risk", r.reused ? json(nullptr) : json(r.min_risk)},
            {"expected_time_s", r.expected_time_s},
            {"expected_end_s", t_s + r.expected_time_s},
@@ -476,6 +481,8 @@ json MissionPlanner::summary() const {
             {"decisions", static_cast<int>(records_.size())},
             {"off_model_decisions", off_model_},
             {"replans", replans_},
+            {"infeasible_replans", infeasible_replans_},
+            {"max_replan_excess", max_replan_excess_},
             {"final_energy_j", uav ? json(uav->final_energy_j) : json(nullptr)},
             {"events", std::move(events)}};
   if (!reason_.empty()) s["reason"] = reason_;

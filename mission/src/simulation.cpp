@@ -41,6 +41,8 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
   r.decisions = pl.decisions();
   r.off_model = pl.off_model_count();
   r.replans = pl.replan_count();
+  r.infeasible_replans = pl.infeasible_replan_count();
+  r.max_replan_excess = pl.max_replan_excess();
   for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
   if (r.outcome == TrialOutcome::kUavDepleted) {
     r.depleted_at_k = pl.records().back().event.k;
@@ -193,6 +195,8 @@ json to_json(const TrialResult& r, const common::World& w) {
               {"decisions", r.decisions},
               {"off_model_decisions", r.off_model},
               {"replans", r.replans},
+              {"infeasible_replans", r.infeasible_replans},
+              {"max_replan_excess", r.max_replan_excess},
               {"final_energy_j", r.final_energy_j},
               {"events", events}};
   if (r.outcome == TrialOutcome::kUavDepleted) out["depleted_at_k"] = r.depleted_at_k;

@@ -215,13 +215,16 @@ Planned plan(bool allow_greedy = true, bool replan = true) {
   return p;
 }
 
-/// Replans over a batch: how many, and how many solves the replan cache did not save.
-json replan_json(const Planned& p, const std::vector<pl::TrialResult>& trials) {
+/// Replans over a batch: how many, how many had an infeasible budget (the min-risk policy flew)
+/// and the largest excess over the budget, and how many solves the replan cache did not save.
+json replan_json(const Planned& p, const ms::EvalSummary& s) {
   const auto* rd = p.decider ? p.decider->replanning() : nullptr;
   if (!rd) return nullptr;
-  long long replans = 0;
-  for (const auto& t : trials) replans += t.replans;
-  return {{"replans", replans}, {"solves", rd->replanner().solves()}, {"every", rd->options().every}};
+  return {{"replans", s.replans},
+          {"infeasible_replans", s.infeasible_replans},
+          {"max_excess", s.max_replan_excess},
+          {"solves", rd->replanner().solves()},
+          {"every", rd->options().every}};
 }
 
 std::function<void(int, int)> progress_bar(const std::string& label) {
@@ -392,7 +395,7 @@ int cmd_evaluate() {
     j["decider"] = p.decider->name();
     j["seed"] = g_a.seed;
     j["disturbances"] = common::to_json(dist);
-    j["replanning"] = replan_json(p, trials);
+    j["replanning"] = replan_json(p, s);
     if (p.policy) {
       j["battery_levels"] = p.policy->disc.battery_levels;
       j["ugv_position_model"] = common::to_string(p.policy->disc.ugv_model);
@@ -426,9 +429,13 @@ int cmd_evaluate() {
                 p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
                 common::to_string(p.policy->disc.ugv_model),
                 p.solve_s > 0 ? fmtd(", solved in %.2f s", p.solve_s).c_str() : "");
-  if (const json rj = replan_json(p, trials); !rj.is_null())
+  if (const json rj = replan_json(p, s); !rj.is_null()) {
     std::printf("replans  %lld in %d trials (%zu solved, the rest from the cache of replans by discrete start state)\n",
-                rj["replans"].get<long long>(), n, rj["solves"].get<std::size_t>());
+                s.replans, n, rj["solves"].get<std::size_t>());
+    std::printf("         %lld with an infeasible budget (the min-risk policy flew)%s\n", s.infeasible_replans,
+                s.infeasible_replans > 0 ? fmtd(", largest excess over the budget %.6g", s.max_replan_excess).c_str()
+                                         : "");
+  }
   std::printf("\n%s", ms::format_evaluation_table(s, base, planned, paper ? &*paper : nullptr).c_str());
   if (!counts.empty()) {
     const bool with_paper =

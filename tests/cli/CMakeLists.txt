@@ -60,6 +60,15 @@ rdv_cli_case(resolution_1e-300 1 ERR "planning.ugv_position_resolution_m: must b
 rdv_cli_case(coordinate_1e300 1 ERR "road_network.nodes\\[4\\].x: must be in \\[-1e\\+07, 1e\\+07\\] m, got 1e\\+300"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_coordinate_1e300.json)
 
+# ---- evaluate with replanning (docs/evaluation.md): the replans whose budget was infeasible and
+# the largest excess, in the text and in --json's replanning object.
+rdv_cli_case(evaluate_infeasible_replans 0 OUT "replans  60 in 60 trials .* 36 with an infeasible budget \\(the min-risk policy flew\\), largest excess over the budget 0\\.11357"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000)
+rdv_cli_case(evaluate_infeasible_replans_json 0 OUT "\"replanning\":\\{\"every\":0,\"infeasible_replans\":36,\"max_excess\":0\\.1135[0-9]+,\"replans\":60,"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --json)
+rdv_cli_case(evaluate_no_infeasible_replans 0 OUT "replans  60 in 60 trials .* 0 with an infeasible budget \\(the min-risk policy flew\\)[^,]"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:2:2250:1000)
+
 # ---- solve --from (docs/solver.md, "Replanning"): the situation file's fields, one line naming the field.
 rdv_cli_case(from_ok 0 OUT "from            k = 2 at 400.000 s, 30000.0 J .level 10., risk budget 0.05"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json)

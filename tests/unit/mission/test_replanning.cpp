@@ -2,6 +2,7 @@
 // through a ReplanningDecider, logs each replan, stays reproducible (trial results do not depend
 // on the thread count or on the replan cache), and without a reason to replan it flies exactly
 // the initial policy.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rdv/common/disturbance.hpp"
+#include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/local_mission.hpp"
 #include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
@@ -203,6 +205,68 @@ TEST(Replanning, AnAnnouncedTaskReplansAtItsNodeWithTheChangedLeg) {
     const auto b = simulate_trial(plain, 5, t, false, common::parse_disturbances({"extra_task:1:2250:2000"}));
     EXPECT_EQ(a.total_time_s, b.total_time_s);
     EXPECT_EQ(a.outcome, b.outcome);
+  }
+}
+
+TEST(Replanning, TheEvaluationCountsTheInfeasibleBudgetReplansOfTheLog) {
+  // The evaluation summary's replans, infeasible-budget replans and largest excess are those of
+  // the trials' mission-log records. On toy at delta 0.2, new_task:1:2250:2000 costs more than
+  // the old plan's risk-to-go at node 1 allows in some trials and not in others; the point
+  // 1 km off the leg from node 2 is always feasible (every trial replans there).
+  const auto s = solved("toy", 0.2);
+  const ReplanningDecider d(s.result.policy, s.result.model);
+  struct Case {
+    std::string spec;
+    bool infeasible;
+  };
+  for (const Case& c : {Case{"new_task:1:2250:2000", true}, Case{"new_task:2:2250:1000", false}}) {
+    SCOPED_TRACE(c.spec);
+    BatchOptions o;
+    o.seed = 5;
+    o.trials = 60;
+    o.threads = 2;
+    o.disturbances = common::parse_disturbances({c.spec});
+    const auto batch = simulate_batch(d, o);
+    long long replans = 0, infeasible = 0;
+    double max_excess = 0.0;
+    for (std::uint64_t t = 0; t < 60; ++t) {
+      int trial_infeasible = 0;
+      double trial_excess = 0.0;
+      const auto rs = replans_of(trial_log(d, 5, t, {c.spec}));
+      for (const auto& r : rs) {
+        if (r.at("status") != "infeasible") {
+          EXPECT_TRUE(r.at("excess").is_null());
+          continue;
+        }
+        ++trial_infeasible;
+        trial_excess = std::max(trial_excess, r.at("excess").get<double>());
+      }
+      EXPECT_EQ(batch[t].replans, static_cast<int>(rs.size())) << "trial " << t;
+      EXPECT_EQ(batch[t].infeasible_replans, trial_infeasible) << "trial " << t;
+      EXPECT_EQ(batch[t].max_replan_excess, trial_excess) << "trial " << t;
+      replans += static_cast<long long>(rs.size());
+      infeasible += trial_infeasible;
+      max_excess = std::max(max_excess, trial_excess);
+    }
+    const EvalSummary sum = summarize(batch, EvalMode::kPhysical);
+    EXPECT_EQ(sum.replans, replans);
+    EXPECT_EQ(sum.infeasible_replans, infeasible);
+    EXPECT_EQ(sum.max_replan_excess, max_excess);
+    EXPECT_EQ(sum.replans, 60) << "one replan per trial, at the announcement";
+    if (c.infeasible) {
+      EXPECT_GT(sum.infeasible_replans, 0);
+      EXPECT_LT(sum.infeasible_replans, sum.replans) << "some trials can pay for the point";
+      EXPECT_GT(sum.max_replan_excess, 0.01);
+    } else {
+      EXPECT_EQ(sum.infeasible_replans, 0);
+      EXPECT_EQ(sum.max_replan_excess, 0.0);
+    }
+    // Over the first trials only: what those trials had.
+    const EvalSummary first = summarize(batch, EvalMode::kPhysical, 10);
+    long long first_infeasible = 0;
+    for (int t = 0; t < 10; ++t) first_infeasible += batch[static_cast<std::size_t>(t)].infeasible_replans;
+    EXPECT_EQ(first.replans, 10);
+    EXPECT_EQ(first.infeasible_replans, first_infeasible);
   }
 }
 

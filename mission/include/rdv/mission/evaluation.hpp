@@ -44,6 +44,12 @@ struct EvalSummary {
   long long decisions = 0;
   double off_model_share = 0.0;   ///< share of live decisions that were off_model
   double mean_ugv_match_m = 0.0;  ///< mean road distance live UGV -> matched built UGV state
+  /// Replans from the live state (docs/solver.md, "Replanning"), over all trials; of those, the
+  /// ones whose budget was infeasible (the min-risk policy flew), and the largest excess of such
+  /// a replan's risk over its budget (0: none).
+  long long replans = 0;
+  long long infeasible_replans = 0;
+  double max_replan_excess = 0.0;
   double elapsed_s = 0.0;         ///< wall time of the trials
 };
 

@@ -171,6 +171,10 @@ class MissionPlanner {
   int off_model_count() const { return off_model_; }
   /// Replans made (deciding through a ReplanningDecider; docs/solver.md, "Replanning").
   int replan_count() const { return replans_; }
+  /// Of those, the replans whose budget was infeasible (the min-risk policy flew; the `replan`
+  /// record's `excess`), and the largest excess of their risk over the budget (0: none).
+  int infeasible_replan_count() const { return infeasible_replans_; }
+  double max_replan_excess() const { return max_replan_excess_; }
   /// The decisions taken, in order.
   const std::vector<DecisionRecord>& records() const { return records_; }
   /// The summary of the mission so far (the one passed to Callbacks::finished at the end).
@@ -226,6 +230,8 @@ class MissionPlanner {
   int last_step_k_ = -1;
   std::optional<std::string> replan_owed_;
   int replans_ = 0;
+  int infeasible_replans_ = 0;
+  double max_replan_excess_ = 0.0;
   double patrol_factor_ = 1.0;       ///< the UGV's patrol speed factor as last estimated (1: as planned)
   planner::KnownChanges plan_known_;  ///< the changes plan_ was built with
 };

@@ -54,6 +54,8 @@ struct TrialResult {
   int decisions = 0;
   int off_model = 0;  ///< decisions the decider marked off_model
   int replans = 0;    ///< replans from the live state (docs/solver.md, "Replanning")
+  int infeasible_replans = 0;     ///< of those, replans whose budget was infeasible (the min-risk policy flew)
+  double max_replan_excess = 0.0;  ///< the largest excess of their risk over the budget (0: none)
   double ugv_match_sum_m = 0.0;
   int depleted_at_k = -1;  ///< tour index whose action ran out of energy
   double final_energy_j = 0.0;
