@@ -15,6 +15,48 @@ namespace rdv::mission {
 
 using nlohmann::json;
 
+namespace {
+/// The announced task points' specs, by tour node (the order they were given in does not change a replay).
+std::vector<std::string> announced_specs(const common::Disturbances& d) {
+  common::Disturbances tasks = d.planner_part();
+  std::sort(tasks.extra_tasks.begin(), tasks.extra_tasks.end(),
+            [](const common::ExtraTask& a, const common::ExtraTask& b) { return a.after_k < b.after_k; });
+  return tasks.specs();
+}
+
+std::string specs_text(const std::vector<std::string>& specs) {
+  if (specs.empty()) return "none";
+  std::string out;
+  for (const auto& s : specs) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+}  // namespace
+
+json announced_tasks_json(const common::Disturbances& announced) { return announced_specs(announced); }
+
+void check_restart_announced_tasks(const json& announcement, const common::Disturbances& given,
+                                   const std::string& log_name) {
+  common::Disturbances logged;  // a log written before the field: none announced
+  if (announcement.contains("announced_tasks")) {
+    const std::string bad = "the mission log " + log_name + ": its mission_announced record's announced_tasks ";
+    try {
+      logged = common::disturbances_from_json(announcement.at("announced_tasks"));
+    } catch (const InputError& e) {
+      throw InputError(bad + "is malformed: " + e.what());
+    }
+    if (!(logged.planner_part() == logged))
+      throw InputError(bad + "holds " + specs_text(logged.specs()) + ": only announced task points (new_task)");
+  }
+  const auto was = announced_specs(logged);
+  const auto now = announced_specs(given);
+  if (was == now) return;
+  std::string fix;
+  for (const auto& s : was) fix += " --disturbance " + s;
+  throw InputError("the mission log " + log_name + " was flown with the announced task points " + specs_text(was) +
+                   ", this planner is told of " + specs_text(now) + ": its replay would decide otherwise; restart it " +
+                   (was.empty() ? std::string("without --disturbance new_task") : "with" + fix));
+}
+
 MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb)
     : policy_(std::move(policy)),
       owned_decider_(std::make_unique<const CmdpDecider>(policy_)),

@@ -182,6 +182,8 @@ void PlannerNode::open_log() {
                        " in " + logged_naming + " naming, this planner runs on domain " +
                        std::to_string(opt_.dds.domain_id) + " in " + naming + " naming: restart it with --domain " +
                        std::to_string(logged_domain) + (logged_naming == "ros2" ? " --ros2" : " without --ros2"));
+    // The announced task points are inputs of the replay (the replans at their nodes).
+    mission::check_restart_announced_tasks(first, m.announced, path.string());
     mission_id_ = first.value("mission_id", std::uint64_t{0});
     for (const json& r : previous_)
       if (r.value("kind", "") == "restart") incarnation_ = std::max(incarnation_, r.value("incarnation", 1u));
@@ -275,7 +277,8 @@ int PlannerNode::run() {
     log({{"kind", "mission_announced"}, {"mission_id", mission_id_}, {"team_id", opt_.mission.team_id}, {"scenario", sc.name},
          {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
          {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
-         {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}, {"naming", dds::to_string(opt_.dds.naming)}});
+         {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}, {"naming", dds::to_string(opt_.dds.naming)},
+         {"announced_tasks", mission::announced_tasks_json(opt_.mission.announced)}});
   } else {
     const std::size_t n = previous_.size();
     log({{"kind", "restart"}, {"incarnation", incarnation_}, {"previous_records", n}});

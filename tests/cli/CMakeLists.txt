@@ -208,11 +208,19 @@ if(RDV_BUILD_DDS)
   # A restart (--out with a mission log) in another naming or on another domain than the log's is
   # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
   # written to the source tree.
-  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 DESTINATION ${WORK})
+  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 ${CASES}/log_announced_task DESTINATION ${WORK})
   rdv_cli_case(planner_restart_other_naming 1 ERR "was flown on DDS domain 211 in ros2 naming, this planner runs on domain 211 in native naming: restart it with --domain 211 --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 211 --out ${WORK}/log_ros2_domain211)
   rdv_cli_case(planner_restart_other_domain 1 ERR "was flown on DDS domain 212 in native naming, this planner runs on domain 0 in native naming: restart it with --domain 212 without --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --out ${WORK}/log_native_domain212)
+  # With other announced task points (new_task) than the log's: its replay would replan otherwise.
+  # A log written before the announcement record named them announced none.
+  rdv_cli_case(planner_restart_other_tasks 1 ERR "the mission log .*log_announced_task/mission_log.jsonl was flown with the announced task points new_task:1:2250:2000, this planner is told of new_task:2:100:200: its replay would decide otherwise; restart it with --disturbance new_task:1:2250:2000"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 213 --out ${WORK}/log_announced_task --disturbance new_task:2:100:200)
+  rdv_cli_case(planner_restart_without_tasks 1 ERR "was flown with the announced task points new_task:1:2250:2000, this planner is told of none: .* restart it with --disturbance new_task:1:2250:2000"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 213 --out ${WORK}/log_announced_task)
+  rdv_cli_case(planner_restart_old_log_with_task 1 ERR "log_native_domain212/mission_log.jsonl was flown with the announced task points none, this planner is told of new_task:1:2250:2000: .* restart it without --disturbance new_task"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --out ${WORK}/log_native_domain212 --disturbance new_task:1:2250:2000)
   # Against the scenario, once it is loaded (before any DDS entity): exit 1 like a bad scenario.
   rdv_cli_case(uav_disturbance_outside_tour 1 ERR "K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)

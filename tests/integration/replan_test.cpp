@@ -145,9 +145,19 @@ TEST_P(DisturbedReplanMission, TheAnnouncedTaskAndTheSlowerUgvAreReplannedAsSimu
                 r["reason"].get<std::string>().c_str(), r["known"].dump().c_str(), r["budget"].get<double>(),
                 r["risk"].get<double>(), r["status"].get<std::string>().c_str(), r["solve_s"].get<double>());
   }
+  // The announcement record names the announced task points (a restart is checked against them).
+  std::vector<std::string> announced;
+  for (const auto& spec : c.specs)
+    if (spec.rfind("new_task:", 0) == 0) announced.push_back(spec);
+  const auto log = m.mission_log();
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.front().at("kind"), "mission_announced");
+  EXPECT_EQ(log.front().at("announced_tasks"), json(announced)) << log.front().dump();
   const json sim = simulate_with(c.scenario, c.seed, m.dir(), args);
   EXPECT_EQ(sim.at("disturbances"), json(c.specs));
   EXPECT_EQ(sim.at("replans"), dist.at("replans"));
+  EXPECT_EQ(sim.at("infeasible_replans"), dist.at("infeasible_replans"));
+  EXPECT_EQ(sim.at("max_replan_excess"), dist.at("max_replan_excess"));
   expect_same_mission(dist, sim);
 }
 

@@ -12,6 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/disturbance.hpp"
+#include "rdv/common/error.hpp"
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/common/streams.hpp"
@@ -351,6 +353,51 @@ TEST(MissionPlanner, WithAPolicyTheSummaryNamesItAndDecisionsComeFromItsService)
   EXPECT_EQ(s.at("delta"), 0.1);
   EXPECT_EQ(s.at("policy_risk"), solved.policy->info.risk);
   EXPECT_TRUE(s.at("outcome").is_null());  // not finished
+}
+
+TEST(RestartAnnouncedTasks, ARestartMustBeToldTheTaskPointsTheLogWasFlownWith) {
+  // The announcement record of a log (mission_announced) names the announced task points; a
+  // restart told of others would replay other replans.
+  const auto tasks = [](const std::vector<std::string>& specs) { return common::parse_disturbances(specs).planner_part(); };
+  const common::Disturbances none;
+  const common::Disturbances two = tasks({"new_task:2:100:200", "new_task:1:2250:2000"});
+  EXPECT_EQ(announced_tasks_json(two), json::array({"new_task:1:2250:2000", "new_task:2:100:200"})) << "by tour node";
+  EXPECT_EQ(announced_tasks_json(none), json::array());
+  const json old_log = {{"kind", "mission_announced"}, {"team_id", "team1"}};  // written before the field
+  json log = old_log;
+  log["announced_tasks"] = announced_tasks_json(two);
+  auto refused = [](const json& announcement, const common::Disturbances& given) -> std::string {
+    try {
+      check_restart_announced_tasks(announcement, given, "L/mission_log.jsonl");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return {};
+  };
+  // Accepted: the same tasks (in any order); an old log and none; a new log of none and none.
+  EXPECT_EQ(refused(log, two), "");
+  EXPECT_EQ(refused(log, tasks({"new_task:1:2250:2000", "new_task:2:100:200"})), "");
+  EXPECT_EQ(refused(old_log, none), "");
+  json log_none = old_log;
+  log_none["announced_tasks"] = announced_tasks_json(none);
+  EXPECT_EQ(refused(log_none, none), "");
+  // Refused, naming the log's tasks and the given ones.
+  EXPECT_EQ(refused(log, tasks({"new_task:1:2250:2000"})),
+            "the mission log L/mission_log.jsonl was flown with the announced task points new_task:1:2250:2000, "
+            "new_task:2:100:200, this planner is told of new_task:1:2250:2000: its replay would decide otherwise; "
+            "restart it with --disturbance new_task:1:2250:2000 --disturbance new_task:2:100:200");
+  const std::string moved = refused(log, tasks({"new_task:1:2250:2000", "new_task:2:100:201"}));
+  EXPECT_NE(moved.find("told of new_task:1:2250:2000, new_task:2:100:201:"), std::string::npos) << moved;
+  EXPECT_EQ(refused(old_log, tasks({"new_task:1:2250:2000"})),
+            "the mission log L/mission_log.jsonl was flown with the announced task points none, this planner is told "
+            "of new_task:1:2250:2000: its replay would decide otherwise; restart it without --disturbance new_task");
+  EXPECT_NE(refused(log, none).find("this planner is told of none"), std::string::npos) << refused(log, none);
+  // A malformed field is named.
+  json bad = old_log;
+  bad["announced_tasks"] = "new_task:1:0:0";
+  EXPECT_NE(refused(bad, none).find("announced_tasks is malformed"), std::string::npos) << refused(bad, none);
+  bad["announced_tasks"] = json::array({"ugv_speed:0.9"});
+  EXPECT_NE(refused(bad, none).find("only announced task points"), std::string::npos) << refused(bad, none);
 }
 
 }  // namespace

@@ -106,6 +106,16 @@ struct DecisionRecord {
   bool ended = false;          ///< event.end_time_s is known (the next decision point or the outcome)
 };
 
+/// The announcement record's `announced_tasks` (MissionConfig::announced: the new_task specs,
+/// by tour node).
+nlohmann::json announced_tasks_json(const common::Disturbances& announced);
+/// A restart of the mission whose log begins with `announcement` (its mission_announced record),
+/// told of the task points `given`: refused (InputError naming the log's announced tasks and the
+/// given ones) unless they are the log's, as the replay would otherwise decide differently. A
+/// log written before the record had the field announced none. `log_name` names the log.
+void check_restart_announced_tasks(const nlohmann::json& announcement, const common::Disturbances& given,
+                                   const std::string& log_name);
+
 class MissionPlanner {
  public:
   struct Callbacks {
