@@ -171,6 +171,7 @@ int cmd_solve() {
     from = read_situation_file(g_opt.from, *world);
     opt.delta = from->risk_budget;
     opt.start = pl::model_start(from->situation, *world, opt.disc);
+    opt.start.known = from->known;
   }
   opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
   // The model-size guard, here rather than inside solve() so that the estimate is printed.
@@ -185,22 +186,33 @@ int cmd_solve() {
     mc = pl::model_monte_carlo(*r.model, r.policy->probs, g_opt.mc_trials, g_opt.seed);
   const auto& i = r.policy->info;
   json from_j = nullptr;
-  if (from)
+  std::vector<std::string> known_tasks;  // --from: the announced task points the model knows
+  if (from) {
+    common::Disturbances tasks;
+    tasks.extra_tasks = from->known.tasks;
+    known_tasks = tasks.specs();
     from_j = {{"k", opt.start.k},
               {"time_s", from->time_s},
               {"energy_j", from->situation.energy_j},
               {"battery_level", opt.start.battery_level},
               {"risk_budget", from->risk_budget},
+              {"known", {{"tasks", known_tasks}, {"ugv_patrol_factor", from->known.ugv_patrol_factor}}},
               {"expected_end_s", from->time_s + i.expected_time_s}};
+  }
   if (g_opt.json) {
     json j = solve_json(r, mc, est);
     j["from"] = from_j;
     std::cout << j.dump() << std::endl;
   } else {
-    if (from)
+    if (from) {
       std::printf("from            k = %d at %.3f s, %.1f J (level %d), risk budget %.9g; expected end %.3f s\n",
                   opt.start.k, from->time_s, from->situation.energy_j, opt.start.battery_level, from->risk_budget,
                   from->time_s + i.expected_time_s);
+      std::string tasks;
+      for (const auto& t : known_tasks) tasks += (tasks.empty() ? "" : ", ") + t;
+      std::printf("known           tasks %s, UGV patrol factor %.6g%s\n", tasks.empty() ? "none" : tasks.c_str(),
+                  from->known.ugv_patrol_factor, from->known.empty() ? " (nothing beyond the scenario)" : "");
+    }
     const auto& m = *r.model;
     std::printf("scenario        %s (hash %s), %d legs\n", world->scenario.name.c_str(), world->scenario.hash.c_str(), m.legs);
     std::printf("discretization  %d battery levels, UGV %s (%.3g m)\n", m.disc.battery_levels,

@@ -258,7 +258,49 @@ SituationFile situation_file_from_json(const json& j, const common::World& world
   f.risk_budget = j["risk_budget"].get<double>();
   if (!(f.risk_budget >= 0.0 && f.risk_budget <= 1.0))
     throw InputError("risk_budget = " + j["risk_budget"].dump() + " is outside [0, 1]");
+  if (j.contains("known")) f.known = known_changes_from_json(j["known"], world, f.situation.k);
   return f;
+}
+
+KnownChanges known_changes_from_json(const json& j, const common::World& world, int k) {
+  if (!j.is_object())
+    throw InputError("known must be an object {\"tasks\": [\"new_task:K:X:Y\", ...], \"ugv_patrol_factor\": F}");
+  for (const auto& [key, value] : j.items())
+    if (key != "tasks" && key != "ugv_patrol_factor" && key != "patrol_factor_estimate")
+      throw InputError("known." + key + ": unknown field (known has tasks and ugv_patrol_factor)");
+  KnownChanges known;
+  if (j.contains("ugv_patrol_factor")) {
+    const json& f = j["ugv_patrol_factor"];
+    if (!f.is_number()) throw InputError("known.ugv_patrol_factor must be a number");
+    known.ugv_patrol_factor = f.get<double>();
+    if (!(known.ugv_patrol_factor >= 0.0 && known.ugv_patrol_factor <= kMaxPatrolFactor))
+      throw InputError("known.ugv_patrol_factor = " + f.dump() + " is outside [0, " + json(kMaxPatrolFactor).dump() +
+                       "] (the UGV's patrol speed over the scenario's)");
+  }
+  if (j.contains("tasks")) {
+    const json& tasks = j["tasks"];
+    if (!tasks.is_array()) throw InputError("known.tasks must be an array of \"new_task:K:X:Y\" specs");
+    common::Disturbances d;
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+      const std::string at = "known.tasks[" + std::to_string(i) + "]";
+      if (!tasks[i].is_string()) throw InputError(at + " must be a \"new_task:K:X:Y\" spec string");
+      const std::string spec = tasks[i].get<std::string>();
+      try {
+        common::add_disturbance(d, spec);
+        common::check_disturbances(d, world.scenario);
+      } catch (const InputError& e) {
+        throw InputError(at + ": " + e.what());
+      }
+      const common::ExtraTask& t = d.extra_tasks.empty() ? common::ExtraTask{} : d.extra_tasks.back();
+      if (d.extra_tasks.size() != i + 1 || !t.announced)
+        throw InputError(at + ": \"" + spec + "\" is not an announced task point (new_task:K:X:Y): only those are known");
+      if (t.after_k < k)
+        throw InputError(at + ": \"" + spec + "\" is on the leg from tour node " + std::to_string(t.after_k) +
+                         ", before the situation's k = " + std::to_string(k) + " (a model from k never flies it)");
+      known.tasks.push_back(t);
+    }
+  }
+  return known;
 }
 
 }  // namespace rdv::planner

@@ -82,6 +82,15 @@ rdv_cli_case(from_missing_file 1 ERR "situation file .*no_such_situation.json: c
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/no_such_situation.json)
 rdv_cli_case(from_with_delta 2 ERR "--from takes the risk budget from the situation file's risk_budget, not --delta"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json --delta 0.1)
+# The optional "known" object: announced task points and the UGV's patrol factor (planner::KnownChanges).
+rdv_cli_case(from_known_ok 0 OUT "known           tasks new_task:2:2250:1000, UGV patrol factor 0.9\n.*expected time   805.902 s"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_ok.json)
+rdv_cli_case(from_known_factor_3 1 ERR "situation file .*from_toy_known_factor_3.json: known.ugv_patrol_factor = 3 is outside \\[0, 2.0\\]"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_factor_3.json)
+rdv_cli_case(from_known_extra_task 1 ERR "situation file .*: known.tasks\\[0\\]: \"extra_task:2:2250:1000\" is not an announced task point \\(new_task:K:X:Y\\)"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_extra_task.json)
+rdv_cli_case(from_known_past_task 1 ERR "situation file .*: known.tasks\\[0\\]: \"new_task:1:2250:1000\" is on the leg from tour node 1, before the situation's k = 2"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_past_task.json)
 rdv_cli_case(from_budget_0_infeasible 3 ERR "infeasible: risk_budget = 0 is below the smallest achievable risk [0-9.e-]+ from that state"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_budget_0.json)
 

@@ -3,6 +3,11 @@
 rdv_add_unit_test(test_planner PREFIX "planner." LIBS rdv::planner_core GTest::gmock
   SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp test_replan.cpp test_known_changes.cpp)
 
+# `rdv_plan solve --from` with known changes against the in-process Replanner: planner.SolveFrom.<Test>.
+rdv_add_unit_test(test_solve_from PREFIX "planner." LIBS rdv::planner_core SOURCES test_solve_from.cpp)
+add_dependencies(test_solve_from rdv_plan)
+target_compile_definitions(test_solve_from PRIVATE RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>")
+
 # Input validation behind the parser (docs/input_validation.md): planner.<Suite>.<Test>.
 rdv_add_unit_test(test_input_validation PREFIX "planner." LIBS rdv::planner_core SOURCES test_input_validation.cpp)
 

@@ -32,7 +32,7 @@ struct ReplanOptions {
 /// n / 100 is the double of the decimal "0.nn") and clamped to [0, kMaxPatrolFactor]. Empty when
 /// the patrol time is below kMinPatrolS.
 inline constexpr double kPatrolFactorSteps = 100.0;
-inline constexpr double kMaxPatrolFactor = 2.0;
+using planner::kMaxPatrolFactor;  // planner/known_changes.hpp
 inline constexpr double kMinPatrolS = 1.0;
 std::optional<double> estimate_patrol_factor(const common::UgvPatrol& patrol, const common::UgvState& from,
                                              const common::UgvState& to, double patrol_s);

@@ -12,6 +12,11 @@
 
 namespace rdv::planner {
 
+/// The largest UGV patrol speed factor a model is built with: the mission's estimates are
+/// clamped to [0, kMaxPatrolFactor] (mission/replanning.hpp), and a `solve --from` situation
+/// file's `known.ugv_patrol_factor` must lie there.
+inline constexpr double kMaxPatrolFactor = 2.0;
+
 /// What a replan knows of the world beyond the scenario (docs/solver.md, "Replanning"): task
 /// points announced to the planner (the UAV's flight into tour node k+1 — the forward leg, or the
 /// return leg of a rendezvous decided at k — goes through the point, as the simulated UAV flies

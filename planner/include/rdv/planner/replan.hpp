@@ -145,13 +145,19 @@ class Replanner {
 };
 
 /// The situation file of `rdv_plan solve --from`: a `decide` situation plus the sim time and
-/// the risk budget, {"k", "energy_j", "ugv", "time_s", "risk_budget"}. Throws InputError naming
-/// the field.
+/// the risk budget, {"k", "energy_j", "ugv", "time_s", "risk_budget"}, and optionally what the
+/// model knows beyond the scenario, "known": {"tasks": ["new_task:K:X:Y", ...],
+/// "ugv_patrol_factor": F} (the form of a `replan` record's `known`; each field optional, tasks
+/// of legs at or after k, F in [0, kMaxPatrolFactor]). Throws InputError naming the field.
 struct SituationFile {
   Situation situation;
   double time_s = 0.0;
   double risk_budget = 0.0;
+  KnownChanges known;  ///< for ModelStart::known (none without "known")
 };
 SituationFile situation_file_from_json(const nlohmann::json& j, const common::World& world);
+/// The situation file's "known" object for a situation at tour node `k` (InputError naming the
+/// field: known.tasks[i], known.ugv_patrol_factor, ...).
+KnownChanges known_changes_from_json(const nlohmann::json& j, const common::World& world, int k);
 
 }  // namespace rdv::planner
