@@ -4,6 +4,7 @@
 // policy's risk, and the mission equals `rdv_plan simulate` with the same seed and options.
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <algorithm>
 #include <string>
@@ -158,6 +159,38 @@ TEST_P(DisturbedReplanMission, TheAnnouncedTaskAndTheSlowerUgvAreReplannedAsSimu
   EXPECT_EQ(sim.at("replans"), dist.at("replans"));
   EXPECT_EQ(sim.at("infeasible_replans"), dist.at("infeasible_replans"));
   EXPECT_EQ(sim.at("max_replan_excess"), dist.at("max_replan_excess"));
+  expect_same_mission(dist, sim);
+}
+
+TEST(RestartedReplanMission, APlannerRestartedWithTheSameAnnouncedTaskReplaysItsReplan) {
+  // The planner killed after the replan at the announced task point and its decision there,
+  // restarted at once with the same command line: the log's announced_tasks are the ones it is
+  // told of, so it resumes, re-solves that replan while it replays, and the mission ends as the
+  // uninterrupted one (rdv_plan simulate with the same disturbance).
+  const std::vector<std::string> args{"--disturbance", "new_task:1:2250:2000"};
+  MissionSpec sp = spec("toy", 1, 400.0);
+  sp.all_extra = args;
+  Mission m(sp);
+  m.start_all();
+  ASSERT_TRUE(wait_until(
+      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", -1) == 1; }); },
+      30s))
+      << m.planner->output();
+  ASSERT_TRUE(m.log_has([](const json& r) { return r.value("kind", "") == "replan" && r.value("reason", "") == "new_task"; }));
+  m.planner->signal(SIGKILL);
+  ASSERT_TRUE(m.planner->wait_exit(5s).has_value());
+  m.restart("planner");
+  m.expect_clean_exit(60s);
+  EXPECT_FALSE(m.planner->output_contains("was flown with the announced task points")) << m.planner->output();
+  const json dist = m.summary();
+  EXPECT_EQ(dist.value("planner_runs", 1), 2);
+  const auto log = m.mission_log();
+  EXPECT_EQ(log.front().at("announced_tasks"), json::array({"new_task:1:2250:2000"}));
+  EXPECT_TRUE(m.log_has_kind("resumed"));
+  const json sim = simulate_with("toy", 1, m.dir(), args);
+  EXPECT_EQ(sim.at("replans"), dist.at("replans"));
+  EXPECT_EQ(sim.at("infeasible_replans"), dist.at("infeasible_replans"));
+  EXPECT_GE(dist.at("replans").get<int>(), 1);
   expect_same_mission(dist, sim);
 }
 
