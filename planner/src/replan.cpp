@@ -291,7 +291,7 @@ KnownChanges known_changes_from_json(const json& j, const common::World& world, 
       } catch (const InputError& e) {
         throw InputError(at + ": " + e.what());
       }
-      const common::ExtraTask& t = d.extra_tasks.empty() ? common::ExtraTask{} : d.extra_tasks.back();
+      const common::ExtraTask t = d.extra_tasks.empty() ? common::ExtraTask{} : d.extra_tasks.back();
       if (d.extra_tasks.size() != i + 1 || !t.announced)
         throw InputError(at + ": \"" + spec + "\" is not an announced task point (new_task:K:X:Y): only those are known");
       if (t.after_k < k)
