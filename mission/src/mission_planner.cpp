@@ -15,6 +15,48 @@ namespace rdv::mission {
 
 using nlohmann::json;
 
+namespace {
+/// The announced task points' specs, by tour node (the order they were given in does not change a replay).
+std::vector<std::string> announced_specs(const common::Disturbances& d) {
+  common::Disturbances tasks = d.planner_part();
+  std::sort(tasks.extra_tasks.begin(), tasks.extra_tasks.end(),
+            [](const common::ExtraTask& a, const common::ExtraTask& b) { return a.after_k < b.after_k; });
+  return tasks.specs();
+}
+
+std::string specs_text(const std::vector<std::string>& specs) {
+  if (specs.empty()) return "none";
+  std::string out;
+  for (const auto& s : specs) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+}  // namespace
+
+json announced_tasks_json(const common::Disturbances& announced) { return announced_specs(announced); }
+
+void check_restart_announced_tasks(const json& announcement, const common::Disturbances& given,
+                                   const std::string& log_name) {
+  common::Disturbances logged;  // a log written before the field: none announced
+  if (announcement.contains("announced_tasks")) {
+    const std::string bad = "the mission log " + log_name + ": its mission_announced record's announced_tasks ";
+    try {
+      logged = common::disturbances_from_json(announcement.at("announced_tasks"));
+    } catch (const InputError& e) {
+      throw InputError(bad + "is malformed: " + e.what());
+    }
+    if (!(logged.planner_part() == logged))
+      throw InputError(bad + "holds " + specs_text(logged.specs()) + ": only announced task points (new_task)");
+  }
+  const auto was = announced_specs(logged);
+  const auto now = announced_specs(given);
+  if (was == now) return;
+  std::string fix;
+  for (const auto& s : was) fix += " --disturbance " + s;
+  throw InputError("the mission log " + log_name + " was flown with the announced task points " + specs_text(was) +
+                   ", this planner is told of " + specs_text(now) + ": its replay would decide otherwise; restart it " +
+                   (was.empty() ? std::string("without --disturbance new_task") : "with" + fix));
+}
+
 MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, MissionConfig cfg, Callbacks cb)
     : policy_(std::move(policy)),
       owned_decider_(std::make_unique<const CmdpDecider>(policy_)),
@@ -303,6 +345,13 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     d = plan_->service.decide(s);
   }
   ++replans_;
+  // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
+  const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
+  const double excess = infeasible ? std::max(0.0, r.risk - b.budget) : 0.0;
+  if (infeasible) {
+    ++infeasible_replans_;
+    max_replan_excess_ = std::max(max_replan_excess_, excess);
+  }
   if (!logs()) return;
   const auto& w = world();
   json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
@@ -312,8 +361,6 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   const json known_json = {{"ugv_patrol_factor", known.ugv_patrol_factor},
                            {"patrol_factor_estimate", estimate ? json(*estimate) : json(nullptr)},
                            {"tasks", tasks.specs()}};
-  // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
-  const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
   cb_.log({{"kind", "replan"},
            {"t_s", t_s},
            {"k", s.k},
@@ -326,7 +373,7 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
            {"budget", b.budget},
            {"status", planner::to_string(r.status)},
            {"risk", r.risk},
-           {"excess", infeasible ? json(std::max(0.0, r.risk - b.budget)) : json(nullptr)},
+           {"excess", infeasible ? json(excess) : json(nullptr)},
            {"min_risk", r.reused ? json(nullptr) : json(r.min_risk)},
            {"expected_time_s", r.expected_time_s},
            {"expected_end_s", t_s + r.expected_time_s},
@@ -476,6 +523,8 @@ json MissionPlanner::summary() const {
             {"decisions", static_cast<int>(records_.size())},
             {"off_model_decisions", off_model_},
             {"replans", replans_},
+            {"infeasible_replans", infeasible_replans_},
+            {"max_replan_excess", max_replan_excess_},
             {"final_energy_j", uav ? json(uav->final_energy_j) : json(nullptr)},
             {"events", std::move(events)}};
   if (!reason_.empty()) s["reason"] = reason_;

@@ -60,6 +60,15 @@ rdv_cli_case(resolution_1e-300 1 ERR "planning.ugv_position_resolution_m: must b
 rdv_cli_case(coordinate_1e300 1 ERR "road_network.nodes\\[4\\].x: must be in \\[-1e\\+07, 1e\\+07\\] m, got 1e\\+300"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_coordinate_1e300.json)
 
+# ---- evaluate with replanning (docs/evaluation.md): the replans whose budget was infeasible and
+# the largest excess, in the text and in --json's replanning object.
+rdv_cli_case(evaluate_infeasible_replans 0 OUT "replans  60 in 60 trials .* 36 with an infeasible budget \\(the min-risk policy flew\\), largest excess over the budget 0\\.11357"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000)
+rdv_cli_case(evaluate_infeasible_replans_json 0 OUT "\"replanning\":\\{\"every\":0,\"infeasible_replans\":36,\"max_excess\":0\\.1135[0-9]+,\"replans\":60,"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --json)
+rdv_cli_case(evaluate_no_infeasible_replans 0 OUT "replans  60 in 60 trials .* 0 with an infeasible budget \\(the min-risk policy flew\\)[^,]"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:2:2250:1000)
+
 # ---- solve --from (docs/solver.md, "Replanning"): the situation file's fields, one line naming the field.
 rdv_cli_case(from_ok 0 OUT "from            k = 2 at 400.000 s, 30000.0 J .level 10., risk budget 0.05"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json)
@@ -73,6 +82,15 @@ rdv_cli_case(from_missing_file 1 ERR "situation file .*no_such_situation.json: c
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/no_such_situation.json)
 rdv_cli_case(from_with_delta 2 ERR "--from takes the risk budget from the situation file's risk_budget, not --delta"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_ok.json --delta 0.1)
+# The optional "known" object: announced task points and the UGV's patrol factor (planner::KnownChanges).
+rdv_cli_case(from_known_ok 0 OUT "known           tasks new_task:2:2250:1000, UGV patrol factor 0.9\n.*expected time   805.902 s"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_ok.json)
+rdv_cli_case(from_known_factor_3 1 ERR "situation file .*from_toy_known_factor_3.json: known.ugv_patrol_factor = 3 is outside \\[0, 2.0\\]"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_factor_3.json)
+rdv_cli_case(from_known_extra_task 1 ERR "situation file .*: known.tasks\\[0\\]: \"extra_task:2:2250:1000\" is not an announced task point \\(new_task:K:X:Y\\)"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_extra_task.json)
+rdv_cli_case(from_known_past_task 1 ERR "situation file .*: known.tasks\\[0\\]: \"new_task:1:2250:1000\" is on the leg from tour node 1, before the situation's k = 2"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_known_past_task.json)
 rdv_cli_case(from_budget_0_infeasible 3 ERR "infeasible: risk_budget = 0 is below the smallest achievable risk [0-9.e-]+ from that state"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --from ${CASES}/from_toy_budget_0.json)
 
@@ -199,11 +217,19 @@ if(RDV_BUILD_DDS)
   # A restart (--out with a mission log) in another naming or on another domain than the log's is
   # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
   # written to the source tree.
-  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 DESTINATION ${WORK})
+  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 ${CASES}/log_announced_task DESTINATION ${WORK})
   rdv_cli_case(planner_restart_other_naming 1 ERR "was flown on DDS domain 211 in ros2 naming, this planner runs on domain 211 in native naming: restart it with --domain 211 --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 211 --out ${WORK}/log_ros2_domain211)
   rdv_cli_case(planner_restart_other_domain 1 ERR "was flown on DDS domain 212 in native naming, this planner runs on domain 0 in native naming: restart it with --domain 212 without --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --out ${WORK}/log_native_domain212)
+  # With other announced task points (new_task) than the log's: its replay would replan otherwise.
+  # A log written before the announcement record named them announced none.
+  rdv_cli_case(planner_restart_other_tasks 1 ERR "the mission log .*log_announced_task/mission_log.jsonl was flown with the announced task points new_task:1:2250:2000, this planner is told of new_task:2:100:200: its replay would decide otherwise; restart it with --disturbance new_task:1:2250:2000"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 213 --out ${WORK}/log_announced_task --disturbance new_task:2:100:200)
+  rdv_cli_case(planner_restart_without_tasks 1 ERR "was flown with the announced task points new_task:1:2250:2000, this planner is told of none: .* restart it with --disturbance new_task:1:2250:2000"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 213 --out ${WORK}/log_announced_task)
+  rdv_cli_case(planner_restart_old_log_with_task 1 ERR "log_native_domain212/mission_log.jsonl was flown with the announced task points none, this planner is told of new_task:1:2250:2000: .* restart it without --disturbance new_task"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --out ${WORK}/log_native_domain212 --disturbance new_task:1:2250:2000)
   # Against the scenario, once it is loaded (before any DDS entity): exit 1 like a bad scenario.
   rdv_cli_case(uav_disturbance_outside_tour 1 ERR "K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)

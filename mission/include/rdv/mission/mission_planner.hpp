@@ -106,6 +106,16 @@ struct DecisionRecord {
   bool ended = false;          ///< event.end_time_s is known (the next decision point or the outcome)
 };
 
+/// The announcement record's `announced_tasks` (MissionConfig::announced: the new_task specs,
+/// by tour node).
+nlohmann::json announced_tasks_json(const common::Disturbances& announced);
+/// A restart of the mission whose log begins with `announcement` (its mission_announced record),
+/// told of the task points `given`: refused (InputError naming the log's announced tasks and the
+/// given ones) unless they are the log's, as the replay would otherwise decide differently. A
+/// log written before the record had the field announced none. `log_name` names the log.
+void check_restart_announced_tasks(const nlohmann::json& announcement, const common::Disturbances& given,
+                                   const std::string& log_name);
+
 class MissionPlanner {
  public:
   struct Callbacks {
@@ -171,6 +181,10 @@ class MissionPlanner {
   int off_model_count() const { return off_model_; }
   /// Replans made (deciding through a ReplanningDecider; docs/solver.md, "Replanning").
   int replan_count() const { return replans_; }
+  /// Of those, the replans whose budget was infeasible (the min-risk policy flew; the `replan`
+  /// record's `excess`), and the largest excess of their risk over the budget (0: none).
+  int infeasible_replan_count() const { return infeasible_replans_; }
+  double max_replan_excess() const { return max_replan_excess_; }
   /// The decisions taken, in order.
   const std::vector<DecisionRecord>& records() const { return records_; }
   /// The summary of the mission so far (the one passed to Callbacks::finished at the end).
@@ -226,6 +240,8 @@ class MissionPlanner {
   int last_step_k_ = -1;
   std::optional<std::string> replan_owed_;
   int replans_ = 0;
+  int infeasible_replans_ = 0;
+  double max_replan_excess_ = 0.0;
   double patrol_factor_ = 1.0;       ///< the UGV's patrol speed factor as last estimated (1: as planned)
   planner::KnownChanges plan_known_;  ///< the changes plan_ was built with
 };
