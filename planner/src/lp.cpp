@@ -381,7 +381,8 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form, LpColumns columns) : im
   im.rows = im.states + im.sinks + im.nhubs + 1;
   im.risk_row = im.rows - 1;
   const std::int64_t nnz = count_nonzeros(m, form, im.hubs);
-  if (nnz > std::numeric_limits<CoinBigIndex>::max()) throw InputError("LP has too many nonzeros for CLP");
+  if (columns == LpColumns::kAll && nnz > std::numeric_limits<CoinBigIndex>::max())
+    throw InputError("LP has too many nonzeros for CLP");
   size_ = {im.rows, im.y_cols + im.sinks + im.nhubs, nnz};
   im.model.setLogLevel(std::getenv("RDV_CLP_LOG") ? std::atoi(std::getenv("RDV_CLP_LOG")) : 0);
   if (columns == LpColumns::kAll) {
@@ -401,6 +402,21 @@ void CmdpLp::set_delta(double delta) {
     return;
   }
   impl_->model.setRowUpper(impl_->risk_row, delta);
+}
+
+std::int64_t CmdpLp::basis_size(const std::vector<std::uint8_t>& actions, int extra_state, int extra_action) const {
+  const auto& im = *impl_;
+  if (static_cast<int>(actions.size()) != im.states) throw InputError("basis size: wrong policy size");
+  std::int64_t e = 0;
+  const auto count = [&](int, double) { ++e; };
+  for (int s = 0; s < im.states; ++s) im.for_each_entry(std::int64_t{s} * kNumActions + actions[static_cast<std::size_t>(s)], count);
+  if (extra_state >= 0)
+    im.for_each_entry(std::int64_t{extra_state} * kNumActions + extra_action, count);
+  else
+    ++e;  // the risk row's slack
+  for (int i = 0; i < im.sinks; ++i) im.for_each_sink_entry(i, count);
+  for (int h = 0; h < im.nhubs; ++h) im.for_each_hub_entry(h, count);
+  return im.rows + e;
 }
 
 std::vector<double> CmdpLp::reduced_costs() const {

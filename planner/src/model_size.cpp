@@ -51,12 +51,15 @@ double solve_bytes(double states, double ugv_states, int battery_levels, double 
   // The solve: Lagrangian passes (time/risk/count to go and a few pure policies), occupancies,
   // the policy's probabilities and metadata.
   b += (40.0 + 8.0 + 50.0) * states + 2.0 * 8.0 * columns + 32.0 * states;
-  if (lp_nonzeros <= static_cast<double>(CmdpLp::kMaxNonzeros)) {
+  const double rows = states + ugv_states + 1.0;
+  // CLP is given the warm start's basis when it can factorize it (CmdpLp::kMaxBasisSize): rows
+  // plus the basis's entries, measured at 0.155-0.175 of lp_nonzeros (this estimate's count);
+  // a tenth here, so that the memory is counted whenever CLP may run.
+  if (rows + 0.1 * lp_nonzeros <= static_cast<double>(CmdpLp::kMaxBasisSize)) {
     // CLP holds the warm start's basis, one column per state (LpColumns::kPriced): a quarter
     // of the nonzeros measured at 101 and 301 levels, counted as half for the columns the
     // pricing or a sweep adds. Per held nonzero its matrix and the factorization's copies (36
     // bytes), about ten doubles per row and held column.
-    const double rows = states + ugv_states + 1.0;
     b += 36.0 * 0.5 * lp_nonzeros + 80.0 * (states + ugv_states + rows);
   }
   return b + 32.0 * 1024 * 1024;  // the process itself: code, scenario, energy tables

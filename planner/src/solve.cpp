@@ -93,6 +93,21 @@ SolveResult lagrangian_result(std::shared_ptr<const Cmdp> model, LagrangianResul
   return res;
 }
 
+/// The Lagrangian's mixed (or pure) policy as the result, without CLP, when its value equals
+/// the dual bound (to 1e-9 relative; status kLpFailed and "uncertified" otherwise).
+SolveResult certified_by_dual_bound(std::shared_ptr<const Cmdp> model, LagrangianResult lag, PolicyInfo info,
+                                    Clock::time_point t0) {
+  auto out = lagrangian_result(std::move(model), std::move(lag), std::move(info), t0);
+  const double value = out.policy->info.expected_time_s;
+  if (out.status == SolveStatus::kOptimal && !(std::abs(value - out.lagrangian.lower_bound) <= 1e-9 * std::abs(value))) {
+    out.status = SolveStatus::kLpFailed;
+    auto p = std::make_shared<Policy>(*out.policy);
+    p->info.status = "uncertified";
+    out.policy = std::move(p);
+  }
+  return out;
+}
+
 }  // namespace
 
 SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
@@ -133,8 +148,9 @@ SolveResult ModelSolver::solve(double delta) {
   info.timings.transitions_s = build_s;
 
   auto t = Clock::now();
-  // The limit is on the LP CLP was measured with (kSparseRisk): the hub form loads fewer nonzeros.
-  const std::int64_t nnz = CmdpLp::nonzeros(*model, LpForm::kSparseRisk);
+  const bool warm = opt_.method == SolveMethod::kWarm;
+  // A cold start holds every column: the limit is on the LP CLP was measured with (kSparseRisk).
+  const std::int64_t nnz = warm ? 0 : CmdpLp::nonzeros(*model, LpForm::kSparseRisk);
   if (nnz > CmdpLp::kMaxNonzeros || delta < kMinClpDelta) {
     // Too large for CLP (see kMaxNonzeros), or delta below CLP's tolerance (kMinClpDelta): the
     // Lagrangian's dual bound is the certificate.
@@ -146,16 +162,7 @@ SolveResult ModelSolver::solve(double delta) {
                       ? "lagrangian (LP of " + std::to_string(nnz) + " nonzeros: above CLP's limit of " +
                             std::to_string(CmdpLp::kMaxNonzeros) + ", certified by the dual bound)"
                       : "lagrangian (delta below CLP's tolerance, certified by the dual bound)";
-    auto out = lagrangian_result(model, std::move(lag), info, t_start);
-    const double value = out.policy->info.expected_time_s;
-    if (out.status == SolveStatus::kOptimal &&
-        !(std::abs(value - out.lagrangian.lower_bound) <= 1e-9 * std::abs(value))) {
-      out.status = SolveStatus::kLpFailed;
-      auto p = std::make_shared<Policy>(*out.policy);
-      p->info.status = "uncertified";
-      out.policy = std::move(p);
-    }
-    return out;
+    return certified_by_dual_bound(model, std::move(lag), info, t_start);
   }
 
   // The first solve sets the LP up on a second thread while the Lagrangian runs (both only read
@@ -169,8 +176,7 @@ SolveResult ModelSolver::solve(double delta) {
     loader = std::thread([&] {
       try {
         const auto t_load = Clock::now();
-        lp_ = std::make_unique<CmdpLp>(*model, delta, LpForm::kHubs,
-                                       opt_.method == SolveMethod::kWarm ? LpColumns::kPriced : LpColumns::kAll);
+        lp_ = std::make_unique<CmdpLp>(*model, delta, LpForm::kHubs, warm ? LpColumns::kPriced : LpColumns::kAll);
         info.timings.lp_load_s = since(t_load);
       } catch (...) {
         load_error = std::current_exception();
@@ -212,6 +218,16 @@ SolveResult ModelSolver::solve(double delta) {
   }
 
   info.lp = lp_->size();
+  if (warm) {  // a basis CLP cannot factorize (CmdpLp::kMaxBasisSize): the dual bound certifies
+    const bool mixed = lag.mixed.mix_state >= 0;
+    const std::int64_t basis = lp_->basis_size(mixed ? lag.mixed.base : lag.feasible.action, lag.mixed.mix_state,
+                                               lag.mixed.mix_action);
+    if (basis > opt_.max_clp_basis) {
+      info.solver = "lagrangian (basis of " + std::to_string(basis) + " rows and entries: above CLP's limit of " +
+                    std::to_string(opt_.max_clp_basis) + ", certified by the dual bound)";
+      return certified_by_dual_bound(model, res.lagrangian, info, t_start);
+    }
+  }
 
   // The Lagrangian's vertex (the policy randomizing in at most one state) is the answer whenever
   // CLP certifies its value, which is every case measured: its policy and that policy's value
@@ -219,7 +235,6 @@ SolveResult ModelSolver::solve(double delta) {
   // is that of a forward pass over pi, made <= delta exactly as computed when the mix's rounding
   // left it above (risk_bound.hpp). Both threads only read the model. Declared before the
   // thread, so that they outlive it.
-  const bool warm = opt_.method == SolveMethod::kWarm;
   const bool lag_vertex = warm && (lag.status == LagrangianStatus::kUnconstrained || lag.mixed.mix_state >= 0);
   std::shared_ptr<Policy> vertex_policy;
   PolicyValue vertex_value;

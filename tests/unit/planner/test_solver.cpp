@@ -205,6 +205,10 @@ TEST(PricedLp, FromTheLagrangiansBasisItHoldsOneColumnPerStateAndAgreesWithTheFu
     const int rim = full.size().cols - static_cast<int>(m.column_count());  // sinks and hubs
     EXPECT_EQ(b.loaded.cols, m.state_count() + 1 + rim) << name;
     EXPECT_LT(b.loaded.nonzeros, full.size().nonzeros / 2) << name;
+    // CLP held exactly the basis: its size is the rows and the held entries.
+    EXPECT_EQ(priced.basis_size(lag.mixed.base, lag.mixed.mix_state, lag.mixed.mix_action),
+              full.size().rows + b.loaded.nonzeros)
+        << name;
     EXPECT_NEAR(b.objective, a.objective, 1e-9 * std::abs(a.objective)) << name;
     ASSERT_EQ(b.y.size(), a.y.size());
     double max_diff = 0.0;
@@ -259,6 +263,29 @@ TEST(PricedLp, ASweepAddsEachDeltasBasisAndKeepsTheFullLpsOptimum) {
   }
   EXPECT_GT(loaded, m.state_count() + 1 + (CmdpLp::shape(m).cols - static_cast<int>(m.column_count())))
       << "the deltas' bases differ";
+}
+
+/// A basis above the limit CLP can factorize is not given to CLP: the Lagrangian's policy is the
+/// answer, certified by its dual bound, with the value CLP certifies when it is given the basis.
+TEST(PricedLp, ABasisAboveClpsLimitIsCertifiedByTheDualBound) {
+  const auto w = test::world("isr_paper_short");
+  SolveOptions o;
+  o.delta = 0.1;
+  o.disc = test::disc(*w, 26);
+  const auto clp = solve(w, o);
+  o.max_clp_basis = 1000;
+  const auto dual = solve(w, o);
+  ASSERT_EQ(clp.status, SolveStatus::kOptimal);
+  ASSERT_EQ(dual.status, SolveStatus::kOptimal);
+  EXPECT_EQ(clp.lp_status, LpStatus::kOptimal);
+  EXPECT_EQ(dual.lp_status, LpStatus::kNotRun);
+  EXPECT_EQ(dual.policy->info.solver.rfind("lagrangian (basis of ", 0), 0u) << dual.policy->info.solver;
+  EXPECT_NE(dual.policy->info.solver.find("above CLP's limit of 1000, certified by the dual bound"), std::string::npos)
+      << dual.policy->info.solver;
+  const double t = clp.policy->info.expected_time_s;
+  EXPECT_NEAR(dual.policy->info.expected_time_s, t, 1e-9 * t);
+  EXPECT_NEAR(dual.policy->info.risk, clp.policy->info.risk, 1e-12);
+  EXPECT_NEAR(dual.policy->info.lagrangian_lower_bound, t, 1e-9 * t);
 }
 
 /// A cold start needs every column.

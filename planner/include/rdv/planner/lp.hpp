@@ -80,11 +80,20 @@ class CmdpLp {
   static std::int64_t nonzeros(const Cmdp& m, LpForm form = LpForm::kHubs);
   /// Rows, columns and nonzeros of the LP of `m`, without building it.
   static LpSize shape(const Cmdp& m, LpForm form = LpForm::kHubs);
-  /// The largest LP CLP is given. Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451
-  /// floor levels, 28 s, 6.7 GB) and crashed (SIGSEGV in ClpPackedMatrix::fillBasis, warm
-  /// primal) on 151 M and 195 M (526 and 601 levels); above this limit solve() certifies with
-  /// the Lagrangian's dual bound instead. Counted in the kSparseRisk form, the LP those were.
+  /// The largest LP a cold start is given (every column held; counted in the kSparseRisk form).
+  /// Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451 floor levels) and crashed on
+  /// 151 M and 195 M (526 and 601 levels): their bases were above kMaxBasisSize.
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
+  /// The largest basis CLP factorizes: rows + the nonzeros of the basic columns (basis_size).
+  /// Debian's CoinUtils computes an array's size in bytes in an int (CoinArrayWithLength::
+  /// conditionalNew), and CLP's factorization asks for 2 (3 m + 3 e) + 20 000 doubles of U for
+  /// m basic variables with e entries: above 2^31 bytes, m + e ≈ 44.7 M, the size wraps and
+  /// ClpPackedMatrix::fillBasis writes past the array (SIGSEGV, seen at 526, 601 and 1001 floor
+  /// levels). solve() certifies larger ones with the Lagrangian's dual bound instead.
+  static constexpr std::int64_t kMaxBasisSize = 40'000'000;
+  /// rows + the nonzeros of the columns basic in the warm start solve_warm(actions, extra_state,
+  /// extra_action) sets up (the risk row's slack counts one when it is basic).
+  std::int64_t basis_size(const std::vector<std::uint8_t>& actions, int extra_state = -1, int extra_action = 0) const;
   /// Moves the risk row's bound to delta (a sweep re-uses the LP).
   void set_delta(double delta);
   /// Seconds spent building the arrays and loading them into CLP (kPriced: the rows only).

@@ -21,6 +21,9 @@ struct SolveOptions {
   /// Model-size guard (model_size.hpp): the solve stops with ModelTooLarge, before allocating
   /// the model, when its estimated peak memory exceeds this. 0: no guard.
   std::uint64_t max_memory_bytes = 0;
+  /// The largest warm-start basis CLP is given (CmdpLp::basis_size; default the size CLP can
+  /// factorize, CmdpLp::kMaxBasisSize); above it the Lagrangian's dual bound certifies.
+  std::int64_t max_clp_basis = CmdpLp::kMaxBasisSize;
 };
 
 enum class SolveStatus { kOptimal, kInfeasible, kLpFailed };
@@ -58,9 +61,10 @@ class ModelSolver {
 };
 
 /// scenario -> CMDP -> Lagrangian -> CLP -> policy, with timings in policy->info.timings.
-/// An LP above CmdpLp::kMaxNonzeros is not given to CLP: the Lagrangian policy is returned,
-/// certified by its dual bound (info.solver says so; status kLpFailed if the bound and the
-/// policy's value differ by more than 1e-9 relative).
+/// A warm start whose basis is above opt.max_clp_basis (a cold start: an LP above
+/// CmdpLp::kMaxNonzeros) is not given to CLP: the Lagrangian policy is returned, certified by
+/// its dual bound (info.solver says so; status kLpFailed if the bound and the policy's value
+/// differ by more than 1e-9 relative).
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt);
 
 /// The Lagrangian optimum (docs/solver.md: a pure policy randomizing in at most one state) as a
