@@ -30,15 +30,6 @@ namespace pl = rdv::planner;
 
 namespace {
 
-struct ScenarioArgs {
-  std::string scenario;
-  std::optional<double> delta;
-  std::optional<int> battery_levels;
-  std::optional<double> ugv_resolution_m;
-  std::string ugv_model;
-  std::string battery_rounding;
-};
-
 struct Options {
   ScenarioArgs sc;
   std::string out;
@@ -54,33 +45,6 @@ struct Options {
 Options g_opt;
 std::map<const CLI::App*, std::function<int()>> g_run;
 
-void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
-  auto* o = cmd->add_option("--scenario", a.scenario, "Scenario JSON file (see docs/scenario.md)");
-  if (required) o->required();
-  cmd->add_option("--delta", a.delta, "Risk tolerance: P(UAV runs out of energy) <= delta, in [0, 1]")
-      ->check(common::finite_range(0.0, 1.0));
-  cmd->add_option("--battery-levels", a.battery_levels, "Battery grid size B (levels i E/(B-1)); 26 is the paper's 4% grid")
-      ->check(CLI::Range(2, 100000));
-  cmd->add_option("--ugv-resolution", a.ugv_resolution_m, "Resolution [m] at which equal UGV positions merge")
-      ->check(common::finite_range(common::limits::kResolutionMinM, common::limits::kResolutionMaxM, " m"));
-  cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
-      ->check(CLI::IsMember({"exact", "snap_to_node"}));
-  cmd->add_option("--battery-rounding", a.battery_rounding,
-                  "Energy left after a leg -> level: cell (energy uniform inside a level; default), floor (conservative, loose) or interpolate")
-      ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
-}
-
-common::Scenario load_with_overrides(const ScenarioArgs& a) {
-  common::Scenario s = common::load_scenario(a.scenario);
-  if (a.delta) s.planning.delta = *a.delta;
-  if (a.battery_levels) s.planning.battery_levels = *a.battery_levels;
-  if (a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *a.ugv_resolution_m;
-  if (!a.ugv_model.empty())
-    s.planning.ugv_position_model =
-        a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
-  if (!a.battery_rounding.empty()) s.planning.battery_rounding = common::battery_rounding_from_string(a.battery_rounding);
-  return s;
-}
 
 int cmd_validate() {
   const auto s = common::load_scenario(g_opt.sc.scenario);
@@ -309,6 +273,39 @@ std::uint64_t max_memory_bytes(const std::string& value) {
 
 std::uint64_t model_guard_bytes(const std::string& value, int battery_levels) {
   return value.empty() && battery_levels <= kGuardFreeLevels ? 0 : max_memory_bytes(value);
+}
+
+void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
+  auto* o = cmd->add_option("--scenario", a.scenario, "Scenario JSON file (see docs/scenario.md)");
+  if (required) o->required();
+  cmd->add_option("--delta", a.delta, "Risk tolerance: P(UAV runs out of energy) <= delta, in [0, 1]")
+      ->check(common::finite_range(0.0, 1.0));
+  cmd->add_option("--battery-levels", a.battery_levels, "Battery grid size B (levels i E/(B-1)); 26 is the paper's 4% grid")
+      ->check(CLI::Range(2, 100000));
+  cmd->add_option("--ugv-resolution", a.ugv_resolution_m, "Resolution [m] at which equal UGV positions merge")
+      ->check(common::finite_range(common::limits::kResolutionMinM, common::limits::kResolutionMaxM, " m"));
+  cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
+      ->check(CLI::IsMember({"exact", "snap_to_node"}));
+  cmd->add_option("--battery-rounding", a.battery_rounding,
+                  "Energy left after a leg -> level: cell (energy uniform inside a level; default), floor (conservative; without --battery-levels it takes " + std::to_string(kFloorDefaultLevels) + " levels) or interpolate")
+      ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
+}
+
+common::Scenario load_with_overrides(const ScenarioArgs& a) {
+  common::Scenario s = common::load_scenario(a.scenario);
+  if (a.delta) s.planning.delta = *a.delta;
+  if (a.battery_levels) s.planning.battery_levels = *a.battery_levels;
+  if (a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *a.ugv_resolution_m;
+  if (!a.ugv_model.empty())
+    s.planning.ugv_position_model =
+        a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
+  if (!a.battery_rounding.empty()) {
+    const auto rounding = common::battery_rounding_from_string(a.battery_rounding);
+    if (rounding == common::BatteryRounding::kFloor && s.planning.battery_rounding != rounding && !a.battery_levels)
+      s.planning.battery_levels = kFloorDefaultLevels;
+    s.planning.battery_rounding = rounding;
+  }
+  return s;
 }
 
 void register_commands(CLI::App& app) {

@@ -1,11 +1,13 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/scenario.hpp"
 
 namespace rdv::cli {
 
@@ -36,6 +38,25 @@ std::uint64_t max_memory_bytes(const std::string& value);
 /// second; the shipped grids, at most 101 levels, peak below 1 GiB: docs/input_validation.md).
 inline constexpr int kGuardFreeLevels = 101;
 std::uint64_t model_guard_bytes(const std::string& value, int battery_levels);
+
+/// The scenario and the planning overrides every command that solves takes.
+struct ScenarioArgs {
+  std::string scenario;
+  std::optional<double> delta;
+  std::optional<int> battery_levels;
+  std::optional<double> ugv_resolution_m;
+  std::string ugv_model;
+  std::string battery_rounding;
+};
+/// --scenario (required or not), --delta, --battery-levels, --ugv-resolution, --ugv-model and
+/// --battery-rounding on `cmd`.
+void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required);
+/// The grid `--battery-rounding floor` takes without `--battery-levels` when the scenario's
+/// rounding is another: floor's guarantee is loose on the grids the others use (0.2 δ flown at
+/// 101 levels on isr_paper, 0.87 δ at 1001, in seconds; docs/solver.md, "Battery rounding").
+inline constexpr int kFloorDefaultLevels = 1001;
+/// The scenario file with the overrides of `a` applied.
+common::Scenario load_with_overrides(const ScenarioArgs& a);
 
 void register_commands(CLI::App& app);
 /// Runs the subcommand that was parsed; returns the exit code.

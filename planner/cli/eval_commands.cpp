@@ -51,13 +51,8 @@ class Infeasible : public rdv::Error {
 };
 
 struct EvalArgs {
-  std::string scenario;
+  ScenarioArgs sc;
   std::string policy;
-  std::optional<double> delta;
-  std::optional<int> battery_levels;
-  std::optional<double> ugv_resolution_m;
-  std::string ugv_model;
-  std::string battery_rounding;
   std::optional<double> greedy;
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;
@@ -92,19 +87,9 @@ void add_replan_options(CLI::App* cmd) {
 }
 
 void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
-  cmd->add_option("--scenario", g_a.scenario, "Scenario JSON file");
+  add_scenario_options(cmd, g_a.sc, false);
   if (allow_policy)
     cmd->add_option("--policy", g_a.policy, "Policy file from `rdv_plan solve --out` (instead of solving)");
-  cmd->add_option("--delta", g_a.delta, "Solve the CMDP at this risk tolerance")->check(common::finite_range(0.0, 1.0));
-  cmd->add_option("--battery-levels", g_a.battery_levels, "Battery grid size B")->check(CLI::Range(2, 100000));
-  cmd->add_option("--ugv-resolution", g_a.ugv_resolution_m, "UGV position resolution [m]")
-      ->check(common::finite_range(common::limits::kResolutionMinM, common::limits::kResolutionMaxM, " m"));
-  cmd->add_option("--ugv-model", g_a.ugv_model, "UGV position model: exact or snap_to_node")
-      ->check(CLI::IsMember({"exact", "snap_to_node"}));
-  cmd->add_option(
-         "--battery-rounding", g_a.battery_rounding,
-         "Energy left after a leg -> level: cell, floor (conservative) or interpolate; default: the scenario's")
-      ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
   if (allow_greedy)
     cmd->add_option("--greedy", g_a.greedy,
                     "Fly the greedy baseline with this state-of-charge threshold in [0, 1] instead")
@@ -138,18 +123,9 @@ std::string disturbance_text(const common::Disturbances& d) {
   return out.empty() ? "none" : out;
 }
 
-common::Scenario load_with_overrides() {
-  if (g_a.scenario.empty()) throw UsageError("--scenario is required (or --policy)");
-  common::Scenario s = common::load_scenario(g_a.scenario);
-  if (g_a.delta) s.planning.delta = *g_a.delta;
-  if (g_a.battery_levels) s.planning.battery_levels = *g_a.battery_levels;
-  if (g_a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *g_a.ugv_resolution_m;
-  if (!g_a.ugv_model.empty())
-    s.planning.ugv_position_model =
-        g_a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
-  if (!g_a.battery_rounding.empty())
-    s.planning.battery_rounding = common::battery_rounding_from_string(g_a.battery_rounding);
-  return s;
+common::Scenario load_plan_scenario() {
+  if (g_a.sc.scenario.empty()) throw UsageError("--scenario is required (or --policy)");
+  return load_with_overrides(g_a.sc);
 }
 
 struct Planned {
@@ -189,18 +165,18 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
 Planned plan(bool allow_greedy = true, bool replan = true) {
   Planned p;
   if (!g_a.policy.empty()) {
-    if (g_a.delta || g_a.greedy) throw UsageError("give either --policy or --delta/--greedy, not both");
+    if (g_a.sc.delta || g_a.greedy) throw UsageError("give either --policy or --delta/--greedy, not both");
     p.policy = std::make_shared<const pl::Policy>(pl::Policy::load(g_a.policy));
     p.world = p.policy->world;
     check_disturbance_option(p.world->scenario);
-    if (!g_a.scenario.empty()) {
-      const auto s = common::load_scenario(g_a.scenario);
+    if (!g_a.sc.scenario.empty()) {
+      const auto s = common::load_scenario(g_a.sc.scenario);
       if (s.hash != p.world->scenario.hash)
         throw InputError("policy " + g_a.policy + " was solved for scenario \"" + p.world->scenario.name + "\" (hash " +
-                         p.world->scenario.hash + "), not for " + g_a.scenario + " (hash " + s.hash + ")");
+                         p.world->scenario.hash + "), not for " + g_a.sc.scenario + " (hash " + s.hash + ")");
     }
   } else {
-    p.world = std::make_shared<const common::World>(load_with_overrides());
+    p.world = std::make_shared<const common::World>(load_plan_scenario());
     check_disturbance_option(p.world->scenario);
     if (allow_greedy && g_a.greedy) {
       p.decider = std::make_unique<ms::GreedyDecider>(p.world, *g_a.greedy);
@@ -270,8 +246,8 @@ std::string ugv_text(const common::UgvState& s, const common::World& w) {
 
 fs::path default_paper_file() {
   if (!g_a.paper_results.empty()) return g_a.paper_results;
-  if (g_a.scenario.empty()) return {};
-  return fs::path(g_a.scenario).parent_path() / "reference" / "paper_results.json";
+  if (g_a.sc.scenario.empty()) return {};
+  return fs::path(g_a.sc.scenario).parent_path() / "reference" / "paper_results.json";
 }
 
 // ---------------------------------------------------------------------------------- simulate
@@ -476,8 +452,8 @@ std::string out_prefix(const std::string& fallback) { return g_a.out.empty() ? f
 
 int cmd_compare() {
   check_trials("--trials", g_a.cmp_trials);
-  auto world = std::make_shared<const common::World>(load_with_overrides());
-  const double delta = g_a.delta.value_or(0.1);
+  auto world = std::make_shared<const common::World>(load_plan_scenario());
+  const double delta = g_a.sc.delta.value_or(0.1);
   auto thresholds = parse_double_list(g_a.thresholds, "--thresholds");
   for (double& t : thresholds) {
     if (t > 1.0) t /= 100.0;  // 40 means 40 %
@@ -596,7 +572,7 @@ int cmd_sweep() {
   for (double d : deltas)
     if (!(d >= 0.0 && d <= 1.0)) throw UsageError("--deltas: every delta must be in [0, 1]");
   check_trials("--trials", g_a.sweep_trials);
-  auto world = std::make_shared<const common::World>(load_with_overrides());
+  auto world = std::make_shared<const common::World>(load_plan_scenario());
   const std::string prefix = out_prefix("sweep_" + world->scenario.name);
   const fs::path csv = prefix + ".csv";
   std::ofstream o(csv);

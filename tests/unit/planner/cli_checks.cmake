@@ -38,6 +38,26 @@ endforeach()
 if(NOT EXISTS ${WORK}/toy_policy.json)
   message(FATAL_ERROR "policy not written")
 endif()
+# The columns CLP held (the rest priced out) are reported beside the LP's shape.
+foreach(key lp_cols_loaded lp_nonzeros_loaded lp_pricing_rounds)
+  if(NOT LAST_OUT MATCHES "\"${key}\"")
+    message(FATAL_ERROR "solve --json lacks ${key}: ${LAST_OUT}")
+  endif()
+endforeach()
+
+# --battery-rounding floor without --battery-levels takes the fine grid (1001 levels); with it, the
+# grid given; a scenario already in floor keeps its own.
+expect_run(0 ARGS solve --scenario ${SC}/toy.json --battery-rounding floor EXPECT_STDOUT "discretization  1001 battery levels")
+expect_run(0 ARGS solve --scenario ${SC}/toy.json --battery-rounding floor --battery-levels 51
+           EXPECT_STDOUT "discretization  51 battery levels")
+expect_run(0 ARGS evaluate --scenario ${SC}/toy.json --battery-rounding floor --trials 10
+           EXPECT_STDOUT "1001 battery levels \\(floor\\)")
+string(REPLACE "\"battery_rounding\": \"cell\"" "\"battery_rounding\": \"floor\"" toy_floor "${toy}")
+file(WRITE ${WORK}/toy_floor.json "${toy_floor}")
+expect_run(0 ARGS solve --scenario ${WORK}/toy_floor.json --battery-rounding floor EXPECT_STDOUT "discretization  [0-9]+ battery levels")
+if(LAST_OUT MATCHES "discretization  1001 battery levels")
+  message(FATAL_ERROR "a floor scenario's own grid was replaced: ${LAST_OUT}")
+endif()
 
 # Infeasible: exit 3, min_risk reported, no policy file written.
 file(READ ${SC}/toy.json toy)
