@@ -225,7 +225,7 @@ SolveResult ModelSolver::solve(double delta) {
     if (basis > opt_.max_clp_basis) {
       info.solver = "lagrangian (basis of " + std::to_string(basis) + " rows and entries: above CLP's limit of " +
                     std::to_string(opt_.max_clp_basis) + ", certified by the dual bound)";
-      return certified_by_dual_bound(model, res.lagrangian, info, t_start);
+      return certified_by_dual_bound(model, std::move(res.lagrangian), info, t_start);
     }
   }
 
