@@ -82,7 +82,8 @@ class CmdpLp {
   static LpSize shape(const Cmdp& m, LpForm form = LpForm::kHubs);
   /// The largest LP a cold start is given (every column held; counted in the kSparseRisk form).
   /// Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451 floor levels) and crashed on
-  /// 151 M and 195 M (526 and 601 levels): their bases were above kMaxBasisSize.
+  /// 151 M and 195 M (526 and 601 levels, before the hubs, in the same place as a basis above
+  /// kMaxBasisSize does).
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
   /// The largest basis CLP factorizes: rows + the nonzeros of the basic columns (basis_size).
   /// Debian's CoinUtils computes an array's size in bytes in an int (CoinArrayWithLength::
@@ -102,7 +103,7 @@ class CmdpLp {
   /// at least -kDualTolerance leaves CLP's optimum optimal.
   static constexpr double kDualTolerance = 1e-6;
   /// The reduced cost of every occupancy column (4 s + a) under CLP's row duals of the last
-  /// solve, held or not (tests compare it with CLP's own for the held ones).
+  /// solve, held or not, as the pricing computes it.
   std::vector<double> reduced_costs() const;
 
   /// Primal simplex warm-started from the basis of a policy: `actions` basic in every state;
