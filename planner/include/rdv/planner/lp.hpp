@@ -82,8 +82,8 @@ class CmdpLp {
   static LpSize shape(const Cmdp& m, LpForm form = LpForm::kHubs);
   /// The largest LP a cold start is given (every column held; counted in the kSparseRisk form).
   /// Debian's CLP certified a 112 M-nonzero LP (isr_paper, 451 floor levels) and crashed on
-  /// 151 M and 195 M (526 and 601 levels, before the hubs, in the same place as a basis above
-  /// kMaxBasisSize does).
+  /// 151 M and 195 M (526 and 601 levels), all in the sparse-risk form, whose warm-start bases
+  /// count 39.4 M, 52.9 M and 68.7 M: the crashes were kMaxBasisSize's.
   static constexpr std::int64_t kMaxNonzeros = 110'000'000;
   /// The largest basis CLP factorizes: rows + the nonzeros of the basic columns (basis_size).
   /// Debian's CoinUtils computes an array's size in bytes in an int (CoinArrayWithLength::
