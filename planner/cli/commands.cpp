@@ -287,7 +287,7 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option("--battery-rounding", a.battery_rounding,
-                  "Energy left after a leg -> level: cell (energy uniform inside a level; default), floor (conservative; without --battery-levels it takes " + std::to_string(kFloorDefaultLevels) + " levels) or interpolate")
+                  "Energy left after a leg -> level: cell (energy uniform inside a level), floor (conservative; without --battery-levels it takes " + std::to_string(kFloorDefaultLevels) + " levels) or interpolate; default: the scenario's")
       ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
 }
 
