@@ -388,8 +388,7 @@ CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form, LpColumns columns) : im
   if (columns == LpColumns::kAll) {
     im.load(im.arrays(nullptr, true, nnz), delta);
   } else {
-    im.lp_col.assign(static_cast<std::size_t>(ny), -1);
-    im.delta_before_load = delta;
+    im.delta_before_load = delta;  // the column map waits for the first solve_warm
   }
   load_s_ = seconds_since(t0);
 }
@@ -439,6 +438,7 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     load_s += seconds_since(t);
   };
   if (im.columns == LpColumns::kPriced) {  // the basis's columns CLP does not hold yet
+    if (im.lp_col.empty()) im.lp_col.assign(static_cast<std::size_t>(im.y_cols), -1);
     std::vector<std::int64_t> missing;
     for (int s = 0; s < im.states; ++s) {
       const std::int64_t c = std::int64_t{s} * kNumActions + actions[static_cast<std::size_t>(s)];
