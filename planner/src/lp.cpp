@@ -284,7 +284,7 @@ struct CmdpLp::Impl {
     loaded_nonzeros = a.nnz;
   }
 
-  /// kPriced: makes CLP hold the occupancy columns `ys` (sorted, none held yet), appended.
+  /// kPriced: makes CLP hold the occupancy columns `ys` (none held yet), appended in their order.
   void add(const std::vector<std::int64_t>& ys, double delta) {
     if (ys.empty()) return;
     const bool first = y_of.empty();
