@@ -3,6 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 
 namespace rdv::dds {
@@ -311,6 +315,15 @@ void Lifecycle::finish(int code, bool flush) {
   watchdog_timer_.cancel();
   state_ = NodeState::kDone;
   io_.stop();
+  // The outcome is written; what is left is the teardown of DDS entities, which has blocked for
+  // seconds once with the peers gone (a CI run, integration.StoppedPastTheRecoveryTimeout): the
+  // process ends with its status within teardown_s whether or not it returns.
+  std::thread([code, bound = bounds_.teardown_s] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(bound));
+    spdlog::default_logger()->flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }).detach();
 }
 
 void watch_planner(Lifecycle::Hooks& hooks, const std::string& tag, std::function<void(const std::string&)> progress,

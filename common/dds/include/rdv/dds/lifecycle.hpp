@@ -37,6 +37,10 @@ struct LifecycleBounds {
   double peer_wait_s = 60.0;         ///< wait for peers: the named peers' endpoints matched (--peer-wait / --planner-wait)
   double recovery_timeout_s = 30.0;  ///< active: a lost peer must be back within this (--recovery-timeout; 0: end at once)
   double finish_wait_s = 2.0;        ///< finishing: writers' acknowledgments awaited at most this long
+  /// done: the process exits with its status at most this long after finish() even when the
+  /// middleware's teardown (participant deletion) blocks; its logs and summary are written by
+  /// then. A Lifecycle is its process's (the node processes' main loop), not a library object.
+  double teardown_s = 2.0;
 };
 
 enum class NodeState { kConfigure, kWaitPeers, kActive, kFinishing, kDone };
@@ -206,6 +210,7 @@ class Lifecycle {
   /// -> finishing -> done with exit status `code` (idempotent: the first call wins). With
   /// `flush` the writers' acknowledgments are awaited (at most finish_wait_s); without, not
   /// (the peer they are for is gone: a dead reader stays matched until its participant lease).
+  /// From then on the process ends with `code` within bounds.teardown_s, destructors or not.
   void finish(int code, bool flush = true);
   /// Re-checks the conditions of wait-for-peers at once (e.g. after the announcement came).
   void poke();
