@@ -190,4 +190,10 @@ Disturbances disturbances_from_json(const nlohmann::json& j) {
   return parse_disturbances(specs);
 }
 
+std::string specs_text(const std::vector<std::string>& specs) {
+  std::string out;
+  for (const auto& spec : specs) out += (out.empty() ? "" : ", ") + spec;
+  return out.empty() ? "none" : out;
+}
+
 }  // namespace rdv::common

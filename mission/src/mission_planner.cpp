@@ -24,12 +24,6 @@ std::vector<std::string> announced_specs(const common::Disturbances& d) {
   return tasks.specs();
 }
 
-std::string specs_text(const std::vector<std::string>& specs) {
-  if (specs.empty()) return "none";
-  std::string out;
-  for (const auto& s : specs) out += (out.empty() ? "" : ", ") + s;
-  return out;
-}
 }  // namespace
 
 json announced_tasks_json(const common::Disturbances& announced) { return announced_specs(announced); }
@@ -45,15 +39,15 @@ void check_restart_announced_tasks(const json& announcement, const common::Distu
       throw InputError(bad + "is malformed: " + e.what());
     }
     if (!(logged.planner_part() == logged))
-      throw InputError(bad + "holds " + specs_text(logged.specs()) + ": only announced task points (new_task)");
+      throw InputError(bad + "holds " + common::specs_text(logged.specs()) + ": only announced task points (new_task)");
   }
   const auto was = announced_specs(logged);
   const auto now = announced_specs(given);
   if (was == now) return;
   std::string fix;
   for (const auto& s : was) fix += " --disturbance " + s;
-  throw InputError("the mission log " + log_name + " was flown with the announced task points " + specs_text(was) +
-                   ", this planner is told of " + specs_text(now) + ": its replay would decide otherwise; restart it " +
+  throw InputError("the mission log " + log_name + " was flown with the announced task points " + common::specs_text(was) +
+                   ", this planner is told of " + common::specs_text(now) + ": its replay would decide otherwise; restart it " +
                    (was.empty() ? std::string("without --disturbance new_task") : "with" + fix));
 }
 

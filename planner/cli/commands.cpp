@@ -175,9 +175,7 @@ int cmd_solve() {
       std::printf("from            k = %d at %.3f s, %.1f J (level %d), risk budget %.9g; expected end %.3f s\n",
                   opt.start.k, from->time_s, from->situation.energy_j, opt.start.battery_level, from->risk_budget,
                   from->time_s + i.expected_time_s);
-      std::string tasks;
-      for (const auto& t : known_tasks) tasks += (tasks.empty() ? "" : ", ") + t;
-      std::printf("known           tasks %s, UGV patrol factor %.6g%s\n", tasks.empty() ? "none" : tasks.c_str(),
+      std::printf("known           tasks %s, UGV patrol factor %.6g%s\n", common::specs_text(known_tasks).c_str(),
                   from->known.ugv_patrol_factor, from->known.empty() ? " (nothing beyond the scenario)" : "");
     }
     const auto& m = *r.model;

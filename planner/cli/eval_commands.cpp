@@ -117,12 +117,6 @@ void check_disturbance_option(const common::Scenario& s) {
   }
 }
 
-std::string disturbance_text(const common::Disturbances& d) {
-  std::string out;
-  for (const auto& spec : d.specs()) out += (out.empty() ? "" : ", ") + spec;
-  return out.empty() ? "none" : out;
-}
-
 common::Scenario load_plan_scenario() {
   if (g_a.sc.scenario.empty()) throw UsageError("--scenario is required (or --policy)");
   return load_with_overrides(g_a.sc);
@@ -268,7 +262,7 @@ int cmd_simulate() {
   }
   std::printf("scenario %s, %s, seed %llu, trial %llu, disturbances: %s\n", w.scenario.name.c_str(),
               p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed),
-              static_cast<unsigned long long>(g_a.trial), disturbance_text(dist).c_str());
+              static_cast<unsigned long long>(g_a.trial), common::to_text(dist).c_str());
   for (const auto& e : r.events) {
     const auto& d = e.decision;
     std::printf("k=%-2d t=%8.1f s  E=%7.0f J (%5.1f %%)  UGV %s\n", e.k, e.time_s, e.energy_j,
@@ -399,7 +393,7 @@ int cmd_evaluate() {
   }
   std::printf("scenario %s (hash %s), %s, seed %llu, %s mode, disturbances: %s\n", sc.name.c_str(), sc.hash.c_str(),
               p.decider->name().c_str(), static_cast<unsigned long long>(g_a.seed), ms::to_string(mode),
-              disturbance_text(dist).c_str());
+              common::to_text(dist).c_str());
   if (p.policy)
     std::printf("policy   %d states, %d battery levels (%s), UGV %s%s\n", p.policy->state_count(),
                 p.policy->disc.battery_levels, common::to_string(p.policy->disc.rounding),
@@ -731,7 +725,7 @@ int cmd_render() {
   }
   o << "set title \"" << sc.name << ": " << p.decider->name() << ", seed " << g_a.seed << " trial " << g_a.trial
     << " - " << pl::to_string(r.outcome) << fmtd(", %.0f s", r.total_time_s) << fmtd(", %.1f km", r.distance_m / 1000.0)
-    << ", " << r.rendezvous_count << " rendezvous" << (dist.empty() ? "" : "\\ndisturbances: " + disturbance_text(dist))
+    << ", " << r.rendezvous_count << " rendezvous" << (dist.empty() ? "" : "\\ndisturbances: " + common::to_text(dist))
     << "\"\n"
     << "set xlabel 'x [m]'\nset ylabel 'y [m]'\n"
     << "plot $roads with lines lc rgb '#999999' lw 2 title 'road network', \\\n"

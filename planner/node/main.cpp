@@ -70,9 +70,8 @@ int main(int argc, char** argv) {
     rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
     opt.mission.announced = disturbances.planner_part();
     if (!opt.quiet && !opt.mission.announced.empty()) {
-      std::string specs;
-      for (const auto& t : opt.mission.announced.specs()) specs += (specs.empty() ? "" : ", ") + t;
-      std::printf("[planner] announced task points (told at their nodes K): %s\n", specs.c_str());
+      std::printf("[planner] announced task points (told at their nodes K): %s\n",
+                  rdv::common::to_text(opt.mission.announced).c_str());
     }
     std::shared_ptr<const pl::Policy> policy;
     std::shared_ptr<const pl::Cmdp> model;  // the policy's model, when solved here (replanning reuses it)

@@ -89,6 +89,10 @@ Disturbances parse_disturbances(const std::vector<std::string>& specs);
 /// node with a next one: 0 <= K < legs). Throws InputError.
 void check_disturbances(const Disturbances& d, const Scenario& s);
 
+/// Specs as one line for messages: comma-separated, "none" when there are none.
+std::string specs_text(const std::vector<std::string>& specs);
+inline std::string to_text(const Disturbances& d) { return specs_text(d.specs()); }
+
 /// JSON form (checkpoints, summaries): the array of specs.
 inline nlohmann::json to_json(const Disturbances& d) { return d.specs(); }
 /// Reads the array of specs (InputError on anything else).
