@@ -13,6 +13,7 @@
 #include "map_writer.hpp"
 #include "rdv/common/durable_file.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/journal.hpp"
 
 namespace rdv::planner_node {
 
@@ -40,6 +41,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
       planner_(*decider_, opt_.mission,
                {
                    .send_command = [this](const CommandOut& c) {
+                     if (!storage_error_.empty()) return;  // not in the log: never sent
                      if (!command_writer_->write(to_msg(c, opt_.mission, planner_.world(), ++seq_)))
                        spdlog::error("planner: UavCommand for k = {} not written", c.k);
                      char buf[200];
@@ -53,6 +55,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
                      progress(buf);
                    },
                    .send_plan = [this](const PlanOut& p) {
+                     if (!storage_error_.empty()) return;
                      if (!plan_writer_->write(to_msg(p, opt_.mission, planner_.world(), ++seq_)))
                        spdlog::error("planner: RendezvousPlan {} not written", p.plan_id);
                    },
@@ -137,31 +140,20 @@ PlannerNode::~PlannerNode() = default;
 
 void PlannerNode::open_log() {
   const auto path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
-  const auto text = common::read_file_if_exists(path);
-  std::size_t valid_bytes = 0;
+  // Every complete line is a record; a last line without its newline was cut by a crash in the
+  // middle of a write: it is dropped (Journal cuts the file back to the last complete line) so
+  // the log stays valid JSON lines from the first line to the last.
+  std::optional<common::JournalContent> content;
+  try {
+    content = common::read_journal(path);
+  } catch (const InputError& e) {
+    throw InputError(std::string("the mission log ") + e.what());
+  }
   std::size_t dropped = 0;
-  if (text) {
-    // Every complete line is a record; a last line without its newline was cut by a kill in
-    // the middle of a write: it is dropped (the file is truncated to the last complete line)
-    // so the log stays valid JSON lines from the first line to the last.
-    std::size_t pos = 0;
-    while (pos < text->size()) {
-      const std::size_t nl = text->find('\n', pos);
-      if (nl == std::string::npos) break;
-      const std::string line = text->substr(pos, nl - pos);
-      if (!line.empty()) {
-        try {
-          previous_.push_back(json::parse(line));
-          journal_.push_back(line);
-        } catch (const json::exception&) {
-          throw InputError("the mission log " + path.string() + " has an invalid line at byte " + std::to_string(pos));
-        }
-      }
-      pos = nl + 1;
-    }
-    valid_bytes = pos;
-    dropped = text->size() - pos;
-    if (dropped > 0) std::filesystem::resize_file(path, valid_bytes);
+  if (content) {
+    previous_ = std::move(content->records);
+    journal_ = std::move(content->lines);
+    dropped = content->torn_bytes;
   }
   if (!previous_.empty()) {
     const json& first = previous_.front();
@@ -195,8 +187,7 @@ void PlannerNode::open_log() {
     mission_id_ = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
     if (mission_id_ == 0) mission_id_ = 1;
   }
-  log_file_.open(path, std::ios::out | std::ios::app);  // only ever appended to
-  if (!log_file_) throw InputError("cannot open the mission log " + path.string());
+  log_ = std::make_unique<common::Journal>(path, common::Journal::Mode::kAppend);  // only ever appended to
   if (dropped > 0) spdlog::warn("planner: dropped a partial last line ({} bytes) of {}", dropped, path.string());
 }
 
@@ -204,11 +195,27 @@ void PlannerNode::log(json record) {
   record["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   if (incarnation_ > 1) record["run"] = incarnation_;
   const std::string line = record.dump();
-  log_file_ << line << '\n';
-  log_file_.flush();
+  // Written (one whole line) before anything it records is sent; no fsync here (docs/distributed.md,
+  // "What is on disk when").
+  if (storage_error_.empty()) {
+    try {
+      log_->append(line);
+    } catch (const StorageError& e) {
+      storage_failed(e.what());
+    }
+  }
   journal_.push_back(line);
   if (event_writer_ && !event_writer_->write(log_event(line, opt_.mission, journal_.size())))
     spdlog::warn("planner: mission-log record \"{}\" not published", record.value("kind", ""));
+}
+
+void PlannerNode::storage_failed(const std::string& what) {
+  storage_error_ = what;
+  spdlog::error("planner: {}: the mission log ends at its last whole record; ending the mission as aborted", what);
+  // After the handler that logged: MissionPlanner is between two calls then.
+  asio::post(io_, [this] {
+    if (!planner_.finished()) planner_.abort("aborted", "storage: " + storage_error_);
+  });
 }
 
 void PlannerNode::publish_journal() {
@@ -332,21 +339,22 @@ void PlannerNode::on_finished(const json& summary) {
     for (double x : d) sum += x;
     s["planner_decide_mean_s"] = sum / static_cast<double>(d.size());
   }
+  std::string written = "summary in " + (out / "summary.json").string();
   try {
     write_json_atomically(out / "summary.json", s);
     write_route_map(out / "map", planner_.world(), s);
   } catch (const std::exception& e) {
     spdlog::error("planner: {}", e.what());
+    written = std::string("no summary (") + e.what() + ")";
     exit_code_ = kExitError;
   }
   char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "[planner] outcome %s%s%s: total time %.3f s, %d rendezvous, %d decisions; summary in %s",
+  std::snprintf(buf, sizeof buf, "[planner] outcome %s%s%s: total time %.3f s, %d rendezvous, %d decisions; ",
                 outcome.c_str(), s.contains("reason") ? " (" : "",
                 s.contains("reason") ? (s["reason"].get<std::string>() + ")").c_str() : "",
                 s["total_time_s"].is_number() ? s["total_time_s"].get<double>() : 0.0, s["rendezvous_count"].get<int>(),
-                s["decisions"].get<int>(), (out / "summary.json").c_str());
-  progress(buf);
+                s["decisions"].get<int>());
+  progress(buf + written);
   timeout_timer_->cancel();
   // Finishing: the final announcement is written and acknowledged (bounded: a dead peer stays
   // matched and never acknowledges until its participant lease ends).

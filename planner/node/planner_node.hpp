@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <cstdint>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -19,6 +18,7 @@
 #include <boost/asio/io_context.hpp>
 
 #include "conversions.hpp"
+#include "rdv/common/journal.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
 
@@ -52,6 +52,8 @@ class PlannerNode {
   void open_log();
   void log(nlohmann::json record);
   void publish_journal();
+  /// The mission log could not be written: nothing more is sent, the mission ends as aborted.
+  void storage_failed(const std::string& what);
   void progress(const std::string& line);
   void announce(msg::MissionState state);
   void on_active();
@@ -71,7 +73,8 @@ class PlannerNode {
   std::shared_ptr<const planner::Policy> policy_;
   std::shared_ptr<const mission::Decider> decider_;
   MissionPlanner planner_;
-  std::ofstream log_file_;
+  std::unique_ptr<common::Journal> log_;  ///< the mission log (mission_log.jsonl)
+  std::string storage_error_;  ///< why the mission log could not be written (then nothing more is sent)
   std::vector<nlohmann::json> previous_;  ///< records of earlier runs of this mission (resume)
   /// Every record of the mission log so far (earlier runs too), as written: published again
   /// (same seq) whenever a reader of rdv/mission_event joins, so a view that joins late or

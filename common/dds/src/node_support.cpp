@@ -2,15 +2,16 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <boost/asio/post.hpp>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <utility>
 
-#include "rdv/common/durable_file.hpp"
 #include "rdv/common/error.hpp"
 
 namespace rdv::dds {
@@ -50,23 +51,87 @@ std::chrono::steady_clock::time_point steady_from_unix_ns(std::int64_t unix_ns) 
 }
 
 Checkpoint::Checkpoint(const std::filesystem::path& state_dir, const std::string& participant_name)
-    : file_(state_dir / (participant_name + ".checkpoint.json")) {
-  std::filesystem::create_directories(state_dir);
+    : file_(state_dir / (participant_name + ".checkpoint.jsonl")) {
+  std::error_code ec;
+  std::filesystem::create_directories(state_dir, ec);
+  if (ec) throw StorageError("cannot create the state folder " + state_dir.string() + ": " + ec.message());
 }
 
-std::optional<nlohmann::json> Checkpoint::load() const {
-  const auto text = common::read_file_if_exists(file_);
-  if (!text) return std::nullopt;
+Checkpoint::~Checkpoint() = default;
+
+namespace {
+
+/// Applies one checkpoint record to `state`.
+void fold(nlohmann::json& state, const nlohmann::json& record) {
+  if (record.contains("state")) {
+    state = record.at("state");
+    return;
+  }
+  if (!state.is_object()) throw std::invalid_argument("a change before the first state record");
+  if (record.contains("set"))
+    for (const auto& [key, value] : record.at("set").items()) state[key] = value;
+  if (record.contains("push"))
+    for (const auto& [key, elements] : record.at("push").items())
+      for (const auto& e : elements) state.at(key).push_back(e);
+}
+
+}  // namespace
+
+std::optional<nlohmann::json> Checkpoint::load() {
+  std::optional<common::JournalContent> content;
   try {
-    return nlohmann::json::parse(*text);
-  } catch (const nlohmann::json::exception& e) {
+    content = common::read_journal(file_);
+  } catch (const InputError& e) {
+    throw InputError(std::string("corrupt checkpoint ") + e.what());
+  }
+  if (!content || content->records.empty()) return std::nullopt;
+  nlohmann::json state;
+  try {
+    for (const auto& r : content->records) fold(state, r);
+  } catch (const std::exception& e) {
     throw InputError("corrupt checkpoint " + file_.string() + ": " + e.what());
   }
+  saved_ = state;
+  return state;
 }
 
-void Checkpoint::save(const nlohmann::json& state) { common::write_file_atomically(file_, state.dump()); }
+void Checkpoint::save(const nlohmann::json& state) {
+  const bool same_mission = saved_ && saved_->is_object() && state.is_object() &&
+                            saved_->value("mission_id", nlohmann::json()) == state.value("mission_id", nlohmann::json());
+  if (!same_mission) {
+    journal_.reset();
+    journal_ = std::make_unique<common::Journal>(file_, common::Journal::Mode::kTruncate);
+    journal_->append(nlohmann::json{{"state", state}});
+    saved_ = state;
+    return;
+  }
+  nlohmann::json set = nlohmann::json::object();
+  nlohmann::json push = nlohmann::json::object();
+  for (const auto& [key, value] : state.items()) {
+    const auto old = saved_->find(key);
+    if (old != saved_->end() && *old == value) continue;
+    // An array that grew at its end (a journal of commands or orders): only the new elements.
+    if (old != saved_->end() && old->is_array() && value.is_array() && value.size() > old->size() &&
+        std::equal(old->begin(), old->end(), value.begin())) {
+      push[key] = nlohmann::json(value.begin() + static_cast<std::ptrdiff_t>(old->size()), value.end());
+      continue;
+    }
+    set[key] = value;
+  }
+  for (const auto& [key, value] : saved_->items())
+    if (!state.contains(key)) set[key] = nullptr;  // (the nodes always save the same keys)
+  if (set.empty() && push.empty()) return;
+  nlohmann::json record = nlohmann::json::object();
+  if (!set.empty()) record["set"] = std::move(set);
+  if (!push.empty()) record["push"] = std::move(push);
+  if (!journal_) journal_ = std::make_unique<common::Journal>(file_, common::Journal::Mode::kAppend);
+  journal_->append(record);
+  saved_ = state;
+}
 
 void Checkpoint::remove() {
+  journal_.reset();
+  saved_.reset();
   std::error_code ec;
   std::filesystem::remove(file_, ec);
 }

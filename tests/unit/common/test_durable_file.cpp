@@ -51,8 +51,8 @@ TEST(DurableFile, ATornTemporaryNeverReplacesTheCheckpoint) {
   fs::remove_all(d);
 }
 
-TEST(DurableFile, UnwritableFolderThrowsInputError) {
-  EXPECT_THROW(write_file_atomically("/proc/no-such-folder/x.json", "x"), InputError);
+TEST(DurableFile, UnwritableFolderThrowsStorageError) {
+  EXPECT_THROW(write_file_atomically("/proc/no-such-folder/x.json", "x"), StorageError);
 }
 
 }  // namespace

@@ -50,3 +50,10 @@ gtest_discover_tests(test_dds_security
   TEST_PREFIX "dds."
   DISCOVERY_TIMEOUT 30
   PROPERTIES ${RDV_DDS_LOOPBACK_PROPERTIES})
+
+# The vehicles' checkpoint journal (node_support.hpp): files only, label unit.
+add_executable(test_dds_checkpoint checkpoint_test.cpp)
+target_link_libraries(test_dds_checkpoint PRIVATE rdv::dds_node GTest::gtest GTest::gtest_main)
+gtest_discover_tests(test_dds_checkpoint
+  TEST_PREFIX "dds."
+  PROPERTIES LABELS unit)

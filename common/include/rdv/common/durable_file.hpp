@@ -1,9 +1,10 @@
 #pragma once
 
 // Durable files for restart and resume (docs/distributed.md, "Lifecycle and recovery"): a
-// checkpoint is replaced atomically (write a temporary file in the same folder, fsync, rename),
-// so a process killed at any instant leaves either the old or the new checkpoint, never a
-// torn one.
+// file is replaced atomically (write a temporary file in the same folder, fsync, rename, fsync
+// the folder), so a process killed or a machine crashed at any instant leaves either the old or
+// the new file, never a torn one. Used for files written once or rarely (policy, summary); what
+// is written at every event goes to a Journal (rdv/common/journal.hpp).
 
 #include <filesystem>
 #include <optional>
@@ -11,7 +12,8 @@
 
 namespace rdv::common {
 
-/// Replaces `path` by `text` atomically. Throws InputError when the file cannot be written.
+/// Replaces `path` by `text` atomically. Throws StorageError (naming the file and the system's
+/// reason; no temporary is left) when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, const std::string& text);
 
 /// The content of `path`, or nullopt when it does not exist. Throws InputError when it

@@ -25,4 +25,11 @@ class InputError : public Error {
   using Error::Error;
 };
 
+/// A file that cannot be written (disk full, read-only, quota, no such folder): the message
+/// names the file and the system's reason.
+class StorageError : public Error {
+ public:
+  using Error::Error;
+};
+
 }  // namespace rdv

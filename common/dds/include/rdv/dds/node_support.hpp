@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "rdv/common/journal.hpp"
 #include "rdv/dds/reader.hpp"
 
 namespace rdv::dds {
@@ -72,13 +73,22 @@ std::int64_t unix_now_ns();
 /// The steady_clock instant of the wall-clock instant `unix_ns` (for a restored origin).
 std::chrono::steady_clock::time_point steady_from_unix_ns(std::int64_t unix_ns);
 
-/// The durable state of a vehicle agent (docs/distributed.md, "Restart and resume"): one JSON
-/// object in `<state dir>/<participant name>.checkpoint.json`, replaced atomically at each event.
+/// The durable state of a vehicle agent (docs/distributed.md, "What is on disk when"): one JSON
+/// object, kept as a journal in `<state dir>/<participant name>.checkpoint.jsonl`. The first
+/// record holds the whole state (`{"state": {...}}`); each save() appends only what changed
+/// (`{"set": {key: value}, "push": {key: [elements appended to an array]}}`), one write of one
+/// line, no fsync on the caller's thread (common::Journal: a kill keeps every saved state, the
+/// background group commit bounds what a machine crash loses). load() folds the records back
+/// into the object the last save() was given.
 class Checkpoint {
  public:
   Checkpoint(const std::filesystem::path& state_dir, const std::string& participant_name);
+  ~Checkpoint();
   /// The saved state, nullopt when there is none. Throws InputError on a corrupt file.
-  std::optional<nlohmann::json> load() const;
+  std::optional<nlohmann::json> load();
+  /// Saves `state`: appends its difference from the last saved (or loaded) state, or starts a
+  /// new journal when it belongs to another mission (`mission_id`). Nothing is written when
+  /// nothing changed. Throws StorageError when it cannot be written.
   void save(const nlohmann::json& state);
   /// The mission is over: the checkpoint is removed.
   void remove();
@@ -86,6 +96,8 @@ class Checkpoint {
 
  private:
   std::filesystem::path file_;
+  std::optional<nlohmann::json> saved_;          ///< the state the file holds now
+  std::unique_ptr<common::Journal> journal_;     ///< open once the first save() wrote
 };
 
 /// Whether announcement `a` supersedes `b` (none: yes): a later planner run (incarnation), or
