@@ -4,8 +4,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <condition_variable>
+#include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <mutex>
@@ -27,6 +30,33 @@ struct JournalFile {
 namespace {
 
 std::string os_error(int err) { return std::strerror(err); }
+
+/// Fault injection for the tests (docs/distributed.md, "What is on disk when"): with
+/// RDV_TEST_CRASH_AFTER_RECORD="FILE|TEXT|N" in the environment, the process kills itself
+/// (SIGKILL) right after the Nth record containing TEXT was appended to a journal whose path
+/// contains FILE: the record is written, nothing it precedes has been sent.
+void crash_point(const std::filesystem::path& path, const std::string& line) {
+  struct Spec {
+    std::string file, text;
+    long n = 0;
+    std::atomic<long> seen{0};
+  };
+  static Spec* spec = [] () -> Spec* {
+    const char* env = std::getenv("RDV_TEST_CRASH_AFTER_RECORD");
+    if (!env) return nullptr;
+    const std::string v(env);
+    const auto a = v.find('|');
+    const auto b = a == std::string::npos ? a : v.find('|', a + 1);
+    if (b == std::string::npos) return nullptr;
+    auto* s = new Spec;  // lives for the process
+    s->file = v.substr(0, a);
+    s->text = v.substr(a + 1, b - a - 1);
+    s->n = std::strtol(v.c_str() + b + 1, nullptr, 10);
+    return s;
+  }();
+  if (!spec || path.string().find(spec->file) == std::string::npos || line.find(spec->text) == std::string::npos) return;
+  if (++spec->seen == spec->n) ::raise(SIGKILL);
+}
 
 /// Group commit: one thread per process fdatasyncs every journal appended to since its last
 /// pass. Appenders never wait for it; while it syncs, new appends gather for the next pass.
@@ -176,6 +206,7 @@ void Journal::append(const std::string& line) {
     file_->dirty = true;
   }
   Syncer::instance().request(file_);
+  crash_point(path_, line);
 }
 
 void Journal::sync() {

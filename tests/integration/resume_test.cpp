@@ -130,4 +130,58 @@ std::vector<ResumeCase> cases() {
 
 INSTANTIATE_TEST_SUITE_P(Kill, Resume, ::testing::ValuesIn(cases()), [](const auto& info) { return name(info.param); });
 
+// A process killed between a write and the message it precedes (docs/distributed.md, "What is
+// on disk when"): the journal's fault-injection point (RDV_TEST_CRASH_AFTER_RECORD) kills it
+// with SIGKILL right after the record is appended, before anything it precedes is sent. The
+// restarted process (same command line, no injection) resumes, and the mission equals the
+// uninterrupted one.
+struct CrashCase {
+  std::string process;  ///< planner | uav | ugv
+  std::string file;     ///< the journal: mission_log | checkpoint
+  std::string record;   ///< text the record contains
+  int nth;              ///< the nth such record
+  std::string label;
+};
+
+void PrintTo(const CrashCase& c, std::ostream* os) { *os << c.label; }
+
+class CrashAfterWrite : public ::testing::TestWithParam<CrashCase> {};
+
+TEST_P(CrashAfterWrite, BeforeItsSendResumesToTheUninterruptedMission) {
+  const CrashCase c = GetParam();
+  MissionSpec o = spec("toy", 1, 400.0);
+  auto injected = std::make_shared<bool>(false);
+  o.wrap = [c, injected](const std::string& role, std::vector<std::string> args) {
+    if (role != c.process || *injected) return args;
+    *injected = true;  // the first run only
+    std::vector<std::string> env{"/usr/bin/env", "RDV_TEST_CRASH_AFTER_RECORD=" + c.file + "|" + c.record + "|" +
+                                                     std::to_string(c.nth)};
+    env.insert(env.end(), args.begin(), args.end());
+    return env;
+  };
+  Mission m(o);
+  m.start_all();
+  auto& victim = m.process(c.process);
+  const auto rc = victim->wait_exit(30s);
+  ASSERT_TRUE(rc.has_value()) << "the injected crash did not happen:\n" << victim->output();
+  EXPECT_EQ(*rc, -SIGKILL) << victim->output();  // (Child reports a signal as its negative)
+  m.restart(c.process);
+  m.expect_clean_exit(60s);
+  expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
+  const auto log = m.mission_log();  // valid JSON lines to the last
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+  std::printf("[resume] %s killed after its record #%d containing %s: mission equals simulate\n", c.process.c_str(), c.nth,
+              c.record.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Journal, CrashAfterWrite,
+    ::testing::Values(CrashCase{"planner", "mission_log", R"("kind":"decision")", 2, "planner_AfterDecision2"},
+                      CrashCase{"planner", "mission_log", R"("kind":"decision_point")", 3, "planner_AfterDecisionPoint3"},
+                      CrashCase{"uav", "checkpoint", R"("commands")", 2, "uav_AfterCommand2"},
+                      CrashCase{"ugv", "checkpoint", R"("order":"decision_point")", 2, "ugv_AfterDecisionPoint2"},
+                      CrashCase{"ugv", "checkpoint", R"("order":"plan")", 1, "ugv_AfterPlan1"}),
+    [](const auto& info) { return info.param.label; });
+
 }  // namespace
