@@ -11,6 +11,10 @@ function(rdv_add_unit_test target)
   gtest_discover_tests(${target} TEST_PREFIX "${T_PREFIX}" PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
 endfunction()
 
+# What the tests share: rdv_test/test_domain.hpp (a DDS domain per test process).
+add_library(rdv_test_support INTERFACE)
+target_include_directories(rdv_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
 # Unit tests: each links only the core library it tests.
 add_subdirectory(unit/common)
 add_subdirectory(unit/planner)

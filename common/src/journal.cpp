@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <condition_variable>
 #include <csignal>
@@ -22,9 +23,11 @@ namespace rdv::common {
 /// The open file of a Journal, shared with the background syncer (which may still hold it
 /// for a moment after the Journal is gone).
 struct JournalFile {
-  std::mutex mutex;  ///< guards fd against a close during a sync
+  std::mutex mutex;
+  std::condition_variable idle;  ///< syncing fell to 0
   int fd = -1;
   bool dirty = false;  ///< appended since the last fdatasync
+  int syncing = 0;     ///< fdatasyncs in progress (the fd stays open while > 0)
 };
 
 namespace {
@@ -62,6 +65,7 @@ void crash_point(const std::filesystem::path& path, const std::string& line) {
 /// pass. Appenders never wait for it; while it syncs, new appends gather for the next pass.
 class Syncer {
  public:
+  static constexpr std::chrono::milliseconds kGroupCommitWindow{20};
   static Syncer& instance() {
     static Syncer s;
     return s;
@@ -88,6 +92,9 @@ class Syncer {
     std::unique_lock lock(mutex_);
     while (true) {
       cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+      // The group-commit window: the appends of the next few milliseconds share one fdatasync,
+      // and the appenders' threads are not competing with a sync per record.
+      cv_.wait_for(lock, kGroupCommitWindow, [this] { return stop_; });
       std::deque<std::weak_ptr<JournalFile>> batch;
       batch.swap(queue_);
       const bool stopping = stop_;
@@ -95,10 +102,20 @@ class Syncer {
       for (const auto& weak : batch) {
         const auto f = weak.lock();
         if (!f) continue;
-        std::lock_guard file_lock(f->mutex);
-        if (f->fd < 0 || !f->dirty) continue;  // closed, or synced in this pass already
-        f->dirty = false;
-        ::fdatasync(f->fd);
+        int fd = -1;
+        {
+          std::lock_guard file_lock(f->mutex);
+          if (f->fd < 0 || !f->dirty) continue;  // closed, or synced in this pass already
+          f->dirty = false;
+          fd = f->fd;
+          ++f->syncing;
+        }
+        ::fdatasync(fd);  // appends go on meanwhile: they only wait for the page cache
+        {
+          std::lock_guard file_lock(f->mutex);
+          --f->syncing;
+        }
+        f->idle.notify_all();
       }
       lock.lock();
       if (stopping && queue_.empty()) return;
@@ -174,7 +191,8 @@ Journal::Journal(const std::filesystem::path& path, Mode mode) : path_(path), fi
 }
 
 Journal::~Journal() {
-  std::lock_guard lock(file_->mutex);
+  std::unique_lock lock(file_->mutex);
+  file_->idle.wait(lock, [this] { return file_->syncing == 0; });
   if (file_->fd < 0) return;
   if (file_->dirty) ::fdatasync(file_->fd);
   ::close(file_->fd);

@@ -122,11 +122,15 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   hooks.on_recovery_expired = [this](const std::string& role, double down_s) { peer_timed_out(role, down_s); };
   hooks.on_own_stall = [this](double stalled_s) {
     log({{"kind", "stalled"}, {"stalled_s", stalled_s}});
-    if (running_ && stalled_s > opt_.bounds.recovery_timeout_s)
+    if (running_ && stalled_s > opt_.bounds.recovery_timeout_s) {
+      // The vehicles gave up on this planner during the stall (after the same recovery
+      // timeout): no acknowledgment of the final announcement is awaited from them.
+      stalled_ = true;
       planner_.abort("aborted",
                      "planner_stalled: the planner itself did not run for " + std::to_string(stalled_s) +
                          " s, longer than --recovery-timeout",
                      {{"lost_peer", "planner"}, {"down_s", stalled_s}, {"lost_at_wall_s", lifecycle_->wall_s() - stalled_s}});
+    }
   };
   hooks.on_finishing = [this] {
     announce(exit_code_ == kExitMissionRan ? msg::MISSION_FINISHED : msg::MISSION_ABORTED);
@@ -358,7 +362,7 @@ void PlannerNode::on_finished(const json& summary) {
   timeout_timer_->cancel();
   // Finishing: the final announcement is written and acknowledged (bounded: a dead peer stays
   // matched and never acknowledges until its participant lease ends).
-  lifecycle_->finish(exit_code_);
+  lifecycle_->finish(exit_code_, /*flush=*/!stalled_);
 }
 
 // Statuses, requests and events count only from the team's own vehicles, by the participant

@@ -86,6 +86,7 @@ class PlannerNode {
   std::chrono::steady_clock::time_point running_since_;
   bool running_ = false;
   bool done_ = false;
+  bool stalled_ = false;  ///< the mission ended because this process itself did not run
   int exit_code_ = kExitError;
   std::uint64_t seq_ = 0;
   std::set<std::tuple<std::string, std::uint64_t, std::string>> statuses_;  ///< (vehicle, plan, status) logged

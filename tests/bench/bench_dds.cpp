@@ -10,6 +10,11 @@
 // controlled, encrypted), in the same run: BM_DecisionRoundTripLoopback/secure.
 // With --ros2 each of them also runs with ROS 2 naming (topics rt/rdv/..., keyless types;
 // docs/interop.md), in the same run: .../insecure_ros2, .../secure_ros2.
+// In-mission variants (`.../insecure_journal`, `.../insecure_rewrite_fsync`): both sides also write
+// to disk what the mission writes on that path (docs/distributed.md, "What is on disk when"):
+// the planner its decision record before it answers, the UAV its command record on receipt —
+// as one Journal append each (today's mission), or as the whole growing state replaced
+// atomically with fsync (the checkpoint before the journals), in files under the working folder.
 // The wall time of a whole event-driven isr_paper mission (three processes) is measured by the
 // integration test integration.Mission.IsrPaperCompletesEventDrivenInSeconds and written to
 // summary.json (wall_time_s, uav.decision_round_trip_ms) by every mission.
@@ -21,10 +26,14 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
 
+#include "rdv/common/durable_file.hpp"
+#include "rdv/common/journal.hpp"
 #include "rdv/dds/dds.hpp"
 
 namespace {
@@ -47,7 +56,42 @@ DdsSettings settings(const std::string& name, const std::string& identity, bool 
   return s;
 }
 
-void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure, Naming naming) {
+/// What each side writes to disk per message.
+enum class Disk { kNone, kJournal, kRewriteFsync };
+
+/// One side's durable record of the messages it handled.
+class DiskLog {
+ public:
+  DiskLog(Disk disk, const std::string& name) : disk_(disk), path_(std::filesystem::current_path() / name) {
+    if (disk_ == Disk::kJournal) journal_ = std::make_unique<rdv::common::Journal>(path_, rdv::common::Journal::Mode::kTruncate);
+  }
+  ~DiskLog() {
+    journal_.reset();
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  void record(std::uint64_t request) {
+    const std::string line = R"({"kind":"decision","request_id":)" + std::to_string(request) +
+                             R"(,"action":"forward_be","k":3,"t_s":1234.5,"energy_j":120000.0})";
+    if (disk_ == Disk::kJournal) journal_->append(line);
+    if (disk_ == Disk::kRewriteFsync) {
+      // The whole state, replaced at every event: ~10 kB, an isr_paper UGV checkpoint mid-mission.
+      if (state_.empty()) state_.assign(10000, ' ');
+      rdv::common::write_file_atomically(path_, state_ + line);
+    }
+  }
+
+ private:
+  Disk disk_;
+  std::filesystem::path path_;
+  std::unique_ptr<rdv::common::Journal> journal_;
+  std::string state_;
+};
+
+void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure, Naming naming, Disk disk) {
+  const std::string tag = std::to_string(::getpid());
+  DiskLog planner_log(disk, "bench-dds-planner-" + tag + ".jsonl");
+  DiskLog uav_log(disk, "bench-dds-uav-" + tag + ".jsonl");
   Participant uav(settings("bench-uav", "uav", secure, naming));
   Participant planner(settings("bench-planner", "planner", secure, naming));
   const std::string team = "bench-" + std::to_string(::getpid());
@@ -57,6 +101,7 @@ void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure, Naming n
   Writer<rdv::msg::UavCommand> command_writer(planner);
   Reader<rdv::msg::UavState> state_reader(planner, [&](const rdv::msg::UavState& s) {
     if (s.team_id() != team) return;
+    planner_log.record(s.request_id());
     rdv::msg::UavCommand c;
     c.team_id(team);
     c.vehicle_id(s.vehicle_id());
@@ -74,6 +119,7 @@ void BM_DecisionRoundTripLoopback(benchmark::State& state, bool secure, Naming n
   Writer<rdv::msg::UavState> state_writer(uav);
   Reader<rdv::msg::UavCommand> command_reader(uav, [&](const rdv::msg::UavCommand& c) {
     if (c.team_id() != team) return;
+    uav_log.record(c.request_id());
     {
       std::lock_guard lock(m);
       answered = std::max(answered, c.request_id());
@@ -139,11 +185,17 @@ int main(int argc, char** argv) {
     if (secure && g_security_dir.empty()) continue;
     for (const Naming naming : {Naming::kNative, Naming::kRos2}) {
       if (naming == Naming::kRos2 && !g_ros2) continue;
-      const std::string name = std::string("BM_DecisionRoundTripLoopback/") + (secure ? "secure" : "insecure") +
-                               (naming == Naming::kRos2 ? "_ros2" : "");
-      benchmark::RegisterBenchmark(name.c_str(), BM_DecisionRoundTripLoopback, secure, naming)
-          ->Unit(benchmark::kMicrosecond)
-          ->Iterations(2000);
+      for (const Disk disk : {Disk::kNone, Disk::kJournal, Disk::kRewriteFsync}) {
+        if (disk != Disk::kNone && naming == Naming::kRos2) continue;
+        const std::string name = std::string("BM_DecisionRoundTripLoopback/") + (secure ? "secure" : "insecure") +
+                                 (naming == Naming::kRos2 ? "_ros2" : "") +
+                                 (disk == Disk::kJournal        ? "_journal"
+                                  : disk == Disk::kRewriteFsync ? "_rewrite_fsync"
+                                                                : "");
+        benchmark::RegisterBenchmark(name.c_str(), BM_DecisionRoundTripLoopback, secure, naming, disk)
+            ->Unit(benchmark::kMicrosecond)
+            ->Iterations(2000);
+      }
     }
   }
   ::benchmark::Initialize(&argc, argv);

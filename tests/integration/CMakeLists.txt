@@ -4,7 +4,7 @@
 add_executable(test_mission_integration mission_test.cpp resume_test.cpp bounds_test.cpp teams_test.cpp attacks_test.cpp
                                         disturbance_test.cpp replan_test.cpp)
 target_link_libraries(test_mission_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest
-                                                       GTest::gtest_main Threads::Threads)
+                                                       GTest::gtest_main Threads::Threads rdv_test_support)
 add_dependencies(test_mission_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
 target_compile_definitions(test_mission_integration PRIVATE
   RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
@@ -36,7 +36,7 @@ foreach(t netns security)
   endif()
   add_executable(test_${t}_integration ${src})
   target_link_libraries(test_${t}_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
-                                                      Threads::Threads)
+                                                      Threads::Threads rdv_test_support)
   add_dependencies(test_${t}_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
   target_compile_definitions(test_${t}_integration PRIVATE
     RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
@@ -60,7 +60,7 @@ gtest_discover_tests(test_security_integration
 # launch_scripts/setup.sh); screenshots go to build/test-artifacts/view/ (docs/view.md).
 add_executable(test_view_integration view_test.cpp)
 target_link_libraries(test_view_integration PRIVATE rdv::view_core nlohmann_json::nlohmann_json GTest::gtest
-                                                    GTest::gtest_main Threads::Threads)
+                                                    GTest::gtest_main Threads::Threads rdv_test_support)
 add_dependencies(test_view_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan rdv_view)
 target_compile_definitions(test_view_integration PRIVATE
   RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"

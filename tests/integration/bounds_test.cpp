@@ -119,9 +119,14 @@ TEST(StoppedPastTheRecoveryTimeout, PlannerEndsTheMissionAsStalledItself) {
     EXPECT_EQ(*rc, 3);
   }
   m.planner->signal(SIGCONT);
+  const auto resumed = Clock::now();
+  // Its watchdog sees the stall at its next tick (lease / 4), ends the mission without awaiting
+  // acknowledgments from the agents that left (they cannot come), and the DDS teardown is bounded
+  // by 2 s (docs/distributed.md, bounds table): 5 s leaves 2.75 s for a loaded machine.
   const auto rc = m.planner->wait_exit(5s);
   ASSERT_TRUE(rc.has_value()) << m.planner->output();
   EXPECT_EQ(*rc, 2);
+  std::printf("[bounds] stalled planner exited %.2f s after SIGCONT\n", since(resumed));
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
   EXPECT_EQ(s.at("lost_peer"), "planner");

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "process.hpp"
+#include "rdv_test/test_domain.hpp"
 
 namespace rdv::itest {
 
@@ -31,7 +32,8 @@ using nlohmann::json;
 
 inline constexpr double kLease = 1.0;  // liveliness lease of every process in these tests [s]
 
-inline std::uint32_t test_domain() { return 200u + static_cast<std::uint32_t>(::getpid() % 32); }
+/// This test process's DDS domain, no other test process's (rdv_test/test_domain.hpp).
+inline std::uint32_t test_domain() { return rdv::test::unique_test_domain(); }
 inline std::string test_team() { return "it-" + std::to_string(::getpid()); }
 
 inline fs::path work_dir(const std::string& suffix = {}) {

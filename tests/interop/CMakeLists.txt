@@ -43,7 +43,7 @@ endforeach()
 
 add_executable(test_interop_integration interop_test.cpp)
 target_include_directories(test_interop_integration PRIVATE "${PROJECT_SOURCE_DIR}/tests/integration")
-target_link_libraries(test_interop_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+target_link_libraries(test_interop_integration PRIVATE rdv_test_support nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
                                                        Threads::Threads)
 add_dependencies(test_interop_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan cyclone_client
                  cyclone_client_ros2)

@@ -22,7 +22,7 @@ endif()
 add_executable(test_dds_loopback
   loopback_test.cpp
 )
-target_link_libraries(test_dds_loopback PRIVATE rdv::dds GTest::gtest Threads::Threads)
+target_link_libraries(test_dds_loopback PRIVATE rdv::dds GTest::gtest Threads::Threads rdv_test_support)
 target_compile_definitions(test_dds_loopback PRIVATE
   RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts")
 gtest_discover_tests(test_dds_loopback
@@ -32,7 +32,7 @@ gtest_discover_tests(test_dds_loopback
 
 # EndpointTable peers (team identity by participant name) over real Fast DDS: label integration.
 add_executable(test_dds_peers team_peers_test.cpp)
-target_link_libraries(test_dds_peers PRIVATE rdv::dds_node GTest::gtest GTest::gtest_main Threads::Threads)
+target_link_libraries(test_dds_peers PRIVATE rdv::dds_node GTest::gtest Threads::Threads rdv_test_support)
 gtest_discover_tests(test_dds_peers
   TEST_PREFIX "dds."
   DISCOVERY_TIMEOUT 30
@@ -43,7 +43,7 @@ gtest_discover_tests(test_dds_peers
 add_executable(test_dds_security
   security_test.cpp
 )
-target_link_libraries(test_dds_security PRIVATE rdv::dds GTest::gtest GTest::gtest_main Threads::Threads)
+target_link_libraries(test_dds_security PRIVATE rdv::dds GTest::gtest Threads::Threads rdv_test_support)
 target_compile_definitions(test_dds_security PRIVATE
   RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts")
 gtest_discover_tests(test_dds_security

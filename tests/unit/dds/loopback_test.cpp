@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "rdv/dds/dds.hpp"
+#include "rdv_test/test_domain.hpp"
 
 extern char** environ;
 
@@ -35,7 +36,7 @@ using rdv::msg::UavState;
 
 constexpr auto kTimeout = 15s;
 
-std::uint32_t test_domain() { return 100u + static_cast<std::uint32_t>(::getpid() % 100); }
+std::uint32_t test_domain() { return rdv::test::unique_test_domain(); }
 std::string test_team() { return "team-" + std::to_string(::getpid()); }
 
 DdsSettings loopback(const std::string& name, double lease_s = 2.0,

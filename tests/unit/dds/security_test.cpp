@@ -17,6 +17,7 @@
 
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/security.hpp"
+#include "rdv_test/test_domain.hpp"
 
 namespace {
 
@@ -30,7 +31,7 @@ constexpr auto kTimeout = 20s;
 // How long a participant that must see nothing is watched, while the secure ones do match.
 constexpr auto kWatch = 3s;
 
-std::uint32_t test_domain() { return 100u + static_cast<std::uint32_t>((::getpid() + 37) % 100); }
+std::uint32_t test_domain() { return rdv::test::unique_test_domain(); }
 std::string test_team() { return "sec-" + std::to_string(::getpid()); }
 
 fs::path work() {
@@ -276,3 +277,12 @@ TEST(Security, MissingFileIsNamed) {
 }
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  // Several participants in this one process: through UDP loopback as between processes (every
+  // rdv process has one participant), not Fast DDS's intra-process delivery, whose paths between
+  // two local participants have deadlocked in Fast DDS 2.x releases (eProsima/Fast-DDS#3115, #6193).
+  rdv::dds::set_intraprocess_delivery(false);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -18,6 +18,7 @@
 
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
+#include "rdv_test/test_domain.hpp"
 
 namespace {
 
@@ -29,7 +30,7 @@ constexpr double kLease = 0.5;
 
 DdsSettings loopback(const std::string& name) {
   DdsSettings s;
-  s.domain_id = 100u + static_cast<std::uint32_t>(::getpid() % 100);
+  s.domain_id = rdv::test::unique_test_domain();
   s.participant_name = name;
   s.liveliness_lease_s = kLease;
   return s;
@@ -149,3 +150,13 @@ TEST(TeamPeers, OnlyTheTeamsOwnParticipantsCountForMatchingJoiningAndLiveliness)
 }
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  // Four participants in this one process: through UDP loopback as between processes (every
+  // rdv process has one participant), not Fast DDS's intra-process delivery, whose paths between
+  // two local participants have deadlocked in Fast DDS 2.x releases (eProsima/Fast-DDS#3115, #6193): this test
+  // hung until its 60 s timeout once in a full parallel run, with intra-process delivery on.
+  rdv::dds::set_intraprocess_delivery(false);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

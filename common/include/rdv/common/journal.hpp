@@ -9,8 +9,9 @@
 // - a record is never left half-written by a failed write: a short or failed write is cut back
 //   to the record before it and reported (StorageError naming the file);
 // - against a crash of the whole machine, a background thread (group commit) fdatasyncs every
-//   journal written since its last pass, off the caller's thread: at most the records of the
-//   last pass are lost, never a record in the middle, and a torn last line is dropped on read.
+//   journal written to, 20 ms after the first record of a pass, off the caller's thread: a crash
+//   loses at most the records of the last ~20 ms (plus the sync's own time), never a record in
+//   the middle, and a torn last line is dropped on read.
 //
 // No fsync sits between a record and the message it precedes: a process kill cannot reorder them.
 
