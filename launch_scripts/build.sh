@@ -13,8 +13,17 @@ while [ $# -gt 0 ]; do
     *) options+=("$1"); shift ;;
   esac
 done
-# A failed configure leaves CMakeCache.txt but no build system: configure again then.
-if { [ ! -f "$build/Makefile" ] && [ ! -f "$build/build.ninja" ]; } || [ ${#options[@]} -gt 0 ]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}" "${options[@]}"
+# A failed configure leaves CMakeCache.txt but no build system: configure again then, and
+# whenever a -DNAME=VALUE option differs from the cache.
+configure=0
+{ [ -f "$build/Makefile" ] || [ -f "$build/build.ninja" ]; } || configure=1
+for o in ${options[@]+"${options[@]}"}; do
+  case "$o" in
+    -D*=*) kv="${o#-D}"; grep -q "^${kv%%=*}:[A-Z]*=${kv#*=}\$" "$build/CMakeCache.txt" 2>/dev/null || configure=1 ;;
+    *) configure=1 ;;
+  esac
+done
+if [ "$configure" = 1 ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${RDV_BUILD_TYPE:-Release}" ${options[@]+"${options[@]}"}
 fi
 cmake --build "$build" -j "$(nproc)" "${targets[@]}"

@@ -89,11 +89,15 @@ if [ -n "$view_linger" ]; then
   case "$view_linger" in *[!0-9]*|'') echo "run_mission: --view-linger must be whole seconds, got $view_linger" >&2; exit 2 ;; esac
 fi
 
-./launch_scripts/setup.sh
+./launch_scripts/setup.sh  # only what a mission needs (the tests' packages: run_tests.sh)
 build="${RDV_BUILD_DIR:-$root/build}"
 targets=(--target rdv_plan --target rdv_planner --target rdv_uav_agent --target rdv_ugv_agent)
 [ "$view" = 1 ] && targets+=(--target rdv_view)
-./launch_scripts/build.sh "${targets[@]}"
+# A build folder configured for the tests (run_tests.sh) is used as it is; otherwise the
+# programs only, without the tests and benchmarks (whose packages a mission does not install).
+lean=()
+grep -q '^RDV_BUILD_TESTS:BOOL=ON$' "$build/CMakeCache.txt" 2>/dev/null || lean=(-DRDV_BUILD_TESTS=OFF -DRDV_BUILD_BENCH=OFF)
+./launch_scripts/build.sh "${targets[@]}" ${lean[@]+"${lean[@]}"}
 plan="$build/planner/cli/rdv_plan"
 planner="$build/planner/node/rdv_planner"
 uav="$build/uav_agent/node/rdv_uav_agent"

@@ -1,22 +1,35 @@
 #!/usr/bin/env bash
-# Installs every Debian package the project needs. Idempotent: installs only what is missing.
+# Installs the Debian packages the project needs. Idempotent: installs only what is missing.
+# Usage: launch_scripts/setup.sh            what a mission needs (build the programs, run one)
+#        launch_scripts/setup.sh --tests    that, and what the tests, benchmarks and fuzzing need
 # As root it runs apt-get; otherwise it prints the exact sudo command and exits non-zero.
 set -euo pipefail
 
+# A mission: the compiler, Fast DDS with its code generator, CLP, the header libraries, OpenSSL
+# (DDS-Security credentials), gnuplot and a font (the route map), iproute2 (`ss`: a free domain).
 PACKAGES=(
   cmake g++ make pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen
   coinor-libclp-dev
-  libeigen3-dev libboost-dev libboost-filesystem-dev
+  libeigen3-dev libboost-dev
   nlohmann-json3-dev libcli11-dev libspdlog-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox fonts-dejavu-core
   iproute2
   openssl libssl-dev
+)
+# The tests: GoogleTest/GoogleMock, Google Benchmark, Cyclone DDS and Python (interop), Chromium
+# (the view test), clang with its sanitizer runtimes (libFuzzer).
+TEST_PACKAGES=(
+  libgtest-dev libgmock-dev libbenchmark-dev libboost-filesystem-dev
   cyclonedds-dev cyclonedds-tools python3
-  chromium fonts-dejavu-core
+  chromium
   clang libclang-rt-14-dev
 )
+case "${1:-}" in
+  "") ;;
+  --tests) PACKAGES+=("${TEST_PACKAGES[@]}") ;;
+  *) echo "setup: unknown argument $1 (usage: setup.sh [--tests])" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do
