@@ -71,6 +71,11 @@ struct Events {
     std::lock_guard lock(mutex);
     return log;
   }
+  bool has(const std::string& e) {
+    for (const auto& x : get())
+      if (x == e) return true;
+    return false;
+  }
   bool wait_for(const std::string& e, std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
@@ -82,13 +87,18 @@ struct Events {
   }
 };
 
-bool wait_alive(IoThread& io, EndpointTable& table) {
-  const auto end = std::chrono::steady_clock::now() + 10s;
+/// Asserts `writer`'s liveliness every lease / 4 until `seen()` holds; false after `timeout`.
+template <class Pred>
+bool assert_until(Writer<UavState>& writer, Pred seen, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < end) {
-    if (io.on_io([&] { return table.alive("uav"); })) return true;
-    std::this_thread::sleep_for(5ms);
+    writer.native().assert_liveliness();
+    for (int i = 0; i < 25; ++i) {  // 25 x 5 ms = lease / 4
+      if (seen()) return true;
+      std::this_thread::sleep_for(5ms);
+    }
   }
-  return false;
+  return seen();
 }
 
 UavState state(const std::string& team) {
@@ -130,16 +140,19 @@ TEST(TeamPeers, OnlyTheTeamsOwnParticipantsCountForMatchingJoiningAndLiveliness)
     ASSERT_TRUE(writer.wait_for_matched(1, 10s));
     ASSERT_TRUE(writer.write(state("t1")));
     ASSERT_TRUE(ev.wait_for("joined uav", 10s));
-    ASSERT_TRUE(ev.wait_for("alive uav", 10s));
+    // Asserted every lease / 4 until seen alive, as a node's heartbeat does: one write is not
+    // enough (it may reach the reader before the reader has matched the writer, and then
+    // asserts nothing there; this failed 1 run in 100 with the single write).
+    ASSERT_TRUE(assert_until(writer, [&] { return ev.has("alive uav"); }, 10s));
     EXPECT_TRUE(io.on_io([&] { return table.reaches_all(); }));
     // Our UAV stops asserting (as if stopped or killed): lost within the lease (+ slack), while
     // the other team's writer is still matched.
     const auto t0 = std::chrono::steady_clock::now();
     ASSERT_TRUE(ev.wait_for("lost uav", std::chrono::milliseconds(static_cast<int>(1000 * (kLease + 1.0)))));
     EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kLease + 1.0);
-    // It asserts again: back.
-    writer.native().assert_liveliness();
-    EXPECT_TRUE(wait_alive(io, table));
+    // It asserts again (every lease / 4, a heartbeat): back. A single assertion was missed in
+    // 5 runs of 100.
+    EXPECT_TRUE(assert_until(writer, [&] { return io.on_io([&] { return table.alive("uav"); }); }, 10s));
   }
   // Keeping the other team's writer alive never makes our UAV alive.
   for (int i = 0; i < 4; ++i) {
