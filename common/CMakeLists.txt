@@ -4,6 +4,7 @@ add_library(rdv_common
   src/energy_model.cpp
   src/huge_pages.cpp
   src/mission_physics.cpp
+  src/progress.cpp
   src/rendezvous.cpp
   src/road_graph.cpp
   src/scenario.cpp

@@ -76,8 +76,9 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
 }
 
 std::vector<TrialResult> model_trials(const planner::Cmdp& m, const planner::Policy& policy, std::uint64_t seed, int trials,
-                                      int threads) {
+                                      int threads, common::Progress* progress) {
   if (policy.state_count() != m.state_count()) throw InputError("model_trials: the policy was not built on this model");
+  common::progress_begin(progress, "model trials", trials, "trials");
   std::vector<TrialResult> out(static_cast<std::size_t>(std::max(0, trials)));
   int nt = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   nt = std::max(1, std::min(nt, std::max(1, trials / 64)));
@@ -88,12 +89,14 @@ std::vector<TrialResult> model_trials(const planner::Cmdp& m, const planner::Pol
       if (b >= trials) return;
       for (int i = b; i < std::min(trials, b + 64); ++i)
         out[static_cast<std::size_t>(i)] = planner::model_trial(m, policy.probs, seed, static_cast<std::uint64_t>(i));
+      common::progress_add(progress, std::min(trials, b + 64) - b);
     }
   };
   std::vector<std::thread> pool;
   for (int i = 1; i < nt; ++i) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
+  common::progress_end(progress);
   return out;
 }
 

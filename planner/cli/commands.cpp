@@ -39,6 +39,7 @@ struct Options {
   int mc_trials = 0;
   std::uint64_t seed = 1;
   std::string max_memory;
+  double max_time = 0.0;
   std::string from;
 };
 
@@ -141,16 +142,18 @@ int cmd_solve() {
     opt.start.known = from->known;
   }
   opt.method = g_opt.cold ? pl::SolveMethod::kCold : pl::SolveMethod::kWarm;
-  // The model-size guard, here rather than inside solve() so that the estimate is printed.
-  std::optional<pl::ModelSizeEstimate> est;
-  if (const auto limit = model_guard_bytes(g_opt.max_memory, opt.disc.battery_levels); limit > 0) {
-    est = pl::estimate_model_size(world, opt.disc);
-    pl::check_model_size(*est, limit);
-  }
+  // The model-size and time guard, here rather than inside solve() so that the estimate is printed.
+  const auto est = guard_solve(world, opt.disc, opt.delta, g_opt.max_memory, g_opt.max_time);
+  // Progress on stderr when it is a terminal, not under --json (common/progress.hpp).
+  const auto bar = common::terminal_progress(g_opt.json);
+  set_solve_progress(opt, bar.get(), est);
   const auto r = pl::solve(world, opt);
   std::optional<pl::MonteCarloSummary> mc;
-  if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal)
+  if (g_opt.mc_trials > 0 && r.status == pl::SolveStatus::kOptimal) {
+    common::progress_begin(bar.get(), "model Monte Carlo", 0.0, "");
     mc = pl::model_monte_carlo(*r.model, r.policy->probs, g_opt.mc_trials, g_opt.seed);
+    common::progress_end(bar.get());
+  }
   const auto& i = r.policy->info;
   json from_j = nullptr;
   std::vector<std::string> known_tasks;  // --from: the announced task points the model knows
@@ -265,6 +268,43 @@ void add_max_memory_option(CLI::App* cmd, std::string& value) {
           "SIZE"));
 }
 
+void add_max_time_option(CLI::App* cmd, double& value) {
+  cmd->add_option("--max-time", value,
+                  "Stop before a solve estimated to take longer than this many seconds (the estimate is printed on "
+                  "stderr when above 5 s; default 0: no limit)")
+      ->check(common::finite_range(1.0, 1e9, " s", true));
+}
+
+std::optional<pl::ModelSizeEstimate> guard_solve(const std::shared_ptr<const common::World>& world,
+                                                 const pl::Discretization& disc, double delta,
+                                                 const std::string& max_memory, double max_time_s) {
+  const auto limit = model_guard_bytes(max_memory, disc.battery_levels);
+  if (limit == 0 && !(max_time_s > 0.0)) return std::nullopt;
+  auto est = pl::estimate_model_size(world, disc, delta);
+  pl::check_model_size(est, limit > 0 ? limit : max_memory_bytes(max_memory));
+  pl::check_solve_time(est, max_time_s);
+  if (est.time.total_s > kAnnounceSolveS) {
+    const auto& t = est.time;
+    std::fprintf(stderr,
+                 "rdv_plan: estimated solve time %s (model %s, Lagrangian %s in ~%.0f passes, %s; "
+                 "docs/input_validation.md)%s\n",
+                 pl::format_seconds(t.total_s).c_str(), pl::format_seconds(t.build_s).c_str(),
+                 pl::format_seconds(t.lagrangian_s).c_str(), est.work.passes,
+                 est.work.clp ? ("CLP " + pl::format_seconds(t.clp_s)).c_str() : "certified by the dual bound",
+                 max_time_s > 0.0 ? "" : "; --max-time S refuses longer ones");
+  }
+  return est;
+}
+
+void set_solve_progress(pl::SolveOptions& opt, common::Progress* progress,
+                        const std::optional<pl::ModelSizeEstimate>& est) {
+  opt.progress = progress;
+  if (est) {
+    opt.progress_states = est->states;
+    opt.progress_passes = std::round(est->work.passes);
+  }
+}
+
 std::uint64_t max_memory_bytes(const std::string& value) {
   return value.empty() ? pl::default_max_memory_bytes() : pl::parse_memory_size(value);
 }
@@ -320,6 +360,7 @@ void register_commands(CLI::App& app) {
       ->check(common::count_range(0, kMaxTrials));
   solve->add_option("--seed", g_opt.seed, "Seed of the model Monte Carlo check")->check(common::count_range(0, kMaxIndex));
   add_max_memory_option(solve, g_opt.max_memory);
+  add_max_time_option(solve, g_opt.max_time);
   solve->add_option("--from", g_opt.from,
                     "Solve the rest of the tour from a live situation: a JSON file with the `decide` situation's fields, "
                     "time_s and risk_budget (docs/solver.md, \"Replanning\")");

@@ -7,7 +7,10 @@
 #include <CLI/CLI.hpp>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/progress.hpp"
 #include "rdv/common/scenario.hpp"
+#include "rdv/planner/model_size.hpp"
+#include "rdv/planner/solve.hpp"
 
 namespace rdv::cli {
 
@@ -38,6 +41,21 @@ std::uint64_t max_memory_bytes(const std::string& value);
 /// second; the shipped grids, at most 101 levels, peak below 1 GiB: docs/input_validation.md).
 inline constexpr int kGuardFreeLevels = 101;
 std::uint64_t model_guard_bytes(const std::string& value, int battery_levels);
+
+/// --max-time on `cmd`: refuse a solve estimated above S seconds (default 0: no limit).
+void add_max_time_option(CLI::App* cmd, double& value);
+/// The estimated solve time above which it is printed on stderr before the solve.
+inline constexpr double kAnnounceSolveS = 5.0;
+/// The model-size and time guard before a solve (docs/input_validation.md): when it runs (grids
+/// finer than kGuardFreeLevels, or --max-memory or --max-time given), the estimate, checked
+/// against both limits (ModelTooLarge, SolveTooLong: exit 1), its time printed on stderr when
+/// above kAnnounceSolveS; nothing otherwise.
+std::optional<planner::ModelSizeEstimate> guard_solve(const std::shared_ptr<const common::World>& world,
+                                                      const planner::Discretization& disc, double delta,
+                                                      const std::string& max_memory, double max_time_s);
+/// The progress of a solve: `progress` and the sizes the estimate expects, when there is one.
+void set_solve_progress(planner::SolveOptions& opt, common::Progress* progress,
+                        const std::optional<planner::ModelSizeEstimate>& est);
 
 /// The scenario and the planning overrides every command that solves takes.
 struct ScenarioArgs {

@@ -1,8 +1,6 @@
 // rdv_plan simulate | evaluate | compare | sweep | render (docs/evaluation.md).
 #include "eval_commands.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -69,12 +67,15 @@ struct EvalArgs {
   std::string out;
   std::string solver = "lp";
   std::string max_memory;
+  double max_time = 0.0;
   common::Disturbances disturbances;  ///< --disturbance (common/disturbance.hpp)
   std::string replan = "on";
   int replan_every = 0;
 };
 
 EvalArgs g_a;
+/// The command's progress on stderr (a terminal, not --json; common/progress.hpp), else null.
+std::unique_ptr<common::ProgressBar> g_bar;
 
 /// --replan and --replan-every (docs/solver.md, "Replanning").
 void add_replan_options(CLI::App* cmd) {
@@ -96,6 +97,7 @@ void add_plan_options(CLI::App* cmd, bool allow_policy, bool allow_greedy) {
         ->check(common::finite_range(0.0, 1.0));
   cmd->add_option("--seed", g_a.seed, "Seed of the counter-based streams")->check(common::count_range(0, kMaxIndex));
   add_max_memory_option(cmd, g_a.max_memory);
+  add_max_time_option(cmd, g_a.max_time);
   cmd->add_option("--solver", g_a.solver,
                   "lp (Lagrangian + CLP certificate, default) or lagrangian (the Lagrangian policy alone: for grids "
                   "too large for CLP)")
@@ -150,7 +152,8 @@ std::shared_ptr<const pl::Policy> solve_policy(std::shared_ptr<const common::Wor
   opt.delta = delta;
   opt.disc = pl::discretization_of(world->scenario);
   const auto t = Clock::now();
-  opt.max_memory_bytes = model_guard_bytes(g_a.max_memory, opt.disc.battery_levels);
+  const auto est = guard_solve(world, opt.disc, delta, g_a.max_memory, g_a.max_time);
+  set_solve_progress(opt, g_bar.get(), est);
   auto r = g_a.solver == "lagrangian" ? pl::solve_lagrangian_only(world, opt) : pl::solve(world, opt);
   if (solve_s) *solve_s = since(t);
   return policy_of(r, delta, model);
@@ -197,18 +200,6 @@ json replan_json(const Planned& p, const ms::EvalSummary& s) {
           {"every", rd->options().every}};
 }
 
-std::function<void(int, int)> progress_bar(const std::string& label) {
-  if (!isatty(STDERR_FILENO)) return {};
-  return [label](int done, int total) {
-    const int width = 40;
-    const int fill = total > 0 ? static_cast<int>(static_cast<long long>(done) * width / total) : width;
-    std::fprintf(stderr, "\r%s [%s%s] %d/%d", label.c_str(), std::string(static_cast<std::size_t>(fill), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - fill), ' ').c_str(), done, total);
-    if (done >= total) std::fprintf(stderr, "\r%*s\r", static_cast<int>(label.size()) + width + 30, "");
-    std::fflush(stderr);
-  };
-}
-
 std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::uint64_t seed, const std::string& label,
                                         double* elapsed, const common::Disturbances& disturbances = {}) {
   ms::BatchOptions opt;
@@ -216,9 +207,13 @@ std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::u
   opt.seed = seed;
   opt.trials = trials;
   opt.threads = g_a.threads;
-  opt.progress = progress_bar(label);
+  if (g_bar) {
+    g_bar->begin(label, trials, "trials");
+    opt.progress = [](int done, int) { g_bar->set(done); };
+  }
   const auto t = Clock::now();
   auto out = ms::simulate_batch(d, opt);
+  common::progress_end(g_bar.get());
   if (elapsed) *elapsed = since(t);
   return out;
 }
@@ -330,7 +325,7 @@ int cmd_evaluate() {
   if (model_mode && !dist.empty())
     throw UsageError("--disturbance changes the physical world: it needs --mode physical (the model knows none)");
   if (model_mode && !p.model) {
-    auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc));
+    auto m = std::make_shared<pl::Cmdp>(pl::build_cmdp(p.world, p.policy->disc, {}, g_bar.get()));
     if (m->state_count() != p.policy->state_count())
       throw InputError("the rebuilt model has " + std::to_string(m->state_count()) + " states, the policy " +
                        std::to_string(p.policy->state_count()));
@@ -345,7 +340,7 @@ int cmd_evaluate() {
   std::vector<pl::TrialResult> trials;
   if (model_mode) {
     const auto t = Clock::now();
-    trials = ms::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads);
+    trials = ms::model_trials(*p.model, *p.policy, g_a.seed, n, g_a.threads, g_bar.get());
     elapsed = since(t);
   } else {
     trials = run_trials(*p.decider, n, g_a.seed, "evaluate", &elapsed, dist);
@@ -577,13 +572,21 @@ int cmd_sweep() {
   // One model and one LP for every delta; each delta warm-starts from the previous ones
   // (docs/solver.md). The first delta's solve_s includes building the model.
   std::unique_ptr<pl::ModelSolver> solver;
+  // The progress shows the delta values as the outer step, each one's phases after it.
+  std::size_t step = 0;
+  const auto outer = [&] {
+    if (g_bar) g_bar->set_outer("sweep delta " + fmtd("%g", deltas[step]), static_cast<double>(step), deltas.size());
+  };
+  outer();
   if (g_a.solver != "lagrangian") {
     pl::SolveOptions opt;
     opt.disc = pl::discretization_of(world->scenario);
-    opt.max_memory_bytes = model_guard_bytes(g_a.max_memory, opt.disc.battery_levels);
+    const auto est = guard_solve(world, opt.disc, deltas.front(), g_a.max_memory, g_a.max_time);
+    set_solve_progress(opt, g_bar.get(), est);
     solver = std::make_unique<pl::ModelSolver>(world, opt);
   }
   for (double d : deltas) {
+    outer();
     std::shared_ptr<const pl::Cmdp> model;
     double solve_s = 0.0;
     std::shared_ptr<const pl::Policy> policy;
@@ -597,23 +600,28 @@ int cmd_sweep() {
       }
     } catch (const Infeasible&) {
       o << d << ",infeasible,,,,,,,,,,,,," << solve_s << '\n';
+      if (g_bar) g_bar->hide();
       std::printf("%-7g infeasible\n", d);
+      ++step;
       continue;
     }
     const ms::CmdpDecider dec(policy);
     double el = 0.0;
-    const auto tr = run_trials(dec, g_a.sweep_trials, g_a.seed, fmtd("delta %g", d), &el);
+    const auto tr = run_trials(dec, g_a.sweep_trials, g_a.seed, "trials", &el);
     const auto s = ms::summarize(tr, ms::EvalMode::kPhysical);
     o << d << ",optimal," << policy->info.risk << ',' << policy->info.expected_time_s << ',' << s.trials << ','
       << s.failure_rate << ',' << s.failure_rate_ci95.lo << ',' << s.failure_rate_ci95.hi << ',' << s.avg_time_success_s
       << ',' << s.sd_time_success_s << ',' << s.avg_time_all_s << ',' << s.avg_rendezvous_success << ','
       << s.off_model_share << ',' << policy->state_count() << ',' << solve_s << '\n';
     o.flush();
+    if (g_bar) g_bar->hide();  // the row goes to stdout on the same terminal
+    ++step;
     std::printf("%-7g %-10.5f %-12.1f %-10.5f [%.5f, %.5f]   %7.1f (%6.1f)    %-8.2f %.2f\n", d, policy->info.risk,
                 policy->info.expected_time_s, s.failure_rate, s.failure_rate_ci95.lo, s.failure_rate_ci95.hi,
                 s.avg_time_success_s, s.sd_time_success_s, s.avg_rendezvous_success, solve_s);
     std::fflush(stdout);
   }
+  if (g_bar) g_bar->clear_outer();
   o.close();
   const fs::path png = prefix + ".png";
   const fs::path gp = prefix + ".gp";
@@ -754,11 +762,19 @@ int cmd_render() {
 
 std::function<int()> guarded(int (*f)()) {
   return [f] {
+    // Progress on stderr when it is a terminal, not under --json; cleared before any message.
+    g_bar = common::terminal_progress(g_a.json);
     try {
-      return f();
+      const int code = f();
+      g_bar.reset();
+      return code;
     } catch (const Infeasible& e) {
+      g_bar.reset();
       std::cerr << "rdv_plan: " << e.what() << '\n';
       return kExitInfeasible;
+    } catch (...) {
+      g_bar.reset();
+      throw;
     }
   };
 }

@@ -201,7 +201,8 @@ struct RdvKernel {
 
 }  // namespace
 
-Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start) {
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start,
+                common::Progress* progress, double progress_states) {
   if (!world) throw InputError("build_cmdp: no scenario");
   if (disc.battery_levels < 2) throw InputError("battery levels must be >= 2");
   if (!(disc.ugv_resolution_m > 0.0)) throw InputError("UGV position resolution must be > 0");
@@ -254,6 +255,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     m.kernels.push_back({row.d_min, row.p, level0, row.p_min});
     return static_cast<std::int32_t>(m.kernels.size() - 1);
   };
+  common::progress_begin(progress, "model", progress_states, "states");
   for (int k = k0; k < K; ++k) {
     const int g_begin = m.layer_g_begin[static_cast<std::size_t>(k)];
     const int g_end = m.layer_g_begin[static_cast<std::size_t>(k) + 1];
@@ -367,6 +369,7 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
       return n;
     };
     for (int s = s_begin; s < s_end; ++s) {
+      if (progress && (s - s_begin) % 4096 == 4095) progress->set(s + 1);
       const int g = m.state_g[static_cast<std::size_t>(s)];
       const int b = m.state_b[static_cast<std::size_t>(s)];
       const auto& steps = m.ugv_steps[static_cast<std::size_t>(g)];
@@ -429,7 +432,9 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         if (st.next_g >= 0) st.next_g = global[static_cast<std::size_t>(st.next_g)];
     m.layer_g_begin.push_back(static_cast<int>(m.ugv.size()));
     m.layer_state_begin.push_back(m.state_count());
+    common::progress_set(progress, s_end);
   }
+  common::progress_end(progress);
   return m;
 }
 

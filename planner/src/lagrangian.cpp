@@ -65,8 +65,9 @@ namespace {
 
 /// Backward pass choosing, per state, the action minimizing `better`'s order over
 /// (time-to-go, risk-to-go) pairs; returns the policy and its value at s0.
+/// `progress`: each epoch adds its share of the states (a pass adds 1).
 template <class Less>
-PurePolicy backward(const Cmdp& m, Less less) {
+PurePolicy backward(const Cmdp& m, Less less, common::Progress* progress = nullptr) {
   const int n = m.state_count();
   std::vector<double> t(static_cast<std::size_t>(n)), r(static_cast<std::size_t>(n)), q(static_cast<std::size_t>(n));
   PurePolicy pol;
@@ -99,6 +100,7 @@ PurePolicy backward(const Cmdp& m, Less less) {
       q[static_cast<std::size_t>(s)] = best_q;
       pol.action[static_cast<std::size_t>(s)] = static_cast<std::uint8_t>(best_a);
     }
+    common::progress_add(progress, static_cast<double>(s_end - s_begin) / std::max(1, n));
   });
   pol.value = {r[0], t[0], q[0]};
   return pol;
@@ -110,7 +112,7 @@ namespace {
 
 /// Best response at lambda; ties (1e-12 relative) go to the lower risk, or with
 /// `higher_risk` to the higher one, then to the lower action index.
-PurePolicy best_response(const Cmdp& m, double lambda, bool higher_risk) {
+PurePolicy best_response(const Cmdp& m, double lambda, bool higher_risk, common::Progress* progress = nullptr) {
   return backward(m, [lambda, higher_risk](double ta, double ra, double tb, double rb) {
     const double qa = ta + lambda * ra;
     const double qb = tb + lambda * rb;
@@ -118,7 +120,7 @@ PurePolicy best_response(const Cmdp& m, double lambda, bool higher_risk) {
     if (qa < qb - tol) return true;
     if (qa > qb + tol) return false;
     return higher_risk ? ra > rb : ra < rb;
-  });
+  }, progress);
 }
 
 /// States reached with positive probability by `policy` (and `mix_action` in `mix_state`).
@@ -143,16 +145,26 @@ std::vector<std::uint8_t> reached_states(const Cmdp& m, const std::vector<std::u
 
 PurePolicy best_response(const Cmdp& m, double lambda) { return best_response(m, lambda, false); }
 
-PurePolicy min_risk_policy(const Cmdp& m) {
+namespace {
+PurePolicy min_risk_policy(const Cmdp& m, common::Progress* progress) {
   return backward(m, [](double ta, double ra, double tb, double rb) {
     constexpr double kTol = 1e-15;
     if (ra < rb - kTol) return true;
     if (ra > rb + kTol) return false;
     return ta < tb;
-  });
+  }, progress);
 }
+}  // namespace
 
-LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, LagrangianCache* cache) {
+PurePolicy min_risk_policy(const Cmdp& m) { return min_risk_policy(m, nullptr); }
+
+LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, LagrangianCache* cache,
+                                  common::Progress* progress, double expected_passes) {
+  common::progress_begin(progress, "lagrangian", expected_passes, "passes");
+  struct EndPhase {  // the phase ends on every return
+    common::Progress* p;
+    ~EndPhase() { common::progress_end(p); }
+  } end_phase{progress};
   // rel_tol: relative tolerance on the dual value at the breakpoint.
   LagrangianResult res;
   if (cache && cache->model != &m) *cache = LagrangianCache{&m, {}, {}, {}};
@@ -166,7 +178,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
       const auto it = table->find(lambda);
       if (it != table->end()) return it->second;
     }
-    PurePolicy p = best_response(m, lambda, higher_risk);
+    PurePolicy p = best_response(m, lambda, higher_risk, progress);
     ++res.iterations;
     if (table) table->emplace(lambda, p);
     return p;
@@ -174,7 +186,7 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
   if (cache && cache->min_risk) {
     res.min_risk = *cache->min_risk;
   } else {
-    res.min_risk = min_risk_policy(m);
+    res.min_risk = min_risk_policy(m, progress);
     ++res.iterations;
     if (cache) cache->min_risk = res.min_risk;
   }
@@ -371,8 +383,12 @@ LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol, L
   std::size_t hi_n = diff.size();
   PolicyValue v_lo = phi.value;
   PolicyValue v_hi = plo.value;
+  if (diff.size() > 1)
+    common::progress_begin(progress, "lagrangian: mixing state", std::ceil(std::log2(static_cast<double>(diff.size()))),
+                           "forward passes");
   while (hi_n - lo_n > 1) {
     const std::size_t mid = (lo_n + hi_n) / 2;
+    common::progress_add(progress, 1.0);
     const PolicyValue v = evaluate(m, switched(mid));
     if (v.risk <= delta) {
       lo_n = mid;

@@ -147,6 +147,7 @@ struct CmdpLp::Impl {
   std::int64_t loaded_nonzeros = 0;
   double delta_before_load = 0.0;  ///< kPriced: the risk row's bound until the rows are loaded
   bool solved = false;  ///< a warm solve has run and CLP's columns have not changed since
+  common::Progress* progress = nullptr;  ///< set_progress
 
   int col_of(std::int64_t c) const {
     return columns == LpColumns::kAll ? static_cast<int>(c) : lp_col[static_cast<std::size_t>(c)];
@@ -310,7 +311,10 @@ struct CmdpLp::Impl {
   std::vector<std::int64_t> price_out() const {
     const double* pi = model.dualRowSolution();
     const auto scan = [&](int s0, int s1, std::vector<std::int64_t>& out) {
+      constexpr int kReport = 65536;  // states between two progress reports
       for (std::int64_t c = std::int64_t{s0} * kNumActions; c < std::int64_t{s1} * kNumActions; ++c) {
+        if (progress && c % (kReport * kNumActions) == 0 && c > std::int64_t{s0} * kNumActions)
+          progress->add(kReport);
         if (lp_col[static_cast<std::size_t>(c)] >= 0) continue;
         if (reduced_cost(c, pi) < -kDualTolerance) out.push_back(c);
       }
@@ -362,6 +366,8 @@ LpSize CmdpLp::shape(const Cmdp& m, LpForm form) {
   return {m.state_count() + sinks + h.count() + 1, static_cast<int>(m.column_count()) + sinks + h.count(),
           count_nonzeros(m, form, h)};
 }
+
+void CmdpLp::set_progress(common::Progress* progress) { impl_->progress = progress; }
 
 CmdpLp::CmdpLp(const Cmdp& m, double delta, LpForm form, LpColumns columns) : impl_(std::make_unique<Impl>()) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -487,12 +493,14 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     // Keep CLP's work areas and factorization (1) for the next delta of a sweep, which then skips
     // what it can of their initialization (4) while CLP's columns are the same: 50 delta at 26
     // levels 7 s of CPU instead of 31 s.
+    common::progress_begin(im.progress, "CLP certificate", 0.0, "");
     model.primal(0, im.solved ? 1 | 4 : 1);
     im.solved = true;
     iterations += model.numberIterations();
     if (im.columns == LpColumns::kAll || model.status() != 0) break;
     ++rounds;
     const auto t_price = std::chrono::steady_clock::now();
+    common::progress_begin(im.progress, "pricing round " + std::to_string(rounds), im.states, "states");
     auto more = im.price_out();
     pricing_s += seconds_since(t_price);
     if (more.empty()) break;
@@ -501,6 +509,7 @@ LpSolution CmdpLp::solve_warm(const std::vector<std::uint8_t>& actions, int extr
     add(std::move(more));
     for (int j = before; j < model.numberColumns(); ++j) model.setColumnStatus(j, ClpSimplex::atLowerBound);
   }
+  common::progress_end(im.progress);
   auto out = im.finish(t0);
   out.iterations = iterations;
   out.pricing_rounds = rounds;
@@ -521,7 +530,9 @@ LpSolution CmdpLp::solve_cold() {
   // Unscaled: the matrix is already well scaled (probabilities, unit diagonal), and with CLP's
   // scaling the primal simplex stopped at a non-optimal vertex on toy (1.3 % above the optimum).
   impl_->model.scaling(0);
+  common::progress_begin(impl_->progress, "CLP cold start", 0.0, "");
   impl_->model.primal();
+  common::progress_end(impl_->progress);
   auto out = impl_->finish(t0);
   return out;
 }

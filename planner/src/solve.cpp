@@ -112,23 +112,25 @@ SolveResult certified_by_dual_bound(std::shared_ptr<const Cmdp> model, Lagrangia
 
 SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
   if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
-  guard_model_size(world, opt.disc, opt.max_memory_bytes);
+  guard_model_size(world, opt.disc, opt.max_memory_bytes, opt.max_time_s, opt.delta);
   const auto t0 = Clock::now();
   PolicyInfo info;
   info.delta = opt.delta;
   info.solver = "lagrangian";
-  auto model = std::make_shared<Cmdp>(build_cmdp(world, opt.disc, opt.start));
+  auto model =
+      std::make_shared<Cmdp>(build_cmdp(world, opt.disc, opt.start, opt.progress, opt.progress_states));
   info.timings.transitions_s = since(t0);
   const auto t1 = Clock::now();
-  auto lag = solve_lagrangian(*model, opt.delta);
+  auto lag = solve_lagrangian(*model, opt.delta, 1e-12, nullptr, opt.progress, opt.progress_passes);
   info.timings.lagrangian_s = since(t1);
   return lagrangian_result(std::move(model), std::move(lag), info, t0);
 }
 
 ModelSolver::ModelSolver(std::shared_ptr<const common::World> world, const SolveOptions& opt) : opt_(opt) {
-  guard_model_size(world, opt.disc, opt.max_memory_bytes);  // before anything large is allocated
+  // Before anything large is allocated.
+  guard_model_size(world, opt.disc, opt.max_memory_bytes, opt.max_time_s, opt.delta);
   const auto t = Clock::now();
-  model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc, opt.start));
+  model_ = std::make_shared<Cmdp>(build_cmdp(std::move(world), opt.disc, opt.start, opt.progress, opt.progress_states));
   build_s_ = since(t);
   check_lp_coefficients(*model_);  // a clear error instead of CLP's assertion abort
 }
@@ -155,7 +157,7 @@ SolveResult ModelSolver::solve(double delta) {
     // Too large for CLP (see kMaxNonzeros), or delta below CLP's tolerance (kMinClpDelta): the
     // Lagrangian's dual bound is the certificate.
     t = Clock::now();
-    auto lag = solve_lagrangian(*model, delta, 1e-12, &cache_);
+    auto lag = solve_lagrangian(*model, delta, 1e-12, &cache_, opt_.progress, opt_.progress_passes);
     info.timings.lagrangian_s = since(t);
     info.lp = CmdpLp::shape(*model);
     info.solver = nnz > CmdpLp::kMaxNonzeros
@@ -187,7 +189,7 @@ SolveResult ModelSolver::solve(double delta) {
   }
   t = Clock::now();
   try {
-    res.lagrangian = solve_lagrangian(*model, delta, 1e-12, &cache_);
+    res.lagrangian = solve_lagrangian(*model, delta, 1e-12, &cache_, opt_.progress, opt_.progress_passes);
   } catch (...) {
     if (loader.joinable()) loader.join();
     throw;
@@ -254,6 +256,7 @@ SolveResult ModelSolver::solve(double delta) {
   }
 
   LpSolution sol;
+  lp_->set_progress(opt_.progress);
   if (opt_.method == SolveMethod::kCold)
     sol = lp_->solve_cold();
   else if (lag.mixed.mix_state >= 0)

@@ -98,6 +98,25 @@ rdv_cli_case(from_budget_0_infeasible 3 ERR "infeasible: risk_budget = 0 is belo
 rdv_cli_case(battery_levels_100000 1
   ERR "model too large: 100000 battery levels give an estimated .* states and .* LP nonzeros, about .* GiB to solve, above --max-memory 4.00 GiB; use fewer --battery-levels, or raise --max-memory"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_paper.json --battery-levels 100000 --max-memory 4G)
+# ---- Time: the same pilots estimate the solve's time; --max-time refuses one estimated above it
+# (exit 1, one line naming the estimate and the limit, nothing on stdout). The motivating case:
+# toy at 100 000 levels passes the memory guard and ran silently for minutes.
+rdv_cli_case(max_time_toy_100000 1
+  ERR "^rdv_plan: error: solve too long: 100000 battery levels give an estimated .* states and .* transitions, an estimated [0-9.]+ min to solve \\(certified by the dual bound on this machine; docs/input_validation.md\\), above --max-time 60 s; use fewer --battery-levels, or raise --max-time"
+  LINES 0
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --battery-levels 100000 --max-time 60)
+rdv_cli_case(max_time_evaluate 1 ERR "solve too long: 100000 battery levels .* above --max-time 90 s"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --battery-levels 100000 --max-time 90)
+rdv_cli_case(max_time_sweep 1 ERR "solve too long: 100000 battery levels .* above --max-time 60 s"
+  COMMAND ${RDV_PLAN} sweep --scenario ${SC}/toy.json --battery-levels 100000 --deltas 0.1 --max-time 60 --out ${WORK}/sweep_max_time)
+# Under the limit the solve runs as without it: stdout as always, stderr empty (an estimate of
+# about a second is not announced; no progress without a terminal).
+rdv_cli_case(max_time_under 0 ERR "^$" OUT "status          optimal" LINES 12
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --battery-levels 3001 --max-time 600)
+rdv_cli_case(max_time_nan 2 ERR "--max-time: must be a finite number, got nan"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --max-time nan)
+rdv_cli_case(max_time_below_1s 2 ERR "--max-time: must be 0 or in \\[1, 1e\\+09\\] s, got 0.5"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --max-time 0.5)
 rdv_cli_case(trials_2e9 1 ERR "--trials 2000000000 needs about .* GiB for its results, above --max-memory .*; use fewer trials"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 2000000000 --max-memory 4G)
 rdv_cli_case(convergence_1e9 1 ERR "--convergence 1000000000 needs about .* GiB for its results, above --max-memory"

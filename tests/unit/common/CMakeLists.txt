@@ -10,3 +10,6 @@ target_link_libraries(huge_pages_probe PRIVATE rdv::common)
 rdv_add_unit_test(test_huge_pages PREFIX "common." LIBS rdv::common SOURCES test_huge_pages.cpp)
 target_compile_definitions(test_huge_pages PRIVATE RDV_HUGE_PAGES_PROBE="$<TARGET_FILE:huge_pages_probe>")
 add_dependencies(test_huge_pages huge_pages_probe)
+
+# The progress reporter (common/progress.hpp), fake clock only: common.Progress.<Test>.
+rdv_add_unit_test(test_progress PREFIX "common." LIBS rdv::common SOURCES test_progress.cpp)

@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -83,6 +85,117 @@ TEST(ModelSize, GuardStopsBeforeAllocating) {
   const std::string e = error_of([&] { (void)solve(w, opt); });
   EXPECT_EQ(e.rfind("model too large: 100000 battery levels give an estimated ", 0), 0u) << e;
   EXPECT_NE(e.find("above --max-memory 4.00 GiB; use fewer --battery-levels"), std::string::npos) << e;
+}
+
+// The time estimate (docs/input_validation.md, "Time estimate"): its arithmetic on given work,
+// not a timed test.
+TEST(SolveTime, PhasesAddUpAndScaleWithTheirWork) {
+  SolveWork w;
+  w.states = 265582;
+  w.ugv_states = 42;
+  w.columns = 1062328;
+  w.transitions = 1.42e9;
+  w.rows = 303708;
+  w.held_nonzeros = 1.97e8;
+  w.passes = 17.94;
+  w.clp = false;  // the basis is above CLP's limit: the dual bound certifies
+  const SolveTime t = solve_seconds(w);
+  EXPECT_EQ(t.clp_s, 0.0);
+  EXPECT_DOUBLE_EQ(t.total_s, t.build_s + t.lagrangian_s + t.clp_s);
+  // toy at 30 001 levels, the work its pilots give: 50.9 s (measured 52.1 s).
+  EXPECT_NEAR(t.total_s, 50.9, 0.1);
+  SolveWork w2 = w;
+  w2.passes *= 2.0;
+  EXPECT_DOUBLE_EQ(solve_seconds(w2).lagrangian_s, 2.0 * t.lagrangian_s);
+  EXPECT_DOUBLE_EQ(solve_seconds(w2).build_s, t.build_s);
+  w2 = w;
+  w2.clp = true;
+  EXPECT_GT(solve_seconds(w2).clp_s, 0.0);
+  // Monotone in every count.
+  for (double SolveWork::*f : {&SolveWork::states, &SolveWork::ugv_states, &SolveWork::columns,
+                               &SolveWork::transitions, &SolveWork::held_nonzeros, &SolveWork::passes}) {
+    SolveWork more = w2;
+    more.*f *= 1.5;
+    EXPECT_GE(solve_seconds(more).total_s, solve_seconds(w2).total_s);
+  }
+  EXPECT_DOUBLE_EQ(extrapolate_passes(13, 61, 61), 13.0);
+  EXPECT_DOUBLE_EQ(extrapolate_passes(13, 61, 30), 13.0);
+  EXPECT_DOUBLE_EQ(extrapolate_passes(13, 61, 244), 15.0);  // one pass per doubling
+}
+
+TEST(SolveTime, EstimateGrowsWithTheGrid) {
+  const auto w = test::world("toy");
+  double last = 0.0;
+  for (const int levels : {41, 121, 481, 1921}) {
+    const auto e = estimate_model_size(w, test::disc(*w, levels));
+    EXPECT_GT(e.time.total_s, last) << levels;
+    EXPECT_GT(e.work.passes, 0.0);
+    last = e.time.total_s;
+  }
+}
+
+TEST(SolveTime, MaxTimeStopsBeforeBuilding) {
+  const auto w = test::world("toy");
+  SolveOptions opt;
+  opt.disc = test::disc(*w, 100000);
+  opt.max_time_s = 60.0;
+  const std::string e = error_of([&] { (void)solve(w, opt); });
+  EXPECT_EQ(e.rfind("solve too long: 100000 battery levels give an estimated ", 0), 0u) << e;
+  EXPECT_NE(e.find("above --max-time 60 s; use fewer --battery-levels, or raise --max-time"), std::string::npos) << e;
+  ModelSizeEstimate est;
+  est.time.total_s = 100.0;
+  EXPECT_NO_THROW(check_solve_time(est, 0.0));  // no limit
+  EXPECT_NO_THROW(check_solve_time(est, 100.0));
+  EXPECT_THROW(check_solve_time(est, 99.0), SolveTooLong);
+  EXPECT_EQ(format_seconds(45.0), "45 s");
+  EXPECT_EQ(format_seconds(612.0), "10.2 min");
+  EXPECT_EQ(format_seconds(9000.0), "2.5 h");
+}
+
+/// Records the phases a core reports.
+struct Recorder : common::Progress {
+  std::mutex mu;
+  std::vector<std::string> phases;
+  std::vector<double> finals;  ///< per phase begun, the count its predecessor ended at
+  double done = 0.0;
+  void begin(std::string_view p, double, std::string_view) override {
+    std::lock_guard l(mu);
+    phases.emplace_back(p);
+    finals.push_back(done);
+    done = 0.0;
+  }
+  void set(double d) override {
+    std::lock_guard l(mu);
+    done = d;
+  }
+  void add(double n) override {
+    std::lock_guard l(mu);
+    done += n;
+  }
+  void end() override {}
+};
+
+TEST(SolveProgress, TheSolveReportsItsPhasesAndTheSameResult) {
+  const auto w = test::world("toy");
+  SolveOptions opt;
+  opt.disc = test::disc(*w, 301);
+  Recorder rec;
+  opt.progress = &rec;
+  opt.progress_passes = 12;
+  const auto with = solve(w, opt);
+  opt.progress = nullptr;
+  const auto without = solve(w, opt);
+  // (The mixing state's bisection is a phase of its own when the two policies differ in more
+  // than one state; not on this grid.)
+  const std::vector<std::string> expected{"model", "lagrangian", "CLP certificate", "pricing round 1"};
+  EXPECT_EQ(rec.phases, expected);
+  EXPECT_EQ(with.policy->info.expected_time_s, without.policy->info.expected_time_s);
+  EXPECT_EQ(with.policy->info.risk, without.policy->info.risk);
+  EXPECT_EQ(with.policy->probs, without.policy->probs);
+  ASSERT_EQ(rec.finals.size(), expected.size());
+  EXPECT_EQ(rec.finals[1], with.model->state_count());  // the model counted its states
+  // Each best-response pass adds 1 (split over its epochs): the passes the solve reports.
+  EXPECT_NEAR(rec.finals[2], with.lagrangian.iterations, 1e-9);
 }
 
 TEST(ModelSize, MemorySizes) {

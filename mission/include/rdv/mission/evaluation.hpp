@@ -64,9 +64,9 @@ inline bool meets_bound(const EvalSummary& s, double delta) { return s.failure_r
 /// Model-mode trials: the CMDP's own transitions sampled under `policy` (trial t, step j
 /// draws from CounterRng(seed, t, j), as model_monte_carlo). Time is the LP's cost (full
 /// action durations, also for the failing action), distance the model's leg lengths.
-/// Parallel and identical for any thread count.
+/// Parallel and identical for any thread count. `progress`: the phase "model trials", in trials.
 std::vector<TrialResult> model_trials(const planner::Cmdp& m, const planner::Policy& policy, std::uint64_t seed, int trials,
-                                      int threads = 0);
+                                      int threads = 0, common::Progress* progress = nullptr);
 
 /// The mission without battery limits: the tour at best-range speed.
 struct TourBaseline {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rdv/common/energy_model.hpp"
+#include "rdv/common/progress.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/planner/known_changes.hpp"
 
@@ -204,6 +205,9 @@ struct ModelStart {
 };
 
 /// Builds the states reachable from the start (default s0 = (0, g0, B-1)) under any action.
-Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start = {});
+/// `progress`: the phase "model", in states expanded, of `progress_states` (0: unknown; the
+/// size estimate's, model_size.hpp).
+Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization& disc, const ModelStart& start = {},
+                common::Progress* progress = nullptr, double progress_states = 0.0);
 
 }  // namespace rdv::planner

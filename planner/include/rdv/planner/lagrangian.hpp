@@ -79,8 +79,11 @@ struct LagrangianCache {
 /// dual's lines from lambda = 0 and the min-risk policy, or from m.lambda_hint (a replan, docs/solver.md "Replanning").
 /// `rel_tol` is the relative tolerance on the dual value at the breakpoint (and on the gap of a response at the hint).
 /// `iterations` counts the passes made, not those found in `cache`.
+/// `progress`: the phase "lagrangian" in passes (of `expected_passes`, 0: unknown; each pass
+/// moves by its epochs), then "lagrangian: mixing state" in forward passes.
 LagrangianResult solve_lagrangian(const Cmdp& m, double delta, double rel_tol = 1e-12,
-                                  LagrangianCache* cache = nullptr);
+                                  LagrangianCache* cache = nullptr, common::Progress* progress = nullptr,
+                                  double expected_passes = 0.0);
 
 
 }  // namespace rdv::planner

@@ -95,6 +95,9 @@ class CmdpLp {
   /// rows + the nonzeros of the columns basic in the warm start solve_warm(actions, extra_state,
   /// extra_action) sets up (the risk row's slack counts one when it is basic).
   std::int64_t basis_size(const std::vector<std::uint8_t>& actions, int extra_state = -1, int extra_action = 0) const;
+  /// Where solve_warm reports its phases: "CLP certificate" (its size unknown) and each
+  /// "pricing round", in states priced. Null: none.
+  void set_progress(common::Progress* progress);
   /// Moves the risk row's bound to delta (a sweep re-uses the LP).
   void set_delta(double delta);
   /// Seconds spent building the arrays and loading them into CLP (kPriced: the rows only).

@@ -21,6 +21,15 @@ struct SolveOptions {
   /// Model-size guard (model_size.hpp): the solve stops with ModelTooLarge, before allocating
   /// the model, when its estimated peak memory exceeds this. 0: no guard.
   std::uint64_t max_memory_bytes = 0;
+  /// Time guard (model_size.hpp, --max-time): the solve stops with SolveTooLong, before
+  /// building the model, when its estimated time exceeds this many seconds. 0: no guard.
+  double max_time_s = 0.0;
+  /// Where the phases are reported (common/progress.hpp): the model, the Lagrangian's passes,
+  /// CLP's certificate and the pricing rounds. Null: nowhere. The expected sizes it shows (the
+  /// time estimate's states and passes; 0: unknown).
+  common::Progress* progress = nullptr;
+  double progress_states = 0.0;
+  double progress_passes = 0.0;
   /// The largest warm-start basis CLP is given (CmdpLp::basis_size; default the size CLP can
   /// factorize, CmdpLp::kMaxBasisSize); above it the Lagrangian's dual bound certifies.
   std::int64_t max_clp_basis = CmdpLp::kMaxBasisSize;
