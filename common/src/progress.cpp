@@ -36,6 +36,12 @@ double eta_seconds(double elapsed_s, double done, double total) {
   return elapsed_s * (total - done) / done;
 }
 
+double eta_at_rate(double window_s, double window_done, double done, double total) {
+  if (!(total > 0.0) || !(window_s > 0.0) || !(window_done > 0.0)) return -1.0;
+  if (done >= total) return 0.0;
+  return (total - done) * window_s / window_done;
+}
+
 std::string format_duration(double seconds) {
   if (!(seconds >= 0.0) || !std::isfinite(seconds) || seconds > 1e9) return "?";
   const auto s = static_cast<long long>(seconds);
@@ -67,19 +73,43 @@ void ProgressBar::begin(std::string_view phase, double total, std::string_view u
   done_ = 0.0;
   phase_start_ = now;
   active_ = true;
+  samples_.clear();
+  samples_.emplace_back(now, 0.0);
   draw_locked(now, false);
 }
 
 void ProgressBar::set(double done) {
   std::lock_guard lock(mu_);
   done_ = done;
-  draw_locked(now_(), false);
+  const double now = now_();
+  sample_locked(now);
+  draw_locked(now, false);
 }
 
 void ProgressBar::add(double n) {
   std::lock_guard lock(mu_);
   done_ += n;
-  draw_locked(now_(), false);
+  const double now = now_();
+  sample_locked(now);
+  draw_locked(now, false);
+}
+
+void ProgressBar::sample_locked(double now) {
+  if (!samples_.empty() && now - samples_.back().first < 0.5) return;
+  samples_.emplace_back(now, done_);
+  // Keep one sample at least kEtaWindowS old: the window's start.
+  while (samples_.size() > 2 && now - samples_[1].first >= kEtaWindowS) samples_.pop_front();
+}
+
+double ProgressBar::eta_locked(double now) const {
+  const double elapsed = now - phase_start_;
+  if (!samples_.empty() && elapsed >= kEtaWindowS) {
+    // The rate since the window's start (the newest sample at least kEtaWindowS old).
+    const auto& [t0, d0] = samples_.front();
+    const double eta = eta_at_rate(now - t0, done_ - d0, done_, total_);
+    if (eta >= 0.0) return eta;
+  }
+  return eta_seconds(elapsed, done_, total_);
 }
 
 void ProgressBar::end() {
@@ -165,7 +195,7 @@ std::string ProgressBar::line_locked(double now) const {
       out.append(static_cast<std::size_t>(fill), '#');
       out.append(static_cast<std::size_t>(kBarWidth - fill), '.');
       // Past the expected size (the Lagrangian's passes are an expectation) the ETA is unknown.
-      const double eta = done_ > total_ ? -1.0 : eta_seconds(elapsed, done_, total_);
+      const double eta = done_ > total_ ? -1.0 : eta_locked(now);
       std::snprintf(buf, sizeof buf, "] %3.0f%%  %s/%s %s  %s elapsed, ETA %s", 100.0 * f, format_count(done_).c_str(),
                     format_count(total_).c_str(), unit_.c_str(), format_duration(elapsed).c_str(),
                     format_duration(eta).c_str());

@@ -31,6 +31,26 @@ TEST(Progress, EtaIsElapsedTimesRemainingOverDone) {
   EXPECT_LT(eta_seconds(5.0, 3.0, 0.0), 0.0);    // size unknown
 }
 
+TEST(Progress, AfterTheWindowTheEtaFollowsTheRecentRate) {
+  EXPECT_DOUBLE_EQ(eta_at_rate(20.0, 400.0, 1000.0, 5000.0), 200.0);  // 20/s, 4000 left
+  EXPECT_LT(eta_at_rate(20.0, 0.0, 1000.0, 5000.0), 0.0);
+  Fake f;
+  auto bar = f.bar();
+  bar->begin("evaluate", 5000, "trials");
+  // Slow at first (1 trial/s for 30 s), then 20 trials/s.
+  for (int i = 1; i <= 30; ++i) {
+    f.t = i;
+    bar->set(i);
+  }
+  EXPECT_NE(bar->line().find("ETA 1:22:50"), std::string::npos) << bar->line();  // 4970 left at 1/s
+  for (int i = 1; i <= 40; ++i) {
+    f.t = 30.0 + i;
+    bar->set(30 + 20 * i);
+  }
+  // 830 done at 70 s; the last 20 s ran at 20/s: 4170 left in 3:28, not the average rate's 5:51.
+  EXPECT_NE(bar->line().find("1:10 elapsed, ETA 3:28"), std::string::npos) << bar->line();
+}
+
 TEST(Progress, Durations) {
   EXPECT_EQ(format_duration(0.0), "0:00");
   EXPECT_EQ(format_duration(7.9), "0:07");
@@ -50,7 +70,8 @@ TEST(Progress, TheLineShowsTheBarTheCountAndTheEta) {
   bar->add(250);
   EXPECT_EQ(bar->line(), "evaluate [############............]  50%  500/1000 trials  0:20 elapsed, ETA 0:20");
   ASSERT_FALSE(f.writes.empty());
-  EXPECT_EQ(f.writes.back(), "\r" + bar->line() + "\x1b[K");
+  const std::string drawn = bar->line();
+  EXPECT_EQ(f.writes.back(), std::string("\r").append(drawn).append("\x1b[K"));
   bar->end();
   EXPECT_EQ(f.writes.back(), "\r\x1b[K");  // the line is cleared
 }

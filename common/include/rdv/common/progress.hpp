@@ -5,12 +5,14 @@
 // programs render it with a ProgressBar, on stderr and only when it is a terminal.
 
 #include <atomic>
+#include <deque>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
 #include <thread>
+#include <utility>
 
 namespace rdv::common {
 
@@ -47,18 +49,26 @@ inline void progress_end(Progress* p) {
 /// (total - done) / done; negative (unknown) when nothing is done or the total is unknown.
 double eta_seconds(double elapsed_s, double done, double total);
 
+/// The same at the rate of a recent window: `window_done` units in the last `window_s` seconds
+/// (negative when that rate is unknown).
+double eta_at_rate(double window_s, double window_done, double done, double total);
+
 /// "0:07", "2:15", "1:02:03" (rounded down to the second); "?" for a negative or non-finite time.
 std::string format_duration(double seconds);
 
 /// A one-line progress bar with the elapsed time and an ETA, redrawn in place ("\r", then the
 /// line, then "erase to the end of the line"), at most once per `min_interval_s` (default
-/// 0.1 s: at most 10 redraws a second, whoever calls). A phase of unknown size shows its
+/// 0.1 s: at most 10 redraws a second, whoever calls). The ETA is at the rate of the last
+/// kEtaWindowS seconds once the phase is that old (a rate that changes, as trials that wait for
+/// replans at first, is followed), at the phase's average rate before. A phase of unknown size shows its
 /// elapsed time only. An outer step (a sweep's delta values) can be shown in front of the
 /// phase, with its own ETA counting the current phase's share. Thread-safe.
 class ProgressBar final : public Progress {
  public:
   using Clock = std::function<double()>;              ///< monotone seconds
   using Writer = std::function<void(std::string_view)>;  ///< where the bytes go (a terminal)
+
+  static constexpr double kEtaWindowS = 20.0;
 
   explicit ProgressBar(Writer write, Clock now = {}, double min_interval_s = 0.1, int width = 100);
   ~ProgressBar() override;  ///< stops the ticker, clears the line
@@ -91,6 +101,8 @@ class ProgressBar final : public Progress {
 
  private:
   std::string line_locked(double now) const;
+  double eta_locked(double now) const;
+  void sample_locked(double now);
   void draw_locked(double now, bool force);
   void clear_locked();
 
@@ -109,6 +121,7 @@ class ProgressBar final : public Progress {
   double outer_done_ = 0.0;
   double outer_total_ = 0.0;
   double outer_start_ = -1.0;
+  std::deque<std::pair<double, double>> samples_;  ///< (time, done) of the current phase, >= 0.5 s apart
   double last_draw_ = -1e300;
   bool shown_ = false;  ///< something is on the line
   int draws_ = 0;
