@@ -66,6 +66,7 @@ ProgressBar::~ProgressBar() {
 
 void ProgressBar::begin(std::string_view phase, double total, std::string_view unit) {
   std::lock_guard lock(mu_);
+  hidden_ = false;
   const double now = now_();
   phase_ = phase;
   unit_ = unit;
@@ -80,6 +81,7 @@ void ProgressBar::begin(std::string_view phase, double total, std::string_view u
 
 void ProgressBar::set(double done) {
   std::lock_guard lock(mu_);
+  hidden_ = false;
   done_ = done;
   const double now = now_();
   sample_locked(now);
@@ -88,6 +90,7 @@ void ProgressBar::set(double done) {
 
 void ProgressBar::add(double n) {
   std::lock_guard lock(mu_);
+  hidden_ = false;
   done_ += n;
   const double now = now_();
   sample_locked(now);
@@ -121,6 +124,7 @@ void ProgressBar::end() {
 
 void ProgressBar::set_outer(std::string_view label, double done, double total) {
   std::lock_guard lock(mu_);
+  hidden_ = false;
   const double now = now_();
   if (outer_start_ < 0.0) outer_start_ = now;
   outer_label_ = label;
@@ -139,12 +143,13 @@ void ProgressBar::clear_outer() {
 void ProgressBar::hide() {
   std::lock_guard lock(mu_);
   clear_locked();
-  last_draw_ = -1e300;  // the next update redraws at once
+  hidden_ = true;       // the ticker does not draw until the next report
+  last_draw_ = -1e300;  // which redraws at once
 }
 
 void ProgressBar::tick() {
   std::lock_guard lock(mu_);
-  if (active_ || !outer_label_.empty()) draw_locked(now_(), false);
+  if (!hidden_ && (active_ || !outer_label_.empty())) draw_locked(now_(), false);
 }
 
 void ProgressBar::start_ticker(double period_s) {

@@ -123,6 +123,22 @@ TEST(Progress, TheOuterStepCountsThePhasesShare) {
   EXPECT_EQ(bar->line(), "sweep delta 0.02 (1/4, ETA 0:45)");
 }
 
+TEST(Progress, HiddenUntilTheNextReport) {
+  Fake f;
+  auto bar = f.bar();
+  bar->begin("trials", 100, "trials");
+  f.t = 1.0;
+  bar->set(10);
+  bar->hide();
+  EXPECT_EQ(f.writes.back(), "\r\x1b[K");
+  const int n = bar->draws();
+  f.t = 5.0;
+  bar->tick();  // the ticker does not bring it back while the program prints
+  EXPECT_EQ(bar->draws(), n);
+  bar->add(1);  // the next report does, at once
+  EXPECT_EQ(bar->draws(), n + 1);
+}
+
 TEST(Progress, TheLineIsCutToTheWidth) {
   Fake f;
   auto bar = f.bar(0.1, 30);

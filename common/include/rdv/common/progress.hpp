@@ -85,8 +85,8 @@ class ProgressBar final : public Progress {
   void set_outer(std::string_view label, double done, double total);
   void clear_outer();
 
-  /// Clears the line now (before the program prints on the same terminal); the next redraw
-  /// shows it again.
+  /// Clears the line now (before the program prints on the same terminal); the ticker leaves
+  /// it cleared until the next report (begin, set, add, set_outer), which redraws it at once.
   void hide();
 
   /// Redraws when due: the elapsed time moves on in phases without updates (CLP's solve).
@@ -124,6 +124,7 @@ class ProgressBar final : public Progress {
   std::deque<std::pair<double, double>> samples_;  ///< (time, done) of the current phase, >= 0.5 s apart
   double last_draw_ = -1e300;
   bool shown_ = false;  ///< something is on the line
+  bool hidden_ = false;  ///< hide() was called and nothing was reported since
   int draws_ = 0;
   std::atomic<bool> stop_{false};
   std::thread ticker_;
