@@ -7,9 +7,13 @@ namespace rdv::common {
 
 RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next,
                                  const RoadPosition& ugv_at, double uav_speed_mps, double ugv_speed_mps) {
+  return solve_rendezvous(g, ShortestPathTree(g, ugv_at), uav_at, uav_next, uav_speed_mps, ugv_speed_mps);
+}
+
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& tree, const Vec2& uav_at,
+                                 const Vec2& uav_next, double uav_speed_mps, double ugv_speed_mps) {
   constexpr double kTieS = 1e-9;
   constexpr double kTieM = 1e-9;
-  const ShortestPathTree tree(g, ugv_at);
   RendezvousPoint best;
   double best_obj = std::numeric_limits<double>::infinity();
   for (int p = 0; p < g.node_count(); ++p) {

@@ -1,6 +1,7 @@
 #include "rdv/common/road_graph.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <queue>
 #include <string>
@@ -110,9 +111,54 @@ double ShortestPathTree::distance_to(const RoadPosition& p) const {
 
 std::vector<int> ShortestPathTree::path_to(int node) const {
   std::vector<int> path;
-  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) path.push_back(v);
-  std::reverse(path.begin(), path.end());
+  path_to(node, path);
   return path;
+}
+
+void ShortestPathTree::path_to(int node, std::vector<int>& out) const {
+  out.clear();
+  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) out.push_back(v);
+  std::reverse(out.begin(), out.end());
+}
+
+bool ShortestPathTree::path_equals(int node, const std::vector<int>& path) const {
+  std::size_t i = path.size();
+  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)])
+    if (i == 0 || path[--i] != v) return false;
+  return i == 0;
+}
+
+}  // namespace rdv::common
+
+namespace rdv::common {
+
+std::size_t PathTreeCache::KeyHash::operator()(const Key& k) const {
+  std::uint64_t h = k.offset_bits * 0x9E3779B97F4A7C15ULL;
+  h ^= (static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.from)) << 32 | static_cast<std::uint32_t>(k.to)) +
+       0x632BE59BD9B4E019ULL + (h << 6) + (h >> 2);
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+PathTreeCache::PathTreeCache(const RoadGraph& g, std::size_t capacity) : g_(&g), capacity_(std::max<std::size_t>(1, capacity)) {
+  trees_.reserve(capacity_);
+  index_.reserve(capacity_);
+}
+
+const ShortestPathTree& PathTreeCache::tree(const RoadPosition& source) {
+  const RoadPosition p = g_->normalize(source);
+  const Key key{p.from, p.to, std::bit_cast<std::uint64_t>(p.offset_m)};
+  if (const auto it = index_.find(key); it != index_.end()) {
+    ++hits_;
+    return trees_[it->second];
+  }
+  ++misses_;
+  if (trees_.size() >= capacity_) {  // start afresh (no reference is held across calls)
+    trees_.clear();
+    index_.clear();
+  }
+  trees_.emplace_back(*g_, p);
+  index_.emplace(key, trees_.size() - 1);
+  return trees_.back();
 }
 
 }  // namespace rdv::common

@@ -19,7 +19,13 @@ std::string GreedyDecider::name() const {
   return buf;
 }
 
-planner::Decision GreedyDecider::decide(const planner::Situation& s) const {
+planner::Decision GreedyDecider::decide(const planner::Situation& s) const { return decide_with(s, nullptr); }
+
+planner::Decision GreedyDecider::decide(const planner::Situation& s, common::PathTreeCache& trees) const {
+  return decide_with(s, &trees);
+}
+
+planner::Decision GreedyDecider::decide_with(const planner::Situation& s, common::PathTreeCache* trees) const {
   using planner::Action;
   const auto& w = *world_;
   const auto& sc = w.scenario;
@@ -30,9 +36,12 @@ planner::Decision GreedyDecider::decide(const planner::Situation& s) const {
   const double soc = s.energy_j / sc.uav.battery_j;
   d.action = soc < threshold_ ? Action::kRendezvousBr : Action::kForwardBr;
   d.probabilities[static_cast<std::size_t>(d.action)] = 1.0;
-  if (planner::is_rendezvous(d.action))
-    d.rendezvous = common::solve_rendezvous(w.graph, sc.tour_point(s.k), sc.tour_point(s.k + 1),
-                                            w.graph.normalize(s.ugv.position), sc.uav.speed_br_mps, sc.ugv.speed_mps);
+  if (planner::is_rendezvous(d.action)) {
+    std::optional<common::ShortestPathTree> own;
+    const auto& tree = common::tree_from(w.graph, w.graph.normalize(s.ugv.position), trees, own);
+    d.rendezvous = common::solve_rendezvous(w.graph, tree, sc.tour_point(s.k), sc.tour_point(s.k + 1),
+                                            sc.uav.speed_br_mps, sc.ugv.speed_mps);
+  }
   return d;
 }
 

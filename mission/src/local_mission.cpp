@@ -24,6 +24,7 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
     : w_(decider.world()),
       opt_(std::move(opt)),
       cfg_(mission_config(opt_)),
+      trees_(w_.graph),
       uav_vehicle_(uav::simulated_uav_config(w_.scenario, opt_.seed, opt_.trial, opt_.disturbances), scheduler_),
       recorder_(*this),
       uav_(w_.scenario, opt_.record_legs ? static_cast<uav::VehicleInterface&>(recorder_) : uav_vehicle_,
@@ -37,20 +38,36 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
                   // What the UAV node's outcome event carries (uav_agent/node/conversions.cpp).
                   bus_.publish(UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}});
                 }}),
-      ugv_vehicle_(w_, opt_.disturbances),
+      ugv_vehicle_(w_, opt_.disturbances, &trees_),
       ugv_(w_, ugv_vehicle_, scheduler_,
            {.on_state = [this](const ugv::StateAnswer& a) { bus_.publish(a); },
             .on_rendezvous_status =
                 [this](const ugv::StatusReport& s) {
                   bus_.publish(RendezvousStatusIn{cfg_.ugv_id, s.plan_id, s.t_s, s.status});
-                }}),
+                }},
+           &trees_),
       planner_(decider, cfg_,
                {.send_command = [this](const CommandOut& c) { bus_.publish(c); },
                 .send_plan = [this](const PlanOut& p) { bus_.publish(p); },
                 .log = opt_.log,
                 .finished = {}}) {
   if (opt_.record_legs) legs_.resize(static_cast<std::size_t>(w_.scenario.legs()));
+  planner_.use_path_trees(&trees_);
   wire();
+}
+
+void LocalMission::restart(std::uint64_t seed, std::uint64_t trial) {
+  opt_.seed = cfg_.seed = seed;
+  opt_.trial = cfg_.trial = trial;
+  scheduler_.restart();
+  bus_.restart();
+  uav_vehicle_.restart(seed, trial);
+  uav_.restart();
+  ugv_vehicle_.restart();
+  ugv_.restart();
+  planner_.restart(seed, trial);
+  uav_plan_id_ = 0;
+  for (auto& l : legs_) l.clear();
 }
 
 void LocalMission::broken(const char* core, const char* message, const std::string& why) const {

@@ -70,6 +70,39 @@ MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callba
   records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
 }
 
+void MissionPlanner::restart(std::uint64_t seed, std::uint64_t trial) {
+  cfg_.seed = seed;
+  cfg_.trial = trial;
+  next_k_ = 0;
+  last_t_ = 0.0;
+  pending_.reset();
+  ugv_reports_.clear();
+  forced_rendezvous_from_k_.reset();
+  last_command_.reset();
+  last_plan_.reset();
+  replaying_ = false;
+  if (!extra_.empty()) extra_ = json::object();
+  next_plan_id_ = 1;
+  last_request_id_ = 0;
+  finished_ = false;
+  outcome_.clear();
+  reason_.clear();
+  uav_outcome_.reset();
+  records_.clear();
+  rendezvous_ = 0;
+  off_model_ = 0;
+  decide_wall_s_.clear();
+  plan_.reset();
+  last_step_.reset();
+  last_step_k_ = -1;
+  replan_owed_.reset();
+  replans_ = 0;
+  infeasible_replans_ = 0;
+  max_replan_excess_ = 0.0;
+  patrol_factor_ = 1.0;
+  plan_known_ = planner::KnownChanges{};
+}
+
 std::string MissionPlanner::reject(const std::string& what, const std::string& reason) {
   if (logs()) cb_.log({{"kind", "rejected"}, {"message", what}, {"reason", reason}});
   return reason;
@@ -176,10 +209,10 @@ void MissionPlanner::try_decide() {
   try {
     if (const ReplanningDecider* rd = decider_->replanning()) {
       if (!plan_) plan_ = rd->initial();
-      d = plan_->service.decide(situation);
+      d = plan_->service.decide(situation, trees_);
       maybe_replan(situation, p.t_s, d);
     } else {
-      d = decider_->decide(situation);
+      d = trees_ ? decider_->decide(situation, *trees_) : decider_->decide(situation);
     }
   } catch (const Error& e) {
     reject("decision", std::string("the decision service refused the situation: ") + e.what());
@@ -189,8 +222,10 @@ void MissionPlanner::try_decide() {
   bool forced = false;
   if (forced_rendezvous_from_k_ && p.k >= *forced_rendezvous_from_k_ && !planner::is_rendezvous(d.action)) {
     d.action = planner::Action::kRendezvousBe;
-    d.rendezvous = common::solve_rendezvous(w.graph, sc.tour_point(p.k), sc.tour_point(p.k + 1), ugv.state.position,
-                                            sc.uav.speed_be_mps, sc.ugv.speed_mps);
+    std::optional<common::ShortestPathTree> own;
+    d.rendezvous = common::solve_rendezvous(w.graph, common::tree_from(w.graph, ugv.state.position, trees_, own),
+                                            sc.tour_point(p.k), sc.tour_point(p.k + 1), sc.uav.speed_be_mps,
+                                            sc.ugv.speed_mps);
     forced = true;
   }
   if (forced_rendezvous_from_k_ && p.k >= *forced_rendezvous_from_k_) forced_rendezvous_from_k_.reset();
@@ -336,7 +371,7 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     plan_ = r.plan;
     plan_known_ = known;
     last_step_.reset();
-    d = plan_->service.decide(s);
+    d = plan_->service.decide(s, trees_);
   }
   ++replans_;
   // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.

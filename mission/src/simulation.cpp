@@ -18,15 +18,11 @@ using planner::to_string;
 
 using nlohmann::json;
 
-TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events,
-                           const common::Disturbances& disturbances) {
-  LocalMissionOptions opt;
-  opt.seed = seed;
-  opt.trial = trial;
-  opt.record_legs = record_events;
-  opt.disturbances = disturbances;
-  LocalMission m(decider, std::move(opt));
-  m.run();
+namespace {
+
+/// The trial's result from its mission, after run().
+TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uint64_t seed, std::uint64_t trial,
+                         bool record_events) {
   const MissionPlanner& pl = m.planner();
   if (pl.outcome() != "completed" && pl.outcome() != "uav_depleted")
     throw InputError("trial " + std::to_string(trial) + " of seed " + std::to_string(seed) + " " + pl.outcome() + ": " +
@@ -62,6 +58,39 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
   return r;
 }
 
+}  // namespace
+
+TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events,
+                           const common::Disturbances& disturbances) {
+  LocalMissionOptions opt;
+  opt.seed = seed;
+  opt.trial = trial;
+  opt.record_legs = record_events;
+  opt.disturbances = disturbances;
+  LocalMission m(decider, std::move(opt));
+  m.run();
+  return trial_result(m, decider, seed, trial, record_events);
+}
+
+TrialRunner::TrialRunner(const Decider& decider, std::uint64_t seed, const common::Disturbances& disturbances)
+    : decider_(decider), seed_(seed), disturbances_(disturbances) {}
+
+TrialRunner::~TrialRunner() = default;
+
+TrialResult TrialRunner::run(std::uint64_t trial) {
+  if (!mission_) {
+    LocalMissionOptions opt;
+    opt.seed = seed_;
+    opt.trial = trial;
+    opt.disturbances = disturbances_;
+    mission_ = std::make_unique<LocalMission>(decider_, std::move(opt));
+  } else {
+    mission_->restart(seed_, trial);
+  }
+  mission_->run();
+  return trial_result(*mission_, decider_, seed_, trial, false);
+}
+
 std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt) {
   if (opt.trials < 0) throw InputError("trials must be >= 0");
   const int n = opt.trials;
@@ -75,13 +104,13 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
   std::mutex error_mutex;
   auto work = [&] {
     try {
+      TrialRunner runner(decider, opt.seed, opt.disturbances);  // one mission per thread, restarted per trial
       for (;;) {
         const int begin = next.fetch_add(kChunk);
         if (begin >= n) return;
         const int end = std::min(n, begin + kChunk);
         for (int i = begin; i < end; ++i)
-          out[static_cast<std::size_t>(i)] =
-              simulate_trial(decider, opt.seed, opt.first_trial + static_cast<std::uint64_t>(i), false, opt.disturbances);
+          out[static_cast<std::size_t>(i)] = runner.run(opt.first_trial + static_cast<std::uint64_t>(i));
         done.fetch_add(end - begin);
       }
     } catch (...) {

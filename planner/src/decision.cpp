@@ -94,7 +94,7 @@ std::pair<int, double> DecisionService::nearest_ugv(int k, const common::UgvStat
   return {best_g, best};
 }
 
-Decision DecisionService::decide(const Situation& s) const {
+Decision DecisionService::decide(const Situation& s, common::PathTreeCache* trees) const {
   const Policy& p = *policy_;
   const auto& world = *p.world;
   const auto& sc = world.scenario;
@@ -116,7 +116,8 @@ Decision DecisionService::decide(const Situation& s) const {
   }
 
   // Nearest built UGV state of epoch k with the same heading task, by road distance.
-  const common::ShortestPathTree tree(world.graph, live.position);
+  std::optional<common::ShortestPathTree> own_tree;
+  const common::ShortestPathTree& tree = common::tree_from(world.graph, live.position, trees, own_tree);
   const auto [match_g, best] = nearest_ugv(s.k, live, tree);
   d.ugv_g = match_g;
   auto use_state = [&](int st, bool min_risk_only) {
@@ -166,7 +167,7 @@ Decision DecisionService::decide(const Situation& s) const {
   d.action = static_cast<Action>(a);
   if (is_rendezvous(d.action)) {
     const double v = is_best_range(d.action) ? sc.uav.speed_br_mps : sc.uav.speed_be_mps;
-    d.rendezvous = common::solve_rendezvous(world.graph, sc.tour_point(s.k), sc.tour_point(s.k + 1), live.position, v,
+    d.rendezvous = common::solve_rendezvous(world.graph, tree, sc.tour_point(s.k), sc.tour_point(s.k + 1), v,
                                             sc.ugv.speed_mps);
   }
   return d;

@@ -60,6 +60,24 @@ std::string MissionExecutor::check_rendezvous(const Command& c, double v) const 
   return {};
 }
 
+void MissionExecutor::restart() {
+  k_ = 0;
+  next_request_ = 1;
+  pending_request_ = 0;
+  decision_time_s_ = 0.0;
+  started_ = false;
+  finished_ = false;
+  stopped_ = false;
+  std::vector<NodeRecord> nodes = std::move(result_.nodes);
+  nodes.clear();
+  result_ = MissionResult{};
+  result_.nodes = std::move(nodes);
+  rv_node_.clear();
+  rv_meet_s_ = 0.0;
+  rv_next_ = {};
+  rv_v_ = 0.0;
+}
+
 void MissionExecutor::start() {
   if (started_) throw InputError("UAV mission: already started");
   started_ = true;
@@ -128,33 +146,36 @@ std::string MissionExecutor::on_command(const Command& c) {
     return {};
   }
   ++result_.rendezvous_count;
-  const std::string node = c.rendezvous_node;
-  const double meet = c.meet_time_s;
-  const double recharge = sc_.recharge_s;
+  // The steps below run one after the other (the next command comes after the last of them), so
+  // they read the rendezvous from members and their callbacks capture only `this`.
+  rv_node_ = c.rendezvous_node;
+  rv_meet_s_ = c.meet_time_s;
+  rv_next_ = next;
+  rv_v_ = v;
   report(Phase::kFlyingToRendezvous);
-  vehicle_.fly_to(c.rendezvous_xy, v, [this, node, meet, recharge, next, v](const FlightResult& r) {
+  vehicle_.fly_to(c.rendezvous_xy, v, [this](const FlightResult& r) {
     if (stopped_) return;
     result_.distance_m += r.distance_m;
     result_.legs_flown += 1;
     if (r.depleted) {
-      if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kAborted, node});
+      if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kAborted, rv_node_});
       finish("uav_depleted");
       return;
     }
-    if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kArrived, node});
+    if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kArrived, rv_node_});
     report(Phase::kLandedWaiting);
-    vehicle_.wait_until(meet, [this, node, recharge, next, v] {
+    vehicle_.wait_until(rv_meet_s_, [this] {
       if (stopped_) return;
       if (cb_.on_rendezvous_status)
-        cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kCharging, node});
+        cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kCharging, rv_node_});
       report(Phase::kCharging);
-      vehicle_.recharge(recharge, [this, node, next, v] {
+      vehicle_.recharge(sc_.recharge_s, [this] {
         if (stopped_) return;
         if (cb_.on_rendezvous_status)
-          cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, node});
+          cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, rv_node_});
         report(Phase::kFlying);
         vehicle_.flying_into_tour_node(k_ + 1);
-        vehicle_.fly_to(next, v, [this](const FlightResult& r2) { after_leg(r2, true); });
+        vehicle_.fly_to(rv_next_, rv_v_, [this](const FlightResult& r2) { after_leg(r2, true); });
       });
     });
   });

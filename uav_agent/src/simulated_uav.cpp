@@ -52,6 +52,20 @@ SimulatedUav::SimulatedUav(SimulatedUavConfig cfg, Scheduler& scheduler)
   if (!(cfg_.battery_j > 0.0)) throw InputError("simulated UAV: battery must be > 0 J");
 }
 
+void SimulatedUav::restart(std::uint64_t seed, std::uint64_t trial) {
+  cfg_.seed = seed;
+  cfg_.trial = trial;
+  into_node_ = -1;
+  parts_.clear();
+  t_ = 0.0;
+  energy_ = cfg_.battery_j;
+  pos_ = cfg_.start;
+  leg_ = 0;
+  depleted_ = false;
+  flight_ = {};
+  flight_done_ = nullptr;
+}
+
 void SimulatedUav::fly_to(const common::Vec2& target, double speed_mps,
                           std::function<void(const FlightResult&)> done) {
   if (depleted_) throw InputError("simulated UAV: cannot fly, the battery is depleted");
@@ -74,7 +88,19 @@ void SimulatedUav::fly_to(const common::Vec2& target, double speed_mps,
   energy_ = r.energy_j;
   pos_ = r.position;
   depleted_ = r.depleted;
-  scheduler_.at_sim_time(t_, [done = std::move(done), r] { done(r); });
+  if (flight_done_) {  // a flight is still under way (not from the executor): its own event
+    scheduler_.at_sim_time(t_, [done = std::move(done), r] { done(r); });
+    return;
+  }
+  flight_ = r;
+  flight_done_ = std::move(done);
+  scheduler_.at_sim_time(t_, [this] {
+    // Moved out first: the callback may fly the next leg.
+    const std::function<void(const FlightResult&)> done_now = std::move(flight_done_);
+    flight_done_ = nullptr;
+    const FlightResult result = flight_;
+    done_now(result);
+  });
 }
 
 void SimulatedUav::wait_until(double t_s, std::function<void()> done) {

@@ -1,23 +1,45 @@
 #include "rdv/ugv/ugv_executor.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 #include "rdv/common/error.hpp"
 
 namespace rdv::ugv {
 
-UgvExecutor::UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb)
-    : w_(world), vehicle_(vehicle), scheduler_(scheduler), cb_(std::move(cb)) {}
+namespace {
+template <class V>
+auto find_k(V& v, int k) {
+  return std::find_if(v.begin(), v.end(), [k](const auto& e) { return e.k == k; });
+}
+}  // namespace
+
+UgvExecutor::UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb,
+                         common::PathTreeCache* trees)
+    : w_(world), vehicle_(vehicle), scheduler_(scheduler), cb_(std::move(cb)), trees_(trees) {}
+
+void UgvExecutor::restart() {
+  applied_ = 0;
+  rendezvous_ = 0;
+  queries_.clear();
+  answered_.clear();
+  commands_.clear();
+  plans_.clear();
+  scheduled_.clear();
+  last_t_ = -1.0;
+}
 
 std::string UgvExecutor::on_decision_point(int k, double t_s, std::uint64_t request_id) {
   const int K = w_.scenario.legs();
   if (k < 0 || k >= K) return "k = " + std::to_string(k) + " outside [0, " + std::to_string(K) + ")";
   if (!std::isfinite(t_s) || t_s < 0.0) return "non-finite or negative sim time";
   if (request_id == 0) return "a decision point needs a non-zero request id";
-  if (k < applied_ || answered_.count(k) || queries_.count(k)) return {};  // duplicate: already handled
+  if (k < applied_ || find_k(answered_, k) != answered_.end() || find_k(queries_, k) != queries_.end())
+    return {};  // duplicate: already handled
   if (t_s < last_t_) return "sim time " + std::to_string(t_s) + " s is before an earlier decision point";
-  queries_[k] = {t_s, request_id};
+  queries_.push_back({k, t_s, request_id});
   process();
   return {};
 }
@@ -26,14 +48,16 @@ std::string UgvExecutor::on_command(int k, std::uint64_t request_id, bool rendez
   const int K = w_.scenario.legs();
   if (k < 0 || k >= K) return "k = " + std::to_string(k) + " outside [0, " + std::to_string(K) + ")";
   if (k < applied_) return "k = " + std::to_string(k) + " is already decided";
-  if (auto a = answered_.find(k); a != answered_.end() && a->second != request_id)
+  if (auto a = find_k(answered_, k); a != answered_.end() && a->request_id != request_id)
     return "request id " + std::to_string(request_id) + " does not match the decision point answered at k = " +
            std::to_string(k);
-  auto& by_request = commands_[k];
-  if (auto it = by_request.find(request_id); it != by_request.end() && it->second != rendezvous)
+  const auto same = std::find_if(commands_.begin(), commands_.end(),
+                                 [&](const CommandSeen& c) { return c.k == k && c.request_id == request_id; });
+  if (same != commands_.end() && same->rendezvous != rendezvous)
     return "a different command for k = " + std::to_string(k) + " was already received";
-  if (by_request.size() >= 16) return "too many unmatched commands for k = " + std::to_string(k);
-  by_request[request_id] = rendezvous;
+  if (std::count_if(commands_.begin(), commands_.end(), [k](const CommandSeen& c) { return c.k == k; }) >= 16)
+    return "too many unmatched commands for k = " + std::to_string(k);
+  if (same == commands_.end()) commands_.push_back({k, request_id, rendezvous});
   process();
   return {};
 }
@@ -46,11 +70,11 @@ std::string UgvExecutor::on_plan(const Plan& p) {
       p.meet_time_s < p.t0_s)
     return "plan times are not finite or out of order";
   if (p.k < applied_) return {};  // already carried out (latched copy seen again)
-  if (auto it = plans_.find(p.k); it != plans_.end()) {
-    if (it->second.plan_id != p.plan_id) return "a different plan for k = " + std::to_string(p.k) + " was already received";
+  if (auto it = find_k(plans_, p.k); it != plans_.end()) {
+    if (it->plan_id != p.plan_id) return "a different plan for k = " + std::to_string(p.k) + " was already received";
     return {};
   }
-  plans_[p.k] = p;
+  plans_.push_back(p);
   process();
   return {};
 }
@@ -58,48 +82,55 @@ std::string UgvExecutor::on_plan(const Plan& p) {
 void UgvExecutor::process() {
   for (;;) {
     // Answer the query for the next decision once every earlier decision is carried out.
-    if (auto q = queries_.find(applied_); q != queries_.end()) {
-      const double t = q->second.t_s;
-      answered_[applied_] = q->second.request_id;
+    if (auto q = find_k(queries_, applied_); q != queries_.end()) {
+      const double t = q->t_s;
+      answered_.push_back({applied_, q->request_id});
       queries_.erase(q);
       last_t_ = t;
       StateAnswer a{applied_, t, vehicle_.state_at(t), vehicle_.phase_at(t)};
       if (cb_.on_state) cb_.on_state(a);
     }
-    const auto answered = answered_.find(applied_);
+    const auto answered = find_k(answered_, applied_);
     if (answered == answered_.end()) return;
-    auto c = commands_.find(applied_);
-    if (c == commands_.end()) return;
-    auto cmd = c->second.find(answered->second);
-    if (cmd == c->second.end()) return;
-    if (cmd->second) {
-      auto p = plans_.find(applied_);
+    const std::uint64_t request_id = answered->request_id;
+    const auto cmd = std::find_if(commands_.begin(), commands_.end(), [&](const CommandSeen& c) {
+      return c.k == applied_ && c.request_id == request_id;
+    });
+    if (cmd == commands_.end()) return;
+    if (cmd->rendezvous) {
+      auto p = find_k(plans_, applied_);
       if (p == plans_.end()) return;
-      const Plan plan = p->second;
-      DetourOrder order{plan.t0_s, plan.node, plan.path, plan.meet_time_s, plan.meet_time_s + plan.recharge_s};
-      const common::UgvState start = vehicle_.state_at(plan.t0_s);
-      const double arrive =
-          plan.t0_s + common::ShortestPathTree(w_.graph, start.position).distance_to(plan.node) / w_.scenario.ugv.speed_mps;
+      // The plan's path moves into the order (and back if the vehicle refuses it).
+      DetourOrder order{p->t0_s, p->node, std::move(p->path), p->meet_time_s, p->meet_time_s + p->recharge_s};
+      const std::uint64_t plan_id = p->plan_id;
+      const int plan_k = p->k;
+      const double meet = p->meet_time_s;
+      const common::UgvState start = vehicle_.state_at(order.t0_s);
+      std::optional<common::ShortestPathTree> own;
+      const double arrive = order.t0_s + common::tree_from(w_.graph, start.position, trees_, own).distance_to(order.node) /
+                                             w_.scenario.ugv.speed_mps;
       try {
         vehicle_.execute(order);
       } catch (const Error& e) {
-        if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({plan.plan_id, plan.k, plan.t0_s, RendezvousStatus::kAborted});
+        p->path = std::move(order.path);
+        if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({plan_id, plan_k, order.t0_s, RendezvousStatus::kAborted});
         throw;
       }
+      plans_.erase(p);
       ++rendezvous_;
       if (cb_.on_rendezvous_status) {
-        auto report = cb_.on_rendezvous_status;
-        const StatusReport arrived{plan.plan_id, plan.k, arrive, RendezvousStatus::kArrived};
-        const StatusReport charging{plan.plan_id, plan.k, plan.meet_time_s, RendezvousStatus::kCharging};
-        const StatusReport done{plan.plan_id, plan.k, order.depart_time_s, RendezvousStatus::kDone};
-        scheduler_.at_sim_time(arrived.t_s, [report, arrived] { report(arrived); });
-        scheduler_.at_sim_time(charging.t_s, [report, charging] { report(charging); });
-        scheduler_.at_sim_time(done.t_s, [report, done] { report(done); });
+        // Reported at their sim times; an event holds the index of its report (no allocation).
+        const std::size_t first = scheduled_.size();
+        scheduled_.push_back({plan_id, plan_k, arrive, RendezvousStatus::kArrived});
+        scheduled_.push_back({plan_id, plan_k, meet, RendezvousStatus::kCharging});
+        scheduled_.push_back({plan_id, plan_k, order.depart_time_s, RendezvousStatus::kDone});
+        for (std::size_t i = first; i < first + 3; ++i)
+          scheduler_.at_sim_time(scheduled_[i].t_s, [this, i] { cb_.on_rendezvous_status(scheduled_[i]); });
       }
-      plans_.erase(p);
     }
-    commands_.erase(c);
-    answered_.erase(applied_);
+    commands_.erase(std::remove_if(commands_.begin(), commands_.end(), [this](const CommandSeen& c) { return c.k == applied_; }),
+                    commands_.end());
+    answered_.erase(find_k(answered_, applied_));
     ++applied_;
   }
 }

@@ -224,5 +224,64 @@ TEST(ShortestPathTree, MatchesFloydWarshallOnIsrPaper) {
   }
 }
 
+/// Every tree of the cache equals a tree built afresh from the same source, bit for bit: on a
+/// first use, on a hit, after the cache started afresh at its capacity, and for a source given
+/// un-normalized (an end offset, the reversed edge).
+TEST(PathTreeCache, ACachedTreeEqualsAFreshOne) {
+  const Scenario s = rectangle();
+  const RoadGraph g(s);
+  std::mt19937_64 gen(11);
+  std::vector<RoadPosition> sources;
+  for (int n = 0; n < g.node_count(); ++n) sources.push_back(RoadPosition::at(n));
+  for (int i = 0; i < 40; ++i) {
+    const auto& e = s.road_edges[gen() % s.road_edges.size()];
+    const double off = std::uniform_real_distribution<double>(0.0, e.length_m)(gen);
+    sources.push_back(i % 2 ? RoadPosition{e.a, e.b, off} : RoadPosition{e.b, e.a, e.length_m - off});
+  }
+  sources.push_back(RoadPosition{A, B, 0.0});    // = at(A)
+  sources.push_back(RoadPosition{A, B, 300.0});  // = at(B)
+  auto expect_equal = [&](const ShortestPathTree& got, const RoadPosition& src) {
+    const ShortestPathTree fresh(g, src);
+    for (int n = 0; n < g.node_count(); ++n) {
+      ASSERT_EQ(got.distance_to(n), fresh.distance_to(n));
+      ASSERT_EQ(got.parent(n), fresh.parent(n));
+      ASSERT_EQ(got.path_to(n), fresh.path_to(n));
+      EXPECT_TRUE(got.path_equals(n, fresh.path_to(n)));
+    }
+    for (const auto& p : sources) ASSERT_EQ(got.distance_to(p), fresh.distance_to(p));
+  };
+  for (std::size_t capacity : {std::size_t{4096}, std::size_t{7}}) {
+    PathTreeCache cache(g, capacity);
+    for (int round = 0; round < 3; ++round)
+      for (const auto& src : sources) {
+        expect_equal(cache.tree(src), src);
+        if (::testing::Test::HasFatalFailure()) return;
+        EXPECT_LE(cache.size(), capacity);
+      }
+    if (capacity == 4096) {
+      // Every source but the two end offsets (the same trees as at(A), at(B)) built once.
+      EXPECT_EQ(cache.misses(), sources.size() - 2);
+      EXPECT_EQ(cache.hits(), 3 * sources.size() - cache.misses());
+    }
+  }
+  PathTreeCache cache(g);
+  EXPECT_THROW((void)cache.tree(RoadPosition{A, E, 1.0}), rdv::InputError);  // no such edge
+  EXPECT_THROW((void)cache.tree(RoadPosition{A, B, -1.0}), rdv::InputError);
+}
+
+TEST(ShortestPathTree, PathEqualsIsTheComparisonWithPathTo) {
+  const Scenario s = rectangle();
+  const RoadGraph g(s);
+  const ShortestPathTree t(g, RoadPosition{A, B, 250.0});
+  EXPECT_TRUE(t.path_equals(E, {B, C, E}));
+  EXPECT_FALSE(t.path_equals(E, {C, E}));
+  EXPECT_FALSE(t.path_equals(E, {A, B, C, E}));
+  EXPECT_FALSE(t.path_equals(E, {B, A, E}));
+  EXPECT_FALSE(t.path_equals(E, {}));
+  std::vector<int> out = {9, 9, 9, 9, 9};
+  t.path_to(D, out);
+  EXPECT_THAT(out, ElementsAre(A, D));
+}
+
 }  // namespace
 }  // namespace rdv::common

@@ -244,6 +244,89 @@ TEST(LocalMission, LogsTheMissionLikeThePlannerProcess) {
       EXPECT_EQ(s.at("events")[i].at(key), sim.at("events")[i].at(key)) << key << " at event " << i;
 }
 
+/// restart() gives the mission of another trial exactly as a new LocalMission flies it: the
+/// same mission log record for record, the same summary, the same legs.
+TEST(LocalMission, ARestartedMissionLogsAndSummarizesLikeANewOne) {
+  const auto world = load_world("isr_paper_short");
+  const CmdpDecider cmdp(policy_for(world));
+  const GreedyDecider greedy(world, 0.45);
+  for (const Decider* d : {static_cast<const Decider*>(&cmdp), static_cast<const Decider*>(&greedy)}) {
+    std::vector<json> log;
+    LocalMissionOptions opt;
+    opt.seed = 9;
+    opt.record_legs = true;
+    opt.log = [&](const json& r) { log.push_back(r); };
+    LocalMission reused(*d, opt);  // trial 0
+    bool first = true;
+    for (std::uint64_t t : {0ULL, 17ULL, 3ULL, 3ULL, 44ULL}) {
+      if (!first) reused.restart(9, t);
+      first = false;
+      log.clear();
+      reused.run();
+      const std::vector<json> got = log;
+      log.clear();
+      LocalMissionOptions o2 = opt;
+      o2.trial = t;
+      LocalMission fresh(*d, o2);
+      fresh.run();
+      const std::string at = d->name() + " trial " + std::to_string(t);
+      ASSERT_EQ(got.size(), log.size()) << at;
+      for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], log[i]) << at << " record " << i;
+      json a = reused.planner().summary();
+      json b = fresh.planner().summary();
+      EXPECT_EQ(a, b) << at;
+      ASSERT_EQ(reused.legs().size(), fresh.legs().size());
+      for (std::size_t k = 0; k < fresh.legs().size(); ++k) {
+        ASSERT_EQ(reused.legs()[k].size(), fresh.legs()[k].size()) << at;
+        for (std::size_t l = 0; l < fresh.legs()[k].size(); ++l) {
+          EXPECT_EQ(reused.legs()[k][l].j, fresh.legs()[k][l].j);
+          EXPECT_EQ(reused.legs()[k][l].flight.energy_j, fresh.legs()[k][l].flight.energy_j);
+        }
+      }
+      EXPECT_EQ(reused.uav().result().legs_flown, fresh.uav().result().legs_flown);
+      EXPECT_EQ(reused.ugv().rendezvous_done(), fresh.ugv().rendezvous_done());
+    }
+  }
+}
+
+/// Deciding with a cache of shortest-path trees is deciding without one: the same decision,
+/// rendezvous point and UGV path, for live situations all over the tour.
+TEST(LocalMission, DecisionsWithCachedTreesEqualDecisionsWithout) {
+  const auto world = load_world("isr_paper_short");
+  const CmdpDecider cmdp(policy_for(world));
+  const GreedyDecider greedy(world, 0.6);
+  common::PathTreeCache trees(world->graph, 64);  // small: it starts afresh along the way
+  common::UgvState ugv = world->ugv_start();
+  int rendezvous = 0;
+  for (int i = 0; i < 600; ++i) {
+    ugv = world->patrol.advance(ugv, 37.0 + (i % 7));
+    const int k = i % world->scenario.legs();
+    const double e = world->scenario.uav.battery_j * (0.05 + 0.9 * ((i * 37) % 100) / 100.0);
+    const planner::Situation s{k, e, ugv, ((i * 61) % 100) / 100.0, ((i * 13) % 100) / 100.0};
+    for (const Decider* d : {static_cast<const Decider*>(&cmdp), static_cast<const Decider*>(&greedy)})
+      for (int again = 0; again < 2; ++again) {
+        const planner::Decision a = d->decide(s);
+        const planner::Decision b = d->decide(s, trees);
+        ASSERT_EQ(a.action, b.action);
+        ASSERT_EQ(a.probabilities, b.probabilities);
+        ASSERT_EQ(a.state, b.state);
+        ASSERT_EQ(a.ugv_g, b.ugv_g);
+        ASSERT_EQ(a.ugv_match_m, b.ugv_match_m);
+        ASSERT_EQ(a.off_model, b.off_model);
+        ASSERT_EQ(a.rendezvous.has_value(), b.rendezvous.has_value());
+        if (a.rendezvous) {
+          ++rendezvous;
+          EXPECT_EQ(a.rendezvous->node, b.rendezvous->node);
+          EXPECT_EQ(a.rendezvous->ugv_drive_m, b.rendezvous->ugv_drive_m);
+          EXPECT_EQ(a.rendezvous->meet_after_s, b.rendezvous->meet_after_s);
+          EXPECT_EQ(a.rendezvous->ugv_path, b.rendezvous->ugv_path);
+        }
+      }
+  }
+  EXPECT_GT(rendezvous, 100);
+  EXPECT_GT(trees.hits(), 0u);
+}
+
 TEST(LocalMission, ADeciderErrorAbortsTheTrialWithAnError) {
   // A decider that claims a rendezvous without a point: the planner aborts, simulate_trial throws.
   class Broken final : public Decider {

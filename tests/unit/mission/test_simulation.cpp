@@ -18,6 +18,7 @@
 #include "rdv/common/streams.hpp"
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/greedy.hpp"
+#include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
 #include "rdv/planner/solve.hpp"
 
@@ -110,6 +111,45 @@ TEST(Simulation, FixedSeedTrialIsReproducibleAlone) {
   for (std::size_t i = 0; i < later.size(); ++i) expect_same(later[i], batch[100 + i]);
   // Recording events does not change the trial.
   expect_same(simulate_trial(cmdp, 11, 137, true), batch[137]);
+}
+
+/// A TrialRunner restarts one mission for every trial (LocalMission::restart) and keeps its
+/// shortest-path trees: each trial equals the trial flown by a new mission, whatever trials the
+/// runner flew before, with every decider and with disturbances on both vehicles.
+TEST(Simulation, ARestartedMissionFliesEveryTrialAsANewOne) {
+  const auto& s = solved("isr_paper_short", 0.1);
+  const CmdpDecider cmdp(s.result.policy);
+  const GreedyDecider greedy(s.world, 0.5);
+  const ReplanningDecider replanning(s.result.policy, s.result.model, ReplanOptions{3});
+  const common::Disturbances none;
+  const common::Disturbances disturbed =
+      common::parse_disturbances({"ugv_stop:900:400", "extra_task:4:1000:1500", "uav_energy_bias:1.05"});
+  int rendezvous = 0, depleted = 0, replans = 0;
+  for (const Decider* d : {static_cast<const Decider*>(&cmdp), static_cast<const Decider*>(&greedy),
+                           static_cast<const Decider*>(&replanning)})
+    for (const common::Disturbances* dist : {&none, &disturbed}) {
+      TrialRunner runner(*d, 5, *dist);
+      // Forward, then backward and again (a trial after a longer or a failed one).
+      std::vector<std::uint64_t> order;
+      for (std::uint64_t t = 0; t < 40; ++t) order.push_back(t);
+      for (std::uint64_t t = 40; t-- > 0;) order.push_back(t);
+      for (std::uint64_t t : order) {
+        const TrialResult got = runner.run(t);
+        const TrialResult fresh = simulate_trial(*d, 5, t, false, *dist);
+        expect_same(got, fresh);
+        EXPECT_EQ(got.depleted_at_k, fresh.depleted_at_k);
+        EXPECT_EQ(got.ugv_match_sum_m, fresh.ugv_match_sum_m);
+        EXPECT_EQ(got.replans, fresh.replans);
+        EXPECT_EQ(got.infeasible_replans, fresh.infeasible_replans);
+        EXPECT_EQ(got.max_replan_excess, fresh.max_replan_excess);
+        rendezvous += got.rendezvous_count;
+        depleted += got.outcome == TrialOutcome::kUavDepleted;
+        replans += got.replans;
+      }
+    }
+  EXPECT_GT(rendezvous, 400);
+  EXPECT_GT(depleted, 5);
+  EXPECT_GT(replans, 20);
 }
 
 TEST(Simulation, DifferentSeedsGiveDifferentTrials) {

@@ -26,5 +26,8 @@ struct RendezvousPoint {
 /// the UGV position. Ties: shorter UAV flight |a - p|, then lower node index.
 RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next,
                                  const RoadPosition& ugv_at, double uav_speed_mps, double ugv_speed_mps);
+/// The same with the shortest-path tree from the UGV's position given (a PathTreeCache's).
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& ugv_tree, const Vec2& uav_at,
+                                 const Vec2& uav_next, double uav_speed_mps, double ugv_speed_mps);
 
 }  // namespace rdv::common

@@ -1,6 +1,10 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "rdv/common/geometry.hpp"
@@ -61,6 +65,10 @@ class ShortestPathTree {
   /// Road nodes from the source to `node`: starts with the first node the source reaches (the
   /// source node itself when it is at a node), ends with `node`.
   std::vector<int> path_to(int node) const;
+  /// The same path into `out` (its memory reused).
+  void path_to(int node, std::vector<int>& out) const;
+  /// Whether `path` is path_to(node).
+  bool path_equals(int node, const std::vector<int>& path) const;
   /// Node toward the source from `node` (-1 at a root).
   int parent(int node) const { return parent_[static_cast<std::size_t>(node)]; }
 
@@ -70,5 +78,55 @@ class ShortestPathTree {
   std::vector<double> dist_;
   std::vector<int> parent_;
 };
+
+/// Shortest-path trees of one road graph, kept by source position for reuse. A tree depends on
+/// its source alone, and the UGV's motion is deterministic given the decisions, so the trials
+/// of a Monte Carlo meet the UGV at the same positions again and again (one tree per decision
+/// and one per rendezvous, each built once per position instead of once per use). tree(p) is
+/// the ShortestPathTree(graph, p) built on p's first use, bit for bit (a pure function of p).
+/// At `capacity` trees the cache starts afresh. Not thread-safe: one per thread or per core.
+class PathTreeCache {
+ public:
+  static constexpr std::size_t kDefaultCapacity = 4096;
+
+  /// `g` must outlive the cache.
+  explicit PathTreeCache(const RoadGraph& g, std::size_t capacity = kDefaultCapacity);
+  PathTreeCache(const PathTreeCache&) = delete;
+  PathTreeCache& operator=(const PathTreeCache&) = delete;
+
+  /// The tree from `source` (normalized as ShortestPathTree does; InputError as it throws).
+  /// The reference is valid until the next call.
+  const ShortestPathTree& tree(const RoadPosition& source);
+
+  const RoadGraph& graph() const { return *g_; }
+  std::size_t size() const { return trees_.size(); }
+  std::uint64_t hits() const { return hits_; }
+  std::uint64_t misses() const { return misses_; }
+
+ private:
+  struct Key {
+    int from;
+    int to;
+    std::uint64_t offset_bits;
+    bool operator==(const Key& o) const { return from == o.from && to == o.to && offset_bits == o.offset_bits; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const;
+  };
+
+  const RoadGraph* g_;
+  std::size_t capacity_;
+  std::vector<ShortestPathTree> trees_;  ///< reserved to capacity_: references stay valid while it grows
+  std::unordered_map<Key, std::size_t, KeyHash> index_;
+  std::uint64_t hits_ = 0;
+  std::uint64_t misses_ = 0;
+};
+
+/// The tree from `source`: from `cache` when it is one of `g`'s, else built (into `own`).
+inline const ShortestPathTree& tree_from(const RoadGraph& g, const RoadPosition& source, PathTreeCache* cache,
+                                         std::optional<ShortestPathTree>& own) {
+  if (cache && &cache->graph() == &g) return cache->tree(source);
+  return own.emplace(g, source);
+}
 
 }  // namespace rdv::common

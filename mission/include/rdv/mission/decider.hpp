@@ -20,6 +20,12 @@ class Decider {
  public:
   virtual ~Decider() = default;
   virtual planner::Decision decide(const planner::Situation& s) const = 0;
+  /// The same decision, with `trees`, the calling thread's cache of shortest-path trees of
+  /// world().graph (common::PathTreeCache: a pure speed-up); by default not used.
+  virtual planner::Decision decide(const planner::Situation& s, common::PathTreeCache& trees) const {
+    (void)trees;
+    return decide(s);
+  }
   virtual std::string name() const = 0;
   virtual const common::World& world() const = 0;
   /// A decider whose MissionPlanner replans from the live state (replanning.hpp); null: none.
@@ -31,6 +37,9 @@ class CmdpDecider final : public Decider {
  public:
   explicit CmdpDecider(std::shared_ptr<const planner::Policy> policy);
   planner::Decision decide(const planner::Situation& s) const override { return service_.decide(s); }
+  planner::Decision decide(const planner::Situation& s, common::PathTreeCache& trees) const override {
+    return service_.decide(s, &trees);
+  }
   std::string name() const override;
   const common::World& world() const override { return *service_.policy().world; }
   const planner::DecisionService& service() const { return service_; }

@@ -17,11 +17,14 @@ class GreedyDecider final : public Decider {
   GreedyDecider(std::shared_ptr<const common::World> world, double threshold);
 
   planner::Decision decide(const planner::Situation& s) const override;
+  planner::Decision decide(const planner::Situation& s, common::PathTreeCache& trees) const override;
   std::string name() const override;  ///< "greedy-40" for threshold 0.4
   const common::World& world() const override { return *world_; }
   double threshold() const { return threshold_; }
 
  private:
+  planner::Decision decide_with(const planner::Situation& s, common::PathTreeCache* trees) const;
+
   std::shared_ptr<const common::World> world_;
   double threshold_;
 };

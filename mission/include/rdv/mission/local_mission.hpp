@@ -48,8 +48,14 @@ class LocalMission {
   LocalMission& operator=(const LocalMission&) = delete;
 
   /// Runs the mission to the planner's outcome. A core rejecting a message of this mission,
-  /// or the mission stalling, breaks a mission rule: it throws rdv::Error.
+  /// or the mission stalling, breaks a mission rule: it throws rdv::Error. Once per restart.
   void run();
+
+  /// Back to the state after construction, for trial `trial` of `seed` (the same options
+  /// otherwise): every core, vehicle, the bus and the clock restart, keeping their buffers'
+  /// memory and the shortest-path trees, so that a thread flying trial after trial allocates
+  /// (almost) nothing per trial. The next run() flies that trial exactly as a new mission would.
+  void restart(std::uint64_t seed, std::uint64_t trial);
 
   const MissionPlanner& planner() const { return planner_; }
   const uav::MissionExecutor& uav() const { return uav_; }
@@ -82,6 +88,10 @@ class LocalMission {
   const common::World& w_;
   LocalMissionOptions opt_;
   MissionConfig cfg_;
+  /// Shortest-path trees of w_.graph, shared by the planner, the UGV executor and the simulated
+  /// UGV (one tree per UGV position for the decision, the rendezvous point, the UGV's arrival
+  /// time and its path check) and kept across restarts.
+  common::PathTreeCache trees_;
   EventScheduler scheduler_;
   MissionBus bus_;
   uav::SimulatedUav uav_vehicle_;

@@ -136,6 +136,15 @@ class MissionPlanner {
   /// are those of a CMDP decider's (initial) policy, null for a baseline.
   MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb);
 
+  /// Decides with `trees`, a cache of the world's shortest-path trees owned by the caller's
+  /// thread (the in-process mission shares one with the UGV's core across its trials; the
+  /// decisions are the same); null (the default): each tree is built.
+  void use_path_trees(common::PathTreeCache* trees) { trees_ = trees; }
+
+  /// Back to the state after construction for trial `trial` of `seed` (the in-process
+  /// simulator's next trial; the same configuration otherwise), keeping the memory of its buffers.
+  void restart(std::uint64_t seed, std::uint64_t trial);
+
   /// Each returns an empty string when accepted, otherwise the rejection reason (also logged).
   std::string on_decision_point(const DecisionPoint& p);
   std::string on_ugv_state(const UgvReport& r);
@@ -214,6 +223,8 @@ class MissionPlanner {
   const Decider* decider_;
   MissionConfig cfg_;
   Callbacks cb_;
+  common::PathTreeCache* trees_ = nullptr;
+  // The mission's state: restart() resets every member below.
   int next_k_ = 0;       ///< the tour node of the next decision
   double last_t_ = 0.0;  ///< sim time of the last decision
   std::optional<DecisionPoint> pending_;

@@ -46,6 +46,9 @@ class ReplanningDecider final : public Decider {
 
   /// The initial policy's decision (the MissionPlanner decides through its current plan).
   planner::Decision decide(const planner::Situation& s) const override { return initial_->service.decide(s); }
+  planner::Decision decide(const planner::Situation& s, common::PathTreeCache& trees) const override {
+    return initial_->service.decide(s, &trees);
+  }
   std::string name() const override;
   const common::World& world() const override { return *initial_->policy->world; }
   const ReplanningDecider* replanning() const override { return this; }

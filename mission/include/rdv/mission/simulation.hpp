@@ -34,6 +34,29 @@ using planner::TrialResult;
 TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint64_t trial, bool record_events = false,
                            const common::Disturbances& disturbances = {});
 
+class LocalMission;
+
+/// Flies trials of one seed one after the other on the calling thread through one in-process
+/// mission, restarted for every trial (LocalMission::restart: the cores, their buffers and the
+/// shortest-path trees are reused, so a trial allocates almost nothing). run(t) equals
+/// simulate_trial(decider, seed, t, false, disturbances). simulate_batch gives each thread one.
+class TrialRunner {
+ public:
+  /// `decider` must outlive the runner.
+  TrialRunner(const Decider& decider, std::uint64_t seed, const common::Disturbances& disturbances = {});
+  ~TrialRunner();
+  TrialRunner(const TrialRunner&) = delete;
+  TrialRunner& operator=(const TrialRunner&) = delete;
+
+  TrialResult run(std::uint64_t trial);
+
+ private:
+  const Decider& decider_;
+  std::uint64_t seed_;
+  common::Disturbances disturbances_;
+  std::unique_ptr<LocalMission> mission_;  ///< built by the first run
+};
+
 /// Runs trials [first, first + count) on `threads` threads (0: all hardware threads); the
 /// results are in trial order and identical for any thread count. `progress(done, total)`
 /// is called from the calling thread now and then when set.

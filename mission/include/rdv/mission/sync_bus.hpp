@@ -46,6 +46,12 @@ class SyncBus {
 
   bool idle() const { return head_ >= queue_.size(); }
 
+  /// Drops what is queued (the subscriptions stay), for the next mission.
+  void restart() {
+    queue_.clear();
+    head_ = 0;
+  }
+
  private:
   template <class M>
   using Handlers = std::vector<std::function<void(const M&)>>;
@@ -83,6 +89,13 @@ class EventScheduler final : public uav::Scheduler, public ugv::Scheduler {
 
   double now() const { return now_; }
   bool empty() const { return heap_.empty(); }
+
+  /// Drops every callback not run yet and goes back to time 0, for the next mission.
+  void restart() {
+    heap_.clear();
+    seq_ = 0;
+    now_ = 0.0;
+  }
 
  private:
   struct Item {

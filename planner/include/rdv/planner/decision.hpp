@@ -43,7 +43,10 @@ class DecisionService {
   explicit DecisionService(std::shared_ptr<const Policy> policy);
 
   /// Throws InputError for a situation outside the scenario (k out of range, bad u, NaN energy).
-  Decision decide(const Situation& s) const;
+  /// `trees`: the calling thread's cache of shortest-path trees of the policy's road graph (the
+  /// same decision, without building the tree from the live UGV position again); null, or a
+  /// cache of another graph: the tree is built.
+  Decision decide(const Situation& s, common::PathTreeCache* trees = nullptr) const;
 
   const Policy& policy() const { return *policy_; }
 

@@ -94,6 +94,11 @@ class MissionExecutor {
   /// Reports the first decision point (tour node 0). Call once.
   void start();
 
+  /// Back to the state after construction, for the next mission on the same vehicle (the
+  /// in-process simulator's next trial; the vehicle and its scheduler restarted too), keeping
+  /// the memory of its buffers.
+  void restart();
+
   /// Applies the planner's command. Returns an empty string when accepted, otherwise why it
   /// was rejected (no pending decision, request id or k mismatch, bad action or point); a
   /// rejected command changes nothing.
@@ -118,6 +123,8 @@ class MissionExecutor {
   const common::Scenario& sc_;
   VehicleInterface& vehicle_;
   Callbacks cb_;
+  double road_length_m_ = 0.0;  ///< all road edges together: no UGV drive is longer
+  // The mission's state (restart() resets every member below).
   int k_ = 0;
   std::uint64_t next_request_ = 1;
   std::uint64_t pending_request_ = 0;
@@ -126,7 +133,12 @@ class MissionExecutor {
   bool finished_ = false;
   bool stopped_ = false;
   MissionResult result_;
-  double road_length_m_ = 0.0;  ///< all road edges together: no UGV drive is longer
+  /// The rendezvous under way (its steps' callbacks read it): the road node, the meet time, the
+  /// next tour point and the speed.
+  std::string rv_node_;
+  double rv_meet_s_ = 0.0;
+  common::Vec2 rv_next_;
+  double rv_v_ = 0.0;
 };
 
 }  // namespace rdv::uav

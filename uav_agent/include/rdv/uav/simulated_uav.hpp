@@ -14,6 +14,7 @@
 // energy by F.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "rdv/common/disturbance.hpp"
@@ -47,6 +48,11 @@ class SimulatedUav final : public VehicleInterface {
  public:
   SimulatedUav(SimulatedUavConfig cfg, Scheduler& scheduler);
 
+  /// Back at the start with a full battery at time 0, as constructed, for trial `trial` of
+  /// `seed` (the in-process simulator's next trial; the scheduler is restarted too), keeping
+  /// the memory of its buffers.
+  void restart(std::uint64_t seed, std::uint64_t trial);
+
   double sim_time_s() const override { return t_; }
   double energy_j() const override { return energy_; }
   common::Vec2 position() const override { return pos_; }
@@ -65,14 +71,19 @@ class SimulatedUav final : public VehicleInterface {
 
  private:
   SimulatedUavConfig cfg_;
+  Scheduler& scheduler_;
+  // The mission's state (restart() resets every member below).
   int into_node_ = -1;  ///< the next fly_to ends at this tour node (-1: a rendezvous point)
   std::vector<common::LegFlight> parts_;
-  Scheduler& scheduler_;
   double t_ = 0.0;
   double energy_;
   common::Vec2 pos_;
   std::uint64_t leg_ = 0;
   bool depleted_ = false;
+  /// The flight under way: its result and callback, run by the event at its end time (one at a
+  /// time: the next fly_to comes from that callback or later).
+  FlightResult flight_;
+  std::function<void(const FlightResult&)> flight_done_;
 };
 
 }  // namespace rdv::uav

@@ -20,8 +20,14 @@ namespace rdv::ugv {
 
 class SimulatedUgv final : public VehicleInterface {
  public:
-  /// `world` must outlive the vehicle. Starts at world.ugv_start() at time 0.
-  explicit SimulatedUgv(const common::World& world, const common::Disturbances& disturbances = {});
+  /// `world` must outlive the vehicle. Starts at world.ugv_start() at time 0. `trees`: a cache
+  /// of world.graph's shortest-path trees to use (null: each tree is built).
+  explicit SimulatedUgv(const common::World& world, const common::Disturbances& disturbances = {},
+                        common::PathTreeCache* trees = nullptr);
+
+  /// Back at world.ugv_start() at time 0 with no order, as constructed (the in-process
+  /// simulator's next trial), keeping the memory of its buffers.
+  void restart();
 
   common::UgvState state_at(double t_s) override;
   Phase phase_at(double t_s) const override;
@@ -32,12 +38,14 @@ class SimulatedUgv final : public VehicleInterface {
 
   const common::World& w_;
   common::Disturbances dist_;  ///< the UGV's part
+  common::PathTreeCache* trees_;
+  // The mission's state (restart() resets every member below).
   /// The patrol segment: from `cursor_` at `cursor_t_` (moved forward at every query, so the
   /// state is advanced leg by leg like the simulator does).
   double cursor_t_ = 0.0;
   common::UgvState cursor_;
-  bool after_detour_ = false;  ///< the cursor is the state leaving the last rendezvous
-  std::optional<common::UgvDetour> detour_;
+  bool detouring_ = false;     ///< detour_ is the order being carried out
+  common::UgvDetour detour_;   ///< the last order's (its path's memory kept for the next)
   double detour_t0_ = 0.0;
   double last_query_t_ = 0.0;
 };

@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,7 +61,15 @@ class UgvExecutor {
     std::function<void(const StatusReport&)> on_rendezvous_status;
   };
 
-  UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb);
+  /// `trees`: a cache of world.graph's shortest-path trees to use (the in-process mission shares
+  /// one with the planner and the simulated UGV); null: each tree is built.
+  UgvExecutor(const common::World& world, VehicleInterface& vehicle, Scheduler& scheduler, Callbacks cb,
+              common::PathTreeCache* trees = nullptr);
+
+  /// Back to the state after construction, for the next mission on the same vehicle and
+  /// scheduler (the in-process simulator's next trial; both restarted too), keeping the
+  /// buffers' memory.
+  void restart();
 
   /// The UAV is at tour node k at sim time t and waits for the answer to `request_id`.
   /// Returns why it was rejected, or an empty string.
@@ -83,16 +90,32 @@ class UgvExecutor {
   VehicleInterface& vehicle_;
   Scheduler& scheduler_;
   Callbacks cb_;
+  common::PathTreeCache* trees_;
+  // The mission's state (restart() resets every member below). The lists are keyed by tour
+  // node k and hold a few entries at a time; kept as vectors so that a mission allocates
+  // nothing once they have grown.
   int applied_ = 0;  ///< decisions k < applied_ are carried out
   int rendezvous_ = 0;
   struct Query {
+    int k;
     double t_s;
     std::uint64_t request_id;
   };
-  std::map<int, Query> queries_;                               ///< k -> decision point, not yet answered
-  std::map<int, std::uint64_t> answered_;                      ///< k -> request id answered
-  std::map<int, std::map<std::uint64_t, bool>> commands_;      ///< k -> request id -> rendezvous?
-  std::map<int, Plan> plans_;
+  struct Answered {
+    int k;
+    std::uint64_t request_id;
+  };
+  struct CommandSeen {
+    int k;
+    std::uint64_t request_id;
+    bool rendezvous;
+  };
+  std::vector<Query> queries_;         ///< decision points not yet answered (one per k)
+  std::vector<Answered> answered_;     ///< request id answered, by k
+  std::vector<CommandSeen> commands_;  ///< commands received, by (k, request id)
+  std::vector<Plan> plans_;            ///< one per k
+  /// Rendezvous statuses scheduled for their sim times (the events hold their index).
+  std::vector<StatusReport> scheduled_;
   double last_t_ = -1.0;
 };
 
