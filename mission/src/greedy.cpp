@@ -11,6 +11,9 @@ GreedyDecider::GreedyDecider(std::shared_ptr<const common::World> world, double 
     : world_(std::move(world)), threshold_(threshold) {
   if (!world_) throw InputError("greedy decider needs a scenario");
   if (!(threshold >= 0.0 && threshold <= 1.0)) throw InputError("greedy threshold must be in [0, 1]");
+  const auto& sc = world_->scenario;
+  for (int k = 0; k < sc.legs(); ++k)
+    legs_.push_back(common::leg_distances(world_->graph, sc.tour_point(k), sc.tour_point(k + 1)));
 }
 
 std::string GreedyDecider::name() const {
@@ -39,8 +42,8 @@ planner::Decision GreedyDecider::decide_with(const planner::Situation& s, common
   if (planner::is_rendezvous(d.action)) {
     std::optional<common::ShortestPathTree> own;
     const auto& tree = common::tree_from(w.graph, w.graph.normalize(s.ugv.position), trees, own);
-    d.rendezvous = common::solve_rendezvous(w.graph, tree, sc.tour_point(s.k), sc.tour_point(s.k + 1),
-                                            sc.uav.speed_br_mps, sc.ugv.speed_mps);
+    d.rendezvous =
+        common::solve_rendezvous(w.graph, tree, legs_[static_cast<std::size_t>(s.k)], sc.uav.speed_br_mps, sc.ugv.speed_mps);
   }
   return d;
 }

@@ -15,6 +15,7 @@ MissionConfig mission_config(const LocalMissionOptions& opt) {
   c.seed = opt.seed;
   c.trial = opt.trial;
   c.announced = opt.disturbances.planner_part();  // what the planner is told
+  c.time_decisions = false;                       // no one reads the planner's decision times here
   return c;
 }
 

@@ -203,7 +203,7 @@ void MissionPlanner::try_decide() {
   // The same counter-based draws in the in-process simulator and the processes (common/streams.hpp).
   const double u = common::decision_uniform(cfg_.seed, cfg_.trial, p.k);
   const double level_u = common::level_uniform(cfg_.seed, cfg_.trial, p.k);
-  const auto wall0 = std::chrono::steady_clock::now();
+  const auto wall0 = cfg_.time_decisions ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
   planner::Decision d;
   const planner::Situation situation{p.k, p.energy_j, ugv.state, u, level_u};
   try {
@@ -238,7 +238,8 @@ void MissionPlanner::try_decide() {
     last_step_k_ = p.k;
     if (forced) replan_owed_ = "rendezvous_request";  // the request changed the plan: replan at the next node
   }
-  decide_wall_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  if (cfg_.time_decisions)
+    decide_wall_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   if (planner::is_rendezvous(d.action) && (!d.rendezvous || d.rendezvous->node < 0)) {
     abort("aborted", "rendezvous decided without a reachable rendezvous point");
     return;

@@ -32,6 +32,9 @@ DecisionService::DecisionService(std::shared_ptr<const Policy> policy) : policy_
   const auto& world = *p.world;
   const auto tasks = world.scenario.ugv.task_nodes.size();
   index_.assign(static_cast<std::size_t>(p.legs), std::vector<EpochIndex>(tasks));
+  legs_.reserve(static_cast<std::size_t>(p.legs));
+  for (int k = 0; k < p.legs; ++k)
+    legs_.push_back(common::leg_distances(world.graph, world.scenario.tour_point(k), world.scenario.tour_point(k + 1)));
   for (int k = 0; k < p.legs; ++k) {
     for (int g = p.layer_g_begin[static_cast<std::size_t>(k)]; g < p.layer_g_begin[static_cast<std::size_t>(k) + 1]; ++g) {
       const auto& u = p.ugv[static_cast<std::size_t>(g)].ugv;
@@ -167,8 +170,7 @@ Decision DecisionService::decide(const Situation& s, common::PathTreeCache* tree
   d.action = static_cast<Action>(a);
   if (is_rendezvous(d.action)) {
     const double v = is_best_range(d.action) ? sc.uav.speed_br_mps : sc.uav.speed_be_mps;
-    d.rendezvous = common::solve_rendezvous(world.graph, tree, sc.tour_point(s.k), sc.tour_point(s.k + 1), v,
-                                            sc.ugv.speed_mps);
+    d.rendezvous = common::solve_rendezvous(world.graph, tree, legs_[static_cast<std::size_t>(s.k)], v, sc.ugv.speed_mps);
   }
   return d;
 }

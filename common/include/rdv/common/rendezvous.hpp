@@ -30,4 +30,15 @@ RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const V
 RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& ugv_tree, const Vec2& uav_at,
                                  const Vec2& uav_next, double uav_speed_mps, double ugv_speed_mps);
 
+/// The UAV's distances of Problem 2 for one leg a -> a', to every road node p: |a - p| and
+/// |p - a'| (they depend on the leg, not on the UGV: computed once per leg, not per decision).
+struct LegDistances {
+  std::vector<double> to_node_m;    ///< |a - p|, by road node
+  std::vector<double> from_node_m;  ///< |p - a'|, by road node
+};
+LegDistances leg_distances(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next);
+/// The same solution with the leg's distances given (equal to the one computing them).
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& ugv_tree, const LegDistances& leg,
+                                 double uav_speed_mps, double ugv_speed_mps);
+
 }  // namespace rdv::common

@@ -27,6 +27,7 @@ class GreedyDecider final : public Decider {
 
   std::shared_ptr<const common::World> world_;
   double threshold_;
+  std::vector<common::LegDistances> legs_;  ///< [k]: the rendezvous point's UAV distances of leg k
 };
 
 }  // namespace rdv::mission

@@ -34,6 +34,9 @@ struct MissionConfig {
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;  ///< a distributed mission is trial 0 of its seed
   double time_scale = 0.0;
+  /// Measure each decision's wall time (decide_wall_s(), which the planner process reports);
+  /// the in-process simulator does not (two clock reads per decision).
+  bool time_decisions = true;
   /// What the planner is told of (Disturbances::planner_part: the announced task points, new_task):
   /// at decision point K of one a replanning planner replans with the leg through the point.
   common::Disturbances announced;
@@ -200,7 +203,7 @@ class MissionPlanner {
   nlohmann::json summary() const;
   const common::World& world() const { return decider_->world(); }
   const MissionConfig& config() const { return cfg_; }
-  /// Decision time (wall, planner side) per decision [s].
+  /// Decision time (wall, planner side) per decision [s] (empty unless MissionConfig::time_decisions).
   const std::vector<double>& decide_wall_s() const { return decide_wall_s_; }
 
  private:

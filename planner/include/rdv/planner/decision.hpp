@@ -63,6 +63,7 @@ class DecisionService {
     std::map<int, int> at_node;
   };
   std::vector<std::vector<EpochIndex>> index_;  ///< [k][heading task]
+  std::vector<common::LegDistances> legs_;     ///< [k]: the rendezvous point's UAV distances of leg k
 };
 
 /// JSON forms used by `rdv_plan decide` and the planner process.
