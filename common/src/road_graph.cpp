@@ -116,9 +116,10 @@ std::vector<int> ShortestPathTree::path_to(int node) const {
 }
 
 void ShortestPathTree::path_to(int node, std::vector<int>& out) const {
-  out.clear();
-  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) out.push_back(v);
-  std::reverse(out.begin(), out.end());
+  std::size_t n = 0;  // sized first: one allocation at most
+  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) ++n;
+  out.resize(n);
+  for (int v = node; v >= 0; v = parent_[static_cast<std::size_t>(v)]) out[--n] = v;
 }
 
 bool ShortestPathTree::path_equals(int node, const std::vector<int>& path) const {
@@ -147,9 +148,15 @@ PathTreeCache::PathTreeCache(const RoadGraph& g, std::size_t capacity) : g_(&g),
 const ShortestPathTree& PathTreeCache::tree(const RoadPosition& source) {
   const RoadPosition p = g_->normalize(source);
   const Key key{p.from, p.to, std::bit_cast<std::uint64_t>(p.offset_m)};
+  if (key == last_key_) {
+    ++hits_;
+    return trees_[last_];
+  }
   if (const auto it = index_.find(key); it != index_.end()) {
     ++hits_;
-    return trees_[it->second];
+    last_key_ = key;
+    last_ = it->second;
+    return trees_[last_];
   }
   ++misses_;
   if (trees_.size() >= capacity_) {  // start afresh (no reference is held across calls)
@@ -157,7 +164,9 @@ const ShortestPathTree& PathTreeCache::tree(const RoadPosition& source) {
     index_.clear();
   }
   trees_.emplace_back(*g_, p);
-  index_.emplace(key, trees_.size() - 1);
+  last_key_ = key;
+  last_ = trees_.size() - 1;
+  index_.emplace(key, last_);
   return trees_.back();
 }
 

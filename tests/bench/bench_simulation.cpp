@@ -30,7 +30,7 @@ const planner::SolveResult& isr_policy() {
   return r;
 }
 
-/// 5000 physical trials per iteration on `state.range(0)` threads (the target: < 1 s on 2 cores).
+/// 5000 physical trials per iteration on `state.range(0)` threads (simulate_batch: evaluate's path).
 void BM_PhysicalTrialsIsrPaper(benchmark::State& state) {
   const mission::CmdpDecider decider(isr_policy().policy);
   mission::BatchOptions opt;
@@ -47,7 +47,29 @@ void BM_PhysicalTrialsIsrPaper(benchmark::State& state) {
 }
 BENCHMARK(BM_PhysicalTrialsIsrPaper)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-/// One trial, one thread, events not recorded: the cost of 19 decisions and about 27 legs.
+/// One trial after another on one thread through one restarted mission (TrialRunner, as each
+/// thread of simulate_batch flies them): the cost of 19 decisions and about 27 legs.
+void BM_RestartedTrialIsrPaper(benchmark::State& state) {
+  const mission::CmdpDecider decider(isr_policy().policy);
+  mission::TrialRunner runner(decider, 1);
+  std::uint64_t t = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(t++ % 100000));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RestartedTrialIsrPaper)->Unit(benchmark::kMicrosecond);
+
+/// The greedy baseline the same way: physics and rendezvous solver without the policy lookup.
+void BM_RestartedTrialGreedy(benchmark::State& state) {
+  const mission::GreedyDecider decider(isr_policy().policy->world, 0.5);
+  mission::TrialRunner runner(decider, 1);
+  std::uint64_t t = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(runner.run(t++ % 100000));
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RestartedTrialGreedy)->Unit(benchmark::kMicrosecond);
+
+/// One trial alone (simulate_trial: a new mission, its cores and trees built for it), events
+/// not recorded.
 void BM_SingleTrialIsrPaper(benchmark::State& state) {
   const mission::CmdpDecider decider(isr_policy().policy);
   std::uint64_t t = 0;

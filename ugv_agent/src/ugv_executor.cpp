@@ -62,7 +62,7 @@ std::string UgvExecutor::on_command(int k, std::uint64_t request_id, bool rendez
   return {};
 }
 
-std::string UgvExecutor::on_plan(const Plan& p) {
+std::string UgvExecutor::on_plan(Plan p) {
   const int K = w_.scenario.legs();
   if (p.k < 0 || p.k >= K) return "plan k = " + std::to_string(p.k) + " outside [0, " + std::to_string(K) + ")";
   if (p.node < 0 || p.node >= w_.graph.node_count()) return "plan names an unknown road node";
@@ -74,7 +74,7 @@ std::string UgvExecutor::on_plan(const Plan& p) {
     if (it->plan_id != p.plan_id) return "a different plan for k = " + std::to_string(p.k) + " was already received";
     return {};
   }
-  plans_.push_back(p);
+  plans_.push_back(std::move(p));
   process();
   return {};
 }

@@ -118,6 +118,9 @@ class PathTreeCache {
   std::size_t capacity_;
   std::vector<ShortestPathTree> trees_;  ///< reserved to capacity_: references stay valid while it grows
   std::unordered_map<Key, std::size_t, KeyHash> index_;
+  /// The last tree returned (a decision's rendezvous asks for it again from three cores).
+  Key last_key_{-1, -1, 0};
+  std::size_t last_ = 0;
   std::uint64_t hits_ = 0;
   std::uint64_t misses_ = 0;
 };

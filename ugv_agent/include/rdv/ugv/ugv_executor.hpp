@@ -78,7 +78,7 @@ class UgvExecutor {
   /// command whose request id matches the decision point the UGV answered is carried out.
   std::string on_command(int k, std::uint64_t request_id, bool rendezvous);
   /// A rendezvous plan for tour node k.
-  std::string on_plan(const Plan& p);
+  std::string on_plan(Plan p);
 
   int decisions_applied() const { return applied_; }
   int rendezvous_done() const { return rendezvous_; }
