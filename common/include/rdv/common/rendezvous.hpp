@@ -26,5 +26,19 @@ struct RendezvousPoint {
 /// the UGV position. Ties: shorter UAV flight |a - p|, then lower node index.
 RendezvousPoint solve_rendezvous(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next,
                                  const RoadPosition& ugv_at, double uav_speed_mps, double ugv_speed_mps);
+/// The same with the shortest-path tree from the UGV's position given (a PathTreeCache's).
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& ugv_tree, const Vec2& uav_at,
+                                 const Vec2& uav_next, double uav_speed_mps, double ugv_speed_mps);
+
+/// The UAV's distances of Problem 2 for one leg a -> a', to every road node p: |a - p| and
+/// |p - a'| (they depend on the leg, not on the UGV: computed once per leg, not per decision).
+struct LegDistances {
+  std::vector<double> to_node_m;    ///< |a - p|, by road node
+  std::vector<double> from_node_m;  ///< |p - a'|, by road node
+};
+LegDistances leg_distances(const RoadGraph& g, const Vec2& uav_at, const Vec2& uav_next);
+/// The same solution with the leg's distances given (equal to the one computing them).
+RendezvousPoint solve_rendezvous(const RoadGraph& g, const ShortestPathTree& ugv_tree, const LegDistances& leg,
+                                 double uav_speed_mps, double ugv_speed_mps);
 
 }  // namespace rdv::common

@@ -34,6 +34,9 @@ struct MissionConfig {
   std::uint64_t seed = 1;
   std::uint64_t trial = 0;  ///< a distributed mission is trial 0 of its seed
   double time_scale = 0.0;
+  /// Measure each decision's wall time (decide_wall_s(), which the planner process reports);
+  /// the in-process simulator does not (two clock reads per decision).
+  bool time_decisions = true;
   /// What the planner is told of (Disturbances::planner_part: the announced task points, new_task):
   /// at decision point K of one a replanning planner replans with the leg through the point.
   common::Disturbances announced;
@@ -136,6 +139,15 @@ class MissionPlanner {
   /// are those of a CMDP decider's (initial) policy, null for a baseline.
   MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb);
 
+  /// Decides with `trees`, a cache of the world's shortest-path trees owned by the caller's
+  /// thread (the in-process mission shares one with the UGV's core across its trials; the
+  /// decisions are the same); null (the default): each tree is built.
+  void use_path_trees(common::PathTreeCache* trees) { trees_ = trees; }
+
+  /// Back to the state after construction for trial `trial` of `seed` (the in-process
+  /// simulator's next trial; the same configuration otherwise), keeping the memory of its buffers.
+  void restart(std::uint64_t seed, std::uint64_t trial);
+
   /// Each returns an empty string when accepted, otherwise the rejection reason (also logged).
   std::string on_decision_point(const DecisionPoint& p);
   std::string on_ugv_state(const UgvReport& r);
@@ -191,7 +203,7 @@ class MissionPlanner {
   nlohmann::json summary() const;
   const common::World& world() const { return decider_->world(); }
   const MissionConfig& config() const { return cfg_; }
-  /// Decision time (wall, planner side) per decision [s].
+  /// Decision time (wall, planner side) per decision [s] (empty unless MissionConfig::time_decisions).
   const std::vector<double>& decide_wall_s() const { return decide_wall_s_; }
 
  private:
@@ -214,6 +226,8 @@ class MissionPlanner {
   const Decider* decider_;
   MissionConfig cfg_;
   Callbacks cb_;
+  common::PathTreeCache* trees_ = nullptr;
+  // The mission's state: restart() resets every member below.
   int next_k_ = 0;       ///< the tour node of the next decision
   double last_t_ = 0.0;  ///< sim time of the last decision
   std::optional<DecisionPoint> pending_;
