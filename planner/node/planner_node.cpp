@@ -346,10 +346,15 @@ void PlannerNode::on_finished(const json& summary) {
   std::string written = "summary in " + (out / "summary.json").string();
   try {
     write_json_atomically(out / "summary.json", s);
-    write_route_map(out / "map", planner_.world(), s);
   } catch (const std::exception& e) {
     spdlog::error("planner: {}", e.what());
     written = std::string("no summary (") + e.what() + ")";
+    exit_code_ = kExitError;
+  }
+  try {
+    write_route_map(out / "map", planner_.world(), s);
+  } catch (const std::exception& e) {
+    spdlog::error("planner: {}", e.what());
     exit_code_ = kExitError;
   }
   char buf[320];

@@ -248,11 +248,12 @@ TEST(Faults, PlannerKilledMidMissionAgentsExitWithPlannerLost) {
 }
 
 TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
-  Mission m(spec("toy", 3, 400.0));  // ~3.5 s of wall time
-  m.start_all();
-  ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision"; }); }, 30s));
-
-  // A faulty peer on the same domain.
+  // 968 s of sim time at 50x: ~19 s of wall time once running. A faulty peer on the same
+  // domain, there before the mission starts, so it is discovered while the mission's own
+  // processes discover each other. Discovery between participants that start apart can take
+  // the default participant announcement period (3 s): joining mid-mission a 400x mission
+  // (2.5 s), the vehicles were gone before its writers matched them (failed 1 run in 2).
+  Mission m(spec("toy", 3, 50.0));
   rdv::dds::DdsSettings ds;
   ds.domain_id = m.domain();
   ds.participant_name = "faulty-peer";
@@ -265,10 +266,13 @@ TEST(Faults, InvalidMessagesAreRejectedLoggedAndNotActedOn) {
   rdv::dds::Writer<rdv::msg::UgvState> ugv_w(peer, {.topic_name = {}, .qos = manual});
   rdv::dds::Writer<rdv::msg::UavCommand> cmd_w(peer);
   rdv::dds::Writer<rdv::msg::RendezvousPlan> plan_w(peer);
-  ASSERT_TRUE(uav_w.wait_for_matched(2, 10s));
-  ASSERT_TRUE(ugv_w.wait_for_matched(1, 10s));
-  ASSERT_TRUE(cmd_w.wait_for_matched(2, 10s));
-  ASSERT_TRUE(plan_w.wait_for_matched(1, 10s));
+  m.start_all();
+  ASSERT_TRUE(uav_w.wait_for_matched(2, 30s));
+  ASSERT_TRUE(ugv_w.wait_for_matched(1, 30s));
+  ASSERT_TRUE(cmd_w.wait_for_matched(2, 30s));
+  ASSERT_TRUE(plan_w.wait_for_matched(1, 30s));
+  // Mid-mission: after the first decision.
+  ASSERT_TRUE(wait_until([&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision"; }); }, 30s));
 
   auto uav_state = [&](const std::string& team, const std::string& vehicle, std::uint32_t k, double energy) {
     rdv::msg::UavState s;
