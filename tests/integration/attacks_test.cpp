@@ -60,12 +60,15 @@ TEST(Attacks, HijackingCommandsFromAnotherParticipantAreIgnoredAndLogged) {
 
 TEST(Attacks, ForgedAbortAnnouncementChangesNothing) {
   Mission m(spec("isr_paper", 3, 1000.0));
-  m.start_all();
-  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
+  // The rogue is there before the mission starts (discovered while the mission's processes
+  // discover each other: discovery between participants that start apart can take the default
+  // participant announcement period, 3 s, of a mission that runs ~8 s) and writes mid-mission.
   rdv::dds::Participant rogue(rogue_settings(m));
   rdv::dds::Writer<rdv::msg::MissionAnnouncement> announce(
       rogue, {.topic_name = {}, .qos = rdv::dds::with_manual_liveliness(rdv::dds::qos_latched(rogue.settings()))});
-  ASSERT_TRUE(announce.wait_for_matched(2, 10s));
+  m.start_all();
+  ASSERT_TRUE(announce.wait_for_matched(2, 30s));
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
   rdv::msg::MissionAnnouncement a;
   a.team_id(m.team());
   a.uav_id("uav1");
