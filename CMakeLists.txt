@@ -45,9 +45,18 @@ if(RDV_BUILD_DDS)
   find_package(OpenSSL REQUIRED)
 endif()
 
-# Cores (no DDS): common, the solver (planner/), the vehicle executors (uav_agent/, ugv_agent/)
-# and the mission core with simulation, evaluation and reporting (mission/). Each folder's
-# node/ (the processes) is built only with RDV_BUILD_DDS.
+# rdv_add_program(<name> <sources...>): one of the project's programs (rdv_plan, rdv_planner,
+# rdv_uav_agent, rdv_ugv_agent, rdv_view), built into build/bin/. Programs live in an apps/
+# folder and no library includes them (docs/code_layout.md).
+function(rdv_add_program name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
+# Libraries (no DDS): common, the solver (planner/solver/), the vehicle executors (uav_agent/,
+# ugv_agent/), the mission core with simulation, evaluation and reporting (mission/) and the view
+# model (view/). The programs sit in each folder's apps/; those on DDS are built only with
+# RDV_BUILD_DDS. What may include what: docs/code_layout.md (checked by the layout test).
 add_subdirectory(common)
 if(RDV_BUILD_DDS)
   add_subdirectory(idl)

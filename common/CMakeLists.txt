@@ -1,4 +1,5 @@
 add_library(rdv_common
+  src/action.cpp
   src/disturbance.cpp
   src/durable_file.cpp
   src/journal.cpp

@@ -98,10 +98,10 @@ targets=(--target rdv_plan --target rdv_planner --target rdv_uav_agent --target 
 lean=()
 grep -q '^RDV_BUILD_TESTS:BOOL=ON$' "$build/CMakeCache.txt" 2>/dev/null || lean=(-DRDV_BUILD_TESTS=OFF -DRDV_BUILD_BENCH=OFF)
 ./launch_scripts/build.sh "${targets[@]}" ${lean[@]+"${lean[@]}"}
-plan="$build/planner/cli/rdv_plan"
-planner="$build/planner/node/rdv_planner"
-uav="$build/uav_agent/node/rdv_uav_agent"
-ugv="$build/ugv_agent/node/rdv_ugv_agent"
+plan="$build/bin/rdv_plan"
+planner="$build/bin/rdv_planner"
+uav="$build/bin/rdv_uav_agent"
+ugv="$build/bin/rdv_ugv_agent"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
@@ -191,7 +191,7 @@ wait_for_line() {
 if [ "$view" = 1 ]; then
   # The view first: it must be listening before the planner's first mission-log record.
   : > "$out/view.log"
-  setsid "$build/view/node/rdv_view" "${common[@]}" --port "$view_port" > "$out/view.log" 2>&1 &
+  setsid "$build/bin/rdv_view" "${common[@]}" --port "$view_port" > "$out/view.log" 2>&1 &
   view_pid=$!
   pids+=($view_pid)
   wait_for_line "$out/view.log" 'http://' "$view_pid" || true

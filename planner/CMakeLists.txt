@@ -1,25 +1,26 @@
-# rdv_planner_core: the solver (CMDP, Lagrangian, CLP LP, policy, decision service, model
+# solver/: rdv_planner_core, the solver (CMDP, Lagrangian, CLP LP, policy, decision service, model
 # Monte Carlo). Simulation, evaluation and reporting are in rdv_mission (mission/).
 add_library(rdv_planner_core
-  src/cmdp.cpp
-  src/known_changes.cpp
-  src/decision.cpp
-  src/decide_stream.cpp
-  src/model_size.cpp
-  src/lp_checks.cpp
-  src/risk_bound.cpp
-  src/lagrangian.cpp
-  src/lp.cpp
-  src/model_monte_carlo.cpp
-  src/policy.cpp
-  src/solve.cpp
-  src/replan.cpp
+  solver/src/cmdp.cpp
+  solver/src/known_changes.cpp
+  solver/src/decision.cpp
+  solver/src/decide_stream.cpp
+  solver/src/model_size.cpp
+  solver/src/lp_checks.cpp
+  solver/src/risk_bound.cpp
+  solver/src/lagrangian.cpp
+  solver/src/lp.cpp
+  solver/src/model_monte_carlo.cpp
+  solver/src/policy.cpp
+  solver/src/solve.cpp
+  solver/src/replan.cpp
 )
 add_library(rdv::planner_core ALIAS rdv_planner_core)
-target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/solver/include)
 target_link_libraries(rdv_planner_core PUBLIC rdv::common Threads::Threads PRIVATE PkgConfig::CLP)
 
-add_subdirectory(cli)
+# The programs that use the solver (through the mission core, mission/): rdv_plan and rdv_planner.
+add_subdirectory(apps/rdv_plan)
 if(RDV_BUILD_DDS)
-  add_subdirectory(node)
+  add_subdirectory(apps/rdv_planner)
 endif()

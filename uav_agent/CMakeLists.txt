@@ -9,5 +9,5 @@ target_link_libraries(rdv_uav_core PUBLIC rdv::common)
 
 # rdv_uav_agent: the UAV process (DDS wiring).
 if(RDV_BUILD_DDS)
-  add_subdirectory(node)
+  add_subdirectory(apps/rdv_uav_agent)
 endif()

@@ -9,5 +9,5 @@ target_link_libraries(rdv_ugv_core PUBLIC rdv::common)
 
 # rdv_ugv_agent: the UGV process (DDS wiring).
 if(RDV_BUILD_DDS)
-  add_subdirectory(node)
+  add_subdirectory(apps/rdv_ugv_agent)
 endif()

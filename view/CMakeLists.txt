@@ -33,4 +33,4 @@ add_library(rdv::view_server ALIAS rdv_view_server)
 target_include_directories(rdv_view_server PRIVATE ${RDV_VIEW_GEN_DIR})
 target_link_libraries(rdv_view_server PUBLIC rdv::view_core Boost::boost Threads::Threads)
 
-add_subdirectory(node)
+add_subdirectory(apps/rdv_view)

@@ -36,7 +36,7 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
                 },
             .on_finished =
                 [this](const uav::MissionResult& r) {
-                  // What the UAV node's outcome event carries (uav_agent/node/conversions.cpp).
+                  // What the UAV node's outcome event carries (uav_agent/apps/rdv_uav_agent/conversions.cpp).
                   bus_.publish(UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}});
                 }}),
       ugv_vehicle_(w_, opt_.disturbances, &trees_),
@@ -88,7 +88,7 @@ void LocalMission::LegRecorder::fly_to(const common::Vec2& target, double speed_
 // The subscriptions mirror the nodes: what each process reads and hands to its core.
 void LocalMission::wire() {
   // UavState: the planner pairs decision points and logs phase changes; the UGV answers
-  // decision points (planner/node/planner_node.cpp, ugv_agent/node/ugv_node.cpp).
+  // decision points (planner/apps/rdv_planner/planner_node.cpp, ugv_agent/apps/rdv_ugv_agent/ugv_node.cpp).
   bus_.subscribe<uav::StateReport>([this](const uav::StateReport& s) {
     if (s.request_id == 0) {
       if (planner_.logging())
@@ -104,7 +104,7 @@ void LocalMission::wire() {
     const std::string why = ugv_.on_decision_point(s.k, s.t_s, s.request_id);
     if (!why.empty()) broken("UGV", "UavState", why);
   });
-  // UgvState -> planner (the position normalized as planner/node/conversions.cpp does).
+  // UgvState -> planner (the position normalized as planner/apps/rdv_planner/conversions.cpp does).
   bus_.subscribe<ugv::StateAnswer>([this](const ugv::StateAnswer& a) {
     const UgvReport r{a.t_s, {w_.graph.normalize(a.state.position), a.state.heading_task}};
     if (planner_.logging())
@@ -120,7 +120,7 @@ void LocalMission::wire() {
     uav::Command cmd;
     cmd.request_id = c.request_id;
     cmd.k = c.k;
-    cmd.action = static_cast<uav::Action>(static_cast<int>(c.action));
+    cmd.action = c.action;
     cmd.rendezvous_xy = c.xy;
     if (c.rendezvous_node >= 0) cmd.rendezvous_node = w_.graph.id(c.rendezvous_node);
     cmd.meet_time_s = c.meet_time_s;

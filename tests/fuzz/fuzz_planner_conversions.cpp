@@ -1,5 +1,5 @@
 // libFuzzer target: the planner node's message -> domain conversions
-// (planner/node/conversions.cpp): UavState, UgvState and the UAV's outcome event, with every
+// (planner/apps/rdv_planner/conversions.cpp): UavState, UgvState and the UAV's outcome event, with every
 // field arbitrary (NaN, inf, huge integers, unknown ids, any bytes in strings).
 #include <cstdint>
 #include <string>

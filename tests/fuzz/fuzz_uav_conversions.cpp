@@ -1,4 +1,4 @@
-// libFuzzer target: the UAV node's message -> domain conversion (uav_agent/node/conversions.cpp):
+// libFuzzer target: the UAV node's message -> domain conversion (uav_agent/apps/rdv_uav_agent/conversions.cpp):
 // UavCommand -> Command, with every field arbitrary.
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-// libFuzzer target: the UGV node's message -> domain conversions (ugv_agent/node/conversions.cpp):
+// libFuzzer target: the UGV node's message -> domain conversions (ugv_agent/apps/rdv_ugv_agent/conversions.cpp):
 // RendezvousPlan -> Plan and UavCommand -> rendezvous or not, with every field arbitrary.
 #include <cstdint>
 #include <string>

@@ -22,16 +22,6 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
-const char* to_string(Action a) {
-  switch (a) {
-    case Action::kForwardBe: return "forward_be";
-    case Action::kForwardBr: return "forward_br";
-    case Action::kRendezvousBe: return "rendezvous_be";
-    case Action::kRendezvousBr: return "rendezvous_br";
-  }
-  return "unknown";
-}
-
 MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks)
     : sc_(scenario), vehicle_(vehicle), cb_(std::move(callbacks)) {
   if (sc_.legs() < 1) throw InputError("UAV mission: the tour has no legs");
@@ -123,13 +113,13 @@ std::string MissionExecutor::on_command(const Command& c) {
            std::to_string(pending_request_);
   if (c.k != k_) return "k = " + std::to_string(c.k) + " but the UAV is at tour node " + std::to_string(k_);
   const int a = static_cast<int>(c.action);
-  if (a < 0 || a > 3) return "unknown action " + std::to_string(a);
-  const bool rendezvous = c.action == Action::kRendezvousBe || c.action == Action::kRendezvousBr;
+  if (!common::action_from_index(a)) return "unknown action " + std::to_string(a);
+  const bool rendezvous = common::is_rendezvous(c.action);
   if (rendezvous && !(std::isfinite(c.rendezvous_xy.x) && std::isfinite(c.rendezvous_xy.y) &&
                       std::isfinite(c.meet_time_s) && c.meet_time_s >= decision_time_s_))
     return "rendezvous command with a non-finite point or a meet time before the decision";
   if (stopped_) return "the mission was stopped";
-  const bool br = c.action == Action::kForwardBr || c.action == Action::kRendezvousBr;
+  const bool br = common::is_best_range(c.action);
   const double v = br ? sc_.uav.speed_br_mps : sc_.uav.speed_be_mps;
   if (rendezvous) {
     if (const std::string why = check_rendezvous(c, v); !why.empty()) return why;

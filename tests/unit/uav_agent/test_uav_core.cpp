@@ -346,8 +346,8 @@ TEST(MissionExecutor, RejectsOutOfOrderAndMalformedCommandsAndChangesNothing) {
   Command bad_action = good;
   bad_action.action = static_cast<Action>(4);
   EXPECT_EQ(h.exec->on_command(bad_action), "unknown action 4");
-  bad_action.action = static_cast<Action>(-1);
-  EXPECT_EQ(h.exec->on_command(bad_action), "unknown action -1");
+  bad_action.action = static_cast<Action>(255);  // Action is one byte (rdv/common/action.hpp)
+  EXPECT_EQ(h.exec->on_command(bad_action), "unknown action 255");
 
   const std::string bad_rdv = "rendezvous command with a non-finite point or a meet time before the decision";
   const double nan = std::numeric_limits<double>::quiet_NaN();

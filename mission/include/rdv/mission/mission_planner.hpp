@@ -5,7 +5,7 @@
 // or a baseline), plans rendezvous, answers rendezvous requests, rejects what this mission
 // never asked for, keeps the mission log and builds the summary (the same form as
 // `rdv_plan simulate --json`). The rdv_planner process wires it to DDS
-// (planner/node/planner_node.cpp, conversions in planner/node/conversions.cpp); the physical
+// (planner/apps/rdv_planner/planner_node.cpp, conversions in planner/apps/rdv_planner/conversions.cpp); the physical
 // simulator wires it to the UAV and UGV executors over the in-process bus (local_mission.hpp).
 
 #include <cstdint>

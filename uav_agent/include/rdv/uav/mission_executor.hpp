@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "rdv/common/action.hpp"
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/uav/vehicle_interface.hpp"
@@ -25,9 +26,8 @@ const char* to_string(Phase p);
 using common::RendezvousStatus;
 using common::to_string;
 
-/// Actions, in the CMDP's order.
-enum class Action : int { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };
-const char* to_string(Action a);
+/// The four actions (rdv/common/action.hpp), the solver's.
+using common::Action;
 
 /// A state report: at a decision point (request_id != 0) or on a phase change.
 struct StateReport {

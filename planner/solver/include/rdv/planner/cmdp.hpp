@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "rdv/common/action.hpp"
 #include "rdv/common/energy_model.hpp"
 #include "rdv/common/progress.hpp"
 #include "rdv/common/world.hpp"
@@ -16,13 +17,12 @@
 
 namespace rdv::planner {
 
-/// The four actions, in this order everywhere (docs/solver.md).
-enum class Action : std::uint8_t { kForwardBe = 0, kForwardBr = 1, kRendezvousBe = 2, kRendezvousBr = 3 };
-inline constexpr int kNumActions = 4;
-
-const char* to_string(Action a);
-inline bool is_rendezvous(Action a) { return a == Action::kRendezvousBe || a == Action::kRendezvousBr; }
-inline bool is_best_range(Action a) { return a == Action::kForwardBr || a == Action::kRendezvousBr; }
+/// The four actions (rdv/common/action.hpp), in this order everywhere (docs/solver.md).
+using common::Action;
+using common::is_best_range;
+using common::is_rendezvous;
+using common::kNumActions;
+using common::to_string;
 
 /// How the continuous state is discretized.
 struct Discretization {

@@ -15,16 +15,6 @@ namespace rdv::planner {
 using common::RoadPosition;
 using common::UgvState;
 
-const char* to_string(Action a) {
-  switch (a) {
-    case Action::kForwardBe: return "forward_be";
-    case Action::kForwardBr: return "forward_br";
-    case Action::kRendezvousBe: return "rendezvous_be";
-    case Action::kRendezvousBr: return "rendezvous_br";
-  }
-  return "?";
-}
-
 Discretization discretization_of(const common::Scenario& s) {
   return {s.planning.battery_levels, s.planning.ugv_position_resolution_m, s.planning.ugv_position_model,
           s.planning.battery_rounding};

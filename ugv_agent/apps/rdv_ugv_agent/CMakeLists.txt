@@ -4,7 +4,7 @@ add_library(rdv::ugv_conversions ALIAS rdv_ugv_conversions)
 target_include_directories(rdv_ugv_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rdv_ugv_conversions PUBLIC rdv::ugv_core rdv::idl)
 
-add_executable(rdv_ugv_agent
+rdv_add_program(rdv_ugv_agent
   main.cpp
   ugv_node.cpp
 )

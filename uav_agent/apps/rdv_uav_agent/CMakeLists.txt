@@ -4,7 +4,7 @@ add_library(rdv::uav_conversions ALIAS rdv_uav_conversions)
 target_include_directories(rdv_uav_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rdv_uav_conversions PUBLIC rdv::uav_core rdv::idl)
 
-add_executable(rdv_uav_agent
+rdv_add_program(rdv_uav_agent
   main.cpp
   uav_node.cpp
 )

@@ -6,7 +6,7 @@ add_library(rdv::planner_conversions ALIAS rdv_planner_conversions)
 target_include_directories(rdv_planner_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rdv_planner_conversions PUBLIC rdv::mission rdv::idl)
 
-add_executable(rdv_planner
+rdv_add_program(rdv_planner
   main.cpp
   planner_node.cpp
   map_writer.cpp

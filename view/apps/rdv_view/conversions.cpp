@@ -5,7 +5,7 @@
 #include "rdv/view/mission_view.hpp"
 // The planner's conversions name the message enums and write the log records; the view reads
 // what the planner writes, through the same functions.
-#include "../../planner/node/conversions.hpp"
+#include "../../../planner/apps/rdv_planner/conversions.hpp"
 
 namespace rdv::view_node {
 

@@ -60,12 +60,13 @@ msg::RendezvousStatus to_msg(const uav::StatusReport& s, std::uint64_t plan_id, 
 }
 
 uav::Command to_command(const msg::UavCommand& m) {
-  if (m.action() < 0 || m.action() > 3) throw InputError("action = " + std::to_string(m.action()) + " is not an action");
+  const auto action = common::action_from_index(m.action());
+  if (!action) throw InputError("action = " + std::to_string(m.action()) + " is not an action");
   if (m.k() > 1000000u) throw InputError("k = " + std::to_string(m.k()) + " is out of range");
   uav::Command c;
   c.request_id = m.request_id();
   c.k = static_cast<int>(m.k());
-  c.action = static_cast<uav::Action>(m.action());
+  c.action = *action;
   c.rendezvous_node = m.rendezvous_node();
   c.rendezvous_xy = {m.x(), m.y()};
   c.meet_time_s = m.meet_time_s();
@@ -106,8 +107,9 @@ std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::j
   c.request_id = j.at("request_id").get<std::uint64_t>();
   c.k = j.at("k").get<int>();
   const int a = j.at("action").get<int>();
-  if (a < 0 || a > 3) throw InputError("checkpoint: unknown action " + std::to_string(a));
-  c.action = static_cast<uav::Action>(a);
+  const auto action = common::action_from_index(a);
+  if (!action) throw InputError("checkpoint: unknown action " + std::to_string(a));
+  c.action = *action;
   c.rendezvous_xy = {j.at("x").get<double>(), j.at("y").get<double>()};
   c.rendezvous_node = j.at("node").get<std::string>();
   c.meet_time_s = j.at("meet_time_s").get<double>();
