@@ -7,6 +7,7 @@ add_library(rdv_mission
   src/evaluation.cpp
   src/greedy.cpp
   src/local_mission.cpp
+  src/mission_log.cpp
   src/mission_planner.cpp
   src/replanning.cpp
   src/reporting.cpp

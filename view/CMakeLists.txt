@@ -1,12 +1,13 @@
 # rdv_view: the live mission view (docs/view.md).
-#   rdv_view_core    the view model: mission records -> mission state, vehicle positions (no DDS, no HTTP)
+#   rdv_view_core    the view model: mission records (rdv/mission/mission_log.hpp) -> mission state,
+#                    vehicle positions (no DDS, no HTTP)
 #   rdv_view_server  the HTTP server (Boost.Beast) and what it serves, with the page of web/
 #                    embedded at build time (no DDS)
 #   node/            the rdv_view process: the DDS subscriber and main
 add_library(rdv_view_core src/mission_view.cpp)
 add_library(rdv::view_core ALIAS rdv_view_core)
 target_include_directories(rdv_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rdv_view_core PUBLIC rdv::common nlohmann_json::nlohmann_json)
+target_link_libraries(rdv_view_core PUBLIC rdv::mission nlohmann_json::nlohmann_json)
 
 if(NOT RDV_BUILD_DDS)
   return()

@@ -5,6 +5,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/common/streams.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::mission {
 
@@ -92,8 +93,8 @@ void LocalMission::wire() {
   bus_.subscribe<uav::StateReport>([this](const uav::StateReport& s) {
     if (s.request_id == 0) {
       if (planner_.logging())
-        planner_.note({{"kind", "uav_state"}, {"t_s", s.t_s}, {"k", s.k}, {"energy_j", s.energy_j}, {"x", s.xy.x},
-                       {"y", s.xy.y}, {"phase", uav::to_string(s.phase)}});
+        planner_.note(mission_log::uav_state(s.t_s, static_cast<std::uint64_t>(s.k), s.energy_j, s.xy.x, s.xy.y,
+                                             uav::to_string(s.phase)));
       return;
     }
     const std::string why = planner_.on_decision_point({s.request_id, s.k, s.t_s, s.energy_j, s.xy});
@@ -108,10 +109,9 @@ void LocalMission::wire() {
   bus_.subscribe<ugv::StateAnswer>([this](const ugv::StateAnswer& a) {
     const UgvReport r{a.t_s, {w_.graph.normalize(a.state.position), a.state.heading_task}};
     if (planner_.logging())
-      planner_.note({{"kind", "ugv_state"}, {"t_s", r.t_s},
-                     {"edge", {w_.graph.id(r.state.position.from), w_.graph.id(r.state.position.to)}},
-                     {"offset_m", r.state.position.offset_m}, {"heading_task", r.state.heading_task},
-                     {"phase", ugv::to_string(a.phase)}});
+      planner_.note(mission_log::ugv_state(r.t_s, w_.graph.id(r.state.position.from), w_.graph.id(r.state.position.to),
+                                           r.state.position.offset_m, static_cast<std::uint64_t>(r.state.heading_task),
+                                           ugv::to_string(a.phase)));
     const std::string why = planner_.on_ugv_state(r);
     if (!why.empty()) broken("planner", "UgvState", why);
   });

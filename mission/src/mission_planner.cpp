@@ -8,6 +8,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/common/streams.hpp"
+#include "rdv/mission/mission_log.hpp"
 #include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
 
@@ -104,7 +105,7 @@ void MissionPlanner::restart(std::uint64_t seed, std::uint64_t trial) {
 }
 
 std::string MissionPlanner::reject(const std::string& what, const std::string& reason) {
-  if (logs()) cb_.log({{"kind", "rejected"}, {"message", what}, {"reason", reason}});
+  if (logs()) cb_.log(mission_log::rejected(what, reason));
   return reason;
 }
 
@@ -183,8 +184,7 @@ std::string MissionPlanner::on_rendezvous_status(const RendezvousStatusIn& s) {
     return reject("rendezvous_status", "plan " + std::to_string(s.plan_id) + " was never issued by this mission");
   if (!std::isfinite(s.t_s)) return reject("rendezvous_status", "sim time not finite");
   if (logs())
-    cb_.log({{"kind", "rendezvous_status"}, {"vehicle", s.vehicle_id}, {"t_s", s.t_s}, {"plan_id", s.plan_id},
-             {"status", common::to_string(s.status)}});
+    cb_.log(mission_log::rendezvous_status(s.vehicle_id, s.t_s, s.plan_id, common::to_string(s.status)));
   return {};
 }
 
@@ -384,7 +384,7 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   }
   if (!logs()) return;
   const auto& w = world();
-  json state = {{"battery_level", old.battery_level}, {"ugv", ugv_json(s.ugv, w)}, {"energy_j", s.energy_j},
+  json state = {{"battery_level", old.battery_level}, {"ugv", mission_log::ugv_position(s.ugv, w)}, {"energy_j", s.energy_j},
                 {"old_state", old.state}, {"old_off_model", old.off_model}};
   common::Disturbances tasks;
   tasks.extra_tasks = known.tasks;
@@ -522,7 +522,7 @@ void MissionPlanner::finish(const std::string& outcome, const std::string& reaso
 }
 
 json MissionPlanner::record_json(const DecisionRecord& r) const {
-  json ev = decision_event_json(r.event, world());
+  json ev = mission_log::decision_event(r.event, world());
   if (!r.ended) ev["end_time_s"] = nullptr;
   if (r.forced) ev["forced_by_request"] = true;
   if (r.plan_id != 0) {

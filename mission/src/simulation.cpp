@@ -10,6 +10,7 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/mission/local_mission.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::mission {
 
@@ -144,59 +145,6 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
   return out;
 }
 
-json ugv_json(const common::UgvState& s, const common::World& w) {
-  const auto& g = w.graph;
-  const auto xy = g.position_xy(s.position);
-  return {{"edge", {g.id(s.position.from), g.id(s.position.to)}},
-          {"offset_m", s.position.offset_m},
-          {"heading_task", s.heading_task},
-          {"x", xy.x},
-          {"y", xy.y}};
-}
-
-json decision_event_json(const DecisionEvent& e, const common::World& w) {
-  const auto& g = w.graph;
-  const auto& d = e.decision;
-  json state = {{"k", d.k},
-                {"battery_level", d.battery_level},
-                {"state", d.state},
-                {"ugv_g", d.ugv_g},
-                {"ugv_match_m", d.ugv_match_m}};
-  json ev = {{"type", "decision"},
-             {"k", e.k},
-             {"time_s", e.time_s},
-             {"energy_j", e.energy_j},
-             {"soc", e.energy_j / w.scenario.uav.battery_j},
-             {"ugv", ugv_json(e.ugv, w)},
-             {"u", e.u},
-             {"level_u", e.level_u},
-             {"action", to_string(d.action)},
-             {"probabilities", d.probabilities},
-             {"off_model", d.off_model},
-             {"state", state},
-             {"end_time_s", e.end_time_s},
-             {"rendezvous", nullptr}};
-  if (is_rendezvous(d.action) && d.rendezvous) {
-    const auto& rp = *d.rendezvous;
-    json path = json::array();
-    for (int n : rp.ugv_path) path.push_back(g.id(n));
-    // The UGV's detour (common::plan_detour): arrival after d_G / v_g, departure after Delta + T.
-    ev["rendezvous"] = {{"node", g.id(rp.node)},
-                        {"x", rp.xy.x},
-                        {"y", rp.xy.y},
-                        {"uav_flight_m", rp.uav_flight_m},
-                        {"ugv_drive_m", rp.ugv_drive_m},
-                        {"ugv_arrive_s", rp.ugv_drive_m / w.scenario.ugv.speed_mps},
-                        {"meet_after_s", rp.meet_after_s},
-                        {"recharge_s", w.scenario.recharge_s},
-                        {"depart_after_s", rp.meet_after_s + w.scenario.recharge_s},
-                        {"return_flight_m", rp.return_flight_m},
-                        {"return_s", rp.return_s},
-                        {"ugv_path", path}};
-  }
-  return ev;
-}
-
 json to_json(const TrialResult& r, const common::World& w) {
   json events = json::array();
   for (const auto& e : r.events) {
@@ -212,7 +160,7 @@ json to_json(const TrialResult& r, const common::World& w) {
                       {"depleted", l.flight.depleted},
                       {"flown_m", l.flight.flown_m},
                       {"flown_s", l.flight.flown_s}});
-    json ev = decision_event_json(e, w);
+    json ev = mission_log::decision_event(e, w);
     ev["legs"] = std::move(legs);
     events.push_back(std::move(ev));
   }

@@ -1,10 +1,11 @@
 #include "rdv/view/mission_view.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <utility>
+
+#include "rdv/common/action.hpp"
 
 namespace rdv::view {
 
@@ -12,102 +13,11 @@ using nlohmann::json;
 
 namespace {
 
-constexpr std::array<const char*, 4> kActions = {"forward_be", "forward_br", "rendezvous_be", "rendezvous_br"};
-
 [[noreturn]] void bad(const std::string& where, const json& r, const std::string& what) {
-  const std::string kind = r.is_object() && r.contains("kind") && r["kind"].is_string() ? r["kind"].get<std::string>() : "";
-  throw RecordError(where + (kind.empty() ? "" : " (" + kind + ")") + ": " + what);
-}
-
-void need_number(const json& r, const char* key, const std::string& where) {
-  if (!r.contains(key) || !r[key].is_number() || !std::isfinite(r[key].get<double>()))
-    bad(where, r, std::string("\"") + key + "\": expected a finite number");
-}
-void need_string(const json& r, const char* key, const std::string& where) {
-  if (!r.contains(key) || !r[key].is_string()) bad(where, r, std::string("\"") + key + "\": expected a string");
-}
-void need_index(const json& r, const char* key, const std::string& where) {
-  if (!r.contains(key) || !r[key].is_number_integer() || r[key].get<long long>() < 0)
-    bad(where, r, std::string("\"") + key + "\": expected a non-negative integer");
-}
-/// A road position: "edge": [from, to] node ids, "offset_m", "heading_task".
-void need_road_position(const json& r, const std::string& where) {
-  if (!r.contains("edge") || !r["edge"].is_array() || r["edge"].size() != 2 || !r["edge"][0].is_string() ||
-      !r["edge"][1].is_string())
-    bad(where, r, "\"edge\": expected two road node ids");
-  need_number(r, "offset_m", where);
-  need_index(r, "heading_task", where);
+  throw mission::mission_log::record_error(where, r, what);
 }
 
 }  // namespace
-
-void check_record(const json& r, const std::string& where) {
-  if (!r.is_object()) throw RecordError(where + ": expected a JSON object, got " + std::string(r.type_name()));
-  need_string(r, "kind", where);
-  const std::string kind = r["kind"].get<std::string>();
-  if (kind == "mission_announced") {
-    need_string(r, "scenario_hash", where);
-    need_number(r, "time_scale", where);
-    need_number(r, "delta", where);
-    if (r["time_scale"].get<double>() < 0.0) bad(where, r, "\"time_scale\": negative");
-  } else if (kind == "decision_point") {
-    need_number(r, "t_s", where);
-    need_index(r, "k", where);
-    need_number(r, "energy_j", where);
-  } else if (kind == "decision") {
-    need_number(r, "t_s", where);
-    need_index(r, "k", where);
-    need_number(r, "energy_j", where);
-    need_string(r, "action", where);
-    const std::string a = r["action"].get<std::string>();
-    if (std::find(kActions.begin(), kActions.end(), a) == kActions.end())
-      bad(where, r, "\"action\": unknown action \"" + a + "\"");
-    const json* p = r.contains("probabilities") ? &r["probabilities"] : nullptr;
-    if (!p || !p->is_array() || p->size() != kActions.size() ||
-        !std::all_of(p->begin(), p->end(), [](const json& x) { return x.is_number() && x.get<double>() >= 0.0; }))
-      bad(where, r, "\"probabilities\": expected 4 non-negative numbers");
-    if (!r.contains("ugv") || !r["ugv"].is_object()) bad(where, r, "\"ugv\": expected an object");
-    need_road_position(r["ugv"], where + ": \"ugv\"");
-    const bool rendezvous = a.rfind("rendezvous", 0) == 0;
-    if (rendezvous) {
-      if (!r.contains("rendezvous") || !r["rendezvous"].is_object())
-        bad(where, r, "\"rendezvous\": expected an object for action " + a);
-      const json& rp = r["rendezvous"];
-      const std::string w = where + ": \"rendezvous\"";
-      need_string(rp, "node", w);
-      for (const char* key : {"x", "y", "uav_flight_m", "ugv_drive_m", "meet_after_s", "return_flight_m", "return_s"})
-        need_number(rp, key, w);
-      if (!rp.contains("ugv_path") || !rp["ugv_path"].is_array() ||
-          !std::all_of(rp["ugv_path"].begin(), rp["ugv_path"].end(), [](const json& x) { return x.is_string(); }))
-        bad(w, rp, "\"ugv_path\": expected road node ids");
-    }
-  } else if (kind == "ugv_state") {
-    need_number(r, "t_s", where);
-    need_road_position(r, where);
-  } else if (kind == "uav_state") {
-    need_number(r, "t_s", where);
-    need_number(r, "energy_j", where);
-    need_number(r, "x", where);
-    need_number(r, "y", where);
-  } else if (kind == "rendezvous_status") {
-    need_number(r, "t_s", where);
-    need_string(r, "status", where);
-  } else if (kind == "outcome") {
-    need_string(r, "outcome", where);
-    if (r.contains("total_time_s") && !r["total_time_s"].is_null()) need_number(r, "total_time_s", where);
-  }
-}
-
-json parse_record(const std::string& text, const std::string& where) {
-  json r;
-  try {
-    r = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw RecordError(where + ": not JSON (" + e.what() + ")");
-  }
-  check_record(r, where);
-  return r;
-}
 
 MissionView::MissionView(std::shared_ptr<const common::World> world) : world_(std::move(world)) {
   if (!world_) throw InputError("MissionView needs a scenario");
@@ -146,9 +56,9 @@ void MissionView::add_decision(const json& r, const std::string& where) {
     if (d.k <= last.k) return;  // a decision already held (a resumed planner logs it again)
     if (d.t_s < last.t_s) bad(where, r, "\"t_s\": before the previous decision");
   }
-  const std::string action = r["action"].get<std::string>();
-  d.rendezvous = action.rfind("rendezvous", 0) == 0;
-  d.speed_mps = common::uav_speed(sc, action.size() > 3 && action.compare(action.size() - 3, 3, "_br") == 0);
+  const common::Action action = *common::action_from_name(r["action"].get<std::string>());  // checked by check_record
+  d.rendezvous = common::is_rendezvous(action);
+  d.speed_mps = common::uav_speed(sc, common::is_best_range(action));
   d.from = sc.tour_point(d.k);
   d.to = sc.tour_point(d.k + 1);
   const common::UgvState ugv = ugv_state_of(r["ugv"], where + ": \"ugv\"");

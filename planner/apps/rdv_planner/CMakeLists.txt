@@ -4,7 +4,7 @@
 add_library(rdv_planner_conversions conversions.cpp)
 add_library(rdv::planner_conversions ALIAS rdv_planner_conversions)
 target_include_directories(rdv_planner_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(rdv_planner_conversions PUBLIC rdv::mission rdv::idl)
+target_link_libraries(rdv_planner_conversions PUBLIC rdv::mission rdv::dds)
 
 rdv_add_program(rdv_planner
   main.cpp

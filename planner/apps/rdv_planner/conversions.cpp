@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "rdv/common/error.hpp"
+#include "rdv/dds/topics.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::planner_node {
 
@@ -140,48 +142,17 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
   return m;
 }
 
-const char* to_string(msg::UavPhase p) {
-  switch (p) {
-    case msg::UAV_AT_TASK_NODE: return "at_task_node";
-    case msg::UAV_FLYING: return "flying";
-    case msg::UAV_FLYING_TO_RENDEZVOUS: return "flying_to_rendezvous";
-    case msg::UAV_LANDED_WAITING: return "landed_waiting";
-    case msg::UAV_CHARGING: return "charging";
-    case msg::UAV_COMPLETED: return "completed";
-    case msg::UAV_DEPLETED: return "depleted";
-  }
-  return "unknown";
-}
-
-const char* to_string(msg::RendezvousStatusKind s) {
-  switch (s) {
-    case msg::RDV_ARRIVED: return "arrived";
-    case msg::RDV_CHARGING: return "charging";
-    case msg::RDV_DONE: return "done";
-    case msg::RDV_ABORTED: return "aborted";
-  }
-  return "unknown";
-}
-
-const char* to_string(msg::UgvPhase p) {
-  switch (p) {
-    case msg::UGV_PATROLLING: return "patrolling";
-    case msg::UGV_DETOURING: return "detouring";
-    case msg::UGV_WAITING: return "waiting";
-    case msg::UGV_CHARGING: return "charging";
-    case msg::UGV_RETURNING: return "returning";
-  }
-  return "unknown";
-}
-
 json to_json(const msg::RendezvousStatus& m) {
-  return {{"kind", "rendezvous_status"}, {"vehicle", m.vehicle_id()}, {"t_s", m.sim_time_s()},
-          {"plan_id", m.plan_id()},     {"status", to_string(m.status())}};
+  return mission::mission_log::rendezvous_status(m.vehicle_id(), m.sim_time_s(), m.plan_id(), dds::to_string(m.status()));
 }
 
 json to_json(const msg::UavState& m) {
-  return {{"kind", "uav_state"}, {"t_s", m.sim_time_s()}, {"k", m.k()}, {"energy_j", m.energy_j()},
-          {"x", m.x()},          {"y", m.y()},            {"phase", to_string(m.phase())}};
+  return mission::mission_log::uav_state(m.sim_time_s(), m.k(), m.energy_j(), m.x(), m.y(), dds::to_string(m.phase()));
+}
+
+json to_json(const msg::UgvState& m) {
+  return mission::mission_log::ugv_state(m.sim_time_s(), m.edge_from(), m.edge_to(), m.offset_m(), m.heading_task(),
+                                         dds::to_string(m.phase()));
 }
 
 msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no) {
@@ -192,7 +163,7 @@ msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, s
   const auto t = record.find("t_s");
   m.sim_time_s(t != record.end() && t->is_number() ? t->get<double>() : 0.0);
   m.seq(line_no);
-  m.kind(kLogEventKind);
+  m.kind(mission::mission_log::kMissionEventKind);
   m.text(record.value("kind", ""));
   const auto k = record.find("k");
   m.k(k != record.end() && k->is_number_unsigned() ? k->get<std::uint32_t>() : 0u);

@@ -39,22 +39,15 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
                                       msg::MissionState state, double sim_time_s, std::uint64_t seq,
                                       std::uint32_t incarnation, std::uint64_t mission_id);
 
-/// MissionEvent.kind of the planner's mission-log records on rdv/mission_event: json_payload is
-/// one record of mission_log.jsonl, exactly as written there (read by rdv_view, docs/view.md).
-inline constexpr const char* kLogEventKind = "log";
 /// Line `line_no` (1-based, counting earlier runs' lines) of the mission log as a MissionEvent
-/// of kind kLogEventKind: seq = line_no, so a reader can order the records and drop the ones it
+/// of kind mission_log::kMissionEventKind: seq = line_no, so a reader can order the records and drop the ones it
 /// already has when the planner publishes its journal again; sim time and k from the record's
 /// "t_s" / "k" when it has them, else 0; text: the record's kind.
 msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no);
 
-/// Printable names of the message enums.
-const char* to_string(msg::UavPhase p);
-const char* to_string(msg::RendezvousStatusKind s);
-const char* to_string(msg::UgvPhase p);
-
-/// A JSON record of a received message (for the mission log).
+/// The mission-log record of a received message (rdv/mission/mission_log.hpp).
 nlohmann::json to_json(const msg::RendezvousStatus& m);
 nlohmann::json to_json(const msg::UavState& m);
+nlohmann::json to_json(const msg::UgvState& m);
 
 }  // namespace rdv::planner_node

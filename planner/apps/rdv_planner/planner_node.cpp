@@ -14,11 +14,14 @@
 #include "rdv/common/durable_file.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/common/journal.hpp"
+#include "rdv/dds/topics.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::planner_node {
 
 using nlohmann::json;
 namespace asio = boost::asio;
+namespace mission_log = mission::mission_log;
 using namespace std::chrono_literals;
 
 namespace {
@@ -242,7 +245,7 @@ void PlannerNode::progress(const std::string& line) {
 
 bool PlannerNode::our_team(const std::string& team, const char* topic) {
   if (team == opt_.mission.team_id) return true;
-  log({{"kind", "rejected"}, {"message", topic}, {"reason", "unknown team id \"" + team + "\""}});
+  log(mission_log::rejected(topic, "unknown team id \"" + team + "\""));
   spdlog::warn("planner: rejected {} from unknown team \"{}\"", topic, team);
   return false;
 }
@@ -375,7 +378,10 @@ void PlannerNode::on_finished(const json& summary) {
 bool PlannerNode::from_member(const dds::Sender& from, const std::string& member_id, const char* topic) {
   if (from.is(opt_.mission.team_id, member_id)) return true;
   const std::string why = "not from " + dds::member_name(opt_.mission.team_id, member_id) + ": sent by " + from.describe();
-  planner_.note({{"kind", "rejected"}, {"message", topic}, {"reason", why}, {"sender", from.participant}, {"writer", from.guid}});
+  json r = mission_log::rejected(topic, why);
+  r["sender"] = from.participant;
+  r["writer"] = from.guid;
+  planner_.note(r);
   spdlog::warn("planner: rejected {}: {}", topic, why);
   return false;
 }
@@ -383,7 +389,7 @@ bool PlannerNode::from_member(const dds::Sender& from, const std::string& member
 void PlannerNode::handle(const msg::UavState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "uav_state")) return;
   if (m.vehicle_id() != opt_.mission.uav_id) {
-    planner_.note({{"kind", "rejected"}, {"message", "uav_state"}, {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
+    planner_.note(mission_log::rejected("uav_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     spdlog::warn("planner: rejected UavState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
@@ -406,7 +412,7 @@ void PlannerNode::handle(const msg::UavState& m, const dds::Sender& from) {
     why = planner_.on_decision_point(to_decision_point(m));
   } catch (const Error& e) {
     why = e.what();
-    planner_.note({{"kind", "rejected"}, {"message", "uav_state"}, {"reason", why}});
+    planner_.note(mission_log::rejected("uav_state", why));
   }
   if (!why.empty()) spdlog::warn("planner: rejected UavState (request {}, k {}): {}", m.request_id(), m.k(), why);
 }
@@ -414,19 +420,18 @@ void PlannerNode::handle(const msg::UavState& m, const dds::Sender& from) {
 void PlannerNode::handle(const msg::UgvState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "ugv_state")) return;
   if (m.vehicle_id() != opt_.mission.ugv_id) {
-    planner_.note({{"kind", "rejected"}, {"message", "ugv_state"}, {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
+    planner_.note(mission_log::rejected("ugv_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     spdlog::warn("planner: rejected UgvState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
   if (!from_member(from, opt_.mission.ugv_id, "ugv_state")) return;
   try {
     const UgvReport r = to_ugv_report(m, planner_.world());
-    planner_.note({{"kind", "ugv_state"}, {"t_s", r.t_s}, {"edge", {m.edge_from(), m.edge_to()}}, {"offset_m", m.offset_m()},
-                   {"heading_task", m.heading_task()}, {"phase", to_string(m.phase())}});
+    planner_.note(to_json(m));
     const std::string why = planner_.on_ugv_state(r);
     if (!why.empty()) spdlog::warn("planner: rejected UgvState at t = {}: {}", m.sim_time_s(), why);
   } catch (const Error& e) {
-    planner_.note({{"kind", "rejected"}, {"message", "ugv_state"}, {"reason", e.what()}});
+    planner_.note(mission_log::rejected("ugv_state", e.what()));
     spdlog::warn("planner: rejected UgvState: {}", e.what());
   }
 }
@@ -434,31 +439,28 @@ void PlannerNode::handle(const msg::UgvState& m, const dds::Sender& from) {
 void PlannerNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_status")) return;
   if (m.vehicle_id() != opt_.mission.uav_id && m.vehicle_id() != opt_.mission.ugv_id) {
-    planner_.note({{"kind", "rejected"}, {"message", "rendezvous_status"},
-                   {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
+    planner_.note(mission_log::rejected("rendezvous_status", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     return;
   }
   if (!from_member(from, m.vehicle_id(), "rendezvous_status")) return;
   if (!planner_.issued_plan(m.plan_id())) {
-    planner_.note({{"kind", "rejected"}, {"message", "rendezvous_status"},
-                   {"reason", "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission"}});
+    planner_.note(mission_log::rejected("rendezvous_status", "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission"));
     spdlog::warn("planner: rejected RendezvousStatus for unknown plan {}", m.plan_id());
     return;
   }
   // A restarted vehicle may report a status again: logged once.
-  if (!statuses_.insert({m.vehicle_id(), m.plan_id(), to_string(m.status())}).second) return;
+  if (!statuses_.insert({m.vehicle_id(), m.plan_id(), dds::to_string(m.status())}).second) return;
   planner_.note(to_json(m));
   char buf[160];
   std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  rendezvous %llu: %s %s", m.sim_time_s(),
-                static_cast<unsigned long long>(m.plan_id()), m.vehicle_id().c_str(), to_string(m.status()));
+                static_cast<unsigned long long>(m.plan_id()), m.vehicle_id().c_str(), dds::to_string(m.status()));
   progress(buf);
 }
 
 void PlannerNode::handle(const msg::RendezvousRequest& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_request")) return;
   if (m.vehicle_id() != opt_.mission.uav_id) {
-    planner_.note({{"kind", "rejected"}, {"message", "rendezvous_request"},
-                   {"reason", "unknown vehicle id \"" + m.vehicle_id() + "\""}});
+    planner_.note(mission_log::rejected("rendezvous_request", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     return;
   }
   if (!from_member(from, opt_.mission.uav_id, "rendezvous_request")) return;
@@ -471,7 +473,7 @@ void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (m.source_id() == opt_.mission.planner_id) return;  // our own events
   if (!our_team(m.team_id(), "mission_event")) return;
   if (m.source_id() != opt_.mission.uav_id && m.source_id() != opt_.mission.ugv_id) {
-    planner_.note({{"kind", "rejected"}, {"message", "mission_event"}, {"reason", "unknown source id \"" + m.source_id() + "\""}});
+    planner_.note(mission_log::rejected("mission_event", "unknown source id \"" + m.source_id() + "\""));
     return;
   }
   if (!from_member(from, m.source_id(), "mission_event")) return;
@@ -480,7 +482,7 @@ void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
       const std::string why = planner_.on_uav_outcome(to_uav_outcome(m));
       if (!why.empty()) spdlog::warn("planner: rejected the UAV's outcome: {}", why);
     } catch (const Error& e) {
-      planner_.note({{"kind", "rejected"}, {"message", "mission_event"}, {"reason", e.what()}});
+      planner_.note(mission_log::rejected("mission_event", e.what()));
     }
     return;
   }

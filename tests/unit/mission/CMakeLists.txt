@@ -3,6 +3,9 @@
 # label `unit`.
 rdv_add_unit_test(test_mission_sim PREFIX "mission_sim." LIBS rdv::mission SOURCES test_simulation.cpp)
 
+# The mission log's schema against docs/mission_log.md and the records the core writes: mission_log.<Suite>.<Test>.
+rdv_add_unit_test(test_mission_log PREFIX "mission_log." LIBS rdv::mission SOURCES test_mission_log.cpp)
+
 # MissionPlanner on its own and the bus-composed mission against the simulator's rules:
 # mission.<Suite>.<Test>.
 rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp test_replanning.cpp)

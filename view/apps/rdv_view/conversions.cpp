@@ -2,18 +2,17 @@
 
 #include <string>
 
-#include "rdv/view/mission_view.hpp"
-// The planner's conversions name the message enums and write the log records; the view reads
-// what the planner writes, through the same functions.
-#include "../../../planner/apps/rdv_planner/conversions.hpp"
+#include "rdv/dds/topics.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::view_node {
 
 using nlohmann::json;
+namespace mission_log = mission::mission_log;
 
 std::optional<json> to_record(const msg::MissionEvent& m) {
-  if (m.kind() != planner_node::kLogEventKind) return std::nullopt;
-  return view::parse_record(m.json_payload(), "mission_event record (seq " + std::to_string(m.seq()) + ")");
+  if (m.kind() != mission_log::kMissionEventKind) return std::nullopt;
+  return mission_log::parse_record(m.json_payload(), "mission_event record (seq " + std::to_string(m.seq()) + ")");
 }
 
 json to_record(const msg::MissionAnnouncement& m) {
@@ -24,12 +23,16 @@ json to_record(const msg::MissionAnnouncement& m) {
           {"from_topic", true}};
 }
 
-json to_record(const msg::UavState& m) { return planner_node::to_json(m); }
+json to_record(const msg::UavState& m) {
+  return mission_log::uav_state(m.sim_time_s(), m.k(), m.energy_j(), m.x(), m.y(), dds::to_string(m.phase()));
+}
 
 json to_record(const msg::UgvState& m) {
-  return {{"kind", "ugv_state"},   {"t_s", m.sim_time_s()},          {"edge", {m.edge_from(), m.edge_to()}},
-          {"offset_m", m.offset_m()}, {"heading_task", m.heading_task()}, {"x", m.x()},
-          {"y", m.y()},             {"phase", planner_node::to_string(m.phase())}};
+  json r = mission_log::ugv_state(m.sim_time_s(), m.edge_from(), m.edge_to(), m.offset_m(), m.heading_task(),
+                                  dds::to_string(m.phase()));
+  r["x"] = m.x();
+  r["y"] = m.y();
+  return r;
 }
 
 }  // namespace rdv::view_node

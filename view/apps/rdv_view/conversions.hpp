@@ -2,7 +2,7 @@
 
 // Message -> record conversion for the rdv_view process (the only place that knows both the
 // DDS types and the view's records). The records have the mission log's own form
-// (docs/distributed.md, "The mission log"), so the view model reads a live mission and a
+// (docs/mission_log.md), so the view model reads a live mission and a
 // replayed mission_log.jsonl alike.
 
 #include <optional>
@@ -14,7 +14,7 @@
 namespace rdv::view_node {
 
 /// The mission-log record a planner's MissionEvent of kind "log" carries, checked
-/// (view::check_record); nullopt for events of other kinds. Throws view::RecordError for a
+/// (mission_log::check_record); nullopt for events of other kinds. Throws mission_log::RecordError for a
 /// malformed payload.
 std::optional<nlohmann::json> to_record(const msg::MissionEvent& m);
 /// The announcement as a "mission_announced" record (scenario, hash, delta, seed, time scale,

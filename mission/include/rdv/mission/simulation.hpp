@@ -70,12 +70,8 @@ struct BatchOptions {
 };
 std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt);
 
-/// JSON of one decision (simulate --json's events, the planner's summary): k, time, energy,
-/// UGV state, draws, action, probabilities, discrete state, end time, rendezvous point.
-nlohmann::json decision_event_json(const DecisionEvent& e, const common::World& world);
-/// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events with legs).
+/// JSON of one trial (outcome, total_time_s, rendezvous_count, distance_m, events with legs; each
+/// event is mission_log::decision_event).
 nlohmann::json to_json(const TrialResult& r, const common::World& world);
-/// A UGV state as in the events of simulate --json: edge, offset, heading task, x, y.
-nlohmann::json ugv_json(const common::UgvState& s, const common::World& world);
 
 }  // namespace rdv::mission

@@ -22,22 +22,15 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/common/world.hpp"
+#include "rdv/mission/mission_log.hpp"
 
 namespace rdv::view {
 
-/// A mission-log record the view cannot use: not JSON, not an object, a missing or ill-typed
-/// field. The message names the record and the field, e.g.
-/// `mission record 7 (decision): "probabilities": expected 4 numbers`.
-class RecordError : public InputError {
- public:
-  using InputError::InputError;
-};
-
-/// Parses one line of mission_log.jsonl (or one published record) and checks the fields the
-/// view uses for its kind. `where` names the record in errors ("mission record 7", "line 7").
-nlohmann::json parse_record(const std::string& text, const std::string& where);
-/// The same check on an already parsed record.
-void check_record(const nlohmann::json& record, const std::string& where);
+/// The mission log's records and their checks (docs/mission_log.md): the view reads what the
+/// planner writes through the same schema.
+using mission::mission_log::check_record;
+using mission::mission_log::parse_record;
+using mission::mission_log::RecordError;
 
 /// A vehicle's place at one sim time.
 struct Pose {

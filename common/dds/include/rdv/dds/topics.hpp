@@ -64,6 +64,14 @@ std::string wire_topic_name(std::string_view topic, Naming naming);
 /// The DDS type name of `type_name` (an IDL struct name, e.g. "UavState") in `naming`.
 std::string wire_type_name(std::string_view type_name, Naming naming);
 
+/// The names of the message enums, as the mission log writes them (docs/mission_log.md):
+/// at_task_node, flying, flying_to_rendezvous, landed_waiting, charging, completed, depleted;
+/// arrived, charging, done, aborted; patrolling, detouring, waiting, charging, returning.
+/// "unknown" for a value outside the enum.
+const char* to_string(msg::UavPhase p);
+const char* to_string(msg::RendezvousStatusKind s);
+const char* to_string(msg::UgvPhase p);
+
 namespace detail {
 /// A fastddsgen type support registered under another name and without a key: ROS 2 types
 /// are keyless, and a keyed endpoint never matches a keyless one. The serialized bytes are
