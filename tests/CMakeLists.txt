@@ -16,6 +16,7 @@ add_library(rdv_test_support INTERFACE)
 target_include_directories(rdv_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 # Unit tests: each links only the core library it tests.
+add_subdirectory(unit/layout)
 add_subdirectory(unit/common)
 add_subdirectory(unit/planner)
 add_subdirectory(unit/uav_agent)
