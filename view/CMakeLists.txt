@@ -3,7 +3,7 @@
 #                    vehicle positions (no DDS, no HTTP)
 #   rdv_view_server  the HTTP server (Boost.Beast) and what it serves, with the page of web/
 #                    embedded at build time (no DDS)
-#   node/            the rdv_view process: the DDS subscriber and main
+#   apps/rdv_view/   the rdv_view process: the DDS subscriber and main
 add_library(rdv_view_core src/mission_view.cpp)
 add_library(rdv::view_core ALIAS rdv_view_core)
 target_include_directories(rdv_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
