@@ -236,11 +236,26 @@ if(RDV_BUILD_DDS)
   # A restart (--out with a mission log) in another naming or on another domain than the log's is
   # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
   # written to the source tree.
-  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 ${CASES}/log_announced_task DESTINATION ${WORK})
+  file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 ${CASES}/log_announced_task ${CASES}/log_finished
+       ${CASES}/log_secure_domain215 DESTINATION ${WORK})
   rdv_cli_case(planner_restart_other_naming 1 ERR "was flown on DDS domain 211 in ros2 naming, this planner runs on domain 211 in native naming: restart it with --domain 211 --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 211 --out ${WORK}/log_ros2_domain211)
   rdv_cli_case(planner_restart_other_domain 1 ERR "was flown on DDS domain 212 in native naming, this planner runs on domain 0 in native naming: restart it with --domain 212 without --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --out ${WORK}/log_native_domain212)
+  # Every option that makes the mission is compared with the log's: one line naming both values.
+  rdv_cli_case(planner_restart_other_time_scale 1 ERR "log_native_domain212/mission_log.jsonl was flown with --time-scale 0, this planner has --time-scale 50: restart it with --time-scale 0"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --team team1 --time-scale 50 --out ${WORK}/log_native_domain212)
+  rdv_cli_case(planner_restart_other_seed 1 ERR "was flown with --seed 1, this planner has --seed 2: restart it with --seed 1"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --team team1 --seed 2 --out ${WORK}/log_native_domain212)
+  rdv_cli_case(planner_restart_other_team 1 ERR "was flown with --team team1, this planner has --team t9: restart it with --team team1, or use another --out"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --team t9 --out ${WORK}/log_native_domain212)
+  rdv_cli_case(planner_restart_other_scenario 1 ERR "was flown with scenario \"toy\" \\(hash aa89d1d3a0be807a\\), this planner has scenario \"isr_paper_short\" \\(hash [0-9a-f]+\\): restart it with the log.s scenario file, or use another --out"
+    COMMAND ${PLANNER} --scenario ${SC}/isr_paper_short.json --domain 212 --team team1 --out ${WORK}/log_native_domain212)
+  rdv_cli_case(planner_restart_other_security 1 ERR "log_secure_domain215/mission_log.jsonl was flown with DDS-Security on, this planner has DDS-Security off: restart it with --security DIR \\(the mission.s credentials\\)"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 215 --team team1 --out ${WORK}/log_secure_domain215)
+  # A finished mission (its outcome logged, its summary written) is not flown again: nothing is written.
+  rdv_cli_case(planner_restart_finished 1 ERR "log_finished/mission_log.jsonl holds a finished mission \\(outcome completed, summary in .*log_finished/summary.json\\): nothing to resume. use another --out to fly it again"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 214 --team team1 --out ${WORK}/log_finished)
   # With other announced task points (new_task) than the log's: its replay would replan otherwise.
   # A log written before the announcement record named them announced none.
   rdv_cli_case(planner_restart_other_tasks 1 ERR "the mission log .*log_announced_task/mission_log.jsonl was flown with the announced task points new_task:1:2250:2000, this planner is told of new_task:2:100:200: its replay would decide otherwise; restart it with --disturbance new_task:1:2250:2000"

@@ -145,6 +145,66 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
 
 PlannerNode::~PlannerNode() = default;
 
+std::string PlannerNode::security_mode() const { return opt_.dds.security_dir.empty() ? "off" : "on"; }
+
+void PlannerNode::check_restart(const std::vector<json>& records, const std::string& log_name) const {
+  const json& first = records.front();
+  const std::string head = "the mission log " + log_name;
+  if (first.value("kind", "") != "mission_announced")
+    throw InputError(head + " does not begin with a mission_announced record: it is not a mission log of rdv_planner; use another --out");
+  const auto& m = opt_.mission;
+  const auto& sc = policy_->world->scenario;
+  // Each option that makes the mission: the log's value against this planner's, both named.
+  auto refuse = [&](const std::string& what, const std::string& logged, const std::string& now, const std::string& fix) {
+    throw InputError(head + " was flown with " + what + " " + logged + ", this planner has " + what + " " + now + ": " + fix);
+  };
+  const std::string team = first.value("team_id", "");
+  if (team != m.team_id) refuse("--team", team, m.team_id, "restart it with --team " + team + ", or use another --out");
+  const auto seed = first.value("seed", std::uint64_t{0});
+  if (seed != m.seed)
+    refuse("--seed", std::to_string(seed), std::to_string(m.seed), "restart it with --seed " + std::to_string(seed));
+  const std::string hash = first.value("scenario_hash", "");
+  if (hash != sc.hash)
+    refuse("scenario", "\"" + first.value("scenario", std::string("?")) + "\" (hash " + hash + ")",
+           "\"" + sc.name + "\" (hash " + sc.hash + ")", "restart it with the log's scenario file, or use another --out");
+  const double delta = first.value("delta", -1.0);
+  if (delta != policy_->info.delta) {
+    char a[32], b[32];
+    std::snprintf(a, sizeof a, "%.17g", delta);
+    std::snprintf(b, sizeof b, "%.17g", policy_->info.delta);
+    refuse("delta", a, b, std::string("restart it with --delta ") + a);
+  }
+  const double scale = first.value("time_scale", -1.0);
+  if (scale != m.time_scale) {
+    char a[32], b[32];
+    std::snprintf(a, sizeof a, "%.17g", scale);
+    std::snprintf(b, sizeof b, "%.17g", m.time_scale);
+    refuse("--time-scale", a, b, std::string("restart it with --time-scale ") + a);
+  }
+  // A log written before the record named its security mode is not checked for it.
+  if (first.contains("security") && first["security"].is_string() && first["security"] != security_mode()) {
+    const bool was_on = first["security"] == "on";
+    refuse("DDS-Security", first["security"].get<std::string>(), security_mode(),
+           was_on ? "restart it with --security DIR (the mission's credentials)" : "restart it with --insecure");
+  }
+  // A restart on another domain or in another naming would never reach the vehicles still flying it.
+  const std::string naming(dds::to_string(opt_.dds.naming));
+  const std::string logged_naming = first.value("naming", naming);
+  const auto logged_domain = first.value("domain", opt_.dds.domain_id);
+  if (logged_naming != naming || logged_domain != opt_.dds.domain_id)
+    throw InputError(head + " was flown on DDS domain " + std::to_string(logged_domain) + " in " + logged_naming +
+                     " naming, this planner runs on domain " + std::to_string(opt_.dds.domain_id) + " in " + naming +
+                     " naming: restart it with --domain " + std::to_string(logged_domain) +
+                     (logged_naming == "ros2" ? " --ros2" : " without --ros2"));
+  // A finished mission whose summary was written has nothing to resume: nothing is written,
+  // nothing is sent. (Killed between its outcome record and its summary, it resumes to write it.)
+  const auto summary = std::filesystem::path(opt_.out_dir) / "summary.json";
+  for (const json& r : records)
+    if (r.value("kind", "") == "outcome" && std::filesystem::exists(summary))
+      throw InputError(head + " holds a finished mission (outcome " + r.value("outcome", std::string("?")) +
+                       ", summary in " + summary.string() + "): nothing to resume; use another --out to fly it again");
+}
+
 void PlannerNode::open_log() {
   const auto path = std::filesystem::path(opt_.out_dir) / "mission_log.jsonl";
   // Every complete line is a record; a last line without its newline was cut by a crash in the
@@ -163,24 +223,9 @@ void PlannerNode::open_log() {
     dropped = content->torn_bytes;
   }
   if (!previous_.empty()) {
+    check_restart(previous_, path.string());
     const json& first = previous_.front();
     const auto& m = opt_.mission;
-    if (first.value("kind", "") != "mission_announced" || first.value("team_id", "") != m.team_id ||
-        first.value("seed", std::uint64_t{0}) != m.seed ||
-        first.value("scenario_hash", "") != policy_->world->scenario.hash ||
-        first.value("delta", -1.0) != policy_->info.delta)
-      throw InputError("the mission log " + path.string() + " belongs to another mission (team " +
-                       first.value("team_id", "?") + ", seed " + std::to_string(first.value("seed", std::uint64_t{0})) +
-                       "): use another --out or remove it");
-    // A restart on another domain or in another naming would never reach the vehicles still flying it.
-    const std::string naming(dds::to_string(opt_.dds.naming));
-    const std::string logged_naming = first.value("naming", naming);
-    const auto logged_domain = first.value("domain", opt_.dds.domain_id);
-    if (logged_naming != naming || logged_domain != opt_.dds.domain_id)
-      throw InputError("the mission log " + path.string() + " was flown on DDS domain " + std::to_string(logged_domain) +
-                       " in " + logged_naming + " naming, this planner runs on domain " +
-                       std::to_string(opt_.dds.domain_id) + " in " + naming + " naming: restart it with --domain " +
-                       std::to_string(logged_domain) + (logged_naming == "ros2" ? " --ros2" : " without --ros2"));
     // The announced task points are inputs of the replay (the replans at their nodes).
     mission::check_restart_announced_tasks(first, m.announced, path.string());
     mission_id_ = first.value("mission_id", std::uint64_t{0});
@@ -292,6 +337,7 @@ int PlannerNode::run() {
          {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
          {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
          {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}, {"naming", dds::to_string(opt_.dds.naming)},
+         {"security", security_mode()},
          {"announced_tasks", mission::announced_tasks_json(opt_.mission.announced)}});
   } else {
     const std::size_t n = previous_.size();

@@ -50,6 +50,12 @@ class PlannerNode {
 
  private:
   void open_log();
+  /// A restart (a mission log in --out) is refused, with one line naming the log's value and
+  /// this planner's, unless every option that makes the mission is the log's (team, seed, scenario,
+  /// delta, time scale, security, domain, naming) and the mission is not finished.
+  void check_restart(const std::vector<nlohmann::json>& records, const std::string& log_name) const;
+  /// "on" with DDS-Security, "off" without (the mission_announced record's "security").
+  std::string security_mode() const;
   void log(nlohmann::json record);
   void publish_journal();
   /// The mission log could not be written: nothing more is sent, the mission ends as aborted.
