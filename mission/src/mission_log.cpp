@@ -31,6 +31,7 @@ const std::vector<KindSpec> kKinds = {
       {"policy_risk", T::kNumber, kOpt, "the policy's risk"},
       {"domain", T::kIndex, kOpt, "DDS domain id"},
       {"naming", T::kString, kOpt, "topic naming: native or ros2"},
+      {"security", T::kString, kOpt, "DDS-Security: on or off (a restart must match it)"},
       {"announced_tasks", T::kArray, kOpt, "task points announced at the start (new_task specs)"},
       {"uav_id", T::kString, kOpt, "rdv_view only: the UAV's id"},
       {"ugv_id", T::kString, kOpt, "rdv_view only: the UGV's id"},
