@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/risk_bound.hpp"
 #include "rdv/common/road_graph.hpp"
 
 namespace rdv::common {
@@ -350,7 +351,7 @@ Scenario parse_scenario(const json& j) {
   if (root.has("planning")) {
     const Obj p = root.object("planning");
     s.planning.delta = p.number_or("delta", s.planning.delta);
-    if (s.planning.delta < 0.0 || s.planning.delta > 1.0) fail(p.path("delta"), "must be in [0, 1]");
+    if (!is_risk_bound(s.planning.delta)) fail(p.path("delta"), kRiskBoundRule);
     if (p.has("battery_levels")) {
       const json& v = p.get("battery_levels");
       if (!v.is_number_integer()) fail(p.path("battery_levels"), "expected an integer, got " + type_name(v));

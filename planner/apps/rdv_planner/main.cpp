@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file")->required();
   app.add_option("--policy", policy_file, "Policy file from `rdv_plan solve --out` (default: solve the scenario now)");
-  app.add_option("--delta", delta, "Risk bound when solving")->check(rdv::common::finite_range(0.0, 1.0));
+  app.add_option("--delta", delta, "Risk bound when solving")->check(rdv::common::risk_bound());
   app.add_option("--battery-levels", battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
   app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)");
   app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time")

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/risk_bound.hpp"
 
 namespace rdv::planner {
 
@@ -201,7 +202,7 @@ ReplanResult Replanner::solve(const Situation& s, double budget, const KnownChan
 ReplanResult Replanner::solve(const ModelStart& start, double budget) {
   if (!std::isfinite(budget)) throw InputError("replanning: the risk budget is not finite");
   if (!start.ugv) throw InputError("replanning: the model start needs the UGV state");
-  budget = std::clamp(budget, 0.0, 1.0);
+  budget = std::clamp(budget, common::kRiskBoundMin, common::kRiskBoundMax);
   const auto& pos = start.ugv->position;
   // Live starts are quantized (model_start), built ones are the model's own: equal keys, equal models.
   // The known changes from k on: those of earlier legs do not change the model.
@@ -256,7 +257,7 @@ SituationFile situation_file_from_json(const json& j, const common::World& world
     throw InputError("missing field risk_budget (the risk the rest of the tour may take, in [0, 1])");
   if (!j["risk_budget"].is_number()) throw InputError("risk_budget must be a number");
   f.risk_budget = j["risk_budget"].get<double>();
-  if (!(f.risk_budget >= 0.0 && f.risk_budget <= 1.0))
+  if (!common::is_risk_bound(f.risk_budget))
     throw InputError("risk_budget = " + j["risk_budget"].dump() + " is outside [0, 1]");
   if (j.contains("known")) f.known = known_changes_from_json(j["known"], world, f.situation.k);
   return f;

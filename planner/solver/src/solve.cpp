@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/risk_bound.hpp"
 #include "rdv/planner/lp.hpp"
 #include "rdv/planner/lp_checks.hpp"
 #include "rdv/planner/model_size.hpp"
@@ -111,7 +112,7 @@ SolveResult certified_by_dual_bound(std::shared_ptr<const Cmdp> model, Lagrangia
 }  // namespace
 
 SolveResult solve_lagrangian_only(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
-  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  common::check_risk_bound(opt.delta, "delta");
   guard_model_size(world, opt.disc, opt.max_memory_bytes, opt.max_time_s, opt.delta);
   const auto t0 = Clock::now();
   PolicyInfo info;
@@ -138,7 +139,7 @@ ModelSolver::ModelSolver(std::shared_ptr<const common::World> world, const Solve
 ModelSolver::~ModelSolver() = default;
 
 SolveResult ModelSolver::solve(double delta) {
-  if (!(delta >= 0.0 && delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  common::check_risk_bound(delta, "delta");
   // The model is built once: its time is reported (and counted in total_s) by the first solve.
   const double build_s = std::exchange(build_s_, 0.0);
   const auto t_start = Clock::now() - std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(build_s));
@@ -315,7 +316,7 @@ SolveResult ModelSolver::solve(double delta) {
 }
 
 SolveResult solve(std::shared_ptr<const common::World> world, const SolveOptions& opt) {
-  if (!(opt.delta >= 0.0 && opt.delta <= 1.0)) throw InputError("delta must be in [0, 1]");
+  common::check_risk_bound(opt.delta, "delta");
   return ModelSolver(std::move(world), opt).solve(opt.delta);
 }
 

@@ -17,6 +17,7 @@
 
 #include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/risk_bound.hpp"
 
 namespace rdv::common {
 
@@ -61,6 +62,9 @@ inline CLI::Validator finite_range(double lo, double hi, const std::string& unit
       },
       "FINITE " + desc);
 }
+
+/// A risk bound δ (rdv/common/risk_bound.hpp): a finite value in [0, 1], for every --delta.
+inline CLI::Validator risk_bound() { return finite_range(kRiskBoundMin, kRiskBoundMax); }
 
 /// A non-negative integer count in [lo, hi] (parsed as a signed 64-bit integer first, so that
 /// "-1" is refused instead of wrapping into an unsigned option).
