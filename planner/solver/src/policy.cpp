@@ -44,9 +44,7 @@ Policy Policy::from_occupancy(const Cmdp& m, const std::vector<double>& y, const
   return p;
 }
 
-namespace {
-
-json info_json(const PolicyInfo& i) {
+json to_json(const PolicyInfo& i) {
   return {{"status", i.status},
           {"solver", i.solver},
           {"delta", i.delta},
@@ -72,6 +70,8 @@ json info_json(const PolicyInfo& i) {
             {"lp_solve_s", i.timings.lp_solve_s},
             {"total_s", i.timings.total_s}}}};
 }
+
+namespace {
 
 /// Field access that names the field in its error.
 const json& field(const json& j, const char* key, const std::string& where) {
@@ -126,7 +126,7 @@ json Policy::to_json() const {
             {"ugv_position_resolution_m", disc.ugv_resolution_m},
             {"ugv_position_model", common::to_string(disc.ugv_model)},
             {"battery_rounding", common::to_string(disc.rounding)}}},
-          {"info", info_json(info)},
+          {"info", planner::to_json(info)},
           {"scenario", common::to_json(sc)},
           {"ugv_states", std::move(ugv_rows)},
           {"states", std::move(states)}};

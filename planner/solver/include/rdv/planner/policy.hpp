@@ -42,6 +42,10 @@ struct PolicyInfo {
   SolveTimings timings;
 };
 
+/// The policy file's "info" object (docs/solver.md): status, solver, delta, the planned values,
+/// the Lagrangian's and the LP's results, the LP's size under "lp" and the timings.
+nlohmann::json to_json(const PolicyInfo& i);
+
 /// A solved policy: pi(a | s) for every built state, the min-risk action for states the LP
 /// left unoccupied, the built UGV states (for matching live situations), and metadata.
 struct Policy {
