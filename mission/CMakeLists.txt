@@ -10,6 +10,8 @@ add_library(rdv_mission
   src/mission_planner.cpp
   src/replanning.cpp
   src/reporting.cpp
+  src/reporting_solve.cpp
+  src/reporting_trial.cpp
   src/simulation.cpp
 )
 add_library(rdv::mission ALIAS rdv_mission)

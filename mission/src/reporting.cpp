@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "text.hpp"
+
 namespace rdv::mission {
 
 using nlohmann::json;
@@ -32,15 +34,12 @@ std::optional<json> paper_row(const json& reference, double delta) {
   return std::nullopt;
 }
 
-namespace {
-
-std::string fmt(const char* f, double v) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
+std::optional<json> paper_convergence(const std::optional<json>& reference, const planner::PolicyInfo* planned) {
+  constexpr const char* kTable = "mc_convergence_delta_0.1";
+  if (!reference || !reference->contains(kTable) || !planned || !(std::abs(planned->delta - 0.1) < 1e-9))
+    return std::nullopt;
+  return (*reference)[kTable];
 }
-
-}  // namespace
 
 std::string format_evaluation_table(const EvalSummary& s, const TourBaseline& base, const planner::PolicyInfo* planned,
                                     const json* paper) {
@@ -127,6 +126,152 @@ json to_json(const EvalSummary& s, const TourBaseline& base, const planner::Poli
     j["failure_rate_z_vs_planned"] = s.failure_rate_se > 0 ? (s.failure_rate - planned->risk) / s.failure_rate_se : 0.0;
   }
   return j;
+}
+
+json convergence_json(const std::vector<TrialResult>& trials, EvalMode mode, const std::vector<int>& counts,
+                      const json* paper) {
+  json conv = json::array();
+  for (int c : counts) {
+    const auto s = summarize(trials, mode, c);
+    json row = {{"trials", c},
+                {"failure_rate", s.failure_rate},
+                {"failure_rate_ci95", {s.failure_rate_ci95.lo, s.failure_rate_ci95.hi}}};
+    if (paper && paper->contains(std::to_string(c))) row["paper_failure_rate"] = (*paper)[std::to_string(c)];
+    conv.push_back(row);
+  }
+  return conv;
+}
+
+std::string format_convergence_table(const std::vector<TrialResult>& trials, EvalMode mode,
+                                     const std::vector<int>& counts, const json* paper) {
+  std::string o = fmt("\nConvergence (failure rate over the first N trials)%s\n", paper ? "; paper's Table II beside" : "");
+  o += fmt("%8s  %-10s %-22s %s\n", "N", "rate", "Wilson 95 %", paper ? "paper" : "");
+  for (int c : counts) {
+    const auto s = summarize(trials, mode, c);
+    std::string paper_cell;
+    if (paper && paper->contains(std::to_string(c)))
+      paper_cell = fmt("%.3f", (*paper)[std::to_string(c)].get<double>());
+    o += fmt("%8d  %-10.5f [%.5f, %.5f]     %s\n", c, s.failure_rate, s.failure_rate_ci95.lo, s.failure_rate_ci95.hi,
+             paper_cell.c_str());
+  }
+  return o;
+}
+
+json replanning_json(const EvalSummary& s, const ReplanningDecider* rd) {
+  if (!rd) return nullptr;
+  return {{"replans", s.replans},
+          {"infeasible_replans", s.infeasible_replans},
+          {"max_excess", s.max_replan_excess},
+          {"solves", rd->replanner().solves()},
+          {"every", rd->options().every}};
+}
+
+std::string format_replanning(const EvalSummary& s, int trials, const ReplanningDecider& rd) {
+  return fmt("replans  %lld in %d trials (%zu solved, the rest from the cache of replans by discrete start state)\n",
+             s.replans, trials, rd.replanner().solves()) +
+         fmt("         %lld with an infeasible budget (the min-risk policy flew)%s\n", s.infeasible_replans,
+             s.infeasible_replans > 0 ? fmt(", largest excess over the budget %.6g", s.max_replan_excess).c_str()
+                                      : "");
+}
+
+std::string comparison_csv(const std::vector<ComparisonRow>& rows) {
+  std::ostringstream o;
+  o << "policy,trials,success_prob,success_ci_lo,success_ci_hi,avg_time_success_s,sd_time_success_s,avg_time_all_s,"
+       "avg_rendezvous,meets_bound\n";
+  for (const auto& r : rows)
+    o << r.name << ',' << r.s.trials << ',' << 1.0 - r.s.failure_rate << ',' << 1.0 - r.s.failure_rate_ci95.hi << ','
+      << 1.0 - r.s.failure_rate_ci95.lo << ',' << r.s.avg_time_success_s << ',' << r.s.sd_time_success_s << ','
+      << r.s.avg_time_all_s << ',' << r.s.avg_rendezvous_success << ',' << (r.meets ? 1 : 0) << '\n';
+  return o.str();
+}
+
+std::string format_comparison_table(const std::vector<ComparisonRow>& rows) {
+  std::string o = fmt("%-10s %-26s %-22s %-14s %-11s %s\n", "policy", "success prob [95 %]", "duration (success) [s]",
+                      "duration (all)", "rendezvous", "meets 1-delta");
+  for (const auto& r : rows)
+    o += fmt("%-10s %.4f [%.4f, %.4f]   %7.1f (sd %6.1f)      %8.1f       %5.2f       %s\n", r.name.c_str(),
+             1.0 - r.s.failure_rate, 1.0 - r.s.failure_rate_ci95.hi, 1.0 - r.s.failure_rate_ci95.lo,
+             r.s.avg_time_success_s, r.s.sd_time_success_s, r.s.avg_time_all_s, r.s.avg_rendezvous_success,
+             r.meets ? "yes" : "no");
+  bool cmdp_best = !rows.empty() && rows[0].meets;
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    if (rows[i].meets && rows[i].s.avg_time_success_s <= rows[0].s.avg_time_success_s) cmdp_best = false;
+  o += fmt("\n(meets 1-delta: the success probability's 95 %% interval reaches 1 - delta)\n"
+           "CMDP meets its bound with a shorter duration than every greedy baseline that meets it: %s\n",
+           cmdp_best ? "yes" : "no");
+  return o;
+}
+
+std::string comparison_gnuplot(const std::string& scenario, double delta, int trials, double best_range_time_s,
+                               const std::filesystem::path& csv, const std::filesystem::path& png) {
+  std::ostringstream o;
+  o << "set terminal pngcairo size 1100,450 font 'Sans,10' noenhanced\nset output \"" << png.string() << "\"\n"
+    << "set datafile separator ','\nset style fill solid 0.6 border -1\nset boxwidth 0.6\nset grid ytics\n"
+    << "set multiplot layout 1,2 title \"" << scenario << ": CMDP (delta = " << delta << ") vs greedy baselines, "
+    << trials << " physical trials each\"\n"
+    << "set title 'Success probability'\nset key bottom right\nset yrange [0:1.05]\nset xtics rotate by -30\n"
+    << "plot \"" << csv.string() << "\" every ::1 using 0:3:xtic(1) with boxes lc rgb '#4477aa' notitle, \\\n"
+    << "  '' every ::1 using 0:3:4:5 with yerrorbars lc rgb 'black' pt 0 notitle, \\\n"
+    << "  " << 1.0 - delta << " with lines dt 2 lc rgb 'red' title 'required 1 - delta'\n"
+    << "set title 'Expected duration over successful trials [s]'\nset yrange [0:*]\n"
+    << "plot \"" << csv.string() << "\" every ::1 using 0:6:xtic(1) with boxes lc rgb '#228833' notitle, \\\n"
+    << "  '' every ::1 using 0:6:7 with yerrorbars lc rgb 'black' pt 0 title '+- 1 sd', \\\n"
+    << "  " << best_range_time_s << " with lines dt 2 lc rgb 'black' title 'best-range tour, no battery limit'\n"
+    << "unset multiplot\n";
+  return o.str();
+}
+
+std::string sweep_csv_header() {
+  return "delta,status,planned_risk,planned_expected_time_s,trials,failure_rate,failure_ci_lo,failure_ci_hi,"
+         "avg_time_success_s,sd_time_success_s,avg_time_all_s,avg_rendezvous,off_model_share,states,solve_s\n";
+}
+
+std::string sweep_csv_row(const SweepRow& r) {
+  std::ostringstream o;
+  if (!r.feasible) {
+    o << r.delta << ",infeasible,,,,,,,,,,,,," << r.solve_s << '\n';
+    return o.str();
+  }
+  const auto& s = r.s;
+  o << r.delta << ",optimal," << r.planned_risk << ',' << r.planned_expected_time_s << ',' << s.trials << ','
+    << s.failure_rate << ',' << s.failure_rate_ci95.lo << ',' << s.failure_rate_ci95.hi << ',' << s.avg_time_success_s
+    << ',' << s.sd_time_success_s << ',' << s.avg_time_all_s << ',' << s.avg_rendezvous_success << ','
+    << s.off_model_share << ',' << r.states << ',' << r.solve_s << '\n';
+  return o.str();
+}
+
+std::string sweep_table_header() {
+  return fmt("%-7s %-10s %-12s %-10s %-22s %-20s %-8s %s\n", "delta", "risk(LP)", "E[T](LP) s", "fail rate",
+             "Wilson 95 %", "T success s (sd)", "rdv", "solve s");
+}
+
+std::string format_sweep_row(const SweepRow& r) {
+  if (!r.feasible) return fmt("%-7g infeasible\n", r.delta);
+  return fmt("%-7g %-10.5f %-12.1f %-10.5f [%.5f, %.5f]   %7.1f (%6.1f)    %-8.2f %.2f\n", r.delta, r.planned_risk,
+             r.planned_expected_time_s, r.s.failure_rate, r.s.failure_rate_ci95.lo, r.s.failure_rate_ci95.hi,
+             r.s.avg_time_success_s, r.s.sd_time_success_s, r.s.avg_rendezvous_success, r.solve_s);
+}
+
+std::string sweep_gnuplot(const std::string& scenario, int trials, const std::filesystem::path& csv,
+                          const std::filesystem::path& png) {
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1100,450 font 'Sans,10' noenhanced\nset output \"" << png.string() << "\"\n"
+    << "set datafile separator ','\nset grid\nset key top right\n"
+    << "set multiplot layout 1,2 title \"" << scenario << ": delta sweep, " << trials << " physical trials per delta\"\n"
+    << "set title 'Risk tolerance vs task duration (successful trials)'\nset xlabel 'delta'\nset ylabel 'duration "
+       "[s]'\n"
+    << "plot \"" << csv.string()
+    << "\" using 1:($9-$10):($9+$10) every ::1 with filledcurves fc rgb '#88cc88' fs transparent solid 0.5 title "
+       "'mean +- 1 sd', \\\n"
+    << "  '' using 1:9 every ::1 with lines lw 2 lc rgb '#117733' title 'mean', \\\n"
+    << "  '' using 1:11 every ::1 with lines lw 1.5 lc rgb '#aa3377' title 'physical mean, all trials', \\\n"
+    << "  '' using 1:4 every ::1 with lines dt 2 lc rgb 'black' title 'LP expected time (all trials)'\n"
+    << "set title 'Empirical failure rate vs delta'\nset ylabel 'failure rate'\nset key top left\n"
+    << "plot \"" << csv.string()
+    << "\" using 1:6:7:8 every ::1 with yerrorbars pt 7 ps 0.5 lc rgb '#4477aa' title 'physical (Wilson 95 %)', \\\n"
+    << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
+    << "unset multiplot\n";
+  return g.str();
 }
 
 bool run_gnuplot(const std::filesystem::path& script) {

@@ -1,2 +1,3 @@
-rdv_add_program(rdv_plan main.cpp commands.cpp eval_commands.cpp)
+rdv_add_program(rdv_plan main.cpp options.cpp plan.cpp validate.cpp solve.cpp decide.cpp simulate.cpp evaluate.cpp
+                compare.cpp sweep.cpp render.cpp)
 target_link_libraries(rdv_plan PRIVATE rdv::mission CLI11::CLI11)

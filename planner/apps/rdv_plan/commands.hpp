@@ -1,83 +1,91 @@
 #pragma once
 
+// The subcommands of rdv_plan, one file each: add_X registers X and its options on `app`,
+// filling `a` when parsed; run_X runs it and returns the exit code (options.hpp).
+
 #include <cstdint>
-#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
-#include "rdv/common/error.hpp"
-#include "rdv/common/progress.hpp"
-#include "rdv/common/scenario.hpp"
-#include "rdv/planner/model_size.hpp"
-#include "rdv/planner/solve.hpp"
+#include "options.hpp"
+#include "plan.hpp"
 
 namespace rdv::cli {
 
-/// Exit codes of rdv_plan.
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitError = 1;
-inline constexpr int kExitUsage = 2;  ///< bad command line (also every CLI11 parse error)
-inline constexpr int kExitInfeasible = 3;
-
-/// A bad command line found after parsing (e.g. an unparsable --deltas list): exit kExitUsage.
-class UsageError : public rdv::Error {
- public:
-  using rdv::Error::Error;
-};
-
-/// Ranges of the counting options (docs/input_validation.md).
-inline constexpr long long kMaxIndex = 9'223'372'036'854'775'807LL;  ///< --seed, --trial: no wrap from "-1"
-inline constexpr long long kMaxTrials = 2'147'483'647LL;             ///< the type's limit; memory is checked too
-inline constexpr long long kMaxThreads = 1024;
-inline constexpr int kMaxSweepPoints = 1000;  ///< each point is a solve and a trial batch
-
-/// --max-memory on `cmd` (a size such as 8G; default 80 % of the available memory).
-void add_max_memory_option(CLI::App* cmd, std::string& value);
-/// The parsed --max-memory in bytes (the machine's default when empty).
-std::uint64_t max_memory_bytes(const std::string& value);
-/// The model-size guard's limit for a solve at `battery_levels`, 0 for none: the guard runs when
-/// --max-memory is given, or for grids finer than kGuardFreeLevels (the pilots cost about a
-/// second; the shipped grids, at most 101 levels, peak below 1 GiB: docs/input_validation.md).
-inline constexpr int kGuardFreeLevels = 101;
-std::uint64_t model_guard_bytes(const std::string& value, int battery_levels);
-
-/// --max-time on `cmd`: refuse a solve estimated above S seconds (default 0: no limit).
-void add_max_time_option(CLI::App* cmd, double& value);
-/// The estimated solve time above which it is printed on stderr before the solve.
-inline constexpr double kAnnounceSolveS = 5.0;
-/// The model-size and time guard before a solve (docs/input_validation.md): when it runs (grids
-/// finer than kGuardFreeLevels, or --max-memory or --max-time given), the estimate, checked
-/// against both limits (ModelTooLarge, SolveTooLong: exit 1), its time printed on stderr when
-/// above kAnnounceSolveS; nothing otherwise.
-std::optional<planner::ModelSizeEstimate> guard_solve(const std::shared_ptr<const common::World>& world,
-                                                      const planner::Discretization& disc, double delta,
-                                                      const std::string& max_memory, double max_time_s);
-/// The progress of a solve: `progress` and the sizes the estimate expects, when there is one.
-void set_solve_progress(planner::SolveOptions& opt, common::Progress* progress,
-                        const std::optional<planner::ModelSizeEstimate>& est);
-
-/// The scenario and the planning overrides every command that solves takes.
-struct ScenarioArgs {
+struct ValidateArgs {
   std::string scenario;
-  std::optional<double> delta;
-  std::optional<int> battery_levels;
-  std::optional<double> ugv_resolution_m;
-  std::string ugv_model;
-  std::string battery_rounding;
 };
-/// --scenario (required or not), --delta, --battery-levels, --ugv-resolution, --ugv-model and
-/// --battery-rounding on `cmd`.
-void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required);
-/// The grid `--battery-rounding floor` takes without `--battery-levels` when the scenario's
-/// rounding is another: floor's guarantee is loose on the grids the others use (0.2 δ flown at
-/// 101 levels on isr_paper, 0.87 δ at 1001, in seconds; docs/solver.md, "Battery rounding").
-inline constexpr int kFloorDefaultLevels = 1001;
-/// The scenario file with the overrides of `a` applied.
-common::Scenario load_with_overrides(const ScenarioArgs& a);
+CLI::App* add_validate(CLI::App& app, ValidateArgs& a);
+int run_validate(const ValidateArgs& a);
 
-void register_commands(CLI::App& app);
-/// Runs the subcommand that was parsed; returns the exit code.
-int run_selected(CLI::App& app);
+struct SolveArgs {
+  ScenarioArgs sc;
+  std::string out;
+  bool json = false;
+  bool cold = false;
+  int mc_trials = 0;
+  std::uint64_t seed = 1;
+  std::string max_memory;
+  double max_time = 0.0;
+  std::string from;
+};
+CLI::App* add_solve(CLI::App& app, SolveArgs& a);
+int run_solve(const SolveArgs& a);
+
+struct DecideArgs {
+  std::string policy;
+  std::string scenario;
+};
+CLI::App* add_decide(CLI::App& app, DecideArgs& a);
+int run_decide(const DecideArgs& a);
+
+struct SimulateArgs {
+  PlanArgs plan;
+  std::uint64_t trial = 0;
+  bool json = false;
+};
+CLI::App* add_simulate(CLI::App& app, SimulateArgs& a);
+int run_simulate(const SimulateArgs& a);
+
+struct EvaluateArgs {
+  PlanArgs plan;
+  int trials = 5000;
+  std::string mode = "physical";
+  int threads = 0;
+  std::string convergence;
+  std::string paper_results;
+  bool json = false;
+};
+CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
+int run_evaluate(const EvaluateArgs& a);
+
+struct CompareArgs {
+  PlanArgs plan;
+  int trials = 2000;
+  std::string thresholds = "0.4,0.5,0.6,0.7";
+  int threads = 0;
+  std::string out;
+};
+CLI::App* add_compare(CLI::App& app, CompareArgs& a);
+int run_compare(const CompareArgs& a);
+
+struct SweepArgs {
+  PlanArgs plan;
+  std::string deltas = "0.01:0.5:0.01";
+  int trials = 1000;
+  int threads = 0;
+  std::string out;
+};
+CLI::App* add_sweep(CLI::App& app, SweepArgs& a);
+int run_sweep(const SweepArgs& a);
+
+struct RenderArgs {
+  PlanArgs plan;
+  std::uint64_t trial = 0;
+  std::string out;
+};
+CLI::App* add_render(CLI::App& app, RenderArgs& a);
+int run_render(const RenderArgs& a);
 
 }  // namespace rdv::cli
