@@ -154,6 +154,19 @@ rdv_cli_case(trial_minus_1 2 ERR "--trial: must be an integer in \\[0, 922337203
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --trial -1)
 rdv_cli_case(seed_minus_1 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got -1"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --seed -1)
+# Integers are decimal digits in their stated range: no wrap, no saturation, no hex, no '+'.
+rdv_cli_case(seed_2_pow_64 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got 18446744073709551616"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 18446744073709551616)
+rdv_cli_case(seed_huge 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got 99999999999999999999999"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 99999999999999999999999)
+rdv_cli_case(seed_2_pow_63 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got 9223372036854775808"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 9223372036854775808)
+rdv_cli_case(seed_hex 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\] in decimal digits, got \"0x10\""
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 0x10)
+rdv_cli_case(seed_plus 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\] in decimal digits, got \"\\+5\""
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed +5)
+rdv_cli_case(seed_max 0 OUT "seed 9223372036854775807"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 9223372036854775807)
 rdv_cli_case(trials_0 2 ERR "--trials: must be an integer in \\[1, 2147483647\\], got 0"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 0)
 rdv_cli_case(ugv_resolution_nan 2 ERR "--ugv-resolution: must be a finite number, got nan"

@@ -7,6 +7,7 @@
 // Why not CLI::Range / CLI::NonNegativeNumber: they compare with < and >, so NaN passes both
 // tests ("--time-scale nan" was accepted), and ±inf passes a one-sided bound.
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -66,15 +67,21 @@ inline CLI::Validator finite_range(double lo, double hi, const std::string& unit
 /// A risk bound δ (rdv/common/risk_bound.hpp): a finite value in [0, 1], for every --delta.
 inline CLI::Validator risk_bound() { return finite_range(kRiskBoundMin, kRiskBoundMax); }
 
-/// A non-negative integer count in [lo, hi] (parsed as a signed 64-bit integer first, so that
-/// "-1" is refused instead of wrapping into an unsigned option).
+/// An integer in [lo, hi], written in decimal digits with an optional leading '-': no '+', no
+/// hex or octal prefix, no spaces, and a value beyond 64 bits is out of range, not saturated
+/// (so that "-1" or "18446744073709551616" never wraps or clamps into an unsigned option).
 inline CLI::Validator count_range(long long lo, long long hi) {
   const std::string desc = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   return CLI::Validator(
       [lo, hi, desc](std::string& text) -> std::string {
+        const std::size_t digits_from = !text.empty() && text[0] == '-' ? 1 : 0;
+        const bool decimal = text.size() > digits_from &&
+                             text.find_first_not_of("0123456789", digits_from) == std::string::npos;
+        if (!decimal) return "must be " + desc + " in decimal digits, got \"" + text + "\"";
         long long v = 0;
-        if (!CLI::detail::lexical_cast(text, v)) return "must be " + desc + ", got \"" + text + "\"";
-        if (v < lo || v > hi) return "must be " + desc + ", got " + text;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        if (ec != std::errc() || end != text.data() + text.size() || v < lo || v > hi)
+          return "must be " + desc + ", got " + text;
         return {};
       },
       desc);
