@@ -167,6 +167,15 @@ rdv_cli_case(seed_plus 2 ERR "--seed: must be an integer in \\[0, 92233720368547
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed +5)
 rdv_cli_case(seed_max 0 OUT "seed 9223372036854775807"
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --seed 9223372036854775807)
+# Output paths are checked before anything runs: one line naming the path and why, exit 2.
+rdv_cli_case(render_out_missing_folder 2 ERR "--out: cannot write /nonexistent/dir/x: folder /nonexistent/dir does not exist"
+  COMMAND ${RDV_PLAN} render --scenario ${SC}/toy.json --out /nonexistent/dir/x)
+rdv_cli_case(sweep_out_proc 2 ERR "--out: cannot write /proc/x: folder /proc does not take new files"
+  COMMAND ${RDV_PLAN} sweep --scenario ${SC}/toy.json --out /proc/x)
+rdv_cli_case(solve_out_missing_folder 2 ERR "--out: cannot write /nonexistent/p.json: folder /nonexistent does not exist"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/toy.json --out /nonexistent/p.json)
+rdv_cli_case(evaluate_paper_results_missing 2 ERR "--paper-results: File does not exist: /nonexistent.json"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --paper-results /nonexistent.json)
 rdv_cli_case(trials_0 2 ERR "--trials: must be an integer in \\[1, 2147483647\\], got 0"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 0)
 rdv_cli_case(ugv_resolution_nan 2 ERR "--ugv-resolution: must be a finite number, got nan"

@@ -23,7 +23,7 @@ CLI::App* add_compare(CLI::App& app, CompareArgs& a) {
       ->check(common::count_range(1, kMaxTrials));
   cmd->add_option("--thresholds", a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages)");
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
-  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
+  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp")->check(common::output_file());
   return cmd;
 }
 

@@ -35,7 +35,8 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
   cmd->add_option("--convergence", a.convergence,
                   "Also report the failure rate over the first N trials, e.g. 500,1000,3000,5000");
   cmd->add_option("--paper-results", a.paper_results,
-                  "The paper's numbers (default: <scenario dir>/reference/paper_results.json)");
+                  "The paper's numbers (default: <scenario dir>/reference/paper_results.json, when it exists)")
+      ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a.json, "Print one JSON object");
   add_replan_options(cmd, a.plan);
   return cmd;

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/durable_file.hpp"
 #include "rdv/mission/greedy.hpp"
 #include "rdv/mission/replanning.hpp"
 
@@ -139,7 +140,7 @@ std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::u
   return out;
 }
 
-void write_text(const std::filesystem::path& path, const std::string& text) { std::ofstream(path) << text; }
+void write_text(const std::filesystem::path& path, const std::string& text) { common::write_file_atomically(path, text); }
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

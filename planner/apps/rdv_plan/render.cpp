@@ -17,7 +17,7 @@ CLI::App* add_render(CLI::App& app, RenderArgs& a) {
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trial", a.trial, "Trial index t")->check(common::count_range(0, kMaxIndex));
-  cmd->add_option("--out", a.out, "Output prefix: PREFIX.png and PREFIX.gp");
+  cmd->add_option("--out", a.out, "Output prefix: PREFIX.png and PREFIX.gp")->check(common::output_file());
   add_replan_options(cmd, a.plan);
   return cmd;
 }

@@ -23,7 +23,7 @@ namespace ms = rdv::mission;
 CLI::App* add_solve(CLI::App& app, SolveArgs& a) {
   auto* cmd = app.add_subcommand("solve", "Build the CMDP and solve its LP exactly (Lagrangian warm start + CLP)");
   add_scenario_options(cmd, a.sc, true);
-  cmd->add_option("--out", a.out, "Write the policy file here (atomically)");
+  cmd->add_option("--out", a.out, "Write the policy file here (atomically)")->check(common::output_file());
   cmd->add_flag("--json", a.json, "Print one JSON object instead of the summary");
   cmd->add_flag("--cold", a.cold, "Solve the LP with a cold-started CLP (slow; for cross-checks)");
   cmd->add_option("--mc-trials", a.mc_trials, "Also run a model Monte Carlo check with this many trials")

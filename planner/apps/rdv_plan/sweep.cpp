@@ -26,7 +26,7 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
   cmd->add_option("--trials", a.trials, "Physical trials per delta (default 1000)")
       ->check(common::count_range(1, kMaxTrials));
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
-  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp");
+  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp")->check(common::output_file());
   return cmd;
 }
 
@@ -68,7 +68,8 @@ int run_sweep(const SweepArgs& a) {
   auto world = std::make_shared<const common::World>(load_plan_scenario(a.plan));
   const std::string prefix = out_prefix(a.out, "sweep_" + world->scenario.name);
   const fs::path csv = prefix + ".csv";
-  std::ofstream o(csv);
+  std::ofstream o(csv);  // flushed row by row: an interrupted sweep keeps the rows it finished
+  if (!o) throw StorageError("cannot write " + csv.string());
   o << ms::sweep_csv_header();
   std::printf("%s", ms::sweep_table_header().c_str());
   // One model and one LP for every delta; each delta warm-starts from the previous ones
@@ -124,6 +125,7 @@ int run_sweep(const SweepArgs& a) {
   }
   if (bar) bar->clear_outer();
   o.close();
+  if (!o) throw StorageError("cannot write " + csv.string() + " (the disk may be full)");
   const fs::path png = prefix + ".png";
   const fs::path gp = prefix + ".gp";
   write_text(gp, ms::sweep_gnuplot(world->scenario.name, a.trials, csv, png));

@@ -8,11 +8,17 @@
 // tests ("--time-scale nan" was accepted), and ±inf passes a one-sided bound.
 
 #include <charconv>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
@@ -85,6 +91,58 @@ inline CLI::Validator count_range(long long lo, long long hi) {
         return {};
       },
       desc);
+}
+
+namespace detail {
+/// Why the folder `dir` cannot take new files ("" when it can): it must exist, be a folder and
+/// be writable, and no part of `path` may be longer than the file system allows.
+inline std::string unwritable_folder(const std::filesystem::path& dir, const std::filesystem::path& path) {
+  for (const auto& part : path)
+    if (part.native().size() > 255) return "a part of the path is longer than 255 bytes";
+  std::error_code ec;
+  const auto st = std::filesystem::status(dir, ec);
+  if (ec || !std::filesystem::exists(st)) return "folder " + dir.string() + " does not exist";
+  if (!std::filesystem::is_directory(st)) return dir.string() + " is not a folder";
+  // Whether a file can be made there, found by making one (permissions, a read-only mount and
+  // file systems such as /proc all answer this one way).
+  const auto probe = dir / (".rdv_write_probe." + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+  if (fd < 0) return "folder " + dir.string() + " does not take new files (" + std::strerror(errno) + ")";
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return {};
+}
+inline std::filesystem::path folder_of(const std::filesystem::path& p) {
+  return p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
+}
+}  // namespace detail
+
+/// An output file or file prefix (PREFIX.csv, PREFIX.png): its folder exists and is writable,
+/// checked before anything runs, so a long solve never ends in a file it cannot write.
+inline CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::filesystem::path p(text);
+        if (text.empty() || p.filename().empty()) return "expected a file name, got \"" + text + "\"";
+        const std::string why = detail::unwritable_folder(detail::folder_of(p), p);
+        return why.empty() ? why : "cannot write " + text + ": " + why;
+      },
+      "FILE");
+}
+
+/// An output folder: a writable folder, or one that can be made (its parent is a writable folder).
+inline CLI::Validator output_folder() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::filesystem::path p(text);
+        if (text.empty()) return "expected a folder";
+        std::error_code ec;
+        const bool exists = std::filesystem::exists(p, ec);
+        const std::string why =
+            exists ? detail::unwritable_folder(p, p) : detail::unwritable_folder(detail::folder_of(p.lexically_normal()), p);
+        return why.empty() ? why : "cannot write into " + text + ": " + why;
+      },
+      "DIR");
 }
 
 /// One --disturbance spec (rdv/common/disturbance.hpp): a bad one is a bad command line,
