@@ -152,8 +152,6 @@ void EndpointTable::examine_liveliness() {
   }
 }
 
-bool EndpointTable::reaches_all() const { return missing().empty(); }
-
 std::vector<std::string> EndpointTable::missing() const {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < specs_.size(); ++i) {
@@ -197,30 +195,65 @@ void EndpointTable::flush(std::chrono::milliseconds timeout) {
   }
 }
 
+// ---------------------------------------------------------------- SteadyTime
+
+namespace {
+
+class SteadyAlarm final : public TimeSource::Alarm {
+ public:
+  explicit SteadyAlarm(asio::io_context& io) : timer_(io) {}
+  void set(TimeSource::Clock::duration delay, std::function<void()> fn) override {
+    run_after(timer_, delay, std::move(fn));
+  }
+  void cancel() override { timer_.cancel(); }
+
+ private:
+  asio::steady_timer timer_;
+};
+
+}  // namespace
+
+std::unique_ptr<TimeSource::Alarm> SteadyTime::alarm() { return std::make_unique<SteadyAlarm>(io_); }
+
+void SteadyTime::exit_within(Clock::duration bound, int code) {
+  // The outcome is written; what is left is the teardown of DDS entities, which has blocked for
+  // seconds once with the peers gone (a CI run, integration.StoppedPastTheRecoveryTimeout): the
+  // process ends with its status within the bound whether or not it returns.
+  std::thread([code, bound] {
+    std::this_thread::sleep_for(bound);
+    spdlog::default_logger()->flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }).detach();
+}
+
 // ---------------------------------------------------------------- Lifecycle
 
-Lifecycle::Lifecycle(asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s, EndpointTable& table,
-                     Hooks hooks)
+Lifecycle::Lifecycle(asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s,
+                     PeerEndpoints& table, Hooks hooks, TimeSource* time)
     : io_(io),
       tag_(std::move(tag)),
       bounds_(bounds),
       lease_s_(lease_s),
       table_(table),
       hooks_(std::move(hooks)),
-      ready_timer_(io),
-      peer_wait_timer_(io),
-      watchdog_timer_(io) {
+      own_time_(time ? nullptr : std::make_unique<SteadyTime>(io)),
+      time_(time ? *time : *own_time_),
+      t0_(time_.now()),
+      ready_alarm_(time_.alarm()),
+      peer_wait_alarm_(time_.alarm()),
+      watchdog_alarm_(time_.alarm()) {
   table_.on_peer_liveliness = [this](const std::string& role, bool alive) { peer_liveliness(role, alive); };
 }
 
-double Lifecycle::wall_s() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+double Lifecycle::wall_s() const { return std::chrono::duration<double>(time_.now() - t0_).count(); }
 
 int Lifecycle::run() {
   if (state_ == NodeState::kDone) return exit_code_;  // finished while configuring
   state_ = NodeState::kWaitPeers;
   spdlog::debug("{}: {}", tag_, to_string(state_));
   table_.start_heartbeat(lease_s_);
-  run_after(peer_wait_timer_, steady_duration(bounds_.peer_wait_s), [this] {
+  peer_wait_alarm_->set(steady_duration(bounds_.peer_wait_s), [this] {
     if (state_ != NodeState::kWaitPeers) return;
     std::string what;
     for (const auto& m : table_.missing()) what += (what.empty() ? "" : ", ") + m;
@@ -229,10 +262,10 @@ int Lifecycle::run() {
     if (hooks_.on_peer_wait_expired) hooks_.on_peer_wait_expired(what);
     finish(kExitPlannerLost);  // no-op if the hook finished already
   });
-  last_tick_ = Clock::now();
+  last_tick_ = time_.now();
   watchdog();
   check_ready();
-  if (state_ != NodeState::kDone) io_.run();
+  if (state_ != NodeState::kDone) time_.run();
   return exit_code_;
 }
 
@@ -244,12 +277,12 @@ void Lifecycle::check_ready() {
   if (state_ != NodeState::kWaitPeers) return;
   if (table_.reaches_all() && (!hooks_.ready || hooks_.ready())) {
     state_ = NodeState::kActive;
-    peer_wait_timer_.cancel();
+    peer_wait_alarm_->cancel();
     spdlog::debug("{}: {}", tag_, to_string(state_));
     if (hooks_.on_active) hooks_.on_active();
     return;
   }
-  run_after(ready_timer_, std::chrono::milliseconds(10), [this] { check_ready(); });
+  ready_alarm_->set(std::chrono::milliseconds(10), [this] { check_ready(); });
 }
 
 void Lifecycle::peer_liveliness(const std::string& role, bool alive) {
@@ -257,15 +290,15 @@ void Lifecycle::peer_liveliness(const std::string& role, bool alive) {
   if (!alive) {
     if (lost_.count(role)) return;
     Lost& l = lost_[role];
-    l.since = Clock::now();
-    l.timer = std::make_unique<asio::steady_timer>(io_);
+    l.since = time_.now();
+    l.alarm = time_.alarm();
     spdlog::warn("{}: peer {} lost (liveliness); waiting up to --recovery-timeout {} s", tag_, role,
                  bounds_.recovery_timeout_s);
     if (hooks_.on_peer_lost) hooks_.on_peer_lost(role);
     auto expire = [this, role] {
       auto it = lost_.find(role);
       if (it == lost_.end() || state_ != NodeState::kActive) return;
-      const double down = std::chrono::duration<double>(Clock::now() - it->second.since).count();
+      const double down = std::chrono::duration<double>(time_.now() - it->second.since).count();
       spdlog::error("{}: peer {} not back within --recovery-timeout {} s", tag_, role, bounds_.recovery_timeout_s);
       if (hooks_.on_recovery_expired) hooks_.on_recovery_expired(role, down);
       finish(kExitPlannerLost, false);  // no-op if the hook finished already
@@ -273,14 +306,14 @@ void Lifecycle::peer_liveliness(const std::string& role, bool alive) {
     if (bounds_.recovery_timeout_s <= 0.0) {
       asio::post(io_, expire);
     } else {
-      run_after(*l.timer, steady_duration(bounds_.recovery_timeout_s), expire);
+      l.alarm->set(steady_duration(bounds_.recovery_timeout_s), expire);
     }
     return;
   }
   auto it = lost_.find(role);
   if (it == lost_.end()) return;
-  const double down = std::chrono::duration<double>(Clock::now() - it->second.since).count();
-  it->second.timer->cancel();
+  const double down = std::chrono::duration<double>(time_.now() - it->second.since).count();
+  it->second.alarm->cancel();
   lost_.erase(it);
   spdlog::warn("{}: peer {} back after {:.3f} s", tag_, role, down);
   if (hooks_.on_peer_back) hooks_.on_peer_back(role, down);
@@ -288,7 +321,7 @@ void Lifecycle::peer_liveliness(const std::string& role, bool alive) {
 
 void Lifecycle::watchdog() {
   if (state_ == NodeState::kDone) return;
-  const auto now = Clock::now();
+  const auto now = time_.now();
   const double gap = std::chrono::duration<double>(now - last_tick_).count();
   last_tick_ = now;
   // The watchdog ticks every lease / 4 on this io_context (the thread that also asserts our
@@ -297,7 +330,7 @@ void Lifecycle::watchdog() {
     spdlog::warn("{}: this process did not run for {:.3f} s", tag_, gap);
     hooks_.on_own_stall(gap);
   }
-  run_after(watchdog_timer_, steady_duration(lease_s_ / 4.0), [this] { watchdog(); });
+  watchdog_alarm_->set(steady_duration(lease_s_ / 4.0), [this] { watchdog(); });
 }
 
 void Lifecycle::finish(int code, bool flush) {
@@ -305,25 +338,17 @@ void Lifecycle::finish(int code, bool flush) {
   exit_code_ = code;
   state_ = NodeState::kFinishing;
   spdlog::debug("{}: {}", tag_, to_string(state_));
-  ready_timer_.cancel();
-  peer_wait_timer_.cancel();
-  for (auto& [role, l] : lost_) l.timer->cancel();
+  ready_alarm_->cancel();
+  peer_wait_alarm_->cancel();
+  for (auto& [role, l] : lost_) l.alarm->cancel();
   if (hooks_.on_finishing) hooks_.on_finishing();
   if (flush)
     table_.flush(std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(bounds_.finish_wait_s)));
   table_.stop_heartbeat();
-  watchdog_timer_.cancel();
+  watchdog_alarm_->cancel();
   state_ = NodeState::kDone;
   io_.stop();
-  // The outcome is written; what is left is the teardown of DDS entities, which has blocked for
-  // seconds once with the peers gone (a CI run, integration.StoppedPastTheRecoveryTimeout): the
-  // process ends with its status within teardown_s whether or not it returns.
-  std::thread([code, bound = bounds_.teardown_s] {
-    std::this_thread::sleep_for(std::chrono::duration<double>(bound));
-    spdlog::default_logger()->flush();
-    std::fflush(nullptr);
-    std::_Exit(code);
-  }).detach();
+  time_.exit_within(steady_duration(bounds_.teardown_s), code);
 }
 
 void watch_planner(Lifecycle::Hooks& hooks, const std::string& tag, std::function<void(const std::string&)> progress,

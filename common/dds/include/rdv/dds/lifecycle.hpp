@@ -74,8 +74,65 @@ struct EndpointSpec {
   std::string watch;                 ///< readers: the role whose liveliness this topic judges (empty: none)
 };
 
+/// Where a Lifecycle's time comes from: the clock its bounds are measured on, one-shot alarms on
+/// its io_context, the loop that runs that io_context, and the teardown bound. A process runs on
+/// SteadyTime; a test on a manual clock it moves itself (tests/unit/dds/manual_time.hpp), so that
+/// every bound is checked to the nanosecond without being waited for.
+class TimeSource {
+ public:
+  using Clock = std::chrono::steady_clock;
+  /// A one-shot alarm: set() replaces what was set before; after cancel() or destruction it does
+  /// not fire. `fn` runs on the io_context's thread.
+  class Alarm {
+   public:
+    virtual ~Alarm() = default;
+    virtual void set(Clock::duration delay, std::function<void()> fn) = 0;
+    virtual void cancel() = 0;
+  };
+  virtual ~TimeSource() = default;
+  virtual Clock::time_point now() const = 0;
+  virtual std::unique_ptr<Alarm> alarm() = 0;
+  /// Runs the io_context (its handlers and the alarms) until it is stopped.
+  virtual void run() = 0;
+  /// From now on the process ends with status `code` within `bound`, whatever its main thread
+  /// then does (the teardown of DDS entities may block).
+  virtual void exit_within(Clock::duration bound, int code) = 0;
+};
+
+/// The process's time: std::chrono::steady_clock, Asio steady timers on `io`, `io.run()`, and
+/// a detached thread that ends the process with std::_Exit (after flushing its output).
+class SteadyTime final : public TimeSource {
+ public:
+  explicit SteadyTime(boost::asio::io_context& io) : io_(io) {}
+  Clock::time_point now() const override { return Clock::now(); }
+  std::unique_ptr<Alarm> alarm() override;
+  void run() override { io_.run(); }
+  void exit_within(Clock::duration bound, int code) override;
+
+ private:
+  boost::asio::io_context& io_;
+};
+
+/// A node's endpoints as its Lifecycle sees them (EndpointTable; a test's fake): what is still
+/// missing before the node may be active, its watched peers' liveliness, the heartbeat of its
+/// own liveliness and the final flush.
+class PeerEndpoints {
+ public:
+  virtual ~PeerEndpoints() = default;
+  /// What is still missing, e.g. "endpoint 2 -> ugv" (for logs); empty once every endpoint has
+  /// matched an endpoint of every role in its `reach`.
+  virtual std::vector<std::string> missing() const = 0;
+  bool reaches_all() const { return missing().empty(); }
+  virtual void start_heartbeat(double lease_s) = 0;
+  virtual void stop_heartbeat() = 0;
+  /// Waits (bounded) until every matched reader acknowledged what the writers wrote.
+  virtual void flush(std::chrono::milliseconds timeout) = 0;
+  /// A watched role's liveliness changed (alive: an alive writer of it exists).
+  std::function<void(const std::string& role, bool alive)> on_peer_liveliness;
+};
+
 /// The endpoints of a node and what the team's peers look like through them.
-class EndpointTable {
+class EndpointTable final : public PeerEndpoints {
  public:
   EndpointTable(boost::asio::io_context& io, Participant& participant);
   ~EndpointTable();
@@ -132,23 +189,17 @@ class EndpointTable {
   /// and its participant name (empty: not discovered, e.g. already gone).
   Sender sender_of(const EndpointGuid& writer) const;
 
-  /// Every endpoint has matched an endpoint of every role in its `reach`.
-  bool reaches_all() const;
-  /// What is still missing, e.g. "rdv endpoint 2 -> ugv" (for logs).
-  std::vector<std::string> missing() const;
+  std::vector<std::string> missing() const override;
   /// A watched role has an alive writer now.
   bool alive(const std::string& role) const;
 
   /// A participant incarnation of `role` matched one of our endpoints for the first time
   /// (a peer started or restarted): nodes re-send what the mission waits on.
   std::function<void(const std::string& role)> on_peer_joined;
-  /// A watched role's liveliness changed (alive: an alive writer of it exists).
-  std::function<void(const std::string& role, bool alive)> on_peer_liveliness;
 
-  void start_heartbeat(double lease_s);
-  void stop_heartbeat();
-  /// Waits (bounded) until every matched reader acknowledged what the writers wrote.
-  void flush(std::chrono::milliseconds timeout);
+  void start_heartbeat(double lease_s) override;
+  void stop_heartbeat() override;
+  void flush(std::chrono::milliseconds timeout) override;
 
  private:
   std::size_t add(const EndpointSpec& spec);
@@ -178,8 +229,8 @@ class EndpointTable {
   std::vector<std::shared_ptr<void>> endpoints_;  ///< Writers/Readers; destroyed before the participant
 };
 
-/// The lifecycle of one node over its EndpointTable. The node supplies hooks; the lifecycle
-/// owns the states, the bounded timers and the exit status.
+/// The lifecycle of one node over its endpoints. The node supplies hooks; the lifecycle owns the
+/// states, the bounded timers and the exit status.
 class Lifecycle {
  public:
   struct Hooks {
@@ -200,8 +251,9 @@ class Lifecycle {
     std::function<void()> on_finishing;
   };
 
-  Lifecycle(boost::asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s, EndpointTable& table,
-            Hooks hooks);
+  /// `time`: where the lifecycle's time comes from (nullptr: the process's, SteadyTime on `io`).
+  Lifecycle(boost::asio::io_context& io, std::string tag, LifecycleBounds bounds, double lease_s, PeerEndpoints& table,
+            Hooks hooks, TimeSource* time = nullptr);
   Lifecycle(const Lifecycle&) = delete;
   Lifecycle& operator=(const Lifecycle&) = delete;
 
@@ -210,7 +262,8 @@ class Lifecycle {
   /// -> finishing -> done with exit status `code` (idempotent: the first call wins). With
   /// `flush` the writers' acknowledgments are awaited (at most finish_wait_s); without, not
   /// (the peer they are for is gone: a dead reader stays matched until its participant lease).
-  /// From then on the process ends with `code` within bounds.teardown_s, destructors or not.
+  /// From then on the process ends with `code` within bounds.teardown_s, destructors or not
+  /// (TimeSource::exit_within).
   void finish(int code, bool flush = true);
   /// Re-checks the conditions of wait-for-peers at once (e.g. after the announcement came).
   void poke();
@@ -225,22 +278,26 @@ class Lifecycle {
   void peer_liveliness(const std::string& role, bool alive);
   void watchdog();
 
+  using Alarm = std::unique_ptr<TimeSource::Alarm>;
+
   boost::asio::io_context& io_;
   std::string tag_;
   LifecycleBounds bounds_;
   double lease_s_;
-  EndpointTable& table_;
+  PeerEndpoints& table_;
   Hooks hooks_;
+  std::unique_ptr<TimeSource> own_time_;  ///< SteadyTime, unless the caller gave a TimeSource
+  TimeSource& time_;
   NodeState state_ = NodeState::kConfigure;
   int exit_code_ = kExitOk;
-  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
-  boost::asio::steady_timer ready_timer_;
-  boost::asio::steady_timer peer_wait_timer_;
-  boost::asio::steady_timer watchdog_timer_;
-  std::chrono::steady_clock::time_point last_tick_;
+  TimeSource::Clock::time_point t0_;
+  Alarm ready_alarm_;
+  Alarm peer_wait_alarm_;
+  Alarm watchdog_alarm_;
+  TimeSource::Clock::time_point last_tick_;
   struct Lost {
-    std::chrono::steady_clock::time_point since;
-    std::unique_ptr<boost::asio::steady_timer> timer;
+    TimeSource::Clock::time_point since;
+    Alarm alarm;
   };
   std::map<std::string, Lost> lost_;
 };
