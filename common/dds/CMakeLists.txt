@@ -20,12 +20,14 @@ target_link_libraries(rdv_dds
   PRIVATE spdlog::spdlog OpenSSL::Crypto)
 target_compile_features(rdv_dds PUBLIC cxx_std_20)
 
-# rdv_dds_node: what the node processes share around their Boost.Asio io_context (sim-time
-# pacing, liveliness heartbeat, run loop, main guard); see include/rdv/dds/node_support.hpp.
-# Only the node/ folders link it.
+# rdv_dds_node: what the node processes share around their Boost.Asio io_context (the
+# lifecycle and endpoint table, sim-time pacing, checkpoint, signals, main guard; see
+# include/rdv/dds/lifecycle.hpp and node_support.hpp) and the vehicle agents' node base
+# (include/rdv/dds/vehicle_node.hpp). Only the apps/ folders link it.
 add_library(rdv_dds_node
   src/lifecycle.cpp
   src/node_support.cpp
+  src/vehicle_node.cpp
 )
 add_library(rdv::dds_node ALIAS rdv_dds_node)
 target_link_libraries(rdv_dds_node

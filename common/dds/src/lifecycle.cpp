@@ -351,17 +351,4 @@ void Lifecycle::finish(int code, bool flush) {
   time_.exit_within(steady_duration(bounds_.teardown_s), code);
 }
 
-void watch_planner(Lifecycle::Hooks& hooks, const std::string& tag, std::function<void(const std::string&)> progress,
-                   std::function<void()> stop) {
-  hooks.on_peer_lost = [tag, progress](const std::string&) {
-    progress("[" + tag + "] planner lost: waiting for it to come back");
-  };
-  hooks.on_peer_back = [tag, progress](const std::string&, double) { progress("[" + tag + "] planner back"); };
-  hooks.on_recovery_expired = [tag, progress, stop](const std::string&, double down_s) {
-    spdlog::error("{}: the planner's liveliness was lost for {:.1f} s (planner_lost)", tag, down_s);
-    progress("[" + tag + "] planner lost: stopping");
-    if (stop) stop();
-  };
-}
-
 }  // namespace rdv::dds

@@ -136,12 +136,6 @@ void Checkpoint::remove() {
   std::filesystem::remove(file_, ec);
 }
 
-bool supersedes(const msg::MissionAnnouncement& a, const std::optional<msg::MissionAnnouncement>& b) {
-  if (!b) return true;
-  if (a.incarnation() != b->incarnation()) return a.incarnation() > b->incarnation();
-  return a.seq() > b->seq();
-}
-
 StopOnSignal::StopOnSignal(asio::io_context& io) : signals_(io, SIGINT, SIGTERM) {
   signals_.async_wait([this, &io](const boost::system::error_code& ec, int) {
     if (ec) return;

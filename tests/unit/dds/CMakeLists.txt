@@ -58,9 +58,9 @@ gtest_discover_tests(test_dds_checkpoint
   TEST_PREFIX "dds."
   PROPERTIES LABELS unit)
 
-# The node lifecycle on a manual clock (every bound at its exact instant, no waiting): no
-# network, label unit.
-add_executable(test_dds_node lifecycle_test.cpp)
+# The node lifecycle on a manual clock (every bound at its exact instant, no waiting) and the
+# vehicle node base's announcement and resume rules: no network, label unit.
+add_executable(test_dds_node lifecycle_test.cpp vehicle_node_test.cpp)
 target_link_libraries(test_dds_node PRIVATE rdv::dds_node GTest::gtest GTest::gtest_main)
 gtest_discover_tests(test_dds_node
   TEST_PREFIX "dds."

@@ -117,18 +117,4 @@ std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::j
   return {c, j.at("plan_id").get<std::uint64_t>()};
 }
 
-msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
-                           int k, const nlohmann::json& payload) {
-  msg::MissionEvent e;
-  e.team_id(ids.team_id);
-  e.source_id(ids.uav_id);
-  e.sim_time_s(t_s);
-  e.seq(seq);
-  e.kind(kind);
-  e.text(text);
-  e.k(static_cast<std::uint32_t>(k < 0 ? 0 : k));
-  e.json_payload(payload.is_null() ? std::string() : payload.dump());
-  return e;
-}
-
 }  // namespace rdv::uav_node

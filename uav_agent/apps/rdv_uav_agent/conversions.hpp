@@ -30,7 +30,5 @@ nlohmann::json outcome_payload(const uav::MissionResult& r);
 /// A command in the vehicle checkpoint (with the plan id of its rendezvous), and back.
 nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id);
 std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::json& j);
-msg::MissionEvent to_event(const Ids& ids, double t_s, std::uint64_t seq, const std::string& kind, const std::string& text,
-                           int k, const nlohmann::json& payload);
 
 }  // namespace rdv::uav_node

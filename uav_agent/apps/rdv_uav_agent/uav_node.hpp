@@ -1,11 +1,12 @@
 #pragma once
 
 // The rdv_uav_agent process: the UAV mission executor with a simulated vehicle, wired to
-// DDS on one Boost.Asio io_context through the shared node lifecycle (listener callbacks only
-// post onto it). Restart and resume: the vehicle checkpoint (the commands applied, the reports
-// already sent, the sim-time origin) is replaced atomically at every event; a restarted agent
-// replays it through the same physics (leg j always draws leg_draw(seed, 0, j)), so the
-// vehicle is exactly where it was, and goes on.
+// DDS on one Boost.Asio io_context through the vehicle node base (rdv/dds/vehicle_node.hpp:
+// the announcement, the lifecycle, the checkpoint guards; listener callbacks only post onto the
+// io_context). Restart and resume: the vehicle checkpoint (the commands applied, the reports
+// already sent, the sim-time origin) is journaled at every event; a restarted agent replays it
+// through the same physics (leg j always draws leg_draw(seed, 0, j)), so the vehicle is exactly
+// where it was, and goes on.
 
 #include <chrono>
 #include <cstdint>
@@ -18,11 +19,10 @@
 #include <boost/asio/io_context.hpp>
 
 #include "conversions.hpp"
-#include "rdv/common/disturbance.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/dds.hpp"
-#include "rdv/dds/lifecycle.hpp"
 #include "rdv/dds/node_support.hpp"
+#include "rdv/dds/vehicle_node.hpp"
 #include "rdv/uav/mission_executor.hpp"
 #include "rdv/uav/simulated_uav.hpp"
 
@@ -32,68 +32,49 @@ namespace rdv::uav_node {
 /// at origin + t / x of wall time.
 using AsioScheduler = dds::PacedScheduler<uav::Scheduler>;
 
-struct UavOptions {
+struct UavOptions : dds::VehicleOptions {
   Ids ids{"team1", "uav1"};
   double request_rendezvous_below_soc = 0.0;  ///< ask for a rendezvous below this state of charge (0: never)
-  common::Disturbances disturbances;          ///< --disturbance: this process applies the UAV's part
-  dds::LifecycleBounds bounds;                ///< --planner-wait (peer wait), --recovery-timeout
-  std::string state_dir = "state";            ///< the vehicle checkpoint's folder
-  bool quiet = false;
-  dds::DdsSettings dds;
 };
 
-class UavNode {
+class UavNode final : public dds::VehicleNode {
  public:
   UavNode(boost::asio::io_context& io, common::Scenario scenario, UavOptions opt);
-  ~UavNode();
-  int run();
+  ~UavNode() override;
 
  private:
-  void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
+  void start() override;
+  void stop() override;
   void handle(const msg::UavCommand& m, const dds::Sender& from);
-  void start();
   void apply(const uav::Command& c, std::uint64_t plan_id, bool replayed);
   void publish(const uav::StateReport& s);
-  /// An informational report (phase change, rendezvous status): false while replaying the
-  /// ones already sent before a restart.
-  bool fresh_report();
   void save();
   void resend_pending();
-  void event(const std::string& kind, const std::string& text, double t_s, int k, const nlohmann::json& payload = {});
-  void progress(const std::string& line) const;
+  void send_event(const std::string& kind, const std::string& text, double t_s, int k,
+                  const nlohmann::json& payload = {});
 
-  boost::asio::io_context& io_;
   common::Scenario sc_;
-  UavOptions opt_;
-  std::optional<msg::MissionAnnouncement> mission_;
+  Ids ids_;
+  double request_rendezvous_below_soc_;
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<uav::SimulatedUav> vehicle_;
   std::unique_ptr<uav::MissionExecutor> executor_;
-  bool started_ = false;
-  std::uint64_t seq_ = 0;
   std::uint64_t rendezvous_plan_id_ = 0;  ///< of the rendezvous under way (its command's plan_id)
   std::uint64_t last_applied_request_ = 0;
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent
   std::vector<double> round_trip_s_;
 
-  // Restart and resume.
-  dds::Checkpoint checkpoint_;
-  std::optional<nlohmann::json> restored_;  ///< the checkpoint found at start
+  // Restart and resume (the base keeps the checkpoint and the count of reports sent).
   nlohmann::json commands_ = nlohmann::json::array();  ///< applied, in order (the checkpoint's journal)
-  std::size_t replay_next_ = 0;      ///< next journal command to re-apply
-  std::uint64_t reports_sent_ = 0;   ///< informational reports sent (this run and the ones before)
-  std::uint64_t reports_seen_ = 0;   ///< informational reports produced in this run
+  std::size_t replay_next_ = 0;                        ///< next journal command to re-apply
   std::int64_t origin_unix_ns_ = 0;  ///< wall time of sim time 0
   std::optional<uav::StateReport> pending_point_;
   std::optional<nlohmann::json> outcome_;
 
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::EndpointTable> table_;
   dds::Writer<msg::UavState>* state_writer_ = nullptr;
   dds::Writer<msg::RendezvousStatus>* status_writer_ = nullptr;
   dds::Writer<msg::RendezvousRequest>* request_writer_ = nullptr;
   dds::Writer<msg::MissionEvent>* event_writer_ = nullptr;
-  std::unique_ptr<dds::Lifecycle> lifecycle_;
 };
 
 /// Median and 99th percentile of `v` (nearest rank), in the same unit.

@@ -1,11 +1,12 @@
 #pragma once
 
 // The rdv_ugv_agent process: the UGV executor with a simulated vehicle, wired to DDS on one
-// Boost.Asio io_context through the shared node lifecycle (listener callbacks only post onto
-// it). Restart and resume: the UGV is deterministic, so its checkpoint is the ordered list of
-// the orders it took (decision points, commands, plans) plus the reports already sent,
-// replaced atomically at each event; a restarted agent re-applies it to a fresh vehicle, which
-// then makes the very same state_at / execute calls and ends exactly where it was.
+// Boost.Asio io_context through the vehicle node base (rdv/dds/vehicle_node.hpp: the
+// announcement, the lifecycle, the checkpoint guards; listener callbacks only post onto the
+// io_context). Restart and resume: the UGV is deterministic, so its checkpoint is the ordered
+// list of the orders it took (decision points, commands, plans) plus the reports already sent,
+// journaled at each event; a restarted agent re-applies it to a fresh vehicle, which then makes
+// the very same state_at / execute calls and ends exactly where it was.
 
 #include <chrono>
 #include <cstdint>
@@ -18,11 +19,10 @@
 #include <boost/asio/io_context.hpp>
 
 #include "conversions.hpp"
-#include "rdv/common/disturbance.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/dds/dds.hpp"
-#include "rdv/dds/lifecycle.hpp"
 #include "rdv/dds/node_support.hpp"
+#include "rdv/dds/vehicle_node.hpp"
 #include "rdv/ugv/simulated_ugv.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
 
@@ -31,61 +31,43 @@ namespace rdv::ugv_node {
 /// Paces sim time on the io_context (time scale 0: at once).
 using AsioScheduler = dds::PacedScheduler<ugv::Scheduler>;
 
-struct UgvOptions {
+struct UgvOptions : dds::VehicleOptions {
   Ids ids{"team1", "ugv1", "uav1"};
-  common::Disturbances disturbances;  ///< --disturbance: this process applies the UGV's part
-  dds::LifecycleBounds bounds;      ///< --planner-wait (peer wait), --recovery-timeout
-  std::string state_dir = "state";  ///< the vehicle checkpoint's folder
-  bool quiet = false;
-  dds::DdsSettings dds;
 };
 
-class UgvNode {
+class UgvNode final : public dds::VehicleNode {
  public:
   UgvNode(boost::asio::io_context& io, common::Scenario scenario, UgvOptions opt);
-  ~UgvNode();
-  int run();
+  ~UgvNode() override;
 
  private:
   using Input = std::variant<msg::UavState, msg::UavCommand, msg::RendezvousPlan>;
-  void handle(const msg::MissionAnnouncement& m, const dds::Sender& from);
   void handle(const Input& in, const dds::Sender& from);
-  void start();
+  void start() override;
   void dispatch(const Input& in, const dds::Sender& from);
   /// Applies one order to the executor; returns why it was rejected (empty: accepted, journaled).
   std::string apply(const nlohmann::json& order);
   void answer(const ugv::StateAnswer& a);
   void save();
   void reject(const std::string& what, const std::string& why, int k);
-  void progress(const std::string& line) const;
 
-  boost::asio::io_context& io_;
   std::unique_ptr<common::World> world_;
-  UgvOptions opt_;
-  std::optional<msg::MissionAnnouncement> mission_;
+  Ids ids_;
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<ugv::SimulatedUgv> vehicle_;
   std::unique_ptr<ugv::UgvExecutor> executor_;
   std::deque<std::pair<Input, dds::Sender>> before_start_;  ///< inputs received before the node is active
   bool origin_set_ = false;
-  std::uint64_t seq_ = 0;
 
-  // Restart and resume.
-  dds::Checkpoint checkpoint_;
-  std::optional<nlohmann::json> restored_;
+  // Restart and resume (the base keeps the checkpoint and the count of reports sent).
   nlohmann::json orders_ = nlohmann::json::array();  ///< accepted, in order (the checkpoint's journal)
   bool replaying_ = false;
   std::optional<ugv::StateAnswer> last_answer_;
-  std::uint64_t reports_sent_ = 0;  ///< rendezvous statuses sent (this run and the ones before)
-  std::uint64_t reports_seen_ = 0;
   std::int64_t origin_unix_ns_ = 0;
 
-  std::unique_ptr<dds::Participant> participant_;
-  std::unique_ptr<dds::EndpointTable> table_;
   dds::Writer<msg::UgvState>* state_writer_ = nullptr;
   dds::Writer<msg::RendezvousStatus>* status_writer_ = nullptr;
   dds::Writer<msg::MissionEvent>* event_writer_ = nullptr;
-  std::unique_ptr<dds::Lifecycle> lifecycle_;
 };
 
 }  // namespace rdv::ugv_node

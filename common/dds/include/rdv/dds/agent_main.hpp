@@ -1,41 +1,58 @@
 #pragma once
 
-// The main() of an agent process (rdv_uav_agent, rdv_ugv_agent) around its own options.
+// The main() of a vehicle agent process (rdv_uav_agent, rdv_ugv_agent) around its own options.
 // Header-only: include it only from an agent's main, which links CLI11, spdlog and
 // rdv::dds_node.
 
+#include <functional>
 #include <string>
 #include <utility>
 
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
 
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
+#include "rdv/dds/vehicle_node.hpp"
 
 namespace rdv::dds {
 
-/// The options every agent takes after its own: --planner-wait, --recovery-timeout,
-/// --state-dir, the DDS process options (add_process_options) and --quiet.
-inline void add_agent_options(CLI::App& app, LifecycleBounds& bounds, std::string& state_dir, bool& quiet,
-                              DdsSettings& dds, ProcessCliOptions& cli) {
-  add_bound_options(app, bounds, "--planner-wait",
+/// The options every agent takes after its own: --disturbance (of which it applies `vehicle`'s,
+/// e.g. "UAV"), --planner-wait, --recovery-timeout, --state-dir, the DDS process options
+/// (add_process_options) and --quiet.
+inline void add_agent_options(CLI::App& app, VehicleOptions& opt, const std::string& vehicle, ProcessCliOptions& cli) {
+  common::add_disturbance_option(app, opt.disturbances)
+      ->description(std::string(common::kDisturbanceHelp) + ". This process applies the " + vehicle + "'s ones");
+  add_bound_options(app, opt.bounds, "--planner-wait",
                     "Exit (status 3) if no mission is announced and matched within this time [s]");
-  app.add_option("--state-dir", state_dir,
+  app.add_option("--state-dir", opt.state_dir,
                  "Folder of this vehicle's checkpoint (restart and resume); default: state/ in the working folder")
       ->capture_default_str();
-  add_process_options(app, dds, cli);
-  app.add_flag("--quiet", quiet, "No progress lines");
+  add_process_options(app, opt.dds, cli);
+  app.add_flag("--quiet", opt.quiet, "No progress lines");
 }
 
-/// Runs an agent after argument parsing: applies the DDS process options, loads the scenario,
-/// builds `Node(io, scenario, options)` on a fresh io_context that SIGINT / SIGTERM stop, and
-/// returns `node.run()` (kExitSignal after a signal). Errors: one line on stderr, kExitError
-/// (guarded_main). `Options` has a `dds` member (DdsSettings).
+/// The main() of the agent of `role` (rdv_uav_agent, rdv_ugv_agent): --scenario, --team (into
+/// `team_id`), the agent's own options (`own_options`: its vehicle ids, ...), the agent options
+/// (add_agent_options); then, after parsing, the DDS process options applied, the scenario
+/// loaded, `Node(io, scenario, options)` built on a fresh io_context that SIGINT / SIGTERM stop,
+/// and `node.run()` returned (kExitSignal after a signal). A bad command line: CLI11's message,
+/// exit 2; errors: one line on stderr, kExitError (guarded_main).
 template <class Node, class Options>
-int run_agent(const std::string& program, const ProcessCliOptions& cli, Options& options,
-              const std::string& scenario_file) {
+int agent_main(int argc, char** argv, VehicleRole role, Options& options, std::string& team_id,
+               const std::function<void(CLI::App&)>& own_options) {
+  const std::string program = std::string("rdv_") + to_string(role) + "_agent";
+  const std::string vehicle = role == VehicleRole::kUav ? "UAV" : "UGV";
+  CLI::App app{program + ": the " + vehicle + " process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
+  std::string scenario_file;
+  ProcessCliOptions cli;
+  app.add_option("--scenario", scenario_file, "Scenario JSON file (must match the planner's)")->required();
+  app.add_option("--team", team_id, "Team id (DDS key)");
+  own_options(app);
+  add_agent_options(app, options, vehicle, cli);
+  if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   return guarded_main(program, [&] {
     apply_process_options(cli, options.dds, program);
     auto scenario = common::load_scenario(scenario_file);

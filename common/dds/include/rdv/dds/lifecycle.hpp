@@ -302,10 +302,4 @@ class Lifecycle {
   std::map<std::string, Lost> lost_;
 };
 
-/// The planner-watch hooks both agents use: a progress line when their planner is lost and when
-/// it is back; past the recovery timeout an error naming planner_lost and `stop` (if any), after
-/// which the lifecycle ends with kExitPlannerLost.
-void watch_planner(Lifecycle::Hooks& hooks, const std::string& tag, std::function<void(const std::string&)> progress,
-                   std::function<void()> stop = {});
-
 }  // namespace rdv::dds

@@ -2,8 +2,8 @@
 
 // What the node processes (rdv_planner, rdv_uav_agent, rdv_ugv_agent) share around their one
 // Boost.Asio io_context besides the lifecycle (rdv/dds/lifecycle.hpp): exit statuses, sim-time
-// pacing for the vehicle cores' schedulers, the vehicle checkpoint file, announcement order,
-// signals and the guard of main. Library rdv::dds_node; only node/ folders use it
+// pacing for the vehicle cores' schedulers, the vehicle checkpoint file, signals and the guard
+// of main. Library rdv::dds_node; only node/ folders use it
 // (docs/distributed.md).
 // Every member function is called on the io_context's thread, except where noted.
 
@@ -23,7 +23,6 @@
 #include <nlohmann/json.hpp>
 
 #include "rdv/common/journal.hpp"
-#include "rdv/dds/reader.hpp"
 
 namespace rdv::dds {
 
@@ -99,10 +98,6 @@ class Checkpoint {
   std::optional<nlohmann::json> saved_;          ///< the state the file holds now
   std::unique_ptr<common::Journal> journal_;     ///< open once the first save() wrote
 };
-
-/// Whether announcement `a` supersedes `b` (none: yes): a later planner run (incarnation), or
-/// a later message of the same run (seq restarts at each run).
-bool supersedes(const msg::MissionAnnouncement& a, const std::optional<msg::MissionAnnouncement>& b);
 
 /// Stops `io` on SIGINT or SIGTERM. exit_code(rc): kExitSignal after a signal, else rc.
 class StopOnSignal {

@@ -1,0 +1,247 @@
+#include "rdv/dds/vehicle_node.hpp"
+
+#include <spdlog/fmt/fmt.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
+namespace rdv::dds {
+
+using nlohmann::json;
+
+const char* to_string(VehicleRole r) { return r == VehicleRole::kUav ? "uav" : "ugv"; }
+
+bool supersedes(const msg::MissionAnnouncement& a, const std::optional<msg::MissionAnnouncement>& b) {
+  if (!b) return true;
+  if (a.incarnation() != b->incarnation()) return a.incarnation() > b->incarnation();
+  return a.seq() > b->seq();
+}
+
+// ---------------------------------------------------------------- VehicleMission
+
+namespace {
+
+/// The id announcement `m` gives the vehicle of `role`.
+const std::string& announced_id(const msg::MissionAnnouncement& m, VehicleRole role) {
+  return role == VehicleRole::kUav ? m.uav_id() : m.ugv_id();
+}
+
+}  // namespace
+
+VehicleMission::VehicleMission(VehicleSpec spec, const common::Scenario& scenario, common::Disturbances disturbances)
+    : spec_(std::move(spec)),
+      scenario_name_(scenario.name),
+      scenario_hash_(scenario.hash),
+      disturbances_(std::move(disturbances)) {}
+
+VehicleMission::Decision VehicleMission::consider(const msg::MissionAnnouncement& m, const Sender& from, bool started) {
+  const bool uav = spec_.role == VehicleRole::kUav;
+  if (m.team_id() != spec_.team_id)
+    return {Verdict::kIgnored, fmt::format("ignoring the announcement of team \"{}\"", m.team_id())};
+  // Only the planner an announcement names may send it, and a mission keeps its planner
+  // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
+  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id()))
+    return {Verdict::kRejected, fmt::format("rejected announcement (state {}) naming planner \"{}\": sent by {}",
+                                            static_cast<int>(m.state()), m.planner_id(), from.describe())};
+  if (announced_id(m, spec_.role) != spec_.vehicle_id || m.uav_id() != spec_.uav_id)
+    return {
+        Verdict::kRejected,
+        uav ? fmt::format("rejected announcement: it names UAV \"{}\", this is \"{}\"", m.uav_id(), spec_.vehicle_id)
+            : fmt::format("rejected announcement naming UGV \"{}\" / UAV \"{}\"", m.ugv_id(), m.uav_id())};
+  if (m.scenario_hash() != scenario_hash_)
+    return {Verdict::kWrongScenario,
+            fmt::format("the mission is for scenario \"{}\" (hash {}), this agent loaded \"{}\" (hash {})",
+                        m.scenario_name(), m.scenario_hash(), scenario_name_, scenario_hash_)};
+  if (!std::isfinite(m.time_scale()) || m.time_scale() < 0.0)
+    return {Verdict::kRejected, fmt::format("rejected announcement with time scale {}", m.time_scale())};
+  if (!supersedes(m, mission_)) return {Verdict::kStale, {}};  // stale or duplicate
+  if (mission_ && mission_->mission_id() != m.mission_id() && started)
+    return {Verdict::kRejected,
+            uav ? fmt::format("rejected announcement of another mission ({}) while flying mission {}", m.mission_id(),
+                              mission_->mission_id())
+                : fmt::format("rejected announcement of another mission ({})", m.mission_id())};
+  mission_ = m;
+  return {Verdict::kAccepted, {}};
+}
+
+VehicleMission::ResumeDecision VehicleMission::resume(const std::optional<json>& saved) const {
+  if (!saved) return {Resume::kNothing, {}};
+  // Resume only a checkpoint of this very mission (same mission id, scenario, and seed when the
+  // vehicle draws from it).
+  if (!(saved->value("mission_id", std::uint64_t{0}) == mission_->mission_id() &&
+        (!spec_.seeded || saved->value("seed", std::uint64_t{0}) == mission_->seed()) &&
+        saved->value("scenario_hash", "") == scenario_hash_))
+    return {Resume::kOtherMission, {}};
+  // A checkpoint is the journal of one world: replayed under other disturbances it would not put
+  // the vehicle where it was (a UGV restarted inside a ugv_stop window is still stopped).
+  const json written = saved->value("disturbances", json::array());
+  if (common::disturbances_from_json(written) != disturbances_)
+    return {Resume::kRefused,
+            fmt::format("the checkpoint was written under disturbances {}, this run has {}: not resuming",
+                        written.dump(), common::to_json(disturbances_).dump())};
+  return {Resume::kResume, {}};
+}
+
+json VehicleMission::record(json own) const {
+  own["mission_id"] = mission_->mission_id();
+  own["team_id"] = spec_.team_id;
+  own[std::string(to_string(spec_.role)) + "_id"] = spec_.vehicle_id;
+  own["scenario_hash"] = scenario_hash_;
+  if (spec_.seeded) own["seed"] = mission_->seed();
+  own["disturbances"] = common::to_json(disturbances_);
+  return own;
+}
+
+// ---------------------------------------------------------------- VehicleNode
+
+namespace {
+
+common::Disturbances part_of(const common::Disturbances& d, VehicleRole role) {
+  return role == VehicleRole::kUav ? d.uav_part() : d.ugv_part();
+}
+
+}  // namespace
+
+VehicleNode::VehicleNode(boost::asio::io_context& io, VehicleSpec spec, const common::Scenario& scenario,
+                         const VehicleOptions& opt)
+    : io_(io),
+      mission_(spec, scenario, part_of(opt.disturbances, spec.role)),
+      quiet_(opt.quiet),
+      dds_(opt.dds),
+      checkpoint_(opt.state_dir, member_name(spec.team_id, spec.vehicle_id)) {
+  common::check_disturbances(disturbances(), scenario);
+  restored_ = checkpoint_.load();
+  dds_.participant_name = member_name(spec.team_id, spec.vehicle_id);
+  participant_ = std::make_unique<Participant>(dds_);
+  table_ = std::make_unique<EndpointTable>(io_, *participant_);
+
+  Lifecycle::Hooks hooks;
+  hooks.ready = [this] {
+    return mission() && (!mission_.spec().waits_for_running || mission()->state() == msg::MISSION_RUNNING);
+  };
+  hooks.on_active = [this] { activate(); };
+  // The planner watched: a progress line when it is lost and when it is back; past the recovery
+  // timeout the vehicle stops and the lifecycle ends with kExitPlannerLost.
+  hooks.on_peer_lost = [this](const std::string&) {
+    progress("[" + tag() + "] planner lost: waiting for it to come back");
+  };
+  hooks.on_peer_back = [this](const std::string&, double) { progress("[" + tag() + "] planner back"); };
+  hooks.on_recovery_expired = [this](const std::string&, double down_s) {
+    spdlog::error("{}: the planner's liveliness was lost for {:.1f} s (planner_lost)", tag(), down_s);
+    progress("[" + tag() + "] planner lost: stopping");
+    stop();
+  };
+  lifecycle_ = std::make_unique<Lifecycle>(io_, tag(), opt.bounds, dds_.liveliness_lease_s, *table_, std::move(hooks));
+}
+
+VehicleNode::~VehicleNode() = default;
+
+void VehicleNode::read_announcements() {
+  table_->reader<msg::MissionAnnouncement>(
+      {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+      [this](const msg::MissionAnnouncement& m, const Sender& from) { handle(m, from); });
+}
+
+int VehicleNode::run() {
+  const VehicleSpec& s = mission_.spec();
+  progress("[" + tag() + "] " + s.vehicle_id + " of team " + s.team_id +
+           " waiting for a mission announcement on domain " + std::to_string(dds_.domain_id) +
+           (dds_.naming == Naming::kRos2 ? " (ROS 2 naming)" : "") +
+           (restored_ ? " (checkpoint found: will resume)" : ""));
+  return lifecycle_->run();
+}
+
+void VehicleNode::progress(const std::string& line) const {
+  if (quiet_) return;
+  std::printf("%s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) {
+  const auto d = mission_.consider(m, from, started_);
+  switch (d.verdict) {
+    case VehicleMission::Verdict::kIgnored:
+      spdlog::info("{}: {}", tag(), d.message);
+      return;
+    case VehicleMission::Verdict::kRejected:
+      spdlog::warn("{}: {}", tag(), d.message);
+      return;
+    case VehicleMission::Verdict::kWrongScenario:
+      spdlog::error("{}: {}", tag(), d.message);
+      lifecycle_->finish(kExitError);
+      return;
+    case VehicleMission::Verdict::kStale:
+      return;
+    case VehicleMission::Verdict::kAccepted:
+      break;
+  }
+  const VehicleRole other = mission_.spec().role == VehicleRole::kUav ? VehicleRole::kUgv : VehicleRole::kUav;
+  table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id())},
+                     {to_string(other), member_name(m.team_id(), announced_id(m, other))}});
+  if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {
+    progress("[" + tag() + "] mission " + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
+             " by the planner: exiting");
+    stop();
+    checkpoint_.remove();
+    lifecycle_->finish(kExitOk);
+    return;
+  }
+  lifecycle_->poke();
+}
+
+void VehicleNode::activate() {
+  started_ = true;
+  const auto r = mission_.resume(restored_);
+  switch (r.resume) {
+    case VehicleMission::Resume::kNothing:
+    case VehicleMission::Resume::kOtherMission:
+      restored_.reset();
+      break;
+    case VehicleMission::Resume::kRefused:
+      spdlog::error("{}: {}", tag(), r.message);
+      lifecycle_->finish(kExitError);
+      return;
+    case VehicleMission::Resume::kResume:
+      reports_sent_ = restored_->at("reports_sent").get<std::uint64_t>();
+      break;
+  }
+  start();
+}
+
+msg::MissionEvent VehicleNode::mission_event(const std::string& kind, const std::string& text, double t_s, int k,
+                                             const json& payload) {
+  msg::MissionEvent e;
+  e.team_id(mission_.spec().team_id);
+  e.source_id(mission_.spec().vehicle_id);
+  e.sim_time_s(t_s);
+  e.seq(next_seq());
+  e.kind(kind);
+  e.text(text);
+  e.k(static_cast<std::uint32_t>(k < 0 ? 0 : k));
+  e.json_payload(payload.is_null() ? std::string() : payload.dump());
+  return e;
+}
+
+bool VehicleNode::fresh_report() {
+  ++reports_seen_;
+  if (reports_seen_ <= reports_sent_) return false;  // sent before the restart
+  reports_sent_ = reports_seen_;
+  return true;
+}
+
+void VehicleNode::save(json own) {
+  own["reports_sent"] = reports_sent_;
+  checkpoint_.save(mission_.record(std::move(own)));
+}
+
+void VehicleNode::report_disturbances(const std::function<void(const std::string& text)>& send_event) {
+  if (disturbances().empty()) return;
+  const std::string text = common::to_text(disturbances());
+  // Into the planner's mission log (a vehicle_event): the world this mission runs in.
+  if (!restored_) send_event(text);
+  progress("[" + tag() + "] disturbances in force: " + text);
+}
+
+}  // namespace rdv::dds
