@@ -1,9 +1,13 @@
 // rdv_view: the live mission view, a read-only web page of a mission (docs/view.md). Live: it
 // subscribes to the team's topics like any other participant; --replay: it reads a mission log
 // and needs no DDS. Either way it serves the page, /api/state and the stream on --bind:--port.
+//
+// Live, it runs the shared node lifecycle (ViewNode::run, rdv/dds/lifecycle.hpp) like the
+// mission's processes. A replay is exempt: it has no DDS participant, no peers and no wait to
+// bound, so it serves on the bare io_context until SIGINT / SIGTERM; both share the process
+// plumbing of rdv/dds/node_support.hpp (StopOnSignal, guarded_main).
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
-#include <boost/asio/steady_timer.hpp>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -51,14 +55,13 @@ int main(int argc, char** argv) {
   std::string replay_file;
   rdv::view_node::ViewNodeOptions opt;
   rdv::view::ServiceOptions service;
-  std::optional<double> linger_s;
   rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file of the mission")->required();
   app.add_option("--replay", replay_file, "Replay this mission_log.jsonl (no DDS)")->check(CLI::ExistingFile);
   app.add_option("--team", opt.team_id, "Team id of the mission to watch")->capture_default_str();
   app.add_option("--bind", service.bind, "Address the web server listens on")->capture_default_str();
   app.add_option("--port", service.port, "TCP port of the web server (0: any free port)")->capture_default_str();
-  app.add_option("--linger", linger_s,
+  app.add_option("--linger", opt.linger_s,
                  "Exit this many seconds after the mission's outcome came (default: serve the replay until interrupted)")
       ->check(rdv::dds::finite_in(0.0, rdv::dds::kMaxWaitS));
   rdv::dds::add_process_options(app, opt.dds, dds_cli);
@@ -86,22 +89,12 @@ int main(int argc, char** argv) {
                                                        .c_str());
     std::fflush(stdout);
 
-    // --linger: leave that long after the outcome (checked a few times a second).
-    boost::asio::steady_timer linger(io);
-    std::function<void()> watch = [&] {
-      linger.expires_after(std::chrono::milliseconds(200));
-      linger.async_wait([&](const boost::system::error_code& ec) {
-        if (ec) return;
-        if (!model.finished()) return watch();
-        linger.expires_after(rdv::dds::steady_duration(*linger_s));
-        linger.async_wait([&](const boost::system::error_code& e2) {
-          if (!e2) io.stop();
-        });
-      });
-    };
-    if (linger_s && service.live) watch();
-    io.run();
+    int rc = rdv::dds::kExitOk;
+    if (node)
+      rc = node->run();
+    else
+      io.run();
     server.close();
-    return signals.exit_code(0);
+    return signals.exit_code(rc);
   });
 }

@@ -19,7 +19,7 @@ constexpr std::size_t kMaxHeld = 20000;        ///< records held behind a gap at
 
 ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNodeOptions opt,
                    std::function<double()> wall_s)
-    : model_(model), opt_(std::move(opt)), wall_s_(std::move(wall_s)), gap_timer_(io) {
+    : model_(model), opt_(std::move(opt)), wall_s_(std::move(wall_s)), gap_timer_(io), linger_timer_(io) {
   opt_.dds.participant_name = dds::member_name(opt_.team_id, "view");
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   table_ = std::make_unique<dds::EndpointTable>(io, *participant_);
@@ -39,9 +39,13 @@ ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNo
                                 [this](const msg::UgvState& m, const dds::Sender& from) {
                                   observe_vehicle(m, from, ugv_id_, "a UGV state");
                                 });
+  lifecycle_ = std::make_unique<dds::Lifecycle>(io, "view", dds::LifecycleBounds{}, opt_.dds.liveliness_lease_s,
+                                                *table_, dds::Lifecycle::Hooks{});
 }
 
 ViewNode::~ViewNode() = default;
+
+int ViewNode::run() { return lifecycle_->run(); }
 
 void ViewNode::progress(const std::string& line) const {
   if (opt_.quiet) return;
@@ -140,6 +144,8 @@ void ViewNode::ingest(const json& record) {
     const json o = model_.state(*model_.end_time())["outcome"];
     progress("outcome " + o.value("outcome", std::string("?")) + " at t = " + std::to_string(*model_.end_time()) +
              " s; the page now replays the mission");
+    if (opt_.linger_s)
+      dds::run_after(linger_timer_, dds::steady_duration(*opt_.linger_s), [this] { lifecycle_->finish(dds::kExitOk); });
   }
 }
 

@@ -5,7 +5,9 @@
 // (rdv/dds/lifecycle.hpp) to the announcement, the planner's mission-log records
 // (rdv/mission_event, kind "log") and the vehicles' states, and feeds them to the MissionView.
 // It writes nothing. Samples count only from the announced planner and vehicles of --team
-// (docs/security.md); DDS callbacks post onto the io_context, where all of this runs.
+// (docs/security.md); DDS callbacks post onto the io_context, where all of this runs. It runs
+// the shared node lifecycle (rdv/dds/lifecycle.hpp): it reaches and watches no peer, so it is
+// active at once, and it ends --linger seconds after the outcome (or on SIGINT / SIGTERM).
 
 #include <cstdint>
 #include <functional>
@@ -28,6 +30,7 @@ struct ViewNodeOptions {
   std::string team_id = "team1";
   dds::DdsSettings dds;
   bool quiet = false;
+  std::optional<double> linger_s;  ///< --linger: end this long after the outcome came (none: serve until a signal)
 };
 
 class ViewNode {
@@ -35,6 +38,9 @@ class ViewNode {
   ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNodeOptions opt, std::function<double()> wall_s);
   ~ViewNode();
 
+  /// The run loop (the lifecycle) until --linger after the outcome or a signal; returns the
+  /// exit status.
+  int run();
   /// Samples dropped (another team, another sender, a malformed record), for the logs.
   std::size_t rejected() const { return rejected_; }
 
@@ -65,10 +71,12 @@ class ViewNode {
   std::map<std::uint64_t, nlohmann::json> held_;  ///< records after a gap, by line
   boost::asio::steady_timer gap_timer_;
   bool gap_timer_armed_ = false;
+  boost::asio::steady_timer linger_timer_;
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::EndpointTable> table_;
+  std::unique_ptr<dds::Lifecycle> lifecycle_;
 };
 
 }  // namespace rdv::view_node
