@@ -463,4 +463,21 @@ json to_json(const Scenario& s) {
   };
 }
 
+Scenario load_with_overrides(const std::filesystem::path& path, const ScenarioOverrides& a) {
+  Scenario s = load_scenario(path);
+  if (a.delta) s.planning.delta = *a.delta;
+  if (a.battery_levels) s.planning.battery_levels = *a.battery_levels;
+  if (a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *a.ugv_resolution_m;
+  if (!a.ugv_model.empty())
+    s.planning.ugv_position_model =
+        a.ugv_model == "exact" ? UgvPositionModel::kExact : UgvPositionModel::kSnapToNode;
+  if (!a.battery_rounding.empty()) {
+    const auto rounding = battery_rounding_from_string(a.battery_rounding);
+    if (rounding == BatteryRounding::kFloor && s.planning.battery_rounding != rounding && !a.battery_levels)
+      s.planning.battery_levels = kFloorDefaultLevels;
+    s.planning.battery_rounding = rounding;
+  }
+  return s;
+}
+
 }  // namespace rdv::common

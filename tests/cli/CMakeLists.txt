@@ -250,6 +250,27 @@ if(RDV_BUILD_DDS)
   rdv_cli_case(ugv_planner_wait_minus_inf 2 ERR "--planner-wait: must be a finite number, got -inf"
     COMMAND ${UGV} --scenario ${SC}/toy.json --planner-wait -inf)
   rdv_cli_case(ugv_missing_scenario 2 ERR "--scenario is required" COMMAND ${UGV})
+  # Team and vehicle ids: 1 to 64 of A-Z a-z 0-9 _ . -, checked on the command line (exit 2).
+  string(REPEAT "a" 250 long_team)
+  rdv_cli_case(planner_team_too_long 2 ERR "--team: must be 1 to 64 characters, got 250"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --team ${long_team})
+  rdv_cli_case(uav_team_not_ascii 2 ERR "--team: may hold only A-Z a-z 0-9 _ . - \\(got byte 0xE2\\)"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --team t€)
+  rdv_cli_case(ugv_id_slash 2 ERR "--ugv-id: may hold only A-Z a-z 0-9 _ . - \\(got \"/\"\\)"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --ugv-id a/b)
+  rdv_cli_case(planner_seed_hex 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\] in decimal digits, got \"0x10\""
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --seed 0x10)
+  rdv_cli_case(planner_seed_2_pow_64 2 ERR "--seed: must be an integer in \\[0, 9223372036854775807\\], got 18446744073709551616"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --seed 18446744073709551616)
+  rdv_cli_case(uav_domain_hex 2 ERR "--domain: must be an integer in \\[0, 232\\] in decimal digits, got \"0x10\""
+    COMMAND ${UAV} --scenario ${SC}/toy.json --domain 0x10)
+  # Output folders are checked before anything starts (one line, exit 2).
+  rdv_cli_case(planner_out_proc 2 ERR "--out: cannot write into /proc/x: folder /proc does not take new files"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --out /proc/x)
+  rdv_cli_case(ugv_state_dir_proc 2 ERR "--state-dir: cannot write into /proc/nope: folder /proc does not take new files"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --state-dir /proc/nope)
+  rdv_cli_case(uav_state_dir_missing_parent 2 ERR "--state-dir: cannot write into /nonexistent/a/b: folder /nonexistent/a does not exist"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --state-dir /nonexistent/a/b)
   # --disturbance: one parser (common/disturbance.hpp) in every program; a bad spec names its field.
   rdv_cli_case(uav_disturbance_bad_field 2 ERR "disturbance \"extra_task:x:0:0\": K \\(tour node the UAV leaves\\) must be an integer"
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:x:0:0)

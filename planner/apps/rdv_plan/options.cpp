@@ -86,25 +86,8 @@ void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required) {
   cmd->add_option("--ugv-model", a.ugv_model, "UGV position model: exact (default) or snap_to_node (the paper's)")
       ->check(CLI::IsMember({"exact", "snap_to_node"}));
   cmd->add_option("--battery-rounding", a.battery_rounding,
-                  "Energy left after a leg -> level: cell (energy uniform inside a level), floor (conservative; without --battery-levels it takes " + std::to_string(kFloorDefaultLevels) + " levels) or interpolate; default: the scenario's")
+                  "Energy left after a leg -> level: cell (energy uniform inside a level), floor (conservative; without --battery-levels it takes " + std::to_string(common::kFloorDefaultLevels) + " levels) or interpolate; default: the scenario's")
       ->check(CLI::IsMember({"floor", "interpolate", "cell"}));
-}
-
-common::Scenario load_with_overrides(const ScenarioArgs& a) {
-  common::Scenario s = common::load_scenario(a.scenario);
-  if (a.delta) s.planning.delta = *a.delta;
-  if (a.battery_levels) s.planning.battery_levels = *a.battery_levels;
-  if (a.ugv_resolution_m) s.planning.ugv_position_resolution_m = *a.ugv_resolution_m;
-  if (!a.ugv_model.empty())
-    s.planning.ugv_position_model =
-        a.ugv_model == "exact" ? common::UgvPositionModel::kExact : common::UgvPositionModel::kSnapToNode;
-  if (!a.battery_rounding.empty()) {
-    const auto rounding = common::battery_rounding_from_string(a.battery_rounding);
-    if (rounding == common::BatteryRounding::kFloor && s.planning.battery_rounding != rounding && !a.battery_levels)
-      s.planning.battery_levels = kFloorDefaultLevels;
-    s.planning.battery_rounding = rounding;
-  }
-  return s;
 }
 
 std::vector<double> parse_double_list(const std::string& s, const char* what) {

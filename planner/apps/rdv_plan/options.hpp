@@ -63,24 +63,15 @@ std::optional<planner::ModelSizeEstimate> guard_solve(const std::shared_ptr<cons
 void set_solve_progress(planner::SolveOptions& opt, common::Progress* progress,
                         const std::optional<planner::ModelSizeEstimate>& est);
 
-/// The scenario and the planning overrides every command that solves takes.
-struct ScenarioArgs {
+/// The scenario and the planning overrides (common::ScenarioOverrides) every command that solves takes.
+struct ScenarioArgs : common::ScenarioOverrides {
   std::string scenario;
-  std::optional<double> delta;
-  std::optional<int> battery_levels;
-  std::optional<double> ugv_resolution_m;
-  std::string ugv_model;
-  std::string battery_rounding;
 };
 /// --scenario (required or not), --delta, --battery-levels, --ugv-resolution, --ugv-model and
 /// --battery-rounding on `cmd`.
 void add_scenario_options(CLI::App* cmd, ScenarioArgs& a, bool required);
-/// The grid `--battery-rounding floor` takes without `--battery-levels` when the scenario's
-/// rounding is another: floor's guarantee is loose on the grids the others use (0.2 δ flown at
-/// 101 levels on isr_paper, 0.87 δ at 1001, in seconds; docs/solver.md, "Battery rounding").
-inline constexpr int kFloorDefaultLevels = 1001;
 /// The scenario file with the overrides of `a` applied.
-common::Scenario load_with_overrides(const ScenarioArgs& a);
+inline common::Scenario load_with_overrides(const ScenarioArgs& a) { return common::load_with_overrides(a.scenario, a); }
 
 /// A comma-separated list of finite numbers; UsageError naming `what` otherwise.
 std::vector<double> parse_double_list(const std::string& s, const char* what);

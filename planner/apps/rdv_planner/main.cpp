@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -26,21 +28,22 @@ int main(int argc, char** argv) {
   CLI::App app{"rdv_planner: the planner process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
   std::string scenario_file;
   std::string policy_file;
-  std::optional<double> delta;
-  std::optional<int> battery_levels;
+  rdv::common::ScenarioOverrides overrides;  // --delta, --battery-levels
   pn::PlannerOptions opt;
   rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file")->required();
   app.add_option("--policy", policy_file, "Policy file from `rdv_plan solve --out` (default: solve the scenario now)");
-  app.add_option("--delta", delta, "Risk bound when solving")->check(rdv::common::risk_bound());
-  app.add_option("--battery-levels", battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
-  app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)");
+  app.add_option("--delta", overrides.delta, "Risk bound when solving")->check(rdv::common::risk_bound());
+  app.add_option("--battery-levels", overrides.battery_levels, "Battery grid size when solving")->check(CLI::Range(2, 100000));
+  app.add_option("--seed", opt.mission.seed, "Mission seed (trial 0 of this seed)")
+      ->check(rdv::common::count_range(0, std::numeric_limits<std::int64_t>::max()));
   app.add_option("--time-scale", opt.mission.time_scale, "0: event-driven; x: x times real time")
       ->check(rdv::dds::time_scale());
-  app.add_option("--team", opt.mission.team_id, "Team id (DDS key)");
-  app.add_option("--uav-id", opt.mission.uav_id, "UAV vehicle id");
-  app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id");
-  app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/");
+  app.add_option("--team", opt.mission.team_id, "Team id (DDS key)")->check(rdv::common::identifier());
+  app.add_option("--uav-id", opt.mission.uav_id, "UAV vehicle id")->check(rdv::common::identifier());
+  app.add_option("--ugv-id", opt.mission.ugv_id, "UGV vehicle id")->check(rdv::common::identifier());
+  app.add_option("--out", opt.out_dir, "Output folder: mission_log.jsonl, summary.json, map/")
+      ->check(rdv::common::output_folder());
   app.add_option("--timeout", opt.timeout_s,
                  "Wall-clock limit of the whole mission [s] (0: none; every state is bounded by the options below)")
       ->check(rdv::dds::wait_seconds());
@@ -64,9 +67,7 @@ int main(int argc, char** argv) {
   if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
-    rdv::common::Scenario sc = rdv::common::load_scenario(scenario_file);
-    if (delta) sc.planning.delta = *delta;
-    if (battery_levels) sc.planning.battery_levels = *battery_levels;
+    rdv::common::Scenario sc = rdv::common::load_with_overrides(scenario_file, overrides);
     rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
     opt.mission.announced = disturbances.planner_part();
     if (!opt.quiet && !opt.mission.announced.empty()) {
@@ -80,7 +81,7 @@ int main(int argc, char** argv) {
       if (policy->world->scenario.hash != sc.hash)
         throw rdv::InputError("policy " + policy_file + " was solved for scenario \"" + policy->world->scenario.name +
                               "\" (hash " + policy->world->scenario.hash + "), not for " + scenario_file);
-      if (delta && std::abs(policy->info.delta - *delta) > 1e-12)
+      if (overrides.delta && std::abs(policy->info.delta - *overrides.delta) > 1e-12)
         throw rdv::InputError("policy " + policy_file + " was solved for delta " + std::to_string(policy->info.delta));
     } else {
       auto world = std::make_shared<const rdv::common::World>(sc);

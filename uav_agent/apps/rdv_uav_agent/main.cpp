@@ -2,6 +2,7 @@
 // talks to the planner over Fast DDS. See docs/distributed.md.
 #include <CLI/CLI.hpp>
 
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/dds/agent_main.hpp"
 #include "uav_node.hpp"
 
@@ -9,7 +10,7 @@ int main(int argc, char** argv) {
   rdv::uav_node::UavOptions opt;
   return rdv::dds::agent_main<rdv::uav_node::UavNode>(
       argc, argv, rdv::dds::VehicleRole::kUav, opt, opt.ids.team_id, [&](CLI::App& app) {
-        app.add_option("--uav-id", opt.ids.uav_id, "This UAV's vehicle id");
+        app.add_option("--uav-id", opt.ids.uav_id, "This UAV's vehicle id")->check(rdv::common::identifier());
         app.add_option("--request-rendezvous-below", opt.request_rendezvous_below_soc,
                        "Ask the planner for a rendezvous at a decision point below this state of charge (0: never)")
             ->check(rdv::common::finite_range(0.0, 1.0));

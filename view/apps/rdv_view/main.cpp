@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "rdv/common/cli_checks.hpp"
 #include "rdv/common/error.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
@@ -58,7 +59,7 @@ int main(int argc, char** argv) {
   rdv::dds::ProcessCliOptions dds_cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file of the mission")->required();
   app.add_option("--replay", replay_file, "Replay this mission_log.jsonl (no DDS)")->check(CLI::ExistingFile);
-  app.add_option("--team", opt.team_id, "Team id of the mission to watch")->capture_default_str();
+  app.add_option("--team", opt.team_id, "Team id of the mission to watch")->check(rdv::common::identifier())->capture_default_str();
   app.add_option("--bind", service.bind, "Address the web server listens on")->capture_default_str();
   app.add_option("--port", service.port, "TCP port of the web server (0: any free port)")->capture_default_str();
   app.add_option("--linger", opt.linger_s,

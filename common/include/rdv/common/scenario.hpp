@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -113,6 +114,21 @@ struct Scenario {
 Scenario parse_scenario(const nlohmann::json& j);
 /// Reads a file and parses it. Throws ScenarioError (missing file, bad JSON, invalid content).
 Scenario load_scenario(const std::filesystem::path& path);
+
+/// Planning settings given on a command line instead of the scenario's (unset: the scenario's).
+struct ScenarioOverrides {
+  std::optional<double> delta;
+  std::optional<int> battery_levels;
+  std::optional<double> ugv_resolution_m;
+  std::string ugv_model;         ///< "exact" or "snap_to_node"; empty: the scenario's
+  std::string battery_rounding;  ///< "floor", "interpolate" or "cell"; empty: the scenario's
+};
+/// The grid `battery_rounding` floor takes without `battery_levels` when the scenario's rounding
+/// is another: floor's guarantee is loose on the grids the others use (0.2 δ flown at 101 levels
+/// on isr_paper, 0.87 δ at 1001, in seconds; docs/solver.md, "Battery rounding").
+inline constexpr int kFloorDefaultLevels = 1001;
+/// The scenario file with the overrides applied (the programs that solve: rdv_plan, rdv_planner).
+Scenario load_with_overrides(const std::filesystem::path& path, const ScenarioOverrides& o);
 /// The canonical JSON form (all fields, defaults filled in); parse_scenario(to_json(s)) == s.
 nlohmann::json to_json(const Scenario& s);
 

@@ -29,6 +29,7 @@ inline void add_agent_options(CLI::App& app, VehicleOptions& opt, const std::str
                     "Exit (status 3) if no mission is announced and matched within this time [s]");
   app.add_option("--state-dir", opt.state_dir,
                  "Folder of this vehicle's checkpoint (restart and resume); default: state/ in the working folder")
+      ->check(common::output_folder())
       ->capture_default_str();
   add_process_options(app, opt.dds, cli);
   app.add_flag("--quiet", opt.quiet, "No progress lines");
@@ -49,7 +50,7 @@ int agent_main(int argc, char** argv, VehicleRole role, Options& options, std::s
   std::string scenario_file;
   ProcessCliOptions cli;
   app.add_option("--scenario", scenario_file, "Scenario JSON file (must match the planner's)")->required();
-  app.add_option("--team", team_id, "Team id (DDS key)");
+  app.add_option("--team", team_id, "Team id (DDS key)")->check(common::identifier());
   own_options(app);
   add_agent_options(app, options, vehicle, cli);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;

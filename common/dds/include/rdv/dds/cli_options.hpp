@@ -67,7 +67,7 @@ struct ProcessCliOptions {
 inline constexpr const char* kDefaultXmlParticipantProfile = "rdv";
 
 inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptions& o) {
-  app.add_option("--domain", dds.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--domain", dds.domain_id, "DDS domain id")->check(common::count_range(0, 232));
   app.add_option("--transport", o.transport,
                  "DDS transport: udp (loopback, default), udp+shm, builtin, xml (needs --dds-profile)");
   app.add_option("--dds-profile", dds.xml_profile_file,
