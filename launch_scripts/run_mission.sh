@@ -263,6 +263,8 @@ grep -E '^  "(outcome|reason|total_time_s|rendezvous_count|distance_m|decisions|
   "$out/summary.json" | sed 's/^ /  /; s/,$//'
 rt=$(grep -A4 '"decision_round_trip_ms"' "$out/summary.json" | grep -E '"(median|p99|n)"' | tr -d ' \n' | sed 's/,$//')
 [ -n "$rt" ] && echo "run_mission: decision round trip (UAV state sent -> command received) [ms]: $rt"
+ap=$(grep -A4 '"decision_apply_ms"' "$out/summary.json" | grep -E '"(median|p99|n)"' | tr -d ' \n' | sed 's/,$//')
+[ -n "$ap" ] && echo "run_mission: command applied by the UAV (received -> applied, checkpoint appended) [ms]: $ap"
 echo "run_mission: route map $map"
 echo "run_mission: logs planner.log uav.log ugv.log mission_log.jsonl in $out"
 if [ -n "$view_pid" ] && kill -0 "$view_pid" 2>/dev/null; then

@@ -71,7 +71,7 @@ uav::Command to_command(const msg::UavCommand& m) {
   c.rendezvous_xy = {m.x(), m.y()};
   c.meet_time_s = m.meet_time_s();
   c.off_model = m.off_model();
-  const bool rdv = c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr;
+  const bool rdv = common::is_rendezvous(c.action);
   if (rdv && (!std::isfinite(m.x()) || !std::isfinite(m.y()) || !std::isfinite(m.meet_time_s())))
     throw InputError("rendezvous command with non-finite x, y or meet_time_s");
   if (rdv && m.rendezvous_node().empty()) throw InputError("rendezvous command without a rendezvous node");

@@ -71,6 +71,7 @@ void UavNode::save() {
   VehicleNode::save({{"origin_unix_ns", origin_unix_ns_},
                      {"commands", commands_},
                      {"round_trip_s", round_trip_s_},
+                     {"apply_s", apply_s_},
                      {"finished", outcome_.has_value()}});
 }
 
@@ -92,6 +93,7 @@ void UavNode::start() {
     scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
     commands_ = restored()->at("commands");
     round_trip_s_ = restored()->at("round_trip_s").get<std::vector<double>>();
+    apply_s_ = restored()->value("apply_s", std::vector<double>{});
   } else {
     origin_unix_ns_ = dds::unix_now_ns();
     scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
@@ -130,6 +132,8 @@ void UavNode::start() {
     payload["disturbances"] = common::to_json(disturbances());
     const auto [median, p99] = median_p99(round_trip_s_);
     payload["decision_round_trip_ms"] = {{"n", round_trip_s_.size()}, {"median", 1e3 * median}, {"p99", 1e3 * p99}};
+    const auto [apply_median, apply_p99] = median_p99(apply_s_);
+    payload["decision_apply_ms"] = {{"n", apply_s_.size()}, {"median", 1e3 * apply_median}, {"p99", 1e3 * apply_p99}};
     outcome_ = payload;
     send_event("outcome", r.outcome, r.total_time_s, r.final_k, payload);  // always: the planner waits for it
     save();
@@ -151,7 +155,7 @@ void UavNode::start() {
 void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed) {
   if (!active()) return;
   if (!replayed) commands_.push_back(checkpoint_json(c, plan_id));  // before it runs: its reports are counted after it
-  if (c.action == uav::Action::kRendezvousBe || c.action == uav::Action::kRendezvousBr) rendezvous_plan_id_ = plan_id;
+  if (common::is_rendezvous(c.action)) rendezvous_plan_id_ = plan_id;
   pending_point_.reset();
   const std::string why = executor_->on_command(c);
   if (!why.empty()) {
@@ -167,11 +171,9 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
   }
   if (!replayed) replay_next_ = commands_.size();
   last_applied_request_ = c.request_id;
+  if (received_) apply_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - *received_).count());
+  received_.reset();
   save();
-  if (auto it = sent_at_.find(c.request_id); it != sent_at_.end()) {
-    round_trip_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second).count());
-    sent_at_.erase(it);
-  }
   if (replayed) return;
   char buf[200];
   std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
@@ -231,6 +233,14 @@ void UavNode::handle(const msg::UavCommand& m, const dds::Sender& from) {
     send_event("rejected", std::string("UavCommand: ") + e.what(), vehicle_->sim_time_s(),
                static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)));
     return;
+  }
+  // The round trip ends here, when the command is in (checked); applying it (the executor and
+  // the checkpoint's append) is measured on its own.
+  const auto now = std::chrono::steady_clock::now();
+  if (auto it = sent_at_.find(c.request_id); it != sent_at_.end()) {
+    round_trip_s_.push_back(std::chrono::duration<double>(now - it->second).count());
+    sent_at_.erase(it);
+    received_ = now;
   }
   apply(c, m.plan_id(), false);
 }

@@ -62,7 +62,9 @@ class UavNode final : public dds::VehicleNode {
   std::uint64_t rendezvous_plan_id_ = 0;  ///< of the rendezvous under way (its command's plan_id)
   std::uint64_t last_applied_request_ = 0;
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent
-  std::vector<double> round_trip_s_;
+  std::vector<double> round_trip_s_;  ///< decision point sent -> its command received, by decision
+  std::vector<double> apply_s_;       ///< command received -> applied and its checkpoint record appended
+  std::optional<std::chrono::steady_clock::time_point> received_;  ///< of the command being applied
 
   // Restart and resume (the base keeps the checkpoint and the count of reports sent).
   nlohmann::json commands_ = nlohmann::json::array();  ///< applied, in order (the checkpoint's journal)
