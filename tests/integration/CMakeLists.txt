@@ -2,7 +2,7 @@
 # processes on real Fast DDS (UDP loopback only), a unique domain and team per test.
 
 add_executable(test_mission_integration mission_test.cpp resume_test.cpp bounds_test.cpp teams_test.cpp attacks_test.cpp
-                                        disturbance_test.cpp replan_test.cpp)
+                                        disturbance_test.cpp replan_test.cpp storage_test.cpp)
 target_link_libraries(test_mission_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest
                                                        GTest::gtest_main Threads::Threads rdv_test_support)
 add_dependencies(test_mission_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)

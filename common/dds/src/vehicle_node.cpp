@@ -185,7 +185,7 @@ void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) 
              " by the planner: exiting");
     stop();
     checkpoint_.remove();
-    lifecycle_->finish(kExitOk);
+    lifecycle_->finish(storage_error_.empty() ? kExitOk : kExitError);
     return;
   }
   lifecycle_->poke();
@@ -232,8 +232,17 @@ bool VehicleNode::fresh_report() {
 }
 
 void VehicleNode::save(json own) {
+  if (!storage_error_.empty()) return;  // the checkpoint ends at its last whole record
   own["reports_sent"] = reports_sent_;
-  checkpoint_.save(mission_.record(std::move(own)));
+  try {
+    checkpoint_.save(mission_.record(std::move(own)));
+  } catch (const StorageError& e) {
+    storage_error_ = e.what();
+    spdlog::error("{}: {}: this vehicle cannot resume after a crash; the planner is told and ends the mission", tag(),
+                  storage_error_);
+    if (event_writer_ && !event_writer_->write(mission_event("storage_failed", storage_error_)))
+      spdlog::error("{}: MissionEvent storage_failed not written", tag());
+  }
 }
 
 void VehicleNode::report_disturbances(const std::function<void(const std::string& text)>& send_event) {

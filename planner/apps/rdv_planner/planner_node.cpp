@@ -535,6 +535,12 @@ void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   json rec = {{"kind", "vehicle_event"}, {"source", m.source_id()}, {"event", m.kind()}, {"t_s", m.sim_time_s()},
               {"text", m.text()}};
   planner_.note(rec);
+  // A vehicle that cannot write its checkpoint cannot resume after a crash: the mission ends now
+  // (not at the global timeout), its outcome naming the vehicle and the file.
+  if (m.kind() == "storage_failed" && !planner_.finished()) {
+    spdlog::error("planner: {} cannot write its checkpoint ({}): ending the mission as aborted", m.source_id(), m.text());
+    planner_.abort("aborted", "storage: " + m.source_id() + ": " + m.text());
+  }
 }
 
 }  // namespace rdv::planner_node

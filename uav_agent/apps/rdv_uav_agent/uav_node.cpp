@@ -48,6 +48,7 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
   request_writer_ = &table().writer<msg::RendezvousRequest>({});
   event_writer_ = &table().writer<msg::MissionEvent>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+  set_event_writer(*event_writer_);
   read_announcements();
   table().reader<msg::UavCommand>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},

@@ -30,6 +30,7 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
   status_writer_ = &table().writer<msg::RendezvousStatus>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
   event_writer_ = &table().writer<msg::MissionEvent>({});
+  set_event_writer(*event_writer_);
   read_announcements();
   table().reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = false, .reach = {}, .watch = {}},
                                 [this](const msg::UavState& m, const dds::Sender& from) {

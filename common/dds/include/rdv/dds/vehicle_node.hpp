@@ -170,8 +170,14 @@ class VehicleNode {
   /// already sent before a restart come again.
   bool fresh_report();
   /// Saves the checkpoint: the node's keys `own` with the mission's identity, the disturbances
-  /// and the count of reports sent.
+  /// and the count of reports sent. A write that fails (a full or read-only --state-dir) is
+  /// reported once: an error line, a "storage_failed" MissionEvent to the planner (which ends the
+  /// mission as aborted), and the node exits 1 when the mission ends; nothing more is written.
   void save(nlohmann::json own);
+  /// The writer of this node's MissionEvents (save() reports a failed write through it).
+  void set_event_writer(Writer<msg::MissionEvent>& w) { event_writer_ = &w; }
+  /// Why the checkpoint could not be written; empty while it can.
+  const std::string& storage_error() const { return storage_error_; }
   /// The disturbances in force, once at start: `send_event(text)` writes them into the planner's
   /// mission log (not on a resume: that run wrote them), and a progress line names them.
   void report_disturbances(const std::function<void(const std::string& text)>& send_event);
@@ -191,6 +197,8 @@ class VehicleNode {
   std::uint64_t seq_ = 0;
   std::uint64_t reports_sent_ = 0;  ///< informational reports sent (this run and the ones before)
   std::uint64_t reports_seen_ = 0;  ///< informational reports produced in this run
+  Writer<msg::MissionEvent>* event_writer_ = nullptr;
+  std::string storage_error_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<EndpointTable> table_;  ///< endpoints destroyed before the participant
   std::unique_ptr<Lifecycle> lifecycle_;
