@@ -38,8 +38,9 @@ LocalMission::LocalMission(const Decider& decider, LocalMissionOptions opt)
             .on_finished =
                 [this](const uav::MissionResult& r) {
                   // What the UAV node's outcome event carries (uav_agent/apps/rdv_uav_agent/conversions.cpp).
-                  bus_.publish(UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}});
-                }}),
+                  bus_.publish(UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}, r.reason});
+                }},
+           /*await_charger=*/true),
       ugv_vehicle_(w_, opt_.disturbances, &trees_),
       ugv_(w_, ugv_vehicle_, scheduler_,
            {.on_state = [this](const ugv::StateAnswer& a) { bus_.publish(a); },
@@ -69,6 +70,7 @@ void LocalMission::restart(std::uint64_t seed, std::uint64_t trial) {
   ugv_.restart();
   planner_.restart(seed, trial);
   uav_plan_id_ = 0;
+  uav_plan_node_ = -1;
   for (auto& l : legs_) l.clear();
 }
 
@@ -127,7 +129,10 @@ void LocalMission::wire() {
     cmd.off_model = c.off_model;
     const std::string why = uav_.on_command(cmd);
     if (!why.empty()) broken("UAV", "UavCommand", why);
-    if (planner::is_rendezvous(c.action)) uav_plan_id_ = c.plan_id;
+    if (planner::is_rendezvous(c.action)) {
+      uav_plan_id_ = c.plan_id;
+      uav_plan_node_ = c.rendezvous_node;
+    }
   });
   bus_.subscribe<CommandOut>([this](const CommandOut& c) {
     const std::string why = ugv_.on_command(c.k, c.request_id, planner::is_rendezvous(c.action));
@@ -137,6 +142,15 @@ void LocalMission::wire() {
   bus_.subscribe<PlanOut>([this](const PlanOut& p) {
     const std::string why = ugv_.on_plan({p.plan_id, p.k, p.t_s, p.node, p.path, p.meet_time_s, p.recharge_s});
     if (!why.empty()) broken("UGV", "RendezvousPlan", why);
+  });
+  // The UGV's arrival at the UAV's current rendezvous -> UAV: it charges only then
+  // (uav_agent/apps/rdv_uav_agent/uav_node.cpp).
+  bus_.subscribe<RendezvousStatusIn>([this](const RendezvousStatusIn& s) {
+    if (s.vehicle_id != cfg_.ugv_id || s.status != common::RendezvousStatus::kArrived || s.plan_id != uav_plan_id_ ||
+        uav_.finished())  // depleted on its way there
+      return;
+    const std::string why = uav_.on_charger_arrived(w_.graph.id(uav_plan_node_), s.t_s);
+    if (!why.empty()) broken("UAV", "RendezvousStatus", why);
   });
   // RendezvousStatus (both vehicles) and the UAV's outcome -> planner.
   bus_.subscribe<RendezvousStatusIn>([this](const RendezvousStatusIn& s) {

@@ -467,7 +467,8 @@ int MissionPlanner::restore(const std::vector<json>& records) {
       const json& u = (*outcome)["uav"];
       uav = UavOutcome{u.at("outcome").get<std::string>(), u.at("total_time_s").get<double>(),
                        u.at("distance_m").get<double>(), u.at("final_energy_j").get<double>(),
-                       u.at("rendezvous_count").get<int>(), u.value("extra", json())};
+                       u.at("rendezvous_count").get<int>(), u.value("extra", json()),
+                       outcome->value("reason", "")};  // a UAV's own abort is the mission's reason
     }
     finish(outcome->at("outcome").get<std::string>(), outcome->value("reason", ""), uav,
            outcome->value("extra", json::object()));
@@ -478,13 +479,16 @@ int MissionPlanner::restore(const std::vector<json>& records) {
 
 std::string MissionPlanner::on_uav_outcome(const UavOutcome& o) {
   if (finished_) return {};
-  if (o.outcome != "completed" && o.outcome != "uav_depleted") return reject("outcome", "unknown outcome \"" + o.outcome + "\"");
+  if (o.outcome != "completed" && o.outcome != "uav_depleted" && o.outcome != "aborted")
+    return reject("outcome", "unknown outcome \"" + o.outcome + "\"");
+  if ((o.outcome == "aborted") == o.reason.empty())
+    return reject("outcome", "an aborted outcome states its reason, and only an aborted one");
   if (!std::isfinite(o.total_time_s) || !std::isfinite(o.distance_m) || o.total_time_s < last_t_)
     return reject("outcome", "non-finite or inconsistent outcome fields");
   const int K = world().scenario.legs();
   if (o.outcome == "completed" && next_k_ != K)
     return reject("outcome", "completed reported after " + std::to_string(next_k_) + " of " + std::to_string(K) + " decisions");
-  finish(o.outcome, "", o);
+  finish(o.outcome, o.reason, o);
   return {};
 }
 

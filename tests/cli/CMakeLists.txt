@@ -247,6 +247,10 @@ if(RDV_BUILD_DDS)
     COMMAND ${UAV} --scenario ${SC}/toy.json --lease inf)
   rdv_cli_case(uav_request_below_nan 2 ERR "--request-rendezvous-below: must be a finite number, got nan"
     COMMAND ${UAV} --scenario ${SC}/toy.json --request-rendezvous-below nan)
+  rdv_cli_case(uav_charger_wait_0 2 ERR "--charger-wait: must be in \\[0.001, 604800\\], got 0"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --charger-wait 0)
+  rdv_cli_case(uav_charger_wait_nan 2 ERR "--charger-wait: must be a finite number, got nan"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --charger-wait nan)
   rdv_cli_case(ugv_planner_wait_minus_inf 2 ERR "--planner-wait: must be a finite number, got -inf"
     COMMAND ${UGV} --scenario ${SC}/toy.json --planner-wait -inf)
   rdv_cli_case(ugv_missing_scenario 2 ERR "--scenario is required" COMMAND ${UGV})

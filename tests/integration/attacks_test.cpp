@@ -1,12 +1,17 @@
 // The attacks of docs/security.md in insecure mode (no DDS-Security): a rogue participant on the
 // mission's domain answers the UAV's decision points with a rendezvous far away (hijack), or
 // announces a false abort. The vehicles obey only the planner the announcement names (by its
-// participant), so neither changes the outcome; each is logged with its sender.
+// participant), so neither changes the outcome; each is logged with its sender. Without
+// DDS-Security a participant may take the planner's name: then its rendezvous is obeyed, but the
+// UAV charges only when its UGV reports it is there (docs/distributed.md, "A charge needs a
+// charger"), so the mission ends naming the missing charger.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "mission_fixture.hpp"
 #include "rdv/dds/dds.hpp"
@@ -84,6 +89,68 @@ TEST(Attacks, ForgedAbortAnnouncementChangesNothing) {
   EXPECT_TRUE(m.uav->output_contains("rejected announcement")) << m.uav->output();
   EXPECT_TRUE(m.uav->output_contains("participant \"rogue\"")) << m.uav->output();
   EXPECT_TRUE(m.ugv->output_contains("participant \"rogue\"")) << m.ugv->output();
+}
+
+TEST(Attacks, AnImpostorPlannersRendezvousWithoutTheUgvEndsAsChargerMissing) {
+  constexpr double kChargerWait = 2.0;  // --charger-wait [s]
+  MissionSpec sp = spec("toy", 1, 100.0, {"--charger-wait", "2"});
+  Mission m(sp);
+  // Named like the team's planner (insecure: the name is all a sender check sees), there before it.
+  rdv::dds::DdsSettings ds = rogue_settings(m);
+  ds.participant_name = rdv::dds::member_name(m.team(), "planner");
+  rdv::dds::Participant impostor(ds);
+  rdv::dds::Writer<rdv::msg::UavCommand> commands(impostor);
+  std::atomic<bool> sent{false};
+  std::atomic<bool> arrived_at_node{false};
+  std::mutex mu;
+  std::vector<rdv::msg::RendezvousStatusKind> uav_statuses;
+  // Answers the first decision point at once with a rendezvous the UAV accepts: road node n1 of
+  // the toy scenario, at a meet time inside what the scenario allows; the UGV is never told.
+  rdv::dds::Reader<rdv::msg::UavState> states(impostor, [&](const rdv::msg::UavState& s) {
+    if (s.team_id() != m.team() || s.request_id() != 1 || sent.exchange(true)) return;
+    rdv::msg::UavCommand c;
+    c.team_id(s.team_id());
+    c.vehicle_id(s.vehicle_id());
+    c.sim_time_s(s.sim_time_s());
+    c.request_id(s.request_id());
+    c.k(s.k());
+    c.action(3);  // rendezvous_br
+    c.rendezvous_node("n1");
+    c.x(1000.0);
+    c.y(0.0);
+    c.meet_time_s(s.sim_time_s() + 200.0);
+    c.plan_id(999999);
+    commands.write(c);
+  });
+  rdv::dds::Reader<rdv::msg::RendezvousStatus> statuses(impostor, [&](const rdv::msg::RendezvousStatus& s) {
+    if (s.team_id() != m.team() || s.vehicle_id() != "uav1") return;
+    std::lock_guard<std::mutex> lock(mu);
+    uav_statuses.push_back(s.status());
+    if (s.status() == rdv::msg::RDV_ARRIVED) arrived_at_node = true;
+  });
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return arrived_at_node.load(); }, 60s)) << m.uav->output();
+  const auto landed = Clock::now();
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 30s)) << m.planner->output() << m.uav->output();
+  // The meet time (200 s of sim time at x100, from the decision) comes ~0.8 s after landing
+  // (80 s of flight), then the charger wait.
+  EXPECT_GE(std::chrono::duration<double>(Clock::now() - landed).count(), kChargerWait) << "aborted before --charger-wait had passed";
+  const auto rc = m.planner->wait_exit(10s);
+  ASSERT_TRUE(rc.has_value()) << m.planner->output();
+  EXPECT_EQ(*rc, 2) << m.planner->output();
+  for (Child* c : {m.uav.get(), m.ugv.get()}) {
+    const auto crc = c->wait_exit(10s);
+    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
+    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
+  }
+  const std::string reason = "charger_missing: ugv1 did not report its arrival at n1 within 2 s";
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "aborted");
+  EXPECT_EQ(s.at("reason"), reason);
+  EXPECT_TRUE(m.uav->output_contains("uav: " + reason + " (--charger-wait)")) << m.uav->output();
+  std::lock_guard<std::mutex> lock(mu);
+  EXPECT_EQ(uav_statuses, (std::vector<rdv::msg::RendezvousStatusKind>{rdv::msg::RDV_ARRIVED, rdv::msg::RDV_ABORTED}))
+      << "the UAV must land, wait and give up: never charge";
 }
 
 }  // namespace

@@ -22,8 +22,9 @@ const char* to_string(Phase p) {
   return "unknown";
 }
 
-MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks)
-    : sc_(scenario), vehicle_(vehicle), cb_(std::move(callbacks)) {
+MissionExecutor::MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks,
+                                 bool await_charger)
+    : sc_(scenario), vehicle_(vehicle), cb_(std::move(callbacks)), await_charger_(await_charger) {
   if (sc_.legs() < 1) throw InputError("UAV mission: the tour has no legs");
   for (const auto& e : sc_.road_edges) road_length_m_ += e.length_m;
 }
@@ -66,6 +67,9 @@ void MissionExecutor::restart() {
   rv_meet_s_ = 0.0;
   rv_next_ = {};
   rv_v_ = 0.0;
+  rv_open_ = false;
+  rv_charger_ = false;
+  rv_waiting_ = false;
 }
 
 void MissionExecutor::start() {
@@ -93,15 +97,17 @@ void MissionExecutor::decision_point() {
   report(Phase::kAtTaskNode, pending_request_);
 }
 
-void MissionExecutor::finish(const std::string& outcome) {
+void MissionExecutor::finish(const std::string& outcome, const std::string& reason) {
   finished_ = true;
   pending_request_ = 0;
   result_.outcome = outcome;
+  result_.reason = reason;
   result_.total_time_s = vehicle_.sim_time_s();
   result_.energy_j = vehicle_.energy_j();
   result_.final_k = k_;
   result_.xy = vehicle_.position();
-  report(outcome == "completed" ? Phase::kCompleted : Phase::kDepleted);
+  if (outcome == "completed" || outcome == "uav_depleted")
+    report(outcome == "completed" ? Phase::kCompleted : Phase::kDepleted);  // aborted: it stays landed
   if (cb_.on_finished) cb_.on_finished(result_);
 }
 
@@ -142,6 +148,9 @@ std::string MissionExecutor::on_command(const Command& c) {
   rv_meet_s_ = c.meet_time_s;
   rv_next_ = next;
   rv_v_ = v;
+  rv_open_ = await_charger_;
+  rv_charger_ = !await_charger_;
+  rv_waiting_ = false;
   report(Phase::kFlyingToRendezvous);
   vehicle_.fly_to(c.rendezvous_xy, v, [this](const FlightResult& r) {
     if (stopped_) return;
@@ -156,19 +165,53 @@ std::string MissionExecutor::on_command(const Command& c) {
     report(Phase::kLandedWaiting);
     vehicle_.wait_until(rv_meet_s_, [this] {
       if (stopped_) return;
-      if (cb_.on_rendezvous_status)
-        cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kCharging, rv_node_});
-      report(Phase::kCharging);
-      vehicle_.recharge(sc_.recharge_s, [this] {
-        if (stopped_) return;
-        if (cb_.on_rendezvous_status)
-          cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, rv_node_});
-        report(Phase::kFlying);
-        vehicle_.flying_into_tour_node(k_ + 1);
-        vehicle_.fly_to(rv_next_, rv_v_, [this](const FlightResult& r2) { after_leg(r2, true); });
-      });
+      if (rv_charger_) {
+        charge();
+        return;
+      }
+      rv_waiting_ = true;  // on_charger_arrived charges, or charger_missing ends the mission
+      if (cb_.on_waiting_for_charger) cb_.on_waiting_for_charger();
     });
   });
+  return {};
+}
+
+void MissionExecutor::charge() {
+  rv_open_ = rv_charger_ = rv_waiting_ = false;
+  if (cb_.on_rendezvous_status)
+    cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kCharging, rv_node_});
+  report(Phase::kCharging);
+  vehicle_.recharge(sc_.recharge_s, [this] {
+    if (stopped_) return;
+    if (cb_.on_rendezvous_status)
+      cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, rv_node_});
+    report(Phase::kFlying);
+    vehicle_.flying_into_tour_node(k_ + 1);
+    vehicle_.fly_to(rv_next_, rv_v_, [this](const FlightResult& r2) { after_leg(r2, true); });
+  });
+}
+
+std::string MissionExecutor::on_charger_arrived(const std::string& node, double t_s) {
+  if (finished_ || stopped_ || !rv_open_) return "no rendezvous is under way";
+  if (node != rv_node_) return "the rendezvous under way is at " + rv_node_ + ", not " + node;
+  if (!std::isfinite(t_s)) return "non-finite arrival time";
+  if (rv_charger_) return "the charger's arrival at " + node + " is known already";
+  rv_charger_ = true;
+  if (rv_waiting_) {
+    rv_waiting_ = false;
+    vehicle_.wait_until(t_s, [this] {
+      if (!stopped_) charge();
+    });
+  }
+  return {};
+}
+
+std::string MissionExecutor::charger_missing(const std::string& reason) {
+  if (!rv_waiting_ || finished_ || stopped_) return "not waiting for the charger";
+  rv_open_ = rv_waiting_ = false;
+  if (cb_.on_rendezvous_status)
+    cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kAborted, rv_node_});
+  finish("aborted", reason);
   return {};
 }
 

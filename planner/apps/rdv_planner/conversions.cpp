@@ -66,6 +66,7 @@ UavOutcome to_uav_outcome(const msg::MissionEvent& m) {
     o.distance_m = j.at("distance_m").get<double>();
     o.final_energy_j = j.at("final_energy_j").get<double>();
     o.rendezvous_count = j.at("rendezvous_count").get<int>();
+    o.reason = j.value("reason", std::string{});
   } catch (const json::exception& e) {
     throw InputError(std::string("outcome payload: ") + e.what());
   }

@@ -208,7 +208,8 @@ struct Event {
 
 /// A toy mission with the simulated UAV, recording every callback.
 struct Harness {
-  explicit Harness(common::Scenario s, std::uint64_t seed = 1, const common::Disturbances& d = {})
+  explicit Harness(common::Scenario s, std::uint64_t seed = 1, const common::Disturbances& d = {},
+                   bool await_charger = false)
       : sc(std::move(s)), uav(config(sc, seed, d), sched) {
     MissionExecutor::Callbacks cb;
     cb.on_state = [this](const StateReport& r) {
@@ -221,7 +222,7 @@ struct Harness {
     cb.on_finished = [this](const MissionResult& r) {
       events.push_back({Event::kFinished, r.total_time_s, r.final_k, r.energy_j, {}, {}, 0, r.outcome});
     };
-    exec = std::make_unique<MissionExecutor>(sc, uav, cb);
+    exec = std::make_unique<MissionExecutor>(sc, uav, cb, await_charger);
   }
 
   Command forward(Action a = Action::kForwardBe) const {
@@ -600,6 +601,129 @@ TEST(MissionExecutor, StopEndsReportingMidLegAndRefusesAPendingDecision) {
     h.sched.run_all();
     EXPECT_EQ(h.events.size(), n);
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// A charge needs a charger (docs/distributed.md): with await_charger, the UAV charges only
+// after the UGV it meets has reported its arrival at the rendezvous node.
+
+/// A harness that awaits the charger, commanded to meet at n1 at sim time 400 s, landed there.
+struct ChargerHarness : Harness {
+  static constexpr double kMeet = 400.0;
+  ChargerHarness() : Harness(toy(), 4, {}, true) {
+    exec->start();
+    EXPECT_EQ(exec->on_command(rendezvous({1000.0, 0.0}, kMeet, "n1")), "");
+    sched.run_one();  // landed at n1, before the meet time
+  }
+  bool charged() const {
+    for (const Event& e : events)
+      if (e.kind == Event::kStatus && e.status == RendezvousStatus::kCharging) return true;
+    return false;
+  }
+};
+
+TEST(MissionExecutor, AwaitingTheChargerNoChargeBeforeTheUgvArrives) {
+  ChargerHarness h;
+  EXPECT_FALSE(h.exec->waiting_for_charger());
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), ChargerHarness::kMeet);  // the meet time: no UGV
+  EXPECT_TRUE(h.exec->waiting_for_charger());
+  EXPECT_FALSE(h.charged());
+  EXPECT_EQ(h.sched.pending(), 0u);  // landed, waiting: nothing scheduled
+  EXPECT_FALSE(h.exec->finished());
+  EXPECT_EQ(h.uav.energy_j(), h.sc.uav.battery_j - reference_leg(h.sc, 4, 0, h.sc.tour_point(0), {1000.0, 0.0},
+                                                                 h.sc.uav.speed_be_mps, h.sc.uav.battery_j)
+                                                       .energy_j);
+}
+
+TEST(MissionExecutor, AwaitingTheChargerAnArrivalBeforeTheMeetChargesAtTheMeetExactlyAsWithout) {
+  Harness today(toy(), 4);
+  today.exec->start();
+  ASSERT_EQ(today.exec->on_command(today.rendezvous({1000.0, 0.0}, ChargerHarness::kMeet, "n1")), "");
+  today.sched.run_all();
+  ChargerHarness h;
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", 350.0), "");
+  h.sched.run_all();
+  ASSERT_EQ(h.events.size(), today.events.size());
+  for (std::size_t i = 0; i < h.events.size(); ++i) {
+    EXPECT_EQ(h.events[i].kind, today.events[i].kind) << i;
+    EXPECT_EQ(h.events[i].t_s, today.events[i].t_s) << i;  // bit-identical
+    EXPECT_EQ(h.events[i].energy_j, today.events[i].energy_j) << i;
+    EXPECT_EQ(h.events[i].phase, today.events[i].phase) << i;
+    EXPECT_EQ(h.events[i].status, today.events[i].status) << i;
+  }
+  expect_status(h.events[4], RendezvousStatus::kCharging, 0, ChargerHarness::kMeet, "n1");
+  EXPECT_FALSE(h.exec->waiting_for_charger());
+}
+
+TEST(MissionExecutor, AwaitingTheChargerAnArrivalAfterTheMeetChargesFromTheArrival) {
+  ChargerHarness h;
+  h.sched.run_one();  // the meet time
+  ASSERT_TRUE(h.exec->waiting_for_charger());
+  const double arrival = 450.0;
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", arrival), "");
+  EXPECT_FALSE(h.exec->waiting_for_charger());
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), arrival);
+  ASSERT_EQ(h.events.size(), 6u);
+  expect_status(h.events[4], RendezvousStatus::kCharging, 0, arrival, "n1");
+  EXPECT_EQ(h.events[5].phase, Phase::kCharging);
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), arrival + h.sc.recharge_s);
+  expect_status(h.events[6], RendezvousStatus::kDone, 0, arrival + h.sc.recharge_s, "n1");
+  EXPECT_EQ(h.uav.energy_j(), h.sc.uav.battery_j);
+  // The charge has started: a repeated arrival is ignored.
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", arrival), "no rendezvous is under way");
+}
+
+TEST(MissionExecutor, AwaitingTheChargerAnArrivalElsewhereOrWithoutARendezvousIsIgnored) {
+  {
+    Harness h(toy(), 4, {}, true);
+    h.exec->start();
+    EXPECT_EQ(h.exec->on_charger_arrived("n1", 0.0), "no rendezvous is under way");
+  }
+  ChargerHarness h;
+  EXPECT_EQ(h.exec->on_charger_arrived("n2", 350.0), "the rendezvous under way is at n1, not n2");
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", std::numeric_limits<double>::quiet_NaN()), "non-finite arrival time");
+  h.sched.run_all();
+  EXPECT_TRUE(h.exec->waiting_for_charger());
+  EXPECT_FALSE(h.charged());
+  // Without await_charger the executor takes no arrivals.
+  Harness today(toy(), 4);
+  today.exec->start();
+  ASSERT_EQ(today.exec->on_command(today.rendezvous({1000.0, 0.0}, ChargerHarness::kMeet, "n1")), "");
+  EXPECT_EQ(today.exec->on_charger_arrived("n1", 350.0), "no rendezvous is under way");
+}
+
+TEST(MissionExecutor, ChargerMissingAbortsTheRendezvousAndEndsTheMission) {
+  ChargerHarness h;
+  EXPECT_EQ(h.exec->charger_missing("charger_missing: too early"), "not waiting for the charger");
+  h.sched.run_one();  // the meet time
+  const std::string reason = "charger_missing: ugv1 did not report its arrival at n1 within 30 s";
+  const auto n = h.events.size();
+  EXPECT_EQ(h.exec->charger_missing(reason), "");
+  ASSERT_EQ(h.events.size(), n + 2);  // aborted, then the outcome (no phase: it stays landed)
+  expect_status(h.events[n], RendezvousStatus::kAborted, 0, ChargerHarness::kMeet, "n1");
+  EXPECT_EQ(h.events[n + 1].kind, Event::kFinished);
+  EXPECT_EQ(h.events[n + 1].node, "aborted");
+  EXPECT_TRUE(h.exec->finished());
+  EXPECT_FALSE(h.exec->waiting_for_charger());
+  EXPECT_EQ(h.exec->result().outcome, "aborted");
+  EXPECT_EQ(h.exec->result().reason, reason);
+  EXPECT_DOUBLE_EQ(h.exec->result().total_time_s, ChargerHarness::kMeet);
+  EXPECT_EQ(h.exec->charger_missing(reason), "not waiting for the charger");
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", 500.0), "no rendezvous is under way");
+  EXPECT_EQ(h.sched.pending(), 0u);
+  EXPECT_FALSE(h.charged());
+}
+
+TEST(MissionExecutor, RestartForgetsTheChargerWait) {
+  ChargerHarness h;
+  h.sched.run_one();
+  ASSERT_TRUE(h.exec->waiting_for_charger());
+  h.uav.restart(4, 0);
+  h.exec->restart();
+  EXPECT_FALSE(h.exec->waiting_for_charger());
+  EXPECT_EQ(h.exec->charger_missing("charger_missing: x"), "not waiting for the charger");
+  h.exec->start();
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", 0.0), "no rendezvous is under way");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -84,7 +84,7 @@ nlohmann::json outcome_payload(const uav::MissionResult& r) {
   for (const auto& n : r.nodes)
     nodes.push_back({{"k", n.k}, {"time_s", n.t_s}, {"energy_j", n.energy_j}, {"action", uav::to_string(n.action)},
                      {"rendezvous_node", n.rendezvous_node}});
-  return {{"outcome", r.outcome},
+  nlohmann::json j = {{"outcome", r.outcome},
           {"total_time_s", r.total_time_s},
           {"distance_m", r.distance_m},
           {"final_energy_j", r.energy_j},
@@ -94,6 +94,8 @@ nlohmann::json outcome_payload(const uav::MissionResult& r) {
           {"final_x", r.xy.x},
           {"final_y", r.xy.y},
           {"nodes", nodes}};
+  if (!r.reason.empty()) j["reason"] = r.reason;
+  return j;
 }
 
 nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id) {

@@ -14,5 +14,10 @@ int main(int argc, char** argv) {
         app.add_option("--request-rendezvous-below", opt.request_rendezvous_below_soc,
                        "Ask the planner for a rendezvous at a decision point below this state of charge (0: never)")
             ->check(rdv::common::finite_range(0.0, 1.0));
+        app.add_option("--charger-wait", opt.charger_wait_s,
+                       "Landed at a rendezvous past the meet time, wait this long [s, wall] for the UGV's arrival, "
+                       "then abort the mission (charger_missing)")
+            ->check(rdv::dds::finite_in(rdv::dds::kMinWaitS, rdv::dds::kMaxWaitS))
+            ->capture_default_str();
       });
 }

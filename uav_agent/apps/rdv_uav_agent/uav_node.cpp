@@ -16,6 +16,11 @@ namespace asio = boost::asio;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
+namespace {
+/// The key of a rendezvous command's journal record holding the UGV's arrival [sim s].
+constexpr const char* kChargerArrival = "charger_arrival_s";
+}  // namespace
+
 std::pair<double, double> median_p99(std::vector<double> v) {
   if (v.empty()) return {0.0, 0.0};
   std::sort(v.begin(), v.end());
@@ -38,7 +43,9 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
                   scenario, opt),
       sc_(std::move(scenario)),
       ids_(opt.ids),
-      request_rendezvous_below_soc_(opt.request_rendezvous_below_soc) {
+      request_rendezvous_below_soc_(opt.request_rendezvous_below_soc),
+      charger_wait_s_(opt.charger_wait_s),
+      charger_timer_(io) {
   using dds::QosKind;
   // The endpoint table (topic type, QoS, peers to reach before flying, watched peer, handler).
   state_writer_ = &table().writer<msg::UavState>(
@@ -52,6 +59,11 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
   table().reader<msg::UavCommand>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
       [this](const msg::UavCommand& m, const dds::Sender& from) { handle(m, from); });
+  // The UGV's arrival at the rendezvous: the UAV charges only then (docs/distributed.md, "A
+  // charge needs a charger"). The UGV sends its last status again when this UAV (re)joins.
+  table().reader<msg::RendezvousStatus>(
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {}, .watch = {}},
+      [this](const msg::RendezvousStatus& m, const dds::Sender& from) { handle(m, from); });
   // A (re)started planner or UGV may not have what the mission waits on: send it again.
   table().on_peer_joined = [this](const std::string&) { resend_pending(); };
 }
@@ -64,6 +76,7 @@ void UavNode::send_event(const std::string& kind, const std::string& text, doubl
 }
 
 void UavNode::stop() {
+  charger_timer_.cancel();
   if (executor_) executor_->stop();
 }
 
@@ -105,8 +118,15 @@ void UavNode::start() {
     if (s.request_id != 0) {
       pending_point_ = s;
       if (replay_next_ < commands_.size()) {  // answered before the restart: re-apply, do not ask again
-        const auto [c, plan_id] = command_from_checkpoint(commands_[replay_next_++]);
-        asio::post(io(), [this, c, plan_id] { apply(c, plan_id, true); });
+        const json& record = commands_[replay_next_++];
+        const auto [c, plan_id] = command_from_checkpoint(record);
+        // The UGV's arrival it had (journaled with it): the replay charges where the run did.
+        std::optional<double> arrival;
+        if (record.contains(kChargerArrival)) arrival = record.at(kChargerArrival).get<double>();
+        asio::post(io(), [this, c, plan_id, arrival] {
+          if (arrival) ugv_arrival_ = {plan_id, *arrival};
+          apply(c, plan_id, true);
+        });
         return;
       }
       publish(s);
@@ -143,7 +163,8 @@ void UavNode::start() {
     progress(buf);
     // Stay until the planner announces the end (or is lost).
   };
-  executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb);
+  cb.on_waiting_for_charger = [this] { wait_for_charger(); };
+  executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb, /*await_charger=*/true);
   report_disturbances(
       [this](const std::string& text) { send_event("disturbances", text, 0.0, 0, common::to_json(disturbances())); });
   progress("[uav] mission running: seed " + std::to_string(announced.seed()) + ", time scale " +
@@ -155,7 +176,6 @@ void UavNode::start() {
 void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed) {
   if (!active()) return;
   if (!replayed) commands_.push_back(checkpoint_json(c, plan_id));  // before it runs: its reports are counted after it
-  if (common::is_rendezvous(c.action)) rendezvous_plan_id_ = plan_id;
   pending_point_.reset();
   const std::string why = executor_->on_command(c);
   if (!why.empty()) {
@@ -171,6 +191,11 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
   }
   if (!replayed) replay_next_ = commands_.size();
   last_applied_request_ = c.request_id;
+  if (common::is_rendezvous(c.action)) {
+    rendezvous_plan_id_ = plan_id;
+    rendezvous_node_ = c.rendezvous_node;
+    charger_arrived();  // the UGV may have reported it already
+  }
   if (received_) apply_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - *received_).count());
   received_.reset();
   save();
@@ -179,6 +204,53 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
   std::snprintf(buf, sizeof buf, "[uav] tour node %2d: %s%s%s", c.k, uav::to_string(c.action),
                 c.rendezvous_node.empty() ? "" : " at ", c.rendezvous_node.c_str());
   progress(buf);
+}
+
+void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
+  if (m.team_id() != ids_.team_id || !mission() || m.vehicle_id() != mission()->ugv_id())
+    return;  // the planner's reader takes the UAV's own and other teams' statuses
+  // Only the team's UGV says it is there (docs/security.md).
+  if (!from.is(mission()->team_id(), mission()->ugv_id())) {
+    const std::string why = "not from the team's UGV: sent by " + from.describe();
+    spdlog::warn("uav: rejected RendezvousStatus (plan {}): {}", m.plan_id(), why);
+    send_event("rejected", "RendezvousStatus: " + why, executor_ ? vehicle_->sim_time_s() : 0.0, 0,
+               {{"sender", from.describe()}});
+    return;
+  }
+  if (m.status() != msg::RDV_ARRIVED || !std::isfinite(m.sim_time_s())) return;
+  ugv_arrival_ = {m.plan_id(), m.sim_time_s()};
+  charger_arrived();
+}
+
+// The UGV's arrival, once both it and the command of its plan are in.
+void UavNode::charger_arrived() {
+  if (!executor_ || !ugv_arrival_ || ugv_arrival_->first != rendezvous_plan_id_ || rendezvous_plan_id_ == 0) return;
+  const double t_s = ugv_arrival_->second;
+  ugv_arrival_.reset();
+  const std::string why = executor_->on_charger_arrived(rendezvous_node_, t_s);
+  if (!why.empty()) {
+    spdlog::debug("uav: the UGV's arrival for plan {} changes nothing: {}", rendezvous_plan_id_, why);
+    return;
+  }
+  charger_timer_.cancel();
+  if (replay_next_ < commands_.size()) return;  // an earlier command of the journal: recorded already
+  commands_[commands_.size() - 1][kChargerArrival] = t_s;  // the rendezvous under way is the last command
+  save();
+}
+
+void UavNode::wait_for_charger() {
+  charger_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(charger_wait_s_)));
+  charger_timer_.async_wait([this](const boost::system::error_code& ec) {
+    if (ec || !active() || !executor_->waiting_for_charger()) return;
+    const std::string& ugv = mission()->ugv_id();
+    char bound[32];
+    std::snprintf(bound, sizeof bound, "%g", charger_wait_s_);
+    const std::string reason = "charger_missing: " + ugv + " did not report its arrival at " + rendezvous_node_ +
+                               " within " + bound + " s";
+    spdlog::warn("uav: {} (--charger-wait)", reason);
+    executor_->charger_missing(reason);
+  });
 }
 
 void UavNode::publish(const uav::StateReport& s) {

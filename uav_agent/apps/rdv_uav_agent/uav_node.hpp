@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include "conversions.hpp"
 #include "rdv/common/scenario.hpp"
@@ -35,6 +36,7 @@ using AsioScheduler = dds::PacedScheduler<uav::Scheduler>;
 struct UavOptions : dds::VehicleOptions {
   Ids ids{"team1", "uav1"};
   double request_rendezvous_below_soc = 0.0;  ///< ask for a rendezvous below this state of charge (0: never)
+  double charger_wait_s = 30.0;  ///< wall time waited for the UGV's arrival past the meet time (--charger-wait)
 };
 
 class UavNode final : public dds::VehicleNode {
@@ -46,6 +48,9 @@ class UavNode final : public dds::VehicleNode {
   void start() override;
   void stop() override;
   void handle(const msg::UavCommand& m, const dds::Sender& from);
+  void handle(const msg::RendezvousStatus& m, const dds::Sender& from);
+  void charger_arrived();
+  void wait_for_charger();
   void apply(const uav::Command& c, std::uint64_t plan_id, bool replayed);
   void publish(const uav::StateReport& s);
   void save();
@@ -56,10 +61,16 @@ class UavNode final : public dds::VehicleNode {
   common::Scenario sc_;
   Ids ids_;
   double request_rendezvous_below_soc_;
+  double charger_wait_s_;
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<uav::SimulatedUav> vehicle_;
   std::unique_ptr<uav::MissionExecutor> executor_;
   std::uint64_t rendezvous_plan_id_ = 0;  ///< of the rendezvous under way (its command's plan_id)
+  std::string rendezvous_node_;           ///< its road node
+  /// The UGV's last arrival report (plan id, sim time): it may come before the command it
+  /// answers is applied (event-driven pacing, a replay after a restart).
+  std::optional<std::pair<std::uint64_t, double>> ugv_arrival_;
+  boost::asio::steady_timer charger_timer_;  ///< --charger-wait, from the meet time on
   std::uint64_t last_applied_request_ = 0;
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent
   std::vector<double> round_trip_s_;  ///< decision point sent -> its command received, by decision

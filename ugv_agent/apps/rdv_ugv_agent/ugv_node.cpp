@@ -27,8 +27,9 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
   // The endpoint table (topic type, QoS, peers to reach before answering, watched peer, handler).
   state_writer_ = &table().writer<msg::UgvState>(
       {.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = {}});
+  // The UAV reads it too: it charges only once this UGV reported its arrival.
   status_writer_ = &table().writer<msg::RendezvousStatus>(
-      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+      {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner", "uav"}, .watch = {}});
   event_writer_ = &table().writer<msg::MissionEvent>({});
   read_announcements();
   table().reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = false, .reach = {}, .watch = {}},
@@ -42,10 +43,15 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
       {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
       [this](const msg::RendezvousPlan& m, const dds::Sender& from) { handle(Input(m), from); });
   // A (re)started planner may not have our last answer: send it again.
+  // A (re)started UAV may not have our last arrival (it charges only after it): send it again.
   table().on_peer_joined = [this](const std::string& role) {
-    if (role == "planner" && last_answer_ && !replaying_ && active())
+    if (replaying_ || !active()) return;
+    if (role == "planner" && last_answer_)
       if (!state_writer_->write(to_msg(*last_answer_, *world_, ids_, next_seq())))
         spdlog::error("ugv: UgvState not written");
+    if (role == "uav" && last_arrival_)
+      if (!status_writer_->write(to_msg(*last_arrival_, ids_, next_seq())))
+        spdlog::error("ugv: RendezvousStatus not written");
   };
 }
 
@@ -77,7 +83,9 @@ void UgvNode::start() {
   ugv::UgvExecutor::Callbacks cb;
   cb.on_state = [this](const ugv::StateAnswer& a) { answer(a); };
   cb.on_rendezvous_status = [this](const ugv::StatusReport& s) {
-    if (!active() || !fresh_report()) return;
+    if (!active()) return;
+    if (s.status == ugv::RendezvousStatus::kArrived) last_arrival_ = s;  // sent or not before a restart
+    if (!fresh_report()) return;
     if (!status_writer_->write(to_msg(s, ids_, next_seq()))) spdlog::error("ugv: RendezvousStatus not written");
     save();
     char buf[160];

@@ -63,6 +63,7 @@ class UgvNode final : public dds::VehicleNode {
   nlohmann::json orders_ = nlohmann::json::array();  ///< accepted, in order (the checkpoint's journal)
   bool replaying_ = false;
   std::optional<ugv::StateAnswer> last_answer_;
+  std::optional<ugv::StatusReport> last_arrival_;  ///< the last rendezvous arrival (sent again to a rejoining UAV)
   std::int64_t origin_unix_ns_ = 0;
 
   dds::Writer<msg::UgvState>* state_writer_ = nullptr;

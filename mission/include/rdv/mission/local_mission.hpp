@@ -101,6 +101,7 @@ class LocalMission {
   ugv::UgvExecutor ugv_;
   MissionPlanner planner_;
   std::uint64_t uav_plan_id_ = 0;  ///< the plan of the UAV's current rendezvous (as the UAV node keeps it)
+  int uav_plan_node_ = -1;         ///< its road node
   std::vector<std::vector<planner::LegRecord>> legs_;
 };
 

@@ -83,12 +83,13 @@ struct PlanOut {
 
 /// The UAV's final report (MissionEvent kind "outcome", JSON payload).
 struct UavOutcome {
-  std::string outcome;  ///< completed | uav_depleted
+  std::string outcome;  ///< completed | uav_depleted | aborted (the UAV's charger never came)
   double total_time_s = 0.0;
   double distance_m = 0.0;
   double final_energy_j = 0.0;
   int rendezvous_count = 0;
   nlohmann::json extra;  ///< anything else the UAV reported (latencies, legs)
+  std::string reason;    ///< why, when aborted (e.g. "charger_missing: ...")
 };
 
 /// A vehicle's report on a rendezvous plan (RendezvousStatus).

@@ -69,7 +69,8 @@ struct NodeRecord {
 };
 
 struct MissionResult {
-  std::string outcome;  ///< "completed" or "uav_depleted"
+  std::string outcome;  ///< "completed", "uav_depleted" or "aborted" (charger_missing)
+  std::string reason;   ///< why, when "aborted"; empty otherwise
   double total_time_s = 0.0;
   double distance_m = 0.0;
   double energy_j = 0.0;
@@ -86,10 +87,16 @@ class MissionExecutor {
     std::function<void(const StateReport&)> on_state;             ///< decision points + phase changes
     std::function<void(const StatusReport&)> on_rendezvous_status;
     std::function<void(const MissionResult&)> on_finished;
+    /// Landed at the meet time without the charger (await_charger): the node bounds the wait.
+    std::function<void()> on_waiting_for_charger;
   };
 
-  /// `scenario` and `vehicle` must outlive the executor.
-  MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks);
+  /// `scenario` and `vehicle` must outlive the executor. `await_charger`: a rendezvous charges
+  /// only once on_charger_arrived said the UGV is there (the UAV node and the in-process
+  /// mission); false: the UGV is taken to be there at the meet time (the vehicle alone, as in
+  /// the executor's own tests).
+  MissionExecutor(const common::Scenario& scenario, VehicleInterface& vehicle, Callbacks callbacks,
+                  bool await_charger = false);
 
   /// Reports the first decision point (tour node 0). Call once.
   void start();
@@ -104,11 +111,25 @@ class MissionExecutor {
   /// rejected command changes nothing.
   std::string on_command(const Command& c);
 
+  /// The UGV planned to meet the UAV reports its arrival at road node `node` at its sim time
+  /// `t_s`. The UAV starts charging only after it (docs/distributed.md, "A charge needs a
+  /// charger"): at the meet time when the UGV came first, otherwise from max(t_s, now). Returns
+  /// an empty string when taken, otherwise why it was ignored (no rendezvous under way, another
+  /// node, a non-finite time); an ignored arrival changes nothing.
+  std::string on_charger_arrived(const std::string& node, double t_s);
+
+  /// The node's bound on waiting for the charger ran out: reports the rendezvous aborted and
+  /// finishes the mission with outcome "aborted" and `reason`. Returns an empty string when
+  /// done, otherwise why nothing was done (not waiting for the charger).
+  std::string charger_missing(const std::string& reason);
+
   /// Stops the mission (planner asked, or lost): nothing more is flown or reported.
   void stop() { stopped_ = true; }
 
   bool finished() const { return finished_; }
   bool waiting_for_command() const { return pending_request_ != 0; }
+  /// Landed at the rendezvous node after the meet time, the UGV not arrived yet.
+  bool waiting_for_charger() const { return rv_waiting_; }
   std::uint64_t pending_request() const { return pending_request_; }
   int k() const { return k_; }
   const MissionResult& result() const { return result_; }
@@ -117,12 +138,14 @@ class MissionExecutor {
   void decision_point();
   void after_leg(const FlightResult& r, bool to_next_node);
   void report(Phase phase, std::uint64_t request_id = 0);
-  void finish(const std::string& outcome);
+  void finish(const std::string& outcome, const std::string& reason = {});
+  void charge();
   std::string check_rendezvous(const Command& c, double v) const;
 
   const common::Scenario& sc_;
   VehicleInterface& vehicle_;
   Callbacks cb_;
+  bool await_charger_ = false;
   double road_length_m_ = 0.0;  ///< all road edges together: no UGV drive is longer
   // The mission's state (restart() resets every member below).
   int k_ = 0;
@@ -134,11 +157,16 @@ class MissionExecutor {
   bool stopped_ = false;
   MissionResult result_;
   /// The rendezvous under way (its steps' callbacks read it): the road node, the meet time, the
-  /// next tour point and the speed.
+  /// next tour point and the speed; whether it waits for its charger (from the command until the
+  /// charge starts), whether the UGV has reported its arrival, and whether the UAV waits for it
+  /// landed past the meet time.
   std::string rv_node_;
   double rv_meet_s_ = 0.0;
   common::Vec2 rv_next_;
   double rv_v_ = 0.0;
+  bool rv_open_ = false;
+  bool rv_charger_ = false;
+  bool rv_waiting_ = false;
 };
 
 }  // namespace rdv::uav
