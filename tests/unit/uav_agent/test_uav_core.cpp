@@ -668,7 +668,7 @@ TEST(MissionExecutor, AwaitingTheChargerAnArrivalAfterTheMeetChargesFromTheArriv
   EXPECT_EQ(h.events[5].phase, Phase::kCharging);
   EXPECT_DOUBLE_EQ(h.sched.run_one(), arrival + h.sc.recharge_s);
   expect_status(h.events[6], RendezvousStatus::kDone, 0, arrival + h.sc.recharge_s, "n1");
-  EXPECT_EQ(h.uav.energy_j(), h.sc.uav.battery_j);
+  expect_state(h.events[7], Phase::kFlying, 0, arrival + h.sc.recharge_s, h.sc.uav.battery_j);  // full
   // The charge has started: a repeated arrival is ignored.
   EXPECT_EQ(h.exec->on_charger_arrived("n1", arrival), "no rendezvous is under way");
 }
