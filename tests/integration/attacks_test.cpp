@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdint>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -29,6 +30,25 @@ rdv::dds::DdsSettings rogue_settings(const Mission& m) {
   return ds;
 }
 
+/// The answer to decision point `s`: rendezvous_br at road node `node`, point (x, y), meeting
+/// `meet_after_s` after the decision, under plan `plan_id`.
+rdv::msg::UavCommand rendezvous_answer(const rdv::msg::UavState& s, const std::string& node, double x, double y,
+                                       double meet_after_s, std::uint64_t plan_id) {
+  rdv::msg::UavCommand c;
+  c.team_id(s.team_id());
+  c.vehicle_id(s.vehicle_id());
+  c.sim_time_s(s.sim_time_s());
+  c.request_id(s.request_id());
+  c.k(s.k());
+  c.action(3);
+  c.rendezvous_node(node);
+  c.x(x);
+  c.y(y);
+  c.meet_time_s(s.sim_time_s() + meet_after_s);
+  c.plan_id(plan_id);
+  return c;
+}
+
 TEST(Attacks, HijackingCommandsFromAnotherParticipantAreIgnoredAndLogged) {
   Mission m(spec("isr_paper", 3, 1000.0));  // ~8 s of wall time
   rdv::dds::Participant rogue(rogue_settings(m));
@@ -38,19 +58,7 @@ TEST(Attacks, HijackingCommandsFromAnotherParticipantAreIgnoredAndLogged) {
   // (5e6 m, 5e6 m): the attack that used to end the mission as uav_depleted.
   rdv::dds::Reader<rdv::msg::UavState> states(rogue, [&](const rdv::msg::UavState& s) {
     if (s.team_id() != m.team() || s.request_id() == 0) return;
-    rdv::msg::UavCommand c;
-    c.team_id(s.team_id());
-    c.vehicle_id(s.vehicle_id());
-    c.sim_time_s(s.sim_time_s());
-    c.request_id(s.request_id());
-    c.k(s.k());
-    c.action(3);
-    c.rendezvous_node("r5");
-    c.x(5e6);
-    c.y(5e6);
-    c.meet_time_s(s.sim_time_s() + 100.0);
-    c.plan_id(1);
-    if (commands.write(c)) ++sent;
+    if (commands.write(rendezvous_answer(s, "r5", 5e6, 5e6, 100.0, 1))) ++sent;
   });
   m.start_all();
   m.expect_clean_exit(120s);
@@ -108,19 +116,7 @@ TEST(Attacks, AnImpostorPlannersRendezvousWithoutTheUgvEndsAsChargerMissing) {
   // the toy scenario, at a meet time inside what the scenario allows; the UGV is never told.
   rdv::dds::Reader<rdv::msg::UavState> states(impostor, [&](const rdv::msg::UavState& s) {
     if (s.team_id() != m.team() || s.request_id() != 1 || sent.exchange(true)) return;
-    rdv::msg::UavCommand c;
-    c.team_id(s.team_id());
-    c.vehicle_id(s.vehicle_id());
-    c.sim_time_s(s.sim_time_s());
-    c.request_id(s.request_id());
-    c.k(s.k());
-    c.action(3);  // rendezvous_br
-    c.rendezvous_node("n1");
-    c.x(1000.0);
-    c.y(0.0);
-    c.meet_time_s(s.sim_time_s() + 200.0);
-    c.plan_id(999999);
-    commands.write(c);
+    commands.write(rendezvous_answer(s, "n1", 1000.0, 0.0, 200.0, 999999));
   });
   rdv::dds::Reader<rdv::msg::RendezvousStatus> statuses(impostor, [&](const rdv::msg::RendezvousStatus& s) {
     if (s.team_id() != m.team() || s.vehicle_id() != "uav1") return;
