@@ -124,8 +124,8 @@ void UavNode::start() {
         std::optional<double> arrival;
         if (record.contains(kChargerArrival)) arrival = record.at(kChargerArrival).get<double>();
         asio::post(io(), [this, c, plan_id, arrival] {
-          if (arrival) ugv_arrival_ = {plan_id, *arrival};
           apply(c, plan_id, true);
+          if (arrival && rendezvous_plan_id_ == plan_id) charger_arrived(*arrival);
         });
         return;
       }
@@ -194,7 +194,11 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
   if (common::is_rendezvous(c.action)) {
     rendezvous_plan_id_ = plan_id;
     rendezvous_node_ = c.rendezvous_node;
-    charger_arrived();  // the UGV may have reported it already
+    if (ugv_arrival_ && ugv_arrival_->first == plan_id) {  // the UGV reported it already
+      const double t_s = ugv_arrival_->second;
+      ugv_arrival_.reset();
+      charger_arrived(t_s);
+    }
   }
   if (received_) apply_s_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - *received_).count());
   received_.reset();
@@ -218,15 +222,14 @@ void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
     return;
   }
   if (m.status() != msg::RDV_ARRIVED || !std::isfinite(m.sim_time_s())) return;
-  ugv_arrival_ = {m.plan_id(), m.sim_time_s()};
-  charger_arrived();
+  if (executor_ && m.plan_id() == rendezvous_plan_id_)
+    charger_arrived(m.sim_time_s());
+  else
+    ugv_arrival_ = {m.plan_id(), m.sim_time_s()};  // for a command not applied yet
 }
 
-// The UGV's arrival, once both it and the command of its plan are in.
-void UavNode::charger_arrived() {
-  if (!executor_ || !ugv_arrival_ || ugv_arrival_->first != rendezvous_plan_id_ || rendezvous_plan_id_ == 0) return;
-  const double t_s = ugv_arrival_->second;
-  ugv_arrival_.reset();
+// The UGV's arrival at the rendezvous under way: to the executor, and journaled with its command.
+void UavNode::charger_arrived(double t_s) {
   const std::string why = executor_->on_charger_arrived(rendezvous_node_, t_s);
   if (!why.empty()) {
     spdlog::debug("uav: the UGV's arrival for plan {} changes nothing: {}", rendezvous_plan_id_, why);

@@ -49,7 +49,7 @@ class UavNode final : public dds::VehicleNode {
   void stop() override;
   void handle(const msg::UavCommand& m, const dds::Sender& from);
   void handle(const msg::RendezvousStatus& m, const dds::Sender& from);
-  void charger_arrived();
+  void charger_arrived(double t_s);
   void wait_for_charger();
   void apply(const uav::Command& c, std::uint64_t plan_id, bool replayed);
   void publish(const uav::StateReport& s);
