@@ -112,14 +112,15 @@ TEST(Attacks, AnImpostorPlannersRendezvousWithoutTheUgvEndsAsChargerMissing) {
   std::atomic<bool> arrived_at_node{false};
   std::mutex mu;
   std::vector<rdv::msg::RendezvousStatusKind> uav_statuses;
-  // Answers the first decision point at once with a rendezvous the UAV accepts: road node n1 of
-  // the toy scenario, at a meet time inside what the scenario allows; the UGV is never told.
+  // Answers the first decision point it sees at once with a rendezvous the UAV accepts: road node
+  // n1 of the toy scenario, 200 s after the decision (from every toy tour point the UAV flies
+  // there in less, and the UGV could drive anywhere in 889 s); the UGV is never told.
   rdv::dds::Reader<rdv::msg::UavState> states(impostor, [&](const rdv::msg::UavState& s) {
-    if (s.team_id() != m.team() || s.request_id() != 1 || sent.exchange(true)) return;
+    if (s.team_id() != m.team() || s.request_id() == 0 || sent.exchange(true)) return;
     commands.write(rendezvous_answer(s, "n1", 1000.0, 0.0, 200.0, 999999));
   });
   rdv::dds::Reader<rdv::msg::RendezvousStatus> statuses(impostor, [&](const rdv::msg::RendezvousStatus& s) {
-    if (s.team_id() != m.team() || s.vehicle_id() != "uav1") return;
+    if (s.team_id() != m.team() || s.vehicle_id() != "uav1" || s.plan_id() != 999999) return;
     std::lock_guard<std::mutex> lock(mu);
     uav_statuses.push_back(s.status());
     if (s.status() == rdv::msg::RDV_ARRIVED) arrived_at_node = true;

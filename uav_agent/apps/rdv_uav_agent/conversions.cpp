@@ -119,4 +119,12 @@ std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::j
   return {c, j.at("plan_id").get<std::uint64_t>()};
 }
 
+nlohmann::json charger_arrival_json(std::uint64_t plan_id, double t_s) { return {{"plan_id", plan_id}, {"t_s", t_s}}; }
+
+std::optional<double> charger_arrival_for(const nlohmann::json& arrivals, std::uint64_t plan_id) {
+  for (const auto& a : arrivals)
+    if (a.at("plan_id").get<std::uint64_t>() == plan_id) return a.at("t_s").get<double>();
+  return std::nullopt;
+}
+
 }  // namespace rdv::uav_node

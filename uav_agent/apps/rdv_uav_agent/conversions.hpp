@@ -4,6 +4,7 @@
 // validate and throw rdv::InputError naming the bad field.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -30,5 +31,9 @@ nlohmann::json outcome_payload(const uav::MissionResult& r);
 /// A command in the vehicle checkpoint (with the plan id of its rendezvous), and back.
 nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id);
 std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::json& j);
+/// The UGV's arrival [sim s] at the rendezvous of plan `plan_id` in the vehicle checkpoint, and
+/// the one of `plan_id` in the checkpoint's list `arrivals` (none: the UGV had not reported it).
+nlohmann::json charger_arrival_json(std::uint64_t plan_id, double t_s);
+std::optional<double> charger_arrival_for(const nlohmann::json& arrivals, std::uint64_t plan_id);
 
 }  // namespace rdv::uav_node

@@ -16,11 +16,6 @@ namespace asio = boost::asio;
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-namespace {
-/// The key of a rendezvous command's journal record holding the UGV's arrival [sim s].
-constexpr const char* kChargerArrival = "charger_arrival_s";
-}  // namespace
-
 std::pair<double, double> median_p99(std::vector<double> v) {
   if (v.empty()) return {0.0, 0.0};
   std::sort(v.begin(), v.end());
@@ -83,6 +78,7 @@ void UavNode::stop() {
 void UavNode::save() {
   VehicleNode::save({{"origin_unix_ns", origin_unix_ns_},
                      {"commands", commands_},
+                     {"charger_arrivals", charger_arrivals_},
                      {"round_trip_s", round_trip_s_},
                      {"apply_s", apply_s_},
                      {"finished", outcome_.has_value()}});
@@ -105,6 +101,7 @@ void UavNode::start() {
     origin_unix_ns_ = restored()->at("origin_unix_ns").get<std::int64_t>();
     scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
     commands_ = restored()->at("commands");
+    charger_arrivals_ = restored()->value("charger_arrivals", json::array());
     round_trip_s_ = restored()->at("round_trip_s").get<std::vector<double>>();
     apply_s_ = restored()->value("apply_s", std::vector<double>{});
   } else {
@@ -118,11 +115,9 @@ void UavNode::start() {
     if (s.request_id != 0) {
       pending_point_ = s;
       if (replay_next_ < commands_.size()) {  // answered before the restart: re-apply, do not ask again
-        const json& record = commands_[replay_next_++];
-        const auto [c, plan_id] = command_from_checkpoint(record);
-        // The UGV's arrival it had (journaled with it): the replay charges where the run did.
-        std::optional<double> arrival;
-        if (record.contains(kChargerArrival)) arrival = record.at(kChargerArrival).get<double>();
+        const auto [c, plan_id] = command_from_checkpoint(commands_[replay_next_++]);
+        // The UGV's arrival it had (journaled): the replay charges where the run did.
+        const std::optional<double> arrival = charger_arrival_for(charger_arrivals_, plan_id);
         asio::post(io(), [this, c, plan_id, arrival] {
           apply(c, plan_id, true);
           if (arrival && rendezvous_plan_id_ == plan_id) charger_arrived(*arrival);
@@ -236,8 +231,8 @@ void UavNode::charger_arrived(double t_s) {
     return;
   }
   charger_timer_.cancel();
-  if (replay_next_ < commands_.size()) return;  // an earlier command of the journal: recorded already
-  commands_[commands_.size() - 1][kChargerArrival] = t_s;  // the rendezvous under way is the last command
+  if (charger_arrival_for(charger_arrivals_, rendezvous_plan_id_)) return;  // replayed: journaled already
+  charger_arrivals_.push_back(charger_arrival_json(rendezvous_plan_id_, t_s));
   save();
 }
 

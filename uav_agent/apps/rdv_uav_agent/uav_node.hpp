@@ -79,6 +79,7 @@ class UavNode final : public dds::VehicleNode {
 
   // Restart and resume (the base keeps the checkpoint and the count of reports sent).
   nlohmann::json commands_ = nlohmann::json::array();  ///< applied, in order (the checkpoint's journal)
+  nlohmann::json charger_arrivals_ = nlohmann::json::array();  ///< the UGV's arrivals taken, in order (journaled)
   std::size_t replay_next_ = 0;                        ///< next journal command to re-apply
   std::int64_t origin_unix_ns_ = 0;  ///< wall time of sim time 0
   std::optional<uav::StateReport> pending_point_;
