@@ -223,7 +223,7 @@ void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
     ugv_arrival_ = {m.plan_id(), m.sim_time_s()};  // for a command not applied yet
 }
 
-// The UGV's arrival at the rendezvous under way: to the executor, and journaled with its command.
+// The UGV's arrival at the rendezvous under way: to the executor, and journaled (charger_arrivals).
 void UavNode::charger_arrived(double t_s) {
   const std::string why = executor_->on_charger_arrived(rendezvous_node_, t_s);
   if (!why.empty()) {
