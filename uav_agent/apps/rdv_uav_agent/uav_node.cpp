@@ -160,6 +160,10 @@ void UavNode::start() {
   };
   cb.on_waiting_for_charger = [this] { wait_for_charger(); };
   executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb, /*await_charger=*/true);
+  if (early_arrival_) {
+    const auto [m, from] = *std::exchange(early_arrival_, std::nullopt);
+    handle(m, from);  // kept for its command (ugv_arrival_)
+  }
   report_disturbances(
       [this](const std::string& text) { send_event("disturbances", text, 0.0, 0, common::to_json(disturbances())); });
   progress("[uav] mission running: seed " + std::to_string(announced.seed()) + ", time scale " +
@@ -206,18 +210,22 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
 }
 
 void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
-  if (m.team_id() != ids_.team_id || !mission() || m.vehicle_id() != mission()->ugv_id())
-    return;  // the planner's reader takes the UAV's own and other teams' statuses
+  if (m.team_id() != ids_.team_id) return;
+  if (!executor_) {  // the UGV sends its last arrival when this UAV joins, maybe before the announcement
+    if (m.status() == msg::RDV_ARRIVED) early_arrival_ = {m, from};
+    return;
+  }
+  if (m.vehicle_id() != mission()->ugv_id()) return;  // the UAV's own: the planner reads them
   // Only the team's UGV says it is there (docs/security.md).
   if (!from.is(mission()->team_id(), mission()->ugv_id())) {
     const std::string why = "not from the team's UGV: sent by " + from.describe();
     spdlog::warn("uav: rejected RendezvousStatus (plan {}): {}", m.plan_id(), why);
-    send_event("rejected", "RendezvousStatus: " + why, executor_ ? vehicle_->sim_time_s() : 0.0, 0,
+    send_event("rejected", "RendezvousStatus: " + why, vehicle_->sim_time_s(), 0,
                {{"sender", from.describe()}});
     return;
   }
   if (m.status() != msg::RDV_ARRIVED || !std::isfinite(m.sim_time_s())) return;
-  if (executor_ && m.plan_id() == rendezvous_plan_id_)
+  if (m.plan_id() == rendezvous_plan_id_)
     charger_arrived(m.sim_time_s());
   else
     ugv_arrival_ = {m.plan_id(), m.sim_time_s()};  // for a command not applied yet
