@@ -109,7 +109,7 @@ topic_list() { local t; for t in "$@"; do printf '            <topic>rdv/%s</top
 publish_planner=(mission_announcement uav_command rendezvous_plan mission_event)
 subscribe_planner=(uav_state ugv_state rendezvous_status rendezvous_request mission_event)
 publish_uav=(uav_state rendezvous_status rendezvous_request mission_event)
-subscribe_uav=(mission_announcement uav_command)
+subscribe_uav=(mission_announcement uav_command rendezvous_status)
 publish_ugv=(ugv_state rendezvous_status mission_event)
 subscribe_ugv=(mission_announcement uav_state uav_command rendezvous_plan)
 # rdv_view (docs/view.md): reads every topic, writes none.
