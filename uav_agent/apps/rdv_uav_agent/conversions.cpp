@@ -84,7 +84,7 @@ nlohmann::json outcome_payload(const uav::MissionResult& r) {
   for (const auto& n : r.nodes)
     nodes.push_back({{"k", n.k}, {"time_s", n.t_s}, {"energy_j", n.energy_j}, {"action", uav::to_string(n.action)},
                      {"rendezvous_node", n.rendezvous_node}});
-  return {{"outcome", r.outcome},
+  nlohmann::json j = {{"outcome", r.outcome},
           {"total_time_s", r.total_time_s},
           {"distance_m", r.distance_m},
           {"final_energy_j", r.energy_j},
@@ -94,6 +94,8 @@ nlohmann::json outcome_payload(const uav::MissionResult& r) {
           {"final_x", r.xy.x},
           {"final_y", r.xy.y},
           {"nodes", nodes}};
+  if (!r.reason.empty()) j["reason"] = r.reason;
+  return j;
 }
 
 nlohmann::json checkpoint_json(const uav::Command& c, std::uint64_t plan_id) {
@@ -115,6 +117,14 @@ std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::j
   c.meet_time_s = j.at("meet_time_s").get<double>();
   c.off_model = j.at("off_model").get<bool>();
   return {c, j.at("plan_id").get<std::uint64_t>()};
+}
+
+nlohmann::json charger_arrival_json(std::uint64_t plan_id, double t_s) { return {{"plan_id", plan_id}, {"t_s", t_s}}; }
+
+std::optional<double> charger_arrival_for(const nlohmann::json& arrivals, std::uint64_t plan_id) {
+  for (const auto& a : arrivals)
+    if (a.at("plan_id").get<std::uint64_t>() == plan_id) return a.at("t_s").get<double>();
+  return std::nullopt;
 }
 
 }  // namespace rdv::uav_node
