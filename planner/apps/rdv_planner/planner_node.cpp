@@ -167,20 +167,17 @@ void PlannerNode::check_restart(const std::vector<json>& records, const std::str
   if (hash != sc.hash)
     refuse("scenario", "\"" + first.value("scenario", std::string("?")) + "\" (hash " + hash + ")",
            "\"" + sc.name + "\" (hash " + sc.hash + ")", "restart it with the log's scenario file, or use another --out");
+  auto exact = [](double v) {  // as given, to the last digit
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    return std::string(buf);
+  };
   const double delta = first.value("delta", -1.0);
-  if (delta != policy_->info.delta) {
-    char a[32], b[32];
-    std::snprintf(a, sizeof a, "%.17g", delta);
-    std::snprintf(b, sizeof b, "%.17g", policy_->info.delta);
-    refuse("delta", a, b, std::string("restart it with --delta ") + a);
-  }
+  if (delta != policy_->info.delta)
+    refuse("delta", exact(delta), exact(policy_->info.delta), "restart it with --delta " + exact(delta));
   const double scale = first.value("time_scale", -1.0);
-  if (scale != m.time_scale) {
-    char a[32], b[32];
-    std::snprintf(a, sizeof a, "%.17g", scale);
-    std::snprintf(b, sizeof b, "%.17g", m.time_scale);
-    refuse("--time-scale", a, b, std::string("restart it with --time-scale ") + a);
-  }
+  if (scale != m.time_scale)
+    refuse("--time-scale", exact(scale), exact(m.time_scale), "restart it with --time-scale " + exact(scale));
   // A log written before the record named its security mode is not checked for it.
   if (first.contains("security") && first["security"].is_string() && first["security"] != security_mode()) {
     const bool was_on = first["security"] == "on";

@@ -246,10 +246,8 @@ void UavNode::charger_arrived(double t_s) {
 }
 
 void UavNode::wait_for_charger() {
-  charger_timer_.expires_after(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(charger_wait_s_)));
-  charger_timer_.async_wait([this](const boost::system::error_code& ec) {
-    if (ec || !active() || !executor_->waiting_for_charger()) return;
+  dds::run_after(charger_timer_, dds::steady_duration(charger_wait_s_), [this] {
+    if (!active() || !executor_->waiting_for_charger()) return;
     const std::string& ugv = mission()->ugv_id();
     char bound[32];
     std::snprintf(bound, sizeof bound, "%g", charger_wait_s_);
