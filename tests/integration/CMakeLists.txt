@@ -35,7 +35,7 @@ foreach(t netns security)
     set(src security_mission_test.cpp)
   endif()
   add_executable(test_${t}_integration ${src})
-  target_link_libraries(test_${t}_integration PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+  target_link_libraries(test_${t}_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
                                                       Threads::Threads rdv_test_support)
   add_dependencies(test_${t}_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
   target_compile_definitions(test_${t}_integration PRIVATE

@@ -2,17 +2,15 @@
 // mission's domain answers the UAV's decision points with a rendezvous far away (hijack), or
 // announces a false abort. The vehicles obey only the planner the announcement names (by its
 // participant), so neither changes the outcome; each is logged with its sender. Without
-// DDS-Security a participant may take the planner's name: then its rendezvous is obeyed, but the
-// UAV charges only when its UGV reports it is there (docs/distributed.md, "A charge needs a
-// charger"), so the mission ends naming the missing charger.
+// DDS-Security a participant may take the planner's name: the vehicles keep the planner whose
+// announcement they accepted and refuse a second participant of that name while it lives
+// (docs/security.md, "One holder per name"), before the mission or during it.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdint>
-#include <mutex>
 #include <string>
-#include <vector>
 
 #include "mission_fixture.hpp"
 #include "rdv/dds/dds.hpp"
@@ -99,55 +97,70 @@ TEST(Attacks, ForgedAbortAnnouncementChangesNothing) {
   EXPECT_TRUE(m.ugv->output_contains("participant \"rogue\"")) << m.ugv->output();
 }
 
-TEST(Attacks, AnImpostorPlannersRendezvousWithoutTheUgvEndsAsChargerMissing) {
-  constexpr double kChargerWait = 2.0;  // --charger-wait [s]
-  MissionSpec sp = spec("toy", 1, 100.0, {"--charger-wait", "2"});
-  Mission m(sp);
-  // Named like the team's planner (insecure: the name is all a sender check sees), there before it.
+/// The UAV's and the UGV's line for a participant named like their planner while it lives.
+std::string claim_line(const Mission& m) {
+  return "dds: a second participant claims the name \"" + rdv::dds::member_name(m.team(), "planner") +
+         "\": refused while the one holding it is alive";
+}
+
+TEST(Attacks, AnImpostorNamedLikeThePlannerBeforeItStartsIsRefused) {
+  Mission m(spec("toy", 1, 100.0));
+  // Named like the team's planner, there before it (insecure: the name is all a sender check
+  // sees). The vehicles hold the planner's name for the participant whose announcement they
+  // accepted, so the impostor is a claimant: its rendezvous, one the UAV would accept (road
+  // node n1 of the toy scenario, 200 s after the decision), is never handed to the executor.
   rdv::dds::DdsSettings ds = rogue_settings(m);
   ds.participant_name = rdv::dds::member_name(m.team(), "planner");
   rdv::dds::Participant impostor(ds);
   rdv::dds::Writer<rdv::msg::UavCommand> commands(impostor);
-  std::atomic<bool> sent{false};
-  std::atomic<bool> arrived_at_node{false};
-  std::mutex mu;
-  std::vector<rdv::msg::RendezvousStatusKind> uav_statuses;
-  // Answers the first decision point it sees at once with a rendezvous the UAV accepts: road node
-  // n1 of the toy scenario, 200 s after the decision (from every toy tour point the UAV flies
-  // there in less, and the UGV could drive anywhere in 889 s); the UGV is never told.
+  std::atomic<int> sent{0};
+  std::atomic<int> impostor_statuses{0};
   rdv::dds::Reader<rdv::msg::UavState> states(impostor, [&](const rdv::msg::UavState& s) {
-    if (s.team_id() != m.team() || s.request_id() == 0 || sent.exchange(true)) return;
-    commands.write(rendezvous_answer(s, "n1", 1000.0, 0.0, 200.0, 999999));
+    if (s.team_id() != m.team() || s.request_id() == 0) return;
+    if (commands.write(rendezvous_answer(s, "n1", 1000.0, 0.0, 200.0, 999999))) ++sent;
   });
   rdv::dds::Reader<rdv::msg::RendezvousStatus> statuses(impostor, [&](const rdv::msg::RendezvousStatus& s) {
-    if (s.team_id() != m.team() || s.vehicle_id() != "uav1" || s.plan_id() != 999999) return;
-    std::lock_guard<std::mutex> lock(mu);
-    uav_statuses.push_back(s.status());
-    if (s.status() == rdv::msg::RDV_ARRIVED) arrived_at_node = true;
+    if (s.team_id() == m.team() && s.plan_id() == 999999) ++impostor_statuses;
   });
   m.start_all();
-  ASSERT_TRUE(wait_until([&] { return arrived_at_node.load(); }, 60s)) << m.uav->output();
-  const auto landed = Clock::now();
-  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 30s)) << m.planner->output() << m.uav->output();
-  // The meet time (200 s of sim time at x100, from the decision) comes ~0.8 s after landing
-  // (80 s of flight), then the charger wait.
-  EXPECT_GE(std::chrono::duration<double>(Clock::now() - landed).count(), kChargerWait) << "aborted before --charger-wait had passed";
-  const auto rc = m.planner->wait_exit(10s);
-  ASSERT_TRUE(rc.has_value()) << m.planner->output();
-  EXPECT_EQ(*rc, 2) << m.planner->output();
-  for (Child* c : {m.uav.get(), m.ugv.get()}) {
-    const auto crc = c->wait_exit(10s);
-    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
-    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
-  }
-  const std::string reason = "charger_missing: ugv1 did not report its arrival at n1 within 2 s";
-  const json s = m.summary();
-  EXPECT_EQ(s.at("outcome"), "aborted");
-  EXPECT_EQ(s.at("reason"), reason);
-  EXPECT_TRUE(m.uav->output_contains("uav: " + reason + " (--charger-wait)")) << m.uav->output();
-  std::lock_guard<std::mutex> lock(mu);
-  EXPECT_EQ(uav_statuses, (std::vector<rdv::msg::RendezvousStatusKind>{rdv::msg::RDV_ARRIVED, rdv::msg::RDV_ABORTED}))
-      << "the UAV must land, wait and give up: never charge";
+  m.expect_clean_exit(120s);
+  EXPECT_GT(sent.load(), 0) << "the impostor answered no decision point";
+  EXPECT_EQ(impostor_statuses.load(), 0) << "the UAV flew the impostor's rendezvous";
+  expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
+  EXPECT_TRUE(m.uav->output_contains(claim_line(m))) << m.uav->output();
+}
+
+TEST(Attacks, AnImpostorNamedLikeThePlannerMidMissionIsRefused) {
+  Mission m(spec("isr_paper", 3, 1000.0));
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
+  // Joins mid-mission under the planner's name: a forged abort (a higher incarnation and seq)
+  // and a rendezvous far away at every decision point. Both are a claimant's: held, never used.
+  rdv::dds::DdsSettings ds = rogue_settings(m);
+  ds.participant_name = rdv::dds::member_name(m.team(), "planner");
+  rdv::dds::Participant impostor(ds);
+  rdv::dds::Writer<rdv::msg::MissionAnnouncement> announce(
+      impostor, {.topic_name = {}, .qos = rdv::dds::with_manual_liveliness(rdv::dds::qos_latched(impostor.settings()))});
+  rdv::dds::Writer<rdv::msg::UavCommand> commands(impostor);
+  std::atomic<int> sent{0};
+  rdv::dds::Reader<rdv::msg::UavState> states(impostor, [&](const rdv::msg::UavState& s) {
+    if (s.team_id() != m.team() || s.request_id() == 0) return;
+    if (commands.write(rendezvous_answer(s, "r5", 5e6, 5e6, 100.0, 1))) ++sent;
+  });
+  ASSERT_TRUE(announce.wait_for_matched(2, 30s));
+  rdv::msg::MissionAnnouncement a;
+  a.team_id(m.team());
+  a.uav_id("uav1");
+  a.ugv_id("ugv1");
+  a.planner_id("planner");
+  a.seq(1000000);
+  a.incarnation(1000);
+  a.state(rdv::msg::MISSION_ABORTED);
+  ASSERT_TRUE(announce.write(a));
+  m.expect_clean_exit(120s);
+  expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
+  EXPECT_TRUE(m.uav->output_contains(claim_line(m))) << m.uav->output();
+  EXPECT_TRUE(m.ugv->output_contains(claim_line(m))) << m.ugv->output();
 }
 
 }  // namespace

@@ -56,15 +56,28 @@ void EndpointTable::set_peers(std::vector<Peer> peers) {
 }
 
 std::string Sender::describe() const {
-  if (participant.empty()) return "unknown participant (writer " + guid + ")";
-  return "participant \"" + participant + "\" (writer " + guid + ")";
+  std::string notes = "writer " + guid;
+  if (secure) notes += certified_role.empty() ? "; authenticated as no role" : "; authenticated as " + certified_role;
+  if (claimant) notes += "; the name is held by another participant";
+  if (participant.empty()) return "unknown participant (" + notes + ")";
+  return "participant \"" + participant + "\" (" + notes + ")";
 }
 
 Sender EndpointTable::sender_of(const EndpointGuid& writer) const {
   Sender s;
   const ParticipantPrefix p = participant_of(writer);
+  s.writer = writer;
+  s.prefix = p;
   s.participant = participant_.directory().name_of(p).value_or("");
   s.role = role_of(p);
+  s.secure = participant_.secure();
+  if (s.secure) s.certified_role = participant_.certified_role(p);
+  // A claimant: a second participant of a watched peer's name (one certified for that role, under
+  // security; the others are simply not that peer, and their samples are rejected by the node).
+  if (!s.participant.empty()) {
+    const std::string watched = watched_role(s.participant);
+    s.claimant = !watched.empty() && certified_for(p, watched) && !holds(p, s.participant);
+  }
   static const char* kHex = "0123456789abcdef";
   for (std::size_t i = 0; i < writer.size(); ++i) {
     if (i == 12) s.guid += '.';
@@ -77,16 +90,115 @@ Sender EndpointTable::sender_of(const EndpointGuid& writer) const {
 std::string EndpointTable::role_of(const ParticipantPrefix& p) const {
   const auto name = participant_.directory().name_of(p);
   if (!name) return {};
-  for (const Peer& peer : peers_)
-    if (peer.participant == *name) return peer.role;
+  for (const Peer& peer : peers_) {
+    if (peer.participant != *name) continue;
+    // Under DDS-Security the name must be the certificate's: a valid identity of another role
+    // (a compromised UGV naming itself "uav1@t1") is not that peer.
+    if (!certified_for(p, peer.role)) {
+      if (refused_logged_.insert(p).second)
+        spdlog::warn("dds: participant \"{}\" is not authenticated as {} (its certificate is {}'s): refused", *name,
+                     peer.role, participant_.certified_role(p).empty() ? "no role" : participant_.certified_role(p));
+      return {};
+    }
+    if (!watched_role(*name).empty() && !holds(p, *name)) return {};
+    return peer.role;
+  }
   return {};
+}
+
+std::string EndpointTable::watched_role(const std::string& name) const {
+  for (const Peer& peer : peers_) {
+    if (peer.participant != name) continue;
+    for (const auto& s : specs_)
+      if (s.watch == peer.role) return peer.role;
+  }
+  return {};
+}
+
+bool EndpointTable::certified_for(const ParticipantPrefix& p, const std::string& role) const {
+  return !participant_.secure() || participant_.certified_role(p) == role;
+}
+
+bool EndpointTable::holds(const ParticipantPrefix& p, const std::string& name) const {
+  const std::string role = watched_role(name);
+  if (!certified_for(p, role)) return false;
+  auto it = holders_.find(name);
+  if (it == holders_.end()) {
+    // Nobody holds it yet: the first participant of that name that matched us.
+    ParticipantPrefix first = p;
+    for (const ParticipantPrefix& q : seen_order_)
+      if (participant_.directory().name_of(q) == name && certified_for(q, role)) {
+        first = q;
+        break;
+      }
+    it = holders_.emplace(name, first).first;
+  }
+  if (it->second == p) return true;
+  if (refused_logged_.insert(p).second)
+    spdlog::warn("dds: a second participant claims the name \"{}\": refused while the one holding it is alive "
+                 "(its samples are held)",
+                 name);
+  return false;
+}
+
+void EndpointTable::hold_name(const Sender& from) {
+  if (!from.participant.empty() && !holders_.count(from.participant)) holders_.emplace(from.participant, from.prefix);
+}
+
+bool EndpointTable::prefix_alive(const ParticipantPrefix& p) const {
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    if (specs_[i].watch.empty()) continue;
+    for (const EndpointGuid& g : alive_[i])
+      if (participant_of(g) == p) return true;
+  }
+  return false;
+}
+
+void EndpointTable::hold(const Sender& s, std::function<void()> deliver) {
+  constexpr std::size_t kMaxHeld = 256;  // a claimant that never comes to hold the name costs this much
+  auto& q = held_[s.prefix];
+  if (q.size() >= kMaxHeld) q.erase(q.begin());
+  q.push_back(std::move(deliver));
+  examine_holders();  // the holder may be gone already
+}
+
+std::size_t EndpointTable::held_samples() const {
+  std::size_t n = 0;
+  for (const auto& [p, q] : held_) n += q.size();
+  return n;
+}
+
+void EndpointTable::examine_holders() {
+  bool promoted = false;
+  for (auto& [name, holder] : holders_) {
+    if (prefix_alive(holder)) continue;
+    // The holder is not alive: the first claimant of that name (in the order they matched) that
+    // is alive takes the name over, and what it sent meanwhile is handed over in order.
+    for (const ParticipantPrefix& c : seen_order_) {
+      if (c == holder || participant_.directory().name_of(c) != name || !prefix_alive(c) ||
+          !certified_for(c, watched_role(name)))
+        continue;
+      holder = c;
+      spdlog::info("dds: \"{}\" is now held by another participant (the previous one's liveliness was lost)", name);
+      refused_logged_.erase(c);
+      auto it = held_.find(c);
+      if (it != held_.end()) {
+        auto q = std::move(it->second);
+        held_.erase(it);
+        for (auto& deliver : q) boost::asio::post(io_, std::move(deliver));
+      }
+      promoted = true;
+      break;
+    }
+  }
+  if (promoted) examine_joins();  // the new holder is the peer now: it joins
 }
 
 void EndpointTable::post_matched(std::size_t id, const EndpointGuid& g, bool matched) {
   asio::post(io_, [this, id, g, matched] {
     if (matched) {
       matched_[id].insert(g);
-      seen_.insert(participant_of(g));
+      if (seen_.insert(participant_of(g)).second) seen_order_.push_back(participant_of(g));
     } else {
       matched_[id].erase(g);
     }
@@ -99,6 +211,7 @@ void EndpointTable::post_liveliness(std::size_t id, const LivelinessChange& c) {
   asio::post(io_, [this, id, c] {
     if (c.alive_count_change > 0) alive_[id].insert(c.writer);
     if (c.alive_count_change < 0) alive_[id].erase(c.writer);
+    examine_holders();
     examine_liveliness();
   });
 }

@@ -13,6 +13,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -193,6 +194,12 @@ std::optional<std::string> ParticipantDirectory::name_of(const ParticipantPrefix
   return std::nullopt;
 }
 
+std::string Participant::certified_role(const ParticipantPrefix& prefix) const {
+  for (const auto& [role, key] : role_keys_)
+    if (std::equal(key.begin(), key.end(), prefix.begin())) return role;
+  return {};
+}
+
 void Participant::DiscoveryListener::on_participant_discovery(fdds::DomainParticipant*,
                                                              rtps::ParticipantDiscoveryInfo&& info) {
   try {
@@ -216,7 +223,8 @@ void Participant::DiscoveryListener::on_participant_discovery(fdds::DomainPartic
 
 Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) {
   validate(settings_);
-  fdds::DomainParticipantQos qos = participant_qos(settings_);
+  fdds::DomainParticipantQos qos = participant_qos(settings_);  // checks the credentials
+  if (secure()) role_keys_ = role_identity_keys(settings_.security_dir);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (settings_.transport != Transport::kBuiltin && qos.wire_protocol().participant_id < 0) {
     // Unicast discovery only reaches ids below max_initial_peers: pick the lowest free one

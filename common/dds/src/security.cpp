@@ -2,6 +2,7 @@
 
 #include <openssl/bio.h>
 #include <openssl/err.h>
+#include <openssl/evp.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
 #include <openssl/x509.h>
@@ -130,6 +131,30 @@ void check_credentials(const SecurityFiles& f) {
   if (now < from || now > to) {
     fail(f.permissions, "grant is valid " + m[1].str() + " .. " + m[2].str() + " UTC, not now");
   }
+}
+
+IdentityKey identity_key(const std::string& cert_file) {
+  X509Ptr cert = read_certificate(cert_file);
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (X509_NAME_digest(X509_get_subject_name(cert.get()), EVP_sha256(), md, &length) != 1 || length < 6)
+    fail(cert_file, "cannot hash the certificate's subject name");
+  // The GUID prefix of a participant of this certificate: 1, then the hash's first 47 bits.
+  IdentityKey key{};
+  key[0] = static_cast<std::uint8_t>(0x80 | (md[0] >> 1));
+  for (std::size_t i = 1; i < key.size(); ++i)
+    key[i] = static_cast<std::uint8_t>((md[i - 1] << 7) | (md[i] >> 1));
+  return key;
+}
+
+std::map<std::string, IdentityKey> role_identity_keys(const std::string& dir) {
+  std::map<std::string, IdentityKey> keys;
+  for (const char* role : {"planner", "uav", "ugv", "view"}) {
+    const std::string file = security_files(dir, role).certificate;
+    std::error_code ec;
+    if (fs::exists(file, ec)) keys[role] = identity_key(file);
+  }
+  return keys;
 }
 
 }  // namespace rdv::dds

@@ -42,7 +42,7 @@ VehicleMission::Decision VehicleMission::consider(const msg::MissionAnnouncement
     return {Verdict::kIgnored, fmt::format("ignoring the announcement of team \"{}\"", m.team_id())};
   // Only the planner an announcement names may send it, and a mission keeps its planner
   // (docs/security.md): a forged announcement (e.g. a false abort) changes nothing.
-  if (!from.is(m.team_id(), m.planner_id()) || (mission_ && m.planner_id() != mission_->planner_id()))
+  if (!from.is(m.team_id(), m.planner_id(), "planner") || (mission_ && m.planner_id() != mission_->planner_id()))
     return {Verdict::kRejected, fmt::format("rejected announcement (state {}) naming planner \"{}\": sent by {}",
                                             static_cast<int>(m.state()), m.planner_id(), from.describe())};
   if (announced_id(m, spec_.role) != spec_.vehicle_id || m.uav_id() != spec_.uav_id)
@@ -178,6 +178,9 @@ void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) 
       break;
   }
   const VehicleRole other = mission_.spec().role == VehicleRole::kUav ? VehicleRole::kUgv : VehicleRole::kUav;
+  // The planner whose announcement is accepted holds the planner's name (EndpointTable: a second
+  // participant of that name is refused while this one lives).
+  table_->hold_name(from);
   table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id())},
                      {to_string(other), member_name(m.team_id(), announced_id(m, other))}});
   if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {

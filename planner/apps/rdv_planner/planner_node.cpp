@@ -419,7 +419,8 @@ void PlannerNode::on_finished(const json& summary) {
 // Statuses, requests and events count only from the team's own vehicles, by the participant
 // that wrote them (docs/security.md); anything else is logged with its sender and dropped.
 bool PlannerNode::from_member(const dds::Sender& from, const std::string& member_id, const char* topic) {
-  if (from.is(opt_.mission.team_id, member_id)) return true;
+  const std::string role = member_id == opt_.mission.uav_id ? "uav" : member_id == opt_.mission.ugv_id ? "ugv" : "";
+  if (!role.empty() && from.is(opt_.mission.team_id, member_id, role)) return true;
   const std::string why = "not from " + dds::member_name(opt_.mission.team_id, member_id) + ": sent by " + from.describe();
   json r = mission_log::rejected(topic, why);
   r["sender"] = from.participant;

@@ -218,7 +218,7 @@ void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
   }
   if (m.vehicle_id() != mission()->ugv_id()) return;  // the UAV's own: the planner reads them
   // Only the team's UGV says it is there (docs/security.md).
-  if (!from.is(mission()->team_id(), mission()->ugv_id())) {
+  if (!from.is(mission()->team_id(), mission()->ugv_id(), "ugv")) {
     const std::string why = "not from the team's UGV: sent by " + from.describe();
     spdlog::warn("uav: rejected RendezvousStatus (plan {}): {}", m.plan_id(), why);
     send_event("rejected", "RendezvousStatus: " + why, vehicle_->sim_time_s(), 0,
@@ -288,7 +288,7 @@ void UavNode::handle(const msg::UavCommand& m, const dds::Sender& from) {
     return;
   }
   // Only the announced planner commands this UAV (docs/security.md).
-  if (!mission() || !from.is(mission()->team_id(), mission()->planner_id())) {
+  if (!mission() || !from.is(mission()->team_id(), mission()->planner_id(), "planner")) {
     const std::string why = "not from the team's planner: sent by " + from.describe();
     spdlog::warn("uav: rejected UavCommand (request {}, k {}): {}", m.request_id(), m.k(), why);
     send_event("rejected", "UavCommand: " + why, executor_ ? vehicle_->sim_time_s() : 0.0,

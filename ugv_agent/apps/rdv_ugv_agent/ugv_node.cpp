@@ -118,10 +118,13 @@ void UgvNode::start() {
   report_disturbances([this](const std::string& text) { event_writer_->write(mission_event("disturbances", text)); });
   progress("[ugv] mission announced: seed " + std::to_string(mission()->seed()) + ", time scale " +
            std::to_string(mission()->time_scale()));
+  // Judged again now that the mission names its members: a sample that came before may be a
+  // claimant's of the planner's name (dropped: its claim was logged).
   while (!before_start_.empty()) {
-    const auto [in, from] = before_start_.front();
+    const auto [in, then] = before_start_.front();
     before_start_.pop_front();
-    dispatch(in, from);
+    const dds::Sender from = table().sender_of(then.writer);
+    if (!from.claimant) dispatch(in, from);
   }
 }
 
@@ -170,8 +173,8 @@ void UgvNode::dispatch(const Input& in, const dds::Sender& from) {
     // Only the announced team members are obeyed (docs/security.md): decision points from the
     // team's UAV, commands and plans from the planner the announcement names.
     const msg::MissionAnnouncement& m = *mission();
-    const bool from_planner = from.is(m.team_id(), m.planner_id());
-    if (const auto* s = std::get_if<msg::UavState>(&in); s && !from.is(m.team_id(), m.uav_id()))
+    const bool from_planner = from.is(m.team_id(), m.planner_id(), "planner");
+    if (const auto* s = std::get_if<msg::UavState>(&in); s && !from.is(m.team_id(), m.uav_id(), "uav"))
       return reject("UavState", "not from the team's UAV: sent by " + from.describe(), -1);
     if (std::holds_alternative<msg::UavCommand>(in) && !from_planner)
       return reject("UavCommand", "not from the team's planner: sent by " + from.describe(), -1);

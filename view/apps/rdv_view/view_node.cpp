@@ -33,11 +33,11 @@ ViewNode::ViewNode(boost::asio::io_context& io, view::MissionView& model, ViewNo
                                     [this](const msg::MissionEvent& m, const dds::Sender& from) { handle(m, from); });
   table_->reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
                                 [this](const msg::UavState& m, const dds::Sender& from) {
-                                  observe_vehicle(m, from, uav_id_, "a UAV state");
+                                  observe_vehicle(m, from, uav_id_, "uav", "a UAV state");
                                 });
   table_->reader<msg::UgvState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {}, .watch = {}},
                                 [this](const msg::UgvState& m, const dds::Sender& from) {
-                                  observe_vehicle(m, from, ugv_id_, "a UGV state");
+                                  observe_vehicle(m, from, ugv_id_, "ugv", "a UGV state");
                                 });
   lifecycle_ = std::make_unique<dds::Lifecycle>(io, "view", dds::LifecycleBounds{}, opt_.dds.liveliness_lease_s,
                                                 *table_, dds::Lifecycle::Hooks{});
@@ -58,13 +58,13 @@ void ViewNode::reject(const std::string& what, const std::string& why) {
   spdlog::warn("rdv_view: ignored {}: {}", what, why);
 }
 
-bool ViewNode::from_member(const dds::Sender& from, const std::string& member_id) const {
-  return from.is(opt_.team_id, member_id);
+bool ViewNode::from_member(const dds::Sender& from, const std::string& member_id, const char* role) const {
+  return from.is(opt_.team_id, member_id, role);
 }
 
 void ViewNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from) {
   if (m.team_id() != opt_.team_id) return;  // another team's mission
-  if (!from_member(from, m.planner_id()))
+  if (!from_member(from, m.planner_id(), "planner"))
     return reject("a mission announcement", "not from " + dds::member_name(opt_.team_id, m.planner_id()) + ": sent by " +
                                                 from.describe());
   planner_id_ = m.planner_id();
@@ -87,7 +87,7 @@ void ViewNode::handle(const msg::MissionAnnouncement& m, const dds::Sender& from
 void ViewNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (m.team_id() != opt_.team_id) return;
   if (m.source_id() != planner_id_) return;  // the vehicles' own events reach the view through the planner's log
-  if (!from_member(from, planner_id_))
+  if (!from_member(from, planner_id_, "planner"))
     return reject("a mission_event record", "not from " + dds::member_name(opt_.team_id, planner_id_) + ": sent by " +
                                                 from.describe());
   std::optional<json> record;
@@ -151,9 +151,9 @@ void ViewNode::ingest(const json& record) {
 
 template <class VehicleState>
 void ViewNode::observe_vehicle(const VehicleState& m, const dds::Sender& from, const std::string& id,
-                               const char* what) {
+                               const char* role, const char* what) {
   if (m.team_id() != opt_.team_id || m.vehicle_id() != id) return;
-  if (!from_member(from, id)) return reject(what, "sent by " + from.describe());
+  if (!from_member(from, id, role)) return reject(what, "sent by " + from.describe());
   try {
     model_.observe(to_record(m), wall_s_());
   } catch (const Error& e) {

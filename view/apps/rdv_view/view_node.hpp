@@ -47,7 +47,7 @@ class ViewNode {
  private:
   void progress(const std::string& line) const;
   void reject(const std::string& what, const std::string& why);
-  bool from_member(const dds::Sender& from, const std::string& member_id) const;
+  bool from_member(const dds::Sender& from, const std::string& member_id, const char* role) const;
   /// Mission-log records in log order (MissionEvent.seq = line number): held back while an
   /// earlier one is missing, which the planner's journal (re-sent when this reader matched it)
   /// fills; a gap still open after kGapWaitS is passed over with a warning.
@@ -58,7 +58,8 @@ class ViewNode {
   void handle(const msg::MissionEvent& m, const dds::Sender& from);
   /// A vehicle's state report (UavState, UgvState): this team's vehicle `id`, from its member.
   template <class VehicleState>
-  void observe_vehicle(const VehicleState& m, const dds::Sender& from, const std::string& id, const char* what);
+  void observe_vehicle(const VehicleState& m, const dds::Sender& from, const std::string& id, const char* role,
+                       const char* what);
 
   view::MissionView& model_;
   ViewNodeOptions opt_;

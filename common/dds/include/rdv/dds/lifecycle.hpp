@@ -57,12 +57,23 @@ struct Sender {
   std::string role;         ///< "planner", "uav", "ugv"; empty: not a member of this node's team
   std::string participant;  ///< its participant name; empty if unknown
   std::string guid;         ///< the writer's GUID, hex (for the logs)
-  /// "participant \"planner@t1\" (writer 0f12…)" or "unknown participant (writer 0f12…)".
+  EndpointGuid writer{};       ///< the writer (EndpointTable::sender_of(writer) judges it again)
+  ParticipantPrefix prefix{};  ///< the writer's participant
+  /// Another participant of the same name holds it (EndpointTable, "One holder per name"): this
+  /// one is refused while that one lives.
+  bool claimant = false;
+  bool secure = false;         ///< DDS-Security is on: certified_role says who this is
+  std::string certified_role;  ///< with security: the role whose certificate it authenticated with
+  /// "participant \"planner@t1\" (writer 0f12…)" or "unknown participant (writer 0f12…)", with
+  /// "; authenticated as uav" under security and "; the name is held by another participant"
+  /// for a claimant.
   std::string describe() const;
-  /// Whether the sample comes from member `member_id` of team `team_id` (its participant name;
-  /// docs/security.md: the checks that hold without DDS-Security).
-  bool is(const std::string& team_id, const std::string& member_id) const {
-    return !participant.empty() && participant == member_name(team_id, member_id);
+  /// Whether the sample comes from member `member_id` of team `team_id` in role `role` (docs/
+  /// security.md): its participant name, the participant holding that name, and under
+  /// DDS-Security authenticated with that role's certificate.
+  bool is(const std::string& team_id, const std::string& member_id, const std::string& role) const {
+    return !participant.empty() && participant == member_name(team_id, member_id) && !claimant &&
+           (!secure || certified_role == role);
   }
 };
 
@@ -166,7 +177,10 @@ class EndpointTable final : public PeerEndpoints {
     reader<T>(std::move(spec), std::function<void(const T&, const Sender&)>(
                                    [handler = std::move(handler)](const T& m, const Sender&) { handler(m); }));
   }
-  /// The same, with who wrote each sample (resolved on the io_context when it is handled).
+  /// The same, with who wrote each sample (resolved on the io_context when it is handled). A
+  /// sample of a claimant (Sender::claimant) is held, not handed over: it is handed over, in
+  /// order, if the claimant comes to hold the name (the holder's liveliness lost), and dropped
+  /// otherwise (see "One holder per name" below).
   template <class T>
   void reader(EndpointSpec spec, std::function<void(const T&, const Sender&)> handler) {
     const std::size_t id = add(spec);
@@ -179,7 +193,13 @@ class EndpointTable final : public PeerEndpoints {
         participant_,
         typename Reader<T>::SampleFromCallback(
             [this, handler = std::move(handler)](const T& m, const EndpointGuid& writer) {
-              boost::asio::post(io_, [this, handler, m, writer] { handler(m, sender_of(writer)); });
+              boost::asio::post(io_, [this, handler, m, writer] {
+                const Sender s = sender_of(writer);
+                if (s.claimant)
+                  hold(s, [this, handler, m, writer] { handler(m, sender_of(writer)); });
+                else
+                  handler(m, s);
+              });
             }),
         std::move(o));
     endpoints_.push_back(std::move(r));
@@ -188,6 +208,19 @@ class EndpointTable final : public PeerEndpoints {
   /// Who wrote a sample: its role in this node's team (empty: not one of the team's members)
   /// and its participant name (empty: not discovered, e.g. already gone).
   Sender sender_of(const EndpointGuid& writer) const;
+
+  // One holder per name (docs/security.md, "One holder per name"). A participant name is only a
+  // claim without DDS-Security, so the name of a watched peer (the planner, for a vehicle; the
+  // UAV and the UGV, for the planner) is held by one participant: the first that matched (or,
+  // for a vehicle, the one whose announcement it accepted: hold()). Another participant of that
+  // name is a claimant: it is not the peer (no role, not counted alive, not joined) and its
+  // samples are held. It comes to hold the name only once the holder's liveliness is lost
+  // while its own is alive (a restarted planner after the lease), and its held samples are then
+  // handed over in order; a claimant while the holder lives is refused, logged once.
+  /// The participant of `from` holds `from.participant`'s name from now on (if nobody does).
+  void hold_name(const Sender& from);
+  /// Samples held for claimants (all of them, for tests).
+  std::size_t held_samples() const;
 
   std::vector<std::string> missing() const override;
   /// A watched role has an alive writer now.
@@ -207,6 +240,15 @@ class EndpointTable final : public PeerEndpoints {
   void post_matched(std::size_t id, const EndpointGuid& g, bool matched);
   void post_liveliness(std::size_t id, const LivelinessChange& c);
   std::string role_of(const ParticipantPrefix& p) const;
+  /// The role of the watched peer named `name`; empty if `name` is no watched peer's.
+  std::string watched_role(const std::string& name) const;
+  /// Whether `p` holds `name` (deciding the holder if none does yet).
+  bool holds(const ParticipantPrefix& p, const std::string& name) const;
+  bool prefix_alive(const ParticipantPrefix& p) const;
+  /// Without security: true; with it: `p` authenticated with `role`'s certificate.
+  bool certified_for(const ParticipantPrefix& p, const std::string& role) const;
+  void hold(const Sender& s, std::function<void()> deliver);
+  void examine_holders();
   void examine_joins();
   void examine_liveliness();
   void beat();
@@ -219,6 +261,10 @@ class EndpointTable final : public PeerEndpoints {
   std::vector<std::set<EndpointGuid>> matched_;  ///< per endpoint: remote endpoints matched
   std::vector<std::set<EndpointGuid>> alive_;    ///< per watched reader: remote writers alive
   std::set<ParticipantPrefix> seen_;             ///< participants that matched us at least once
+  std::vector<ParticipantPrefix> seen_order_;    ///< the same, in the order they first matched
+  mutable std::map<std::string, ParticipantPrefix> holders_;  ///< watched peer names -> holder
+  mutable std::set<ParticipantPrefix> refused_logged_;        ///< claimants and miscertified, logged
+  std::map<ParticipantPrefix, std::vector<std::function<void()>>> held_;  ///< claimants' samples
   std::set<ParticipantPrefix> joined_;           ///< of those, the peers already reported as joined
   std::map<std::string, bool> reported_alive_;
   std::vector<eprosima::fastdds::dds::DataWriter*> manual_writers_;

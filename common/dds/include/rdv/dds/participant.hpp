@@ -18,6 +18,7 @@
 #include <optional>
 #include <string>
 
+#include "rdv/dds/security.hpp"
 #include "rdv/dds/settings.hpp"
 
 namespace rdv::dds {
@@ -81,6 +82,12 @@ class Participant {
   /// Discovered participants (names by GUID prefix), this one included.
   const ParticipantDirectory& directory() const noexcept { return directory_; }
 
+  /// With DDS-Security: the role ("planner", "uav", "ugv", "view") whose certificate of the
+  /// credentials folder the participant of `prefix` authenticated with (its GUID prefix comes
+  /// from the certificate's subject: IdentityKey); empty if none of them (or without security).
+  std::string certified_role(const ParticipantPrefix& prefix) const;
+  bool secure() const noexcept { return !settings_.security_dir.empty(); }
+
   eprosima::fastdds::dds::DomainParticipant& native() noexcept { return *participant_; }
   eprosima::fastdds::dds::Publisher& publisher() noexcept { return *publisher_; }
   eprosima::fastdds::dds::Subscriber& subscriber() noexcept { return *subscriber_; }
@@ -102,6 +109,7 @@ class Participant {
   };
 
   DdsSettings settings_;
+  std::map<std::string, IdentityKey> role_keys_;  ///< with security: the roles' certificates
   ParticipantDirectory directory_;
   DiscoveryListener discovery_listener_{directory_};
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;

@@ -5,6 +5,9 @@
 // a bad credential is reported in one line that names the file and the problem (Fast DDS itself
 // only refuses to create the participant).
 
+#include <array>
+#include <cstdint>
+#include <map>
 #include <string>
 
 namespace rdv::dds {
@@ -27,5 +30,17 @@ SecurityFiles security_files(const std::string& dir, const std::string& identity
 /// the permissions are S/MIME documents signed by the permissions CA; the permissions grant is
 /// valid now.
 void check_credentials(const SecurityFiles& files);
+
+/// The first six bytes of the GUID prefix of every participant that authenticates with a
+/// certificate: DDS-Security 1.1 (§9.3.3, PKI-DH) makes them from the SHA-256 of the
+/// certificate's subject name (bit 0 set, then 47 bits of the hash), and the handshake refuses a
+/// participant whose GUID does not come from its certificate. Two participants authenticated
+/// with certificates of one subject share them.
+using IdentityKey = std::array<std::uint8_t, 6>;
+/// The key of the certificate in `cert_file`. Throws DdsError (naming the file) if unreadable.
+IdentityKey identity_key(const std::string& cert_file);
+/// The keys of the roles' certificates in `dir`: "planner", "uav", "ugv", "view" ->
+/// DIR/<role>.cert.pem, for the files that exist.
+std::map<std::string, IdentityKey> role_identity_keys(const std::string& dir);
 
 }  // namespace rdv::dds
