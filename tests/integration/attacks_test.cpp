@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdint>
 #include <string>
 
@@ -161,6 +162,42 @@ TEST(Attacks, AnImpostorNamedLikeThePlannerMidMissionIsRefused) {
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
   EXPECT_TRUE(m.uav->output_contains(claim_line(m))) << m.uav->output();
   EXPECT_TRUE(m.ugv->output_contains(claim_line(m))) << m.ugv->output();
+}
+
+// A charge needs a charger (docs/distributed.md), whoever commanded the rendezvous: the UGV is
+// frozen (SIGSTOP) once the planner decided the first rendezvous, so it never reaches the meeting
+// point; the UAV lands there, does not charge, gives up after --charger-wait and tells the
+// planner, which ends the mission as aborted with that reason (well before the UGV's loss would,
+// after --recovery-timeout, 30 s).
+TEST(ChargerCheck, AUavWhoseUgvNeverArrivesNeverChargesAndTheMissionEndsAsChargerMissing) {
+  Mission m(spec("toy", 1, 100.0, {"--charger-wait", "2"}));
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 60s)) << m.planner->output();
+  ASSERT_TRUE(m.log_has([](const json& r) {
+    return r.value("kind", "") == "decision" && r.value("k", -1) == 1 &&
+           r.value("action", "").rfind("rendezvous", 0) == 0;
+  })) << "toy seed 1 no longer meets at k = 1";
+  m.ugv->signal(SIGSTOP);
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 60s)) << m.planner->output() << m.uav->output();
+  m.ugv->signal(SIGCONT);
+  const auto rc = m.planner->wait_exit(10s);
+  ASSERT_TRUE(rc.has_value()) << m.planner->output();
+  EXPECT_EQ(*rc, 2) << m.planner->output();
+  for (Child* c : {m.uav.get(), m.ugv.get()}) {
+    const auto crc = c->wait_exit(10s);
+    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
+    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
+  }
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "aborted");
+  const std::string reason = s.value("reason", "");
+  EXPECT_EQ(reason.rfind("charger_missing: ugv1 did not report its arrival at ", 0), 0u) << reason;
+  EXPECT_NE(reason.find(" within 2 s"), std::string::npos) << reason;
+  EXPECT_TRUE(m.uav->output_contains("uav: " + reason + " (--charger-wait)")) << m.uav->output();
+  EXPECT_FALSE(m.log_has([](const json& r) {
+    return r.value("kind", "") == "rendezvous_status" && r.value("vehicle", "") == "uav1" &&
+           r.value("status", "") == "charging";
+  })) << "the UAV charged without its UGV";
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -55,42 +57,52 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SecureMission,
                                            std::make_pair("toy", 5)),
                          [](const auto& info) { return std::string(info.param.first) + "_seed" + std::to_string(info.param.second); });
 
-// A valid identity of another role cannot speak under a member's name: a compromised UGV node
-// (the team's genuine UGV credentials) names its participant like the UAV and sends the planner
-// a forged "storage_failed" event from uav1, which would end the mission as aborted. Its GUID
-// comes from the UGV's certificate (DDS-Security's handshake sees to it), so the planner knows it
-// is not the UAV: the event is rejected with its sender and the mission flies on.
-TEST(SecureImpostor, AValidIdentityOfAnotherRoleCannotSpeakForTheUav) {
+// A valid identity of another role cannot speak under a member's name. A compromised UAV node
+// (the team's genuine UAV credentials, whose permissions allow rendezvous statuses) names its
+// participant like the UGV and, at each rendezvous command, reports the UGV's arrival, which
+// would let the UAV charge with no UGV there; the UGV itself is frozen (SIGSTOP) once the first
+// rendezvous is decided. Its GUID comes from the UAV's certificate (DDS-Security's handshake sees
+// to it), so the UAV knows it is not the UGV: the report is rejected with its sender, the UAV
+// waits out --charger-wait and the mission ends as charger_missing.
+TEST(SecureImpostor, AValidIdentityOfAnotherRoleCannotReportTheUgvsArrival) {
   const fs::path cred = credentials(test_team());
-  MissionSpec o = spec("isr_paper", 3, 1000.0);
+  MissionSpec o = spec("toy", 1, 100.0, {"--charger-wait", "2"});
   o.planner_extra = o.agent_extra = {"--security", cred.string()};
   Mission m(o);
-  m.start_all();
-  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
   rdv::dds::DdsSettings ds;
   ds.domain_id = m.domain();
-  ds.participant_name = rdv::dds::member_name(m.team(), "uav1");
+  ds.participant_name = rdv::dds::member_name(m.team(), "ugv1");
   ds.security_dir = cred.string();
-  ds.security_identity = "ugv";
+  ds.security_identity = "uav";
   ds.liveliness_lease_s = kLease;
   rdv::dds::Participant rogue(ds);
-  rdv::dds::Writer<rdv::msg::MissionEvent> events(rogue);
-  ASSERT_TRUE(events.wait_for_matched(1, 30s)) << "the planner's event reader never matched the UGV identity";
-  rdv::msg::MissionEvent e;
-  e.team_id(m.team());
-  e.source_id("uav1");
-  e.kind("storage_failed");
-  e.text("forged: cannot write the checkpoint");
-  e.seq(1000000);
-  ASSERT_TRUE(events.write(e));
-  ASSERT_TRUE(events.wait_for_acknowledgments(5s));
-  m.expect_clean_exit(120s);
-  expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
-  EXPECT_TRUE(m.log_has([](const json& r) {
-    return r.value("kind", "") == "rejected" && r.value("message", "") == "mission_event" &&
-           r.value("reason", "").find("authenticated as ugv") != std::string::npos;
-  })) << "the planner's log has no rejected mission_event naming the UGV identity";
-  EXPECT_TRUE(m.planner->output_contains("is not authenticated as uav (its certificate is ugv's)")) << m.planner->output();
+  rdv::dds::Writer<rdv::msg::RendezvousStatus> statuses(rogue);
+  std::atomic<int> forged{0};
+  rdv::dds::Reader<rdv::msg::UavCommand> commands(rogue, [&](const rdv::msg::UavCommand& c) {
+    if (c.team_id() != m.team() || c.plan_id() == 0) return;
+    rdv::msg::RendezvousStatus st;
+    st.team_id(m.team());
+    st.vehicle_id("ugv1");
+    st.sim_time_s(c.sim_time_s());
+    st.seq(1000000 + c.k());
+    st.plan_id(c.plan_id());
+    st.status(rdv::msg::RDV_ARRIVED);
+    if (statuses.write(st)) ++forged;
+  });
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 60s)) << m.planner->output();
+  m.ugv->signal(SIGSTOP);
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 60s)) << m.planner->output() << m.uav->output();
+  m.ugv->signal(SIGCONT);
+  for (Child* c : {m.planner.get(), m.uav.get(), m.ugv.get()}) EXPECT_TRUE(c->wait_exit(10s).has_value()) << c->name();
+  EXPECT_GT(forged.load(), 0) << "the rogue saw no rendezvous command";
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "aborted");
+  EXPECT_EQ(s.value("reason", "").rfind("charger_missing: ugv1 did not report its arrival at ", 0), 0u) << s.dump();
+  EXPECT_TRUE(m.uav->output_contains("not from the team's UGV: sent by participant \"" +
+                                     rdv::dds::member_name(m.team(), "ugv1")))
+      << m.uav->output();
+  EXPECT_TRUE(m.uav->output_contains("; authenticated as uav)")) << m.uav->output();
 }
 
 }  // namespace
