@@ -254,8 +254,16 @@ void PlannerNode::log(json record) {
     }
   }
   journal_.push_back(line);
-  if (event_writer_ && !event_writer_->write(log_event(line, opt_.mission, journal_.size())))
-    spdlog::warn("planner: mission-log record \"{}\" not published", record.value("kind", ""));
+  // Published for the watchers once the handler that logged is done: a decision's command goes
+  // out first, not behind the (encrypted, under DDS-Security) copies of its records.
+  if (event_writer_ && unpublished_++ == 0) asio::post(io_, [this] { publish_new_records(); });
+}
+
+void PlannerNode::publish_new_records() {
+  for (std::size_t i = journal_.size() - unpublished_; i < journal_.size(); ++i)
+    if (!event_writer_->write(log_event(journal_[i], opt_.mission, i + 1)))
+      spdlog::warn("planner: mission-log record {} not published", i + 1);
+  unpublished_ = 0;
 }
 
 void PlannerNode::storage_failed(const std::string& what) {
@@ -413,6 +421,7 @@ void PlannerNode::on_finished(const json& summary) {
   timeout_timer_->cancel();
   // Finishing: the final announcement is written and acknowledged (bounded: a dead peer stays
   // matched and never acknowledges until its participant lease ends).
+  if (unpublished_ > 0) publish_new_records();  // the outcome too, before the writers are flushed
   lifecycle_->finish(exit_code_, /*flush=*/!stalled_);
 }
 

@@ -57,6 +57,7 @@ class PlannerNode {
   /// "on" with DDS-Security, "off" without (the mission_announced record's "security").
   std::string security_mode() const;
   void log(nlohmann::json record);
+  void publish_new_records();
   void publish_journal();
   /// The mission log could not be written: nothing more is sent, the mission ends as aborted.
   void storage_failed(const std::string& what);
@@ -86,6 +87,7 @@ class PlannerNode {
   /// (same seq) whenever a reader of rdv/mission_event joins, so a view that joins late or
   /// matched after the first records still gets the whole log (docs/view.md).
   std::vector<std::string> journal_;
+  std::size_t unpublished_ = 0;  ///< the last records of journal_ not yet published (publish_new_records)
   std::uint32_t incarnation_ = 1;
   std::uint64_t mission_id_ = 0;
   std::chrono::steady_clock::time_point wall0_ = std::chrono::steady_clock::now();
