@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mission_fixture.hpp"
+#include "rdv/dds/participant.hpp"
 
 namespace {
 
@@ -183,5 +184,49 @@ INSTANTIATE_TEST_SUITE_P(
                       CrashCase{"ugv", "checkpoint", R"("order":"decision_point")", 2, "ugv_AfterDecisionPoint2"},
                       CrashCase{"ugv", "checkpoint", R"("order":"plan")", 1, "ugv_AfterPlan1"}),
     [](const auto& info) { return info.param.label; });
+
+// A vehicle restarted with an empty --state-dir (its disk replaced, another machine) cannot
+// carry on the mission under way: it would start over from the mission's start. It says so when
+// it joins ("joined", no checkpoint), and the planner ends the mission at once as aborted,
+// naming it (docs/distributed.md, "A vehicle without its state"), well within the recovery
+// timeout (30 s) instead of at --timeout.
+class EmptyStateDir : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointEndsTheMissionAsStateLost) {
+  const std::string role = GetParam();
+  const std::string id = role == "uav" ? "uav1" : "ugv1";
+  Mission m(spec("toy", 1, 400.0));
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 30s)) << m.planner->output();
+  auto& victim = m.process(role);
+  victim->signal(SIGKILL);
+  ASSERT_TRUE(victim->wait_exit(5s).has_value());
+  const fs::path checkpoint = m.dir() / "state" / (rdv::dds::member_name(m.team(), id) + ".checkpoint.jsonl");
+  ASSERT_TRUE(fs::exists(checkpoint)) << checkpoint;
+  fs::remove(checkpoint);
+  const auto restarted = Clock::now();
+  m.restart(role);
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 20s)) << m.planner->output() << victim->output();
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - restarted).count(), 10.0);
+  const auto rc = m.planner->wait_exit(10s);
+  ASSERT_TRUE(rc.has_value()) << m.planner->output();
+  EXPECT_EQ(*rc, 2) << m.planner->output();
+  for (Child* c : {m.uav.get(), m.ugv.get()}) {
+    const auto crc = c->wait_exit(10s);
+    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
+    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
+  }
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "aborted");
+  const std::string reason = s.value("reason", "");
+  EXPECT_EQ(reason.rfind("state_lost: " + id + " rejoined without its checkpoint after ", 0), 0u) << reason;
+  EXPECT_TRUE(m.planner->output_contains("planner: " + reason)) << m.planner->output();
+  const auto log = m.mission_log();  // valid JSON lines to the last
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+}
+
+INSTANTIATE_TEST_SUITE_P(Vehicle, EmptyStateDir, ::testing::Values("uav", "ugv"),
+                         [](const auto& info) { return info.param; });
 
 }  // namespace

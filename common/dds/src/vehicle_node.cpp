@@ -210,6 +210,12 @@ void VehicleNode::activate() {
       reports_sent_ = restored_->at("reports_sent").get<std::uint64_t>();
       break;
   }
+  // Whether this run carries on from its checkpoint: the planner ends a mission under way that a
+  // vehicle rejoins without its state (docs/distributed.md, "A vehicle without its state").
+  if (event_writer_ &&
+      !event_writer_->write(mission_event("joined", restored_ ? "resumed from its checkpoint" : "no checkpoint", 0.0, 0,
+                                          json{{"resumed", restored_.has_value()}})))
+    spdlog::error("{}: MissionEvent joined not written", tag());
   start();
 }
 

@@ -522,6 +522,30 @@ void PlannerNode::handle(const msg::RendezvousRequest& m, const dds::Sender& fro
   if (!why.empty()) spdlog::warn("planner: rejected RendezvousRequest: {}", why);
 }
 
+// A vehicle (re)joined: from its checkpoint, or without one. A vehicle without its state cannot
+// carry on a mission under way (it would start over from the mission's start: the UAV at tour
+// node 0 with a full battery, the UGV at its depot without its detours), so from the second
+// decision on the mission ends now, naming it, instead of waiting for --timeout. (At a mission's
+// start the event may come after the first decision: it travels on another topic than the UAV's
+// first state.) Not logged otherwise (every start says it).
+void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
+  bool resumed = true;
+  try {
+    resumed = nlohmann::json::parse(m.json_payload()).at("resumed").get<bool>();
+  } catch (const std::exception&) {
+    planner_.note(mission_log::rejected("mission_event", "a \"joined\" event without a boolean \"resumed\""));
+    return;
+  }
+  if (resumed || planner_.finished() || planner_.decisions() < 2) return;
+  planner_.note({{"kind", "vehicle_event"}, {"source", m.source_id()}, {"event", m.kind()}, {"t_s", m.sim_time_s()},
+                 {"text", m.text()}});
+  const std::string reason = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
+                             std::to_string(planner_.decisions()) +
+                             " decisions (an empty --state-dir?): it cannot carry on the mission";
+  spdlog::error("planner: {}", reason);
+  planner_.abort("aborted", reason);
+}
+
 void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (m.source_id() == opt_.mission.planner_id) return;  // our own events
   if (!our_team(m.team_id(), "mission_event")) return;
@@ -539,6 +563,7 @@ void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
     }
     return;
   }
+  if (m.kind() == "joined") return vehicle_joined(m);
   json rec = {{"kind", "vehicle_event"}, {"source", m.source_id()}, {"event", m.kind()}, {"t_s", m.sim_time_s()},
               {"text", m.text()}};
   planner_.note(rec);

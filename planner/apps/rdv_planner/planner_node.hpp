@@ -57,6 +57,7 @@ class PlannerNode {
   /// "on" with DDS-Security, "off" without (the mission_announced record's "security").
   std::string security_mode() const;
   void log(nlohmann::json record);
+  void vehicle_joined(const msg::MissionEvent& m);
   void publish_new_records();
   void publish_journal();
   /// The mission log could not be written: nothing more is sent, the mission ends as aborted.
