@@ -162,12 +162,6 @@ void EndpointTable::hold(const Sender& s, std::function<void()> deliver) {
   examine_holders();  // the holder may be gone already
 }
 
-std::size_t EndpointTable::held_samples() const {
-  std::size_t n = 0;
-  for (const auto& [p, q] : held_) n += q.size();
-  return n;
-}
-
 void EndpointTable::examine_holders() {
   bool promoted = false;
   for (auto& [name, holder] : holders_) {

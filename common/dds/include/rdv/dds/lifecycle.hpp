@@ -219,8 +219,6 @@ class EndpointTable final : public PeerEndpoints {
   // handed over in order; a claimant while the holder lives is refused, logged once.
   /// The participant of `from` holds `from.participant`'s name from now on (if nobody does).
   void hold_name(const Sender& from);
-  /// Samples held for claimants (all of them, for tests).
-  std::size_t held_samples() const;
 
   std::vector<std::string> missing() const override;
   /// A watched role has an alive writer now.
