@@ -8,6 +8,7 @@ find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED
 
 set(RDV_IDL_FILES
   rdv_msgs.idl
+  px4_msgs.idl  # PX4's uORB messages over uXRCE-DDS (docs/px4.md)
 )
 
 set(RDV_IDL_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/gen)
@@ -45,7 +46,7 @@ endforeach()
 add_library(rdv_idl ${RDV_IDL_GEN_SOURCES} ${RDV_IDL_GEN_HEADERS})
 add_library(rdv::idl ALIAS rdv_idl)
 
-# Consumers include "rdv_msgs.h" / "rdv_msgsPubSubTypes.h". SYSTEM keeps the
+# Consumers include "rdv_msgs.h" / "rdv_msgsPubSubTypes.h" (and "px4_msgs.h" / "px4_msgsPubSubTypes.h"). SYSTEM keeps the
 # generated headers' warnings out of the consumers' builds.
 target_include_directories(rdv_idl SYSTEM PUBLIC
   $<BUILD_INTERFACE:${RDV_IDL_GEN_DIR}>)

@@ -25,6 +25,11 @@ add_subdirectory(unit/mission)
 add_subdirectory(unit/view)
 add_subdirectory(cli)
 if(RDV_BUILD_DDS)
+  # px4_standin: a stand-in for PX4 on its uXRCE-DDS topics, for the PX4 bridge's integration tests
+  # (docs/px4.md, "The stand-in"; not PX4). It shares the topic table of rdv_uav_agent's bridge.
+  add_executable(px4_standin px4_standin/px4_standin.cpp)
+  target_include_directories(px4_standin PRIVATE ${PROJECT_SOURCE_DIR}/uav_agent/apps/rdv_uav_agent)
+  target_link_libraries(px4_standin PRIVATE rdv::dds rdv::uav_core rdv::common CLI11::CLI11 Threads::Threads)
   add_subdirectory(unit/dds)
   add_subdirectory(integration)
   add_subdirectory(interop)

@@ -2,6 +2,7 @@
 add_library(rdv_uav_core
   src/mission_executor.cpp
   src/simulated_uav.cpp
+  src/px4_vehicle.cpp
 )
 add_library(rdv::uav_core ALIAS rdv_uav_core)
 target_include_directories(rdv_uav_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

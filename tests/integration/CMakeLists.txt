@@ -76,3 +76,23 @@ gtest_discover_tests(test_view_integration
   TEST_PREFIX "integration.view."
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS integration TIMEOUT 300)
+
+# rdv_uav_agent --vehicle px4 against the PX4 stand-in (tests/px4_standin; docs/px4.md): a toy
+# mission, an agent killed mid-flight (the stand-in's failsafe, the restart), a rejected arm, a
+# lost PX4, the option checks. Named integration.px4.*.
+add_executable(test_px4_integration px4_test.cpp)
+target_link_libraries(test_px4_integration PRIVATE rdv::mission nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+                                                   Threads::Threads rdv_test_support)
+add_dependencies(test_px4_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan px4_standin)
+target_compile_definitions(test_px4_integration PRIVATE
+  RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
+  RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
+  RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
+  RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
+  RDV_PX4_STANDIN_EXE="$<TARGET_FILE:px4_standin>"
+  RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+  RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+gtest_discover_tests(test_px4_integration
+  TEST_PREFIX "integration.px4."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_INTEGRATION_PROPERTIES})

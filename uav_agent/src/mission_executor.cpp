@@ -70,6 +70,7 @@ void MissionExecutor::restart() {
   rv_open_ = false;
   rv_charger_ = false;
   rv_waiting_ = false;
+  rv_active_ = false;
 }
 
 void MissionExecutor::start() {
@@ -151,12 +152,14 @@ std::string MissionExecutor::on_command(const Command& c) {
   rv_open_ = await_charger_;
   rv_charger_ = !await_charger_;
   rv_waiting_ = false;
+  rv_active_ = true;
   report(Phase::kFlyingToRendezvous);
   vehicle_.fly_to(c.rendezvous_xy, v, [this](const FlightResult& r) {
     if (stopped_) return;
     result_.distance_m += r.distance_m;
     result_.legs_flown += 1;
     if (r.depleted) {
+      rv_active_ = false;
       if (cb_.on_rendezvous_status) cb_.on_rendezvous_status({r.end_time_s, k_, RendezvousStatus::kAborted, rv_node_});
       finish("uav_depleted");
       return;
@@ -183,6 +186,7 @@ void MissionExecutor::charge() {
   report(Phase::kCharging);
   vehicle_.recharge(sc_.recharge_s, [this] {
     if (stopped_) return;
+    rv_active_ = false;
     if (cb_.on_rendezvous_status)
       cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kDone, rv_node_});
     report(Phase::kFlying);
@@ -208,8 +212,18 @@ std::string MissionExecutor::on_charger_arrived(const std::string& node, double 
 
 std::string MissionExecutor::charger_missing(const std::string& reason) {
   if (!rv_waiting_ || finished_ || stopped_) return "not waiting for the charger";
-  rv_open_ = rv_waiting_ = false;
+  rv_open_ = rv_waiting_ = rv_active_ = false;
   if (cb_.on_rendezvous_status)
+    cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kAborted, rv_node_});
+  finish("aborted", reason);
+  return {};
+}
+
+std::string MissionExecutor::abort(const std::string& reason) {
+  if (finished_ || stopped_) return "the mission is over";
+  const bool rendezvous = rv_active_;
+  rv_open_ = rv_charger_ = rv_waiting_ = rv_active_ = false;
+  if (rendezvous && cb_.on_rendezvous_status)
     cb_.on_rendezvous_status({vehicle_.sim_time_s(), k_, RendezvousStatus::kAborted, rv_node_});
   finish("aborted", reason);
   return {};

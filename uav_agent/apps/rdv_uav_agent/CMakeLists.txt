@@ -7,6 +7,7 @@ target_link_libraries(rdv_uav_conversions PUBLIC rdv::uav_core rdv::idl)
 rdv_add_program(rdv_uav_agent
   main.cpp
   uav_node.cpp
+  px4_bridge.cpp
 )
 target_link_libraries(rdv_uav_agent PRIVATE rdv::uav_conversions rdv::uav_core rdv::dds_node CLI11::CLI11 spdlog::spdlog Boost::boost
                                             Threads::Threads)

@@ -1,6 +1,7 @@
 #include "conversions.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "rdv/common/error.hpp"
 
@@ -126,5 +127,92 @@ std::optional<double> charger_arrival_for(const nlohmann::json& arrivals, std::u
     if (a.at("plan_id").get<std::uint64_t>() == plan_id) return a.at("t_s").get<double>();
   return std::nullopt;
 }
+
+// ---- PX4
+
+namespace {
+constexpr std::uint8_t kPoseFrameNed = 1;      // VehicleOdometry POSE_FRAME_NED
+constexpr std::uint8_t kVelocityFrameNed = 1;  // VehicleOdometry VELOCITY_FRAME_NED
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+}  // namespace
+
+px4m::VehicleCommand_ to_msg(const uav::Px4CommandOut& c, std::uint64_t timestamp_us, std::uint8_t system_id) {
+  px4m::VehicleCommand_ m;
+  m.timestamp(timestamp_us);
+  m.param1(c.param1);
+  m.param2(c.param2);
+  m.param3(0.0f);
+  m.param4(0.0f);
+  m.param5(0.0);
+  m.param6(0.0);
+  m.param7(0.0f);
+  m.command(c.command);
+  m.target_system(system_id);
+  m.target_component(1);
+  m.source_system(system_id);
+  m.source_component(1);
+  m.confirmation(0);
+  m.from_external(true);
+  return m;
+}
+
+px4m::TrajectorySetpoint_ to_msg(const uav::Px4Setpoint& s, std::uint64_t timestamp_us) {
+  px4m::TrajectorySetpoint_ m;
+  m.timestamp(timestamp_us);
+  m.position({static_cast<float>(s.position.north), static_cast<float>(s.position.east),
+              static_cast<float>(s.position.down)});
+  if (s.velocity)
+    m.velocity({static_cast<float>(s.velocity->north), static_cast<float>(s.velocity->east),
+                static_cast<float>(s.velocity->down)});
+  else
+    m.velocity({kNaN, kNaN, kNaN});
+  m.acceleration({kNaN, kNaN, kNaN});
+  m.jerk({kNaN, kNaN, kNaN});
+  m.yaw(kNaN);  // not controlled: PX4 keeps its heading
+  m.yawspeed(kNaN);
+  return m;
+}
+
+px4m::OffboardControlMode_ offboard_mode_msg(std::uint64_t timestamp_us) {
+  px4m::OffboardControlMode_ m;
+  m.timestamp(timestamp_us);
+  m.position(true);
+  m.velocity(true);
+  m.acceleration(false);
+  m.attitude(false);
+  m.body_rate(false);
+  m.thrust_and_torque(false);
+  m.direct_actuator(false);
+  return m;
+}
+
+uav::Px4Odometry from_msg(const px4m::VehicleOdometry_& m) {
+  if (m.pose_frame() != kPoseFrameNed)
+    throw InputError("vehicle_odometry: pose_frame " + std::to_string(m.pose_frame()) + " is not NED (1)");
+  const auto& p = m.position();
+  if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+    throw InputError("vehicle_odometry: position is not finite (no position estimate)");
+  uav::Px4Odometry o;
+  o.position = {p[0], p[1], p[2]};
+  const auto& v = m.velocity();
+  if (m.velocity_frame() == kVelocityFrameNed && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]))
+    o.velocity = {v[0], v[1], v[2]};
+  return o;
+}
+
+uav::Px4Battery from_msg(const px4m::BatteryStatus_& m) {
+  const double r = m.remaining();
+  if (!std::isfinite(r) || (r != -1.0 && (r < 0.0 || r > 1.0)))
+    throw InputError("battery_status: remaining " + std::to_string(r) + " is neither in [0, 1] nor -1 (unknown)");
+  return {r, m.warning()};
+}
+
+uav::Px4Status from_msg(const px4m::VehicleStatus_& m) {
+  if (m.arming_state() != uav::px4::kArmingArmed && m.arming_state() != uav::px4::kArmingDisarmed)
+    throw InputError("vehicle_status: arming_state " + std::to_string(m.arming_state()) + " is neither 1 nor 2");
+  return {m.arming_state(), m.nav_state(), m.failsafe()};
+}
+
+uav::Px4Ack from_msg(const px4m::VehicleCommandAck_& m) { return {m.command(), m.result()}; }
 
 }  // namespace rdv::uav_node

@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "px4_msgs.h"
 #include "rdv/uav/mission_executor.hpp"
+#include "rdv/uav/px4_vehicle.hpp"
 #include "rdv_msgs.h"
 
 namespace rdv::uav_node {
@@ -35,5 +37,20 @@ std::pair<uav::Command, std::uint64_t> command_from_checkpoint(const nlohmann::j
 /// the one of `plan_id` in the checkpoint's list `arrivals` (none: the UGV had not reported it).
 nlohmann::json charger_arrival_json(std::uint64_t plan_id, double t_s);
 std::optional<double> charger_arrival_for(const nlohmann::json& arrivals, std::uint64_t plan_id);
+
+// ---- PX4's uXRCE-DDS messages (idl/px4_msgs.idl) <-> the PX4 bridge's core types (docs/px4.md).
+namespace px4m = px4_msgs::msg::dds_;
+/// `timestamp_us`: the bridge's clock (system time in microseconds, as PX4's ROS 2 examples);
+/// `system_id`: PX4's MAV_SYS_ID, the commands' target.
+px4m::VehicleCommand_ to_msg(const uav::Px4CommandOut& c, std::uint64_t timestamp_us, std::uint8_t system_id);
+px4m::TrajectorySetpoint_ to_msg(const uav::Px4Setpoint& s, std::uint64_t timestamp_us);
+/// Position and velocity control (what the bridge's setpoints carry).
+px4m::OffboardControlMode_ offboard_mode_msg(std::uint64_t timestamp_us);
+/// From PX4: throws InputError naming the field on what the bridge cannot use (a pose not in NED,
+/// a non-finite position, a remaining charge outside [0, 1] and not -1, ...).
+uav::Px4Odometry from_msg(const px4m::VehicleOdometry_& m);
+uav::Px4Battery from_msg(const px4m::BatteryStatus_& m);
+uav::Px4Status from_msg(const px4m::VehicleStatus_& m);
+uav::Px4Ack from_msg(const px4m::VehicleCommandAck_& m);
 
 }  // namespace rdv::uav_node

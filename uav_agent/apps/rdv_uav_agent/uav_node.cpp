@@ -40,7 +40,9 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
       ids_(opt.ids),
       request_rendezvous_below_soc_(opt.request_rendezvous_below_soc),
       charger_wait_s_(opt.charger_wait_s),
-      charger_timer_(io) {
+      charger_timer_(io),
+      vehicle_kind_(opt.vehicle),
+      px4_timer_(io) {
   using dds::QosKind;
   // The endpoint table (topic type, QoS, peers to reach before flying, watched peer, handler).
   state_writer_ = &table().writer<msg::UavState>(
@@ -62,9 +64,68 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
       [this](const msg::RendezvousStatus& m, const dds::Sender& from) { handle(m, from); });
   // A (re)started planner or UGV may not have what the mission waits on: send it again.
   table().on_peer_joined = [this](const std::string&) { resend_pending(); };
+  if (vehicle_kind_ == "px4") setup_px4(opt);
 }
 
-UavNode::~UavNode() = default;
+UavNode::~UavNode() {
+  px4_timer_.cancel();
+  if (px4_bridge_) px4_bridge_->attach(nullptr);
+}
+
+// --vehicle px4 (docs/px4.md): PX4's topics on a participant of their own, the bridge's state
+// machine on them, ticked at the setpoint rate from now on, so that the offboard stream is warm
+// when the mission starts.
+void UavNode::setup_px4(const UavOptions& opt) {
+  uav::Px4Config c;
+  c.frame.origin = opt.px4.origin.empty() ? sc_.tour_point(0) : parse_origin(opt.px4.origin);
+  c.frame.scale = opt.px4.scale;
+  c.frame.altitude_m = opt.px4.altitude_m;
+  c.capacity_j = opt.px4.battery_capacity_j > 0.0 ? opt.px4.battery_capacity_j : sc_.uav.battery_j;
+  c.acceptance_radius_m = opt.px4.acceptance_radius_m;
+  c.stream_timeout_s = opt.px4.stream_timeout_s;
+  c.ack_timeout_s = opt.px4.ack_timeout_s;
+  c.command_tries = opt.px4.command_tries;
+  px4_bridge_ = std::make_unique<Px4Bridge>(io(), opt.dds, opt.px4, dds::member_name(ids_.team_id, ids_.uav_id + "-px4"));
+  uav::Px4Vehicle::Callbacks cb;
+  cb.on_fault = [this](const uav::Px4Fault& f) { px4_fault(f); };
+  cb.on_step = [this](const uav::Px4Step& s) {
+    px4_steps_.push_back(uav::to_json(s));  // journaled before the executor hears of it
+    save();
+  };
+  cb.on_info = [this](const std::string& line) {
+    spdlog::info("uav: {}", line);
+    progress("[uav] " + line);
+  };
+  px4_ = std::make_unique<uav::Px4Vehicle>(c, *px4_bridge_, *px4_bridge_, cb);
+  px4_bridge_->attach(px4_.get());
+  px4_period_ = dds::steady_duration(1.0 / opt.px4.setpoint_rate_hz);
+  progress("[uav] vehicle px4: " + px4_bridge_->odometry_topic() + " ..., setpoints at " +
+           std::to_string(static_cast<int>(opt.px4.setpoint_rate_hz)) + " Hz");
+  px4_tick();
+}
+
+void UavNode::px4_tick() {
+  px4_->tick();
+  dds::run_after(px4_timer_, px4_period_, [this] { px4_tick(); });
+}
+
+// A fault of the bridge (lost telemetry, a rejected or unanswered command, PX4's failsafe): the
+// planner hears of it as a MissionEvent of its kind and the mission ends aborted with it as the
+// reason. Before the mission could start (no telemetry at all) the agent ends with an error.
+void UavNode::px4_fault(const uav::Px4Fault& f) {
+  spdlog::error("uav: {}: {}", f.kind, f.text);
+  progress("[uav] " + f.kind + ": " + f.text);
+  if (!executor_started_) {
+    spdlog::error("uav: no mission without PX4's telemetry (is the Micro XRCE-DDS Agent running on domain and "
+                  "namespace of --px4-domain / --px4-namespace?)");
+    send_event(f.kind, f.text, 0.0, 0);
+    lifecycle().finish(dds::kExitError);
+    return;
+  }
+  send_event(f.kind, f.text, vehicle_->sim_time_s(), executor_->k());
+  const std::string why = executor_->abort(f.kind + ": " + f.text);
+  if (!why.empty()) spdlog::warn("uav: {} changes nothing: {}", f.kind, why);
+}
 
 void UavNode::send_event(const std::string& kind, const std::string& text, double t_s, int k, const json& payload) {
   if (!event_writer_->write(mission_event(kind, text, t_s, k, payload)))
@@ -77,7 +138,9 @@ void UavNode::stop() {
 }
 
 void UavNode::save() {
-  VehicleNode::save({{"origin_unix_ns", origin_unix_ns_},
+  VehicleNode::save({{"vehicle", vehicle_kind_},
+                     {"px4_steps", px4_steps_},
+                     {"origin_unix_ns", origin_unix_ns_},
                      {"commands", commands_},
                      {"charger_arrivals", charger_arrivals_},
                      {"round_trip_s", round_trip_s_},
@@ -109,8 +172,34 @@ void UavNode::start() {
     origin_unix_ns_ = dds::unix_now_ns();
     scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
   }
-  vehicle_ = std::make_unique<uav::SimulatedUav>(uav::simulated_uav_config(sc_, announced.seed(), 0, disturbances()),
-                                                 *scheduler_);
+  if (restored() && restored()->value("vehicle", std::string("sim")) != vehicle_kind_) {
+    spdlog::error("uav: the checkpoint was written with --vehicle {}, this agent has --vehicle {}: restart it with "
+                  "--vehicle {}",
+                  restored()->value("vehicle", std::string("sim")), vehicle_kind_,
+                  restored()->value("vehicle", std::string("sim")));
+    lifecycle().finish(dds::kExitError);
+    return;
+  }
+  if (px4_) {
+    if (!(announced.time_scale() > 0.0)) {
+      spdlog::error("uav: --vehicle px4 flies in real time: the mission must be paced (the planner's --time-scale "
+                    "> 0: 1 for a real vehicle, the simulator's speed factor for SITL), it is event-driven");
+      lifecycle().finish(dds::kExitError);
+      return;
+    }
+    px4_bridge_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_), announced.time_scale());
+    if (restored()) {
+      px4_steps_ = restored()->value("px4_steps", json::array());
+      std::vector<uav::Px4Step> steps;
+      for (const auto& j : px4_steps_) steps.push_back(uav::px4_step_from_json(j));
+      px4_->replay(std::move(steps));
+    }
+    vehicle_ = px4_.get();
+  } else {
+    sim_ = std::make_unique<uav::SimulatedUav>(uav::simulated_uav_config(sc_, announced.seed(), 0, disturbances()),
+                                               *scheduler_);
+    vehicle_ = sim_.get();
+  }
   uav::MissionExecutor::Callbacks cb;
   cb.on_state = [this](const uav::StateReport& s) {
     if (s.request_id != 0) {
@@ -170,7 +259,20 @@ void UavNode::start() {
   progress("[uav] mission running: seed " + std::to_string(announced.seed()) + ", time scale " +
            std::to_string(announced.time_scale()) +
            (restored() ? ", resuming from the checkpoint (" + std::to_string(commands_.size()) + " commands)" : ""));
-  executor_->start();
+  if (!px4_) {
+    executor_started_ = true;
+    executor_->start();
+    return;
+  }
+  // The first decision point needs PX4's position, battery and status (bounded by --px4-stream-timeout).
+  px4_->activate([this] {
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "[uav] PX4 ready: at (%.1f, %.1f), battery %.1f %%", vehicle_->position().x,
+                  vehicle_->position().y, 100.0 * vehicle_->energy_j() / sc_.uav.battery_j);
+    progress(buf);
+    executor_started_ = true;
+    executor_->start();
+  });
 }
 
 void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed) {

@@ -20,11 +20,13 @@
 #include <boost/asio/steady_timer.hpp>
 
 #include "conversions.hpp"
+#include "px4_bridge.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/node_support.hpp"
 #include "rdv/dds/vehicle_node.hpp"
 #include "rdv/uav/mission_executor.hpp"
+#include "rdv/uav/px4_vehicle.hpp"
 #include "rdv/uav/simulated_uav.hpp"
 
 namespace rdv::uav_node {
@@ -37,6 +39,8 @@ struct UavOptions : dds::VehicleOptions {
   Ids ids{"team1", "uav1"};
   double request_rendezvous_below_soc = 0.0;  ///< ask for a rendezvous below this state of charge (0: never)
   double charger_wait_s = 30.0;  ///< wall time waited for the UGV's arrival past the meet time (--charger-wait)
+  std::string vehicle = "sim";   ///< --vehicle: sim (SimulatedUav) or px4 (Px4Vehicle over PX4's DDS topics, docs/px4.md)
+  Px4Options px4;                ///< --px4-*, --battery-capacity-j
 };
 
 class UavNode final : public dds::VehicleNode {
@@ -57,13 +61,25 @@ class UavNode final : public dds::VehicleNode {
   void resend_pending();
   void send_event(const std::string& kind, const std::string& text, double t_s, int k,
                   const nlohmann::json& payload = {});
+  void setup_px4(const UavOptions& opt);
+  void px4_tick();
+  void px4_fault(const uav::Px4Fault& f);
 
   common::Scenario sc_;
   Ids ids_;
   double request_rendezvous_below_soc_;
   double charger_wait_s_;
   std::unique_ptr<AsioScheduler> scheduler_;
-  std::unique_ptr<uav::SimulatedUav> vehicle_;
+  std::string vehicle_kind_;  ///< "sim" or "px4"
+  std::unique_ptr<uav::SimulatedUav> sim_;
+  uav::VehicleInterface* vehicle_ = nullptr;  ///< sim_ or px4_ (from start() on)
+  // --vehicle px4: the DDS side, the state machine, its tick and its journal of manoeuvres done.
+  std::unique_ptr<Px4Bridge> px4_bridge_;
+  std::unique_ptr<uav::Px4Vehicle> px4_;
+  boost::asio::steady_timer px4_timer_;
+  std::chrono::steady_clock::duration px4_period_{};
+  nlohmann::json px4_steps_ = nlohmann::json::array();
+  bool executor_started_ = false;
   std::unique_ptr<uav::MissionExecutor> executor_;
   std::uint64_t rendezvous_plan_id_ = 0;  ///< of the rendezvous under way (its command's plan_id)
   std::string rendezvous_node_;           ///< its road node

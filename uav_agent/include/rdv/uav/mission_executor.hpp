@@ -123,6 +123,12 @@ class MissionExecutor {
   /// done, otherwise why nothing was done (not waiting for the charger).
   std::string charger_missing(const std::string& reason);
 
+  /// The vehicle cannot go on (a real vehicle's bridge reports a fault: docs/px4.md): reports the
+  /// rendezvous under way, if any, aborted and finishes the mission with outcome "aborted" and
+  /// `reason`; the manoeuvre under way is abandoned (the vehicle calls no `done` after its fault).
+  /// Returns an empty string when done, otherwise why nothing was done (the mission is over).
+  std::string abort(const std::string& reason);
+
   /// Stops the mission (planner asked, or lost): nothing more is flown or reported.
   void stop() { stopped_ = true; }
 
@@ -167,6 +173,7 @@ class MissionExecutor {
   bool rv_open_ = false;
   bool rv_charger_ = false;
   bool rv_waiting_ = false;
+  bool rv_active_ = false;  ///< from a rendezvous command until its charge is done
 };
 
 }  // namespace rdv::uav
