@@ -39,6 +39,16 @@ MissionSpec px4_spec(double speed = kSpeed, std::vector<std::string> uav_extra =
   return s;
 }
 
+/// The stand-in, then the agents; the planner once the UAV's bridge has PX4's telemetry and has
+/// streamed setpoints for PX4's 1 s warm-up, as an operator would start a real mission.
+void start_with_standin(Mission& m) {
+  m.start_uav();
+  m.start_ugv();
+  ASSERT_TRUE(wait_until([&] { return m.uav->output_contains("telemetry from PX4"); }, 20s)) << m.uav->output();
+  std::this_thread::sleep_for(1100ms);
+  m.start_planner();
+}
+
 /// Every record passes the schema (mission_log.hpp), the first is the announcement, the last the outcome.
 void expect_valid_log(const Mission& m) {
   const auto log = m.mission_log();
@@ -66,8 +76,8 @@ std::pair<double, double> handshake_ms(const std::string& uav_output) {
 TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   Mission m(px4_spec());
   Child standin("px4_standin", standin_args(m, kSpeed), m.dir());
+  start_with_standin(m);
   const auto t0 = Clock::now();
-  m.start_all();
   m.expect_clean_exit(90s);
   const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   ASSERT_TRUE(m.has_summary()) << m.uav->output();
@@ -81,10 +91,10 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   EXPECT_EQ(s.at("decisions"), sim.at("decisions"));
   const double dt = s.at("total_time_s").get<double>() - sim.at("total_time_s").get<double>();
   EXPECT_GT(dt, 0.0) << "take-offs and landings take time";
-  EXPECT_LT(std::abs(dt), 0.15 * sim.at("total_time_s").get<double>());
+  EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>()) << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
   EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 0.02 * sim.at("distance_m").get<double>());
   const std::string standin_out = standin.output();
-  EXPECT_GE(count_of(standin_out, "] offboard\n"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
+  EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "offboard lost"), 0) << standin_out;
   const auto [offboard_ms, armed_ms] = handshake_ms(m.uav->output());
@@ -101,32 +111,48 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
                 sim["events"][i]["time_s"].get<double>(), sim["events"][i]["energy_j"].get<double>());
 }
 
-struct KillCase {
-  std::string failsafe;  ///< the stand-in's --failsafe
-};
+/// The (north, east, down) of the stand-in's first line holding `what` "... at (n, e, d)".
+std::vector<double> position_after(const std::string& out, const std::string& what) {
+  const auto p = out.find(what);
+  if (p == std::string::npos) return {};
+  std::smatch sm;
+  const std::string rest = out.substr(p);
+  static const std::regex re("at \\(([-0-9.e+]+), ([-0-9.e+]+)(, ([-0-9.e+]+))?\\)");
+  if (!std::regex_search(rest, sm, re)) return {};
+  return {std::stod(sm[1]), std::stod(sm[2]), sm[4].matched ? std::stod(sm[4]) : 0.0};
+}
 
-class Px4Kill : public ::testing::TestWithParam<KillCase> {};
-
-TEST_P(Px4Kill, TheStandInTakesItsFailsafeAndTheRestartedAgentResumesTheMission) {
-  const std::string failsafe = GetParam().failsafe;
-  Mission m(px4_spec());
-  Child standin("px4_standin", standin_args(m, kSpeed, {"--failsafe", failsafe}), m.dir());
-  m.start_all();
-  // Mid-flight: the UAV flies the first leg (decision k = 0 taken, the stand-in in offboard).
-  ASSERT_TRUE(wait_until(
-      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision" && r.value("k", -1) == 0; }) &&
-                   standin.output_contains("] offboard\n"); },
-      30s))
-      << m.uav->output() << standin.output();
-  std::this_thread::sleep_for(300ms);  // well into the leg
+// The UAV agent SIGKILLed in the middle of its first leg. The stand-in's offboard loss follows
+// 0.5 s later and it takes its failsafe; the agent restarted with the same command line replays
+// its checkpoint (the manoeuvres done: here the start), takes the vehicle back (offboard, arm) and
+// flies the interrupted leg from where the vehicle is.
+//  * land: the vehicle descends and disarms where it was; the restarted agent takes off from there
+//    and the mission runs to its end (100x: the half second before the offboard loss is seen is
+//    50 s of hover on battery).
+//  * hold: the vehicle hovers where it was, on battery (hovering costs what flying does, P(0)); at
+//    200x a second of downtime is 200 s of hover, so this case flies at 20x and ends once the
+//    resumed leg reached tour node 1 and the planner has the next decision point.
+TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionCompletes) {
+  constexpr double speed = 100.0;
+  Mission m(px4_spec(speed));
+  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land"}), m.dir());
+  start_with_standin(m);
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] armed"); }, 30s)) << m.uav->output() << standin.output();
+  std::this_thread::sleep_for(500ms);  // 50 s of sim time into the 120 s leg
   m.uav->signal(SIGKILL);
   ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
   const auto killed = Clock::now();
   ASSERT_TRUE(wait_until([&] { return standin.output_contains("offboard lost"); }, 5s)) << standin.output();
   const double failsafe_after_s = std::chrono::duration<double>(Clock::now() - killed).count();
-  EXPECT_TRUE(standin.output_contains("failsafe " + failsafe)) << standin.output();
-  if (failsafe == "land") EXPECT_TRUE(wait_until([&] { return standin.output_contains("landed at"); }, 10s)) << standin.output();
-  // Restart after the planner saw the loss.
+  EXPECT_TRUE(standin.output_contains("failsafe land")) << standin.output();
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("landed at"); }, 10s)) << standin.output();
+  const auto lost = position_after(standin.output(), "offboard lost");
+  const auto landed = position_after(standin.output(), "landed at");
+  ASSERT_EQ(lost.size(), 3u);
+  ASSERT_EQ(landed.size(), 3u);
+  EXPECT_NEAR(landed[0], lost[0], 1.0) << "landed where it was";
+  EXPECT_NEAR(landed[1], lost[1], 1.0);
+  EXPECT_GT(std::hypot(lost[0], lost[1]), 100.0) << "killed mid-leg, not at the start";
   ASSERT_TRUE(wait_until(
       [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; }); },
       10s))
@@ -140,15 +166,70 @@ TEST_P(Px4Kill, TheStandInTakesItsFailsafeAndTheRestartedAgentResumesTheMission)
   EXPECT_EQ(s.at("outcome"), "completed") << m.uav->output();
   EXPECT_EQ(s.at("decisions"), simulate("toy", 1, m.dir()).at("decisions"));
   EXPECT_TRUE(m.uav->output_contains("resuming from the checkpoint")) << m.uav->output();
-  // The restarted bridge took the vehicle back from the failsafe: offboard again.
-  EXPECT_GE(count_of(standin.output(), "] offboard\n"), 2) << standin.output();
-  std::printf("[px4] agent killed mid-leg, stand-in --failsafe %s after %.2f s, agent down %.2f s: %s, %.3f s, %d rendezvous\n",
-              failsafe.c_str(), failsafe_after_s, down_s, s["outcome"].get<std::string>().c_str(),
+  const std::string out = standin.output();
+  // Taken back from where it landed: offboard on the ground there, armed again.
+  const auto again = position_after(out.substr(out.find("landed at")), "offboard at");
+  ASSERT_EQ(again.size(), 3u) << out;
+  EXPECT_NEAR(again[0], lost[0], 1.0) << out;
+  EXPECT_NEAR(again[1], lost[1], 1.0) << out;
+  EXPECT_GE(count_of(out, "] armed"), 2 + s.at("rendezvous_count").get<int>()) << out;
+  std::printf("[px4] agent killed mid-leg: stand-in failsafe land %.2f s later at (%.0f, %.0f) NED; agent down %.2f s; "
+              "%s, %.3f s, %d rendezvous\n",
+              failsafe_after_s, lost[0], lost[1], down_s, s["outcome"].get<std::string>().c_str(),
               s["total_time_s"].get<double>(), s["rendezvous_count"].get<int>());
 }
 
-INSTANTIATE_TEST_SUITE_P(Px4, Px4Kill, ::testing::Values(KillCase{"hold"}, KillCase{"land"}),
-                         [](const auto& info) { return info.param.failsafe == "hold" ? std::string("Hold") : std::string("Land"); });
+TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
+  constexpr double speed = 20.0;
+  Mission m(px4_spec(speed));
+  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "hold"}), m.dir());
+  start_with_standin(m);
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] armed"); }, 30s)) << m.uav->output() << standin.output();
+  std::this_thread::sleep_for(2500ms);  // 50 s of sim time into the 120 s leg
+  m.uav->signal(SIGKILL);
+  ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
+  const auto killed = Clock::now();
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("offboard lost"); }, 5s)) << standin.output();
+  const double failsafe_after_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  EXPECT_TRUE(standin.output_contains("failsafe hold")) << standin.output();
+  const auto lost = position_after(standin.output(), "offboard lost");
+  ASSERT_EQ(lost.size(), 3u);
+  EXPECT_GT(std::hypot(lost[0], lost[1]), 100.0) << "killed mid-leg, not at the start";
+  ASSERT_TRUE(wait_until(
+      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; }); },
+      10s))
+      << m.planner->output();
+  const double down_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  m.restart("uav");
+  // The restarted bridge finds it hovering where it was lost: offboard there, in the air.
+  ASSERT_TRUE(wait_until([&] { return count_of(standin.output(), "] offboard at") >= 2; }, 10s)) << standin.output()
+                                                                                                << m.uav->output();
+  const std::string out = standin.output();
+  const auto again = position_after(out.substr(out.find("offboard lost")), "offboard at");
+  ASSERT_EQ(again.size(), 3u);
+  EXPECT_NEAR(again[0], lost[0], 1.0) << "held its position";
+  EXPECT_NEAR(again[1], lost[1], 1.0);
+  EXPECT_NEAR(again[2], -20.0, 1.0) << "held its altitude";
+  // The leg goes on to tour node 1: the planner gets the UAV's decision point there.
+  ASSERT_TRUE(wait_until(
+      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision_point" && r.value("k", -1) == 1; }); },
+      30s))
+      << m.uav->output();
+  json point;
+  for (const auto& r : m.mission_log())
+    if (r.value("kind", "") == "decision_point" && r.value("k", -1) == 1) point = r;
+  EXPECT_GT(point.at("energy_j").get<double>(), 0.3 * 60000.0) << point.dump();
+  EXPECT_FALSE(m.log_has_kind("outcome")) << "the mission goes on";
+  for (const auto& r : m.mission_log()) {
+    if (r.value("kind", "") != "uav_state" || r.value("k", -1) != 1 || r.value("phase", "") != "at_task_node") continue;
+    EXPECT_NEAR(r.at("x").get<double>(), 1500.0, 5.0) << r.dump();
+    EXPECT_NEAR(r.at("y").get<double>(), 1500.0, 5.0) << r.dump();
+  }
+  std::printf("[px4] agent killed mid-leg: stand-in failsafe hold %.2f s later at (%.0f, %.0f, %.0f) NED, taken back at "
+              "(%.0f, %.0f, %.0f); agent down %.2f s; decision point k = 1 at %.1f s with %.0f J\n",
+              failsafe_after_s, lost[0], lost[1], lost[2], again[0], again[1], again[2], down_s,
+              point.at("t_s").get<double>(), point.at("energy_j").get<double>());
+}
 
 TEST(Px4, ARejectedArmEndsTheMissionAbortedNamingIt) {
   Mission m(px4_spec());
@@ -172,15 +253,19 @@ TEST(Px4, ARejectedArmEndsTheMissionAbortedNamingIt) {
 TEST(Px4, ALostPX4MidFlightEndsTheMissionAbortedAsStreamLost) {
   Mission m(px4_spec(kSpeed, {"--px4-stream-timeout", "0.5"}));
   auto standin = std::make_unique<Child>("px4_standin", standin_args(m, kSpeed), m.dir());
-  m.start_all();
-  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] offboard\n"); }, 30s)) << m.uav->output();
+  start_with_standin(m);
+  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] armed\n"); }, 30s)) << m.uav->output();
+  std::this_thread::sleep_for(200ms);  // climbed, flying the first leg
   standin->kill_now();
   const auto killed = Clock::now();
   ASSERT_TRUE(m.planner->wait_exit(20s).has_value()) << m.uav->output();
   const double ended_after_s = std::chrono::duration<double>(Clock::now() - killed).count();
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
-  EXPECT_EQ(s.value("reason", "").rfind("px4_stream_lost: no vehicle_odometry from PX4 for 0.5 s", 0), 0u) << s.dump();
+  // The first of the three topics to be silent for 0.5 s names itself (battery_status comes at 10 Hz,
+  // vehicle_odometry at 50 Hz).
+  EXPECT_EQ(s.value("reason", "").rfind("px4_stream_lost: no ", 0), 0u) << s.dump();
+  EXPECT_NE(s.value("reason", "").find(" from PX4 for 0.5 s (stage leg)"), std::string::npos) << s.dump();
   expect_valid_log(m);
   EXPECT_LT(ended_after_s, 5.0);
   std::printf("[px4] stand-in killed mid-flight: mission aborted (px4_stream_lost) %.2f s later\n", ended_after_s);

@@ -15,8 +15,10 @@
 //     speed plus a catch-up term, at most --max-speed; climbs and descends at fixed rates;
 //   * a battery drained by the scenario's power model at the mean weight and no wind,
 //     P(|v| / scale, w_mean) (common/energy_model.hpp; hover: P(0)), while armed and in the
-//     air; empty: the motors stop (disarm, on the ground); landed and disarmed for --recharge-s
-//     of sim time (default the scenario's recharge_s): full again (a battery swap or a charger);
+//     air; empty: the motors stop (disarm, on the ground); landed and disarmed within 10 m of a
+//     road node of the scenario (where the UGV's charger can be; scenario x = east / scale, y =
+//     north / scale from the tour's start, the bridge's default frame) for --recharge-s of sim
+//     time (default the scenario's recharge_s): full again (a battery swap or a charge);
 //   * its physics and timestamps run --speed-factor times faster than wall time (PX4 SITL's
 //     PX4_SIM_SPEED_FACTOR); the link's timeouts (offboard loss, the mode switch's warm-up) are
 //     in wall time, as a bridge can only stream at a wall-clock rate.
@@ -237,7 +239,7 @@ class StandIn {
         return;
       }
       set_nav(px4::kNavOffboard, false);
-      say("offboard");
+      say("offboard at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")" + (armed_ ? " armed" : ""));
       ack(cmd, px4::kResultAccepted);
       return;
     }
@@ -291,7 +293,10 @@ class StandIn {
       const double ffs = ff ? std::hypot(f[0], f[1]) : 0.0;
       if (std::isfinite(p[0]) && std::isfinite(p[1])) {
         const double en = p[0] - pos_.n, ee = p[1] - pos_.e, dist = std::hypot(en, ee);
-        const double speed = std::min(o_.max_speed, (ffs > 0.0 ? ffs : o_.max_speed) + 0.2 * dist);
+        // At the feed-forward speed along the leg (the speed the energy model is flown at), at the
+        // last one to the final setpoint (the bridge's last setpoint has none), else at most max.
+        if (ffs > 0.0) cruise_ = ffs;
+        const double speed = std::min(o_.max_speed, ffs > 0.0 ? ffs : cruise_);
         const double step = std::min(dist, speed * dt);
         if (dist > 0.0) v = {en / dist * step / dt, ee / dist * step / dt, 0.0};
       }
@@ -321,7 +326,7 @@ class StandIn {
         say("battery empty: the motors stop at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ")");
       }
     }
-    if (!armed_ && !airborne()) {
+    if (!armed_ && !airborne() && at_road_node()) {
       landed_s_ += dt;
       if (energy_ < capacity_ && landed_s_ >= recharge_s_) {
         energy_ = capacity_;
@@ -330,6 +335,15 @@ class StandIn {
     } else {
       landed_s_ = 0.0;
     }
+  }
+
+  /// Within 10 NED metres of a road node (the stand-in's idea of "at the charger").
+  bool at_road_node() const {
+    const rdv::common::Vec2 start = sc_.tour_point(0);
+    const double x = start.x + pos_.e / o_.scale, y = start.y + pos_.n / o_.scale;
+    for (const auto& node : sc_.road_nodes)
+      if (std::hypot(node.xy.x - x, node.xy.y - y) * o_.scale <= 10.0) return true;
+    return false;
   }
 
   void publish_odometry() {
@@ -375,6 +389,7 @@ class StandIn {
   bool armed_ = false, failsafe_ = false, status_dirty_ = true, has_sp_ = false;
   std::uint8_t nav_ = px4::kNavAutoLoiter;
   double mode_last_ = -1.0, mode_since_ = -1.0;
+  double cruise_ = 5.0;  ///< horizontal speed without a feed-forward: the last one given [NED m/s]
   px4m::TrajectorySetpoint_ sp_;
   std::mutex mutex_;
   std::deque<Inbound> inbox_;

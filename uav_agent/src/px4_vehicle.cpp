@@ -111,7 +111,7 @@ Px4Vehicle::Px4Vehicle(Px4Config cfg, Px4Link& link, Px4Clock& clock, Callbacks 
   if (!(cfg_.frame.altitude_m >= 2.0 * cfg_.altitude_tolerance_m))
     throw InputError("PX4 bridge: the flight altitude must be at least twice the altitude tolerance");
   if (!(cfg_.acceptance_radius_m > 0.0)) throw InputError("PX4 bridge: acceptance radius must be > 0 m");
-  if (!(cfg_.stream_timeout_s > 0.0) || !(cfg_.ack_timeout_s > 0.0) || !(cfg_.warmup_s >= 0.0) || cfg_.command_tries < 1)
+  if (!(cfg_.stream_timeout_s > 0.0) || !(cfg_.ack_timeout_s > 0.0) || !(cfg_.ready_timeout_s > 0.0) || !(cfg_.warmup_s >= 0.0) || cfg_.command_tries < 1)
     throw InputError("PX4 bridge: timeouts must be > 0 and command tries >= 1");
 }
 
@@ -171,6 +171,7 @@ bool Px4Vehicle::next_replayed(const char* kind, Px4Step& out) {
 void Px4Vehicle::fault(const std::string& kind, const std::string& text) {
   if (stage_ == Stage::kFaulted) return;
   stage_ = Stage::kFaulted;
+  ++generation_;  // a `done` posted but not yet run is not called either
   pending_cmd_ = 0;
   fly_done_ = nullptr;
   done_ = nullptr;
@@ -231,11 +232,14 @@ void Px4Vehicle::tick() {
 }
 
 void Px4Vehicle::check_stream(double now) {
-  const double since = active_since_;
   auto lost = [&](double last, const char* topic) {
-    if (now - std::max(since, last) <= cfg_.stream_timeout_s) return false;
-    fault("px4_stream_lost", std::string("no ") + topic + " from PX4 for " + seconds(cfg_.stream_timeout_s) +
-                                 " (stage " + to_string(stage_) + ")");
+    // Before a topic's first sample since activate(): the ready bound (DDS discovery of a restarted
+    // bridge takes seconds), then the stream bound.
+    const bool seen = last > active_since_;
+    const double bound = seen ? cfg_.stream_timeout_s : std::max(cfg_.stream_timeout_s, cfg_.ready_timeout_s);
+    if (now - (seen ? last : active_since_) <= bound) return false;
+    fault("px4_stream_lost", std::string("no ") + topic + " from PX4 for " + seconds(bound) + " (stage " +
+                                 to_string(stage_) + ")");
     return true;
   };
   if (lost(odom_ ? odom_wall_ : 0.0, "vehicle_odometry")) return;
@@ -371,20 +375,31 @@ void Px4Vehicle::finish_leg(bool depleted) {
   r.position = position();
   r.leg_energy_j = leg_energy0_ - energy_;
   hold_ = {odom_->position.north, odom_->position.east, -cfg_.frame.altitude_m};
-  hold_set_ = true;
+  hold_set_ = !depleted;
+  if (depleted) offboard_accepted_ = offboard_seen_ = arm_accepted_ = armed_seen_ = false;  // it is down: no failsafe to watch
   last_leg_pos_.reset();
   stage_ = Stage::kIdle;
   step_done({"fly", r.end_time_s, r.energy_j, r.position, r.distance_m, r.leg_energy_j, r.depleted});
   auto done = std::move(fly_done_);
   fly_done_ = nullptr;
-  clock_.post([done = std::move(done), r] {
+  post_done([done = std::move(done), r] {
     if (done) done(r);
+  });
+}
+
+void Px4Vehicle::post_done(std::function<void()> fn) {
+  clock_.post([this, fn = std::move(fn), generation = generation_] {
+    if (generation == generation_ && stage_ != Stage::kFaulted) fn();
   });
 }
 
 void Px4Vehicle::advance() {
   if (stage_ == Stage::kFaulted) return;
   const double now = clock_.wall_s();
+  if (!telemetry_seen_ && odom_ && battery_ && status_) {
+    telemetry_seen_ = true;
+    if (cb_.on_info) cb_.on_info("px4: telemetry from PX4 (vehicle_odometry, battery_status, vehicle_status)");
+  }
   if (on_ready_ && odom_ && battery_ && status_) {
     auto ready = std::move(on_ready_);
     on_ready_ = nullptr;
@@ -443,7 +458,7 @@ void Px4Vehicle::advance() {
         step_done(state_step("wait"));
         auto done = std::move(done_);
         done_ = nullptr;
-        clock_.post([done = std::move(done)] {
+        post_done([done = std::move(done)] {
           if (done) done();
         });
       }
@@ -462,7 +477,7 @@ void Px4Vehicle::advance() {
         step_done(state_step("recharge"));
         auto done = std::move(done_);
         done_ = nullptr;
-        clock_.post([done = std::move(done)] {
+        post_done([done = std::move(done)] {
           if (done) done();
         });
       }
@@ -478,7 +493,7 @@ void Px4Vehicle::fly_to(const common::Vec2& target, double speed_mps, std::funct
   Px4Step s;
   if (next_replayed("fly", s)) {
     const FlightResult r{s.depleted, s.t_s, s.energy_j, s.distance_m, s.xy, s.leg_energy_j};
-    clock_.post([done = std::move(done), r] { done(r); });
+    post_done([done = std::move(done), r] { done(r); });
     return;
   }
   if (!odom_) throw InputError("PX4 bridge: no vehicle_odometry yet");
@@ -498,7 +513,7 @@ void Px4Vehicle::wait_until(double t_s, std::function<void()> done) {
   if (stage_ == Stage::kFaulted) return;
   Px4Step s;
   if (next_replayed("wait", s)) {
-    clock_.post(std::move(done));
+    post_done(std::move(done));
     return;
   }
   done_ = std::move(done);
@@ -517,7 +532,7 @@ void Px4Vehicle::recharge(double duration_s, std::function<void()> done) {
   if (stage_ == Stage::kFaulted) return;
   Px4Step s;
   if (next_replayed("recharge", s)) {
-    clock_.post(std::move(done));
+    post_done(std::move(done));
     return;
   }
   done_ = std::move(done);

@@ -318,14 +318,19 @@ TEST(Px4Vehicle, LostTelemetryIsAStreamLostFaultAfterTheTimeoutNotBefore) {
   EXPECT_NE(r.faults[0].text.find("vehicle_odometry"), std::string::npos);
 }
 
-TEST(Px4Vehicle, NoTelemetryAtAllAfterActivationIsAStreamLostFault) {
-  Rig r;
+TEST(Px4Vehicle, NoTelemetryAtAllAfterActivationIsAStreamLostFaultAfterTheReadyTimeout) {
+  Px4Config c = Rig::config();
+  c.ready_timeout_s = 3.0;
+  Rig r(c);
   r.px4.telemetry = false;
   bool ready = false;
   r.v.activate([&] { ready = true; });
-  ASSERT_TRUE(r.run_until([&] { return !r.faults.empty(); }, 2.0));
+  r.run_until([] { return false; }, 2.9);
+  EXPECT_TRUE(r.faults.empty()) << "a restarted bridge's DDS discovery may take seconds";
+  ASSERT_TRUE(r.run_until([&] { return !r.faults.empty(); }, 0.3));
   EXPECT_FALSE(ready);
   EXPECT_EQ(r.faults[0].kind, "px4_stream_lost");
+  EXPECT_NE(r.faults[0].text.find("for 3 s"), std::string::npos) << r.faults[0].text;
 }
 
 TEST(Px4Vehicle, PX4LeavingOffboardDuringALegIsAFailsafeFault) {

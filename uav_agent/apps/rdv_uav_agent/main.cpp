@@ -89,6 +89,10 @@ void add_px4_options(CLI::App& app, rdv::uav_node::UavOptions& opt) {
                  "PX4's odometry, battery or status silent this long [s, wall]: px4_stream_lost, the mission aborts")
       ->check(finite_range(0.05, 3600.0, " s"))
       ->capture_default_str();
+  app.add_option("--px4-ready-timeout", p.ready_timeout_s,
+                 "At the mission's start, PX4's odometry, battery and status must all have come within this [s, wall]")
+      ->check(finite_range(0.05, 3600.0, " s"))
+      ->capture_default_str();
   app.add_option("--px4-ack-timeout", p.ack_timeout_s, "Wait this long [s, wall] for a vehicle_command_ack, then resend")
       ->check(finite_range(0.01, 60.0, " s"))
       ->capture_default_str();

@@ -32,6 +32,7 @@ struct Px4Options {
   double acceptance_radius_m = 3.0;         ///< --px4-acceptance-radius
   double setpoint_rate_hz = 20.0;           ///< --px4-setpoint-rate
   double stream_timeout_s = 2.0;            ///< --px4-stream-timeout
+  double ready_timeout_s = 10.0;            ///< --px4-ready-timeout
   double ack_timeout_s = 0.5;               ///< --px4-ack-timeout
   int command_tries = 5;                    ///< --px4-command-tries
   int system_id = 1;                        ///< --px4-system-id

@@ -40,9 +40,9 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
       ids_(opt.ids),
       request_rendezvous_below_soc_(opt.request_rendezvous_below_soc),
       charger_wait_s_(opt.charger_wait_s),
-      charger_timer_(io),
       vehicle_kind_(opt.vehicle),
-      px4_timer_(io) {
+      px4_timer_(io),
+      charger_timer_(io) {
   using dds::QosKind;
   // The endpoint table (topic type, QoS, peers to reach before flying, watched peer, handler).
   state_writer_ = &table().writer<msg::UavState>(
@@ -83,6 +83,7 @@ void UavNode::setup_px4(const UavOptions& opt) {
   c.capacity_j = opt.px4.battery_capacity_j > 0.0 ? opt.px4.battery_capacity_j : sc_.uav.battery_j;
   c.acceptance_radius_m = opt.px4.acceptance_radius_m;
   c.stream_timeout_s = opt.px4.stream_timeout_s;
+  c.ready_timeout_s = opt.px4.ready_timeout_s;
   c.ack_timeout_s = opt.px4.ack_timeout_s;
   c.command_tries = opt.px4.command_tries;
   px4_bridge_ = std::make_unique<Px4Bridge>(io(), opt.dds, opt.px4, dds::member_name(ids_.team_id, ids_.uav_id + "-px4"));

@@ -23,6 +23,7 @@
 // also on the ground, so PX4's "offboard signal" is always there. What cannot go on becomes a
 // fault (on_fault, once; then nothing more is flown, no `done` is called, nothing is streamed):
 //   px4_stream_lost       no vehicle_odometry / battery_status / vehicle_status for `stream_timeout_s`
+//                         (before the first of each after activate(): `ready_timeout_s`)
 //   px4_command_rejected  an ack whose result is not accepted (temporarily rejected: retried)
 //   px4_command_timeout   no ack after `command_tries` tries
 //   px4_failsafe          PX4 left offboard (another nav_state, the failsafe flag, disarmed) while
@@ -139,8 +140,9 @@ struct Px4Config {
   double capacity_j = 0.0;           ///< usable battery energy: remaining 1 is this much
   double acceptance_radius_m = 3.0;  ///< NED metres, horizontal
   double altitude_tolerance_m = 1.0;
-  double warmup_s = 1.0;             ///< [wall s] setpoints streamed before the switch to offboard
+  double warmup_s = 1.1;             ///< [wall s] setpoints streamed before the switch to offboard (PX4: > 1 s)
   double stream_timeout_s = 1.0;     ///< [wall s] a telemetry topic silent this long is lost
+  double ready_timeout_s = 10.0;     ///< [wall s] from activate(): every telemetry topic has come (DDS discovery: 0.2-3 s)
   double ack_timeout_s = 0.5;        ///< [wall s] per command try
   int command_tries = 5;
   double full_fraction = 0.95;       ///< below this after a recharge: a warning (the battery was not charged)
@@ -228,6 +230,8 @@ class Px4Vehicle final : public VehicleInterface {
   void check_stream(double now);
   void check_offboard(const Px4Status& s);
   bool next_replayed(const char* kind, Px4Step& out);
+  /// Posts `fn` (a manoeuvre's `done`); it does not run once the vehicle has faulted.
+  void post_done(std::function<void()> fn);
   Px4Step state_step(const char* kind) const;
 
   Px4Config cfg_;
@@ -235,6 +239,7 @@ class Px4Vehicle final : public VehicleInterface {
   Px4Clock& clock_;
   Callbacks cb_;
   Stage stage_ = Stage::kIdle;
+  std::uint64_t generation_ = 0;  ///< +1 at a fault: callbacks posted before do not run
   bool active_ = false;
   std::function<void()> on_ready_;
   double active_since_ = 0.0;
@@ -244,6 +249,7 @@ class Px4Vehicle final : public VehicleInterface {
   std::optional<Px4Status> status_;
   double odom_wall_ = 0.0, battery_wall_ = 0.0, status_wall_ = 0.0;
   double energy_ = 0.0;
+  bool telemetry_seen_ = false;
   // Streaming.
   double stream_since_ = -1.0;  ///< wall time of the first setpoint of the current stream
   std::uint64_t setpoints_ = 0;
