@@ -39,13 +39,12 @@ MissionSpec px4_spec(double speed = kSpeed, std::vector<std::string> uav_extra =
   return s;
 }
 
-/// The stand-in, then the agents; the planner once the UAV's bridge has PX4's telemetry and has
-/// streamed setpoints for PX4's 1 s warm-up, as an operator would start a real mission.
+/// The agents (the stand-in runs already); the planner once the UAV's bridge has streamed
+/// setpoints for PX4's warm-up, as an operator would start a real mission.
 void start_with_standin(Mission& m) {
   m.start_uav();
   m.start_ugv();
-  ASSERT_TRUE(wait_until([&] { return m.uav->output_contains("telemetry from PX4"); }, 20s)) << m.uav->output();
-  std::this_thread::sleep_for(1100ms);
+  ASSERT_TRUE(wait_until([&] { return m.uav->output_contains("setpoint stream warm"); }, 20s)) << m.uav->output();
   m.start_planner();
 }
 
@@ -78,8 +77,12 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   Child standin("px4_standin", standin_args(m, kSpeed), m.dir());
   start_with_standin(m);
   const auto t0 = Clock::now();
-  m.expect_clean_exit(90s);
+  ASSERT_TRUE(m.planner->wait_exit(90s).has_value()) << m.uav->output();
   const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  // What the stand-in saw while the mission ran (once the agents exit, the stream ends: its
+  // offboard loss and failsafe then are the end of the test, not a fault).
+  const std::string standin_out = standin.output();
+  m.expect_clean_exit(30s);
   ASSERT_TRUE(m.has_summary()) << m.uav->output();
   const json s = m.summary();
   expect_valid_log(m);
@@ -93,12 +96,20 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   EXPECT_GT(dt, 0.0) << "take-offs and landings take time";
   EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>()) << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
   EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 0.02 * sim.at("distance_m").get<double>());
-  const std::string standin_out = standin.output();
   EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "offboard lost"), 0) << standin_out;
   const auto [offboard_ms, armed_ms] = handshake_ms(m.uav->output());
   EXPECT_GE(offboard_ms, 0.0) << m.uav->output();
+  // The stream's rate over the whole mission, from the stand-in's count when the agent's exit ends it.
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("setpoint stream:"); }, 5s)) << standin.output();
+  std::smatch sm;
+  const std::string tail = standin.output();
+  ASSERT_TRUE(std::regex_search(tail, sm, std::regex("over ([0-9.]+) s \\(([0-9.]+) Hz\\), largest gap ([0-9.]+) ms")));
+  const double rate_hz = std::stod(sm[2]), gap_ms = std::stod(sm[3]);
+  EXPECT_GE(rate_hz, 10.0);
+  EXPECT_LT(gap_ms, 500.0) << "PX4 leaves offboard after a gap of COM_OF_LOSS_T";
+  std::printf("[px4] setpoint stream over %s s: %.1f Hz, largest gap %.1f ms\n", sm[1].str().c_str(), rate_hz, gap_ms);
   std::printf("[px4] toy seed 1 at %gx: %s, %.3f s of sim time (simulate %.3f s), %.1f m (simulate %.1f m), %d rendezvous "
               "(simulate %d); wall %.2f s; first handshake: offboard after %.1f ms, armed after %.1f ms\n",
               kSpeed, s["outcome"].get<std::string>().c_str(), s["total_time_s"].get<double>(),
@@ -135,10 +146,10 @@ std::vector<double> position_after(const std::string& out, const std::string& wh
 TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionCompletes) {
   constexpr double speed = 100.0;
   Mission m(px4_spec(speed));
-  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land"}), m.dir());
+  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land", "--report-every-m", "600"}), m.dir());
   start_with_standin(m);
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] armed"); }, 30s)) << m.uav->output() << standin.output();
-  std::this_thread::sleep_for(500ms);  // 50 s of sim time into the 120 s leg
+  // A third into the first leg (1803 m).
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s)) << m.uav->output() << standin.output();
   m.uav->signal(SIGKILL);
   ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
   const auto killed = Clock::now();
@@ -182,10 +193,10 @@ TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionComplet
 TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
   constexpr double speed = 20.0;
   Mission m(px4_spec(speed));
-  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "hold"}), m.dir());
+  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "hold", "--report-every-m", "600"}), m.dir());
   start_with_standin(m);
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] armed"); }, 30s)) << m.uav->output() << standin.output();
-  std::this_thread::sleep_for(2500ms);  // 50 s of sim time into the 120 s leg
+  // A third into the first leg (1803 m).
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s)) << m.uav->output() << standin.output();
   m.uav->signal(SIGKILL);
   ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
   const auto killed = Clock::now();
@@ -252,10 +263,9 @@ TEST(Px4, ARejectedArmEndsTheMissionAbortedNamingIt) {
 
 TEST(Px4, ALostPX4MidFlightEndsTheMissionAbortedAsStreamLost) {
   Mission m(px4_spec(kSpeed, {"--px4-stream-timeout", "0.5"}));
-  auto standin = std::make_unique<Child>("px4_standin", standin_args(m, kSpeed), m.dir());
+  auto standin = std::make_unique<Child>("px4_standin", standin_args(m, kSpeed, {"--report-every-m", "300"}), m.dir());
   start_with_standin(m);
-  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] armed\n"); }, 30s)) << m.uav->output();
-  std::this_thread::sleep_for(200ms);  // climbed, flying the first leg
+  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] flown 3"); }, 30s)) << m.uav->output();  // in the first leg
   standin->kill_now();
   const auto killed = Clock::now();
   ASSERT_TRUE(m.planner->wait_exit(20s).has_value()) << m.uav->output();

@@ -19,6 +19,8 @@
 //     road node of the scenario (where the UGV's charger can be; scenario x = east / scale, y =
 //     north / scale from the tour's start, the bridge's default frame) for --recharge-s of sim
 //     time (default the scenario's recharge_s): full again (a battery swap or a charge);
+//   * --report-every-m D: a line "flown N m, at (n, e, d)" every D metres (the tests' event for
+//     "mid-leg");
 //   * its physics and timestamps run --speed-factor times faster than wall time (PX4 SITL's
 //     PX4_SIM_SPEED_FACTOR); the link's timeouts (offboard loss, the mode switch's warm-up) are
 //     in wall time, as a bridge can only stream at a wall-clock rate.
@@ -72,6 +74,7 @@ struct Options {
   double recharge_s = -1.0;
   double rate_hz = 50.0;
   double low_battery_land = 0.0;
+  double report_every_m = 0.0;
   std::vector<int> reject;
   std::vector<int> no_ack;
 };
@@ -194,7 +197,14 @@ class StandIn {
     for (const auto& m : in) {
       if (const auto* mode = std::get_if<px4m::OffboardControlMode_>(&m)) {
         (void)mode;
-        if (!stream_valid(now)) mode_since_ = now;  // a new stream (first, or after a gap)
+        if (!stream_valid(now)) {  // a new stream (first, or after a gap)
+          mode_since_ = now;
+          stream_count_ = 0;
+          stream_max_gap_ = 0.0;
+        } else {
+          stream_max_gap_ = std::max(stream_max_gap_, now - mode_last_);
+        }
+        ++stream_count_;
         mode_last_ = now;
       } else if (const auto* sp = std::get_if<px4m::TrajectorySetpoint_>(&m)) {
         sp_ = *sp;
@@ -281,6 +291,12 @@ class StandIn {
       set_nav(land ? px4::kNavAutoLand : px4::kNavAutoLoiter, true);
       say(std::string("offboard lost (no offboard_control_mode for ") + fmt(now - mode_last_) + " s): failsafe " +
           (land ? "land" : "hold") + " at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
+      char buf[160];
+      const double span = mode_last_ - mode_since_;
+      std::snprintf(buf, sizeof buf, "setpoint stream: %llu offboard_control_mode over %.2f s (%.1f Hz), largest gap %.1f ms",
+                    static_cast<unsigned long long>(stream_count_), span,
+                    span > 0.0 ? static_cast<double>(stream_count_ - 1) / span : 0.0, 1e3 * stream_max_gap_);
+      say(buf);
     }
     if (armed_ && o_.low_battery_land > 0.0 && nav_ == px4::kNavOffboard && energy_ < o_.low_battery_land * capacity_) {
       set_nav(px4::kNavAutoLand, true);
@@ -309,6 +325,14 @@ class StandIn {
       v.d = std::min(-pos_.d, o_.descent_rate * dt) / dt;
     }
     pos_ = {pos_.n + v.n * dt, pos_.e + v.e * dt, std::min(0.0, pos_.d + v.d * dt)};
+    if (o_.report_every_m > 0.0) {
+      if (next_report_m_ < 0.0) next_report_m_ = o_.report_every_m;
+      flown_m_ += std::hypot(v.n, v.e) * dt;
+      if (flown_m_ >= next_report_m_) {
+        next_report_m_ += o_.report_every_m;
+        say("flown " + fmt(std::floor(flown_m_)) + " m, at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
+      }
+    }
     vel_ = v;
     if (armed_ && nav_ == px4::kNavAutoLand && pos_.d >= 0.0) {
       set_armed(false);
@@ -389,7 +413,10 @@ class StandIn {
   bool armed_ = false, failsafe_ = false, status_dirty_ = true, has_sp_ = false;
   std::uint8_t nav_ = px4::kNavAutoLoiter;
   double mode_last_ = -1.0, mode_since_ = -1.0;
-  double cruise_ = 5.0;  ///< horizontal speed without a feed-forward: the last one given [NED m/s]
+  std::uint64_t stream_count_ = 0;  ///< offboard_control_mode messages of the current stream
+  double stream_max_gap_ = 0.0;     ///< its largest gap [wall s]
+  double cruise_ = 5.0;
+  double flown_m_ = 0.0, next_report_m_ = -1.0;  ///< -1: the first report at --report-every-m  ///< horizontal speed without a feed-forward: the last one given [NED m/s]
   px4m::TrajectorySetpoint_ sp_;
   std::mutex mutex_;
   std::deque<Inbound> inbox_;
@@ -424,6 +451,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", o.rate_hz, "Physics and odometry rate [Hz, wall]")->check(finite_range(1, 1000));
   app.add_option("--low-battery-land", o.low_battery_land, "Failsafe land below this state of charge in offboard (0: off)")
       ->check(finite_range(0.0, 1.0));
+  app.add_option("--report-every-m", o.report_every_m, "A progress line each time this much more was flown [NED m] (0: none)")
+      ->check(finite_range(0.0, 1e7));
   app.add_option("--reject", o.reject, "Ack this vehicle_command id with \"denied\" (repeatable)");
   app.add_option("--no-ack", o.no_ack, "Never ack this vehicle_command id (repeatable)");
   try {

@@ -214,6 +214,10 @@ void Px4Vehicle::tick() {
     link_.send_setpoint(sp);
     ++setpoints_;
     if (stream_since_ < 0.0) stream_since_ = now;
+    if (!stream_warm_ && now - stream_since_ >= cfg_.warmup_s) {
+      stream_warm_ = true;
+      if (cb_.on_info) cb_.on_info("px4: setpoint stream warm (" + seconds(cfg_.warmup_s) + " of setpoints): offboard can be switched to");
+    }
   }
   if (active_) check_stream(now);
   if (stage_ == Stage::kFaulted) return;

@@ -253,6 +253,7 @@ class Px4Vehicle final : public VehicleInterface {
   // Streaming.
   double stream_since_ = -1.0;  ///< wall time of the first setpoint of the current stream
   std::uint64_t setpoints_ = 0;
+  bool stream_warm_ = false;
   Ned hold_;  ///< where the vehicle holds when no leg is flown
   bool hold_set_ = false;
   // The command awaiting its ack.
