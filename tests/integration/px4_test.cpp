@@ -26,7 +26,7 @@ using namespace rdv::itest;
 constexpr double kSpeed = 200.0;
 
 std::vector<std::string> standin_args(const Mission& m, double speed, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a{RDV_PX4_STANDIN_EXE, "--scenario", scenario(m.spec().scenario), "--domain",
+  std::vector<std::string> a{RDV_PX4_STANDIN_EXE,        "--scenario",     scenario(m.spec().scenario), "--domain",
                              std::to_string(m.domain()), "--speed-factor", std::to_string(speed)};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
@@ -94,8 +94,10 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   EXPECT_EQ(s.at("decisions"), sim.at("decisions"));
   const double dt = s.at("total_time_s").get<double>() - sim.at("total_time_s").get<double>();
   EXPECT_GT(dt, 0.0) << "take-offs and landings take time";
-  EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>()) << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
-  EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(), 0.02 * sim.at("distance_m").get<double>());
+  EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>())
+      << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
+  EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(),
+              0.02 * sim.at("distance_m").get<double>());
   EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;
   EXPECT_EQ(count_of(standin_out, "offboard lost"), 0) << standin_out;
@@ -110,11 +112,12 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   EXPECT_GE(rate_hz, 10.0);
   EXPECT_LT(gap_ms, 500.0) << "PX4 leaves offboard after a gap of COM_OF_LOSS_T";
   std::printf("[px4] setpoint stream over %s s: %.1f Hz, largest gap %.1f ms\n", sm[1].str().c_str(), rate_hz, gap_ms);
-  std::printf("[px4] toy seed 1 at %gx: %s, %.3f s of sim time (simulate %.3f s), %.1f m (simulate %.1f m), %d rendezvous "
-              "(simulate %d); wall %.2f s; first handshake: offboard after %.1f ms, armed after %.1f ms\n",
-              kSpeed, s["outcome"].get<std::string>().c_str(), s["total_time_s"].get<double>(),
-              sim["total_time_s"].get<double>(), s["distance_m"].get<double>(), sim["distance_m"].get<double>(),
-              s["rendezvous_count"].get<int>(), sim["rendezvous_count"].get<int>(), wall_s, offboard_ms, armed_ms);
+  std::printf(
+      "[px4] toy seed 1 at %gx: %s, %.3f s of sim time (simulate %.3f s), %.1f m (simulate %.1f m), %d rendezvous "
+      "(simulate %d); wall %.2f s; first handshake: offboard after %.1f ms, armed after %.1f ms\n",
+      kSpeed, s["outcome"].get<std::string>().c_str(), s["total_time_s"].get<double>(),
+      sim["total_time_s"].get<double>(), s["distance_m"].get<double>(), sim["distance_m"].get<double>(),
+      s["rendezvous_count"].get<int>(), sim["rendezvous_count"].get<int>(), wall_s, offboard_ms, armed_ms);
   for (std::size_t i = 0; i < s.at("events").size() && i < sim.at("events").size(); ++i)
     std::printf("[px4]   k %d: %s at %.1f s, %.0f J (simulate: %s at %.1f s, %.0f J)\n", s["events"][i]["k"].get<int>(),
                 s["events"][i]["action"].get<std::string>().c_str(), s["events"][i]["time_s"].get<double>(),
@@ -149,7 +152,8 @@ TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionComplet
   Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land", "--report-every-m", "600"}), m.dir());
   start_with_standin(m);
   // A third into the first leg (1803 m).
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s)) << m.uav->output() << standin.output();
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s))
+      << m.uav->output() << standin.output();
   m.uav->signal(SIGKILL);
   ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
   const auto killed = Clock::now();
@@ -165,7 +169,10 @@ TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionComplet
   EXPECT_NEAR(landed[1], lost[1], 1.0);
   EXPECT_GT(std::hypot(lost[0], lost[1]), 100.0) << "killed mid-leg, not at the start";
   ASSERT_TRUE(wait_until(
-      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; }); },
+      [&] {
+        return m.log_has(
+            [](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; });
+      },
       10s))
       << m.planner->output();
   const double down_s = std::chrono::duration<double>(Clock::now() - killed).count();
@@ -184,10 +191,11 @@ TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionComplet
   EXPECT_NEAR(again[0], lost[0], 1.0) << out;
   EXPECT_NEAR(again[1], lost[1], 1.0) << out;
   EXPECT_GE(count_of(out, "] armed"), 2 + s.at("rendezvous_count").get<int>()) << out;
-  std::printf("[px4] agent killed mid-leg: stand-in failsafe land %.2f s later at (%.0f, %.0f) NED; agent down %.2f s; "
-              "%s, %.3f s, %d rendezvous\n",
-              failsafe_after_s, lost[0], lost[1], down_s, s["outcome"].get<std::string>().c_str(),
-              s["total_time_s"].get<double>(), s["rendezvous_count"].get<int>());
+  std::printf(
+      "[px4] agent killed mid-leg: stand-in failsafe land %.2f s later at (%.0f, %.0f) NED; agent down %.2f s; "
+      "%s, %.3f s, %d rendezvous\n",
+      failsafe_after_s, lost[0], lost[1], down_s, s["outcome"].get<std::string>().c_str(),
+      s["total_time_s"].get<double>(), s["rendezvous_count"].get<int>());
 }
 
 TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
@@ -196,7 +204,8 @@ TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
   Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "hold", "--report-every-m", "600"}), m.dir());
   start_with_standin(m);
   // A third into the first leg (1803 m).
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s)) << m.uav->output() << standin.output();
+  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s))
+      << m.uav->output() << standin.output();
   m.uav->signal(SIGKILL);
   ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
   const auto killed = Clock::now();
@@ -207,14 +216,17 @@ TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
   ASSERT_EQ(lost.size(), 3u);
   EXPECT_GT(std::hypot(lost[0], lost[1]), 100.0) << "killed mid-leg, not at the start";
   ASSERT_TRUE(wait_until(
-      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; }); },
+      [&] {
+        return m.log_has(
+            [](const json& r) { return r.value("kind", "") == "peer_lost" && r.value("peer", "") == "uav"; });
+      },
       10s))
       << m.planner->output();
   const double down_s = std::chrono::duration<double>(Clock::now() - killed).count();
   m.restart("uav");
   // The restarted bridge finds it hovering where it was lost: offboard there, in the air.
-  ASSERT_TRUE(wait_until([&] { return count_of(standin.output(), "] offboard at") >= 2; }, 10s)) << standin.output()
-                                                                                                << m.uav->output();
+  ASSERT_TRUE(wait_until([&] { return count_of(standin.output(), "] offboard at") >= 2; }, 10s))
+      << standin.output() << m.uav->output();
   const std::string out = standin.output();
   const auto again = position_after(out.substr(out.find("offboard lost")), "offboard at");
   ASSERT_EQ(again.size(), 3u);
@@ -223,7 +235,10 @@ TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
   EXPECT_NEAR(again[2], -20.0, 1.0) << "held its altitude";
   // The leg goes on to tour node 1: the planner gets the UAV's decision point there.
   ASSERT_TRUE(wait_until(
-      [&] { return m.log_has([](const json& r) { return r.value("kind", "") == "decision_point" && r.value("k", -1) == 1; }); },
+      [&] {
+        return m.log_has(
+            [](const json& r) { return r.value("kind", "") == "decision_point" && r.value("k", -1) == 1; });
+      },
       30s))
       << m.uav->output();
   json point;
@@ -236,10 +251,11 @@ TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
     EXPECT_NEAR(r.at("x").get<double>(), 1500.0, 5.0) << r.dump();
     EXPECT_NEAR(r.at("y").get<double>(), 1500.0, 5.0) << r.dump();
   }
-  std::printf("[px4] agent killed mid-leg: stand-in failsafe hold %.2f s later at (%.0f, %.0f, %.0f) NED, taken back at "
-              "(%.0f, %.0f, %.0f); agent down %.2f s; decision point k = 1 at %.1f s with %.0f J\n",
-              failsafe_after_s, lost[0], lost[1], lost[2], again[0], again[1], again[2], down_s,
-              point.at("t_s").get<double>(), point.at("energy_j").get<double>());
+  std::printf(
+      "[px4] agent killed mid-leg: stand-in failsafe hold %.2f s later at (%.0f, %.0f, %.0f) NED, taken back at "
+      "(%.0f, %.0f, %.0f); agent down %.2f s; decision point k = 1 at %.1f s with %.0f J\n",
+      failsafe_after_s, lost[0], lost[1], lost[2], again[0], again[1], again[2], down_s, point.at("t_s").get<double>(),
+      point.at("energy_j").get<double>());
 }
 
 TEST(Px4, ARejectedArmEndsTheMissionAbortedNamingIt) {
@@ -250,9 +266,13 @@ TEST(Px4, ARejectedArmEndsTheMissionAbortedNamingIt) {
   EXPECT_EQ(*m.planner->wait_exit(1s), 2);
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
-  EXPECT_EQ(s.value("reason", "").rfind("px4_command_rejected: PX4 rejected VEHICLE_CMD_COMPONENT_ARM_DISARM (400): denied", 0), 0u)
+  EXPECT_EQ(s.value("reason", "")
+                .rfind("px4_command_rejected: PX4 rejected VEHICLE_CMD_COMPONENT_ARM_DISARM (400): denied", 0),
+            0u)
       << s.dump();
-  EXPECT_TRUE(m.log_has([](const json& r) { return r.value("kind", "") == "vehicle_event" && r.value("event", "") == "px4_command_rejected"; }));
+  EXPECT_TRUE(m.log_has([](const json& r) {
+    return r.value("kind", "") == "vehicle_event" && r.value("event", "") == "px4_command_rejected";
+  }));
   expect_valid_log(m);
   for (Child* c : {m.uav.get(), m.ugv.get()}) {
     const auto rc = c->wait_exit(10s);
@@ -265,7 +285,8 @@ TEST(Px4, ALostPX4MidFlightEndsTheMissionAbortedAsStreamLost) {
   Mission m(px4_spec(kSpeed, {"--px4-stream-timeout", "0.5"}));
   auto standin = std::make_unique<Child>("px4_standin", standin_args(m, kSpeed, {"--report-every-m", "300"}), m.dir());
   start_with_standin(m);
-  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] flown 3"); }, 30s)) << m.uav->output();  // in the first leg
+  ASSERT_TRUE(wait_until([&] { return standin->output_contains("] flown 3"); }, 30s))
+      << m.uav->output();  // in the first leg
   standin->kill_now();
   const auto killed = Clock::now();
   ASSERT_TRUE(m.planner->wait_exit(20s).has_value()) << m.uav->output();

@@ -293,7 +293,8 @@ class StandIn {
           (land ? "land" : "hold") + " at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
       char buf[160];
       const double span = mode_last_ - mode_since_;
-      std::snprintf(buf, sizeof buf, "setpoint stream: %llu offboard_control_mode over %.2f s (%.1f Hz), largest gap %.1f ms",
+      std::snprintf(buf, sizeof buf,
+                    "setpoint stream: %llu offboard_control_mode over %.2f s (%.1f Hz), largest gap %.1f ms",
                     static_cast<unsigned long long>(stream_count_), span,
                     span > 0.0 ? static_cast<double>(stream_count_ - 1) / span : 0.0, 1e3 * stream_max_gap_);
       say(buf);
@@ -330,13 +331,15 @@ class StandIn {
       flown_m_ += std::hypot(v.n, v.e) * dt;
       if (flown_m_ >= next_report_m_) {
         next_report_m_ += o_.report_every_m;
-        say("flown " + fmt(std::floor(flown_m_)) + " m, at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
+        say("flown " + fmt(std::floor(flown_m_)) + " m, at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) +
+            ")");
       }
     }
     vel_ = v;
     if (armed_ && nav_ == px4::kNavAutoLand && pos_.d >= 0.0) {
       set_armed(false);
-      say("landed at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + "), disarmed; battery " + fmt(100.0 * energy_ / capacity_) + " %");
+      say("landed at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + "), disarmed; battery " +
+          fmt(100.0 * energy_ / capacity_) + " %");
     }
     // The battery: the scenario's power model at the mean weight, no wind.
     if (armed_ && airborne()) {
@@ -416,7 +419,8 @@ class StandIn {
   std::uint64_t stream_count_ = 0;  ///< offboard_control_mode messages of the current stream
   double stream_max_gap_ = 0.0;     ///< its largest gap [wall s]
   double cruise_ = 5.0;
-  double flown_m_ = 0.0, next_report_m_ = -1.0;  ///< -1: the first report at --report-every-m  ///< horizontal speed without a feed-forward: the last one given [NED m/s]
+  double flown_m_ = 0.0, next_report_m_ = -1.0;  ///< -1: the first report at --report-every-m  ///< horizontal speed
+                                                 ///< without a feed-forward: the last one given [NED m/s]
   px4m::TrajectorySetpoint_ sp_;
   std::mutex mutex_;
   std::deque<Inbound> inbox_;
@@ -441,17 +445,21 @@ int main(int argc, char** argv) {
   app.add_option("--namespace", o.topics.ns, "PX4 topic namespace (e.g. uav_1)");
   app.add_option("--speed-factor", o.speed_factor, "Sim seconds per wall second (the mission's --time-scale)")
       ->check(finite_range(1e-3, 1e3));
-  app.add_option("--scale", o.scale, "NED metres per scenario metre (the bridge's --px4-scale)")->check(finite_range(1e-4, 1e4));
+  app.add_option("--scale", o.scale, "NED metres per scenario metre (the bridge's --px4-scale)")
+      ->check(finite_range(1e-4, 1e4));
   app.add_option("--max-speed", o.max_speed, "Horizontal speed limit [NED m/s]")->check(finite_range(0.1, 1e4));
   app.add_option("--climb-rate", o.climb_rate, "[m/s]")->check(finite_range(0.1, 100));
   app.add_option("--descent-rate", o.descent_rate, "[m/s]")->check(finite_range(0.1, 100));
   app.add_option("--failsafe", o.failsafe, "Offboard loss: hold or land")->check(CLI::IsMember({"hold", "land"}));
-  app.add_option("--recharge-s", o.recharge_s, "Landed and disarmed this long [sim s]: battery full (default: the scenario's)")
+  app.add_option("--recharge-s", o.recharge_s,
+                 "Landed and disarmed this long [sim s]: battery full (default: the scenario's)")
       ->check(finite_range(0.0, 1e6));
   app.add_option("--rate", o.rate_hz, "Physics and odometry rate [Hz, wall]")->check(finite_range(1, 1000));
-  app.add_option("--low-battery-land", o.low_battery_land, "Failsafe land below this state of charge in offboard (0: off)")
+  app.add_option("--low-battery-land", o.low_battery_land,
+                 "Failsafe land below this state of charge in offboard (0: off)")
       ->check(finite_range(0.0, 1.0));
-  app.add_option("--report-every-m", o.report_every_m, "A progress line each time this much more was flown [NED m] (0: none)")
+  app.add_option("--report-every-m", o.report_every_m,
+                 "A progress line each time this much more was flown [NED m] (0: none)")
       ->check(finite_range(0.0, 1e7));
   app.add_option("--reject", o.reject, "Ack this vehicle_command id with \"denied\" (repeatable)");
   app.add_option("--no-ack", o.no_ack, "Never ack this vehicle_command id (repeatable)");

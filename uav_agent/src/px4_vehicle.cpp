@@ -12,39 +12,60 @@ namespace px4 {
 
 const char* command_name(std::uint32_t command) {
   switch (command) {
-    case kCmdNavLand: return "VEHICLE_CMD_NAV_LAND";
-    case kCmdDoSetMode: return "VEHICLE_CMD_DO_SET_MODE";
-    case kCmdArmDisarm: return "VEHICLE_CMD_COMPONENT_ARM_DISARM";
+    case kCmdNavLand:
+      return "VEHICLE_CMD_NAV_LAND";
+    case kCmdDoSetMode:
+      return "VEHICLE_CMD_DO_SET_MODE";
+    case kCmdArmDisarm:
+      return "VEHICLE_CMD_COMPONENT_ARM_DISARM";
   }
   return "VEHICLE_CMD_?";
 }
 
 const char* result_name(std::uint8_t result) {
   switch (result) {
-    case 0: return "accepted";
-    case 1: return "temporarily rejected";
-    case 2: return "denied";
-    case 3: return "unsupported";
-    case 4: return "failed";
-    case 5: return "in progress";
-    case 6: return "cancelled";
+    case 0:
+      return "accepted";
+    case 1:
+      return "temporarily rejected";
+    case 2:
+      return "denied";
+    case 3:
+      return "unsupported";
+    case 4:
+      return "failed";
+    case 5:
+      return "in progress";
+    case 6:
+      return "cancelled";
   }
   return "unknown result";
 }
 
 const char* nav_state_name(std::uint8_t nav_state) {
   switch (nav_state) {
-    case 0: return "manual";
-    case 1: return "altitude control";
-    case 2: return "position control";
-    case 3: return "mission";
-    case kNavAutoLoiter: return "hold";
-    case 5: return "return";
-    case 12: return "descend";
-    case 13: return "termination";
-    case kNavOffboard: return "offboard";
-    case 17: return "takeoff";
-    case kNavAutoLand: return "land";
+    case 0:
+      return "manual";
+    case 1:
+      return "altitude control";
+    case 2:
+      return "position control";
+    case 3:
+      return "mission";
+    case kNavAutoLoiter:
+      return "hold";
+    case 5:
+      return "return";
+    case 12:
+      return "descend";
+    case 13:
+      return "termination";
+    case kNavOffboard:
+      return "offboard";
+    case 17:
+      return "takeoff";
+    case kNavAutoLand:
+      return "land";
   }
   return "other";
 }
@@ -54,24 +75,41 @@ const char* nav_state_name(std::uint8_t nav_state) {
 const char* to_string(Px4Vehicle::Stage s) {
   using S = Px4Vehicle::Stage;
   switch (s) {
-    case S::kIdle: return "idle";
-    case S::kWarmup: return "warmup";
-    case S::kSetMode: return "set_mode";
-    case S::kArm: return "arm";
-    case S::kClimb: return "climb";
-    case S::kLeg: return "leg";
-    case S::kLand: return "land";
-    case S::kDescend: return "descend";
-    case S::kOnGround: return "on_ground";
-    case S::kRecharge: return "recharge";
-    case S::kFaulted: return "faulted";
+    case S::kIdle:
+      return "idle";
+    case S::kWarmup:
+      return "warmup";
+    case S::kSetMode:
+      return "set_mode";
+    case S::kArm:
+      return "arm";
+    case S::kClimb:
+      return "climb";
+    case S::kLeg:
+      return "leg";
+    case S::kLand:
+      return "land";
+    case S::kDescend:
+      return "descend";
+    case S::kOnGround:
+      return "on_ground";
+    case S::kRecharge:
+      return "recharge";
+    case S::kFaulted:
+      return "faulted";
   }
   return "unknown";
 }
 
 nlohmann::json to_json(const Px4Step& s) {
-  return {{"kind", s.kind}, {"t_s", s.t_s}, {"energy_j", s.energy_j}, {"x", s.xy.x}, {"y", s.xy.y},
-          {"distance_m", s.distance_m}, {"leg_energy_j", s.leg_energy_j}, {"depleted", s.depleted}};
+  return {{"kind", s.kind},
+          {"t_s", s.t_s},
+          {"energy_j", s.energy_j},
+          {"x", s.xy.x},
+          {"y", s.xy.y},
+          {"distance_m", s.distance_m},
+          {"leg_energy_j", s.leg_energy_j},
+          {"depleted", s.depleted}};
 }
 
 Px4Step px4_step_from_json(const nlohmann::json& j) {
@@ -106,12 +144,15 @@ std::string seconds(double s) {
 
 Px4Vehicle::Px4Vehicle(Px4Config cfg, Px4Link& link, Px4Clock& clock, Callbacks cb)
     : cfg_(std::move(cfg)), link_(link), clock_(clock), cb_(std::move(cb)) {
-  if (!(cfg_.capacity_j > 0.0) || !std::isfinite(cfg_.capacity_j)) throw InputError("PX4 bridge: battery capacity must be > 0 J");
-  if (!(cfg_.frame.scale > 0.0) || !std::isfinite(cfg_.frame.scale)) throw InputError("PX4 bridge: frame scale must be > 0");
+  if (!(cfg_.capacity_j > 0.0) || !std::isfinite(cfg_.capacity_j))
+    throw InputError("PX4 bridge: battery capacity must be > 0 J");
+  if (!(cfg_.frame.scale > 0.0) || !std::isfinite(cfg_.frame.scale))
+    throw InputError("PX4 bridge: frame scale must be > 0");
   if (!(cfg_.frame.altitude_m >= 2.0 * cfg_.altitude_tolerance_m))
     throw InputError("PX4 bridge: the flight altitude must be at least twice the altitude tolerance");
   if (!(cfg_.acceptance_radius_m > 0.0)) throw InputError("PX4 bridge: acceptance radius must be > 0 m");
-  if (!(cfg_.stream_timeout_s > 0.0) || !(cfg_.ack_timeout_s > 0.0) || !(cfg_.ready_timeout_s > 0.0) || !(cfg_.warmup_s >= 0.0) || cfg_.command_tries < 1)
+  if (!(cfg_.stream_timeout_s > 0.0) || !(cfg_.ack_timeout_s > 0.0) || !(cfg_.ready_timeout_s > 0.0) ||
+      !(cfg_.warmup_s >= 0.0) || cfg_.command_tries < 1)
     throw InputError("PX4 bridge: timeouts must be > 0 and command tries >= 1");
 }
 
@@ -216,7 +257,9 @@ void Px4Vehicle::tick() {
     if (stream_since_ < 0.0) stream_since_ = now;
     if (!stream_warm_ && now - stream_since_ >= cfg_.warmup_s) {
       stream_warm_ = true;
-      if (cb_.on_info) cb_.on_info("px4: setpoint stream warm (" + seconds(cfg_.warmup_s) + " of setpoints): offboard can be switched to");
+      if (cb_.on_info)
+        cb_.on_info("px4: setpoint stream warm (" + seconds(cfg_.warmup_s) +
+                    " of setpoints): offboard can be switched to");
     }
   }
   if (active_) check_stream(now);
@@ -242,8 +285,8 @@ void Px4Vehicle::check_stream(double now) {
     const bool seen = last > active_since_;
     const double bound = seen ? cfg_.stream_timeout_s : std::max(cfg_.stream_timeout_s, cfg_.ready_timeout_s);
     if (now - (seen ? last : active_since_) <= bound) return false;
-    fault("px4_stream_lost", std::string("no ") + topic + " from PX4 for " + seconds(bound) + " (stage " +
-                                 to_string(stage_) + ")");
+    fault("px4_stream_lost",
+          std::string("no ") + topic + " from PX4 for " + seconds(bound) + " (stage " + to_string(stage_) + ")");
     return true;
   };
   if (lost(odom_ ? odom_wall_ : 0.0, "vehicle_odometry")) return;
@@ -284,10 +327,11 @@ void Px4Vehicle::check_offboard(const Px4Status& s) {
     return;
   }
   if (!offboard) {
-    fault("px4_failsafe", std::string("PX4 left offboard: nav_state ") + std::to_string(s.nav_state) + " (" +
-                              px4::nav_state_name(s.nav_state) + ")" + (s.failsafe ? ", failsafe" : "") +
-                              (battery_ && battery_->warning >= 2 ? ", battery warning " + std::to_string(battery_->warning) : "") +
-                              " (stage " + to_string(stage_) + ")");
+    fault("px4_failsafe",
+          std::string("PX4 left offboard: nav_state ") + std::to_string(s.nav_state) + " (" +
+              px4::nav_state_name(s.nav_state) + ")" + (s.failsafe ? ", failsafe" : "") +
+              (battery_ && battery_->warning >= 2 ? ", battery warning " + std::to_string(battery_->warning) : "") +
+              " (stage " + to_string(stage_) + ")");
     return;
   }
   if (!arm_accepted_) return;
@@ -380,7 +424,8 @@ void Px4Vehicle::finish_leg(bool depleted) {
   r.leg_energy_j = leg_energy0_ - energy_;
   hold_ = {odom_->position.north, odom_->position.east, -cfg_.frame.altitude_m};
   hold_set_ = !depleted;
-  if (depleted) offboard_accepted_ = offboard_seen_ = arm_accepted_ = armed_seen_ = false;  // it is down: no failsafe to watch
+  if (depleted)
+    offboard_accepted_ = offboard_seen_ = arm_accepted_ = armed_seen_ = false;  // it is down: no failsafe to watch
   last_leg_pos_.reset();
   stage_ = Stage::kIdle;
   step_done({"fly", r.end_time_s, r.energy_j, r.position, r.distance_m, r.leg_energy_j, r.depleted});
@@ -412,8 +457,8 @@ void Px4Vehicle::advance() {
     if (stage_ == Stage::kFaulted) return;
   }
   if (offboard_accepted_ && !offboard_seen_ && now - offboard_ack_wall_ > cfg_.stream_timeout_s) {
-    fault("px4_failsafe", "PX4 accepted offboard but its vehicle_status has not shown offboard for " +
-                              seconds(cfg_.stream_timeout_s));
+    fault("px4_failsafe",
+          "PX4 accepted offboard but its vehicle_status has not shown offboard for " + seconds(cfg_.stream_timeout_s));
     return;
   }
   const double t = clock_.sim_s();
@@ -441,8 +486,9 @@ void Px4Vehicle::advance() {
         finish_leg(false);
       } else if (t > deadline_s_) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "the leg of %.0f m at %.2f m/s did not end within %.0f s (%.0f m from the target)",
-                      leg_length_, v, deadline_s_ - leg_t0_, horizontal(odom_->position, leg_to_));
+        std::snprintf(buf, sizeof buf,
+                      "the leg of %.0f m at %.2f m/s did not end within %.0f s (%.0f m from the target)", leg_length_,
+                      v, deadline_s_ - leg_t0_, horizontal(odom_->position, leg_to_));
         fault("px4_stalled", buf);
       }
       return;
@@ -473,7 +519,8 @@ void Px4Vehicle::advance() {
       if (battery_wall_ > recharge_mark_wall_) {
         if (energy_ < cfg_.full_fraction * cfg_.capacity_j && cb_.on_info) {
           char buf[200];
-          std::snprintf(buf, sizeof buf, "px4: battery at %.1f %% after the recharge (a real battery is not charged by waiting)",
+          std::snprintf(buf, sizeof buf,
+                        "px4: battery at %.1f %% after the recharge (a real battery is not charged by waiting)",
                         100.0 * energy_ / cfg_.capacity_j);
           cb_.on_info(buf);
         }
@@ -486,7 +533,8 @@ void Px4Vehicle::advance() {
         });
       }
       return;
-    default: return;
+    default:
+      return;
   }
 }
 

@@ -140,8 +140,8 @@ struct Rig {
           {[this](const Px4Fault& f) {
              faults.push_back(f);
              if (also_on_fault) also_on_fault(f);
-           }, [this](const Px4Step& s) { steps.push_back(s); },
-           [this](const std::string& s) { infos.push_back(s); }}) {}
+           },
+           [this](const Px4Step& s) { steps.push_back(s); }, [this](const std::string& s) { infos.push_back(s); }}) {}
 
   /// One tick of `dt` wall seconds: the bridge streams, the fake PX4 answers and moves.
   void tick(double dt = 0.05) {
@@ -260,7 +260,8 @@ TEST(Px4Vehicle, ARejectedArmIsACommandRejectedFaultAndNothingMoreIsDone) {
   r.v.fly_to({1500.0, 1500.0}, 15.0, [&](const FlightResult&) { done = true; });
   ASSERT_TRUE(r.run_until([&] { return !r.faults.empty(); }, 3.0));
   EXPECT_EQ(r.faults[0].kind, "px4_command_rejected");
-  EXPECT_NE(r.faults[0].text.find("VEHICLE_CMD_COMPONENT_ARM_DISARM (400): denied"), std::string::npos) << r.faults[0].text;
+  EXPECT_NE(r.faults[0].text.find("VEHICLE_CMD_COMPONENT_ARM_DISARM (400): denied"), std::string::npos)
+      << r.faults[0].text;
   EXPECT_TRUE(r.v.faulted());
   const std::size_t n = r.link.setpoints.size();
   r.run_until([] { return false; }, 1.0);
@@ -455,8 +456,14 @@ TEST(Px4Vehicle, BadConfigurationIsRefused) {
   c = Rig::config();
   c.frame.altitude_m = 1.0;
   EXPECT_THROW(Px4Vehicle(c, link, clock, {}), InputError);
-  EXPECT_THROW(px4_step_from_json({{"kind", "dance"}, {"t_s", 0}, {"energy_j", 0}, {"x", 0}, {"y", 0},
-                                   {"distance_m", 0}, {"leg_energy_j", 0}, {"depleted", false}}),
+  EXPECT_THROW(px4_step_from_json({{"kind", "dance"},
+                                   {"t_s", 0},
+                                   {"energy_j", 0},
+                                   {"x", 0},
+                                   {"y", 0},
+                                   {"distance_m", 0},
+                                   {"leg_energy_j", 0},
+                                   {"depleted", false}}),
                InputError);
 }
 

@@ -3,8 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <boost/asio/post.hpp>
-#include <type_traits>
 #include <cstdlib>
+#include <type_traits>
 #include <utility>
 
 #include "conversions.hpp"
@@ -35,8 +35,9 @@ Px4Bridge::Px4Bridge(asio::io_context& io, dds::DdsSettings dds, const Px4Option
     : io_(io), system_id_(static_cast<std::uint8_t>(opt.system_id)) {
   if (opt.domain >= 0) dds.domain_id = static_cast<std::uint32_t>(opt.domain);
   dds.participant_name = name;
-  dds.naming = dds::Naming::kNative;  // PX4's agent names its topics rt/... and its types px4_msgs::msg::dds_::X_ itself
-  dds.security_dir.clear();           // nor does it speak DDS-Security
+  dds.naming =
+      dds::Naming::kNative;  // PX4's agent names its topics rt/... and its types px4_msgs::msg::dds_::X_ itself
+  dds.security_dir.clear();  // nor does it speak DDS-Security
   dds.security_identity.clear();
   participant_ = std::make_unique<dds::Participant>(dds);
   const auto& t = opt.topics;

@@ -24,19 +24,19 @@ namespace rdv::uav_node {
 
 /// rdv_uav_agent's --px4-* options.
 struct Px4Options {
-  px4_dds::Px4Topics topics;                ///< --px4-namespace, --px4-topic-suffix
-  long long domain = -1;                    ///< --px4-domain (-1: the mission's --domain)
-  std::string origin;                       ///< --px4-origin "X,Y" (empty: the tour's start)
-  double scale = 1.0;                       ///< --px4-scale
-  double altitude_m = 20.0;                 ///< --px4-altitude
-  double acceptance_radius_m = 3.0;         ///< --px4-acceptance-radius
-  double setpoint_rate_hz = 20.0;           ///< --px4-setpoint-rate
-  double stream_timeout_s = 2.0;            ///< --px4-stream-timeout
-  double ready_timeout_s = 10.0;            ///< --px4-ready-timeout
-  double ack_timeout_s = 0.5;               ///< --px4-ack-timeout
-  int command_tries = 5;                    ///< --px4-command-tries
-  int system_id = 1;                        ///< --px4-system-id
-  double battery_capacity_j = 0.0;          ///< --battery-capacity-j (0: the scenario's battery)
+  px4_dds::Px4Topics topics;         ///< --px4-namespace, --px4-topic-suffix
+  long long domain = -1;             ///< --px4-domain (-1: the mission's --domain)
+  std::string origin;                ///< --px4-origin "X,Y" (empty: the tour's start)
+  double scale = 1.0;                ///< --px4-scale
+  double altitude_m = 20.0;          ///< --px4-altitude
+  double acceptance_radius_m = 3.0;  ///< --px4-acceptance-radius
+  double setpoint_rate_hz = 20.0;    ///< --px4-setpoint-rate
+  double stream_timeout_s = 2.0;     ///< --px4-stream-timeout
+  double ready_timeout_s = 10.0;     ///< --px4-ready-timeout
+  double ack_timeout_s = 0.5;        ///< --px4-ack-timeout
+  int command_tries = 5;             ///< --px4-command-tries
+  int system_id = 1;                 ///< --px4-system-id
+  double battery_capacity_j = 0.0;   ///< --battery-capacity-j (0: the scenario's battery)
 };
 
 /// "X,Y" -> the point; throws InputError naming the option.

@@ -22,13 +22,13 @@ namespace rdv::dds {
 // Writer<T> / Reader<T> for the PX4 types. The topic name and QoS are always given explicitly
 // (px4_topic_name, px4_out_qos / px4_in_qos); the participant is in native naming, so the type
 // keeps the generated name px4_msgs::msg::dds_::X_, which is what PX4's agent registers.
-#define RDV_PX4_TOPIC(Type, topic_name)                                           \
-  template <>                                                                     \
-  struct TopicTraits<px4_msgs::msg::dds_::Type##_> {                              \
-    using PubSubType = px4_msgs::msg::dds_::Type##_PubSubType;                    \
-    static constexpr std::string_view kName = topic_name;                         \
-    static constexpr QosKind kQos = QosKind::kState;                              \
-    static constexpr std::string_view kTypeName = #Type "_";                      \
+#define RDV_PX4_TOPIC(Type, topic_name)                        \
+  template <>                                                  \
+  struct TopicTraits<px4_msgs::msg::dds_::Type##_> {           \
+    using PubSubType = px4_msgs::msg::dds_::Type##_PubSubType; \
+    static constexpr std::string_view kName = topic_name;      \
+    static constexpr QosKind kQos = QosKind::kState;           \
+    static constexpr std::string_view kTypeName = #Type "_";   \
   }
 
 RDV_PX4_TOPIC(VehicleOdometry, "fmu/out/vehicle_odometry");
@@ -46,8 +46,8 @@ RDV_PX4_TOPIC(TrajectorySetpoint, "fmu/in/trajectory_setpoint");
 namespace rdv::px4_dds {
 
 /// The seven topics, by their PX4 name (what --px4-topic-suffix names).
-inline constexpr std::string_view kTopics[] = {"vehicle_odometry",    "battery_status",        "vehicle_status",
-                                               "vehicle_command_ack", "vehicle_command",       "offboard_control_mode",
+inline constexpr std::string_view kTopics[] = {"vehicle_odometry",    "battery_status",  "vehicle_status",
+                                               "vehicle_command_ack", "vehicle_command", "offboard_control_mode",
                                                "trajectory_setpoint"};
 
 /// Where the topics are: PX4's namespace (uxrce_dds_client -n / PX4_UXRCE_DDS_NS, "" for none)

@@ -130,8 +130,8 @@ class Px4Link {
 class Px4Clock {
  public:
   virtual ~Px4Clock() = default;
-  virtual double wall_s() const = 0;  ///< monotonic [s]
-  virtual double sim_s() const = 0;   ///< the mission's sim time now
+  virtual double wall_s() const = 0;                ///< monotonic [s]
+  virtual double sim_s() const = 0;                 ///< the mission's sim time now
   virtual void post(std::function<void()> fn) = 0;  ///< runs fn soon on the executor's thread
 };
 
@@ -140,12 +140,12 @@ struct Px4Config {
   double capacity_j = 0.0;           ///< usable battery energy: remaining 1 is this much
   double acceptance_radius_m = 3.0;  ///< NED metres, horizontal
   double altitude_tolerance_m = 1.0;
-  double warmup_s = 1.1;             ///< [wall s] setpoints streamed before the switch to offboard (PX4: > 1 s)
-  double stream_timeout_s = 1.0;     ///< [wall s] a telemetry topic silent this long is lost
-  double ready_timeout_s = 10.0;     ///< [wall s] from activate(): every telemetry topic has come (DDS discovery: 0.2-3 s)
-  double ack_timeout_s = 0.5;        ///< [wall s] per command try
+  double warmup_s = 1.1;          ///< [wall s] setpoints streamed before the switch to offboard (PX4: > 1 s)
+  double stream_timeout_s = 1.0;  ///< [wall s] a telemetry topic silent this long is lost
+  double ready_timeout_s = 10.0;  ///< [wall s] from activate(): every telemetry topic has come (DDS discovery: 0.2-3 s)
+  double ack_timeout_s = 0.5;     ///< [wall s] per command try
   int command_tries = 5;
-  double full_fraction = 0.95;       ///< below this after a recharge: a warning (the battery was not charged)
+  double full_fraction = 0.95;  ///< below this after a recharge: a warning (the battery was not charged)
 };
 
 /// A manoeuvre the bridge finished (the node journals it for a restart): "start" (the state at
@@ -170,16 +170,16 @@ struct Px4Fault {
 class Px4Vehicle final : public VehicleInterface {
  public:
   enum class Stage {
-    kIdle,       ///< no manoeuvre (hovering or on the ground)
-    kWarmup,     ///< streaming setpoints before the switch to offboard
-    kSetMode,    ///< DO_SET_MODE offboard sent, waiting for its ack
-    kArm,        ///< ARM sent, waiting for its ack
-    kClimb,      ///< to the flight altitude
-    kLeg,        ///< flying a leg
-    kLand,       ///< NAV_LAND sent, waiting for its ack
-    kDescend,    ///< landing, until PX4 disarms
-    kOnGround,   ///< landed, until the wait's sim time
-    kRecharge,   ///< landed, until the recharge's end and a fresh battery_status
+    kIdle,      ///< no manoeuvre (hovering or on the ground)
+    kWarmup,    ///< streaming setpoints before the switch to offboard
+    kSetMode,   ///< DO_SET_MODE offboard sent, waiting for its ack
+    kArm,       ///< ARM sent, waiting for its ack
+    kClimb,     ///< to the flight altitude
+    kLeg,       ///< flying a leg
+    kLand,      ///< NAV_LAND sent, waiting for its ack
+    kDescend,   ///< landing, until PX4 disarms
+    kOnGround,  ///< landed, until the wait's sim time
+    kRecharge,  ///< landed, until the recharge's end and a fresh battery_status
     kFaulted,
   };
   struct Callbacks {
