@@ -312,6 +312,39 @@ TEST(Px4, AnEventDrivenMissionIsRefusedByThePx4Agent) {
   EXPECT_TRUE(m.uav->output_contains("--vehicle px4 flies in real time: the mission must be paced")) << m.uav->output();
 }
 
+TEST(Px4, ANamespaceAndAVersionSuffixNameTheTopicsOnBothSides) {
+  Mission m(px4_spec(kSpeed, {"--px4-namespace", "/uav_1", "--px4-topic-suffix", "battery_status=_v1",
+                              "--px4-topic-suffix", "vehicle_status=_v1"}));
+  Child standin("px4_standin",
+                standin_args(m, kSpeed,
+                             {"--namespace", "uav_1", "--topic-suffix", "battery_status=_v1", "--topic-suffix",
+                              "vehicle_status=_v1"}),
+                m.dir());
+  start_with_standin(m);
+  EXPECT_TRUE(
+      m.uav->output_contains("rt/uav_1/fmu/out/vehicle_odometry, rt/uav_1/fmu/out/battery_status_v1, "
+                             "rt/uav_1/fmu/out/vehicle_status_v1, rt/uav_1/fmu/out/vehicle_command_ack, "
+                             "rt/uav_1/fmu/in/vehicle_command, rt/uav_1/fmu/in/offboard_control_mode, "
+                             "rt/uav_1/fmu/in/trajectory_setpoint"))
+      << m.uav->output();
+  EXPECT_TRUE(standin.output_contains("rt/uav_1/fmu/out/battery_status_v1")) << standin.output();
+  // The handshake over those topics: the leg is flown.
+  ASSERT_TRUE(wait_until([&] { return m.uav->output_contains("armed after"); }, 20s)) << m.uav->output();
+}
+
+TEST(Px4, WithoutPX4sTelemetryTheAgentEndsBeforeTheMissionNamingTheTopic) {
+  // The stand-in on another namespace than the agent's: nothing of PX4 reaches the bridge.
+  Mission m(px4_spec(kSpeed, {"--px4-namespace", "uav_2", "--px4-ready-timeout", "1"}));
+  Child standin("px4_standin", standin_args(m, kSpeed, {"--namespace", "uav_1"}), m.dir());
+  m.start_all();
+  const auto rc = m.uav->wait_exit(30s);
+  ASSERT_TRUE(rc.has_value()) << m.uav->output();
+  EXPECT_EQ(*rc, 1);
+  EXPECT_TRUE(m.uav->output_contains("px4_stream_lost: no vehicle_odometry from PX4 for 1 s")) << m.uav->output();
+  EXPECT_TRUE(m.uav->output_contains("no mission without PX4's telemetry")) << m.uav->output();
+  EXPECT_FALSE(m.log_has_kind("decision_point")) << "nothing was flown";
+}
+
 TEST(Px4, BadPx4OptionsAreRefusedNamingTheOption) {
   const fs::path dir = work_dir();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {

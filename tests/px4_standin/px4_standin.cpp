@@ -121,8 +121,10 @@ class StandIn {
     reader(command_r_, std::type_identity<px4m::VehicleCommand_>{});
     reader(mode_r_, std::type_identity<px4m::OffboardControlMode_>{});
     reader(setpoint_r_, std::type_identity<px4m::TrajectorySetpoint_>{});
-    say("ready on domain " + std::to_string(o.domain) + ", " + odom_w_->topic_name() + " ..., speed factor " +
-        fmt(o.speed_factor) + ", failsafe " + o.failsafe);
+    say("ready on domain " + std::to_string(o.domain) + ", " + odom_w_->topic_name() + ", " + battery_w_->topic_name() +
+        ", " + status_w_->topic_name() + ", " + ack_w_->topic_name() + ", " + command_r_->topic_name() + ", " +
+        mode_r_->topic_name() + ", " + setpoint_r_->topic_name() + "; speed factor " + fmt(o.speed_factor) +
+        ", failsafe " + o.failsafe);
   }
   ~StandIn() {
     command_r_.reset();
@@ -443,6 +445,13 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", o.scenario, "Scenario JSON (its energy model, battery and recharge time)")->required();
   app.add_option("--domain", o.domain, "DDS domain")->check(rdv::common::count_range(0, 232));
   app.add_option("--namespace", o.topics.ns, "PX4 topic namespace (e.g. uav_1)");
+  app.add_option("--topic-suffix", "TOPIC=SUFFIX: a topic's message-version suffix (repeatable)")
+      ->each([&o](const std::string& spec) {
+        const auto eq = spec.find('=');
+        if (eq != std::string::npos) o.topics.suffix[spec.substr(0, eq)] = spec.substr(eq + 1);
+      })
+      ->take_all()
+      ->allow_extra_args(false);
   app.add_option("--speed-factor", o.speed_factor, "Sim seconds per wall second (the mission's --time-scale)")
       ->check(finite_range(1e-3, 1e3));
   app.add_option("--scale", o.scale, "NED metres per scenario metre (the bridge's --px4-scale)")

@@ -283,7 +283,7 @@ void Px4Vehicle::check_stream(double now) {
     // Before a topic's first sample since activate(): the ready bound (DDS discovery of a restarted
     // bridge takes seconds), then the stream bound.
     const bool seen = last > active_since_;
-    const double bound = seen ? cfg_.stream_timeout_s : std::max(cfg_.stream_timeout_s, cfg_.ready_timeout_s);
+    const double bound = seen ? cfg_.stream_timeout_s : cfg_.ready_timeout_s;
     if (now - (seen ? last : active_since_) <= bound) return false;
     fault("px4_stream_lost",
           std::string("no ") + topic + " from PX4 for " + seconds(bound) + " (stage " + to_string(stage_) + ")");

@@ -35,7 +35,7 @@ void add_px4_options(CLI::App& app, rdv::uav_node::UavOptions& opt) {
       ->check(CLI::IsMember({"sim", "px4"}))
       ->capture_default_str();
   app.add_option("--px4-namespace", p.topics.ns, "PX4's topic namespace (uxrce_dds_client -n), e.g. uav_1: rt/uav_1/fmu/...")
-      ->check(px4_namespace());
+      ->transform(px4_namespace());
   app.add_option("--px4-topic-suffix", "TOPIC=SUFFIX: PX4's message-version suffix of one topic, e.g. "
                                        "battery_status=_v1 (repeatable)")
       ->each([&p](const std::string& spec) {

@@ -54,7 +54,8 @@ Px4Bridge::Px4Bridge(asio::io_context& io, dds::DdsSettings dds, const Px4Option
   out_reader(battery_reader_, std::type_identity<px4m::BatteryStatus_>{}, "battery_status");
   out_reader(status_reader_, std::type_identity<px4m::VehicleStatus_>{}, "vehicle_status");
   out_reader(ack_reader_, std::type_identity<px4m::VehicleCommandAck_>{}, "vehicle_command_ack");
-  odometry_topic_ = odometry_reader_->topic_name();
+  topic_names_ = {odometry_reader_->topic_name(), battery_reader_->topic_name(), status_reader_->topic_name(),
+                  ack_reader_->topic_name()};
   auto in_writer = [&](auto& writer, auto tag) {
     using M = typename decltype(tag)::type;
     dds::WriterOptions o;
@@ -65,6 +66,9 @@ Px4Bridge::Px4Bridge(asio::io_context& io, dds::DdsSettings dds, const Px4Option
   in_writer(command_writer_, std::type_identity<px4m::VehicleCommand_>{});
   in_writer(mode_writer_, std::type_identity<px4m::OffboardControlMode_>{});
   in_writer(setpoint_writer_, std::type_identity<px4m::TrajectorySetpoint_>{});
+  for (const std::string& n :
+       {command_writer_->topic_name(), mode_writer_->topic_name(), setpoint_writer_->topic_name()})
+    topic_names_.push_back(n);
 }
 
 Px4Bridge::~Px4Bridge() {

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <boost/asio/io_context.hpp>
 
@@ -56,7 +57,8 @@ class Px4Bridge final : public uav::Px4Link, public uav::Px4Clock {
     scale_ = time_scale;
     has_origin_ = true;
   }
-  const std::string& odometry_topic() const { return odometry_topic_; }
+  /// The seven DDS topic names, PX4's outputs first.
+  const std::vector<std::string>& topic_names() const { return topic_names_; }
 
   void send_command(const uav::Px4CommandOut& c) override;
   void send_offboard_mode() override;
@@ -76,7 +78,7 @@ class Px4Bridge final : public uav::Px4Link, public uav::Px4Clock {
   double scale_ = 0.0;
   bool has_origin_ = false;
   std::map<std::string, int> bad_samples_;  ///< per topic: the first bad sample is a warning, the rest debug
-  std::string odometry_topic_;
+  std::vector<std::string> topic_names_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::Writer<px4_msgs::msg::dds_::VehicleCommand_>> command_writer_;
   std::unique_ptr<dds::Writer<px4_msgs::msg::dds_::OffboardControlMode_>> mode_writer_;

@@ -100,8 +100,12 @@ void UavNode::setup_px4(const UavOptions& opt) {
   px4_ = std::make_unique<uav::Px4Vehicle>(c, *px4_bridge_, *px4_bridge_, cb);
   px4_bridge_->attach(px4_.get());
   px4_period_ = dds::steady_duration(1.0 / opt.px4.setpoint_rate_hz);
-  progress("[uav] vehicle px4: " + px4_bridge_->odometry_topic() + " ..., setpoints at " +
-           std::to_string(static_cast<int>(opt.px4.setpoint_rate_hz)) + " Hz");
+  std::string topics;
+  for (const std::string& t : px4_bridge_->topic_names()) topics += (topics.empty() ? "" : ", ") + t;
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%g", opt.px4.setpoint_rate_hz);
+  progress("[uav] vehicle px4 on domain " + std::to_string(opt.px4.domain >= 0 ? opt.px4.domain : opt.dds.domain_id) +
+           ": " + topics + "; setpoints at " + rate + " Hz");
   px4_tick();
 }
 
@@ -121,6 +125,10 @@ void UavNode::px4_fault(const uav::Px4Fault& f) {
                   "namespace of --px4-domain / --px4-namespace?)");
     send_event(f.kind, f.text, 0.0, 0);
     lifecycle().finish(dds::kExitError);
+    return;
+  }
+  if (executor_->finished() || !active()) {
+    spdlog::warn("uav: {} after the mission's end: not reported", f.kind);
     return;
   }
   send_event(f.kind, f.text, vehicle_->sim_time_s(), executor_->k());
