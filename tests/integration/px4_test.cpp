@@ -72,6 +72,17 @@ std::pair<double, double> handshake_ms(const std::string& uav_output) {
   return {std::stod(sm[1]), std::stod(sm[2])};
 }
 
+/// The (north, east, down) of the stand-in's first line holding `what` "... at (n, e, d)".
+std::vector<double> position_after(const std::string& out, const std::string& what) {
+  const auto p = out.find(what);
+  if (p == std::string::npos) return {};
+  std::smatch sm;
+  const std::string rest = out.substr(p);
+  static const std::regex re("at \\(([-0-9.e+]+), ([-0-9.e+]+)(, ([-0-9.e+]+))?\\)");
+  if (!std::regex_search(rest, sm, re)) return {};
+  return {std::stod(sm[1]), std::stod(sm[2]), sm[4].matched ? std::stod(sm[4]) : 0.0};
+}
+
 TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   Mission m(px4_spec());
   Child standin("px4_standin", standin_args(m, kSpeed), m.dir());
@@ -99,7 +110,19 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(),
               0.02 * sim.at("distance_m").get<double>());
   EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
-  EXPECT_EQ(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;
+  // A landing per rendezvous (and maybe already the one at the end, below).
+  EXPECT_GE(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;
+  EXPECT_LE(count_of(standin_out, "landed at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
+  // The mission over, the bridge lands over the last tour point (PX4 lands on its own from there).
+  ASSERT_TRUE(wait_until(
+      [&] { return count_of(standin.output(), "landed at") == 1 + s.at("rendezvous_count").get<int>(); }, 5s))
+      << standin.output();
+  const std::string after = standin.output();
+  const auto end = position_after(after.substr(after.rfind("landed at")), "landed at");
+  ASSERT_EQ(end.size(), 3u);
+  EXPECT_NEAR(end[0], -1300.0, 3.0) << "tour point 4 (1000, -800) is north -800 - 500";
+  EXPECT_NEAR(end[1], 1000.0, 3.0);
+  EXPECT_EQ(count_of(after, "offboard lost"), 0) << "landed in auto-land mode: no offboard to lose";
   EXPECT_EQ(count_of(standin_out, "offboard lost"), 0) << standin_out;
   const auto [offboard_ms, armed_ms] = handshake_ms(m.uav->output());
   EXPECT_GE(offboard_ms, 0.0) << m.uav->output();
@@ -123,17 +146,6 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
                 s["events"][i]["action"].get<std::string>().c_str(), s["events"][i]["time_s"].get<double>(),
                 s["events"][i]["energy_j"].get<double>(), sim["events"][i]["action"].get<std::string>().c_str(),
                 sim["events"][i]["time_s"].get<double>(), sim["events"][i]["energy_j"].get<double>());
-}
-
-/// The (north, east, down) of the stand-in's first line holding `what` "... at (n, e, d)".
-std::vector<double> position_after(const std::string& out, const std::string& what) {
-  const auto p = out.find(what);
-  if (p == std::string::npos) return {};
-  std::smatch sm;
-  const std::string rest = out.substr(p);
-  static const std::regex re("at \\(([-0-9.e+]+), ([-0-9.e+]+)(, ([-0-9.e+]+))?\\)");
-  if (!std::regex_search(rest, sm, re)) return {};
-  return {std::stod(sm[1]), std::stod(sm[2]), sm[4].matched ? std::stod(sm[4]) : 0.0};
 }
 
 // The UAV agent SIGKILLed in the middle of its first leg. The stand-in's offboard loss follows

@@ -288,11 +288,9 @@ class StandIn {
 
   void physics(double now, double dt) {
     Ned v{};
-    if (armed_ && nav_ == px4::kNavOffboard && !stream_valid(now)) {
-      const bool land = o_.failsafe == "land";
-      set_nav(land ? px4::kNavAutoLand : px4::kNavAutoLoiter, true);
-      say(std::string("offboard lost (no offboard_control_mode for ") + fmt(now - mode_last_) + " s): failsafe " +
-          (land ? "land" : "hold") + " at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
+    // The stream's figures when it ends (a gap > 0.5 s), whatever the mode.
+    if (stream_open_ && !stream_valid(now)) {
+      stream_open_ = false;
       char buf[160];
       const double span = mode_last_ - mode_since_;
       std::snprintf(buf, sizeof buf,
@@ -300,6 +298,13 @@ class StandIn {
                     static_cast<unsigned long long>(stream_count_), span,
                     span > 0.0 ? static_cast<double>(stream_count_ - 1) / span : 0.0, 1e3 * stream_max_gap_);
       say(buf);
+    }
+    if (stream_valid(now)) stream_open_ = true;
+    if (armed_ && nav_ == px4::kNavOffboard && !stream_valid(now)) {
+      const bool land = o_.failsafe == "land";
+      set_nav(land ? px4::kNavAutoLand : px4::kNavAutoLoiter, true);
+      say(std::string("offboard lost (no offboard_control_mode for ") + fmt(now - mode_last_) + " s): failsafe " +
+          (land ? "land" : "hold") + " at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + ", " + fmt(pos_.d) + ")");
     }
     if (armed_ && o_.low_battery_land > 0.0 && nav_ == px4::kNavOffboard && energy_ < o_.low_battery_land * capacity_) {
       set_nav(px4::kNavAutoLand, true);
@@ -418,6 +423,7 @@ class StandIn {
   bool armed_ = false, failsafe_ = false, status_dirty_ = true, has_sp_ = false;
   std::uint8_t nav_ = px4::kNavAutoLoiter;
   double mode_last_ = -1.0, mode_since_ = -1.0;
+  bool stream_open_ = false;        ///< a stream is coming (its figures are printed when it ends)
   std::uint64_t stream_count_ = 0;  ///< offboard_control_mode messages of the current stream
   double stream_max_gap_ = 0.0;     ///< its largest gap [wall s]
   double cruise_ = 5.0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <utility>
 
 #include "rdv/common/error.hpp"
@@ -578,6 +579,15 @@ void Px4Vehicle::wait_until(double t_s, std::function<void()> done) {
   hold_set_ = false;
   stage_ = Stage::kOnGround;
   advance();
+}
+
+void Px4Vehicle::land_at_end() {
+  if (stage_ == Stage::kFaulted || replay_state_ || !airborne()) return;
+  done_ = nullptr;
+  wait_t_ = std::numeric_limits<double>::infinity();  // on the ground for good
+  offboard_accepted_ = offboard_seen_ = arm_accepted_ = armed_seen_ = false;
+  if (cb_.on_info) cb_.on_info("px4: the mission is over: landing");
+  command(px4::kCmdNavLand, 0.0f, 0.0f, Stage::kLand);
 }
 
 void Px4Vehicle::recharge(double duration_s, std::function<void()> done) {

@@ -390,6 +390,25 @@ TEST(Px4Vehicle, WaitLandsAndHoldsTheGroundUntilTheTimeThenRechargeReadsTheBatte
   EXPECT_EQ(kinds, (std::vector<std::string>{"start", "fly", "wait", "recharge", "fly"}));
 }
 
+TEST(Px4Vehicle, AtTheEndItLandsWhereItIsWithoutAStep) {
+  Rig r;
+  r.ready();
+  bool flown = false;
+  r.v.fly_to({0.0, 700.0}, 10.0, [&](const FlightResult&) { flown = true; });
+  ASSERT_TRUE(r.run_until([&] { return flown; }, 20.0));
+  const std::size_t steps = r.steps.size();
+  r.v.land_at_end();
+  EXPECT_EQ(r.link.count(px4::kCmdNavLand), 1);
+  ASSERT_TRUE(r.run_until([&] { return !r.px4.armed; }, 10.0));
+  r.run_until([] { return false; }, 1.0);
+  EXPECT_EQ(r.v.stage(), Px4Vehicle::Stage::kOnGround);
+  EXPECT_NEAR(r.px4.pos.north, 200.0, 3.0);
+  EXPECT_EQ(r.steps.size(), steps);
+  EXPECT_TRUE(r.faults.empty());
+  r.v.land_at_end();  // on the ground: nothing
+  EXPECT_EQ(r.link.count(px4::kCmdNavLand), 1);
+}
+
 TEST(Px4Vehicle, ABatteryEmptyInFlightEndsTheLegDepleted) {
   Rig r;
   r.px4.drain = 1.0 / 100.0;  // empty after 100 sim s armed

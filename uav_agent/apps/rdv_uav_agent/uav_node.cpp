@@ -250,6 +250,7 @@ void UavNode::start() {
     payload["decision_apply_ms"] = {{"n", apply_s_.size()}, {"median", 1e3 * apply_median}, {"p99", 1e3 * apply_p99}};
     outcome_ = payload;
     send_event("outcome", r.outcome, r.total_time_s, r.final_k, payload);  // always: the planner waits for it
+    if (px4_ && r.outcome == "completed") px4_->land_at_end();  // over the last tour point
     save();
     char buf[200];
     std::snprintf(buf, sizeof buf, "[uav] %s at t = %.3f s, %.1f m flown, %d rendezvous; decision round trip median %.3f ms, p99 %.3f ms",

@@ -209,6 +209,11 @@ class Px4Vehicle final : public VehicleInterface {
   void wait_until(double t_s, std::function<void()> done) override;
   void recharge(double duration_s, std::function<void()> done) override;
 
+  /// The mission is over: in the air, land where it is (VEHICLE_CMD_NAV_LAND, acknowledged; PX4
+  /// lands on its own from there, so it does even when the agent exits before touch-down). No
+  /// step is recorded and nothing is called back; a fault of the landing is reported as any other.
+  void land_at_end();
+
   Stage stage() const { return stage_; }
   bool faulted() const { return stage_ == Stage::kFaulted; }
   bool replaying() const { return replay_state_.has_value(); }
