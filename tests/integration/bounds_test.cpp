@@ -161,6 +161,7 @@ TEST(NobodyThere, AgentsAloneExitAfterThePlannerWait) {
     const auto rc = c->wait_exit(10s);
     ASSERT_TRUE(rc.has_value()) << c->output();
     EXPECT_EQ(*rc, 3) << c->output();
+    EXPECT_TRUE(c->output_contains(": peers not there within --planner-wait 1 s (")) << c->output();
   }
   EXPECT_LT(since(t0), 1.0 + 3.0);
 }

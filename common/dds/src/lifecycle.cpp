@@ -365,7 +365,7 @@ int Lifecycle::run() {
     std::string what;
     for (const auto& m : table_.missing()) what += (what.empty() ? "" : ", ") + m;
     if (hooks_.ready && !hooks_.ready()) what += std::string(what.empty() ? "" : ", ") + "mission not ready";
-    spdlog::error("{}: peers not there within --peer-wait {} s ({})", tag_, bounds_.peer_wait_s, what);
+    spdlog::error("{}: peers not there within {} {} s ({})", tag_, bounds_.peer_wait_option, bounds_.peer_wait_s, what);
     if (hooks_.on_peer_wait_expired) hooks_.on_peer_wait_expired(what);
     finish(kExitPlannerLost);  // no-op if the hook finished already
   });

@@ -180,6 +180,8 @@ Policy policy_from_json(const json& j) {
   p.info.status = str(inf, "status", "info.");
   p.info.solver = str(inf, "solver", "info.");
   p.info.delta = num(inf, "delta", "info.");
+  if (!(p.info.delta >= 0.0 && p.info.delta <= 1.0))  // a risk tolerance: NaN fails too
+    throw InputError("policy file: field info.delta = " + std::to_string(p.info.delta) + " is outside [0, 1]");
   p.info.expected_time_s = num(inf, "expected_time_s", "info.");
   p.info.risk = num(inf, "risk", "info.");
   p.info.expected_rendezvous = num(inf, "expected_rendezvous", "info.");

@@ -94,6 +94,19 @@ TEST(Policy, LoadRejectsBrokenFiles) {
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("scenario_hash"));
   }
+  // A risk tolerance outside [0, 1] is not a policy's.
+  for (const double bad : {1.5, -0.1}) {
+    auto k = solved("toy", 0.1)->to_json();
+    k["info"]["delta"] = bad;
+    write(k.dump());
+    try {
+      Policy::load(path);
+      ADD_FAILURE() << "expected InputError for info.delta = " << bad;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("field info.delta = "));
+      EXPECT_THAT(e.what(), HasSubstr("is outside [0, 1]"));
+    }
+  }
   std::filesystem::remove(path);
   EXPECT_THROW(Policy::load(dir / "rdv_no_such_policy.json"), InputError);
 }

@@ -38,6 +38,7 @@ struct ProcessCliOptions;
 /// --peer-wait / --planner-wait and --recovery-timeout (the bounds of the lifecycle's waits).
 inline void add_bound_options(CLI::App& app, LifecycleBounds& b, const std::string& peer_wait_name,
                               const std::string& peer_wait_help) {
+  b.peer_wait_option = peer_wait_name;
   app.add_option(peer_wait_name, b.peer_wait_s, peer_wait_help)->check(finite_in(kMinWaitS, kMaxWaitS))->capture_default_str();
   app.add_option("--recovery-timeout", b.recovery_timeout_s,
                  "A lost peer (liveliness) must be back within this [s] or the mission ends naming it (0: at once)")

@@ -41,6 +41,8 @@ struct LifecycleBounds {
   /// middleware's teardown (participant deletion) blocks; its logs and summary are written by
   /// then. A Lifecycle is its process's (the node processes' main loop), not a library object.
   double teardown_s = 2.0;
+  /// The option that sets peer_wait_s, for the line that says it expired.
+  std::string peer_wait_option = "--peer-wait";
 };
 
 enum class NodeState { kConfigure, kWaitPeers, kActive, kFinishing, kDone };
