@@ -293,16 +293,18 @@ void MissionPlanner::try_decide() {
     last_plan_.reset();
   }
   last_command_ = c;
-  if (logs()) {
-    // Logged before it is sent (write-ahead): what a restarted planner holds was logged.
-    json r = record_json(rec);
-    r["kind"] = "decision";
-    r["t_s"] = p.t_s;
-    r["request_id"] = p.request_id;
-    r.erase("type");
-    cb_.log(r);
-  }
+  // Logged before it is sent (write-ahead): what a restarted planner holds was logged.
+  if (logs()) cb_.log(decision_record(rec));
   resend_last();
+}
+
+json MissionPlanner::decision_record(const DecisionRecord& rec) const {
+  json r = record_json(rec);
+  r["kind"] = "decision";
+  r["t_s"] = rec.event.time_s;
+  r["request_id"] = rec.request_id;
+  r.erase("type");
+  return r;
 }
 
 std::optional<double> MissionPlanner::observed_patrol_factor(const planner::Situation& s, double t_s) const {
@@ -431,9 +433,11 @@ int MissionPlanner::restore(const std::vector<json>& records) {
   };
   replaying_ = true;
   std::optional<json> outcome;
+  std::size_t logged_decisions = 0;
   try {
     for (const json& r : records) {
       const std::string kind = r.value("kind", "");
+      if (kind == "decision") ++logged_decisions;
       if (kind == "ugv_state") {
         UgvReport u;
         u.t_s = r.at("t_s").get<double>();
@@ -474,6 +478,11 @@ int MissionPlanner::restore(const std::vector<json>& records) {
            outcome->value("extra", json::object()));
   }
   replaying_ = false;
+  // A run killed between a decision point's record and its decision's leaves the decision
+  // unlogged: the replay just made it again (deciding is a function of the logged inputs), so it
+  // is logged now, before the restarted planner sends it.
+  for (std::size_t i = logged_decisions; i < records_.size(); ++i)
+    if (logs()) cb_.log(decision_record(records_[i]));
   return decisions();
 }
 

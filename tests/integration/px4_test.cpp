@@ -103,12 +103,29 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   // weight or wind draw), and it climbs, lands and takes off again. What has to agree: the tour is
   // flown to its end, node by node, through every leg; the times differ by the take-offs and landings.
   EXPECT_EQ(s.at("decisions"), sim.at("decisions"));
-  const double dt = s.at("total_time_s").get<double>() - sim.at("total_time_s").get<double>();
-  EXPECT_GT(dt, 0.0) << "take-offs and landings take time";
-  EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>())
-      << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
-  EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(),
-              0.02 * sim.at("distance_m").get<double>());
+  ASSERT_EQ(s.at("events").size(), sim.at("events").size());
+  bool same_actions = true;
+  for (std::size_t i = 0; i < s.at("events").size(); ++i) {
+    EXPECT_EQ(s["events"][i]["k"], sim["events"][i]["k"]) << "the tour is flown node by node";
+    same_actions = same_actions && s["events"][i]["action"] == sim["events"][i]["action"];
+  }
+  // The policy decides on the state at each decision point, and the mission's sim clock runs at
+  // kSpeed x wall time: the handshake and the take-off (wall milliseconds, more on a loaded
+  // machine) move the first decision point off t = 0 and can make the policy choose otherwise
+  // (seen: t = 0.7 s, rendezvous_be instead of forward_br). Time and distance are compared with
+  // the simulator's only when the same actions were flown.
+  if (same_actions) {
+    const double dt = s.at("total_time_s").get<double>() - sim.at("total_time_s").get<double>();
+    EXPECT_GT(dt, 0.0) << "take-offs and landings take time";
+    EXPECT_LT(dt, 0.25 * sim.at("total_time_s").get<double>())
+        << "measured: 14 % (climbs at 3 m/s, landings at 1.5 m/s, one setpoint period of lag per leg)";
+    EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(),
+                0.02 * sim.at("distance_m").get<double>());
+  } else {
+    std::printf("[px4] other actions than simulate's (first decision point at t = %.1f s): time and distance not "
+                "compared\n",
+                s["events"][0]["time_s"].get<double>());
+  }
   EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
   // A landing per rendezvous (and maybe already the one at the end, below).
   EXPECT_GE(count_of(standin_out, "landed at"), s.at("rendezvous_count").get<int>()) << standin_out;

@@ -7,6 +7,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "mission_fixture.hpp"
@@ -172,6 +173,12 @@ TEST_P(CrashAfterWrite, BeforeItsSendResumesToTheUninterruptedMission) {
   const auto log = m.mission_log();  // valid JSON lines to the last
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log.back().at("kind"), "outcome");
+  // Every decision is in the log once, wherever the process was killed: a decision the restarted
+  // planner makes again from a logged decision point (killed between the two records) is logged.
+  std::map<int, int> per_k;
+  for (const auto& r : log)
+    if (r.value("kind", "") == "decision") ++per_k[r.at("k").get<int>()];
+  EXPECT_EQ(per_k, (std::map<int, int>{{0, 1}, {1, 1}, {2, 1}, {3, 1}}));
   std::printf("[resume] %s killed after its record #%d containing %s: mission equals simulate\n", c.process.c_str(), c.nth,
               c.record.c_str());
 }

@@ -59,11 +59,12 @@ INSTANTIATE_TEST_SUITE_P(Seeds, SecureMission,
 
 // A valid identity of another role cannot speak under a member's name. A compromised UAV node
 // (the team's genuine UAV credentials, whose permissions allow rendezvous statuses) names its
-// participant like the UGV and, at each rendezvous command, reports the UGV's arrival, which
-// would let the UAV charge with no UGV there; the UGV itself is frozen (SIGSTOP) once the first
-// rendezvous is decided. Its GUID comes from the UAV's certificate (DDS-Security's handshake sees
-// to it), so the UAV knows it is not the UGV: the report is rejected with its sender, the UAV
-// waits out --charger-wait and the mission ends as charger_missing.
+// participant like the UGV and keeps reporting the UGV's arrival for the first rendezvous plan
+// (plan ids count from 1), which would let the UAV charge with no UGV there; the UGV itself is
+// frozen (SIGSTOP) once the first rendezvous is decided. The rogue's GUID comes from the UAV's
+// certificate (DDS-Security's handshake sees to it), so the UAV knows it is not the UGV: every
+// report is rejected with its sender, the UAV waits out --charger-wait and the mission ends as
+// charger_missing.
 TEST(SecureImpostor, AValidIdentityOfAnotherRoleCannotReportTheUgvsArrival) {
   const fs::path cred = credentials(test_team());
   MissionSpec o = spec("toy", 1, 100.0, {"--charger-wait", "2"});
@@ -77,25 +78,37 @@ TEST(SecureImpostor, AValidIdentityOfAnotherRoleCannotReportTheUgvsArrival) {
   ds.liveliness_lease_s = kLease;
   rdv::dds::Participant rogue(ds);
   rdv::dds::Writer<rdv::msg::RendezvousStatus> statuses(rogue);
-  std::atomic<int> forged{0};
-  rdv::dds::Reader<rdv::msg::UavCommand> commands(rogue, [&](const rdv::msg::UavCommand& c) {
-    if (c.team_id() != m.team() || c.plan_id() == 0) return;
+  m.start_all();
+  int forged = 0;
+  auto last = Clock::now() - 1s;
+  const auto forge = [&] {
+    if (Clock::now() - last < 50ms) return;
+    last = Clock::now();
     rdv::msg::RendezvousStatus st;
     st.team_id(m.team());
     st.vehicle_id("ugv1");
-    st.sim_time_s(c.sim_time_s());
-    st.seq(1000000 + c.k());
-    st.plan_id(c.plan_id());
+    st.sim_time_s(0.0);
+    st.seq(1000000 + static_cast<std::uint64_t>(forged));
+    st.plan_id(1);
     st.status(rdv::msg::RDV_ARRIVED);
     if (statuses.write(st)) ++forged;
-  });
-  m.start_all();
-  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 60s)) << m.planner->output();
+  };
+  // From the moment the UAV's status reader matched it (the authentication handshakes first)
+  // until the mission ends, every 50 ms.
+  ASSERT_TRUE(wait_until([&] { return statuses.matched_count() >= 2; }, 30s))
+      << "the planner and the UAV never matched the rogue";
+  ASSERT_TRUE(wait_until([&] {
+    forge();
+    return m.log_count("decision") >= 2;
+  }, 60s)) << m.planner->output();
   m.ugv->signal(SIGSTOP);
-  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 60s)) << m.planner->output() << m.uav->output();
+  ASSERT_TRUE(wait_until([&] {
+    forge();
+    return m.has_summary();
+  }, 60s)) << m.planner->output() << m.uav->output();
   m.ugv->signal(SIGCONT);
   for (Child* c : {m.planner.get(), m.uav.get(), m.ugv.get()}) EXPECT_TRUE(c->wait_exit(10s).has_value()) << c->name();
-  EXPECT_GT(forged.load(), 0) << "the rogue saw no rendezvous command";
+  EXPECT_GT(forged, 0);
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
   EXPECT_EQ(s.value("reason", "").rfind("charger_missing: ugv1 did not report its arrival at ", 0), 0u) << s.dump();

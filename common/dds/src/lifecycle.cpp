@@ -72,11 +72,11 @@ Sender EndpointTable::sender_of(const EndpointGuid& writer) const {
   s.role = role_of(p);
   s.secure = participant_.secure();
   if (s.secure) s.certified_role = participant_.certified_role(p);
-  // A claimant: a second participant of a watched peer's name (one certified for that role, under
-  // security; the others are simply not that peer, and their samples are rejected by the node).
+  // A claimant: a second participant of a one-holder peer's name (one certified for that role,
+  // under security; the others are simply not that peer, and their samples are rejected).
   if (!s.participant.empty()) {
-    const std::string watched = watched_role(s.participant);
-    s.claimant = !watched.empty() && certified_for(p, watched) && !holds(p, s.participant);
+    const std::string held = held_role(s.participant);
+    s.claimant = !held.empty() && certified_for(p, held) && !holds(p, s.participant);
   }
   static const char* kHex = "0123456789abcdef";
   for (std::size_t i = 0; i < writer.size(); ++i) {
@@ -100,15 +100,15 @@ std::string EndpointTable::role_of(const ParticipantPrefix& p) const {
                      peer.role, participant_.certified_role(p).empty() ? "no role" : participant_.certified_role(p));
       return {};
     }
-    if (!watched_role(*name).empty() && !holds(p, *name)) return {};
+    if (!held_role(*name).empty() && !holds(p, *name)) return {};
     return peer.role;
   }
   return {};
 }
 
-std::string EndpointTable::watched_role(const std::string& name) const {
+std::string EndpointTable::held_role(const std::string& name) const {
   for (const Peer& peer : peers_) {
-    if (peer.participant != name) continue;
+    if (peer.participant != name || !peer.one_holder) continue;
     for (const auto& s : specs_)
       if (s.watch == peer.role) return peer.role;
   }
@@ -120,7 +120,7 @@ bool EndpointTable::certified_for(const ParticipantPrefix& p, const std::string&
 }
 
 bool EndpointTable::holds(const ParticipantPrefix& p, const std::string& name) const {
-  const std::string role = watched_role(name);
+  const std::string role = held_role(name);
   if (!certified_for(p, role)) return false;
   auto it = holders_.find(name);
   if (it == holders_.end()) {
@@ -170,7 +170,7 @@ void EndpointTable::examine_holders() {
     // is alive takes the name over, and what it sent meanwhile is handed over in order.
     for (const ParticipantPrefix& c : seen_order_) {
       if (c == holder || participant_.directory().name_of(c) != name || !prefix_alive(c) ||
-          !certified_for(c, watched_role(name)))
+          !certified_for(c, held_role(name)))
         continue;
       holder = c;
       spdlog::info("dds: \"{}\" is now held by another participant (the previous one's liveliness was lost)", name);

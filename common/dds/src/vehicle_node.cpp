@@ -181,7 +181,7 @@ void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) 
   // The planner whose announcement is accepted holds the planner's name (EndpointTable: a second
   // participant of that name is refused while this one lives).
   table_->hold_name(from);
-  table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id())},
+  table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id()), /*one_holder=*/true},
                      {to_string(other), member_name(m.team_id(), announced_id(m, other))}});
   if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {
     progress("[" + tag() + "] mission " + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +

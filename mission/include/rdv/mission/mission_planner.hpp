@@ -216,6 +216,8 @@ class MissionPlanner {
   /// from its logged state and the live one (estimate_patrol_factor); empty when unknown.
   std::optional<double> observed_patrol_factor(const planner::Situation& s, double t_s) const;
   /// Records are built and logged: a log sink is set and restore() is not replaying.
+  /// The mission log's "decision" record of `rec`.
+  nlohmann::json decision_record(const DecisionRecord& rec) const;
   bool logs() const { return cb_.log && !replaying_; }
   std::string reject(const std::string& what, const std::string& reason);
   void finish(const std::string& outcome, const std::string& reason, const std::optional<UavOutcome>& uav,

@@ -52,6 +52,10 @@ const char* to_string(NodeState s);
 struct Peer {
   std::string role;
   std::string participant;
+  /// Its name is held by one participant at a time (EndpointTable, "One holder per name"): set
+  /// for the planner a vehicle obeys. Without it any participant of that name is the peer (a
+  /// foreign UAV bridge beside the UAV agent, docs/interop.md).
+  bool one_holder = false;
 };
 
 /// The writer of a sample, as the node's team sees it.
@@ -212,9 +216,9 @@ class EndpointTable final : public PeerEndpoints {
   Sender sender_of(const EndpointGuid& writer) const;
 
   // One holder per name (docs/security.md, "One holder per name"). A participant name is only a
-  // claim without DDS-Security, so the name of a watched peer (the planner, for a vehicle; the
-  // UAV and the UGV, for the planner) is held by one participant: the first that matched (or,
-  // for a vehicle, the one whose announcement it accepted: hold()). Another participant of that
+  // claim without DDS-Security, so the name of a watched peer marked one_holder (the planner, for
+  // a vehicle) is held by one participant: the first that matched (or the one whose announcement
+  // the vehicle accepted: hold_name()). Another participant of that
   // name is a claimant: it is not the peer (no role, not counted alive, not joined) and its
   // samples are held. It comes to hold the name only once the holder's liveliness is lost
   // while its own is alive (a restarted planner after the lease), and its held samples are then
@@ -240,8 +244,8 @@ class EndpointTable final : public PeerEndpoints {
   void post_matched(std::size_t id, const EndpointGuid& g, bool matched);
   void post_liveliness(std::size_t id, const LivelinessChange& c);
   std::string role_of(const ParticipantPrefix& p) const;
-  /// The role of the watched peer named `name`; empty if `name` is no watched peer's.
-  std::string watched_role(const std::string& name) const;
+  /// The role of the watched one_holder peer named `name`; empty if `name` is no such peer's.
+  std::string held_role(const std::string& name) const;
   /// Whether `p` holds `name` (deciding the holder if none does yet).
   bool holds(const ParticipantPrefix& p, const std::string& name) const;
   bool prefix_alive(const ParticipantPrefix& p) const;
