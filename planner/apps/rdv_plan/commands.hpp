@@ -59,6 +59,8 @@ struct EvaluateArgs {
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);
+/// evaluate on a fleet scenario: the independent-pairs baseline (evaluate_fleet.cpp).
+int run_evaluate_fleet(const EvaluateArgs& a);
 
 struct CompareArgs {
   PlanArgs plan;

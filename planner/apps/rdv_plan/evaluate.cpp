@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/reporting.hpp"
 
@@ -69,6 +70,7 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 }  // namespace
 
 int run_evaluate(const EvaluateArgs& a) {
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);
   const bool model_mode = a.mode == "model";

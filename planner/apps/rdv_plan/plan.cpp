@@ -109,11 +109,15 @@ Planned plan(const PlanArgs& a, common::ProgressBar* bar, bool allow_greedy, boo
     }
     p.policy = solve_policy(p.world, p.world->scenario.planning.delta, a, bar, &p.model, &p.solve_s);
   }
-  if (replan && a.replan == "on")
-    p.decider = std::make_unique<ms::ReplanningDecider>(p.policy, p.model, ms::ReplanOptions{a.replan_every});
-  else
-    p.decider = std::make_unique<ms::CmdpDecider>(p.policy);
+  p.decider = policy_decider(p.policy, p.model, a, replan);
   return p;
+}
+
+std::unique_ptr<ms::Decider> policy_decider(std::shared_ptr<const pl::Policy> policy,
+                                            std::shared_ptr<const pl::Cmdp> model, const PlanArgs& a, bool replan) {
+  if (replan && a.replan == "on")
+    return std::make_unique<ms::ReplanningDecider>(std::move(policy), std::move(model), ms::ReplanOptions{a.replan_every});
+  return std::make_unique<ms::CmdpDecider>(std::move(policy));
 }
 
 void check_trials(const char* option, int n, const std::string& max_memory) {

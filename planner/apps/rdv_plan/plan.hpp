@@ -74,6 +74,11 @@ struct Planned {
 /// The plan of `a`: --policy, else --greedy (when `allow_greedy`), else a solve; flown by the
 /// replanning decider with --replan on (and `replan`), else by the policy alone.
 Planned plan(const PlanArgs& a, common::ProgressBar* bar, bool allow_greedy = true, bool replan = true);
+/// The decider of plan() for a solved `policy` (and its `model`, may be null): the replanning
+/// decider with --replan on (and `replan`), else the policy alone.
+std::unique_ptr<mission::Decider> policy_decider(std::shared_ptr<const planner::Policy> policy,
+                                                 std::shared_ptr<const planner::Cmdp> model, const PlanArgs& a,
+                                                 bool replan);
 
 /// The results of `n` trials are held in memory (one TrialResult each): checked against
 /// --max-memory before they are allocated.

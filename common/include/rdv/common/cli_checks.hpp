@@ -26,6 +26,7 @@
 
 #include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/identifier.hpp"
 #include "rdv/common/risk_bound.hpp"
 
 namespace rdv::common {
@@ -95,29 +96,9 @@ inline CLI::Validator count_range(long long lo, long long hi) {
       desc);
 }
 
-/// The longest team or vehicle id: with "planner@" it names a DDS participant, and it keys
-/// every message (docs/distributed.md, "Teams").
-inline constexpr std::size_t kMaxIdLength = 64;
-
-/// A team or vehicle id: 1 to kMaxIdLength characters of A-Z a-z 0-9 _ . - (ASCII: ids become
-/// participant names, message keys and file names of checkpoints and credentials).
+/// A team or vehicle id (common::identifier_problem: the rule, in identifier.hpp).
 inline CLI::Validator identifier() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        if (text.empty() || text.size() > kMaxIdLength)
-          return "must be 1 to " + std::to_string(kMaxIdLength) + " characters, got " + std::to_string(text.size());
-        for (const unsigned char c : text)
-          if (!(c < 0x80 && std::isalnum(c)) && c != '_' && c != '.' && c != '-') {
-            char what[32];
-            if (c < 0x20 || c >= 0x7f)
-              std::snprintf(what, sizeof what, "byte 0x%02X", c);
-            else
-              std::snprintf(what, sizeof what, "\"%c\"", c);
-            return std::string("may hold only A-Z a-z 0-9 _ . - (got ") + what + ")";
-          }
-        return {};
-      },
-      "ID");
+  return CLI::Validator([](std::string& text) -> std::string { return identifier_problem(text); }, "ID");
 }
 
 namespace detail {

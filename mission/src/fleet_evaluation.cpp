@@ -1,0 +1,170 @@
+#include "rdv/mission/fleet_evaluation.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/rng.hpp"
+#include "rdv/mission/reporting.hpp"
+#include "text.hpp"
+
+namespace rdv::mission {
+
+using nlohmann::json;
+
+std::vector<int> round_robin_binding(int uavs, int ugvs) {
+  if (uavs < 1 || ugvs < 1) throw InputError("round_robin_binding: a fleet needs at least one UAV and one UGV");
+  std::vector<int> b(static_cast<std::size_t>(uavs));
+  for (int i = 0; i < uavs; ++i) b[static_cast<std::size_t>(i)] = i % ugvs;
+  return b;
+}
+
+std::uint64_t uav_seed(std::uint64_t seed, int uav) {
+  return uav == 0 ? seed : common::mix64(seed ^ common::mix64(static_cast<std::uint64_t>(uav)));
+}
+
+FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::vector<FleetUavResult> results,
+                                 const std::vector<std::vector<TrialResult>>& trials) {
+  const std::size_t n = results.size();
+  if (n != fleet.uavs.size() || trials.size() != n)
+    throw InputError("summarize_fleet: " + std::to_string(n) + " results and " + std::to_string(trials.size()) +
+                     " trial sets for " + std::to_string(fleet.uavs.size()) + " UAVs");
+  FleetEvalSummary s;
+  s.fleet = fleet.name;
+  s.hash = fleet.hash;
+  s.delta = delta;
+  s.pair_delta = pair_delta(delta, fleet.uav_count());
+  s.trials = n > 0 ? static_cast<int>(trials[0].size()) : 0;
+  for (const auto& t : trials)
+    if (static_cast<int>(t.size()) != s.trials) throw InputError("summarize_fleet: the UAVs flew different trial counts");
+  for (const auto& g : fleet.ugvs) s.ugv_ids.push_back(g.id);
+  s.ugv_uavs.assign(fleet.ugvs.size(), {});
+  s.avg_rendezvous_per_ugv.assign(fleet.ugvs.size(), 0.0);
+  double survive = 1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& r = results[i];
+    if (r.ugv < 0 || r.ugv >= fleet.ugv_count()) throw InputError("summarize_fleet: UAV bound to an unknown UGV");
+    s.ugv_uavs[static_cast<std::size_t>(r.ugv)].push_back(static_cast<int>(i));
+    survive *= 1.0 - r.planned.risk;
+    s.planned_joint_risk_union += r.planned.risk;
+  }
+  s.planned_joint_risk_independent = 1.0 - survive;
+  double sum_all = 0.0, span_all = 0.0, sum_ok = 0.0, span_ok = 0.0;
+  for (int t = 0; t < s.trials; ++t) {
+    bool failed = false;
+    double sum = 0.0, span = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& r = trials[i][static_cast<std::size_t>(t)];
+      failed = failed || r.outcome != TrialOutcome::kCompleted;
+      sum += r.total_time_s;
+      span = std::max(span, r.total_time_s);
+      s.avg_rendezvous_per_ugv[static_cast<std::size_t>(results[i].ugv)] += r.rendezvous_count;
+    }
+    sum_all += sum;
+    span_all += span;
+    if (failed) {
+      ++s.joint_failures;
+    } else {
+      ++s.joint_successes;
+      sum_ok += sum;
+      span_ok += span;
+    }
+  }
+  if (s.trials > 0) {
+    s.joint_failure_rate = static_cast<double>(s.joint_failures) / s.trials;
+    s.avg_sum_time_all_s = sum_all / s.trials;
+    s.avg_makespan_all_s = span_all / s.trials;
+    for (auto& r : s.avg_rendezvous_per_ugv) r /= s.trials;
+  }
+  s.joint_failure_rate_ci95 = wilson_interval(s.joint_failures, s.trials);
+  if (s.joint_successes > 0) {
+    s.avg_sum_time_success_s = sum_ok / s.joint_successes;
+    s.avg_makespan_success_s = span_ok / s.joint_successes;
+  }
+  for (const auto& r : results) s.elapsed_s += r.summary.elapsed_s;
+  s.uavs = std::move(results);
+  return s;
+}
+
+json to_json(const FleetEvalSummary& s) {
+  json uavs = json::array();
+  for (const auto& u : s.uavs) {
+    json j = to_json(u.summary, u.base, &u.planned);
+    j["uav"] = u.uav_id;
+    j["ugv"] = u.ugv_id;
+    j["seed"] = u.seed;
+    j["solve_s"] = u.solve_s;
+    j["meets_pair_delta"] = meets_bound(u.summary, s.pair_delta);
+    uavs.push_back(std::move(j));
+  }
+  json ugvs = json::array();
+  for (std::size_t g = 0; g < s.ugv_ids.size(); ++g) {
+    json bound = json::array();
+    for (const int i : s.ugv_uavs[g]) bound.push_back(s.uavs[static_cast<std::size_t>(i)].uav_id);
+    ugvs.push_back({{"ugv", s.ugv_ids[g]},
+                    {"uavs", bound},
+                    {"shared", s.ugv_uavs[g].size() > 1},
+                    {"avg_rendezvous", s.avg_rendezvous_per_ugv[g]}});
+  }
+  return {{"fleet", s.fleet},
+          {"hash", s.hash},
+          {"baseline", "independent_pairs"},
+          {"binding", "round_robin"},
+          {"delta", s.delta},
+          {"pair_delta", s.pair_delta},
+          {"trials", s.trials},
+          {"joint_failures", s.joint_failures},
+          {"joint_failure_rate", s.joint_failure_rate},
+          {"joint_failure_rate_ci95", {s.joint_failure_rate_ci95.lo, s.joint_failure_rate_ci95.hi}},
+          {"meets_delta", s.joint_failure_rate_ci95.lo <= s.delta},
+          {"planned_joint_risk_independent", s.planned_joint_risk_independent},
+          {"planned_joint_risk_union", s.planned_joint_risk_union},
+          {"joint_successes", s.joint_successes},
+          {"avg_sum_time_all_s", s.avg_sum_time_all_s},
+          {"avg_makespan_all_s", s.avg_makespan_all_s},
+          {"avg_sum_time_success_s", s.avg_sum_time_success_s},
+          {"avg_makespan_success_s", s.avg_makespan_success_s},
+          {"elapsed_s", s.elapsed_s},
+          {"uavs", uavs},
+          {"ugvs", ugvs}};
+}
+
+std::string format_fleet_report(const FleetEvalSummary& s) {
+  std::string out = fmt("baseline independent pairs (UAV i -> UGV i mod %zu), each pair solved for delta / %zu = %.6g, "
+                        "blind to the other UAVs\n",
+                        s.ugv_ids.size(), s.uavs.size(), s.pair_delta);
+  for (std::size_t g = 0; g < s.ugv_ids.size(); ++g) {
+    std::string bound;
+    for (const int i : s.ugv_uavs[g]) bound += (bound.empty() ? "" : ", ") + s.uavs[static_cast<std::size_t>(i)].uav_id;
+    out += fmt("  %-8s serves %s%s\n", s.ugv_ids[g].c_str(), bound.empty() ? "no UAV" : bound.c_str(),
+               s.ugv_uavs[g].size() > 1
+                   ? ": several UAVs count on this UGV, each as if it were alone (their rendezvous may collide; the "
+                     "joint planner must fix this)"
+                   : "");
+  }
+  out += fmt("\n%-8s %-8s %9s %9s %-19s %9s %9s %8s %8s\n", "UAV", "UGV", "planned", "failures", "rate [95% Wilson]",
+             "time ok", "time all", "rdv", "solve");
+  for (const auto& u : s.uavs) {
+    const auto& m = u.summary;
+    out += fmt("%-8s %-8s %9.5f %9d %.4f [%.4f,%.4f] %8.0fs %8.0fs %8.2f %7.2fs%s\n", u.uav_id.c_str(), u.ugv_id.c_str(),
+               u.planned.risk, m.failures, m.failure_rate, m.failure_rate_ci95.lo, m.failure_rate_ci95.hi,
+               m.avg_time_success_s, m.avg_time_all_s, m.avg_rendezvous_all, u.solve_s,
+               meets_bound(m, s.pair_delta) ? "" : "  above delta/n");
+  }
+  out += "\n";
+  out += fmt("%-40s %.5f [%.5f, %.5f] (%d of %d trials)  delta %.6g%s\n", "Joint failure rate (any UAV failed)",
+             s.joint_failure_rate, s.joint_failure_rate_ci95.lo, s.joint_failure_rate_ci95.hi, s.joint_failures, s.trials,
+             s.delta, s.joint_failure_rate_ci95.lo <= s.delta ? "" : "  ABOVE delta");
+  out += fmt("%-40s %.5f independent, %.5f union bound\n", "Planned joint risk", s.planned_joint_risk_independent,
+             s.planned_joint_risk_union);
+  out += fmt("%-40s %.1f s (all trials), %.1f s (%d trials all completed)\n", "Sum of tour times", s.avg_sum_time_all_s,
+             s.avg_sum_time_success_s, s.joint_successes);
+  out += fmt("%-40s %.1f s (all trials), %.1f s (all completed)\n", "Makespan (longest tour)", s.avg_makespan_all_s,
+             s.avg_makespan_success_s);
+  for (std::size_t g = 0; g < s.ugv_ids.size(); ++g)
+    out += fmt("%-40s %.2f per trial\n", ("Rendezvous with " + s.ugv_ids[g]).c_str(), s.avg_rendezvous_per_ugv[g]);
+  out += fmt("%-40s %.3f s\n", "Wall time of the trials", s.elapsed_s);
+  return out;
+}
+
+}  // namespace rdv::mission
