@@ -322,3 +322,30 @@ if(RDV_BUILD_DDS)
   rdv_cli_case(planner_disturbance_outside_tour 1 ERR "disturbance \"new_task:4:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance new_task:4:0:0)
 endif()
+
+# ---- Fleet scenarios (docs/scenario.md, "Fleets"; docs/evaluation.md, "Fleets: independent pairs").
+rdv_cli_case(fleet_validate_isr_3x2 0 LINES 6
+  OUT "isr_fleet_3x2.json: valid fleet scenario \"isr_fleet_3x2\" \\(hash 51a3f13973bcfe3b\\): 34 road nodes, 33 road edges, 3 UAVs, 2 UGVs\n  UAV uav1 +7 legs \\(25849.4 m\\).*UAV uav2 +7 legs \\(34538.0 m\\).*UAV uav3 +7 legs \\(45156.9 m\\).*UGV ugv1 +3 task nodes \\(r16 -> r14 -> r32\\), start r16, 4.5 m/s, 1 charger\n  UGV ugv2 +2 task nodes \\(r32 -> r14\\), start r32"
+  COMMAND ${RDV_PLAN} validate --scenario ${SC}/isr_fleet_3x2.json)
+rdv_cli_case(fleet_validate_8x3 0 LINES 12
+  OUT "fleet_8x3.json: valid fleet scenario \"fleet_8x3\" \\(hash [0-9a-f]+\\): 42 road nodes, 71 road edges, 8 UAVs, 3 UGVs\n  UAV uav1 .*UAV uav8 +7 legs.*UGV ugv3 +4 task nodes \\(g1_4 -> g1_6 -> g4_6 -> g4_4\\)"
+  COMMAND ${RDV_PLAN} validate --scenario ${SC}/fleet_8x3.json)
+rdv_cli_case(fleet_both_forms 1 ERR "toy_fleet_both_forms.json: \\(root\\): holds both the single form \\(\"uav\", \"ugv\"\\) and the fleet form \\(\"uavs\", \"ugvs\"\\): a scenario lists one UAV and one UGV, or a fleet, not both"
+  COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_fleet_both_forms.json)
+rdv_cli_case(fleet_solve_refused 1 ERR "isr_fleet_3x2.json: \\(root\\): a fleet of 3 UAVs and 2 UGVs \\(\"uavs\", \"ugvs\"\\), where one UAV and one UGV \\(\"uav\", \"ugv\"\\) are read: only rdv_plan validate and rdv_plan evaluate read fleets so far"
+  COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_fleet_3x2.json)
+rdv_cli_case(fleet_evaluate_json 0 LINES 1
+  OUT "^\\{.*\"baseline\":\"independent_pairs\",.*\"delta\":0\\.2,.*\"joint_failure_rate_ci95\":\\[0\\.1199[0-9]+,0\\.2226[0-9]+\\],\"joint_failures\":33,.*\"pair_delta\":0\\.1,.*\"trials\":200,\"ugvs\":\\[\\{\"avg_rendezvous\":[0-9.]+,\"shared\":true,\"ugv\":\"ugv1\",\"uavs\":\\[\"uav1\",\"uav2\"\\]\\}\\],\"uavs\":\\[\\{.*\"uav\":\"uav1\",\"ugv\":\"ugv1\".*\"uav\":\"uav2\",\"ugv\":\"ugv1\""
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json)
+rdv_cli_case(fleet_evaluate_text 0
+  OUT "each pair solved for delta / 2 = 0\\.1, blind to the other UAVs\n  ugv1     serves uav1, uav2: several UAVs count on this UGV.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1)
+rdv_cli_case(fleet_evaluate_isr_3x2 0 LINES 1 TIMEOUT 120
+  OUT "\"fleet\":\"isr_fleet_3x2\",.*\"meets_delta\":true,.*\"pair_delta\":0\\.0333333"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 300 --json)
+rdv_cli_case(fleet_evaluate_infeasible 3 ERR "uav1 \\(with ugv1\\): infeasible: delta = 0 is below the smallest achievable risk"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20)
+rdv_cli_case(fleet_evaluate_policy 2 ERR "--policy: a fleet needs one policy per UAV"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --policy ${CASES}/none.json)
+rdv_cli_case(fleet_evaluate_disturbance 2 ERR "--disturbance: not available on a fleet scenario yet"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --disturbance ugv_speed:0.5)

@@ -104,8 +104,9 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
     std::cout << j.dump() << std::endl;
     return kExitOk;
   }
-  std::printf("fleet %s (hash %s): %d UAVs, %d UGVs, joint delta %.6g, %s, seed %llu, physical mode, %d trials\n",
-              fleet.name.c_str(), fleet.hash.c_str(), n, fleet.ugv_count(), delta, decider.c_str(),
+  std::printf("fleet %s (hash %s): %d UAV%s, %d UGV%s, joint delta %.6g, %s, seed %llu, physical mode, %d trials\n",
+              fleet.name.c_str(), fleet.hash.c_str(), n, n == 1 ? "" : "s", fleet.ugv_count(),
+              fleet.ugv_count() == 1 ? "" : "s", delta, decider.c_str(),
               static_cast<unsigned long long>(a.plan.seed), s.trials);
   std::printf("%s", ms::format_fleet_report(s).c_str());
   return kExitOk;

@@ -23,9 +23,9 @@ int run_validate(const ValidateArgs& a) {
                 s.tour_length_m(), s.ugv.task_nodes.size());
     return kExitOk;
   }
-  std::printf("%s: valid fleet scenario \"%s\" (hash %s): %zu road nodes, %zu road edges, %d UAVs, %d UGVs\n",
+  std::printf("%s: valid fleet scenario \"%s\" (hash %s): %zu road nodes, %zu road edges, %d UAV%s, %d UGV%s\n",
               a.scenario.c_str(), f.name.c_str(), f.hash.c_str(), f.road_nodes.size(), f.road_edges.size(), f.uav_count(),
-              f.ugv_count());
+              f.uav_count() == 1 ? "" : "s", f.ugv_count(), f.ugv_count() == 1 ? "" : "s");
   for (int i = 0; i < f.uav_count(); ++i) {
     const auto s = f.pair(i, 0);  // its tour, whichever UGV
     const auto& u = f.uavs[static_cast<std::size_t>(i)];
