@@ -25,7 +25,8 @@ namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
-  auto* cmd = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
+  auto* cmd = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's (a fleet scenario: the "
+                                 "independent-pairs baseline, docs/evaluation.md)");
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trials", a.trials, "Number of trials")->check(common::count_range(1, kMaxTrials));
