@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/reporting.hpp"
 
@@ -24,7 +25,8 @@ namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
-  auto* cmd = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's");
+  auto* cmd = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's (a fleet scenario: the "
+                                 "independent-pairs baseline, docs/evaluation.md)");
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trials", a.trials, "Number of trials")->check(common::count_range(1, kMaxTrials));
@@ -69,6 +71,7 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 }  // namespace
 
 int run_evaluate(const EvaluateArgs& a) {
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);
   const bool model_mode = a.mode == "model";
