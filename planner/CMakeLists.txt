@@ -3,6 +3,7 @@
 add_library(rdv_planner_core
   solver/src/cmdp.cpp
   solver/src/known_changes.cpp
+  solver/src/energy_estimate.cpp
   solver/src/decision.cpp
   solver/src/decide_stream.cpp
   solver/src/model_size.cpp

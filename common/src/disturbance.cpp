@@ -75,6 +75,7 @@ Disturbances Disturbances::uav_part() const {
   Disturbances d;
   d.extra_tasks = extra_tasks;
   d.uav_energy_bias = uav_energy_bias;
+  d.uav_energy_bias_from = uav_energy_bias_from;
   return d;
 }
 
@@ -91,6 +92,9 @@ std::vector<std::string> Disturbances::specs() const {
   if (ugv_speed_factor != 1.0) out.push_back("ugv_speed:" + number_text(ugv_speed_factor));
   for (const auto& e : extra_tasks) out.push_back(task_spec(e));
   if (uav_energy_bias != 1.0) out.push_back("uav_energy_bias:" + number_text(uav_energy_bias));
+  if (uav_energy_bias_from)
+    out.push_back("uav_energy_bias_from:" + std::to_string(uav_energy_bias_from->from_k) + ":" +
+                  number_text(uav_energy_bias_from->factor));
   return out;
 }
 
@@ -161,8 +165,16 @@ void add_disturbance(Disturbances& d, const std::string& spec) {
     if (!(v > 0.0 && v <= 10.0)) fail("F (energy factor) must be in (0, 10], got " + f[1]);
     if (std::exchange(d.uav_energy_bias_given, true)) fail("uav_energy_bias is given twice");
     d.uav_energy_bias = v;
+  } else if (kind == "uav_energy_bias_from") {
+    arity(2, "uav_energy_bias_from:K:F");
+    const int k = index_field(fail, f[1], "K (tour node the bias starts at)");
+    const double v = number_field(fail, f[2], "F (energy factor)");
+    if (!(v > 0.0 && v <= 10.0)) fail("F (energy factor) must be in (0, 10], got " + f[2]);
+    if (d.uav_energy_bias_from) fail("uav_energy_bias_from is given twice");
+    d.uav_energy_bias_from = EnergyBiasFrom{k, v};
   } else {
-    fail("unknown kind \"" + kind + "\" (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, new_task:K:X:Y or uav_energy_bias:F)");
+    fail("unknown kind \"" + kind +
+         "\" (ugv_stop:T:N, ugv_speed:F, extra_task:K:X:Y, new_task:K:X:Y, uav_energy_bias:F or uav_energy_bias_from:K:F)");
   }
 }
 
@@ -173,6 +185,10 @@ Disturbances parse_disturbances(const std::vector<std::string>& specs) {
 }
 
 void check_disturbances(const Disturbances& d, const Scenario& s) {
+  if (d.uav_energy_bias_from && d.uav_energy_bias_from->from_k >= s.legs())
+    throw InputError("disturbance \"" + d.specs().back() + "\": K (tour node the bias starts at) must be in [0, " +
+                     std::to_string(s.legs() - 1) + "] for scenario \"" + s.name + "\", got " +
+                     std::to_string(d.uav_energy_bias_from->from_k));
   for (const auto& e : d.extra_tasks)
     if (e.after_k >= s.legs())
       throw InputError("disturbance \"" + task_spec(e) + "\": K (tour node the UAV leaves) must be in [0, " +

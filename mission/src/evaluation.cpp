@@ -32,6 +32,7 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
   s.trials = n;
   double t_ok = 0.0, t_ok2 = 0.0, t_all = 0.0, t_all2 = 0.0, d_ok = 0.0, r_ok = 0.0, r_all = 0.0, match = 0.0;
   long long off = 0;
+  double e_sum = 0.0, e_sum2 = 0.0, e_sd = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto& r = trials[static_cast<std::size_t>(i)];
     t_all += r.total_time_s;
@@ -43,6 +44,13 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
     s.replans += r.replans;
     s.infeasible_replans += r.infeasible_replans;
     s.max_replan_excess = std::max(s.max_replan_excess, r.max_replan_excess);
+    if (r.learned) {
+      ++s.learned_trials;
+      s.learning_replans += r.learning_replans;
+      e_sum += r.energy_mean;
+      e_sum2 += r.energy_mean * r.energy_mean;
+      e_sd += r.energy_sd;
+    }
     if (r.outcome == TrialOutcome::kCompleted) {
       ++s.successes;
       t_ok += r.total_time_s;
@@ -52,6 +60,12 @@ EvalSummary summarize(const std::vector<TrialResult>& trials, EvalMode mode, int
     } else {
       ++s.failures;
     }
+  }
+  if (s.learned_trials > 0) {
+    const double m = s.learned_trials;
+    s.energy_mean_avg = e_sum / m;
+    s.energy_mean_sd = std::sqrt(std::max(0.0, e_sum2 / m - s.energy_mean_avg * s.energy_mean_avg));
+    s.energy_sd_avg = e_sd / m;
   }
   if (n > 0) {
     s.failure_rate = static_cast<double>(s.failures) / n;

@@ -64,8 +64,11 @@ MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, Mi
 MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb)
     : decider_(&decider), cfg_(std::move(cfg)), cb_(std::move(cb)) {
   // The summary names the policy of a CMDP decider.
-  if (const ReplanningDecider* rd = decider.replanning())
+  if (const ReplanningDecider* rd = decider.replanning()) {
     policy_ = rd->initial()->policy;
+    learn_ = rd->options().learn.on;
+    energy_ = planner::EnergyEstimator(rd->options().learn.prior);
+  }
   else if (const auto* c = dynamic_cast<const CmdpDecider*>(&decider))
     policy_ = c->policy();
   records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
@@ -102,6 +105,29 @@ void MissionPlanner::restart(std::uint64_t seed, std::uint64_t trial) {
   max_replan_excess_ = 0.0;
   patrol_factor_ = 1.0;
   plan_known_ = planner::KnownChanges{};
+  energy_.reset();
+  energy_factor_ = 1.0;
+  learning_replans_ = 0;
+}
+
+void MissionPlanner::observe_leg(const DecisionPoint& p) {
+  if (records_.empty() || records_.back().event.k != p.k - 1) return;
+  const planner::DecisionEvent& last = records_.back().event;
+  const ReplanningDecider& rd = *decider_->replanning();
+  const auto leg = flown_leg(world(), rd.replanner().power(), last, p.energy_j, cfg_.announced.announced_task_after(last.k));
+  if (!leg || !energy_.observe(leg->measured_j, leg->predicted_j, leg->model_cv)) return;
+  if (logs())
+    cb_.log({{"kind", "energy_estimate"},
+             {"t_s", p.t_s},
+             {"k", p.k},
+             {"measured_j", leg->measured_j},
+             {"predicted_j", leg->predicted_j},
+             {"ratio", energy_.last_ratio()},
+             {"model_cv", leg->model_cv},
+             {"mean", energy_.mean()},
+             {"sd", energy_.sd()},
+             {"legs", energy_.legs()},
+             {"planned_factor", energy_factor_}});
 }
 
 std::string MissionPlanner::reject(const std::string& what, const std::string& reason) {
@@ -209,6 +235,7 @@ void MissionPlanner::try_decide() {
   try {
     if (const ReplanningDecider* rd = decider_->replanning()) {
       if (!plan_) plan_ = rd->initial();
+      if (learn_) observe_leg(p);
       d = plan_->service.decide(situation, trees_);
       maybe_replan(situation, p.t_s, d);
     } else {
@@ -334,6 +361,11 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
     reason = *replan_owed_;
   else if (every > 0 && s.k > 0 && s.k % every == 0)
     reason = "every";
+  // Learning: the estimate rejects the multiplier the plan was built with (the new one also
+  // goes into a replan made for another reason).
+  const std::optional<double> learned =
+      learn_ ? energy_replan_factor(energy_, energy_factor_, rd.options().learn) : std::nullopt;
+  if (reason.empty() && learned) reason = "energy_estimate";
   if (reason.empty()) return;
   replan_owed_.reset();
   // What the new model knows: the UGV's patrol speed factor (re-estimated where the UGV is not
@@ -341,7 +373,68 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   // earlier legs are flown, those of later ones not told yet).
   std::optional<double> estimate;
   if (off && (estimate = observed_patrol_factor(s, t_s))) patrol_factor_ = *estimate;
-  planner::KnownChanges known{patrol_factor_, {}};
+  const double factor_before = energy_factor_;
+  if (learned && !off && !announced && patrol_factor_ == 1.0 && plan_->policy->ugv.front().k == 0 && policy_) {
+    // Learning (docs/solver.md, "Learning the energy model"): fly the policy of the whole tour
+    // solved with the learned multiplier and the mission's delta from the live state, with its
+    // risk-to-go there as the budget (the plan had the mission known the multiplier from the start).
+    std::shared_ptr<const planner::PlanContext> full;
+    try {
+      full = rd.replanner().full_tour(*learned, policy_->info.delta);
+    } catch (const Error& e) {  // keep flying the current plan
+      if (logs()) cb_.log({{"kind", "replan_failed"}, {"t_s", t_s}, {"k", s.k}, {"reason", reason}, {"message", e.what()}});
+      return;
+    }
+    planner::Decision nd = full->service.decide(s, trees_);
+    // Only where that policy goes (an occupied state): elsewhere it holds the min-risk fallback, and
+    // the mission replans from the state under the learned multiplier (below).
+    if (planner::on_model(*full->policy, nd) && full->policy->occupied[static_cast<std::size_t>(nd.state)]) {
+      const planner::Decision old = d;
+      const auto st = static_cast<std::size_t>(nd.state);
+      plan_ = full;
+      plan_known_ = planner::KnownChanges{1.0, {}, *learned};
+      energy_factor_ = *learned;
+      last_step_.reset();
+      d = std::move(nd);
+      ++replans_;
+      if (reason == "energy_estimate") ++learning_replans_;
+      if (!logs()) return;
+      const auto& w = world();
+      const json state = {{"battery_level", old.battery_level}, {"ugv", mission_log::ugv_position(s.ugv, w)},
+                          {"energy_j", s.energy_j}, {"old_state", old.state}, {"old_off_model", old.off_model}};
+      const json known_json = {{"ugv_patrol_factor", 1.0},
+                               {"patrol_factor_estimate", nullptr},
+                               {"tasks", json::array()},
+                               {"energy_factor", *learned},
+                               {"energy_estimate",
+                                {{"mean", energy_.mean()}, {"sd", energy_.sd()}, {"legs", energy_.legs()},
+                                 {"factor_before", factor_before}}}};
+      cb_.log({{"kind", "replan"},
+               {"t_s", t_s},
+               {"k", s.k},
+               {"reason", reason},
+               {"state", state},
+               {"known", known_json},
+               {"budget_rule", planner::to_string(planner::BudgetRule::kLearnedFullTour)},
+               {"budget_state", d.state},
+               {"old_risk_to_go", nullptr},
+               {"budget", full->risk_to_go[st]},
+               {"status", "optimal"},
+               {"risk", full->risk_to_go[st]},
+               {"excess", nullptr},
+               {"min_risk", nullptr},
+               {"expected_time_s", full->time_to_go[st]},
+               {"expected_end_s", t_s + full->time_to_go[st]},
+               {"states", full->policy->state_count()},
+               {"solver", "the full-tour policy for the learned multiplier"},
+               {"solve_s", 0.0},
+               {"cached", true},
+               {"reused", false},
+               {"replan", replans_}});
+      return;
+    }
+  }
+  planner::KnownChanges known{patrol_factor_, {}, learned ? *learned : energy_factor_};
   if (announced) known.tasks.push_back(*announced);
   const std::optional<planner::PlanStep> last = last_step_k_ == s.k - 1 ? last_step_ : std::nullopt;
   const planner::Budget b = planner::replan_budget(*plan_, d, last);
@@ -371,10 +464,12 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
   if (!r.reused) {
     plan_ = r.plan;
     plan_known_ = known;
+    energy_factor_ = known.energy_factor;
     last_step_.reset();
     d = plan_->service.decide(s, trees_);
   }
   ++replans_;
+  if (reason == "energy_estimate") ++learning_replans_;
   // Infeasible: the min-risk policy flies, and its risk exceeds the budget by this much.
   const bool infeasible = r.status == planner::SolveStatus::kInfeasible;
   const double excess = infeasible ? std::max(0.0, r.risk - b.budget) : 0.0;
@@ -388,9 +483,14 @@ void MissionPlanner::maybe_replan(const planner::Situation& s, double t_s, plann
                 {"old_state", old.state}, {"old_off_model", old.off_model}};
   common::Disturbances tasks;
   tasks.extra_tasks = known.tasks;
-  const json known_json = {{"ugv_patrol_factor", known.ugv_patrol_factor},
-                           {"patrol_factor_estimate", estimate ? json(*estimate) : json(nullptr)},
-                           {"tasks", tasks.specs()}};
+  json known_json = {{"ugv_patrol_factor", known.ugv_patrol_factor},
+                     {"patrol_factor_estimate", estimate ? json(*estimate) : json(nullptr)},
+                     {"tasks", tasks.specs()}};
+  if (learn_) {
+    known_json["energy_factor"] = known.energy_factor;
+    known_json["energy_estimate"] = {{"mean", energy_.mean()}, {"sd", energy_.sd()}, {"legs", energy_.legs()},
+                                     {"factor_before", factor_before}};
+  }
   cb_.log({{"kind", "replan"},
            {"t_s", t_s},
            {"k", s.k},
@@ -561,6 +661,9 @@ json MissionPlanner::summary() const {
             {"max_replan_excess", max_replan_excess_},
             {"final_energy_j", uav ? json(uav->final_energy_j) : json(nullptr)},
             {"events", std::move(events)}};
+  if (learn_)
+    s["learning"] = {{"energy_mean", energy_.mean()}, {"energy_sd", energy_.sd()}, {"legs", energy_.legs()},
+                     {"planned_factor", energy_factor_}, {"learning_replans", learning_replans_}};
   if (!reason_.empty()) s["reason"] = reason_;
   if (uav && outcome_ == "uav_depleted" && !records_.empty()) s["depleted_at_k"] = records_.back().event.k;
   if (uav && !uav->extra.is_null()) s["uav"] = uav->extra;

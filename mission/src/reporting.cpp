@@ -159,11 +159,18 @@ std::string format_convergence_table(const std::vector<TrialResult>& trials, Eva
 
 json replanning_json(const EvalSummary& s, const ReplanningDecider* rd) {
   if (!rd) return nullptr;
-  return {{"replans", s.replans},
-          {"infeasible_replans", s.infeasible_replans},
-          {"max_excess", s.max_replan_excess},
-          {"solves", rd->replanner().solves()},
-          {"every", rd->options().every}};
+  json j = {{"replans", s.replans},
+            {"infeasible_replans", s.infeasible_replans},
+            {"max_excess", s.max_replan_excess},
+            {"solves", rd->replanner().solves()},
+            {"every", rd->options().every}};
+  if (rd->options().learn.on)
+    j["learning"] = {{"learning_replans", s.learning_replans},
+                     {"trials", s.learned_trials},
+                     {"energy_mean_avg", s.energy_mean_avg},
+                     {"energy_mean_sd", s.energy_mean_sd},
+                     {"energy_sd_avg", s.energy_sd_avg}};
+  return j;
 }
 
 std::string format_replanning(const EvalSummary& s, int trials, const ReplanningDecider& rd) {
@@ -171,7 +178,12 @@ std::string format_replanning(const EvalSummary& s, int trials, const Replanning
              s.replans, trials, rd.replanner().solves()) +
          fmt("         %lld with an infeasible budget (the min-risk policy flew)%s\n", s.infeasible_replans,
              s.infeasible_replans > 0 ? fmt(", largest excess over the budget %.6g", s.max_replan_excess).c_str()
-                                      : "");
+                                      : "") +
+         (rd.options().learn.on
+              ? fmt("learning %lld replans on the energy estimate; final multiplier estimate %.4f (sd over trials "
+                    "%.4f, mean posterior sd %.4f)\n",
+                    s.learning_replans, s.energy_mean_avg, s.energy_mean_sd, s.energy_sd_avg)
+              : std::string());
 }
 
 std::string comparison_csv(const std::vector<ComparisonRow>& rows) {

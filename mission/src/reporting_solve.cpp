@@ -104,7 +104,8 @@ json solve_from_json(const pl::SituationFile& from, const pl::ModelStart& start,
           {"energy_j", from.situation.energy_j},
           {"battery_level", start.battery_level},
           {"risk_budget", from.risk_budget},
-          {"known", {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor}}},
+          {"known", {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor},
+                     {"energy_factor", from.known.energy_factor}}},
           {"expected_end_s", from.time_s + expected_time_s}};
 }
 
@@ -112,8 +113,9 @@ std::string format_solve_from(const pl::SituationFile& from, const pl::ModelStar
   return fmt("from            k = %d at %.3f s, %.1f J (level %d), risk budget %.9g; expected end %.3f s\n", start.k,
              from.time_s, from.situation.energy_j, start.battery_level, from.risk_budget,
              from.time_s + expected_time_s) +
-         fmt("known           tasks %s, UGV patrol factor %.6g%s\n",
+         fmt("known           tasks %s, UGV patrol factor %.6g%s%s\n",
              common::specs_text(known_task_specs(from)).c_str(), from.known.ugv_patrol_factor,
+             from.known.energy_factor == 1.0 ? "" : fmt(", UAV energy factor %.6g", from.known.energy_factor).c_str(),
              from.known.empty() ? " (nothing beyond the scenario)" : "");
 }
 

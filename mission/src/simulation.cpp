@@ -40,6 +40,14 @@ TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uin
   r.replans = pl.replan_count();
   r.infeasible_replans = pl.infeasible_replan_count();
   r.max_replan_excess = pl.max_replan_excess();
+  if (pl.learns_energy()) {
+    r.learned = true;
+    r.learning_replans = pl.learning_replan_count();
+    r.energy_mean = pl.energy_estimate().mean();
+    r.energy_sd = pl.energy_estimate().sd();
+    r.energy_legs = pl.energy_estimate().legs();
+    r.planned_energy_factor = pl.planned_energy_factor();
+  }
   for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
   if (r.outcome == TrialOutcome::kUavDepleted) {
     r.depleted_at_k = pl.records().back().event.k;
@@ -177,6 +185,9 @@ json to_json(const TrialResult& r, const common::World& w) {
               {"final_energy_j", r.final_energy_j},
               {"events", events}};
   if (r.outcome == TrialOutcome::kUavDepleted) out["depleted_at_k"] = r.depleted_at_k;
+  if (r.learned)
+    out["learning"] = {{"energy_mean", r.energy_mean}, {"energy_sd", r.energy_sd}, {"legs", r.energy_legs},
+                       {"planned_factor", r.planned_energy_factor}, {"learning_replans", r.learning_replans}};
   return out;
 }
 

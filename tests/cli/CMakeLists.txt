@@ -42,6 +42,19 @@ rdv_cli_case(disturbance_speed_nan 2 ERR "F \\(speed factor\\) must be a finite 
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance ugv_speed:nan)
 rdv_cli_case(disturbance_outside_tour 2 ERR "--disturbance: disturbance \"extra_task:4:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\]"
   COMMAND ${RDV_PLAN} render --scenario ${SC}/toy.json --disturbance extra_task:4:0:0)
+# uav_energy_bias_from:K:F (a headwind from tour node K on): a bad K or F, K outside the tour, given twice.
+rdv_cli_case(disturbance_bias_from_bad_k 2 ERR "--disturbance: disturbance \"uav_energy_bias_from:x:1.05\": K \\(tour node the bias starts at\\) must be an integer in \\[0, 1000000\\], got \"x\""
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:x:1.05)
+rdv_cli_case(disturbance_bias_from_zero 2 ERR "disturbance \"uav_energy_bias_from:1:0\": F \\(energy factor\\) must be in \\(0, 10\\], got 0"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1:0)
+rdv_cli_case(disturbance_bias_from_arity 2 ERR "disturbance \"uav_energy_bias_from:1\": expected uav_energy_bias_from:K:F \\(2 fields after \"uav_energy_bias_from:\"\\), got 1"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1)
+rdv_cli_case(disturbance_bias_from_outside_tour 2 ERR "disturbance \"uav_energy_bias_from:4:1.05\": K \\(tour node the bias starts at\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:4:1.05)
+rdv_cli_case(disturbance_bias_from_twice 2 ERR "disturbance \"uav_energy_bias_from:2:1.1\": uav_energy_bias_from is given twice"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1:1.05 --disturbance uav_energy_bias_from:2:1.1)
+rdv_cli_case(learn_energy_bad 2 ERR "--learn-energy: maybe not in {on,off}"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --learn-energy maybe)
 
 rdv_cli_case(recharge_1e300_validate 1 ERR "recharge_s: must be in .0, 86400. s, got 1e\\+300"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_recharge_1e300.json)

@@ -56,6 +56,7 @@ void SimulatedUav::restart(std::uint64_t seed, std::uint64_t trial) {
   cfg_.seed = seed;
   cfg_.trial = trial;
   into_node_ = -1;
+  decision_node_ = 0;
   parts_.clear();
   t_ = 0.0;
   energy_ = cfg_.battery_j;
@@ -71,7 +72,11 @@ void SimulatedUav::fly_to(const common::Vec2& target, double speed_mps,
   if (depleted_) throw InputError("simulated UAV: cannot fly, the battery is depleted");
   if (!(speed_mps > 0.0)) throw InputError("simulated UAV: speed must be > 0");
   const common::LegDraw draw = common::leg_draw(cfg_.energy, cfg_.seed, cfg_.trial, leg_++);
-  const double bias = cfg_.disturbances.uav_energy_bias;
+  // The tour node whose decision this leg flies: the one before the node it flies into, or (a flight
+  // to a meeting point) the node the UAV last flew into.
+  const int k = into_node_ >= 1 ? into_node_ - 1 : decision_node_;
+  if (into_node_ >= 1) decision_node_ = into_node_;
+  const double bias = cfg_.disturbances.uav_energy_factor(k);
   const common::ExtraTask* extra = into_node_ >= 1 ? cfg_.disturbances.extra_task_after(into_node_ - 1) : nullptr;
   into_node_ = -1;
   parts_.clear();

@@ -39,6 +39,12 @@ void add_replan_options(CLI::App* cmd, PlanArgs& a) {
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--replan-every", a.replan_every, "Also replan at every K-th tour node (0: off, the default)")
       ->check(common::count_range(0, 100000));
+  cmd->add_option("--learn-energy", a.learn_energy,
+                  "on (default): learn the UAV's energy multiplier from the legs flown and replan with the "
+                  "posterior mean when the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning "
+                  "the energy model\"); conservative: replan with its 95 % upper credible bound instead; off: plan with "
+                  "the scenario's energy model throughout")
+      ->check(CLI::IsMember({"on", "conservative", "off"}));
 }
 
 namespace {
@@ -109,8 +115,11 @@ Planned plan(const PlanArgs& a, common::ProgressBar* bar, bool allow_greedy, boo
     }
     p.policy = solve_policy(p.world, p.world->scenario.planning.delta, a, bar, &p.model, &p.solve_s);
   }
-  if (replan && a.replan == "on")
-    p.decider = std::make_unique<ms::ReplanningDecider>(p.policy, p.model, ms::ReplanOptions{a.replan_every});
+  if (replan && a.replan == "on") {
+    ms::ReplanOptions ro{a.replan_every};
+    ro.learn = ms::learn_options(a.learn_energy);
+    p.decider = std::make_unique<ms::ReplanningDecider>(p.policy, p.model, ro);
+  }
   else
     p.decider = std::make_unique<ms::CmdpDecider>(p.policy);
   return p;

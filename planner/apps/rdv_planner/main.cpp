@@ -58,6 +58,13 @@ int main(int argc, char** argv) {
                  "on (default): replan from the live state when a decision point is off-model, after a UAV rendezvous "
                  "request, and on --replan-every (docs/solver.md, \"Replanning\"); off: fly the initial policy throughout")
       ->check(CLI::IsMember({"on", "off"}));
+  std::string learn_energy = "on";
+  app.add_option("--learn-energy", learn_energy,
+                 "on (default): learn the UAV's energy multiplier from the legs flown and replan with the posterior "
+                 "mean when the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning the energy "
+                 "model\"); conservative: replan with its 95 % upper credible bound instead; off: plan with the "
+                 "scenario's energy model throughout")
+      ->check(CLI::IsMember({"on", "conservative", "off"}));
   app.add_option("--replan-every", replan_every, "Also replan at every K-th tour node (0: off, the default)")
       ->check(CLI::Range(0, 100000));
   rdv::common::Disturbances disturbances;
@@ -104,11 +111,13 @@ int main(int argc, char** argv) {
     rdv::dds::StopOnSignal signals(io);
     // Replanning needs the policy's model (its risk-to-go): built here, before the mission starts.
     std::shared_ptr<const rdv::mission::Decider> decider;
-    if (replan == "on")
-      decider = std::make_shared<const rdv::mission::ReplanningDecider>(policy, model,
-                                                                      rdv::mission::ReplanOptions{replan_every});
-    else
+    if (replan == "on") {
+      rdv::mission::ReplanOptions ro{replan_every};
+      ro.learn = rdv::mission::learn_options(learn_energy);
+      decider = std::make_shared<const rdv::mission::ReplanningDecider>(policy, model, ro);
+    } else {
       decider = std::make_shared<const rdv::mission::CmdpDecider>(policy);
+    }
     pn::PlannerNode node(io, opt, policy, decider);
     return signals.exit_code(node.run());
   });

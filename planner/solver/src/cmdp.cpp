@@ -256,8 +256,10 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
     cand.clear();
 
     // Deterministic steps of every UGV state of this epoch; next_g holds candidate indices for now.
-    const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg, m.battery, disc.rounding),
-                                        DropKernel(dists[1], leg, m.battery, disc.rounding)};
+    // The energy of a leg scales with the known energy multiplier (energy_length_m; 1: the leg itself).
+    const double leg_e = start.known.energy_length_m(leg);
+    const std::array<DropKernel, 2> fwd{DropKernel(dists[0], leg_e, m.battery, disc.rounding),
+                                        DropKernel(dists[1], leg_e, m.battery, disc.rounding)};
     std::array<std::array<std::int32_t, 2>, 2> fwd_id{};  // [speed][row, top]
     for (std::size_t sp = 0; sp < 2; ++sp) {
       fwd_id[sp][0] = add_kernel(fwd[sp].row, fwd[sp].level0);
@@ -320,8 +322,11 @@ Cmdp build_cmdp(std::shared_ptr<const common::World> world, const Discretization
         auto it = rdv_kernels.find(kkey);
         if (it == rdv_kernels.end())
           it = rdv_kernels
-                   .emplace(kkey, RdvKernel{DropKernel(dists[sp], r.first_leg_m, m.battery, disc.rounding),
-                                            DropKernel(dists[sp], r.second_leg_m, m.battery, disc.rounding), -1})
+                   .emplace(kkey, RdvKernel{DropKernel(dists[sp], start.known.energy_length_m(r.first_leg_m), m.battery,
+                                                       disc.rounding),
+                                            DropKernel(dists[sp], start.known.energy_length_m(r.second_leg_m), m.battery,
+                                                       disc.rounding),
+                                            -1})
                    .first;
         if (it->second.id < 0) it->second.id = add_kernel(it->second.leg2.row_of(B - 1), it->second.leg2.level0);
         g_rdv.push_back(&it->second);

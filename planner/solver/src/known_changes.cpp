@@ -19,7 +19,7 @@ common::RendezvousPoint KnownChanges::return_through_task(int k, common::Rendezv
 }
 
 KnownChanges KnownChanges::from_node(int k) const {
-  KnownChanges out{ugv_patrol_factor, {}};
+  KnownChanges out{ugv_patrol_factor, {}, energy_factor};
   for (const auto& t : tasks)
     if (t.after_k >= k) out.tasks.push_back(t);
   std::sort(out.tasks.begin(), out.tasks.end(), [](const auto& a, const auto& b) { return a.after_k < b.after_k; });

@@ -108,6 +108,8 @@ const char* to_string(BudgetRule r) {
       return "predicted_state_lower_level";
     case BudgetRule::kMinRisk:
       return "min_risk";
+    case BudgetRule::kLearnedFullTour:
+      return "learned_full_tour";
   }
   return "?";
 }
@@ -193,6 +195,52 @@ ReplanResult Replanner::solve_now(ModelStart start, double budget) {
   return r;
 }
 
+std::size_t Replanner::full_tour_solves() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return full_tour_solves_;
+}
+
+std::shared_ptr<const PlanContext> Replanner::full_tour(double energy_factor, double delta) {
+  const auto key = std::make_pair(energy_factor, delta);
+  std::promise<std::shared_ptr<const PlanContext>> promise;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    if (const auto it = full_tours_.find(key); it != full_tours_.end()) {
+      const auto done = it->second;  // another thread may still be solving it
+      lock.unlock();
+      return done.get();
+    }
+    ++full_tour_solves_;
+    full_tours_.emplace(key, promise.get_future().share());
+  }
+  try {
+    SolveOptions opt = base_;
+    opt.delta = std::clamp(delta, common::kRiskBoundMin, common::kRiskBoundMax);
+    opt.start = ModelStart{};
+    opt.start.power = power_;
+    opt.start.known.energy_factor = energy_factor;
+    // As solve_now: the Lagrangian's certificate when its dual bound meets its value, else CLP's.
+    SolveResult res = solve_lagrangian_only(world_, opt);
+    bool certified = res.status == SolveStatus::kInfeasible;
+    if (res.status == SolveStatus::kOptimal) {
+      const double value = res.policy->info.expected_time_s;
+      certified = std::abs(value - res.lagrangian.lower_bound) <= 1e-9 * std::abs(value);
+    }
+    if (!certified) res = planner::solve(world_, opt);
+    if (res.status == SolveStatus::kLpFailed)
+      throw Error("learning: the full-tour solve with energy factor " + std::to_string(energy_factor) +
+                  " did not prove optimality (" + res.policy->info.status + ")");
+    auto plan = std::make_shared<const PlanContext>(res.policy, *res.model);
+    promise.set_value(plan);
+    return plan;
+  } catch (...) {
+    promise.set_exception(std::current_exception());
+    std::lock_guard<std::mutex> lock(mutex_);
+    full_tours_.erase(key);
+    throw;
+  }
+}
+
 ReplanResult Replanner::solve(const Situation& s, double budget, const KnownChanges& known) {
   ModelStart start = model_start(s, *world_, base_.disc);
   start.known = known;
@@ -206,7 +254,7 @@ ReplanResult Replanner::solve(const ModelStart& start, double budget) {
   const auto& pos = start.ugv->position;
   // Live starts are quantized (model_start), built ones are the model's own: equal keys, equal models.
   // The known changes from k on: those of earlier legs do not change the model.
-  std::vector<double> known{start.known.ugv_patrol_factor};
+  std::vector<double> known{start.known.ugv_patrol_factor, start.known.energy_factor};
   for (const auto& t : start.known.from_node(start.k).tasks) known.insert(known.end(), {double(t.after_k), t.xy.x, t.xy.y});
   const Key key{start.k,       pos.from, pos.to, pos.offset_m, start.ugv->heading_task, start.battery_level, budget,
                 start.lambda_hint, known};
@@ -267,9 +315,18 @@ KnownChanges known_changes_from_json(const json& j, const common::World& world, 
   if (!j.is_object())
     throw InputError("known must be an object {\"tasks\": [\"new_task:K:X:Y\", ...], \"ugv_patrol_factor\": F}");
   for (const auto& [key, value] : j.items())
-    if (key != "tasks" && key != "ugv_patrol_factor" && key != "patrol_factor_estimate")
-      throw InputError("known." + key + ": unknown field (known has tasks and ugv_patrol_factor)");
+    if (key != "tasks" && key != "ugv_patrol_factor" && key != "patrol_factor_estimate" && key != "energy_factor" &&
+        key != "energy_estimate")
+      throw InputError("known." + key + ": unknown field (known has tasks, ugv_patrol_factor and energy_factor)");
   KnownChanges known;
+  if (j.contains("energy_factor")) {
+    const json& f = j["energy_factor"];
+    if (!f.is_number()) throw InputError("known.energy_factor must be a number");
+    known.energy_factor = f.get<double>();
+    if (!(known.energy_factor >= kMinEnergyFactor && known.energy_factor <= kMaxEnergyFactor))
+      throw InputError("known.energy_factor = " + f.dump() + " is outside [" + json(kMinEnergyFactor).dump() + ", " +
+                       json(kMaxEnergyFactor).dump() + "] (the UAV's leg energy over the energy model's)");
+  }
   if (j.contains("ugv_patrol_factor")) {
     const json& f = j["ugv_patrol_factor"];
     if (!f.is_number()) throw InputError("known.ugv_patrol_factor must be a number");

@@ -70,7 +70,8 @@ TEST(Disturbance, BadSpecsNameTheSpecAndTheField) {
   EXPECT_EQ(parse_error({"uav_energy_bias:0"}),
             "disturbance \"uav_energy_bias:0\": F (energy factor) must be in (0, 10], got 0");
   EXPECT_EQ(parse_error({"wind:3"}), "disturbance \"wind:3\": unknown kind \"wind\" (ugv_stop:T:N, ugv_speed:F, "
-                                     "extra_task:K:X:Y, new_task:K:X:Y or uav_energy_bias:F)");
+                                     "extra_task:K:X:Y, new_task:K:X:Y, uav_energy_bias:F or "
+                                     "uav_energy_bias_from:K:F)");
   // "Given twice" does not depend on the first value (the neutral 1 included).
   EXPECT_EQ(parse_error({"ugv_speed:1", "ugv_speed:1"}), "disturbance \"ugv_speed:1\": ugv_speed is given twice");
   EXPECT_EQ(parse_error({"ugv_speed:1", "ugv_speed:0.9"}), "disturbance \"ugv_speed:0.9\": ugv_speed is given twice");
@@ -125,6 +126,53 @@ TEST(Disturbance, ExtraTaskMustLeaveATourNodeWithANextOne) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "disturbance \"extra_task:" + std::to_string(legs) +
                                          ":0:0\": K (tour node the UAV leaves) must be in [0, " +
+                                         std::to_string(legs - 1) + "] for scenario \"" + sc.name + "\", got " +
+                                         std::to_string(legs));
+  }
+}
+
+// uav_energy_bias_from:K:F, a headwind from tour node K on: the legs decided at K or later need F
+// times more energy, on top of uav_energy_bias; it is the UAV's part.
+TEST(Disturbance, AnEnergyBiasFromATourNodeOnMultipliesTheLaterLegs) {
+  const Disturbances d = parse_disturbances({"uav_energy_bias_from:3:1.05", "uav_energy_bias:1.02"});
+  ASSERT_TRUE(d.uav_energy_bias_from.has_value());
+  EXPECT_EQ(d.uav_energy_bias_from->from_k, 3);
+  EXPECT_EQ(d.uav_energy_bias_from->factor, 1.05);
+  EXPECT_EQ(d.uav_energy_factor(0), 1.02);
+  EXPECT_EQ(d.uav_energy_factor(2), 1.02);
+  EXPECT_EQ(d.uav_energy_factor(3), 1.02 * 1.05);
+  EXPECT_EQ(d.uav_energy_factor(10), 1.02 * 1.05);
+  EXPECT_TRUE(d.affects_uav());
+  EXPECT_FALSE(d.affects_ugv());
+  EXPECT_EQ(d.specs(), (std::vector<std::string>{"uav_energy_bias:1.02", "uav_energy_bias_from:3:1.05"}));
+  EXPECT_EQ(parse_disturbances(d.specs()), d);
+  EXPECT_EQ(d.uav_part(), d);
+  EXPECT_TRUE(d.ugv_part().empty());
+  EXPECT_TRUE(d.planner_part().empty());
+  // A neutral factor is still a disturbance given (and named).
+  EXPECT_EQ(parse_disturbances({"uav_energy_bias_from:0:1"}).specs(), std::vector<std::string>{"uav_energy_bias_from:0:1"});
+  EXPECT_EQ(Disturbances{}.uav_energy_factor(5), 1.0);
+  EXPECT_EQ(parse_error({"uav_energy_bias_from:-1:1.05"}),
+            "disturbance \"uav_energy_bias_from:-1:1.05\": K (tour node the bias starts at) must be an integer in [0, "
+            "1000000], got \"-1\"");
+  EXPECT_EQ(parse_error({"uav_energy_bias_from:2:11"}),
+            "disturbance \"uav_energy_bias_from:2:11\": F (energy factor) must be in (0, 10], got 11");
+  EXPECT_EQ(parse_error({"uav_energy_bias_from:2:x"}),
+            "disturbance \"uav_energy_bias_from:2:x\": F (energy factor) must be a number, got \"x\"");
+  EXPECT_EQ(parse_error({"uav_energy_bias_from:2:1.1:3"}),
+            "disturbance \"uav_energy_bias_from:2:1.1:3\": expected uav_energy_bias_from:K:F (2 fields after "
+            "\"uav_energy_bias_from:\"), got 3");
+  EXPECT_EQ(parse_error({"uav_energy_bias_from:1:1.1", "uav_energy_bias_from:2:1.2"}),
+            "disturbance \"uav_energy_bias_from:2:1.2\": uav_energy_bias_from is given twice");
+  const Scenario sc = load_scenario(test::scenario_path("toy"));
+  const int legs = sc.legs();
+  EXPECT_NO_THROW(check_disturbances(parse_disturbances({"uav_energy_bias_from:" + std::to_string(legs - 1) + ":1.1"}), sc));
+  try {
+    check_disturbances(parse_disturbances({"uav_energy_bias_from:" + std::to_string(legs) + ":1.1"}), sc);
+    ADD_FAILURE() << "K = legs accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "disturbance \"uav_energy_bias_from:" + std::to_string(legs) +
+                                         ":1.1\": K (tour node the bias starts at) must be in [0, " +
                                          std::to_string(legs - 1) + "] for scenario \"" + sc.name + "\", got " +
                                          std::to_string(legs));
   }

@@ -8,4 +8,5 @@ rdv_add_unit_test(test_mission_log PREFIX "mission_log." LIBS rdv::mission SOURC
 
 # MissionPlanner on its own and the bus-composed mission against the simulator's rules:
 # mission.<Suite>.<Test>.
-rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp test_replanning.cpp)
+rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp test_replanning.cpp
+  test_learning.cpp)

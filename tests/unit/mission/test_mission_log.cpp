@@ -60,7 +60,7 @@ TEST(MissionLog, EveryKindIsDocumentedWithEveryField) {
     const std::string kind = doc.substr(at + 5, close - at - 5);
     EXPECT_NE(ml::find_kind(kind), nullptr) << "docs/mission_log.md documents unknown kind " << kind;
   }
-  EXPECT_EQ(names.size(), 22u);
+  EXPECT_EQ(names.size(), 23u);
 }
 
 /// Missions of the mission core (the records the planner process writes through the same
@@ -99,6 +99,36 @@ TEST(MissionLog, EveryRecordOfSimulatedMissionsIsKnownAndValid) {
       }
     }
   }
+  // Learning the energy model: its estimates and its replans (isr_paper_short, a 6 % heavier UAV).
+  {
+    const auto world = std::make_shared<const common::World>(
+        common::load_scenario(std::filesystem::path(RDV_SCENARIO_DIR) / "isr_paper_short.json"));
+    planner::SolveOptions o;
+    o.delta = 0.1;
+    o.disc = planner::discretization_of(world->scenario);
+    const auto solved = planner::solve(world, o);
+    ReplanOptions ro;
+    ro.learn = learn_options("on");
+    const ReplanningDecider d(solved.policy, solved.model, ro);
+    for (std::uint64_t trial : {0ULL, 1ULL, 2ULL}) {
+      std::vector<json> log;
+      LocalMissionOptions opt;
+      opt.trial = trial;
+      opt.disturbances = common::parse_disturbances({"uav_energy_bias:1.06"});
+      opt.log = [&](const json& r) { log.push_back(r); };
+      LocalMission m(d, opt);
+      m.run();
+      for (std::size_t i = 0; i < log.size(); ++i) {
+        const std::string where = "learning trial " + std::to_string(trial) + " record " + std::to_string(i);
+        EXPECT_NO_THROW(ml::check_record(log[i], where)) << log[i].dump();
+        EXPECT_NE(ml::find_kind(log[i].value("kind", "")), nullptr) << where;
+        seen.insert(log[i].value("kind", ""));
+        if (log[i].value("kind", "") == "replan") seen.insert("replan:" + log[i].value("reason", ""));
+      }
+    }
+  }
+  EXPECT_EQ(seen.count("energy_estimate"), 1u) << "energy_estimate never written";
+  EXPECT_EQ(seen.count("replan:energy_estimate"), 1u) << "no replan on the energy estimate";
   for (const char* kind : {"decision_point", "decision", "uav_state", "ugv_state", "rendezvous_status", "replan", "outcome"})
     EXPECT_EQ(seen.count(kind), 1u) << kind << " never written";
 }

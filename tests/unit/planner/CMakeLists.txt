@@ -1,7 +1,8 @@
 # Unit and property tests of the planning core (rdv::planner_core): CMDP, Lagrangian, CLP, policy,
 # decision service. Named planner.<Suite>.<Test> in ctest, label `unit`.
 rdv_add_unit_test(test_planner PREFIX "planner." LIBS rdv::planner_core GTest::gmock
-  SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp test_replan.cpp test_known_changes.cpp)
+  SOURCES test_cmdp.cpp test_solver.cpp test_policy_decision.cpp test_replan.cpp test_known_changes.cpp
+          test_energy_estimate.cpp)
 
 # `rdv_plan solve --from` with known changes against the in-process Replanner: planner.SolveFrom.<Test>.
 rdv_add_unit_test(test_solve_from PREFIX "planner." LIBS rdv::planner_core SOURCES test_solve_from.cpp)

@@ -17,7 +17,10 @@
 //   extra_task:K:X:Y      the UAV's flight into tour node K+1 goes through (X, Y) first
 //   new_task:K:X:Y        the same flight, announced: the planner learns of it at decision point K
 //   uav_energy_bias:F     every leg needs F times the energy the energy model gives, F > 0
+//   uav_energy_bias_from:K:F  a headwind from tour node K on: every leg flown after the decision
+//                         at tour node K or later needs F times more energy (times uav_energy_bias)
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,18 +46,25 @@ struct ExtraTask {
   }
 };
 
+/// uav_energy_bias_from:K:F.
+struct EnergyBiasFrom {
+  int from_k = 0;       ///< the legs flown from tour node from_k on
+  double factor = 1.0;  ///< their energy factor (on top of uav_energy_bias)
+};
+
 struct Disturbances {
   std::vector<UgvStop> ugv_stops;     ///< in the order given
   double ugv_speed_factor = 1.0;      ///< patrol speed / scenario speed
   std::vector<ExtraTask> extra_tasks; ///< extra_task and new_task: at most one per tour node, in the order given
   double uav_energy_bias = 1.0;       ///< leg energy factor
+  std::optional<EnergyBiasFrom> uav_energy_bias_from;  ///< a bias that starts at a tour node (at most one)
   /// Set by add_disturbance when ugv_speed (uav_energy_bias) was given, so that a second one is
   /// refused even when the first was the neutral 1.
   bool ugv_speed_given = false;
   bool uav_energy_bias_given = false;
 
   bool affects_ugv() const { return !ugv_stops.empty() || ugv_speed_factor != 1.0; }
-  bool affects_uav() const { return !extra_tasks.empty() || uav_energy_bias != 1.0; }
+  bool affects_uav() const { return !extra_tasks.empty() || uav_energy_bias != 1.0 || uav_energy_bias_from.has_value(); }
   bool empty() const { return !affects_ugv() && !affects_uav(); }
 
   /// Only the UGV's (the UAV's) disturbances: what the rdv_ugv_agent (rdv_uav_agent) applies.
@@ -70,6 +80,14 @@ struct Disturbances {
   /// speed: ugv_speed_factor x (b - a minus the time in [a, b] inside a stop). Exactly b - a
   /// without UGV disturbances.
   double ugv_drive_s(double a_s, double b_s) const;
+
+  /// The energy factor of a leg flown after the decision at tour node k (the forward leg into
+  /// k + 1, or both legs of a rendezvous decided at k): uav_energy_bias, times the factor of
+  /// uav_energy_bias_from from its node on. Exactly uav_energy_bias without the latter.
+  double uav_energy_factor(int k) const {
+    return uav_energy_bias_from && k >= uav_energy_bias_from->from_k ? uav_energy_bias * uav_energy_bias_from->factor
+                                                                     : uav_energy_bias;
+  }
 
   /// The extra task point (announced or not) of the flight into tour node k + 1, or null.
   const ExtraTask* extra_task_after(int k) const;

@@ -50,6 +50,14 @@ struct EvalSummary {
   long long replans = 0;
   long long infeasible_replans = 0;
   double max_replan_excess = 0.0;
+  /// Learning the energy model (trials whose planner learned it): how many, their replans on the
+  /// estimate, and the final posterior mean's average and spread over those trials, with the
+  /// average posterior sd.
+  int learned_trials = 0;
+  long long learning_replans = 0;
+  double energy_mean_avg = 0.0;
+  double energy_mean_sd = 0.0;
+  double energy_sd_avg = 0.0;
   double elapsed_s = 0.0;         ///< wall time of the trials
 };
 

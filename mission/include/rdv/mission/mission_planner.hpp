@@ -21,6 +21,7 @@
 #include "rdv/common/rendezvous.hpp"
 #include "rdv/mission/decider.hpp"
 #include "rdv/planner/decision.hpp"
+#include "rdv/planner/energy_estimate.hpp"
 #include "rdv/planner/replan.hpp"
 #include "rdv/planner/trial.hpp"
 
@@ -198,6 +199,14 @@ class MissionPlanner {
   /// record's `excess`), and the largest excess of their risk over the budget (0: none).
   int infeasible_replan_count() const { return infeasible_replans_; }
   double max_replan_excess() const { return max_replan_excess_; }
+  /// Whether the planner learns the UAV's energy multiplier (a ReplanningDecider with
+  /// LearnOptions::on; docs/solver.md, "Learning the energy model").
+  bool learns_energy() const { return learn_; }
+  /// The estimate so far (the prior before any leg) and the multiplier the current plan was built with.
+  const planner::EnergyEstimator& energy_estimate() const { return energy_; }
+  double planned_energy_factor() const { return energy_factor_; }
+  /// Replans whose reason was the energy estimate (`energy_estimate`), of replan_count().
+  int learning_replan_count() const { return learning_replans_; }
   /// The decisions taken, in order.
   const std::vector<DecisionRecord>& records() const { return records_; }
   /// The summary of the mission so far (the one passed to Callbacks::finished at the end).
@@ -215,6 +224,8 @@ class MissionPlanner {
   /// The UGV's patrol speed factor over the interval since the last decision point (at k - 1),
   /// from its logged state and the live one (estimate_patrol_factor); empty when unknown.
   std::optional<double> observed_patrol_factor(const planner::Situation& s, double t_s) const;
+  /// Learning: feeds the estimator the leg flown since the last decision (at k - 1), if any.
+  void observe_leg(const DecisionPoint& p);
   /// Records are built and logged: a log sink is set and restore() is not replaying.
   bool logs() const { return cb_.log && !replaying_; }
   std::string reject(const std::string& what, const std::string& reason);
@@ -259,6 +270,11 @@ class MissionPlanner {
   double max_replan_excess_ = 0.0;
   double patrol_factor_ = 1.0;       ///< the UGV's patrol speed factor as last estimated (1: as planned)
   planner::KnownChanges plan_known_;  ///< the changes plan_ was built with
+  // Learning the energy model (fixed by the decider's options; the estimate is mission state).
+  bool learn_ = false;
+  planner::EnergyEstimator energy_;
+  double energy_factor_ = 1.0;  ///< the multiplier the current plan was built with
+  int learning_replans_ = 0;
 };
 
 }  // namespace rdv::mission

@@ -11,7 +11,7 @@
 // extra_task:K:X:Y the flight into tour node K+1 goes through (X, Y) first — still one leg j,
 // flown as two straight parts with leg j's draw, so the energy of the extra distance follows
 // the same model and no later leg's stream shifts; uav_energy_bias:F multiplies every leg's
-// energy by F.
+// energy by F, uav_energy_bias_from:K:F that of the legs decided at tour node K or later.
 
 #include <cstdint>
 #include <functional>
@@ -74,6 +74,7 @@ class SimulatedUav final : public VehicleInterface {
   Scheduler& scheduler_;
   // The mission's state (restart() resets every member below).
   int into_node_ = -1;  ///< the next fly_to ends at this tour node (-1: a rendezvous point)
+  int decision_node_ = 0;  ///< the tour node the UAV last flew into (whose decision a flight to a meeting point flies)
   std::vector<common::LegFlight> parts_;
   double t_ = 0.0;
   double energy_;

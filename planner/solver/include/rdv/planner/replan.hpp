@@ -65,6 +65,8 @@ enum class BudgetRule {
                     ///< level)
   kPredictedLower,  ///< off-model, the live level not built there: R at the highest built level below it
   kMinRisk,         ///< no risk-to-go known: the least risk achievable from the live state
+  kLearnedFullTour, ///< learning the energy model: R at the live state of the full-tour policy solved with the
+                    ///< learned multiplier and the mission's delta (docs/solver.md, "Learning the energy model")
 };
 const char* to_string(BudgetRule r);
 
@@ -127,6 +129,15 @@ class Replanner {
 
   const common::World& world() const { return *world_; }
   const SolveOptions& options() const { return base_; }
+  /// The policy of the whole tour from the mission's start, solved with risk bound `delta` and the
+  /// energy multiplier `energy_factor` (KnownChanges::energy_factor; nothing else known), with its
+  /// risk-to-go: the plan a mission that had known the multiplier from the start would fly.
+  /// Cached by (multiplier, delta), thread-safe like solve(). Throws Error when CLP fails.
+  std::shared_ptr<const PlanContext> full_tour(double energy_factor, double delta);
+  std::size_t full_tour_solves() const;  ///< full-tour solves made (not cache hits)
+
+  /// The scenario's power distributions at best-endurance and best-range speed (computed once).
+  const std::array<common::PowerDistribution, 2>& power() const { return *power_; }
   std::size_t solves() const;  ///< solves made (not cache hits)
 
  private:
@@ -142,6 +153,8 @@ class Replanner {
   std::map<Key, std::shared_future<ReplanResult>> cache_;
   std::vector<Key> order_;  ///< insertion order, for dropping the oldest
   std::size_t solves_ = 0;
+  std::map<std::pair<double, double>, std::shared_future<std::shared_ptr<const PlanContext>>> full_tours_;
+  std::size_t full_tour_solves_ = 0;
 };
 
 /// The situation file of `rdv_plan solve --from`: a `decide` situation plus the sim time and

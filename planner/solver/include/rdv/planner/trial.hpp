@@ -56,6 +56,15 @@ struct TrialResult {
   int replans = 0;    ///< replans from the live state (docs/solver.md, "Replanning")
   int infeasible_replans = 0;     ///< of those, replans whose budget was infeasible (the min-risk policy flew)
   double max_replan_excess = 0.0;  ///< the largest excess of their risk over the budget (0: none)
+  /// Learning the energy model (docs/solver.md, "Learning the energy model"): whether the planner
+  /// learned, its replans on the estimate, and the final posterior on the multiplier (mean, sd,
+  /// legs observed) and the multiplier the last plan was built with.
+  bool learned = false;
+  int learning_replans = 0;
+  double energy_mean = 0.0;
+  double energy_sd = 0.0;
+  int energy_legs = 0;
+  double planned_energy_factor = 1.0;
   double ugv_match_sum_m = 0.0;
   int depleted_at_k = -1;  ///< tour index whose action ran out of energy
   double final_energy_j = 0.0;
