@@ -6,12 +6,14 @@
 #include <memory>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/planner/cmdp.hpp"
 #include "rdv/planner/energy_estimate.hpp"
 #include "rdv/planner/known_changes.hpp"
+#include "rdv/planner/replan.hpp"
 
 namespace rdv::planner {
 namespace {
@@ -107,6 +109,21 @@ TEST(EnergyEstimate, AKnownMultiplierScalesTheModelsEnergyNotItsTime) {
   EXPECT_EQ((KnownChanges{1.0, {}, 1.5}.energy_length_m(100.0)), 150.0);
   EXPECT_FALSE((KnownChanges{1.0, {}, 1.5}.empty()));
   EXPECT_EQ((KnownChanges{1.0, {}, 1.5}.from_node(2).energy_factor), 1.5);
+}
+
+// `solve --from`'s situation file names the multiplier as a replan record's `known` does.
+TEST(EnergyEstimate, ASituationFileMayKnowTheEnergyMultiplier) {
+  const auto w = toy();
+  EXPECT_EQ(known_changes_from_json(nlohmann::json::parse(R"({"energy_factor": 1.05})"), *w, 0).energy_factor, 1.05);
+  EXPECT_EQ(known_changes_from_json(nlohmann::json::object(), *w, 0).energy_factor, 1.0);
+  try {
+    known_changes_from_json(nlohmann::json::parse(R"({"energy_factor": 3})"), *w, 0);
+    ADD_FAILURE() << "3 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "known.energy_factor = 3 is outside [0.5, 2.0] (the UAV's leg energy over the energy model's)");
+  }
+  EXPECT_THROW(known_changes_from_json(nlohmann::json::parse(R"({"energy_factor": "x"})"), *w, 0), InputError);
 }
 
 }  // namespace
