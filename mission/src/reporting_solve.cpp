@@ -99,13 +99,14 @@ std::string format_solve_summary(const pl::SolveResult& r, const std::optional<p
 }
 
 json solve_from_json(const pl::SituationFile& from, const pl::ModelStart& start, double expected_time_s) {
+  json known = {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor}};
+  if (from.known.energy_factor != 1.0) known["energy_factor"] = from.known.energy_factor;  // a learned multiplier
   return {{"k", start.k},
           {"time_s", from.time_s},
           {"energy_j", from.situation.energy_j},
           {"battery_level", start.battery_level},
           {"risk_budget", from.risk_budget},
-          {"known", {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor},
-                     {"energy_factor", from.known.energy_factor}}},
+          {"known", std::move(known)},
           {"expected_end_s", from.time_s + expected_time_s}};
 }
 
