@@ -45,7 +45,7 @@ rdv_cli_case(disturbance_outside_tour 2 ERR "--disturbance: disturbance \"extra_
 # uav_energy_bias_from:K:F (a headwind from tour node K on): a bad K or F, K outside the tour, given twice.
 rdv_cli_case(disturbance_bias_from_bad_k 2 ERR "--disturbance: disturbance \"uav_energy_bias_from:x:1.05\": K \\(tour node the bias starts at\\) must be an integer in \\[0, 1000000\\], got \"x\""
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:x:1.05)
-rdv_cli_case(disturbance_bias_from_zero 2 ERR "disturbance \"uav_energy_bias_from:1:0\": F \\(energy factor\\) must be in \\(0, 10\\], got 0"
+rdv_cli_case(disturbance_bias_from_zero 2 ERR "disturbance \"uav_energy_bias_from:1:0\": F \\(energy factor\\) must be in .0, 10., got 0"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1:0)
 rdv_cli_case(disturbance_bias_from_arity 2 ERR "disturbance \"uav_energy_bias_from:1\": expected uav_energy_bias_from:K:F \\(2 fields after \"uav_energy_bias_from:\"\\), got 1"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1)
@@ -53,7 +53,7 @@ rdv_cli_case(disturbance_bias_from_outside_tour 2 ERR "disturbance \"uav_energy_
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:4:1.05)
 rdv_cli_case(disturbance_bias_from_twice 2 ERR "disturbance \"uav_energy_bias_from:2:1.1\": uav_energy_bias_from is given twice"
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --disturbance uav_energy_bias_from:1:1.05 --disturbance uav_energy_bias_from:2:1.1)
-rdv_cli_case(learn_energy_bad 2 ERR "--learn-energy: maybe not in {on,off}"
+rdv_cli_case(learn_energy_bad 2 ERR "--learn-energy: maybe not in {on,conservative,off}"
   COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --learn-energy maybe)
 
 rdv_cli_case(recharge_1e300_validate 1 ERR "recharge_s: must be in .0, 86400. s, got 1e\\+300"
@@ -74,13 +74,18 @@ rdv_cli_case(coordinate_1e300 1 ERR "road_network.nodes\\[4\\].x: must be in \\[
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_coordinate_1e300.json)
 
 # ---- evaluate with replanning (docs/evaluation.md): the replans whose budget was infeasible and
-# the largest excess, in the text and in --json's replanning object.
+# the largest excess, in the text and in --json's replanning object (the announced-task replans
+# alone: --learn-energy off, as learning the energy model adds replans of its own).
 rdv_cli_case(evaluate_infeasible_replans 0 OUT "replans  60 in 60 trials .* 36 with an infeasible budget \\(the min-risk policy flew\\), largest excess over the budget 0\\.11357"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --learn-energy off)
 rdv_cli_case(evaluate_infeasible_replans_json 0 OUT "\"replanning\":\\{\"every\":0,\"infeasible_replans\":36,\"max_excess\":0\\.1135[0-9]+,\"replans\":60,"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --json)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --json --learn-energy off)
+rdv_cli_case(evaluate_learning_replans 0 OUT "learning [0-9]+ replans on the energy estimate. final multiplier estimate 1\\.0[0-9]+"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06)
+rdv_cli_case(evaluate_learning_replans_json 0 OUT "\"learning\":\\{\"energy_mean_avg\":1\\.0[0-9]+,"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06 --json)
 rdv_cli_case(evaluate_no_infeasible_replans 0 OUT "replans  60 in 60 trials .* 0 with an infeasible budget \\(the min-risk policy flew\\)[^,]"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:2:2250:1000)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:2:2250:1000 --learn-energy off)
 
 # ---- solve --from (docs/solver.md, "Replanning"): the situation file's fields, one line naming the field.
 rdv_cli_case(from_ok 0 OUT "from            k = 2 at 400.000 s, 30000.0 J .level 10., risk budget 0.05"
