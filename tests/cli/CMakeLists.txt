@@ -81,9 +81,9 @@ rdv_cli_case(evaluate_infeasible_replans 0 OUT "replans  60 in 60 trials .* 36 w
 rdv_cli_case(evaluate_infeasible_replans_json 0 OUT "\"replanning\":\\{\"every\":0,\"infeasible_replans\":36,\"max_excess\":0\\.1135[0-9]+,\"replans\":60,"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:1:2250:2000 --json --learn-energy off)
 rdv_cli_case(evaluate_learning_replans 0 OUT "learning [0-9]+ replans on the energy estimate. final multiplier estimate 1\\.0[0-9]+"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06 --learn-energy on)
 rdv_cli_case(evaluate_learning_replans_json 0 OUT "\"learning\":\\{\"energy_mean_avg\":1\\.0[0-9]+,"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06 --json)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --trials 60 --seed 5 --disturbance uav_energy_bias:1.06 --json --learn-energy on)
 rdv_cli_case(evaluate_no_infeasible_replans 0 OUT "replans  60 in 60 trials .* 0 with an infeasible budget \\(the min-risk policy flew\\)[^,]"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --delta 0.2 --trials 60 --seed 5 --disturbance new_task:2:2250:1000 --learn-energy off)
 

@@ -40,10 +40,10 @@ void add_replan_options(CLI::App* cmd, PlanArgs& a) {
   cmd->add_option("--replan-every", a.replan_every, "Also replan at every K-th tour node (0: off, the default)")
       ->check(common::count_range(0, 100000));
   cmd->add_option("--learn-energy", a.learn_energy,
-                  "on (default): learn the UAV's energy multiplier from the legs flown and replan with the "
-                  "posterior mean when the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning "
-                  "the energy model\"); conservative: replan with its 95 % upper credible bound instead; off: plan with "
-                  "the scenario's energy model throughout")
+                  "on: learn the UAV's energy multiplier from the legs flown and replan with the posterior mean "
+                  "when the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning the energy "
+                  "model\"); conservative: replan with its 95 % upper credible bound instead; off (default): plan "
+                  "with the scenario's energy model throughout")
       ->check(CLI::IsMember({"on", "conservative", "off"}));
 }
 

@@ -42,7 +42,7 @@ struct PlanArgs {
   common::Disturbances disturbances;  ///< --disturbance (common/disturbance.hpp)
   std::string replan = "on";
   int replan_every = 0;
-  std::string learn_energy = "on";  ///< --learn-energy (docs/solver.md, "Learning the energy model")
+  std::string learn_energy = "off";  ///< --learn-energy (docs/solver.md, "Learning the energy model")
 };
 /// The scenario options, --policy (`allow_policy`), --greedy (`allow_greedy`), --seed,
 /// --max-memory, --max-time and --solver on `cmd`.

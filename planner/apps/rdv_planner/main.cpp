@@ -58,11 +58,11 @@ int main(int argc, char** argv) {
                  "on (default): replan from the live state when a decision point is off-model, after a UAV rendezvous "
                  "request, and on --replan-every (docs/solver.md, \"Replanning\"); off: fly the initial policy throughout")
       ->check(CLI::IsMember({"on", "off"}));
-  std::string learn_energy = "on";
+  std::string learn_energy = "off";
   app.add_option("--learn-energy", learn_energy,
-                 "on (default): learn the UAV's energy multiplier from the legs flown and replan with the posterior "
-                 "mean when the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning the energy "
-                 "model\"); conservative: replan with its 95 % upper credible bound instead; off: plan with the "
+                 "on: learn the UAV's energy multiplier from the legs flown and replan with the posterior mean when "
+                 "the estimate rejects the plan's (with --replan on; docs/solver.md, \"Learning the energy model\"); "
+                 "conservative: replan with its 95 % upper credible bound instead; off (default): plan with the "
                  "scenario's energy model throughout")
       ->check(CLI::IsMember({"on", "conservative", "off"}));
   app.add_option("--replan-every", replan_every, "Also replan at every K-th tour node (0: off, the default)")
