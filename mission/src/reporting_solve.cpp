@@ -99,12 +99,14 @@ std::string format_solve_summary(const pl::SolveResult& r, const std::optional<p
 }
 
 json solve_from_json(const pl::SituationFile& from, const pl::ModelStart& start, double expected_time_s) {
+  json known = {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor}};
+  if (from.known.energy_factor != 1.0) known["energy_factor"] = from.known.energy_factor;  // a learned multiplier
   return {{"k", start.k},
           {"time_s", from.time_s},
           {"energy_j", from.situation.energy_j},
           {"battery_level", start.battery_level},
           {"risk_budget", from.risk_budget},
-          {"known", {{"tasks", known_task_specs(from)}, {"ugv_patrol_factor", from.known.ugv_patrol_factor}}},
+          {"known", std::move(known)},
           {"expected_end_s", from.time_s + expected_time_s}};
 }
 
@@ -112,8 +114,9 @@ std::string format_solve_from(const pl::SituationFile& from, const pl::ModelStar
   return fmt("from            k = %d at %.3f s, %.1f J (level %d), risk budget %.9g; expected end %.3f s\n", start.k,
              from.time_s, from.situation.energy_j, start.battery_level, from.risk_budget,
              from.time_s + expected_time_s) +
-         fmt("known           tasks %s, UGV patrol factor %.6g%s\n",
+         fmt("known           tasks %s, UGV patrol factor %.6g%s%s\n",
              common::specs_text(known_task_specs(from)).c_str(), from.known.ugv_patrol_factor,
+             from.known.energy_factor == 1.0 ? "" : fmt(", UAV energy factor %.6g", from.known.energy_factor).c_str(),
              from.known.empty() ? " (nothing beyond the scenario)" : "");
 }
 
