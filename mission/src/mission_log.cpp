@@ -32,6 +32,7 @@ const std::vector<KindSpec> kKinds = {
       {"domain", T::kIndex, kOpt, "DDS domain id"},
       {"naming", T::kString, kOpt, "topic naming: native or ros2"},
       {"security", T::kString, kOpt, "DDS-Security: on or off (a restart must match it)"},
+      {"decider", T::kString, kOpt, "the planner's decision options, e.g. \"--replan on --replan-every 0 --learn-energy off\" (a restart must match them)"},
       {"announced_tasks", T::kArray, kOpt, "task points announced at the start (new_task specs)"},
       {"uav_id", T::kString, kOpt, "rdv_view only: the UAV's id"},
       {"ugv_id", T::kString, kOpt, "rdv_view only: the UGV's id"},

@@ -302,7 +302,7 @@ if(RDV_BUILD_DDS)
   # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
   # written to the source tree.
   file(COPY ${CASES}/log_ros2_domain211 ${CASES}/log_native_domain212 ${CASES}/log_announced_task ${CASES}/log_finished
-       ${CASES}/log_secure_domain215 DESTINATION ${WORK})
+       ${CASES}/log_secure_domain215 ${CASES}/log_learning_domain216 DESTINATION ${WORK})
   rdv_cli_case(planner_restart_other_naming 1 ERR "was flown on DDS domain 211 in ros2 naming, this planner runs on domain 211 in native naming: restart it with --domain 211 --ros2"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 211 --out ${WORK}/log_ros2_domain211)
   rdv_cli_case(planner_restart_other_domain 1 ERR "was flown on DDS domain 212 in native naming, this planner runs on domain 0 in native naming: restart it with --domain 212 without --ros2"
@@ -316,6 +316,8 @@ if(RDV_BUILD_DDS)
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 212 --team t9 --out ${WORK}/log_native_domain212)
   rdv_cli_case(planner_restart_other_scenario 1 ERR "was flown with scenario \"toy\" \\(hash aa89d1d3a0be807a\\), this planner has scenario \"isr_paper_short\" \\(hash [0-9a-f]+\\): restart it with the log.s scenario file, or use another --out"
     COMMAND ${PLANNER} --scenario ${SC}/isr_paper_short.json --domain 212 --team team1 --out ${WORK}/log_native_domain212)
+  rdv_cli_case(planner_restart_other_decider 1 ERR "log_learning_domain216/mission_log.jsonl was flown with decision options --replan on --replan-every 0 --learn-energy on, this planner has decision options --replan on --replan-every 0 --learn-energy off: restart it with --replan on --replan-every 0 --learn-energy on"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 216 --team team1 --out ${WORK}/log_learning_domain216)
   rdv_cli_case(planner_restart_other_security 1 ERR "log_secure_domain215/mission_log.jsonl was flown with DDS-Security on, this planner has DDS-Security off: restart it with --security DIR \\(the mission.s credentials\\)"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --domain 215 --team team1 --out ${WORK}/log_secure_domain215)
   # A finished mission (its outcome logged, its summary written) is not flown again: nothing is written.

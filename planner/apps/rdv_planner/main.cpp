@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
     rdv::dds::StopOnSignal signals(io);
     // Replanning needs the policy's model (its risk-to-go): built here, before the mission starts.
     std::shared_ptr<const rdv::mission::Decider> decider;
+    opt.decider_options = "--replan " + replan + " --replan-every " + std::to_string(replan_every) + " --learn-energy " + learn_energy;
     if (replan == "on") {
       rdv::mission::ReplanOptions ro{replan_every};
       ro.learn = rdv::mission::learn_options(learn_energy);

@@ -184,6 +184,11 @@ void PlannerNode::check_restart(const std::vector<json>& records, const std::str
     refuse("DDS-Security", first["security"].get<std::string>(), security_mode(),
            was_on ? "restart it with --security DIR (the mission's credentials)" : "restart it with --insecure");
   }
+  // Replanning and learning change what is decided from the same inputs: the log's replay would not
+  // be this run's decisions. (A log written before the record named them is not checked.)
+  if (first.contains("decider") && first["decider"].is_string() && first["decider"] != opt_.decider_options)
+    refuse("decision options", first["decider"].get<std::string>(), opt_.decider_options,
+           "restart it with " + first["decider"].get<std::string>());
   // A restart on another domain or in another naming would never reach the vehicles still flying it.
   const std::string naming(dds::to_string(opt_.dds.naming));
   const std::string logged_naming = first.value("naming", naming);
@@ -342,7 +347,7 @@ int PlannerNode::run() {
          {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
          {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
          {"policy_risk", info.risk}, {"domain", opt_.dds.domain_id}, {"naming", dds::to_string(opt_.dds.naming)},
-         {"security", security_mode()},
+         {"security", security_mode()}, {"decider", opt_.decider_options},
          {"announced_tasks", mission::announced_tasks_json(opt_.mission.announced)}});
   } else {
     const std::size_t n = previous_.size();

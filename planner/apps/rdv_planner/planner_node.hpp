@@ -31,6 +31,9 @@ struct PlannerOptions {
   dds::LifecycleBounds bounds;    ///< --peer-wait, --recovery-timeout
   bool quiet = false;             ///< no progress lines on stdout
   dds::DdsSettings dds;
+  /// How decisions are made beside the policy, as its options say it (e.g. "--replan on
+  /// --replan-every 0 --learn-energy off"): logged, and a restart must match it.
+  std::string decider_options;
 };
 
 /// Exit codes of rdv_planner.
