@@ -83,14 +83,9 @@ std::vector<double> position_after(const std::string& out, const std::string& wh
   return {std::stod(sm[1]), std::stod(sm[2]), sm[4].matched ? std::stod(sm[4]) : 0.0};
 }
 
-// At 200x every wall millisecond the bridge lags is 0.2 s of flight on the stand-in's battery:
-// beside a busy loop per core the toy's third leg then ended on a critical battery and PX4's
-// hold failsafe. The whole mission runs at 100x (about 17 s of wall time).
-constexpr double kToySpeed = 100.0;
-
 TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
-  Mission m(px4_spec(kToySpeed));
-  Child standin("px4_standin", standin_args(m, kToySpeed), m.dir());
+  Mission m(px4_spec());
+  Child standin("px4_standin", standin_args(m, kSpeed), m.dir());
   start_with_standin(m);
   const auto t0 = Clock::now();
   ASSERT_TRUE(m.planner->wait_exit(90s).has_value()) << m.uav->output();
@@ -115,7 +110,7 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
     same_actions = same_actions && s["events"][i]["action"] == sim["events"][i]["action"];
   }
   // The policy decides on the state at each decision point, and the mission's sim clock runs at
-  // kToySpeed x wall time: the handshake and the take-off (wall milliseconds, more on a loaded
+  // kSpeed x wall time: the handshake and the take-off (wall milliseconds, more on a loaded
   // machine) move the first decision point off t = 0 and can make the policy choose otherwise
   // (seen: t = 0.7 s, rendezvous_be instead of forward_br). Time and distance are compared with
   // the simulator's only when the same actions were flown.
@@ -160,7 +155,7 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   std::printf(
       "[px4] toy seed 1 at %gx: %s, %.3f s of sim time (simulate %.3f s), %.1f m (simulate %.1f m), %d rendezvous "
       "(simulate %d); wall %.2f s; first handshake: offboard after %.1f ms, armed after %.1f ms\n",
-      kToySpeed, s["outcome"].get<std::string>().c_str(), s["total_time_s"].get<double>(),
+      kSpeed, s["outcome"].get<std::string>().c_str(), s["total_time_s"].get<double>(),
       sim["total_time_s"].get<double>(), s["distance_m"].get<double>(), sim["distance_m"].get<double>(),
       s["rendezvous_count"].get<int>(), sim["rendezvous_count"].get<int>(), wall_s, offboard_ms, armed_ms);
   for (std::size_t i = 0; i < s.at("events").size() && i < sim.at("events").size(); ++i)
