@@ -366,4 +366,8 @@ json rejected(const std::string& message, const std::string& reason) {
   return {{"kind", "rejected"}, {"message", message}, {"reason", reason}};
 }
 
+json vehicle_event(const std::string& source, const std::string& event, double t_s, const std::string& text) {
+  return {{"kind", "vehicle_event"}, {"source", source}, {"event", event}, {"t_s", t_s}, {"text", text}};
+}
+
 }  // namespace rdv::mission::mission_log

@@ -48,6 +48,20 @@ rdv::msg::UavCommand rendezvous_answer(const rdv::msg::UavState& s, const std::s
   return c;
 }
 
+/// A MISSION_ABORTED announcement of the mission's team, naming its planner and vehicles, newer
+/// (incarnation and seq) than any the planner sends.
+rdv::msg::MissionAnnouncement forged_abort(const Mission& m) {
+  rdv::msg::MissionAnnouncement a;
+  a.team_id(m.team());
+  a.uav_id("uav1");
+  a.ugv_id("ugv1");
+  a.planner_id("planner");
+  a.seq(1000000);
+  a.incarnation(1000);
+  a.state(rdv::msg::MISSION_ABORTED);
+  return a;
+}
+
 TEST(Attacks, HijackingCommandsFromAnotherParticipantAreIgnoredAndLogged) {
   Mission m(spec("isr_paper", 3, 1000.0));  // ~8 s of wall time
   rdv::dds::Participant rogue(rogue_settings(m));
@@ -81,15 +95,7 @@ TEST(Attacks, ForgedAbortAnnouncementChangesNothing) {
   m.start_all();
   ASSERT_TRUE(announce.wait_for_matched(2, 30s));
   ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 3; }, 60s)) << m.planner->output();
-  rdv::msg::MissionAnnouncement a;
-  a.team_id(m.team());
-  a.uav_id("uav1");
-  a.ugv_id("ugv1");
-  a.planner_id("planner");
-  a.seq(1000000);
-  a.incarnation(1000);
-  a.state(rdv::msg::MISSION_ABORTED);
-  ASSERT_TRUE(announce.write(a));
+  ASSERT_TRUE(announce.write(forged_abort(m)));
   ASSERT_TRUE(announce.wait_for_acknowledgments(5s));
   m.expect_clean_exit(120s);
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
@@ -149,15 +155,7 @@ TEST(Attacks, AnImpostorNamedLikeThePlannerMidMissionIsRefused) {
     if (commands.write(rendezvous_answer(s, "r5", 5e6, 5e6, 100.0, 1))) ++sent;
   });
   ASSERT_TRUE(announce.wait_for_matched(2, 30s));
-  rdv::msg::MissionAnnouncement a;
-  a.team_id(m.team());
-  a.uav_id("uav1");
-  a.ugv_id("ugv1");
-  a.planner_id("planner");
-  a.seq(1000000);
-  a.incarnation(1000);
-  a.state(rdv::msg::MISSION_ABORTED);
-  ASSERT_TRUE(announce.write(a));
+  ASSERT_TRUE(announce.write(forged_abort(m)));
   m.expect_clean_exit(120s);
   expect_same_mission(m.summary(), simulate("isr_paper", 3, m.dir()));
   EXPECT_TRUE(m.uav->output_contains(claim_line(m))) << m.uav->output();
@@ -180,14 +178,7 @@ TEST(ChargerCheck, AUavWhoseUgvNeverArrivesNeverChargesAndTheMissionEndsAsCharge
   m.ugv->signal(SIGSTOP);
   ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 60s)) << m.planner->output() << m.uav->output();
   m.ugv->signal(SIGCONT);
-  const auto rc = m.planner->wait_exit(10s);
-  ASSERT_TRUE(rc.has_value()) << m.planner->output();
-  EXPECT_EQ(*rc, 2) << m.planner->output();
-  for (Child* c : {m.uav.get(), m.ugv.get()}) {
-    const auto crc = c->wait_exit(10s);
-    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
-    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
-  }
+  m.expect_aborted_exit();
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
   const std::string reason = s.value("reason", "");

@@ -175,11 +175,15 @@ class Mission {
   }
 
   /// Waits for all three to exit; their exit codes (nullopt: still running at the timeout).
-  void expect_clean_exit(std::chrono::milliseconds timeout = 60s) {
+  void expect_clean_exit(std::chrono::milliseconds timeout = 60s) { expect_exits(0, timeout); }
+  /// The planner ended the mission as aborted (exit 2) and the agents took its word (exit 0).
+  void expect_aborted_exit(std::chrono::milliseconds timeout = 10s) { expect_exits(2, timeout); }
+  void expect_exits(int planner_rc, std::chrono::milliseconds timeout) {
     for (Child* c : {planner.get(), uav.get(), ugv.get()}) {
       const auto rc = c->wait_exit(timeout);
       ASSERT_TRUE(rc.has_value()) << c->name() << " did not exit; its output:\n" << c->output();
-      EXPECT_EQ(*rc, 0) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
+      const int want = c == planner.get() ? planner_rc : 0;
+      EXPECT_EQ(*rc, want) << c->name() << " exited with " << *rc << "; its output:\n" << c->output();
     }
   }
   json summary() const { return json::parse(read_file(dir_ / "summary.json")); }

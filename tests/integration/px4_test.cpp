@@ -175,19 +175,30 @@ TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
 //  * hold: the vehicle hovers where it was, on battery (hovering costs what flying does, P(0)); at
 //    200x a second of downtime is 200 s of hover, so this case flies at 20x and ends once the
 //    resumed leg reached tour node 1 and the planner has the next decision point.
+/// Starts the mission beside `standin`, kills the UAV agent a third into the first leg (1803 m)
+/// and waits for the stand-in's offboard loss: when the agent was killed, and how long the loss
+/// took to be seen (a fatal failure on the way: see HasFatalFailure()).
+std::pair<Clock::time_point, double> kill_agent_mid_leg(Mission& m, Child& standin) {
+  std::pair<Clock::time_point, double> out{Clock::now(), -1.0};
+  [&] {
+    start_with_standin(m);
+    ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s))
+        << m.uav->output() << standin.output();
+    m.uav->signal(SIGKILL);
+    ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
+    out.first = Clock::now();
+    ASSERT_TRUE(wait_until([&] { return standin.output_contains("offboard lost"); }, 5s)) << standin.output();
+    out.second = std::chrono::duration<double>(Clock::now() - out.first).count();
+  }();
+  return out;
+}
+
 TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionCompletes) {
   constexpr double speed = 100.0;
   Mission m(px4_spec(speed));
   Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land", "--report-every-m", "600"}), m.dir());
-  start_with_standin(m);
-  // A third into the first leg (1803 m).
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s))
-      << m.uav->output() << standin.output();
-  m.uav->signal(SIGKILL);
-  ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
-  const auto killed = Clock::now();
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("offboard lost"); }, 5s)) << standin.output();
-  const double failsafe_after_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  const auto [killed, failsafe_after_s] = kill_agent_mid_leg(m, standin);
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(standin.output_contains("failsafe land")) << standin.output();
   ASSERT_TRUE(wait_until([&] { return standin.output_contains("landed at"); }, 10s)) << standin.output();
   const auto lost = position_after(standin.output(), "offboard lost");
@@ -231,15 +242,8 @@ TEST(Px4Kill, HoldFailsafeKeepsThePositionAndTheRestartedAgentFliesTheLegOn) {
   constexpr double speed = 20.0;
   Mission m(px4_spec(speed));
   Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "hold", "--report-every-m", "600"}), m.dir());
-  start_with_standin(m);
-  // A third into the first leg (1803 m).
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("] flown 6"); }, 30s))
-      << m.uav->output() << standin.output();
-  m.uav->signal(SIGKILL);
-  ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
-  const auto killed = Clock::now();
-  ASSERT_TRUE(wait_until([&] { return standin.output_contains("offboard lost"); }, 5s)) << standin.output();
-  const double failsafe_after_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  const auto [killed, failsafe_after_s] = kill_agent_mid_leg(m, standin);
+  if (HasFatalFailure()) return;
   EXPECT_TRUE(standin.output_contains("failsafe hold")) << standin.output();
   const auto lost = position_after(standin.output(), "offboard lost");
   ASSERT_EQ(lost.size(), 3u);

@@ -215,14 +215,7 @@ TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointEndsTheMissionAsState
   m.restart(role);
   ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 20s)) << m.planner->output() << victim->output();
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - restarted).count(), 10.0);
-  const auto rc = m.planner->wait_exit(10s);
-  ASSERT_TRUE(rc.has_value()) << m.planner->output();
-  EXPECT_EQ(*rc, 2) << m.planner->output();
-  for (Child* c : {m.uav.get(), m.ugv.get()}) {
-    const auto crc = c->wait_exit(10s);
-    ASSERT_TRUE(crc.has_value()) << c->name() << ":\n" << c->output();
-    EXPECT_EQ(*crc, 0) << c->name() << ":\n" << c->output();
-  }
+  m.expect_aborted_exit();
   const json s = m.summary();
   EXPECT_EQ(s.at("outcome"), "aborted");
   const std::string reason = s.value("reason", "");

@@ -542,8 +542,7 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
     return;
   }
   if (resumed || planner_.finished() || planner_.decisions() < 2) return;
-  planner_.note({{"kind", "vehicle_event"}, {"source", m.source_id()}, {"event", m.kind()}, {"t_s", m.sim_time_s()},
-                 {"text", m.text()}});
+  planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
   const std::string reason = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
                              std::to_string(planner_.decisions()) +
                              " decisions (an empty --state-dir?): it cannot carry on the mission";
@@ -569,9 +568,7 @@ void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
     return;
   }
   if (m.kind() == "joined") return vehicle_joined(m);
-  json rec = {{"kind", "vehicle_event"}, {"source", m.source_id()}, {"event", m.kind()}, {"t_s", m.sim_time_s()},
-              {"text", m.text()}};
-  planner_.note(rec);
+  planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
   // A vehicle that cannot write its checkpoint cannot resume after a crash: the mission ends now
   // (not at the global timeout), its outcome naming the vehicle and the file.
   if (m.kind() == "storage_failed" && !planner_.finished()) {

@@ -67,13 +67,13 @@ std::string px4_topic_name(const Px4Topics& t) {
   return "rt/" + (t.ns.empty() ? std::string() : t.ns + "/") + base + (it == t.suffix.end() ? "" : it->second);
 }
 
-/// PX4's publishers (fmu/out/*): best effort, transient local, keep last (uxrce_dds_client; docs
-/// of PX4 "uXRCE-DDS", QoS). The reader side is best effort and volatile, which matches them.
-inline dds::QosProfile px4_out_qos() {
+/// PX4's QoS (uxrce_dds_client; PX4's "uXRCE-DDS" docs): best effort, keep last, writers of
+/// `writer_durability`; the reader side best effort and volatile, which matches either.
+inline dds::QosProfile px4_qos(eprosima::fastdds::dds::DurabilityQosPolicyKind writer_durability) {
   using namespace eprosima::fastdds::dds;
   dds::QosProfile q;
   q.writer.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
-  q.writer.durability().kind = TRANSIENT_LOCAL_DURABILITY_QOS;
+  q.writer.durability().kind = writer_durability;
   q.writer.history().kind = KEEP_LAST_HISTORY_QOS;
   q.writer.history().depth = 1;
   q.writer.data_sharing().off();
@@ -85,21 +85,10 @@ inline dds::QosProfile px4_out_qos() {
   return q;
 }
 
-/// PX4's subscribers (fmu/in/*): best effort, volatile, keep last; the bridge's writers alike.
-inline dds::QosProfile px4_in_qos() {
-  using namespace eprosima::fastdds::dds;
-  dds::QosProfile q;
-  q.writer.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
-  q.writer.durability().kind = VOLATILE_DURABILITY_QOS;
-  q.writer.history().kind = KEEP_LAST_HISTORY_QOS;
-  q.writer.history().depth = 1;
-  q.writer.data_sharing().off();
-  q.reader.reliability().kind = BEST_EFFORT_RELIABILITY_QOS;
-  q.reader.durability().kind = VOLATILE_DURABILITY_QOS;
-  q.reader.history().kind = KEEP_LAST_HISTORY_QOS;
-  q.reader.history().depth = 8;
-  q.reader.data_sharing().off();
-  return q;
-}
+/// PX4's publishers (fmu/out/*): transient local.
+inline dds::QosProfile px4_out_qos() { return px4_qos(eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS); }
+
+/// PX4's subscribers (fmu/in/*): volatile; the bridge's writers alike.
+inline dds::QosProfile px4_in_qos() { return px4_qos(eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS); }
 
 }  // namespace rdv::px4_dds

@@ -96,5 +96,7 @@ nlohmann::json rendezvous_status(const std::string& vehicle, double t_s, std::ui
                                  const std::string& status);
 /// "rejected": a message the planner did not act on, and why.
 nlohmann::json rejected(const std::string& message, const std::string& reason);
+/// "vehicle_event": any other event a vehicle published (its kind `event`).
+nlohmann::json vehicle_event(const std::string& source, const std::string& event, double t_s, const std::string& text);
 
 }  // namespace rdv::mission::mission_log
