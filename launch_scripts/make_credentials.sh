@@ -106,13 +106,13 @@ domains_xml="<domains><id_range><min>$dmin</min><max>$dmax</max></id_range></dom
 topic_list() { local t; for t in "$@"; do printf '            <topic>rdv/%s</topic>\n            <topic>rt/rdv/%s</topic>\n' "$t" "$t"; done; }
 
 # What each role publishes and subscribes to (docs/distributed.md, Topics): nothing else.
-publish_planner=(mission_announcement uav_command rendezvous_plan mission_event)
-subscribe_planner=(uav_state ugv_state rendezvous_status rendezvous_request mission_event)
-publish_uav=(uav_state rendezvous_status rendezvous_request mission_event)
-subscribe_uav=(mission_announcement uav_command rendezvous_status)
-publish_ugv=(ugv_state rendezvous_status mission_event)
-subscribe_ugv=(mission_announcement uav_state uav_command rendezvous_plan)
-# rdv_view (docs/view.md): reads every topic, writes none.
+publish_planner=(mission_announcement uav_command rendezvous_plan mission_event checkpoint_restore)
+subscribe_planner=(uav_state ugv_state rendezvous_status rendezvous_request mission_event checkpoint_copy)
+publish_uav=(uav_state rendezvous_status rendezvous_request mission_event checkpoint_copy)
+subscribe_uav=(mission_announcement uav_command rendezvous_status checkpoint_restore)
+publish_ugv=(ugv_state rendezvous_status mission_event checkpoint_copy)
+subscribe_ugv=(mission_announcement uav_state uav_command rendezvous_plan checkpoint_restore)
+# rdv_view (docs/view.md): reads every mission topic (not the vehicles' checkpoint copies), writes none.
 publish_view=()
 subscribe_view=(mission_announcement uav_state ugv_state uav_command rendezvous_plan rendezvous_status rendezvous_request
                 mission_event)

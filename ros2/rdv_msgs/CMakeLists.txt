@@ -20,6 +20,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/RendezvousStatus.msg"
   "msg/RendezvousRequest.msg"
   "msg/MissionEvent.msg"
+  "msg/CheckpointCopy.msg"
+  "msg/CheckpointRestore.msg"
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -192,14 +192,16 @@ INSTANTIATE_TEST_SUITE_P(
                       CrashCase{"ugv", "checkpoint", R"("order":"plan")", 1, "ugv_AfterPlan1"}),
     [](const auto& info) { return info.param.label; });
 
-// A vehicle restarted with an empty --state-dir (its disk replaced, another machine) cannot
-// carry on the mission under way: it would start over from the mission's start. It says so when
-// it joins ("joined", no checkpoint), and the planner ends the mission at once as aborted,
-// naming it (docs/distributed.md, "A vehicle without its state"), well within the recovery
-// timeout (30 s) instead of at --timeout.
+// A vehicle restarted with an empty --state-dir (its disk replaced, another machine) gets the
+// planner's copy of its checkpoint back and resumes from it (docs/distributed.md, "A vehicle
+// without its state"): the mission ends exactly as the uninterrupted one.
 class EmptyStateDir : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointEndsTheMissionAsStateLost) {
+fs::path checkpoint_file(const Mission& m, const std::string& id) {
+  return m.dir() / "state" / (rdv::dds::member_name(m.team(), id) + ".checkpoint.jsonl");
+}
+
+TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointResumesFromThePlannersCopy) {
   const std::string role = GetParam();
   const std::string id = role == "uav" ? "uav1" : "ugv1";
   Mission m(spec("toy", 1, 400.0));
@@ -208,19 +210,20 @@ TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointEndsTheMissionAsState
   auto& victim = m.process(role);
   victim->signal(SIGKILL);
   ASSERT_TRUE(victim->wait_exit(5s).has_value());
-  const fs::path checkpoint = m.dir() / "state" / (rdv::dds::member_name(m.team(), id) + ".checkpoint.jsonl");
+  const fs::path checkpoint = checkpoint_file(m, id);
   ASSERT_TRUE(fs::exists(checkpoint)) << checkpoint;
   fs::remove(checkpoint);
-  const auto restarted = Clock::now();
   m.restart(role);
-  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 20s)) << m.planner->output() << victim->output();
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - restarted).count(), 10.0);
-  m.expect_aborted_exit();
-  const json s = m.summary();
-  EXPECT_EQ(s.at("outcome"), "aborted");
-  const std::string reason = s.value("reason", "");
-  EXPECT_EQ(reason.rfind("state_lost: " + id + " rejoined without its checkpoint after ", 0), 0u) << reason;
-  EXPECT_TRUE(m.planner->output_contains("planner: " + reason)) << m.planner->output();
+  m.expect_clean_exit(60s);
+  expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
+  EXPECT_TRUE(victim->output_contains("[" + role + "] no checkpoint: resuming from the planner's copy of it"))
+      << victim->output();
+  EXPECT_TRUE(m.planner->output_contains("[planner] " + id + " rejoined without its checkpoint: sent it the planner's copy"))
+      << m.planner->output();
+  EXPECT_TRUE(m.log_has([&](const json& r) {
+    return r.value("kind", "") == "vehicle_event" && r.value("source", "") == id &&
+           r.value("event", "") == "checkpoint_restored";
+  }));
   const auto log = m.mission_log();  // valid JSON lines to the last
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log.back().at("kind"), "outcome");
@@ -228,5 +231,79 @@ TEST_P(EmptyStateDir, AVehicleRestartedWithoutItsCheckpointEndsTheMissionAsState
 
 INSTANTIATE_TEST_SUITE_P(Vehicle, EmptyStateDir, ::testing::Values("uav", "ugv"),
                          [](const auto& info) { return info.param; });
+
+// The copy lags the checkpoint when the vehicle dies between writing a record and sending its
+// copy (the journal's fault-injection point, as in CrashAfterWrite): the vehicle restarted without
+// its checkpoint resumes from the copy before, and the mission still equals the uninterrupted one.
+class StaleCopy : public ::testing::TestWithParam<CrashCase> {};
+
+TEST_P(StaleCopy, AVehicleWithoutItsCheckpointResumesFromTheCopyBeforeItsLastRecord) {
+  const CrashCase c = GetParam();
+  const std::string id = c.process == "uav" ? "uav1" : "ugv1";
+  MissionSpec o = spec("toy", 1, 400.0);
+  auto injected = std::make_shared<bool>(false);
+  o.wrap = [c, injected](const std::string& role, std::vector<std::string> args) {
+    if (role != c.process || *injected) return args;
+    *injected = true;  // the first run only
+    std::vector<std::string> env{"/usr/bin/env", "RDV_TEST_CRASH_AFTER_RECORD=" + c.file + "|" + c.record + "|" +
+                                                     std::to_string(c.nth)};
+    env.insert(env.end(), args.begin(), args.end());
+    return env;
+  };
+  Mission m(o);
+  m.start_all();
+  auto& victim = m.process(c.process);
+  const auto rc = victim->wait_exit(30s);
+  ASSERT_TRUE(rc.has_value()) << "the injected crash did not happen:\n" << victim->output();
+  EXPECT_EQ(*rc, -SIGKILL) << victim->output();
+  const fs::path checkpoint = checkpoint_file(m, id);
+  ASSERT_TRUE(fs::exists(checkpoint)) << checkpoint;
+  fs::remove(checkpoint);
+  m.restart(c.process);
+  m.expect_clean_exit(60s);
+  expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
+  EXPECT_TRUE(victim->output_contains("no checkpoint: resuming from the planner's copy of it")) << victim->output();
+  const auto log = m.mission_log();  // valid JSON lines to the last
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EmptyStateDir, StaleCopy,
+    ::testing::Values(CrashCase{"uav", "checkpoint", R"("commands")", 2, "uav_AfterCommand2"},
+                      CrashCase{"ugv", "checkpoint", R"("order":"plan")", 1, "ugv_AfterPlan1"}),
+    [](const auto& info) { return info.param.label; });
+
+// The planner's copies live in its memory: a planner restarted while the UAV is down holds none
+// of the UAV's (the UGV's comes again from its latched writer). The UAV restarted then without its
+// checkpoint cannot carry on the mission: the planner ends it at once as aborted, naming it,
+// well within the recovery timeout (30 s) instead of at --timeout.
+TEST(EmptyStateDir, AVehicleWithoutItsCheckpointAfterThePlannerRestartedEndsTheMissionAsStateLost) {
+  Mission m(spec("toy", 1, 400.0));
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 30s)) << m.planner->output();
+  m.uav->signal(SIGKILL);
+  ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
+  m.planner->signal(SIGKILL);
+  ASSERT_TRUE(m.planner->wait_exit(5s).has_value());
+  const fs::path checkpoint = checkpoint_file(m, "uav1");
+  ASSERT_TRUE(fs::exists(checkpoint)) << checkpoint;
+  fs::remove(checkpoint);
+  const auto restarted = Clock::now();
+  m.restart("planner");
+  m.restart("uav");
+  ASSERT_TRUE(wait_until([&] { return m.has_summary(); }, 20s)) << m.planner->output() << m.uav->output();
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - restarted).count(), 10.0);
+  m.expect_aborted_exit();
+  const json s = m.summary();
+  EXPECT_EQ(s.at("outcome"), "aborted");
+  const std::string reason = s.value("reason", "");
+  EXPECT_EQ(reason.rfind("state_lost: uav1 rejoined without its checkpoint after ", 0), 0u) << reason;
+  EXPECT_NE(reason.find("this planner holds no copy of it"), std::string::npos) << reason;
+  EXPECT_TRUE(m.planner->output_contains("planner: " + reason)) << m.planner->output();
+  const auto log = m.mission_log();  // valid JSON lines to the last
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log.back().at("kind"), "outcome");
+}
 
 }  // namespace

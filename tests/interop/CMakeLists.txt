@@ -12,7 +12,7 @@ add_executable(cyclone_client cyclone_client.c)
 target_link_libraries(cyclone_client PRIVATE rdv_msgs_cyclone CycloneDDS::ddsc)
 
 set(RDV_ROS2_MSGS MissionAnnouncement UavState UgvState UavCommand RendezvousPlan RendezvousStatus
-                  RendezvousRequest MissionEvent)
+                  RendezvousRequest MissionEvent CheckpointCopy CheckpointRestore)
 set(RDV_ROS2_MSG_FILES)
 set(RDV_ROS2_DDS_IDL_FILES)
 set(RDV_ROS2_DDS_IDL_DIR ${CMAKE_CURRENT_BINARY_DIR}/ros2_dds_idl)

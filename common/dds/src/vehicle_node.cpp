@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <utility>
 
 namespace rdv::dds {
@@ -110,7 +111,9 @@ VehicleNode::VehicleNode(boost::asio::io_context& io, VehicleSpec spec, const co
       mission_(spec, scenario, part_of(opt.disturbances, spec.role)),
       quiet_(opt.quiet),
       dds_(opt.dds),
-      checkpoint_(opt.state_dir, member_name(spec.team_id, spec.vehicle_id)) {
+      checkpoint_(opt.state_dir, member_name(spec.team_id, spec.vehicle_id)),
+      recovery_timeout_s_(opt.bounds.recovery_timeout_s),
+      restore_timer_(io) {
   common::check_disturbances(disturbances(), scenario);
   restored_ = checkpoint_.load();
   dds_.participant_name = member_name(spec.team_id, spec.vehicle_id);
@@ -138,10 +141,16 @@ VehicleNode::VehicleNode(boost::asio::io_context& io, VehicleSpec spec, const co
 
 VehicleNode::~VehicleNode() = default;
 
-void VehicleNode::read_announcements() {
+void VehicleNode::declare_mission_endpoints() {
   table_->reader<msg::MissionAnnouncement>(
       {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
       [this](const msg::MissionAnnouncement& m, const Sender& from) { handle(m, from); });
+  // Latched: a planner that joins later (restarted) gets the latest copy from the writer's history.
+  copy_writer_ = &table_->writer<msg::CheckpointCopy>(
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+  table_->reader<msg::CheckpointRestore>(
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
+      [this](const msg::CheckpointRestore& m, const Sender& from) { handle(m, from); });
 }
 
 int VehicleNode::run() {
@@ -210,12 +219,72 @@ void VehicleNode::activate() {
       reports_sent_ = restored_->at("reports_sent").get<std::uint64_t>();
       break;
   }
-  // Whether this run carries on from its checkpoint: the planner ends a mission under way that a
-  // vehicle rejoins without its state (docs/distributed.md, "A vehicle without its state").
-  if (event_writer_ &&
-      !event_writer_->write(mission_event("joined", restored_ ? "resumed from its checkpoint" : "no checkpoint", 0.0, 0,
-                                          json{{"resumed", restored_.has_value()}})))
+  if (!restored_) return ask_for_copy();
+  if (event_writer_ && !event_writer_->write(mission_event("joined", "resumed from its checkpoint", 0.0, 0,
+                                                           json{{"resumed", true}})))
     spdlog::error("{}: MissionEvent joined not written", tag());
+  start();
+}
+
+// Without a checkpoint the vehicle may still have a past in this mission (its disk replaced, a
+// new machine): the planner holds a copy of its last checkpoint record (docs/distributed.md, "A
+// vehicle without its state"). The "joined" event asks for it; the answer (the copy, or none for
+// a vehicle with no past) is matched by the request id, a random number of this run.
+void VehicleNode::ask_for_copy() {
+  if (!restore_request_) {
+    std::random_device rd;
+    std::uint64_t id = 0;
+    while (id == 0) id = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+    restore_request_ = id;
+    restore_asked_s_ = 0.0;
+  }
+  if (event_writer_ && !event_writer_->write(mission_event("joined", "no checkpoint", 0.0, 0,
+                                                           json{{"resumed", false}, {"request_id", *restore_request_}})))
+    spdlog::error("{}: MissionEvent joined not written", tag());
+  constexpr double kAgainS = 1.0;
+  run_after(restore_timer_, steady_duration(kAgainS), [this] {
+    if (!restore_request_ || lifecycle_->state() != NodeState::kActive) return;
+    restore_asked_s_ += kAgainS;
+    if (restore_asked_s_ > recovery_timeout_s_) {
+      spdlog::error("{}: no checkpoint, and the planner did not answer its request for its copy within {:.0f} s "
+                    "(--recovery-timeout)",
+                    tag(), recovery_timeout_s_);
+      lifecycle_->finish(kExitError);
+      return;
+    }
+    ask_for_copy();
+  });
+}
+
+void VehicleNode::handle(const msg::CheckpointRestore& m, const Sender& from) {
+  const VehicleSpec& s = mission_.spec();
+  if (!restore_request_ || !mission() || m.team_id() != s.team_id || m.vehicle_id() != s.vehicle_id) return;
+  if (!from.is(s.team_id, mission()->planner_id(), "planner")) {
+    spdlog::warn("{}: rejected CheckpointRestore: not from the team's planner: sent by {}", tag(), from.describe());
+    return;
+  }
+  if (m.request_id() != *restore_request_) return;  // an earlier request's answer (latched)
+  restore_request_.reset();
+  restore_timer_.cancel();
+  if (!m.found()) {  // no past in this mission: a fresh start
+    start();
+    return;
+  }
+  std::optional<json> copy;
+  try {
+    copy = json::parse(m.record_json());
+    const auto r = mission_.resume(copy);
+    if (r.resume != VehicleMission::Resume::kResume)
+      throw InputError(r.resume == VehicleMission::Resume::kRefused ? r.message : "it is another mission's");
+    reports_sent_ = copy->at("reports_sent").get<std::uint64_t>();
+  } catch (const std::exception& e) {
+    spdlog::error("{}: the planner's copy of its checkpoint cannot be resumed: {}", tag(), e.what());
+    lifecycle_->finish(kExitError);
+    return;
+  }
+  restored_ = std::move(copy);
+  progress("[" + tag() + "] no checkpoint: resuming from the planner's copy of it");
+  write_checkpoint(*restored_);
   start();
 }
 
@@ -243,8 +312,26 @@ bool VehicleNode::fresh_report() {
 void VehicleNode::save(json own) {
   if (!storage_error_.empty()) return;  // the checkpoint ends at its last whole record
   own["reports_sent"] = reports_sent_;
+  write_checkpoint(mission_.record(std::move(own)));
+}
+
+void VehicleNode::write_checkpoint(const json& record) {
+  if (!storage_error_.empty()) return;
   try {
-    checkpoint_.save(mission_.record(std::move(own)));
+    checkpoint_.save(record);
+    // The planner's copy follows the record (after it: a copy never holds what the vehicle's
+    // own checkpoint does not).
+    std::string text = record.dump();
+    if (copy_writer_ && text != last_copy_) {
+      msg::CheckpointCopy c;
+      c.team_id(mission_.spec().team_id);
+      c.vehicle_id(mission_.spec().vehicle_id);
+      c.seq(next_seq());
+      c.mission_id(mission_.mission()->mission_id());
+      c.record_json(text);
+      if (!copy_writer_->write(c)) spdlog::error("{}: CheckpointCopy not written", tag());
+      last_copy_ = std::move(text);
+    }
   } catch (const StorageError& e) {
     storage_error_ = e.what();
     spdlog::error("{}: {}: this vehicle cannot resume after a crash; the planner is told and ends the mission", tag(),

@@ -156,6 +156,18 @@ json to_json(const msg::UgvState& m) {
                                          dds::to_string(m.phase()));
 }
 
+msg::CheckpointRestore restore_msg(const MissionConfig& cfg, const std::string& vehicle_id, std::uint64_t seq,
+                                   std::uint64_t request_id, const std::optional<std::string>& copy) {
+  msg::CheckpointRestore m;
+  m.team_id(cfg.team_id);
+  m.vehicle_id(vehicle_id);
+  m.seq(seq);
+  m.request_id(request_id);
+  m.found(copy.has_value());
+  m.record_json(copy.value_or(std::string()));
+  return m;
+}
+
 msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no) {
   const json record = json::parse(line);
   msg::MissionEvent m;

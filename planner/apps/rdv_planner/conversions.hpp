@@ -5,6 +5,7 @@
 // and throws rdv::InputError naming the bad field.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +45,11 @@ msg::MissionAnnouncement announcement(const MissionConfig& cfg, const common::Sc
 /// already has when the planner publishes its journal again; sim time and k from the record's
 /// "t_s" / "k" when it has them, else 0; text: the record's kind.
 msg::MissionEvent log_event(const std::string& line, const MissionConfig& cfg, std::uint64_t line_no);
+
+/// The answer to vehicle `vehicle_id`'s restore request `request_id` (docs/distributed.md, "A
+/// vehicle without its state"): the planner's copy of its checkpoint record, or none.
+msg::CheckpointRestore restore_msg(const MissionConfig& cfg, const std::string& vehicle_id, std::uint64_t seq,
+                                   std::uint64_t request_id, const std::optional<std::string>& copy);
 
 /// The mission-log record of a received message (rdv/mission/mission_log.hpp).
 nlohmann::json to_json(const msg::RendezvousStatus& m);

@@ -96,6 +96,11 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   table_->reader<msg::RendezvousRequest>({}, [this](const msg::RendezvousRequest& x, const dds::Sender& from) { handle(x, from); });
   table_->reader<msg::MissionEvent>({.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"uav"}, .watch = {}},
                                     [this](const msg::MissionEvent& x, const dds::Sender& from) { handle(x, from); });
+  // The vehicles' checkpoint copies and the answers to a vehicle that rejoins without its own.
+  table_->reader<msg::CheckpointCopy>({.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {}, .watch = {}},
+                                      [this](const msg::CheckpointCopy& x, const dds::Sender& from) { handle(x, from); });
+  restore_writer_ = &table_->writer<msg::CheckpointRestore>(
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {}, .watch = {}});
   // A restarted agent may have missed the last command or plan: send them again.
   table_->on_peer_joined = [this](const std::string& role) {
     log({{"kind", "peer_joined"}, {"peer", role}});
@@ -527,27 +532,61 @@ void PlannerNode::handle(const msg::RendezvousRequest& m, const dds::Sender& fro
   if (!why.empty()) spdlog::warn("planner: rejected RendezvousRequest: {}", why);
 }
 
-// A vehicle (re)joined: from its checkpoint, or without one. A vehicle without its state cannot
-// carry on a mission under way (it would start over from the mission's start: the UAV at tour
-// node 0 with a full battery, the UGV at its depot without its detours), so from the second
-// decision on the mission ends now, naming it, instead of waiting for --timeout. (At a mission's
-// start the event may come after the first decision: it travels on another topic than the UAV's
-// first state.) Not logged otherwise (every start says it).
+// A vehicle (re)joined: from its checkpoint, or without one (docs/distributed.md, "A vehicle
+// without its state"). Without one it asks for the planner's copy (its "request_id") and waits
+// for the answer: the copy when the planner holds one (the vehicle resumes from it as from its
+// own), none when the vehicle has no past in this mission (a fresh start). A vehicle that has a
+// past the planner holds no copy of (the planner restarted and the vehicle lost its disk before
+// its latched copy came again) cannot carry on a mission under way: it would start over from
+// the mission's start (the UAV at tour node 0 with a full battery, the UGV at its depot without
+// its detours), so from the second decision on the mission ends now, naming it, instead of
+// waiting for --timeout. Not logged when it resumed or starts fresh (every start says it).
 void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
   bool resumed = true;
+  std::uint64_t request_id = 0;
   try {
-    resumed = nlohmann::json::parse(m.json_payload()).at("resumed").get<bool>();
+    const json payload = nlohmann::json::parse(m.json_payload());
+    resumed = payload.at("resumed").get<bool>();
+    if (!resumed) request_id = payload.at("request_id").get<std::uint64_t>();
   } catch (const std::exception&) {
-    planner_.note(mission_log::rejected("mission_event", "a \"joined\" event without a boolean \"resumed\""));
+    planner_.note(mission_log::rejected(
+        "mission_event", "a \"joined\" event without a boolean \"resumed\" (and, when false, a \"request_id\")"));
     return;
   }
-  if (resumed || planner_.finished() || planner_.decisions() < 2) return;
-  planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
-  const std::string reason = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
-                             std::to_string(planner_.decisions()) +
-                             " decisions (an empty --state-dir?): it cannot carry on the mission";
-  spdlog::error("planner: {}", reason);
-  planner_.abort("aborted", reason);
+  if (resumed) return;
+  const auto copy = copies_.find(m.source_id());
+  const bool lost = copy == copies_.end() && !planner_.finished() && planner_.decisions() >= 2;
+  if (lost) {
+    planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
+    const std::string reason = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
+                               std::to_string(planner_.decisions()) +
+                               " decisions, and this planner holds no copy of it: it cannot carry on the mission";
+    spdlog::error("planner: {}", reason);
+    planner_.abort("aborted", reason);
+    return;
+  }
+  if (copy != copies_.end()) {
+    planner_.note(mission_log::vehicle_event(
+        m.source_id(), "checkpoint_restored", m.sim_time_s(),
+        "rejoined without its checkpoint: sent the planner's copy (" + std::to_string(copy->second.size()) + " bytes)"));
+    progress("[planner] " + m.source_id() + " rejoined without its checkpoint: sent it the planner's copy");
+  }
+  const std::optional<std::string> answer =
+      copy == copies_.end() ? std::nullopt : std::optional<std::string>(copy->second);
+  if (!restore_writer_->write(restore_msg(opt_.mission, m.source_id(), ++seq_, request_id, answer)))
+    spdlog::error("planner: CheckpointRestore for {} not written", m.source_id());
+}
+
+// A vehicle's checkpoint copy: kept (the latest per vehicle, this mission's only), not logged.
+void PlannerNode::handle(const msg::CheckpointCopy& m, const dds::Sender& from) {
+  if (!our_team(m.team_id(), "checkpoint_copy")) return;
+  if (m.vehicle_id() != opt_.mission.uav_id && m.vehicle_id() != opt_.mission.ugv_id) {
+    planner_.note(mission_log::rejected("checkpoint_copy", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+    return;
+  }
+  if (!from_member(from, m.vehicle_id(), "checkpoint_copy")) return;
+  if (m.mission_id() != mission_id_) return;  // a copy of an earlier mission (latched): not this one's past
+  copies_[m.vehicle_id()] = m.record_json();
 }
 
 void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {

@@ -78,6 +78,7 @@ class PlannerNode {
   void handle(const msg::RendezvousStatus& m, const dds::Sender& from);
   void handle(const msg::RendezvousRequest& m, const dds::Sender& from);
   void handle(const msg::MissionEvent& m, const dds::Sender& from);
+  void handle(const msg::CheckpointCopy& m, const dds::Sender& from);
 
   boost::asio::io_context& io_;
   PlannerOptions opt_;
@@ -103,6 +104,11 @@ class PlannerNode {
   std::uint64_t seq_ = 0;
   std::set<std::tuple<std::string, std::uint64_t, std::string>> statuses_;  ///< (vehicle, plan, status) logged
   std::map<std::string, double> lost_at_;                           ///< role -> wall_s it was lost
+  /// The latest copy of each vehicle's checkpoint record (vehicle id -> JSON), this mission's:
+  /// sent back to a vehicle that rejoins without its own (docs/distributed.md, "A vehicle
+  /// without its state"). In memory: a restarted planner gets each vehicle's latest copy again
+  /// from the vehicle's latched writer.
+  std::map<std::string, std::string> copies_;
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
   std::unique_ptr<dds::Participant> participant_;
@@ -111,6 +117,7 @@ class PlannerNode {
   dds::Writer<msg::UavCommand>* command_writer_ = nullptr;
   dds::Writer<msg::RendezvousPlan>* plan_writer_ = nullptr;
   dds::Writer<msg::MissionEvent>* event_writer_ = nullptr;  ///< every mission-log record, for rdv_view
+  dds::Writer<msg::CheckpointRestore>* restore_writer_ = nullptr;
   std::unique_ptr<dds::Lifecycle> lifecycle_;
   std::unique_ptr<boost::asio::steady_timer> timeout_timer_;
 };

@@ -49,6 +49,8 @@ TEST(Naming, TopicAndTypeNamesPerMode) {
   expect_names<RendezvousStatus>("rdv/rendezvous_status", "RendezvousStatus");
   expect_names<RendezvousRequest>("rdv/rendezvous_request", "RendezvousRequest");
   expect_names<MissionEvent>("rdv/mission_event", "MissionEvent");
+  expect_names<CheckpointCopy>("rdv/checkpoint_copy", "CheckpointCopy");
+  expect_names<CheckpointRestore>("rdv/checkpoint_restore", "CheckpointRestore");
 }
 
 TEST(Naming, ExplicitTopicNamesGetThePrefixToo) {

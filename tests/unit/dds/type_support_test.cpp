@@ -185,6 +185,24 @@ TEST(TypeSupport, MissionEventWithLargePayload) {
   EXPECT_EQ(out.json_payload().size(), m.json_payload().size());
 }
 
+TEST(TypeSupport, CheckpointCopyAndRestoreWithLargeRecords) {
+  CheckpointCopy c;
+  c.team_id("team-a");
+  c.vehicle_id("uav1");
+  c.seq(9);
+  c.mission_id(0x8000000000000001ull);
+  c.record_json("{\"commands\":\"" + std::string(50000, 'c') + "\"}");
+  EXPECT_EQ(round_trip(c), c);
+  CheckpointRestore r;
+  r.team_id("team-a");
+  r.vehicle_id("ugv1");
+  r.seq(2);
+  r.request_id(0xfedcba9876543210ull);
+  r.found(true);
+  r.record_json(c.record_json());
+  EXPECT_EQ(round_trip(r), r);
+}
+
 TEST(TypeSupport, KeysSeparateTeamsAndVehicles) {
   UavState a;
   a.team_id("team-a");
@@ -210,7 +228,9 @@ TEST(TypeSupport, TopicNamesAreDistinct) {
                                             TopicTraits<RendezvousPlan>::kName,
                                             TopicTraits<RendezvousStatus>::kName,
                                             TopicTraits<RendezvousRequest>::kName,
-                                            TopicTraits<MissionEvent>::kName};
+                                            TopicTraits<MissionEvent>::kName,
+                                            TopicTraits<CheckpointCopy>::kName,
+                                            TopicTraits<CheckpointRestore>::kName};
   for (std::size_t i = 0; i < names.size(); ++i) {
     for (std::size_t j = i + 1; j < names.size(); ++j) EXPECT_NE(names[i], names[j]);
   }
@@ -218,6 +238,8 @@ TEST(TypeSupport, TopicNamesAreDistinct) {
   EXPECT_EQ(TopicTraits<RendezvousPlan>::kQos, rdv::dds::QosKind::kLatched);
   EXPECT_EQ(TopicTraits<UavState>::kQos, rdv::dds::QosKind::kState);
   EXPECT_EQ(TopicTraits<MissionEvent>::kQos, rdv::dds::QosKind::kEvent);
+  EXPECT_EQ(TopicTraits<CheckpointCopy>::kQos, rdv::dds::QosKind::kState);
+  EXPECT_EQ(TopicTraits<CheckpointRestore>::kQos, rdv::dds::QosKind::kLatched);
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ UavNode::UavNode(asio::io_context& io, common::Scenario scenario, UavOptions opt
   event_writer_ = &table().writer<msg::MissionEvent>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
   set_event_writer(*event_writer_);
-  read_announcements();
+  declare_mission_endpoints();
   table().reader<msg::UavCommand>(
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
       [this](const msg::UavCommand& m, const dds::Sender& from) { handle(m, from); });

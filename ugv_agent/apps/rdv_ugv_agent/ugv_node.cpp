@@ -32,7 +32,7 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
       {.qos = QosKind::kEvent, .manual_liveliness = false, .reach = {"planner", "uav"}, .watch = {}});
   event_writer_ = &table().writer<msg::MissionEvent>({});
   set_event_writer(*event_writer_);
-  read_announcements();
+  declare_mission_endpoints();
   table().reader<msg::UavState>({.qos = QosKind::kState, .manual_liveliness = false, .reach = {}, .watch = {}},
                                 [this](const msg::UavState& m, const dds::Sender& from) {
                                   if (m.request_id() != 0) handle(Input(m), from);  // phase changes ask nothing

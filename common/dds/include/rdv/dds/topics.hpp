@@ -47,6 +47,8 @@ RDV_DDS_TOPIC(RendezvousPlan, "rdv/rendezvous_plan", QosKind::kLatched);
 RDV_DDS_TOPIC(RendezvousStatus, "rdv/rendezvous_status", QosKind::kEvent);
 RDV_DDS_TOPIC(RendezvousRequest, "rdv/rendezvous_request", QosKind::kEvent);
 RDV_DDS_TOPIC(MissionEvent, "rdv/mission_event", QosKind::kEvent);
+RDV_DDS_TOPIC(CheckpointCopy, "rdv/checkpoint_copy", QosKind::kState);
+RDV_DDS_TOPIC(CheckpointRestore, "rdv/checkpoint_restore", QosKind::kLatched);
 
 #undef RDV_DDS_TOPIC
 

@@ -9,14 +9,15 @@
 //   wait       the announcement reader (VehicleMission: which announcement it follows) until
 //              the mission is announced (or running, for a vehicle that moves at once) and the
 //              table reaches the team's peers; bounded by --planner-wait
-//   active     the checkpoint resume guards, then the node's start(); the planner watched
-//              (lost, back; past --recovery-timeout: planner_lost, exit 3)
+//   active     the checkpoint resume guards (no checkpoint: the planner's copy asked for and
+//              waited for), then the node's start(); the planner watched (lost, back; past
+//              --recovery-timeout: planner_lost, exit 3)
 //   finishing  the planner announced the end: the vehicle stops, its checkpoint is removed,
 //              exit 0
 //
 // and what every vehicle reports the same way: the disturbances in force, the reports already
-// sent before a restart (not sent again), the identity of its checkpoint record, its mission
-// events. A node derives from VehicleNode and keeps its executor, its topics and its
+// sent before a restart (not sent again), the identity of its checkpoint record and its copy at
+// the planner, its mission events. A node derives from VehicleNode and keeps its executor, its topics and its
 // conversions. Everything runs on the node's io_context thread.
 
 #include <cstdint>
@@ -26,6 +27,7 @@
 #include <string>
 
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <nlohmann/json.hpp>
 
 #include "rdv/common/disturbance.hpp"
@@ -143,9 +145,11 @@ class VehicleNode {
   /// The vehicle stops: the planner ended the mission, or was lost past the recovery timeout.
   virtual void stop() {}
 
-  /// Declares the announcement reader (latched, MANUAL_BY_TOPIC, reaching and watching the
-  /// planner) at this place of the endpoint table.
-  void read_announcements();
+  /// Declares at this place of the endpoint table the announcement reader (latched,
+  /// MANUAL_BY_TOPIC, reaching and watching the planner), the writer of the checkpoint's copy
+  /// and the reader of the planner's answer to a restore request (both latched, reaching the
+  /// planner; docs/distributed.md, "A vehicle without its state").
+  void declare_mission_endpoints();
 
   boost::asio::io_context& io() { return io_; }
   EndpointTable& table() { return *table_; }
@@ -170,7 +174,7 @@ class VehicleNode {
   /// already sent before a restart come again.
   bool fresh_report();
   /// Saves the checkpoint: the node's keys `own` with the mission's identity, the disturbances
-  /// and the count of reports sent. A write that fails (a full or read-only --state-dir) is
+  /// and the count of reports sent; then sends the record to the planner (its copy). A write that fails (a full or read-only --state-dir) is
   /// reported once: an error line, a "storage_failed" MissionEvent to the planner (which ends the
   /// mission as aborted), and the node exits 1 when the mission ends; nothing more is written.
   void save(nlohmann::json own);
@@ -184,7 +188,13 @@ class VehicleNode {
 
  private:
   void handle(const msg::MissionAnnouncement& m, const Sender& from);
+  void handle(const msg::CheckpointRestore& m, const Sender& from);
   void activate();
+  /// No checkpoint: the "joined" event asks the planner for its copy (again every second until
+  /// answered, at most --recovery-timeout).
+  void ask_for_copy();
+  /// The node's checkpoint is `record` from here (a storage failure as in save()).
+  void write_checkpoint(const nlohmann::json& record);
   std::string tag() const { return to_string(mission_.spec().role); }
 
   boost::asio::io_context& io_;
@@ -198,6 +208,12 @@ class VehicleNode {
   std::uint64_t reports_sent_ = 0;  ///< informational reports sent (this run and the ones before)
   std::uint64_t reports_seen_ = 0;  ///< informational reports produced in this run
   Writer<msg::MissionEvent>* event_writer_ = nullptr;
+  Writer<msg::CheckpointCopy>* copy_writer_ = nullptr;
+  std::string last_copy_;  ///< the record last sent as the planner's copy
+  std::optional<std::uint64_t> restore_request_;  ///< the restore request awaiting the planner's answer
+  double restore_asked_s_ = 0.0;                   ///< seconds the request has waited
+  double recovery_timeout_s_;
+  boost::asio::steady_timer restore_timer_;
   std::string storage_error_;
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<EndpointTable> table_;  ///< endpoints destroyed before the participant
