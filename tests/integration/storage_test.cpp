@@ -61,6 +61,30 @@ class FullFs {
   std::string why_;
 };
 
+/// A tmpfs at `dir` mounted read-only (as a read-only disk or a read-only bind of one is).
+class ReadOnlyFs {
+ public:
+  explicit ReadOnlyFs(fs::path dir) : dir_(std::move(dir)) {
+    fs::create_directories(dir_);
+    if (::mount("tmpfs", dir_.c_str(), "tmpfs", MS_RDONLY, "size=64k,mode=0755") != 0) {
+      why_ = std::string("mount tmpfs read-only: ") + std::strerror(errno);
+      return;
+    }
+    mounted_ = true;
+  }
+  ~ReadOnlyFs() {
+    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  const std::string& skip_reason() const { return why_; }
+
+ private:
+  fs::path dir_;
+  bool mounted_ = false;
+  std::string why_;
+};
+
 std::string root_skip_reason() { return ::geteuid() == 0 ? "" : "needs root to mount a small tmpfs (CI runs as root)"; }
 
 /// `args` with the value of `option` replaced by `value`.
@@ -166,6 +190,40 @@ TEST(Storage, APlannerOutFolderThatFillsUpEndsTheMissionWithTheLogWholeToItsLast
   }
   std::printf("[storage] planner --out full after %d records: exit 1, no summary, log whole\n", n);
 }
+
+// A read-only --out (the planner) or --state-dir (a vehicle) is refused before anything starts:
+// one line naming the option, the folder and the reason, exit 2 (a bad command line), nothing
+// written, no DDS participant made.
+class ReadOnlyFolder : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReadOnlyFolder, IsRefusedBeforeAnythingStartsWithOneLine) {
+  if (const std::string why = root_skip_reason(); !why.empty()) GTEST_SKIP() << why;
+  const std::string role = GetParam();
+  const std::string option = role == "planner" ? "--out" : "--state-dir";
+  const fs::path dir = work_dir("_ro_" + role) / "ro";
+  ReadOnlyFs ro(dir);
+  if (!ro.skip_reason().empty()) GTEST_SKIP() << ro.skip_reason();
+  MissionSpec o = spec("toy", 1);
+  o.wrap = [&](const std::string& r, std::vector<std::string> args) {
+    return r == role ? with_option(std::move(args), option, dir.string()) : args;
+  };
+  Mission m(o);
+  if (role == "planner") m.start_planner();
+  if (role == "uav") m.start_uav();
+  if (role == "ugv") m.start_ugv();
+  auto& p = m.process(role);
+  const auto rc = p->wait_exit(20s);
+  ASSERT_TRUE(rc.has_value()) << p->output();
+  EXPECT_EQ(*rc, 2) << p->output();
+  const std::string line = option + ": cannot write into " + dir.string() + ": folder " + dir.string() +
+                           " does not take new files (Read-only file system)";
+  EXPECT_TRUE(p->output_contains(line)) << p->output();
+  EXPECT_TRUE(fs::is_empty(dir));
+  std::printf("[storage] %s %s read-only: exit 2, \"%s\"\n", role.c_str(), option.c_str(), line.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Storage, ReadOnlyFolder, ::testing::Values("planner", "uav", "ugv"),
+                         [](const auto& info) { return info.param; });
 
 INSTANTIATE_TEST_SUITE_P(Storage, FullStateFolder, ::testing::Values("uav", "ugv"),
                          [](const auto& info) { return info.param; });
