@@ -104,6 +104,43 @@ TEST(Attacks, ForgedAbortAnnouncementChangesNothing) {
   EXPECT_TRUE(m.ugv->output_contains("participant \"rogue\"")) << m.ugv->output();
 }
 
+// A rogue answers the UAV's restore request with a forged copy of its checkpoint (a record that
+// would replay a rendezvous at a made-up point), latched and with the request id the UAV sent in
+// the clear (it reads the UAV's "joined" event): the UAV takes only its planner's answer. Killed
+// mid-mission and restarted without its checkpoint, it resumes from the planner's copy and the
+// mission equals the simulator's.
+TEST(Attacks, AForgedCheckpointRestoreIsRefused) {
+  Mission m(spec("toy", 1, 400.0));
+  rdv::dds::Participant rogue(rogue_settings(m));
+  rdv::dds::Writer<rdv::msg::CheckpointRestore> restore(
+      rogue, {.topic_name = {}, .qos = rdv::dds::qos_latched(rogue.settings())});
+  std::atomic<int> forged{0};
+  rdv::dds::Reader<rdv::msg::MissionEvent> events(rogue, [&](const rdv::msg::MissionEvent& e) {
+    if (e.team_id() != m.team() || e.kind() != "joined") return;
+    const json payload = json::parse(e.json_payload(), nullptr, false);
+    rdv::msg::CheckpointRestore r;
+    r.team_id(m.team());
+    r.vehicle_id(e.source_id());
+    r.seq(1);
+    r.request_id(payload.is_object() ? payload.value("request_id", std::uint64_t{0}) : 0);
+    r.found(true);
+    r.record_json(R"({"commands":[{"request_id":1,"k":0,"action":2,"x":5e6,"y":5e6,"node":"r5","meet_time_s":1,"off_model":false,"plan_id":7}]})");
+    if (restore.write(r)) ++forged;
+  });
+  m.start_all();
+  ASSERT_TRUE(wait_until([&] { return m.log_count("decision") >= 2; }, 30s)) << m.planner->output();
+  m.uav->signal(SIGKILL);
+  ASSERT_TRUE(m.uav->wait_exit(5s).has_value());
+  fs::remove(m.dir() / "state" / (rdv::dds::member_name(m.team(), "uav1") + ".checkpoint.jsonl"));
+  m.restart("uav");
+  m.expect_clean_exit(60s);
+  expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
+  EXPECT_GT(forged.load(), 0) << "the rogue never answered a restore request";
+  EXPECT_TRUE(m.uav->output_contains("rejected CheckpointRestore: not from the team's planner: sent by participant \"rogue\""))
+      << m.uav->output();
+  EXPECT_TRUE(m.uav->output_contains("no checkpoint: resuming from the planner's copy of it")) << m.uav->output();
+}
+
 /// The UAV's and the UGV's line for a participant named like their planner while it lives.
 std::string claim_line(const Mission& m) {
   return "dds: a second participant claims the name \"" + rdv::dds::member_name(m.team(), "planner") +

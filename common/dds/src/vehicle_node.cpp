@@ -258,12 +258,13 @@ void VehicleNode::ask_for_copy() {
 
 void VehicleNode::handle(const msg::CheckpointRestore& m, const Sender& from) {
   const VehicleSpec& s = mission_.spec();
-  if (!restore_request_ || !mission() || m.team_id() != s.team_id || m.vehicle_id() != s.vehicle_id) return;
+  if (!mission() || m.team_id() != s.team_id || m.vehicle_id() != s.vehicle_id) return;
+  // Judged whether or not a request is pending: a forged answer is logged whenever it comes.
   if (!from.is(s.team_id, mission()->planner_id(), "planner")) {
     spdlog::warn("{}: rejected CheckpointRestore: not from the team's planner: sent by {}", tag(), from.describe());
     return;
   }
-  if (m.request_id() != *restore_request_) return;  // an earlier request's answer (latched)
+  if (!restore_request_ || m.request_id() != *restore_request_) return;  // an earlier request's answer (latched)
   restore_request_.reset();
   restore_timer_.cancel();
   if (!m.found()) {  // no past in this mission: a fresh start

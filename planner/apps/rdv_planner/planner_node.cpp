@@ -146,6 +146,7 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   lifecycle_ = std::make_unique<dds::Lifecycle>(io_, "planner", opt_.bounds, opt_.dds.liveliness_lease_s, *table_,
                                                 std::move(hooks));
   timeout_timer_ = std::make_unique<asio::steady_timer>(io_);
+  end_timer_ = std::make_unique<asio::steady_timer>(io_);
 }
 
 PlannerNode::~PlannerNode() = default;
@@ -251,6 +252,8 @@ void PlannerNode::open_log() {
 }
 
 void PlannerNode::log(json record) {
+  // The outcome is the log's last record: what comes while the run finishes is not the mission's.
+  if (done_) return;
   record["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
   if (incarnation_ > 1) record["run"] = incarnation_;
   const std::string line = record.dump();
@@ -318,6 +321,7 @@ void PlannerNode::announce(msg::MissionState state) {
 
 void PlannerNode::on_active() {
   if (planner_.finished()) return;
+  if (state_lost_) return end_state_lost();
   running_ = true;
   running_since_ = std::chrono::steady_clock::now();
   announce(msg::MISSION_RUNNING);
@@ -429,9 +433,20 @@ void PlannerNode::on_finished(const json& summary) {
                 s["decisions"].get<int>());
   progress(buf + written);
   timeout_timer_->cancel();
+  end_timer_->cancel();
   // Finishing: the final announcement is written and acknowledged (bounded: a dead peer stays
   // matched and never acknowledges until its participant lease ends).
   if (unpublished_ > 0) publish_new_records();  // the outcome too, before the writers are flushed
+  // A restarted planner that ends within a lease of its start stays a lease and a half: a vehicle
+  // takes it as its planner only once the previous run's liveliness is lost (dds::EndpointTable,
+  // one holder per name) and would not hear the end of a run already gone.
+  const double up_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+  const double linger_s = incarnation_ > 1 && !stalled_ ? 1.5 * opt_.dds.liveliness_lease_s - up_s : 0.0;
+  if (linger_s > 0.0) {
+    dds::run_after(*end_timer_, dds::steady_duration(linger_s),
+                   [this] { lifecycle_->finish(exit_code_, /*flush=*/true); });
+    return;
+  }
   lifecycle_->finish(exit_code_, /*flush=*/!stalled_);
 }
 
@@ -557,12 +572,16 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
   const auto copy = copies_.find(m.source_id());
   const bool lost = copy == copies_.end() && !planner_.finished() && planner_.decisions() >= 2;
   if (lost) {
+    if (state_lost_) return;  // asked again
     planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
-    const std::string reason = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
-                               std::to_string(planner_.decisions()) +
-                               " decisions, and this planner holds no copy of it: it cannot carry on the mission";
-    spdlog::error("planner: {}", reason);
-    planner_.abort("aborted", reason);
+    state_lost_ = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
+                  std::to_string(planner_.decisions()) +
+                  " decisions, and this planner holds no copy of it: it cannot carry on the mission";
+    if (running_) return end_state_lost();
+    // A restarted planner ends it once every peer is back to hear the end (on_active), at the
+    // latest after --recovery-timeout.
+    progress("[planner] " + m.source_id() + " has lost its state: ending the mission once the UAV and UGV agents are back");
+    dds::run_after(*end_timer_, dds::steady_duration(opt_.bounds.recovery_timeout_s), [this] { end_state_lost(); });
     return;
   }
   if (copy != copies_.end()) {
@@ -575,6 +594,12 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
       copy == copies_.end() ? std::nullopt : std::optional<std::string>(copy->second);
   if (!restore_writer_->write(restore_msg(opt_.mission, m.source_id(), ++seq_, request_id, answer)))
     spdlog::error("planner: CheckpointRestore for {} not written", m.source_id());
+}
+
+void PlannerNode::end_state_lost() {
+  if (!state_lost_ || planner_.finished()) return;
+  spdlog::error("planner: {}", *state_lost_);
+  planner_.abort("aborted", *state_lost_);
 }
 
 // A vehicle's checkpoint copy: kept (the latest per vehicle, this mission's only), not logged.

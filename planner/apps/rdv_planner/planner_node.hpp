@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <tuple>
@@ -61,6 +62,8 @@ class PlannerNode {
   std::string security_mode() const;
   void log(nlohmann::json record);
   void vehicle_joined(const msg::MissionEvent& m);
+  /// Ends the mission as state_lost (a vehicle without its state the planner holds no copy of).
+  void end_state_lost();
   void publish_new_records();
   void publish_journal();
   /// The mission log could not be written: nothing more is sent, the mission ends as aborted.
@@ -109,6 +112,7 @@ class PlannerNode {
   /// without its state"). In memory: a restarted planner gets each vehicle's latest copy again
   /// from the vehicle's latched writer.
   std::map<std::string, std::string> copies_;
+  std::optional<std::string> state_lost_;  ///< the state_lost reason, once a vehicle is known to have lost its state
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
   std::unique_ptr<dds::Participant> participant_;
@@ -120,6 +124,7 @@ class PlannerNode {
   dds::Writer<msg::CheckpointRestore>* restore_writer_ = nullptr;
   std::unique_ptr<dds::Lifecycle> lifecycle_;
   std::unique_ptr<boost::asio::steady_timer> timeout_timer_;
+  std::unique_ptr<boost::asio::steady_timer> end_timer_;  ///< the state_lost bound, then a restarted run's linger
 };
 
 }  // namespace rdv::planner_node
