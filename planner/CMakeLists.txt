@@ -15,6 +15,7 @@ add_library(rdv_planner_core
   solver/src/policy.cpp
   solver/src/solve.cpp
   solver/src/replan.cpp
+  solver/src/fleet_allocation.cpp
 )
 add_library(rdv::planner_core ALIAS rdv_planner_core)
 target_include_directories(rdv_planner_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/solver/include)

@@ -42,11 +42,13 @@ FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::
   s.avg_rendezvous_per_ugv.assign(fleet.ugvs.size(), 0.0);
   double survive = 1.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& r = results[i];
+    auto& r = results[i];
     if (r.ugv < 0 || r.ugv >= fleet.ugv_count()) throw InputError("summarize_fleet: UAV bound to an unknown UGV");
+    if (!r.delta) r.delta = s.pair_delta;
     s.ugv_uavs[static_cast<std::size_t>(r.ugv)].push_back(static_cast<int>(i));
     survive *= 1.0 - r.planned.risk;
     s.planned_joint_risk_union += r.planned.risk;
+    s.planned_sum_time_s += r.planned.expected_time_s;
   }
   s.planned_joint_risk_independent = 1.0 - survive;
   double sum_all = 0.0, span_all = 0.0, sum_ok = 0.0, span_ok = 0.0;
@@ -86,6 +88,37 @@ FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::
   return s;
 }
 
+namespace {
+
+bool joint(const FleetEvalSummary& s) { return s.planner == "joint"; }
+
+/// The bound UAV u's pair was solved for (δ/n for the baseline).
+double uav_delta(const FleetEvalSummary& s, const FleetUavResult& u) { return u.delta.value_or(s.pair_delta); }
+
+json to_json(const FleetAllocationReport& a) {
+  return {{"status", a.status},
+          {"lambda", a.lambda},
+          {"delta_sum", a.delta_sum},
+          {"relaxed_sum_time_s", a.relaxed_time_s},
+          {"certified_sum_time_s", a.certified_time_s},
+          {"lower_bound_s", a.lower_bound},
+          {"gap", a.gap},
+          {"binding_gap", a.binding_gap ? json(*a.binding_gap) : json(nullptr)},
+          {"relaxed_lower_bound_s", a.relaxed_lower_bound},
+          {"binding", a.binding},
+          {"search", a.search},
+          {"bindings", a.bindings},
+          {"bindings_scored", a.scored},
+          {"bindings_pruned", a.pruned},
+          {"round_robin_sum_time_s", a.round_robin_time_s},
+          {"passes", a.passes},
+          {"models_s", a.models_s},
+          {"search_s", a.search_s},
+          {"certify_s", a.certify_s}};
+}
+
+}  // namespace
+
 json to_json(const FleetEvalSummary& s) {
   json uavs = json::array();
   for (const auto& u : s.uavs) {
@@ -94,7 +127,12 @@ json to_json(const FleetEvalSummary& s) {
     j["ugv"] = u.ugv_id;
     j["seed"] = u.seed;
     j["solve_s"] = u.solve_s;
-    j["meets_pair_delta"] = meets_bound(u.summary, s.pair_delta);
+    j["uav_delta"] = uav_delta(s, u);
+    j["meets_uav_delta"] = meets_bound(u.summary, uav_delta(s, u));
+    if (joint(s))
+      j["mixed"] = u.mixed;
+    else
+      j["meets_pair_delta"] = meets_bound(u.summary, s.pair_delta);
     uavs.push_back(std::move(j));
   }
   json ugvs = json::array();
@@ -106,12 +144,11 @@ json to_json(const FleetEvalSummary& s) {
                     {"shared", s.ugv_uavs[g].size() > 1},
                     {"avg_rendezvous", s.avg_rendezvous_per_ugv[g]}});
   }
-  return {{"fleet", s.fleet},
+  json out = {{"fleet", s.fleet},
           {"hash", s.hash},
-          {"baseline", "independent_pairs"},
-          {"binding", "round_robin"},
+          {"planner", s.planner},
           {"delta", s.delta},
-          {"pair_delta", s.pair_delta},
+          {"planned_sum_time_s", s.planned_sum_time_s},
           {"trials", s.trials},
           {"joint_failures", s.joint_failures},
           {"joint_failure_rate", s.joint_failure_rate},
@@ -127,29 +164,61 @@ json to_json(const FleetEvalSummary& s) {
           {"elapsed_s", s.elapsed_s},
           {"uavs", uavs},
           {"ugvs", ugvs}};
+  if (joint(s) && s.allocation) {
+    out["binding"] = s.allocation->binding == "search" ? "searched" : s.allocation->binding;
+    out["allocation"] = to_json(*s.allocation);
+  } else {
+    out["baseline"] = "independent_pairs";
+    out["binding"] = "round_robin";
+    out["pair_delta"] = s.pair_delta;
+  }
+  return out;
 }
 
 std::string format_fleet_report(const FleetEvalSummary& s) {
-  std::string out = fmt("baseline independent pairs (UAV i -> UGV i mod %zu), each pair solved for delta / %zu = %.6g, "
-                        "blind to the other UAVs\n",
-                        s.ugv_ids.size(), s.uavs.size(), s.pair_delta);
+  std::string out;
+  if (joint(s) && s.allocation) {
+    const auto& a = *s.allocation;
+    out = fmt("joint planner: one common multiplier lambda* = %.6g over the %zu UAVs' Lagrangians (%s), sum of "
+              "delta_i = %.6g <= delta %.6g\n",
+              a.lambda, s.uavs.size(), a.status.c_str(), a.delta_sum, s.delta);
+    if (a.search == "fixed")
+      out += fmt("  binding round robin (UAV i -> UGV i mod %zu), fixed\n", s.ugv_ids.size());
+    else
+      out += fmt("  binding searched (%s): %d of %lld bindings allocated, %lld proven no better by their dual bound; "
+                 "round robin would give %.1f s\n",
+                 a.search.c_str(), a.scored, static_cast<long long>(a.bindings), static_cast<long long>(a.pruned),
+                 a.round_robin_time_s);
+    out += fmt("  sum of E[T_i] %.3f s certified by the UAVs' exact solves (allocation %.3f s); joint dual bound "
+               "%.3f s, gap %.2g",
+               a.certified_time_s, a.relaxed_time_s, a.lower_bound, a.gap);
+    if (a.binding_gap) out += fmt("; over every binding %.3f s, gap %.2g", a.relaxed_lower_bound, *a.binding_gap);
+    out += fmt("\n  %d backward passes; models %.2f s, allocation and search %.2f s, exact solves %.2f s\n", a.passes,
+               a.models_s, a.search_s, a.certify_s);
+  } else {
+    out = fmt("baseline independent pairs (UAV i -> UGV i mod %zu), each pair solved for delta / %zu = %.6g, "
+              "blind to the other UAVs\n",
+              s.ugv_ids.size(), s.uavs.size(), s.pair_delta);
+  }
   for (std::size_t g = 0; g < s.ugv_ids.size(); ++g) {
     std::string bound;
     for (const int i : s.ugv_uavs[g]) bound += (bound.empty() ? "" : ", ") + s.uavs[static_cast<std::size_t>(i)].uav_id;
     out += fmt("  %-8s serves %s%s\n", s.ugv_ids[g].c_str(), bound.empty() ? "no UAV" : bound.c_str(),
-               s.ugv_uavs[g].size() > 1
-                   ? ": several UAVs count on this UGV, each as if it were alone (their rendezvous may collide; the "
-                     "joint planner must fix this)"
-                   : "");
+               s.ugv_uavs[g].size() <= 1 ? ""
+               : joint(s) ? ": several UAVs count on this UGV, each UAV's model as if it were alone (their rendezvous "
+                            "may collide; not modelled yet, docs/solver.md)"
+                          : ": several UAVs count on this UGV, each as if it were alone (their rendezvous may collide; the "
+                            "joint planner must fix this)");
   }
-  out += fmt("\n%-8s %-8s %9s %9s %-19s %9s %9s %8s %8s\n", "UAV", "UGV", "planned", "failures", "rate [95% Wilson]",
-             "time ok", "time all", "rdv", "solve");
+  out += fmt("\n%-8s %-8s %9s %9s %9s %-19s %9s %9s %8s %8s\n", "UAV", "UGV", "delta_i", "planned", "failures",
+             "rate [95% Wilson]", "time ok", "time all", "rdv", "solve");
   for (const auto& u : s.uavs) {
     const auto& m = u.summary;
-    out += fmt("%-8s %-8s %9.5f %9d %.4f [%.4f,%.4f] %8.0fs %8.0fs %8.2f %7.2fs%s\n", u.uav_id.c_str(), u.ugv_id.c_str(),
-               u.planned.risk, m.failures, m.failure_rate, m.failure_rate_ci95.lo, m.failure_rate_ci95.hi,
-               m.avg_time_success_s, m.avg_time_all_s, m.avg_rendezvous_all, u.solve_s,
-               meets_bound(m, s.pair_delta) ? "" : "  above delta/n");
+    const double d = uav_delta(s, u);
+    out += fmt("%-8s %-8s %9.5f %9.5f %9d %.4f [%.4f,%.4f] %8.0fs %8.0fs %8.2f %7.2fs%s%s\n", u.uav_id.c_str(),
+               u.ugv_id.c_str(), d, u.planned.risk, m.failures, m.failure_rate, m.failure_rate_ci95.lo,
+               m.failure_rate_ci95.hi, m.avg_time_success_s, m.avg_time_all_s, m.avg_rendezvous_all, u.solve_s,
+               u.mixed ? "  mixed" : "", meets_bound(m, d) ? "" : (joint(s) ? "  above delta_i" : "  above delta/n"));
   }
   out += "\n";
   out += fmt("%-40s %.5f [%.5f, %.5f] (%d of %d trials)  delta %.6g%s\n", "Joint failure rate (any UAV failed)",
@@ -157,6 +226,7 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
              s.delta, s.joint_failure_rate_ci95.lo <= s.delta ? "" : "  ABOVE delta");
   out += fmt("%-40s %.5f independent, %.5f union bound\n", "Planned joint risk", s.planned_joint_risk_independent,
              s.planned_joint_risk_union);
+  out += fmt("%-40s %.1f s\n", "Planned sum of expected tour times", s.planned_sum_time_s);
   out += fmt("%-40s %.1f s (all trials), %.1f s (%d trials all completed)\n", "Sum of tour times", s.avg_sum_time_all_s,
              s.avg_sum_time_success_s, s.joint_successes);
   out += fmt("%-40s %.1f s (all trials), %.1f s (all completed)\n", "Makespan (longest tour)", s.avg_makespan_all_s,

@@ -56,10 +56,13 @@ struct EvaluateArgs {
   std::string convergence;
   std::string paper_results;
   bool json = false;
+  /// A fleet's planner and binding (evaluate_fleet.cpp); empty: the defaults (joint, search).
+  std::string fleet_planner;
+  std::string fleet_binding;
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);
-/// evaluate on a fleet scenario: the independent-pairs baseline (evaluate_fleet.cpp).
+/// evaluate on a fleet scenario: the joint planner or the independent-pairs baseline (evaluate_fleet.cpp).
 int run_evaluate_fleet(const EvaluateArgs& a);
 
 struct CompareArgs {

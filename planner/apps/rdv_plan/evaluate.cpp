@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
   auto* cmd = app.add_subcommand("evaluate", "Monte Carlo evaluation: the paper's Fig. 5 rows, ours beside the paper's (a fleet scenario: the "
-                                 "independent-pairs baseline, docs/evaluation.md)");
+                                 "joint planner or the independent-pairs baseline, docs/evaluation.md)");
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trials", a.trials, "Number of trials")->check(common::count_range(1, kMaxTrials));
@@ -40,6 +40,14 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
                   "The paper's numbers (default: <scenario dir>/reference/paper_results.json, when it exists)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a.json, "Print one JSON object");
+  cmd->add_option("--fleet-planner", a.fleet_planner,
+                  "A fleet scenario's planner: joint (default: the binding searched, delta allocated by one common "
+                  "multiplier, each UAV certified at its delta_i) or independent (the baseline: round robin, delta/n "
+                  "each; docs/evaluation.md, \"Fleets\")")
+      ->check(CLI::IsMember({"joint", "independent"}));
+  cmd->add_option("--fleet-binding", a.fleet_binding,
+                  "The joint planner's UAV -> UGV binding: search (default) or round_robin (UAV i -> UGV i mod m)")
+      ->check(CLI::IsMember({"search", "round_robin"}));
   add_replan_options(cmd, a.plan);
   return cmd;
 }
@@ -72,6 +80,9 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 
 int run_evaluate(const EvaluateArgs& a) {
   if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
+  if (!a.fleet_planner.empty() || !a.fleet_binding.empty())
+    throw UsageError(std::string(a.fleet_planner.empty() ? "--fleet-binding" : "--fleet-planner") +
+                     ": the scenario is not a fleet (docs/scenario.md, \"Fleets\")");
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);
   const bool model_mode = a.mode == "model";

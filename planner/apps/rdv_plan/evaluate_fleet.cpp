@@ -1,7 +1,10 @@
-// rdv_plan evaluate on a fleet scenario: the "independent pairs" baseline (docs/evaluation.md,
-// "Fleets: independent pairs"). Each UAV i is bound to UGV i mod m; its pair's single-pair
-// scenario (common::Fleet::pair) is solved for delta / n and flown by the physical Monte Carlo,
-// exactly as single-pair evaluate does; mission::summarize_fleet joins the trials.
+// rdv_plan evaluate on a fleet scenario (docs/evaluation.md, "Fleets"): the joint planner
+// (planner::plan_fleet: the binding searched, delta allocated by one common multiplier, each UAV
+// certified by its exact solve at delta_i) or the "independent pairs" baseline (UAV i bound to UGV
+// i mod m, each pair solved for delta / n). Either way each UAV's pair (common::Fleet::pair) is
+// flown by the physical Monte Carlo exactly as single-pair evaluate does, and
+// mission::summarize_fleet joins the trials.
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -13,6 +16,7 @@
 #include "commands.hpp"
 #include "rdv/common/fleet.hpp"
 #include "rdv/mission/fleet_evaluation.hpp"
+#include "rdv/planner/fleet_allocation.hpp"
 #include "rdv/planner/model_size.hpp"
 
 namespace rdv::cli {
@@ -41,6 +45,132 @@ void check_fleet_options(const EvaluateArgs& a) {
   if (why) throw UsageError(why);
 }
 
+
+/// What flying the UAVs' plans gathers: their results and trials, in UAV order.
+struct Flown {
+  std::vector<ms::FleetUavResult> results;
+  std::vector<std::vector<pl::TrialResult>> trials;
+  std::string decider;
+  int battery_levels = 0;
+  long long states = 0;
+};
+
+/// UAV i's plan (its pair with UGV g, its policy) flown by the physical Monte Carlo from
+/// uav_seed(seed, i), as single-pair evaluate flies one.
+void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const common::World>& world,
+         std::shared_ptr<const pl::Policy> policy, std::shared_ptr<const pl::Cmdp> model, double solve_s,
+         const EvaluateArgs& a, common::ProgressBar* bar, Flown& f, ms::FleetUavResult r) {
+  r.uav_id = fleet.uavs[static_cast<std::size_t>(i)].id;
+  r.ugv_id = fleet.ugvs[static_cast<std::size_t>(g)].id;
+  r.ugv = g;
+  r.seed = ms::uav_seed(a.plan.seed, i);
+  r.solve_s = solve_s;
+  const auto d = policy_decider(policy, std::move(model), a.plan, true);
+  double elapsed = 0.0;
+  f.trials.push_back(run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar, &elapsed));
+  r.summary = ms::summarize(f.trials.back(), ms::EvalMode::kPhysical);
+  r.summary.elapsed_s = elapsed;
+  r.base = ms::tour_baseline(world->scenario);
+  r.planned = policy->info;
+  if (f.decider.empty()) f.decider = d->name();
+  f.battery_levels = policy->disc.battery_levels;
+  f.states += policy->state_count();
+  f.results.push_back(std::move(r));
+}
+
+/// The baseline: UAV i with UGV i mod m, its pair solved for delta / n.
+Flown fly_independent_pairs(const common::Fleet& fleet, double delta, const EvaluateArgs& a, common::ProgressBar* bar) {
+  const int n = fleet.uav_count();
+  const double pd = ms::pair_delta(delta, n);
+  const auto binding = ms::round_robin_binding(n, fleet.ugv_count());
+  Flown f;
+  for (int i = 0; i < n; ++i) {
+    const int g = binding[static_cast<std::size_t>(i)];
+    common::Scenario s = fleet.pair(i, g);
+    s.planning.delta = pd;
+    const auto world = std::make_shared<const common::World>(std::move(s));
+    const std::string name = fleet.uavs[static_cast<std::size_t>(i)].id + " (with " + fleet.ugvs[static_cast<std::size_t>(g)].id + ")";
+    std::shared_ptr<const pl::Cmdp> model;
+    std::shared_ptr<const pl::Policy> policy;
+    double solve_s = 0.0;
+    try {
+      policy = solve_policy(world, pd, a.plan, bar, &model, &solve_s);
+    } catch (const Infeasible& e) {
+      throw Infeasible(name + ": " + e.what());
+    } catch (const rdv::Error& e) {
+      throw rdv::Error(name + ": " + e.what());
+    }
+    fly(fleet, i, g, world, std::move(policy), std::move(model), solve_s, a, bar, f, {});
+  }
+  return f;
+}
+
+/// The joint planner: planner::plan_fleet, then every UAV's certified policy flown.
+Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a, common::ProgressBar* bar,
+                ms::FleetAllocationReport& report) {
+  const int n = fleet.uav_count();
+  pl::FleetPlanOptions opt;
+  opt.lagrangian_only = a.plan.solver == "lagrangian";
+  opt.solve.progress = bar;
+  if (a.fleet_binding == "round_robin") opt.binding = ms::round_robin_binding(n, fleet.ugv_count());
+  opt.before_model = [&](int, int, const std::shared_ptr<const common::World>& world) {
+    (void)guard_solve(world, pl::discretization_of(world->scenario), delta, a.plan.max_memory, a.plan.max_time);
+  };
+  const pl::FleetPlan plan = pl::plan_fleet(fleet, delta, opt);
+  const auto& alloc = plan.search.allocation;
+  if (alloc.status == pl::AllocationStatus::kInfeasible) {
+    std::string per;
+    for (int i = 0; i < n; ++i) {
+      const auto& u = alloc.uavs[static_cast<std::size_t>(i)];
+      per += (i ? ", " : "") + fleet.uavs[static_cast<std::size_t>(i)].id + " " +
+             std::to_string(u.low.value.risk).substr(0, 8) + " with " +
+             fleet.ugvs[static_cast<std::size_t>(u.low.option)].id;
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "infeasible: delta = %.9g is below the fleet's smallest achievable joint risk %.9g",
+                  delta, plan.search.method == "fixed" ? alloc.min_risk : plan.search.relaxed.min_risk);
+    throw Infeasible(std::string(buf) + " (the sum of the UAVs' smallest risks: " + per + ")");
+  }
+  report.status = pl::to_string(alloc.status);
+  report.lambda = alloc.lambda;
+  report.delta_sum = alloc.delta_sum;
+  report.relaxed_time_s = alloc.expected_time_s;
+  report.certified_time_s = plan.certified_time_s;
+  report.lower_bound = alloc.lower_bound;
+  report.gap = plan.gap;
+  report.binding_gap = plan.binding_gap;
+  report.relaxed_lower_bound = plan.search.relaxed.lower_bound;
+  report.binding = opt.binding ? "round_robin" : "search";
+  report.search = plan.search.method;
+  report.bindings = plan.search.bindings;
+  report.scored = plan.search.scored;
+  report.pruned = plan.search.pruned;
+  report.round_robin_time_s = plan.search.start_time_s;
+  report.passes = plan.passes;
+  report.models_s = plan.models_s;
+  report.search_s = plan.search_s;
+  report.certify_s = plan.certify_s;
+  Flown f;
+  for (int i = 0; i < n; ++i) {
+    const auto& u = plan.uavs[static_cast<std::size_t>(i)];
+    const std::string name = fleet.uavs[static_cast<std::size_t>(i)].id + " (with " + fleet.ugvs[static_cast<std::size_t>(u.ugv)].id + ")";
+    std::shared_ptr<const pl::Cmdp> model;
+    std::shared_ptr<const pl::Policy> policy;
+    try {
+      policy = policy_of(u.result, u.delta, &model);
+    } catch (const Infeasible& e) {
+      throw Infeasible(name + ": " + e.what());
+    } catch (const rdv::Error& e) {
+      throw rdv::Error(name + ": " + e.what());
+    }
+    ms::FleetUavResult r;
+    r.delta = u.delta;
+    r.mixed = alloc.uavs[static_cast<std::size_t>(i)].mixed;
+    fly(fleet, i, u.ugv, u.world, std::move(policy), std::move(model), u.solve_s, a, bar, f, std::move(r));
+  }
+  return f;
+}
+
 }  // namespace
 
 int run_evaluate_fleet(const EvaluateArgs& a) {
@@ -53,48 +183,26 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
                        static_cast<double>(a.trials) * n, sizeof(pl::TrialResult), max_memory_bytes(a.plan.max_memory),
                        "use fewer trials, or raise --max-memory");
   const double delta = fleet.planning.delta;
-  const double pd = ms::pair_delta(delta, n);
-  const auto binding = ms::round_robin_binding(n, fleet.ugv_count());
-
-  std::vector<ms::FleetUavResult> results;
-  std::vector<std::vector<pl::TrialResult>> trials;
-  std::string decider;
-  int battery_levels = 0;
-  long long states = 0;
-  for (int i = 0; i < n; ++i) {
-    const int g = binding[static_cast<std::size_t>(i)];
-    common::Scenario s = fleet.pair(i, g);
-    s.planning.delta = pd;
-    const auto world = std::make_shared<const common::World>(std::move(s));
-    ms::FleetUavResult r;
-    r.uav_id = fleet.uavs[static_cast<std::size_t>(i)].id;
-    r.ugv_id = fleet.ugvs[static_cast<std::size_t>(g)].id;
-    r.ugv = g;
-    r.seed = ms::uav_seed(a.plan.seed, i);
-    std::shared_ptr<const pl::Cmdp> model;
-    std::shared_ptr<const pl::Policy> policy;
-    try {
-      policy = solve_policy(world, pd, a.plan, bar.get(), &model, &r.solve_s);
-    } catch (const Infeasible& e) {
-      throw Infeasible(r.uav_id + " (with " + r.ugv_id + "): " + e.what());
-    } catch (const rdv::Error& e) {
-      throw rdv::Error(r.uav_id + " (with " + r.ugv_id + "): " + e.what());
-    }
-    const auto d = policy_decider(policy, model, a.plan, true);
-    double elapsed = 0.0;
-    trials.push_back(run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar.get(), &elapsed));
-    r.summary = ms::summarize(trials.back(), ms::EvalMode::kPhysical);
-    r.summary.elapsed_s = elapsed;
-    r.base = ms::tour_baseline(world->scenario);
-    r.planned = policy->info;
-    if (decider.empty()) decider = d->name();
-    battery_levels = policy->disc.battery_levels;
-    states += policy->state_count();
-    results.push_back(std::move(r));
+  const bool joint = a.fleet_planner != "independent";
+  if (!joint && !a.fleet_binding.empty())
+    throw UsageError("--fleet-binding: the independent-pairs baseline binds round robin (give --fleet-planner joint)");
+  const auto t0 = std::chrono::steady_clock::now();
+  ms::FleetAllocationReport report;
+  Flown f = joint ? fly_joint(fleet, delta, a, bar.get(), report) : fly_independent_pairs(fleet, delta, a, bar.get());
+  const double wall_s = seconds_since(t0);
+  auto& results = f.results;
+  auto& trials = f.trials;
+  const std::string& decider = f.decider;
+  const int battery_levels = f.battery_levels;
+  const long long states = f.states;
+  auto s = ms::summarize_fleet(fleet, delta, std::move(results), trials);
+  if (joint) {
+    s.planner = "joint";
+    s.allocation = report;
   }
-  const auto s = ms::summarize_fleet(fleet, delta, std::move(results), trials);
   if (a.json) {
     json j = ms::to_json(s);
+    j["wall_s"] = wall_s;
     j["scenario"] = fleet.name;
     j["decider"] = decider;
     j["seed"] = a.plan.seed;
@@ -109,6 +217,7 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
               fleet.ugv_count() == 1 ? "" : "s", delta, decider.c_str(),
               static_cast<unsigned long long>(a.plan.seed), s.trials);
   std::printf("%s", ms::format_fleet_report(s).c_str());
+  std::printf("%-40s %.3f s\n", "Wall time (plan and trials)", wall_s);
   return kExitOk;
 }
 

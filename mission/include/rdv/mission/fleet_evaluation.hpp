@@ -1,14 +1,17 @@
 #pragma once
 
-// The "independent pairs" baseline of a fleet (docs/evaluation.md, "Fleets: independent
-// pairs"): UAV i is bound to UGV i mod m and flies today's single-pair policy, solved for
-// δ/n (n UAVs; the union bound gives P(any UAV fails) <= Σ δ/n = δ), blind to the other UAVs.
-// Several UAVs may count on the same UGV at the same time: the joint planner must fix that,
-// this baseline only measures what the pairs promise. Each pair is the single-pair Scenario
-// common::Fleet::pair builds, solved and flown by the single-pair machinery (solve,
-// simulate_batch); this file only binds, seeds and summarizes.
+// The evaluation of a fleet (docs/evaluation.md, "Fleets"): its two planners flown the same
+// way. The "independent pairs" baseline: UAV i is bound to UGV i mod m and flies today's
+// single-pair policy, solved for δ/n (n UAVs; the union bound gives P(any UAV fails) <= Σ δ/n =
+// δ), blind to the other UAVs. The joint planner (planner/fleet_allocation.hpp): the binding
+// searched and δ allocated by one common multiplier, Σ δ_i <= δ, each UAV's part certified by
+// its exact single-pair solve at δ_i. Either way each UAV flies its pair's single-pair Scenario
+// (common::Fleet::pair) in the single-pair physical simulator, as if its UGV served it alone:
+// several UAVs may count on the same UGV at the same time (neither planner models that yet).
+// This file only binds, seeds and summarizes.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,13 +44,42 @@ struct FleetUavResult {
   TourBaseline base;          ///< its tour at best range
   planner::PolicyInfo planned;  ///< its pair's solve
   double solve_s = 0.0;
+  /// The risk bound its pair was solved for: δ/n for the baseline (summarize_fleet's default),
+  /// δ_i for the joint planner.
+  std::optional<double> delta;
+  bool mixed = false;  ///< joint: the one UAV whose δ_i lies strictly between its two policies at λ*
+};
+
+/// The joint planner's allocation and binding search, as reported (planner::FleetPlan).
+struct FleetAllocationReport {
+  std::string status;                ///< planner::AllocationStatus
+  double lambda = 0.0;               ///< the common multiplier λ*
+  double delta_sum = 0.0;            ///< Σ δ_i <= δ
+  double relaxed_time_s = 0.0;       ///< Σ V_i(δ_i) of the allocation
+  double certified_time_s = 0.0;     ///< Σ of the exact solves' expected times
+  double lower_bound = 0.0;          ///< the binding's joint dual bound
+  double gap = 0.0;                  ///< (certified − lower_bound) / certified
+  std::optional<double> binding_gap; ///< against the relaxation over every binding (a search)
+  double relaxed_lower_bound = 0.0;  ///< that relaxation's dual bound
+  std::string binding;               ///< "search" or "round_robin"
+  std::string search;                ///< "exhaustive", "local" or "fixed"
+  std::int64_t bindings = 0;
+  int scored = 0;
+  std::int64_t pruned = 0;
+  double round_robin_time_s = 0.0;   ///< Σ E[T] of the round-robin binding under the joint allocation
+  int passes = 0;
+  double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 
 struct FleetEvalSummary {
   std::string fleet;
   std::string hash;
+  std::string planner = "independent_pairs";  ///< or "joint"
   double delta = 0.0;       ///< the joint bound
-  double pair_delta = 0.0;  ///< δ / n, each pair's
+  double pair_delta = 0.0;  ///< δ / n, each pair's (the baseline's)
+  /// Σ of the UAVs' planned expected tour times (their solves' E[T_i]: the objective).
+  double planned_sum_time_s = 0.0;
+  std::optional<FleetAllocationReport> allocation;  ///< the joint planner's
   int trials = 0;
   std::vector<FleetUavResult> uavs;
   /// Trial t fails jointly when any UAV failed in its trial t.
@@ -72,15 +104,16 @@ struct FleetEvalSummary {
   double elapsed_s = 0.0;  ///< wall time of all trials
 };
 
-/// The summary of the baseline: `results[i]` is UAV i's result (its summary filled in), its
-/// trials `trials[i]` (the same count for every UAV, in trial order).
+/// The summary of a fleet's trials: `results[i]` is UAV i's result (its summary filled in; a
+/// missing `delta` is δ/n), its trials `trials[i]` (the same count for every UAV, in trial
+/// order). The joint planner's caller sets `planner` and `allocation` afterwards.
 FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::vector<FleetUavResult> results,
                                  const std::vector<std::vector<TrialResult>>& trials);
 
 /// One JSON object (docs/evaluation.md lists its fields).
 nlohmann::json to_json(const FleetEvalSummary& s);
-/// The text report: the binding (with a note for every UGV several UAVs count on), per-UAV rows,
-/// the joint rows.
+/// The text report: the planner and binding (with a note for every UGV several UAVs count on),
+/// per-UAV rows, the joint rows.
 std::string format_fleet_report(const FleetEvalSummary& s);
 
 }  // namespace rdv::mission

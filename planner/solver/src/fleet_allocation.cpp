@@ -1,0 +1,494 @@
+#include "rdv/planner/fleet_allocation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <utility>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/risk_bound.hpp"
+
+namespace rdv::planner {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The fleet's best responses at one λ: one per UAV, and their sums.
+struct Joint {
+  std::vector<FleetResponse> r;
+  double time = 0.0;
+  double risk = 0.0;
+};
+
+Joint joint_of(std::vector<FleetResponse> r) {
+  Joint j;
+  j.r = std::move(r);
+  for (const auto& x : j.r) {
+    j.time += x.value.expected_time_s;
+    j.risk += x.value.risk;
+  }
+  return j;
+}
+
+/// The joint dual's line of `j` at λ: Σ T_i + λ (Σ R_i − δ).
+double dual(const Joint& j, double lambda, double delta) { return j.time + lambda * (j.risk - delta); }
+
+/// T + λ R, the order of a best response; ties (1e-12 relative) to the lower risk.
+bool better(const PolicyValue& a, const PolicyValue& b, double lambda) {
+  const double qa = a.expected_time_s + lambda * a.risk;
+  const double qb = b.expected_time_s + lambda * b.risk;
+  const double tol = 1e-12 * std::max(std::abs(qa), std::abs(qb));
+  if (qa < qb - tol) return true;
+  if (qa > qb + tol) return false;
+  return a.risk < b.risk;
+}
+
+}  // namespace
+
+const PolicyValue& ResponseCurve::at(double lambda) {
+  const auto it = at_.find(lambda);
+  if (it != at_.end()) return it->second;
+  ++passes_;
+  return at_.emplace(lambda, best_response(*model_, lambda).value).first->second;
+}
+
+const PolicyValue& ResponseCurve::min_risk() {
+  if (!min_risk_) {
+    ++passes_;
+    min_risk_ = min_risk_policy(*model_).value;
+  }
+  return *min_risk_;
+}
+
+const PolicyValue* ResponseCurve::cached(double lambda) const {
+  const auto it = at_.find(lambda);
+  return it == at_.end() ? nullptr : &it->second;
+}
+
+UavOracle curve_oracle(ResponseCurve& c) {
+  return {[&c](double lambda) { return FleetResponse{c.at(lambda), c.option()}; },
+          [&c] { return FleetResponse{c.min_risk(), c.option()}; }};
+}
+
+UavOracle binding_free_oracle(std::vector<ResponseCurve*> curves) {
+  if (curves.empty()) throw InputError("binding_free_oracle: a UAV needs at least one UGV");
+  return {[curves](double lambda) {
+            FleetResponse best{curves[0]->at(lambda), curves[0]->option()};
+            for (std::size_t j = 1; j < curves.size(); ++j) {
+              const auto& v = curves[j]->at(lambda);
+              if (better(v, best.value, lambda)) best = {v, curves[j]->option()};
+            }
+            return best;
+          },
+          [curves] {
+            FleetResponse best{curves[0]->min_risk(), curves[0]->option()};
+            for (std::size_t j = 1; j < curves.size(); ++j) {
+              const auto& v = curves[j]->min_risk();
+              if (v.risk < best.value.risk - 1e-15 ||
+                  (v.risk <= best.value.risk + 1e-15 && v.expected_time_s < best.value.expected_time_s))
+                best = {v, curves[j]->option()};
+            }
+            return best;
+          }};
+}
+
+const char* to_string(AllocationStatus s) {
+  switch (s) {
+    case AllocationStatus::kUnconstrained: return "unconstrained";
+    case AllocationStatus::kConstrained: return "constrained";
+    case AllocationStatus::kInfeasible: return "infeasible";
+  }
+  return "?";
+}
+
+RiskAllocation allocate_risk(const std::vector<UavOracle>& uavs, double delta, double rel_tol) {
+  common::check_risk_bound(delta, "delta");
+  if (uavs.empty()) throw InputError("allocate_risk: a fleet needs at least one UAV");
+  const std::size_t n = uavs.size();
+  RiskAllocation a;
+  a.delta = delta;
+  a.uavs.resize(n);
+  auto at = [&](double lambda) {
+    std::vector<FleetResponse> r;
+    r.reserve(n);
+    for (const auto& u : uavs) r.push_back(u.at(lambda));
+    ++a.evaluations;
+    a.lambdas.push_back(lambda);
+    return joint_of(std::move(r));
+  };
+  Joint jmin;
+  {
+    std::vector<FleetResponse> r;
+    for (const auto& u : uavs) r.push_back(u.min_risk());
+    jmin = joint_of(std::move(r));
+  }
+  a.min_risk = jmin.risk;
+  // Each UAV at one policy (low = high = `j`'s), plus an equal share of the slack δ − Σ risk:
+  // its policy stays optimal for any δ_i above its risk (unconstrained, or the min-risk one).
+  auto at_policies = [&](const Joint& j, double slack) {
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& u = a.uavs[i];
+      u.low = u.high = j.r[i];
+      u.delta = j.r[i].value.risk + slack / static_cast<double>(n);
+      u.expected_time_s = j.r[i].value.expected_time_s;
+    }
+  };
+  // Feasibility on the risks as computed, without a tolerance (solve_lagrangian's rule).
+  if (jmin.risk > delta) {
+    a.status = AllocationStatus::kInfeasible;
+    at_policies(jmin, 0.0);
+    a.lower_bound = -kInf;
+    a.expected_time_s = jmin.time;
+    a.delta_sum = jmin.risk;
+    return a;
+  }
+  const Joint j0 = at(0.0);
+  a.lower_bound = dual(j0, 0.0, delta);
+  if (j0.risk <= delta) {
+    a.status = AllocationStatus::kUnconstrained;
+    at_policies(j0, delta - j0.risk);
+  } else {
+    // The joint dual G(λ) = Σ_i min_π (T_i + λ R_i) − λ δ is concave and piecewise linear; a
+    // joint best response is one of its lines (slope Σ R_i − δ). As solve_lagrangian does for
+    // one UAV: intersect the lines of the two bracketing joint responses and ask every UAV for
+    // its best response there, until it is no better than the intersection (both lines support
+    // G at λ*), or it replaces one end.
+    a.status = AllocationStatus::kConstrained;
+    double lo = 0.0, hi = kInf;
+    Joint plo = j0, phi = jmin;
+    bool converged = false;
+    auto intersect = [&](int max_open) {
+      for (int guard = 0; guard < 200; ++guard) {
+        if (!std::isfinite(hi) && guard >= max_open) return;
+        const double slope_lo = plo.risk - delta;  // > 0
+        const double slope_hi = phi.risk - delta;  // <= 0
+        const double lx = (phi.time - plo.time) / (slope_lo - slope_hi);
+        if (!(lx > lo && lx < hi)) {  // numerically converged
+          converged = std::isfinite(hi);
+          return;
+        }
+        const double gx = plo.time + lx * slope_lo;
+        Joint p = at(lx);
+        const double gp = dual(p, lx, delta);
+        a.lower_bound = std::max(a.lower_bound, gp);
+        if (gp >= gx - rel_tol * std::abs(gx)) {
+          hi = lx;  // λ* found; the bracketing pair is optimal at lx
+          converged = true;
+          return;
+        }
+        if (p.risk > delta) {
+          lo = lx;
+          plo = std::move(p);
+        } else {
+          hi = lx;
+          phi = std::move(p);
+        }
+      }
+    };
+    intersect(8);
+    if (!converged && !std::isfinite(hi)) {  // geometric search from lo
+      hi = lo > 0.0 ? 16.0 * lo : 1.0;
+      phi = at(hi);
+      while (phi.risk > delta) {
+        a.lower_bound = std::max(a.lower_bound, dual(phi, hi, delta));
+        lo = hi;
+        plo = std::move(phi);
+        hi *= 16.0;
+        if (hi > 1e18) {  // no finite multiplier reaches δ: the min-risk policies do
+          phi = jmin;
+          hi = kInf;
+          break;
+        }
+        phi = at(hi);
+      }
+      if (std::isfinite(hi)) {
+        a.lower_bound = std::max(a.lower_bound, dual(phi, hi, delta));
+        intersect(0);
+        converged = true;
+      }
+    }
+    if (!std::isfinite(hi)) {
+      // Σ min risk = δ up to the last bits: each UAV flies its min-risk policy.
+      a.lambda = lo;
+      at_policies(jmin, delta - jmin.risk);
+    } else {
+      a.lambda = hi;
+      // Every UAV's part of phi and of plo is optimal at λ* (their sums support G there and no
+      // UAV's term can be below its own minimum), phi's of no more risk than plo's: fill the
+      // UAVs' intervals [phi_i, plo_i] in UAV order with the slack δ − Σ phi_i. Every δ_i on its
+      // interval has the value T_i + λ* (R_i − δ_i) of either end (V_i is linear there), so
+      // any fill gives the same Σ V_i; this one mixes at most one UAV.
+      double slack = delta - phi.risk;
+      for (std::size_t i = 0; i < n; ++i) {
+        auto& u = a.uavs[i];
+        u.low = phi.r[i];
+        u.high = plo.r[i];
+        if (u.high.value.risk < u.low.value.risk) std::swap(u.low, u.high);
+        const double base = u.low.value.risk;
+        const double width = u.high.value.risk - base;
+        const double add = std::clamp(slack, 0.0, width);
+        slack -= add;
+        u.delta = add >= width ? u.high.value.risk : base + add;
+        u.mixed = add > 0.0 && add < width;
+        u.expected_time_s = width > 0.0 ? u.low.value.expected_time_s +
+                                              add / width * (u.high.value.expected_time_s - u.low.value.expected_time_s)
+                                        : u.low.value.expected_time_s;
+      }
+    }
+  }
+  // Σ δ_i <= δ exactly as computed: rounding of the fill may leave it an ulp above.
+  auto sum = [&] {
+    double s = 0.0;
+    for (const auto& u : a.uavs) s += u.delta;
+    return s;
+  };
+  for (int guard = 0; guard < 64 && sum() > delta; ++guard)
+    for (auto it = a.uavs.rbegin(); it != a.uavs.rend(); ++it)
+      if (it->delta > it->low.value.risk) {
+        it->delta = std::nextafter(it->delta, 0.0);
+        break;
+      }
+  a.delta_sum = sum();
+  a.expected_time_s = 0.0;
+  for (const auto& u : a.uavs) a.expected_time_s += u.expected_time_s;
+  return a;
+}
+
+namespace {
+
+/// Σ E[T] of an allocation, +inf when infeasible.
+double score_of(const RiskAllocation& a) {
+  return a.status == AllocationStatus::kInfeasible ? kInf : a.expected_time_s;
+}
+
+}  // namespace
+
+BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& curves, double delta,
+                             const std::vector<int>& start, const BindingSearchOptions& opt) {
+  const std::size_t n = curves.size();
+  if (n == 0) throw InputError("search_binding: a fleet needs at least one UAV");
+  const std::size_t m = curves[0].size();
+  for (const auto& c : curves)
+    if (c.size() != m || m == 0) throw InputError("search_binding: every UAV needs a curve for every UGV");
+  if (start.size() != n) throw InputError("search_binding: the start binding has the wrong size");
+  BindingSearch out;
+  out.bindings = 1;
+  for (std::size_t i = 0; i < n; ++i)
+    out.bindings = out.bindings > std::numeric_limits<std::int64_t>::max() / static_cast<std::int64_t>(m)
+                       ? std::numeric_limits<std::int64_t>::max()
+                       : out.bindings * static_cast<std::int64_t>(m);
+
+  // The relaxation: every UAV picks its UGV with its policy. Its dual bound bounds every
+  // binding's Σ E[T], and every curve is evaluated at its λ values.
+  {
+    std::vector<UavOracle> free;
+    for (const auto& c : curves) free.push_back(binding_free_oracle(c));
+    out.relaxed = allocate_risk(free, delta);
+  }
+  const std::vector<double> lambdas = out.relaxed.lambdas;
+  // A binding's dual bound from the cached responses: max over the relaxation's λ of
+  // Σ_i (T_ib(i) + λ R_ib(i)) − λ δ (weak duality: no allocation of that binding does better),
+  // +inf when its min-risk policies already exceed δ.
+  auto bound_of = [&](const std::vector<int>& b) {
+    double min_risk = 0.0;
+    for (std::size_t i = 0; i < n; ++i) min_risk += curves[i][static_cast<std::size_t>(b[i])]->min_risk().risk;
+    if (min_risk > delta) return kInf;
+    double best = -kInf;
+    for (const double l : lambdas) {
+      double g = -l * delta;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto* v = curves[i][static_cast<std::size_t>(b[i])]->cached(l);
+        g += v->expected_time_s + l * v->risk;
+      }
+      best = std::max(best, g);
+    }
+    return best;
+  };
+  auto allocate = [&](const std::vector<int>& b) {
+    std::vector<UavOracle> o;
+    for (std::size_t i = 0; i < n; ++i) o.push_back(curve_oracle(*curves[i][static_cast<std::size_t>(b[i])]));
+    ++out.scored;
+    return allocate_risk(o, delta);
+  };
+  double best = kInf;
+  auto consider = [&](const std::vector<int>& b) {
+    auto a = allocate(b);
+    const double s = score_of(a);
+    if (s < best || out.binding.empty()) {
+      best = s;
+      out.binding = b;
+      out.allocation = std::move(a);
+    }
+    return s;
+  };
+  auto prunable = [&](double bound) { return std::isfinite(best) && bound >= best - 1e-9 * std::abs(best); };
+
+  out.start_time_s = consider(start);
+  if (out.relaxed.status == AllocationStatus::kInfeasible) {
+    out.method = "exhaustive";  // every binding is infeasible: the relaxation's min risk exceeds δ
+    out.pruned = out.bindings - 1;
+    return out;
+  }
+  std::vector<int> relaxed_binding(n);
+  for (std::size_t i = 0; i < n; ++i) relaxed_binding[i] = out.relaxed.uavs[i].low.option;
+
+  if (out.bindings <= opt.exhaustive_limit) {
+    // Best first: every binding's dual bound, ascending; score until the next bound reaches the
+    // best score (every later binding is then no better).
+    out.method = "exhaustive";
+    std::vector<std::pair<double, std::vector<int>>> all;
+    all.reserve(static_cast<std::size_t>(out.bindings));
+    std::vector<int> b(n, 0);
+    for (std::int64_t k = 0; k < out.bindings; ++k) {
+      if (b != start) all.emplace_back(bound_of(b), b);
+      for (std::size_t i = 0; i < n; ++i) {  // the next binding, UAV 0 fastest
+        if (++b[i] < static_cast<int>(m)) break;
+        b[i] = 0;
+      }
+    }
+    std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::size_t k = 0;
+    for (; k < all.size(); ++k) {
+      if (!std::isfinite(all[k].first) || prunable(all[k].first)) break;
+      consider(all[k].second);
+    }
+    out.pruned = static_cast<std::int64_t>(all.size() - k);
+    return out;
+  }
+  // Local search: from the better of the start and the relaxation's binding, move one UAV to
+  // another UGV while that improves Σ E[T] (the best move each round); a move whose dual bound
+  // reaches the best score is not allocated.
+  out.method = "local";
+  if (relaxed_binding != start) consider(relaxed_binding);
+  for (bool improved = true; improved;) {
+    improved = false;
+    const std::vector<int> centre = out.binding;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = 0; j < m; ++j) {
+        if (static_cast<int>(j) == centre[i]) continue;
+        auto b = centre;
+        b[i] = static_cast<int>(j);
+        if (prunable(bound_of(b))) {
+          ++out.pruned;
+          continue;
+        }
+        const double before = best;
+        if (consider(b) < before - 1e-9 * std::abs(before)) improved = true;
+      }
+  }
+  return out;
+}
+
+FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOptions& opt) {
+  common::check_risk_bound(delta, "delta");
+  const int n = fleet.uav_count();
+  const int m = fleet.ugv_count();
+  if (opt.binding) {
+    if (static_cast<int>(opt.binding->size()) != n) throw InputError("plan_fleet: the binding names the wrong number of UAVs");
+    for (const int g : *opt.binding)
+      if (g < 0 || g >= m) throw InputError("plan_fleet: the binding names an unknown UGV");
+  }
+  auto pair_name = [&](int i, int j) {
+    return fleet.uavs[static_cast<std::size_t>(i)].id + " (with " + fleet.ugvs[static_cast<std::size_t>(j)].id + ")";
+  };
+  FleetPlan plan;
+  plan.delta = delta;
+  // The models: every pair for a search, the binding's pairs for a fixed one.
+  const auto t_models = Clock::now();
+  std::vector<std::vector<std::shared_ptr<const common::World>>> worlds(static_cast<std::size_t>(n),
+                                                                         std::vector<std::shared_ptr<const common::World>>(static_cast<std::size_t>(m)));
+  std::vector<std::vector<std::unique_ptr<ModelSolver>>> solvers(static_cast<std::size_t>(n));
+  std::vector<std::vector<std::unique_ptr<ResponseCurve>>> curves(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    solvers[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(m));
+    curves[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(m));
+    for (int j = 0; j < m; ++j) {
+      if (opt.binding && (*opt.binding)[static_cast<std::size_t>(i)] != j) continue;
+      try {
+        common::Scenario s = fleet.pair(i, j);
+        s.planning.delta = delta;
+        auto world = std::make_shared<const common::World>(std::move(s));
+        if (opt.before_model) opt.before_model(i, j, world);
+        SolveOptions o = opt.solve;
+        o.delta = delta;
+        o.disc = discretization_of(world->scenario);
+        auto solver = std::make_unique<ModelSolver>(world, o);
+        curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+            std::make_unique<ResponseCurve>(*solver->model(), j);
+        worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = std::move(world);
+        solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = std::move(solver);
+      } catch (const rdv::Error& e) {
+        throw rdv::Error(pair_name(i, j) + ": " + e.what());
+      }
+    }
+  }
+  plan.models_s = since(t_models);
+
+  const auto t_search = Clock::now();
+  if (opt.binding) {
+    std::vector<UavOracle> o;
+    for (int i = 0; i < n; ++i)
+      o.push_back(curve_oracle(*curves[static_cast<std::size_t>(i)][static_cast<std::size_t>((*opt.binding)[static_cast<std::size_t>(i)])]));
+    plan.search.method = "fixed";
+    plan.search.binding = *opt.binding;
+    plan.search.bindings = 1;
+    plan.search.scored = 1;
+    plan.search.allocation = allocate_risk(o, delta);
+    plan.search.start_time_s = score_of(plan.search.allocation);
+  } else {
+    std::vector<std::vector<ResponseCurve*>> c(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < m; ++j) c[static_cast<std::size_t>(i)].push_back(curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get());
+    std::vector<int> rr(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) rr[static_cast<std::size_t>(i)] = i % m;
+    plan.search = search_binding(c, delta, rr, opt.search);
+  }
+  for (const auto& row : curves)
+    for (const auto& c : row)
+      if (c) plan.passes += c->passes();
+  plan.search_s = since(t_search);
+  const auto& alloc = plan.search.allocation;
+  if (alloc.status == AllocationStatus::kInfeasible) return plan;
+
+  // Each UAV's part, certified by today's exact solve at its δ_i.
+  const auto t_certify = Clock::now();
+  for (int i = 0; i < n; ++i) {
+    const int j = plan.search.binding[static_cast<std::size_t>(i)];
+    FleetUavPlan u;
+    u.ugv = j;
+    u.delta = alloc.uavs[static_cast<std::size_t>(i)].delta;
+    common::Scenario s = worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]->scenario;
+    const auto t = Clock::now();
+    try {
+      if (opt.lagrangian_only) {
+        s.planning.delta = u.delta;
+        u.world = std::make_shared<const common::World>(std::move(s));
+        SolveOptions o = opt.solve;
+        o.delta = u.delta;
+        o.disc = discretization_of(u.world->scenario);
+        u.result = solve_lagrangian_only(u.world, o);
+      } else {
+        u.world = worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        u.result = solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]->solve(u.delta);
+      }
+    } catch (const rdv::Error& e) {
+      throw rdv::Error(pair_name(i, j) + ": " + e.what());
+    }
+    u.solve_s = since(t);
+    if (u.result.policy) plan.certified_time_s += u.result.policy->info.expected_time_s;
+    plan.uavs.push_back(std::move(u));
+  }
+  plan.certify_s = since(t_certify);
+  auto gap_to = [&](double bound) {
+    return plan.certified_time_s > 0.0 ? (plan.certified_time_s - bound) / plan.certified_time_s : 0.0;
+  };
+  plan.gap = gap_to(alloc.lower_bound);
+  if (plan.search.method != "fixed") plan.binding_gap = gap_to(plan.search.relaxed.lower_bound);
+  return plan;
+}
+
+}  // namespace rdv::planner
