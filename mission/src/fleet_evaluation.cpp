@@ -112,6 +112,7 @@ json to_json(const FleetAllocationReport& a) {
           {"bindings_pruned", a.pruned},
           {"round_robin_sum_time_s", a.round_robin_time_s},
           {"passes", a.passes},
+          {"reallocated", a.reallocated},
           {"models_s", a.models_s},
           {"search_s", a.search_s},
           {"certify_s", a.certify_s}};

@@ -218,25 +218,27 @@ RiskAllocation allocate_risk(const std::vector<UavOracle>& uavs, double delta, d
     } else {
       a.lambda = hi;
       // Every UAV's part of phi and of plo is optimal at λ* (their sums support G there and no
-      // UAV's term can be below its own minimum), phi's of no more risk than plo's: fill the
-      // UAVs' intervals [phi_i, plo_i] in UAV order with the slack δ − Σ phi_i. Every δ_i on its
-      // interval has the value T_i + λ* (R_i − δ_i) of either end (V_i is linear there), so
-      // any fill gives the same Σ V_i; this one mixes at most one UAV.
-      double slack = delta - phi.risk;
+      // UAV's term can be below its own minimum), phi's of no more risk than plo's. Every δ_i
+      // in its interval [phi_i, plo_i] has the value T_i + λ* (R_i − δ_i) of either end (V_i is
+      // linear there), so any split of the slack δ − Σ phi_i over the intervals gives the same
+      // Σ V_i. The split: the same fraction θ of every interval (independent of the UAVs'
+      // order; identical UAVs get identical δ_i). A vertex (one UAV strictly inside) exists too,
+      // and each UAV's exact solve randomizes in one state whatever its δ_i.
+      double width_sum = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         auto& u = a.uavs[i];
         u.low = phi.r[i];
         u.high = plo.r[i];
         if (u.high.value.risk < u.low.value.risk) std::swap(u.low, u.high);
+        width_sum += u.high.value.risk - u.low.value.risk;
+      }
+      const double theta = width_sum > 0.0 ? std::clamp((delta - phi.risk) / width_sum, 0.0, 1.0) : 0.0;
+      for (auto& u : a.uavs) {
         const double base = u.low.value.risk;
         const double width = u.high.value.risk - base;
-        const double add = std::clamp(slack, 0.0, width);
-        slack -= add;
-        u.delta = add >= width ? u.high.value.risk : base + add;
-        u.mixed = add > 0.0 && add < width;
-        u.expected_time_s = width > 0.0 ? u.low.value.expected_time_s +
-                                              add / width * (u.high.value.expected_time_s - u.low.value.expected_time_s)
-                                        : u.low.value.expected_time_s;
+        u.delta = theta >= 1.0 ? u.high.value.risk : base + theta * width;
+        u.mixed = width > 0.0 && theta > 0.0 && theta < 1.0;
+        u.expected_time_s = u.low.value.expected_time_s + theta * (u.high.value.expected_time_s - u.low.value.expected_time_s);
       }
     }
   }
@@ -473,7 +475,26 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
         u.result = solve_lagrangian_only(u.world, o);
       } else {
         u.world = worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-        u.result = solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]->solve(u.delta);
+        auto& solver = *solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        u.result = solver.solve(u.delta);
+        // A δ_i that is exactly a pure policy's risk as the backward pass computed it can be an
+        // ulp below that policy's forward-pass risk; with no randomized state to absorb the
+        // ulp, solve() then falls back to the min-risk policy (enforce_risk_bound). A δ_i a
+        // hair lower gives the mix of that policy and a safer one, at the same value to ~1e-12.
+        const double want = alloc.uavs[static_cast<std::size_t>(i)].expected_time_s;
+        for (const double shrink : {1e-12, 1e-10, 1e-8}) {
+          if (u.result.status != SolveStatus::kOptimal ||
+              u.result.policy->info.expected_time_s <= want + 1e-9 * std::abs(want))
+            break;
+          const double d = u.delta * (1.0 - shrink);
+          auto again = solver.solve(d);
+          if (again.status != SolveStatus::kOptimal ||
+              again.policy->info.expected_time_s >= u.result.policy->info.expected_time_s)
+            continue;
+          u.result = std::move(again);
+          u.delta = d;
+          ++plan.reallocated;
+        }
       }
     } catch (const rdv::Error& e) {
       throw rdv::Error(pair_name(i, j) + ": " + e.what());

@@ -11,5 +11,7 @@ rdv_add_unit_test(test_mission_log PREFIX "mission_log." LIBS rdv::mission SOURC
 rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_mission_planner.cpp test_local_mission.cpp test_replanning.cpp
   test_learning.cpp)
 
-# The fleet's independent-pairs baseline (mission/fleet_evaluation.hpp): mission_fleet.<Suite>.<Test>.
-rdv_add_unit_test(test_mission_fleet PREFIX "mission_fleet." LIBS rdv::mission SOURCES test_fleet_evaluation.cpp)
+# The fleet's independent-pairs baseline and joint planner flown (mission/fleet_evaluation.hpp):
+# mission_fleet.<Suite>.<Test>.
+rdv_add_unit_test(test_mission_fleet PREFIX "mission_fleet." LIBS rdv::mission SOURCES test_fleet_evaluation.cpp
+  test_fleet_joint.cpp)

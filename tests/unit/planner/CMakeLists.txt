@@ -22,3 +22,7 @@ add_test(NAME cli.cli_checks
   COMMAND ${CMAKE_COMMAND} -DRDV_PLAN=${RDV_PLAN} -DSC=${SC} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_checks.cmake)
 set_tests_properties(cli.cli_checks PROPERTIES LABELS unit)
+
+# The joint fleet planner (planner/fleet_allocation.hpp): allocation, certificate, binding search:
+# planner.FleetAllocation.<Test>, planner.FleetBindingSearch.<Test>.
+rdv_add_unit_test(test_fleet_allocation PREFIX "planner." LIBS rdv::planner_core SOURCES test_fleet_allocation.cpp)

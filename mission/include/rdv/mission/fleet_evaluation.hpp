@@ -47,7 +47,7 @@ struct FleetUavResult {
   /// The risk bound its pair was solved for: δ/n for the baseline (summarize_fleet's default),
   /// δ_i for the joint planner.
   std::optional<double> delta;
-  bool mixed = false;  ///< joint: the one UAV whose δ_i lies strictly between its two policies at λ*
+  bool mixed = false;  ///< joint: its δ_i lies strictly between its policies of least and most risk at λ*
 };
 
 /// The joint planner's allocation and binding search, as reported (planner::FleetPlan).
@@ -68,6 +68,7 @@ struct FleetAllocationReport {
   std::int64_t pruned = 0;
   double round_robin_time_s = 0.0;   ///< Σ E[T] of the round-robin binding under the joint allocation
   int passes = 0;
+  int reallocated = 0;               ///< UAVs certified at a δ_i lowered by <= 1e-8 relative
   double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 

@@ -6,8 +6,8 @@
 // common multiplier λ; each UAV's part is today's single-pair Lagrangian (best_response), so the
 // allocator searches the common λ* at which the fleet's summed best-response risk crosses δ (the
 // line intersections of solve_lagrangian, on the sum of the UAVs' dual functions), hands each
-// UAV the risk δ_i of its policies optimal at λ* (Σ δ_i <= δ, at most one UAV strictly between
-// its two), and the exact single-pair solve at δ_i certifies each UAV's part as today. Which UGV
+// UAV a risk δ_i between its policies of least and most risk optimal at λ* (Σ δ_i <= δ), and
+// the exact single-pair solve at δ_i certifies each UAV's part as today. Which UGV
 // each UAV is bound to is searched over the bindings (exhaustive with the dual bound's pruning for
 // small fleets, a local search for large ones), each scored by its allocation's Σ E[T_i].
 // Nothing here knows of missions, simulation or DDS.
@@ -76,7 +76,7 @@ struct UavAllocation {
   double delta = 0.0;   ///< δ_i, the risk allocated to this UAV
   FleetResponse low;    ///< its policy of least risk optimal at λ* (the min-risk policy when infeasible)
   FleetResponse high;   ///< of most risk (equal to low when nothing is mixed)
-  bool mixed = false;   ///< low.risk < δ_i < high.risk: the one UAV that randomizes between them
+  bool mixed = false;   ///< low.risk < δ_i < high.risk (every UAV gets the same fraction θ of its interval)
   /// V_i(δ_i) on the segment of low and high: the relaxation's value of this UAV at δ_i (its exact
   /// single-pair solve at δ_i gives this value: Fleet tests, docs/solver.md).
   double expected_time_s = 0.0;
@@ -138,7 +138,7 @@ struct FleetPlanOptions {
 };
 struct FleetUavPlan {
   int ugv = 0;
-  double delta = 0.0;  ///< δ_i
+  double delta = 0.0;  ///< δ_i as certified (the allocation's, or lowered: FleetPlan::reallocated)
   std::shared_ptr<const common::World> world;  ///< the pair's scenario, planning.delta = δ_i
   SolveResult result;  ///< its exact solve at δ_i
   double solve_s = 0.0;  ///< wall time of that solve
@@ -156,6 +156,9 @@ struct FleetPlan {
   /// tour); above 0, what at most a better binding (or a UAV randomizing its UGV) could gain.
   std::optional<double> binding_gap;
   int passes = 0;         ///< the allocation's and the search's backward passes
+  /// UAVs certified at a δ_i lowered by 1e-12 to 1e-8 relative (FleetUavPlan::delta): their δ_i
+  /// was a pure policy's risk to the last bit, where solve() fell back to the min-risk policy.
+  int reallocated = 0;
   double models_s = 0.0;  ///< building the pairs' models
   double search_s = 0.0;  ///< the allocation and the binding search
   double certify_s = 0.0; ///< the exact solves
