@@ -356,16 +356,39 @@ rdv_cli_case(fleet_solve_refused 1 ERR "isr_fleet_3x2.json: \\(root\\): a fleet 
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_fleet_3x2.json)
 rdv_cli_case(fleet_evaluate_json 0 LINES 1
   OUT "^\\{.*\"baseline\":\"independent_pairs\",.*\"delta\":0\\.2,.*\"joint_failure_rate_ci95\":\\[0\\.1199[0-9]+,0\\.2226[0-9]+\\],\"joint_failures\":33,.*\"pair_delta\":0\\.1,.*\"trials\":200,\"uavs\":.\\{.*\"uav\":\"uav1\",\"ugv\":\"ugv1\".*\"uav\":\"uav2\",\"ugv\":\"ugv1\".*\"ugvs\":.\\{\"avg_rendezvous\":[0-9.]+,\"shared\":true,\"uavs\":.\"uav1\",\"uav2\".,\"ugv\":\"ugv1\"\\}.\\}\n$"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_text 0
   OUT "each pair solved for delta / 2 = 0\\.1, blind to the other UAVs\n  ugv1     serves uav1, uav2: several UAVs count on this UGV.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_isr_3x2 0 LINES 1 TIMEOUT 120
   OUT "\"fleet\":\"isr_fleet_3x2\",.*\"meets_delta\":true,.*\"pair_delta\":0\\.0333333"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 300 --json)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 300 --json --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_infeasible 3 ERR "uav1 \\(with ugv1\\): infeasible: delta = 0 is below the smallest achievable risk"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20 --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_policy 2 ERR "--policy: a fleet needs one policy per UAV"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --policy ${CASES}/none.json)
 rdv_cli_case(fleet_evaluate_disturbance 2 ERR "--disturbance: not available on a fleet scenario yet"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --disturbance ugv_speed:0.5)
+# The joint planner (the default on a fleet; docs/solver.md "Fleets: joint risk allocation",
+# docs/evaluation.md "Fleets: the joint planner"). Two identical pairs: delta / 2 each, the
+# baseline's policies and trials exactly (33 joint failures in both).
+rdv_cli_case(fleet_joint_json 0 LINES 1
+  OUT "^\\{\"allocation\":\\{\"binding\":\"search\",.*\"delta_sum\":0\\.2,.*\"search\":\"exhaustive\",.*\"status\":\"constrained\"\\},.*\"binding\":\"searched\",.*\"joint_failures\":33,.*\"planner\":\"joint\",.*\"uav_delta\":0\\.1,.*\"uav_delta\":0\\.1,"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json)
+rdv_cli_case(fleet_joint_text 0
+  OUT "joint planner: one common multiplier lambda\\* = [0-9.]+ over the 2 UAVs' Lagrangians \\(constrained\\), sum of delta_i = 0\\.2 <= delta 0\\.2\n  binding searched \\(exhaustive\\).*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --fleet-planner joint)
+rdv_cli_case(fleet_joint_isr_3x2 0 LINES 1 TIMEOUT 120
+  OUT "\"allocation\":\\{.*\"bindings\":8,.*\"search\":\"exhaustive\",.*\"fleet\":\"isr_fleet_3x2\",.*\"meets_delta\":true,.*\"planner\":\"joint\""
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 300 --json)
+rdv_cli_case(fleet_joint_round_robin 0
+  OUT "binding round robin \\(UAV i -> UGV i mod 2\\), fixed\n.*ugv1     serves uav1, uav3"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 100 --fleet-binding round_robin)
+rdv_cli_case(fleet_joint_infeasible 3 ERR "rdv_plan: infeasible: delta = 0 is below the fleet's smallest achievable joint risk [0-9.e-]+ \\(the sum of the UAVs' smallest risks: uav1 [0-9.e-]+ with ugv1, uav2 [0-9.e-]+ with ugv1\\)"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20)
+rdv_cli_case(fleet_binding_independent 2 ERR "--fleet-binding: the independent-pairs baseline binds round robin \\(give --fleet-planner joint\\)"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner independent --fleet-binding search)
+rdv_cli_case(fleet_planner_single_pair 2 ERR "--fleet-planner: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --fleet-planner joint)
+rdv_cli_case(fleet_planner_bad 2 ERR "--fleet-planner: maybe not in \\{joint,independent\\}"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner maybe)

@@ -122,8 +122,9 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
     std::string per;
     for (int i = 0; i < n; ++i) {
       const auto& u = alloc.uavs[static_cast<std::size_t>(i)];
-      per += (i ? ", " : "") + fleet.uavs[static_cast<std::size_t>(i)].id + " " +
-             std::to_string(u.low.value.risk).substr(0, 8) + " with " +
+      char risk[32];
+      std::snprintf(risk, sizeof risk, " %.9g with ", u.low.value.risk);
+      per += (i ? ", " : "") + fleet.uavs[static_cast<std::size_t>(i)].id + risk +
              fleet.ugvs[static_cast<std::size_t>(u.low.option)].id;
     }
     char buf[200];
@@ -203,7 +204,7 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
   }
   if (a.json) {
     json j = ms::to_json(s);
-    j["wall_s"] = wall_s;
+    j["total_wall_s"] = wall_s;  // the plan and the trials
     j["scenario"] = fleet.name;
     j["decider"] = decider;
     j["seed"] = a.plan.seed;
