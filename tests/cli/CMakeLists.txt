@@ -355,7 +355,7 @@ rdv_cli_case(fleet_both_forms 1 ERR "toy_fleet_both_forms.json: \\(root\\): hold
 rdv_cli_case(fleet_solve_refused 1 ERR "isr_fleet_3x2.json: \\(root\\): a fleet of 3 UAVs and 2 UGVs \\(\"uavs\", \"ugvs\"\\), where one UAV and one UGV \\(\"uav\", \"ugv\"\\) are read: only rdv_plan validate and rdv_plan evaluate read fleets so far"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_fleet_3x2.json)
 rdv_cli_case(fleet_evaluate_json 0 LINES 1
-  OUT "^\\{.*\"baseline\":\"independent_pairs\",.*\"delta\":0\\.2,.*\"joint_failure_rate_ci95\":\\[0\\.1199[0-9]+,0\\.2226[0-9]+\\],\"joint_failures\":33,.*\"pair_delta\":0\\.1,.*\"trials\":200,\"uavs\":.\\{.*\"uav\":\"uav1\",\"ugv\":\"ugv1\".*\"uav\":\"uav2\",\"ugv\":\"ugv1\".*\"ugvs\":.\\{\"avg_rendezvous\":[0-9.]+,\"shared\":true,\"uavs\":.\"uav1\",\"uav2\".,\"ugv\":\"ugv1\"\\}.\\}\n$"
+  OUT "^\\{.*\"baseline\":\"independent_pairs\",.*\"delta\":0\\.2,.*\"joint_failure_rate_ci95\":\\[0\\.1199[0-9]+,0\\.2226[0-9]+\\],\"joint_failures\":33,.*\"pair_delta\":0\\.1,.*\"total_wall_s\":[0-9.e-]+,\"trials\":200,\"uavs\":.\\{.*\"uav\":\"uav1\",\"uav_delta\":0\\.1,\"ugv\":\"ugv1\".*\"uav\":\"uav2\",\"uav_delta\":0\\.1,\"ugv\":\"ugv1\".*\"ugvs\":.\\{\"avg_rendezvous\":[0-9.]+,\"shared\":true,\"uavs\":.\"uav1\",\"uav2\".,\"ugv\":\"ugv1\"\\}.\\}\n$"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_text 0
   OUT "each pair solved for delta / 2 = 0\\.1, blind to the other UAVs\n  ugv1     serves uav1, uav2: several UAVs count on this UGV.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"
