@@ -158,6 +158,34 @@ TEST(FleetJoint, TheJointFailureRateStaysWithinDelta) {
   }
 }
 
+// A one-UAV fleet is today's single pair: δ_1 = δ, the same policy value, the same trials.
+TEST(FleetJoint, AOneUavFleetFliesTodaysTrials) {
+  const auto fleet = toy_fleet({1.0}, false, false);
+  const double delta = 0.15;
+  planner::FleetPlan plan;
+  const auto s = run_joint(fleet, delta, 300, 7, &plan);
+  ASSERT_EQ(plan.uavs.size(), 1u);
+  EXPECT_EQ(plan.uavs[0].delta, delta);
+  const auto world = std::make_shared<const common::World>(fleet.pair(0, 0));
+  planner::SolveOptions o;
+  o.delta = delta;
+  o.disc = planner::discretization_of(world->scenario);
+  const auto single = planner::solve(world, o);
+  ASSERT_EQ(single.status, planner::SolveStatus::kOptimal);
+  EXPECT_EQ(plan.uavs[0].result.policy->info.expected_time_s, single.policy->info.expected_time_s);
+  EXPECT_EQ(plan.uavs[0].result.policy->probs, single.policy->probs);
+  const CmdpDecider d(single.policy);
+  BatchOptions b;
+  b.seed = 7;
+  b.trials = 300;
+  const auto trials = simulate_batch(d, b);
+  const auto one = summarize(trials, EvalMode::kPhysical);
+  EXPECT_EQ(s.joint_failures, one.failures);
+  EXPECT_EQ(s.uavs[0].summary.failures, one.failures);
+  EXPECT_EQ(s.uavs[0].summary.avg_time_all_s, one.avg_time_all_s);
+  EXPECT_EQ(s.avg_sum_time_all_s, one.avg_time_all_s);
+}
+
 TEST(FleetJoint, ReportAndJsonCarryTheAllocation) {
   const auto fleet = toy_fleet({1.0, 0.92}, false, false);
   const auto s = run_joint(fleet, 0.2, 50, 3);
