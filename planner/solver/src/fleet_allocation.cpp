@@ -1,10 +1,13 @@
 #include "rdv/planner/fleet_allocation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <thread>
 #include <utility>
 
 #include "rdv/common/error.hpp"
@@ -405,6 +408,9 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
                                                                          std::vector<std::shared_ptr<const common::World>>(static_cast<std::size_t>(m)));
   std::vector<std::vector<std::unique_ptr<ModelSolver>>> solvers(static_cast<std::size_t>(n));
   std::vector<std::vector<std::unique_ptr<ResponseCurve>>> curves(static_cast<std::size_t>(n));
+  // The worlds and the guard, in pair order; then the models on up to two threads (each pair's
+  // model only reads its world; build_cmdp splits large epochs over a second thread of its own).
+  std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     solvers[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(m));
     curves[static_cast<std::size_t>(i)].resize(static_cast<std::size_t>(m));
@@ -415,17 +421,45 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
         s.planning.delta = delta;
         auto world = std::make_shared<const common::World>(std::move(s));
         if (opt.before_model) opt.before_model(i, j, world);
-        SolveOptions o = opt.solve;
-        o.delta = delta;
-        o.disc = discretization_of(world->scenario);
-        auto solver = std::make_unique<ModelSolver>(world, o);
-        curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
-            std::make_unique<ResponseCurve>(*solver->model(), j);
         worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = std::move(world);
-        solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = std::move(solver);
       } catch (const rdv::Error& e) {
         throw rdv::Error(pair_name(i, j) + ": " + e.what());
       }
+      pairs.emplace_back(i, j);
+    }
+  }
+  const int threads = std::min<int>(static_cast<int>(pairs.size()), std::clamp<int>(static_cast<int>(std::thread::hardware_concurrency()), 1, 2));
+  std::vector<std::exception_ptr> errors(pairs.size());
+  std::atomic<std::size_t> next{0};
+  auto build = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < pairs.size();) {
+      const auto [i, j] = pairs[k];
+      try {
+        const auto& world = worlds[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+        SolveOptions o = opt.solve;
+        o.delta = delta;
+        o.disc = discretization_of(world->scenario);
+        if (threads > 1) o.progress = nullptr;  // one progress bar is not shared between threads
+        auto solver = std::make_unique<ModelSolver>(world, o);
+        curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
+            std::make_unique<ResponseCurve>(*solver->model(), j);
+        solvers[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = std::move(solver);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(build);
+    build();
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (!errors[k]) continue;
+    try {
+      std::rethrow_exception(errors[k]);
+    } catch (const rdv::Error& e) {
+      throw rdv::Error(pair_name(pairs[k].first, pairs[k].second) + ": " + e.what());
     }
   }
   plan.models_s = since(t_models);
