@@ -367,8 +367,23 @@ rdv_cli_case(fleet_evaluate_infeasible 3 ERR "uav1 \\(with ugv1\\): infeasible: 
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20 --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_policy 2 ERR "--policy: a fleet needs one policy per UAV"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --policy ${CASES}/none.json)
-rdv_cli_case(fleet_evaluate_disturbance 2 ERR "--disturbance: not available on a fleet scenario yet"
+rdv_cli_case(fleet_evaluate_disturbance 2 ERR "--disturbance: a fleet names the vehicle a disturbance is of: --fleet-disturbance VEHICLE=SPEC"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --disturbance ugv_speed:0.5)
+# --fleet-disturbance VEHICLE=SPEC: a UGV's stop flown by every UAV bound to it; one line, exit 2, on a bad one.
+rdv_cli_case(fleet_disturbance_ok 0 LINES 1 OUT "\"disturbances\":\\{\"ugv1\":.\"ugv_stop:300:600\".\\}"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 50 --json --fleet-disturbance ugv1=ugv_stop:300:600)
+rdv_cli_case(fleet_disturbance_text 0 OUT "disturbances ugv1 ugv_stop:300:600 \\(flown by the UAVs they concern"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 50 --fleet-planner independent --fleet-disturbance ugv1=ugv_stop:300:600)
+rdv_cli_case(fleet_disturbance_unknown_vehicle 2 ERR "--fleet-disturbance: \"ugv9=ugv_stop:300:600\": no vehicle \"ugv9\" in fleet \"toy_fleet_2x1\""
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance ugv9=ugv_stop:300:600)
+rdv_cli_case(fleet_disturbance_wrong_kind 2 ERR "--fleet-disturbance: \"ugv1=uav_energy_bias:1.1\": ugv1 is a UGV; \"uav_energy_bias:1.1\" disturbs a UAV"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance ugv1=uav_energy_bias:1.1)
+rdv_cli_case(fleet_disturbance_no_vehicle 2 ERR "--fleet-disturbance: \"ugv_stop:300:600\": expected VEHICLE=SPEC, e.g. ugv1=ugv_stop:300:600"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance ugv_stop:300:600)
+rdv_cli_case(fleet_disturbance_outside_tour 2 ERR "--fleet-disturbance: disturbance \"extra_task:9:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\]"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance uav2=extra_task:9:0:0)
+rdv_cli_case(fleet_disturbance_single_pair 2 ERR "--fleet-disturbance: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --fleet-disturbance ugv1=ugv_stop:300:600)
 # The joint planner (the default on a fleet; docs/solver.md "Fleets: joint risk allocation",
 # docs/evaluation.md "Fleets: the joint planner"). Two identical pairs: delta / 2 each, the
 # baseline's policies and trials exactly (33 joint failures in both).

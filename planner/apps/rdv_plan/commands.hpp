@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -59,6 +60,8 @@ struct EvaluateArgs {
   /// A fleet's planner and binding (evaluate_fleet.cpp); empty: the defaults (joint, search).
   std::string fleet_planner;
   std::string fleet_binding;
+  /// --fleet-disturbance VEHICLE=SPEC: a disturbance of one of the fleet's vehicles.
+  std::vector<std::string> fleet_disturbances;
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);

@@ -48,6 +48,10 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
   cmd->add_option("--fleet-binding", a.fleet_binding,
                   "The joint planner's UAV -> UGV binding: search (default) or round_robin (UAV i -> UGV i mod m)")
       ->check(CLI::IsMember({"search", "round_robin"}));
+  cmd->add_option("--fleet-disturbance", a.fleet_disturbances,
+                  "VEHICLE=SPEC (repeatable): a disturbance of one vehicle of a fleet, unknown to the planner: a UGV's "
+                  "ugv_stop / ugv_speed (flown by every UAV bound to it), a UAV's extra_task, new_task or "
+                  "uav_energy_bias[_from] (docs/simulation.md; docs/evaluation.md, \"Fleets\")");
   add_replan_options(cmd, a.plan);
   return cmd;
 }
@@ -80,8 +84,10 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 
 int run_evaluate(const EvaluateArgs& a) {
   if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
-  if (!a.fleet_planner.empty() || !a.fleet_binding.empty())
-    throw UsageError(std::string(a.fleet_planner.empty() ? "--fleet-binding" : "--fleet-planner") +
+  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty())
+    throw UsageError(std::string(!a.fleet_planner.empty()   ? "--fleet-planner"
+                                 : !a.fleet_binding.empty() ? "--fleet-binding"
+                                                            : "--fleet-disturbance") +
                      ": the scenario is not a fleet (docs/scenario.md, \"Fleets\")");
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "rdv/common/disturbance.hpp"
 #include "rdv/common/fleet.hpp"
 #include "rdv/mission/fleet_evaluation.hpp"
 #include "rdv/planner/fleet_allocation.hpp"
@@ -41,10 +42,70 @@ void check_fleet_options(const EvaluateArgs& a) {
   else if (!a.paper_results.empty())
     why = "--paper-results: the paper has no fleet results";
   else if (!a.plan.disturbances.empty())
-    why = "--disturbance: not available on a fleet scenario yet (a disturbance names one UAV's tour)";
+    why = "--disturbance: a fleet names the vehicle a disturbance is of: --fleet-disturbance VEHICLE=SPEC";
   if (why) throw UsageError(why);
 }
 
+
+/// --fleet-disturbance VEHICLE=SPEC, per vehicle id in the fleet's order: the specs of each UGV
+/// (its ugv_stop and ugv_speed) and of each UAV (its extra_task, new_task, uav_energy_bias[_from]).
+struct FleetDisturbances {
+  std::vector<std::vector<std::string>> uav, ugv;
+  bool empty() const {
+    for (const auto& v : uav)
+      if (!v.empty()) return false;
+    for (const auto& v : ugv)
+      if (!v.empty()) return false;
+    return true;
+  }
+  /// What UAV i bound to UGV g flies: its UGV's and its own (checked against its pair: exit 2).
+  common::Disturbances of(int i, int g, const common::Scenario& pair) const {
+    std::vector<std::string> specs = ugv[static_cast<std::size_t>(g)];
+    specs.insert(specs.end(), uav[static_cast<std::size_t>(i)].begin(), uav[static_cast<std::size_t>(i)].end());
+    try {
+      auto d = common::parse_disturbances(specs);
+      common::check_disturbances(d, pair);
+      return d;
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--fleet-disturbance: ") + e.what());
+    }
+  }
+};
+
+FleetDisturbances parse_fleet_disturbances(const std::vector<std::string>& given, const common::Fleet& fleet) {
+  FleetDisturbances out;
+  out.uav.resize(fleet.uavs.size());
+  out.ugv.resize(fleet.ugvs.size());
+  for (const auto& g : given) {
+    const auto eq = g.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UsageError("--fleet-disturbance: \"" + g + "\": expected VEHICLE=SPEC, e.g. ugv1=ugv_stop:300:600");
+    const std::string id = g.substr(0, eq), spec = g.substr(eq + 1);
+    common::Disturbances one;
+    try {
+      common::add_disturbance(one, spec);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--fleet-disturbance: ") + e.what());
+    }
+    bool found = false;
+    for (std::size_t j = 0; j < fleet.ugvs.size() && !found; ++j)
+      if (fleet.ugvs[j].id == id) {
+        if (one.affects_uav())
+          throw UsageError("--fleet-disturbance: \"" + g + "\": " + id + " is a UGV; \"" + spec + "\" disturbs a UAV");
+        out.ugv[j].push_back(spec);
+        found = true;
+      }
+    for (std::size_t i = 0; i < fleet.uavs.size() && !found; ++i)
+      if (fleet.uavs[i].id == id) {
+        if (one.affects_ugv())
+          throw UsageError("--fleet-disturbance: \"" + g + "\": " + id + " is a UAV; \"" + spec + "\" disturbs a UGV");
+        out.uav[i].push_back(spec);
+        found = true;
+      }
+    if (!found) throw UsageError("--fleet-disturbance: \"" + g + "\": no vehicle \"" + id + "\" in fleet \"" + fleet.name + "\"");
+  }
+  return out;
+}
 
 /// What flying the UAVs' plans gathers: their results and trials, in UAV order.
 struct Flown {
@@ -59,7 +120,8 @@ struct Flown {
 /// uav_seed(seed, i), as single-pair evaluate flies one.
 void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const common::World>& world,
          std::shared_ptr<const pl::Policy> policy, std::shared_ptr<const pl::Cmdp> model, double solve_s,
-         const EvaluateArgs& a, common::ProgressBar* bar, Flown& f, ms::FleetUavResult r) {
+         const EvaluateArgs& a, const FleetDisturbances& dist, common::ProgressBar* bar, Flown& f,
+         ms::FleetUavResult r) {
   r.uav_id = fleet.uavs[static_cast<std::size_t>(i)].id;
   r.ugv_id = fleet.ugvs[static_cast<std::size_t>(g)].id;
   r.ugv = g;
@@ -67,7 +129,8 @@ void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const c
   r.solve_s = solve_s;
   const auto d = policy_decider(policy, std::move(model), a.plan, true);
   double elapsed = 0.0;
-  f.trials.push_back(run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar, &elapsed));
+  f.trials.push_back(
+      run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar, &elapsed, dist.of(i, g, world->scenario)));
   r.summary = ms::summarize(f.trials.back(), ms::EvalMode::kPhysical);
   r.summary.elapsed_s = elapsed;
   r.base = ms::tour_baseline(world->scenario);
@@ -79,7 +142,8 @@ void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const c
 }
 
 /// The baseline: UAV i with UGV i mod m, its pair solved for delta / n.
-Flown fly_independent_pairs(const common::Fleet& fleet, double delta, const EvaluateArgs& a, common::ProgressBar* bar) {
+Flown fly_independent_pairs(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
+                            const FleetDisturbances& dist, common::ProgressBar* bar) {
   const int n = fleet.uav_count();
   const double pd = ms::pair_delta(delta, n);
   const auto binding = ms::round_robin_binding(n, fleet.ugv_count());
@@ -100,14 +164,14 @@ Flown fly_independent_pairs(const common::Fleet& fleet, double delta, const Eval
     } catch (const rdv::Error& e) {
       throw rdv::Error(name + ": " + e.what());
     }
-    fly(fleet, i, g, world, std::move(policy), std::move(model), solve_s, a, bar, f, {});
+    fly(fleet, i, g, world, std::move(policy), std::move(model), solve_s, a, dist, bar, f, {});
   }
   return f;
 }
 
 /// The joint planner: planner::plan_fleet, then every UAV's certified policy flown.
-Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a, common::ProgressBar* bar,
-                ms::FleetAllocationReport& report) {
+Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a, const FleetDisturbances& dist,
+                common::ProgressBar* bar, ms::FleetAllocationReport& report) {
   const int n = fleet.uav_count();
   pl::FleetPlanOptions opt;
   opt.lagrangian_only = a.plan.solver == "lagrangian";
@@ -168,7 +232,7 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
     ms::FleetUavResult r;
     r.delta = u.delta;
     r.mixed = alloc.uavs[static_cast<std::size_t>(i)].mixed;
-    fly(fleet, i, u.ugv, u.world, std::move(policy), std::move(model), u.solve_s, a, bar, f, std::move(r));
+    fly(fleet, i, u.ugv, u.world, std::move(policy), std::move(model), u.solve_s, a, dist, bar, f, std::move(r));
   }
   return f;
 }
@@ -188,9 +252,11 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
   const bool joint = a.fleet_planner != "independent";
   if (!joint && !a.fleet_binding.empty())
     throw UsageError("--fleet-binding: the independent-pairs baseline binds round robin (give --fleet-planner joint)");
+  const FleetDisturbances dist = parse_fleet_disturbances(a.fleet_disturbances, fleet);
   const auto t0 = std::chrono::steady_clock::now();
   ms::FleetAllocationReport report;
-  Flown f = joint ? fly_joint(fleet, delta, a, bar.get(), report) : fly_independent_pairs(fleet, delta, a, bar.get());
+  Flown f = joint ? fly_joint(fleet, delta, a, dist, bar.get(), report)
+                  : fly_independent_pairs(fleet, delta, a, dist, bar.get());
   const double wall_s = seconds_since(t0);
   auto& results = f.results;
   auto& trials = f.trials;
@@ -205,6 +271,12 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
   if (a.json) {
     json j = ms::to_json(s);
     j["total_wall_s"] = wall_s;  // the plan and the trials
+    json dj = json::object();
+    for (std::size_t i = 0; i < dist.uav.size(); ++i)
+      if (!dist.uav[i].empty()) dj[fleet.uavs[i].id] = dist.uav[i];
+    for (std::size_t g = 0; g < dist.ugv.size(); ++g)
+      if (!dist.ugv[g].empty()) dj[fleet.ugvs[g].id] = dist.ugv[g];
+    j["disturbances"] = dj;
     j["scenario"] = fleet.name;
     j["decider"] = decider;
     j["seed"] = a.plan.seed;
@@ -218,6 +290,15 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
               fleet.name.c_str(), fleet.hash.c_str(), n, n == 1 ? "" : "s", fleet.ugv_count(),
               fleet.ugv_count() == 1 ? "" : "s", delta, decider.c_str(),
               static_cast<unsigned long long>(a.plan.seed), s.trials);
+  if (!dist.empty()) {
+    std::string line;
+    for (std::size_t i = 0; i < dist.uav.size(); ++i)
+      if (!dist.uav[i].empty()) line += (line.empty() ? "" : "; ") + fleet.uavs[i].id + " " + common::specs_text(dist.uav[i]);
+    for (std::size_t g = 0; g < dist.ugv.size(); ++g)
+      if (!dist.ugv[g].empty()) line += (line.empty() ? "" : "; ") + fleet.ugvs[g].id + " " + common::specs_text(dist.ugv[g]);
+    std::printf("disturbances %s (flown by the UAVs they concern, unknown to the planner but for announced task points)\n",
+                line.c_str());
+  }
   std::printf("%s", ms::format_fleet_report(s).c_str());
   std::printf("%-40s %.3f s\n", "Wall time (plan and trials)", wall_s);
   return kExitOk;
