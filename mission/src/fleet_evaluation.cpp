@@ -113,6 +113,7 @@ json to_json(const FleetAllocationReport& a) {
           {"round_robin_sum_time_s", a.round_robin_time_s},
           {"passes", a.passes},
           {"reallocated", a.reallocated},
+          {"solver", a.lagrangian_only ? "lagrangian" : "lp"},
           {"models_s", a.models_s},
           {"search_s", a.search_s},
           {"certify_s", a.certify_s}};
@@ -190,9 +191,9 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
                  "round robin would give %.1f s\n",
                  a.search.c_str(), a.scored, static_cast<long long>(a.bindings), static_cast<long long>(a.pruned),
                  a.round_robin_time_s);
-    out += fmt("  sum of E[T_i] %.3f s certified by the UAVs' exact solves (allocation %.3f s); joint dual bound "
+    out += fmt("  sum of E[T_i] %.3f s from the UAVs' %s at their delta_i (allocation %.3f s); joint dual bound "
                "%.3f s, gap %.2g",
-               a.certified_time_s, a.relaxed_time_s, a.lower_bound, a.gap);
+               a.certified_time_s, a.lagrangian_only ? "Lagrangian solves (--solver lagrangian)" : "exact solves", a.relaxed_time_s, a.lower_bound, a.gap);
     if (a.binding_gap) out += fmt("; over every binding %.3f s, gap %.2g", a.relaxed_lower_bound, *a.binding_gap);
     out += fmt("\n  %d backward passes; models %.2f s, allocation and search %.2f s, exact solves %.2f s\n", a.passes,
                a.models_s, a.search_s, a.certify_s);

@@ -213,6 +213,7 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
   report.round_robin_time_s = plan.search.start_time_s;
   report.passes = plan.passes;
   report.reallocated = plan.reallocated;
+  report.lagrangian_only = opt.lagrangian_only;
   report.models_s = plan.models_s;
   report.search_s = plan.search_s;
   report.certify_s = plan.certify_s;

@@ -69,6 +69,7 @@ struct FleetAllocationReport {
   double round_robin_time_s = 0.0;   ///< Σ E[T] of the round-robin binding under the joint allocation
   int passes = 0;
   int reallocated = 0;               ///< UAVs certified at a δ_i lowered by <= 1e-8 relative
+  bool lagrangian_only = false;      ///< the UAVs' solves are the Lagrangian's alone (--solver lagrangian)
   double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 
