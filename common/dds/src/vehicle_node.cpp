@@ -145,11 +145,13 @@ void VehicleNode::declare_mission_endpoints() {
   table_->reader<msg::MissionAnnouncement>(
       {.qos = QosKind::kLatched, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
       [this](const msg::MissionAnnouncement& m, const Sender& from) { handle(m, from); });
-  // Latched: a planner that joins later (restarted) gets the latest copy from the writer's history.
+  // Both latched, so neither needs to reach the planner before the node is active (which would
+  // delay every start): a planner that matches later (restarted) gets the latest copy from the
+  // writer's history, and an answer written before this reader matched comes from the planner's.
   copy_writer_ = &table_->writer<msg::CheckpointCopy>(
-      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}});
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {}, .watch = {}});
   table_->reader<msg::CheckpointRestore>(
-      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {"planner"}, .watch = {}},
+      {.qos = QosKind::kLatched, .manual_liveliness = false, .reach = {}, .watch = {}},
       [this](const msg::CheckpointRestore& m, const Sender& from) { handle(m, from); });
 }
 

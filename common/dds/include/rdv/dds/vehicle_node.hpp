@@ -147,8 +147,8 @@ class VehicleNode {
 
   /// Declares at this place of the endpoint table the announcement reader (latched,
   /// MANUAL_BY_TOPIC, reaching and watching the planner), the writer of the checkpoint's copy
-  /// and the reader of the planner's answer to a restore request (both latched, reaching the
-  /// planner; docs/distributed.md, "A vehicle without its state").
+  /// and the reader of the planner's answer to a restore request (both latched; docs/distributed.md,
+  /// "A vehicle without its state").
   void declare_mission_endpoints();
 
   boost::asio::io_context& io() { return io_; }
