@@ -162,6 +162,106 @@ TEST(TeamPeers, OnlyTheTeamsOwnParticipantsCountForMatchingJoiningAndLiveliness)
   EXPECT_FALSE(io.on_io([&] { return table.alive("uav"); }));
 }
 
+/// Asserts the liveliness of every writer of `writers` every lease / 4 for `d`.
+void keep_alive(std::initializer_list<Writer<UavState>*> writers, std::chrono::milliseconds d) {
+  const auto end = std::chrono::steady_clock::now() + d;
+  while (std::chrono::steady_clock::now() < end) {
+    for (auto* w : writers) w->native().assert_liveliness();
+    std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(250 * kLease)));
+  }
+}
+
+UavState numbered(std::uint64_t seq) {
+  UavState s = state("t1");
+  s.seq(seq);
+  return s;
+}
+
+/// The sequence numbers delivered to the table's reader, in order ("got N").
+std::vector<std::string> delivered(Events& ev) {
+  std::vector<std::string> out;
+  for (const auto& e : ev.get())
+    if (e.rfind("got ", 0) == 0) out.push_back(e);
+  return out;
+}
+
+// One holder per name (docs/distributed.md, "Peers"): a second participant with the planner's
+// name is refused while the one the node took lives, and its samples are held; it takes the
+// name over only when the holder's liveliness is lost while its own is alive, and what it sent
+// meanwhile is then handed over in order.
+TEST(OneHolder, AClaimantTakesTheNameOverOnceTheHolderIsLostAndItsHeldSamplesComeInOrder) {
+  IoThread io;
+  Participant node(loopback(member_name("t1", "uav1")));
+  Events ev;
+  EndpointTable table(io.io(), node);
+  table.set_peers({{"planner", member_name("t1", "planner"), /*one_holder=*/true}});
+  table.on_peer_liveliness = [&](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
+  table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+                         [&](const UavState& s) { ev.add("got " + std::to_string(s.seq())); });
+  const auto manual = with_manual_liveliness(qos_state(node.settings()));
+
+  Participant second(loopback(member_name("t1", "planner")));
+  Writer<UavState> claimant(second, {.topic_name = {}, .qos = manual});
+  {
+    Participant first(loopback(member_name("t1", "planner")));
+    Writer<UavState> holder(first, {.topic_name = {}, .qos = manual});
+    ASSERT_TRUE(holder.wait_for_matched(1, 10s));
+    ASSERT_TRUE(holder.write(numbered(1)));
+    ASSERT_TRUE(ev.wait_for("got 1", 10s)) << "the holder's sample";
+    // The claimant matched after the holder was taken (the node took the first sample's sender).
+    ASSERT_TRUE(claimant.wait_for_matched(1, 10s));
+    ASSERT_TRUE(claimant.write(numbered(100)));
+    ASSERT_TRUE(claimant.write(numbered(101)));
+    ASSERT_TRUE(holder.write(numbered(2)));
+    ASSERT_TRUE(ev.wait_for("got 2", 10s)) << "the holder is still obeyed";
+    keep_alive({&holder, &claimant}, std::chrono::milliseconds(static_cast<int>(2000 * kLease)));
+    EXPECT_EQ(delivered(ev), (std::vector<std::string>{"got 1", "got 2"})) << "the claimant's samples are held";
+  }  // the holder leaves (its participant is deleted)
+  const auto left = std::chrono::steady_clock::now();
+  bool handed = false;
+  while (!handed && std::chrono::steady_clock::now() - left < 10s) {
+    keep_alive({&claimant}, std::chrono::milliseconds(static_cast<int>(250 * kLease)));
+    handed = delivered(ev).size() >= 4;
+  }
+  ASSERT_TRUE(handed) << "the claimant never took the name over";
+  EXPECT_EQ(delivered(ev), (std::vector<std::string>{"got 1", "got 2", "got 100", "got 101"}));
+  ASSERT_TRUE(claimant.write(numbered(102)));
+  EXPECT_TRUE(ev.wait_for("got 102", 10s)) << "the new holder is obeyed";
+}
+
+// A claimant gone before the holder is lost never takes the name over: what it sent is never
+// delivered (a restarted planner must outlive its predecessor's lease to be heard; the planner
+// stays 1.5 leases for that: docs/distributed.md, "A vehicle without its state").
+TEST(OneHolder, AClaimantGoneBeforeTheHolderIsLostIsNeverHeard) {
+  IoThread io;
+  Participant node(loopback(member_name("t1", "uav1")));
+  Events ev;
+  EndpointTable table(io.io(), node);
+  table.set_peers({{"planner", member_name("t1", "planner"), /*one_holder=*/true}});
+  table.on_peer_liveliness = [&](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
+  table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+                         [&](const UavState& s) { ev.add("got " + std::to_string(s.seq())); });
+  const auto manual = with_manual_liveliness(qos_state(node.settings()));
+  {
+    Participant first(loopback(member_name("t1", "planner")));
+    Writer<UavState> holder(first, {.topic_name = {}, .qos = manual});
+    ASSERT_TRUE(holder.wait_for_matched(1, 10s));
+    ASSERT_TRUE(holder.write(numbered(1)));
+    ASSERT_TRUE(ev.wait_for("got 1", 10s));
+    {
+      Participant second(loopback(member_name("t1", "planner")));
+      Writer<UavState> claimant(second, {.topic_name = {}, .qos = manual});
+      ASSERT_TRUE(claimant.wait_for_matched(1, 10s));
+      ASSERT_TRUE(claimant.write(numbered(100)));
+      keep_alive({&holder, &claimant}, std::chrono::milliseconds(static_cast<int>(1000 * kLease)));
+    }  // the claimant leaves first
+    keep_alive({&holder}, std::chrono::milliseconds(static_cast<int>(1000 * kLease)));
+  }  // then the holder
+  ASSERT_TRUE(ev.wait_for("lost planner", 10s));
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(2000 * kLease)));
+  EXPECT_EQ(delivered(ev), (std::vector<std::string>{"got 1"}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
