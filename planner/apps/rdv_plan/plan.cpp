@@ -122,7 +122,8 @@ Planned plan(const PlanArgs& a, common::ProgressBar* bar, bool allow_greedy, boo
 std::unique_ptr<ms::Decider> policy_decider(std::shared_ptr<const pl::Policy> policy,
                                             std::shared_ptr<const pl::Cmdp> model, const PlanArgs& a, bool replan) {
   if (replan && a.replan == "on") {
-    ms::ReplanOptions ro{a.replan_every};
+    ms::ReplanOptions ro;
+    ro.every = a.replan_every;
     ro.learn = ms::learn_options(a.learn_energy);
     return std::make_unique<ms::ReplanningDecider>(std::move(policy), std::move(model), ro);
   }

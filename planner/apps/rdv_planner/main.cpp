@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
     std::shared_ptr<const rdv::mission::Decider> decider;
     opt.decider_options = "--replan " + replan + " --replan-every " + std::to_string(replan_every) + " --learn-energy " + learn_energy;
     if (replan == "on") {
-      rdv::mission::ReplanOptions ro{replan_every};
+      rdv::mission::ReplanOptions ro;
+      ro.every = replan_every;
       ro.learn = rdv::mission::learn_options(learn_energy);
       decider = std::make_shared<const rdv::mission::ReplanningDecider>(policy, model, ro);
     } else {
