@@ -265,15 +265,14 @@ TEST(FleetAllocation, RejectsBadInput) {
   EXPECT_THROW((void)plan_fleet(f, 1.5, {}), Error);
 }
 
-// A δ_i that is a pure policy's risk to the last bit (uav1 here: its two policies at λ* are one):
-// solve() at exactly that δ fell back to the min-risk policy (1323.6 s instead of 868.4 s, the
-// forward pass's risk an ulp above the backward pass's); plan_fleet certifies it at a δ_i lowered
-// by 1e-12 relative, at the allocation's value.
+// A δ_i that is a pure policy's risk to the last bit (uav1 here: its two policies at λ* are one),
+// the forward pass's risk an ulp above the backward pass's: certified at the allocation's value
+// (solve() once fell back to the min-risk policy there, 1323.6 s instead of 868.4 s; now
+// enforce_risk_bound shifts the ulp: planner.DeltaEdges.APurePolicyAnUlpAboveDeltaKeepsItsValue).
 TEST(FleetAllocation, APurePolicysRiskIsCertifiedAtItsValue) {
   const auto f = toy_fleet({1.0, 0.92, 1.05}, true, true);
   const auto p = plan_fleet(f, 0.3, fixed({1, 1, 1}));
   expect_certified(p);
-  EXPECT_GE(p.reallocated, 1);
   EXPECT_NEAR(p.certified_time_s, p.search.allocation.expected_time_s, 1e-9 * p.certified_time_s);
 }
 

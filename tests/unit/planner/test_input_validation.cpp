@@ -16,6 +16,7 @@
 #include "rdv/planner/decide_stream.hpp"
 #include "rdv/planner/lp_checks.hpp"
 #include "rdv/planner/model_size.hpp"
+#include "rdv/planner/risk_bound.hpp"
 #include "rdv/planner/solve.hpp"
 #include "test_support.hpp"
 
@@ -293,6 +294,33 @@ TEST(DeltaEdges, DeltaAtTheSmallestRiskGivesAPolicyWithinDelta) {
     EXPECT_GE(r.policy->info.expected_time_s, r.policy->info.lagrangian_lower_bound * (1 - 1e-9));
     EXPECT_NO_THROW((void)Policy::from_json(json::parse(r.policy->to_json().dump())));
   }
+}
+
+// A pure policy whose risk is delta to rounding (delta computed by another pass, an ulp below
+// the forward pass's risk): the excess is shifted from its single-action states to their
+// min-risk action, at the policy's value to 1e-9, not given up for the min-risk policy (which
+// took 1323.6 s for 868.4 s on a toy fleet's pair).
+TEST(DeltaEdges, APurePolicyAnUlpAboveDeltaKeepsItsValue) {
+  const auto w = test::world("toy");
+  SolveOptions opt;
+  opt.disc = test::disc(*w);
+  opt.delta = 1.0;  // unconstrained: the fastest policy
+  const auto r = solve(w, opt);
+  ASSERT_EQ(r.status, SolveStatus::kOptimal);
+  StochasticPolicy probs = r.policy->probs;
+  const PolicyValue pure = evaluate(*r.model, probs);
+  ASSERT_GT(pure.risk, 0.0);
+  for (const auto& row : probs) {  // it is pure
+    int used = 0;
+    for (double p : row) used += p > 0.0;
+    ASSERT_EQ(used, 1);
+  }
+  const double delta = std::nextafter(pure.risk, 0.0);
+  const PolicyValue v = enforce_risk_bound(*r.model, delta, probs, r.policy->min_risk_action);
+  EXPECT_LE(v.risk, delta);
+  EXPECT_NEAR(v.expected_time_s, pure.expected_time_s, 1e-9 * pure.expected_time_s);
+  const PolicyValue min_risk = evaluate(*r.model, r.policy->min_risk_action);
+  EXPECT_GT(min_risk.expected_time_s, pure.expected_time_s * (1 + 1e-6)) << "the test would not tell the two apart";
 }
 
 }  // namespace

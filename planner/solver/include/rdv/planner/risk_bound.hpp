@@ -16,9 +16,11 @@ inline constexpr double kMinClpDelta = 1e-5;
 /// its tolerances) can exceed delta by rounding or tolerance; then probability is moved, in the
 /// randomized states, from the riskier action to the safer one, by exactly the amount the risk
 /// is over (risk is linear in it: the model is acyclic), with a margin doubled until the forward
-/// pass agrees. Returns the value after the change; `policy.probs` is changed in place. When no
-/// randomized state can absorb the excess the policy becomes the min-risk policy (its own
-/// value returned; the caller reports infeasible if even that is above delta).
+/// pass agrees. When no randomized state can absorb the excess (a pure policy whose risk is delta
+/// to rounding), the same exact shift is made from the single-action states to their min-risk
+/// action. Returns the value after the change; `policy.probs` is changed in place. When neither
+/// can absorb it the policy becomes the min-risk policy (its own value returned; the caller
+/// reports infeasible if even that is above delta).
 PolicyValue enforce_risk_bound(const Cmdp& m, double delta, StochasticPolicy& probs,
                                const std::vector<std::uint8_t>& min_risk_action);
 
