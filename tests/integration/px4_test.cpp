@@ -83,16 +83,77 @@ std::vector<double> position_after(const std::string& out, const std::string& wh
   return {std::stod(sm[1]), std::stod(sm[2]), sm[4].matched ? std::stod(sm[4]) : 0.0};
 }
 
-// Quarantined (an open defect, docs/testing.md "Measured"): it asserts that a delta = 0.1 mission
-// completes in the stand-in's world, which is costlier than the model (mean power plus climbs,
-// landings and lag) and where the decision points come at sim times that depend on wall-clock
-// jitter (200x). At k = 1 the policy then flies on instead of meeting the UGV in some runs and
-// the stand-in's battery empties on leg 3 (px4_failsafe): on a quiet machine it failed 4 runs of
-// 6 alone. It needs a policy with margin for the stand-in's costs (or the stand-in's battery model
-// as the policy's), not a looser assertion. Run it by hand: --gtest_also_run_disabled_tests.
-TEST(Px4, DISABLED_AToyMissionAgainstTheStandInCompletesWithAValidLog) {
-  Mission m(px4_spec());
-  Child standin("px4_standin", standin_args(m, kSpeed), m.dir());
+// The toy mission against the stand-in, deterministic in outcome. The decision points come at sim
+// times that depend on wall-clock jitter (200x: a setpoint period of 50 ms is 10 s of sim time, a
+// scheduler delay of 0.1 s is 20 s), so the policy sees other UGV positions from run to run and may
+// choose other actions (and the planner replans off-model). Three things make "it completes" hold
+// for all of them:
+//  * the energy is the model's: the stand-in drains by the scenario's energy model at its mean
+//    (--drain model: E[P] l / v per leg, nothing for climbs, landings, hovering or lag), so the
+//    energy at a decision point is the model's mean after the legs flown, whatever the wall clock
+//    did. With the power drain (the stand-in's default) the take-offs, landings and hovering
+//    through the bridge's lag cost 1-3 kJ per leg more than the model knows, varying with the load;
+//  * the energy is read fresh: battery_status with every odometry (--battery-rate 50 = --rate),
+//    not at 10 Hz of wall time (20 s of sim time at 200x, up to 3 kJ of flight: the policy decided
+//    on a battery fuller than the vehicle's);
+//  * the policy has margin: solved here at kToyDelta = 0.01, not at the scenario's 0.1. The 0.1
+//    policy flies on from level 6 at k = 2 (18-21 kJ) into a leg of 22.4 kJ at the mean, a gamble
+//    the model allows because the state is rare in it: the quarantined failure (the power drain
+//    and a stale battery brought a forward at k = 1 there, and the battery emptied on leg 3,
+//    px4_failsafe). The 0.01 policy meets the UGV from there; at the energies the mean drain
+//    reaches (k = 1: 39.8 kJ after forward_br; k = 2: 23.0 kJ after two, 32.0 kJ after a
+//    rendezvous), over every UGV position of the sim times a run can reach, each action either
+//    policy may take needs less than the battery holds at the mean (rdv_plan decide; docs/testing.md).
+// Quarantined on 2026-12-22 (with the power drain and the 0.1 policy it failed 4 runs of 6 alone).
+constexpr double kToyDelta = 0.01;
+
+/// The toy's policy at `delta` (solved once per test work folder, like policy_for).
+std::string toy_policy(double delta) {
+  const fs::path dir = fs::path(RDV_TEST_WORK_DIR) / "policies";
+  fs::create_directories(dir);
+  char name[64];
+  std::snprintf(name, sizeof name, "toy-px4-delta-%g-%zu.json", delta,
+                std::hash<std::string>{}(read_file(scenario("toy"))));
+  const fs::path p = dir / name;
+  if (fs::exists(p)) return p.string();
+  const fs::path tmp = p.string() + "." + std::to_string(::getpid()) + ".tmp";
+  std::string out;
+  if (run("solve-toy-px4",
+          {RDV_PLAN_EXE, "solve", "--scenario", scenario("toy"), "--delta", std::to_string(delta), "--out",
+           tmp.string()},
+          dir, &out, 120s) != 0)
+    throw std::runtime_error("rdv_plan solve failed: " + out);
+  fs::rename(tmp, p);
+  return p.string();
+}
+
+/// `spec` with the planner flying `policy` instead of the scenario's (the fixture passes its own
+/// --policy; the planner's command line gets this one in its place).
+MissionSpec with_policy(MissionSpec spec, const std::string& policy) {
+  spec.wrap = [policy](const std::string& role, std::vector<std::string> args) {
+    if (role != "planner") return args;
+    for (std::size_t i = 0; i + 1 < args.size(); ++i)
+      if (args[i] == "--policy") args[i + 1] = policy;
+    return args;
+  };
+  return spec;
+}
+
+/// `rdv_plan simulate --json` of `policy` on toy, trial 0 of `seed`.
+json simulate_policy(const std::string& policy, std::uint64_t seed, const fs::path& dir) {
+  std::string out;
+  if (run("simulate-policy",
+          {RDV_PLAN_EXE, "simulate", "--scenario", scenario("toy"), "--policy", policy, "--seed", std::to_string(seed),
+           "--json"},
+          dir, &out, 60s) != 0)
+    throw std::runtime_error("rdv_plan simulate failed: " + out);
+  return json::parse(out);
+}
+
+TEST(Px4, AToyMissionAgainstTheStandInCompletesWithAValidLog) {
+  const std::string policy = toy_policy(kToyDelta);
+  Mission m(with_policy(px4_spec(), policy));
+  Child standin("px4_standin", standin_args(m, kSpeed, {"--drain", "model", "--battery-rate", "50"}), m.dir());
   start_with_standin(m);
   const auto t0 = Clock::now();
   ASSERT_TRUE(m.planner->wait_exit(90s).has_value()) << m.uav->output();
@@ -105,10 +166,10 @@ TEST(Px4, DISABLED_AToyMissionAgainstTheStandInCompletesWithAValidLog) {
   const json s = m.summary();
   expect_valid_log(m);
   EXPECT_EQ(s.at("outcome"), "completed") << m.uav->output();
-  const json sim = simulate("toy", 1, m.dir());
-  // The stand-in's world is not the simulator's: its battery drains at the model's mean power (no
-  // weight or wind draw), and it climbs, lands and takes off again. What has to agree: the tour is
-  // flown to its end, node by node, through every leg; the times differ by the take-offs and landings.
+  const json sim = simulate_policy(policy, 1, m.dir());
+  // The stand-in's world is not the simulator's: its battery drains by the model's mean (no weight
+  // or wind draw), and it climbs, lands and takes off again. What has to agree: the tour is flown to
+  // its end, node by node, through every leg; the times differ by the take-offs and landings.
   EXPECT_EQ(s.at("decisions"), sim.at("decisions"));
   ASSERT_EQ(s.at("events").size(), sim.at("events").size());
   bool same_actions = true;
@@ -129,9 +190,10 @@ TEST(Px4, DISABLED_AToyMissionAgainstTheStandInCompletesWithAValidLog) {
     EXPECT_NEAR(s.at("distance_m").get<double>(), sim.at("distance_m").get<double>(),
                 0.02 * sim.at("distance_m").get<double>());
   } else {
-    std::printf("[px4] other actions than simulate's (first decision point at t = %.1f s): time and distance not "
-                "compared\n",
-                s["events"][0]["time_s"].get<double>());
+    std::printf(
+        "[px4] other actions than simulate's (first decision point at t = %.1f s): time and distance not "
+        "compared\n",
+        s["events"][0]["time_s"].get<double>());
   }
   EXPECT_GE(count_of(standin_out, "] offboard at"), 1 + s.at("rendezvous_count").get<int>()) << standin_out;
   // A landing per rendezvous (and maybe already the one at the end, below).

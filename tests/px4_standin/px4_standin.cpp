@@ -13,9 +13,16 @@
 //     CMD "denied", --no-ack CMD never acks it (for tests);
 //   * a kinematic vehicle: moves toward the last position setpoint at the setpoint's feed-forward
 //     speed plus a catch-up term, at most --max-speed; climbs and descends at fixed rates;
-//   * a battery drained by the scenario's power model at the mean weight and no wind,
-//     P(|v| / scale, w_mean) (common/energy_model.hpp; hover: P(0)), while armed and in the
-//     air; empty: the motors stop (disarm, on the ground); landed and disarmed within 10 m of a
+//   * a battery drained by one of two rules (--drain):
+//       power (the default): the scenario's power model at the mean weight and no wind,
+//         P(|v| / scale, w_mean) (common/energy_model.hpp; hover: P(0)), every sim second
+//         armed and in the air: climbs, landings, hovering and lag cost what they would;
+//       model: the scenario's energy model at its mean, as the planner's policy prices a leg:
+//         every scenario metre flown horizontally at the leg's feed-forward speed v costs
+//         E[P(v_air, w)] / v (the mean over the weight and wind draws, PowerDistribution), and
+//         nothing else costs energy (climbs, descents, hovering and the wait for a command are
+//         not in the model); a leg of l metres then costs E[P] l / v whatever the wall clock did;
+//     empty: the motors stop (disarm, on the ground); landed and disarmed within 10 m of a
 //     road node of the scenario (where the UGV's charger can be; scenario x = east / scale, y =
 //     north / scale from the tour's start, the bridge's default frame) for --recharge-s of sim
 //     time (default the scenario's recharge_s): full again (a battery swap or a charge);
@@ -25,8 +32,10 @@
 //     PX4_SIM_SPEED_FACTOR); the link's timeouts (offboard loss, the mode switch's warm-up) are
 //     in wall time, as a bridge can only stream at a wall-clock rate.
 //
-// Telemetry: vehicle_odometry at --rate Hz (wall), battery_status at 10 Hz, vehicle_status at 5 Hz
-// and at every change. Progress lines on stdout ("px4_standin: ..."). SIGINT / SIGTERM: exit 0.
+// Telemetry: vehicle_odometry at --rate Hz (wall), battery_status at --battery-rate Hz (default 10,
+// at most --rate: then with every odometry, as PX4 SITL at a speed factor publishes at its sim-time
+// rates), vehicle_status at 5 Hz and at every change. Progress lines on stdout ("px4_standin: ..."). SIGINT / SIGTERM:
+// exit 0.
 
 #include <signal.h>
 
@@ -35,6 +44,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -73,8 +83,10 @@ struct Options {
   std::string failsafe = "hold";
   double recharge_s = -1.0;
   double rate_hz = 50.0;
+  double battery_rate_hz = 10.0;
   double low_battery_land = 0.0;
   double report_every_m = 0.0;
+  std::string drain = "power";
   std::vector<int> reject;
   std::vector<int> no_ack;
 };
@@ -151,7 +163,7 @@ class StandIn {
       drain_inbox(now);
       physics(now, dt);
       publish_odometry();
-      if (now - last_battery >= 0.1) {
+      if (o_.battery_rate_hz >= o_.rate_hz || now - last_battery >= 1.0 / o_.battery_rate_hz) {
         publish_battery();
         last_battery = now;
       }
@@ -348,10 +360,16 @@ class StandIn {
       say("landed at (" + fmt(pos_.n) + ", " + fmt(pos_.e) + "), disarmed; battery " +
           fmt(100.0 * energy_ / capacity_) + " %");
     }
-    // The battery: the scenario's power model at the mean weight, no wind.
+    // The battery (--drain): power: the scenario's power model at the mean weight, no wind, per
+    // sim second in the air; model: the model's mean leg energy per scenario metre flown.
     if (armed_ && airborne()) {
-      const double air = std::hypot(v.n, v.e) / o_.scale;
-      energy_ -= rdv::common::power_w(sc_.energy, air, sc_.energy.weight_mean_kg) * dt;
+      if (o_.drain == "model") {
+        const double metres = std::hypot(v.n, v.e) * dt / o_.scale;
+        if (metres > 0.0) energy_ -= mean_joules_per_metre(cruise_ / o_.scale) * metres;
+      } else {
+        const double air = std::hypot(v.n, v.e) / o_.scale;
+        energy_ -= rdv::common::power_w(sc_.energy, air, sc_.energy.weight_mean_kg) * dt;
+      }
       if (energy_ <= 0.0) {
         energy_ = 0.0;
         pos_.d = 0.0;
@@ -369,6 +387,17 @@ class StandIn {
     } else {
       landed_s_ = 0.0;
     }
+  }
+
+  /// E[P(v_air, w)] / v at ground speed v [scenario m/s]: the model's mean energy of a scenario
+  /// metre flown at v (cached per speed: a mission flies two).
+  double mean_joules_per_metre(double v) {
+    const auto it = mean_j_per_m_.find(v);
+    if (it != mean_j_per_m_.end()) return it->second;
+    const double j = rdv::common::PowerDistribution(sc_.energy, v).mean_w() / v;
+    mean_j_per_m_.emplace(v, j);
+    say("drain model: " + fmt(j) + " J per metre at " + fmt(v) + " m/s (the model's mean power " + fmt(j * v) + " W)");
+    return j;
   }
 
   /// Within 10 NED metres of a road node (the stand-in's idea of "at the charger").
@@ -429,6 +458,7 @@ class StandIn {
   double cruise_ = 5.0;
   double flown_m_ = 0.0, next_report_m_ = -1.0;  ///< -1: the first report at --report-every-m  ///< horizontal speed
                                                  ///< without a feed-forward: the last one given [NED m/s]
+  std::map<double, double> mean_j_per_m_;        ///< --drain model: J per scenario metre, by speed
   px4m::TrajectorySetpoint_ sp_;
   std::mutex mutex_;
   std::deque<Inbound> inbox_;
@@ -470,12 +500,19 @@ int main(int argc, char** argv) {
                  "Landed and disarmed this long [sim s]: battery full (default: the scenario's)")
       ->check(finite_range(0.0, 1e6));
   app.add_option("--rate", o.rate_hz, "Physics and odometry rate [Hz, wall]")->check(finite_range(1, 1000));
+  app.add_option("--battery-rate", o.battery_rate_hz,
+                 "battery_status rate [Hz, wall]; at --rate or above: with every odometry")
+      ->check(finite_range(0.1, 1000));
   app.add_option("--low-battery-land", o.low_battery_land,
                  "Failsafe land below this state of charge in offboard (0: off)")
       ->check(finite_range(0.0, 1.0));
   app.add_option("--report-every-m", o.report_every_m,
                  "A progress line each time this much more was flown [NED m] (0: none)")
       ->check(finite_range(0.0, 1e7));
+  app.add_option("--drain", o.drain,
+                 "Battery drain: power (P(|v|, mean weight) per sim second in the air, hover included) or model "
+                 "(the scenario's mean leg energy per metre flown; nothing else costs energy)")
+      ->check(CLI::IsMember({"power", "model"}));
   app.add_option("--reject", o.reject, "Ack this vehicle_command id with \"denied\" (repeatable)");
   app.add_option("--no-ack", o.no_ack, "Never ack this vehicle_command id (repeatable)");
   try {
