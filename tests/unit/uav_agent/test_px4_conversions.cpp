@@ -2,7 +2,9 @@
 // (px4_topics.hpp): what the bridge refuses from PX4, what it sends, where, and the wire size of
 // two of the types against a hand count of PX4 v1.15's fields in CDR (docs/px4.md).
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
@@ -119,6 +121,51 @@ TEST(Px4Conversions, TheTypesHavePx4sWireSize) {
   // Their registered names are the agent's.
   EXPECT_STREQ(dds::TopicTraits<px4m::VehicleOdometry_>::PubSubType().getName(),
                "px4_msgs::msg::dds_::VehicleOdometry_");
+}
+
+/// The serialized bytes of `sample` (4 bytes of encapsulation, then the CDR data).
+template <class T>
+std::vector<std::uint8_t> wire_bytes(T sample) {
+  typename dds::TopicTraits<T>::PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.m_typeSize);
+  EXPECT_TRUE(type.serialize(&sample, &payload));
+  return {payload.data, payload.data + payload.length};
+}
+
+// PX4 v1.15.2's own serializers (the uXRCE-DDS client's generated uORB/ucdr/<topic>.h of a PX4
+// SITL build, px4_sitl_default at PX4-Autopilot 4817c0618a): ucdr_topic_size_<topic>() and the
+// offset of each field the bridge reads, after its explicit padding. BatteryStatus has `scale`
+// after `remaining` and VehicleStatus `executor_in_charge` after `nav_state` (both in px4_msgs
+// release/1.15 too); without `scale` every BatteryStatus field after `remaining` was 4 bytes off
+// (the bridge read `warning` from PX4's `custom_faults`).
+TEST(Px4Conversions, EveryTypeHasPx4v115sSizeAndFieldOffsets) {
+  EXPECT_EQ(wire_size(px4m::VehicleOdometry_{}), 4u + 114u);
+  EXPECT_EQ(wire_size(px4m::BatteryStatus_{}), 4u + 176u);
+  EXPECT_EQ(wire_size(px4m::VehicleStatus_{}), 4u + 82u);
+  EXPECT_EQ(wire_size(px4m::VehicleCommand_{}), 4u + 56u);
+  EXPECT_EQ(wire_size(px4m::VehicleCommandAck_{}), 4u + 25u);
+  EXPECT_EQ(wire_size(px4m::OffboardControlMode_{}), 4u + 15u);
+  EXPECT_EQ(wire_size(px4m::TrajectorySetpoint_{}), 4u + 64u);
+  px4m::BatteryStatus_ b;
+  b.remaining(0.5f);
+  b.warning(2);
+  const auto bb = wire_bytes(b);
+  ASSERT_EQ(bb.size(), 4u + 176u);
+  float remaining = 0.0f;
+  std::memcpy(&remaining, &bb[4 + 36], sizeof remaining);
+  EXPECT_EQ(remaining, 0.5f) << "remaining at PX4's offset 36";
+  EXPECT_EQ(bb[4 + 144], 2) << "warning at PX4's offset 144";
+  px4m::VehicleStatus_ v;
+  v.arming_state(2);
+  v.nav_state(14);
+  v.failsafe(true);
+  v.pre_flight_checks_pass(true);
+  const auto vb = wire_bytes(v);
+  ASSERT_EQ(vb.size(), 4u + 82u);
+  EXPECT_EQ(vb[4 + 24], 2) << "arming_state at PX4's offset 24";
+  EXPECT_EQ(vb[4 + 41], 14) << "nav_state at PX4's offset 41";
+  EXPECT_EQ(vb[4 + 56], 1) << "failsafe at PX4's offset 56";
+  EXPECT_EQ(vb[4 + 81], 1) << "pre_flight_checks_pass at PX4's offset 81";
 }
 
 }  // namespace
