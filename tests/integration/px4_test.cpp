@@ -262,10 +262,18 @@ std::pair<Clock::time_point, double> kill_agent_mid_leg(Mission& m, Child& stand
   return out;
 }
 
+// Flown as the toy mission above is (the model's mean drain, a fresh battery, the 0.01 policy), so
+// that "it completes" holds however long the agent is down: with the power drain the descent and
+// the wait through the lease (wall time x 100) cost energy the policy does not know of, and the
+// battery reached PX4's critical warning at the second rendezvous in 1 run of 3 at load 5.
 TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionCompletes) {
   constexpr double speed = 100.0;
-  Mission m(px4_spec(speed));
-  Child standin("px4_standin", standin_args(m, speed, {"--failsafe", "land", "--report-every-m", "600"}), m.dir());
+  const std::string policy = toy_policy(kToyDelta);
+  Mission m(with_policy(px4_spec(speed), policy));
+  Child standin("px4_standin",
+                standin_args(m, speed,
+                             {"--failsafe", "land", "--report-every-m", "600", "--drain", "model", "--battery-rate", "50"}),
+                m.dir());
   const auto [killed, failsafe_after_s] = kill_agent_mid_leg(m, standin);
   if (HasFatalFailure()) return;
   EXPECT_TRUE(standin.output_contains("failsafe land")) << standin.output();
@@ -291,7 +299,7 @@ TEST(Px4Kill, LandFailsafeThenTheRestartedAgentTakesOffAgainAndTheMissionComplet
   const json s = m.summary();
   expect_valid_log(m);
   EXPECT_EQ(s.at("outcome"), "completed") << m.uav->output();
-  EXPECT_EQ(s.at("decisions"), simulate("toy", 1, m.dir()).at("decisions"));
+  EXPECT_EQ(s.at("decisions"), simulate_policy(policy, 1, m.dir()).at("decisions"));
   EXPECT_TRUE(m.uav->output_contains("resuming from the checkpoint")) << m.uav->output();
   const std::string out = standin.output();
   // Taken back from where it landed: offboard on the ground there, armed again.

@@ -584,7 +584,8 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
     dds::run_after(*end_timer_, dds::steady_duration(opt_.bounds.recovery_timeout_s), [this] { end_state_lost(); });
     return;
   }
-  if (copy != copies_.end()) {
+  const bool first_ask = answered_.insert({m.source_id(), request_id}).second;  // asked again: answered again, logged once
+  if (copy != copies_.end() && first_ask) {
     planner_.note(mission_log::vehicle_event(
         m.source_id(), "checkpoint_restored", m.sim_time_s(),
         "rejoined without its checkpoint: sent the planner's copy (" + std::to_string(copy->second.size()) + " bytes)"));

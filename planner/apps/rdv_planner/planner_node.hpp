@@ -14,6 +14,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <boost/asio/io_context.hpp>
@@ -112,6 +113,7 @@ class PlannerNode {
   /// without its state"). In memory: a restarted planner gets each vehicle's latest copy again
   /// from the vehicle's latched writer.
   std::map<std::string, std::string> copies_;
+  std::set<std::pair<std::string, std::uint64_t>> answered_;  ///< (vehicle, request id) answered
   std::optional<std::string> state_lost_;  ///< the state_lost reason, once a vehicle is known to have lost its state
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
