@@ -23,6 +23,24 @@ std::uint64_t uav_seed(std::uint64_t seed, int uav) {
   return uav == 0 ? seed : common::mix64(seed ^ common::mix64(static_cast<std::uint64_t>(uav)));
 }
 
+FleetCouplingSummary summarize_coupling(const std::vector<FleetTrial>& trials) {
+  FleetCouplingSummary c;
+  if (trials.empty()) return c;
+  for (const auto& t : trials) {
+    c.conflicts_per_trial += t.coupling.conflicts;
+    if (t.coupling.conflicts > 0) ++c.trials_with_conflict;
+    c.charger_waits_per_trial += t.coupling.charger_waits;
+    c.charger_wait_s_per_trial += t.coupling.charger_wait_s;
+    c.late_wait_s_per_trial += t.coupling.late_wait_s;
+  }
+  const double n = static_cast<double>(trials.size());
+  c.conflicts_per_trial /= n;
+  c.charger_waits_per_trial /= n;
+  c.charger_wait_s_per_trial /= n;
+  c.late_wait_s_per_trial /= n;
+  return c;
+}
+
 FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::vector<FleetUavResult> results,
                                  const std::vector<std::vector<TrialResult>>& trials) {
   const std::size_t n = results.size();
@@ -165,7 +183,14 @@ json to_json(const FleetEvalSummary& s) {
           {"avg_makespan_success_s", s.avg_makespan_success_s},
           {"elapsed_s", s.elapsed_s},
           {"uavs", uavs},
-          {"ugvs", ugvs}};
+          {"ugvs", ugvs},
+          {"coupling", s.coupling}};
+  if (s.shared)
+    out["shared_ugvs"] = {{"conflicts_per_trial", s.shared->conflicts_per_trial},
+                          {"trials_with_conflict", s.shared->trials_with_conflict},
+                          {"charger_waits_per_trial", s.shared->charger_waits_per_trial},
+                          {"charger_wait_s_per_trial", s.shared->charger_wait_s_per_trial},
+                          {"late_wait_s_per_trial", s.shared->late_wait_s_per_trial}};
   if (joint(s) && s.allocation) {
     out["binding"] = s.allocation->binding == "search" ? "searched" : s.allocation->binding;
     out["allocation"] = to_json(*s.allocation);
@@ -205,12 +230,13 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
   for (std::size_t g = 0; g < s.ugv_ids.size(); ++g) {
     std::string bound;
     for (const int i : s.ugv_uavs[g]) bound += (bound.empty() ? "" : ", ") + s.uavs[static_cast<std::size_t>(i)].uav_id;
+    const bool shared = s.coupling == "shared";
     out += fmt("  %-8s serves %s%s\n", s.ugv_ids[g].c_str(), bound.empty() ? "no UAV" : bound.c_str(),
                s.ugv_uavs[g].size() <= 1 ? ""
-               : joint(s) ? ": several UAVs count on this UGV, each UAV's model as if it were alone (their rendezvous "
-                            "may collide; not modelled yet, docs/solver.md)"
-                          : ": several UAVs count on this UGV, each as if it were alone (their rendezvous may collide; the "
-                            "joint planner must fix this)");
+               : shared ? ": several UAVs share this UGV (flown coupled: one UGV, its rendezvous in order, its chargers)"
+               : joint(s) ? ": several UAVs count on this UGV, each flown with its own copy of it (--fleet-coupling none: "
+                            "their rendezvous never collide here)"
+                          : ": several UAVs count on this UGV, each flown with its own copy of it (--fleet-coupling none)");
   }
   out += fmt("\n%-8s %-8s %9s %9s %9s %-19s %9s %9s %8s %8s\n", "UAV", "UGV", "delta_i", "planned", "failures",
              "rate [95% Wilson]", "time ok", "time all", "rdv", "solve");
@@ -235,6 +261,16 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
              s.avg_makespan_success_s);
   for (std::size_t g = 0; g < s.ugv_ids.size(); ++g)
     out += fmt("%-40s %.2f per trial\n", ("Rendezvous with " + s.ugv_ids[g]).c_str(), s.avg_rendezvous_per_ugv[g]);
+  if (s.shared) {
+    const auto& c = *s.shared;
+    out += fmt("%-40s %.3f per trial (%d of %d trials with one)\n", "UGV conflicts (ordered while committed)",
+               c.conflicts_per_trial, c.trials_with_conflict, s.trials);
+    out += fmt("%-40s %.3f per trial, %.1f s per trial\n", "Charger waits (every charger busy)", c.charger_waits_per_trial,
+               c.charger_wait_s_per_trial);
+    out += fmt("%-40s %.1f s per trial\n", "Waits past the meeting time", c.late_wait_s_per_trial);
+  } else {
+    out += fmt("%-40s none: each UAV flew its own copy of its UGV (--fleet-coupling none)\n", "Coupling");
+  }
   out += fmt("%-40s %.3f s\n", "Wall time of the trials", s.elapsed_s);
   return out;
 }

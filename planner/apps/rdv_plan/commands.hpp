@@ -62,6 +62,8 @@ struct EvaluateArgs {
   std::string fleet_binding;
   /// --fleet-disturbance VEHICLE=SPEC: a disturbance of one of the fleet's vehicles.
   std::vector<std::string> fleet_disturbances;
+  /// --fleet-coupling shared|none: the UAVs fly against the same UGVs (default) or each against its own copy.
+  std::string fleet_coupling;
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);

@@ -52,6 +52,11 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
                   "VEHICLE=SPEC (repeatable): a disturbance of one vehicle of a fleet, unknown to the planner: a UGV's "
                   "ugv_stop / ugv_speed (flown by every UAV bound to it), a UAV's extra_task, new_task or "
                   "uav_energy_bias[_from] (docs/simulation.md; docs/evaluation.md, \"Fleets\")");
+  cmd->add_option("--fleet-coupling", a.fleet_coupling,
+                  "How a fleet's UAVs are flown: shared (default: one trial flies every UAV against the same UGVs, "
+                  "which carry out the rendezvous in the order they are ordered and charge `chargers` UAVs at a time) "
+                  "or none (each UAV with its own copy of its UGV, as if alone; docs/simulation.md, \"Fleets\")")
+      ->check(CLI::IsMember({"shared", "none"}));
   add_replan_options(cmd, a.plan);
   return cmd;
 }
@@ -84,10 +89,11 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 
 int run_evaluate(const EvaluateArgs& a) {
   if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
-  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty())
-    throw UsageError(std::string(!a.fleet_planner.empty()   ? "--fleet-planner"
-                                 : !a.fleet_binding.empty() ? "--fleet-binding"
-                                                            : "--fleet-disturbance") +
+  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty() || !a.fleet_coupling.empty())
+    throw UsageError(std::string(!a.fleet_planner.empty()         ? "--fleet-planner"
+                                 : !a.fleet_binding.empty()       ? "--fleet-binding"
+                                 : !a.fleet_coupling.empty()      ? "--fleet-coupling"
+                                                                  : "--fleet-disturbance") +
                      ": the scenario is not a fleet (docs/scenario.md, \"Fleets\")");
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);

@@ -6,6 +6,8 @@
 // mission::summarize_fleet joins the trials.
 #include <chrono>
 #include <cstdio>
+#include <functional>
+#include <optional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,6 +19,7 @@
 #include "rdv/common/disturbance.hpp"
 #include "rdv/common/fleet.hpp"
 #include "rdv/mission/fleet_evaluation.hpp"
+#include "rdv/mission/fleet_simulation.hpp"
 #include "rdv/planner/fleet_allocation.hpp"
 #include "rdv/planner/model_size.hpp"
 
@@ -107,17 +110,23 @@ FleetDisturbances parse_fleet_disturbances(const std::vector<std::string>& given
   return out;
 }
 
-/// What flying the UAVs' plans gathers: their results and trials, in UAV order.
+/// What flying the UAVs' plans gathers: their results and trials, in UAV order. Coupled
+/// (--fleet-coupling shared), the plans are kept (deciders, disturbances) and fly_coupled flies
+/// them together once every UAV is planned.
 struct Flown {
+  bool shared = true;
   std::vector<ms::FleetUavResult> results;
   std::vector<std::vector<pl::TrialResult>> trials;
+  std::vector<std::shared_ptr<const ms::Decider>> deciders;
+  std::vector<common::Disturbances> disturbances;
+  std::optional<ms::FleetCouplingSummary> coupling;
   std::string decider;
   int battery_levels = 0;
   long long states = 0;
 };
 
-/// UAV i's plan (its pair with UGV g, its policy) flown by the physical Monte Carlo from
-/// uav_seed(seed, i), as single-pair evaluate flies one.
+/// UAV i's plan (its pair with UGV g, its policy); uncoupled it is flown at once by the physical
+/// Monte Carlo from uav_seed(seed, i), as single-pair evaluate flies one.
 void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const common::World>& world,
          std::shared_ptr<const pl::Policy> policy, std::shared_ptr<const pl::Cmdp> model, double solve_s,
          const EvaluateArgs& a, const FleetDisturbances& dist, common::ProgressBar* bar, Flown& f,
@@ -127,18 +136,58 @@ void fly(const common::Fleet& fleet, int i, int g, const std::shared_ptr<const c
   r.ugv = g;
   r.seed = ms::uav_seed(a.plan.seed, i);
   r.solve_s = solve_s;
-  const auto d = policy_decider(policy, std::move(model), a.plan, true);
-  double elapsed = 0.0;
-  f.trials.push_back(
-      run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar, &elapsed, dist.of(i, g, world->scenario)));
-  r.summary = ms::summarize(f.trials.back(), ms::EvalMode::kPhysical);
-  r.summary.elapsed_s = elapsed;
+  std::shared_ptr<const ms::Decider> d = policy_decider(policy, std::move(model), a.plan, true);
+  const common::Disturbances di = dist.of(i, g, world->scenario);
+  if (!f.shared) {
+    double elapsed = 0.0;
+    f.trials.push_back(run_trials(*d, a.trials, r.seed, a.threads, "evaluate " + r.uav_id, bar, &elapsed, di));
+    r.summary = ms::summarize(f.trials.back(), ms::EvalMode::kPhysical);
+    r.summary.elapsed_s = elapsed;
+  }
   r.base = ms::tour_baseline(world->scenario);
   r.planned = policy->info;
   if (f.decider.empty()) f.decider = d->name();
   f.battery_levels = policy->disc.battery_levels;
   f.states += policy->state_count();
   f.results.push_back(std::move(r));
+  f.deciders.push_back(std::move(d));
+  f.disturbances.push_back(di);
+}
+
+/// Coupled: every UAV's plan flown in one trial against the fleet's shared UGVs
+/// (mission::simulate_fleet_batch), the trials split per UAV.
+void fly_coupled(const common::Fleet& fleet, const EvaluateArgs& a, const FleetDisturbances& dist,
+                 common::ProgressBar* bar, Flown& f) {
+  ms::FleetSimSetup setup;
+  for (std::size_t i = 0; i < f.results.size(); ++i)
+    setup.uavs.push_back({f.deciders[i].get(), f.results[i].ugv, f.results[i].seed, f.disturbances[i].uav_part(),
+                          f.results[i].uav_id});
+  for (std::size_t g = 0; g < fleet.ugvs.size(); ++g) {
+    common::Disturbances d;
+    try {
+      d = common::parse_disturbances(dist.ugv[g]);
+    } catch (const InputError& e) {
+      throw UsageError(std::string("--fleet-disturbance: ") + e.what());
+    }
+    setup.ugvs.push_back({fleet.ugvs[g].id, fleet.ugvs[g].chargers, d});
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::function<void(int, int)> progress;
+  if (bar) {
+    bar->begin("evaluate fleet (coupled)", a.trials, "trials");
+    progress = [bar](int done, int) { bar->set(done); };
+  }
+  const std::vector<ms::FleetTrial> trials = ms::simulate_fleet_batch(setup, 0, a.trials, a.threads, progress);
+  if (bar) bar->end();
+  const double elapsed = seconds_since(t0);
+  f.trials.assign(f.results.size(), {});
+  for (std::size_t i = 0; i < f.results.size(); ++i) {
+    f.trials[i].reserve(trials.size());
+    for (const auto& t : trials) f.trials[i].push_back(t.uavs[i]);
+    f.results[i].summary = ms::summarize(f.trials[i], ms::EvalMode::kPhysical);
+    f.results[i].summary.elapsed_s = i == 0 ? elapsed : 0.0;  // one batch for all: its wall time once
+  }
+  f.coupling = ms::summarize_coupling(trials);
 }
 
 /// The baseline: UAV i with UGV i mod m, its pair solved for delta / n.
@@ -148,6 +197,7 @@ Flown fly_independent_pairs(const common::Fleet& fleet, double delta, const Eval
   const double pd = ms::pair_delta(delta, n);
   const auto binding = ms::round_robin_binding(n, fleet.ugv_count());
   Flown f;
+  f.shared = a.fleet_coupling != "none";
   for (int i = 0; i < n; ++i) {
     const int g = binding[static_cast<std::size_t>(i)];
     common::Scenario s = fleet.pair(i, g);
@@ -218,6 +268,7 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
   report.search_s = plan.search_s;
   report.certify_s = plan.certify_s;
   Flown f;
+  f.shared = a.fleet_coupling != "none";
   for (int i = 0; i < n; ++i) {
     const auto& u = plan.uavs[static_cast<std::size_t>(i)];
     const std::string name = fleet.uavs[static_cast<std::size_t>(i)].id + " (with " + fleet.ugvs[static_cast<std::size_t>(u.ugv)].id + ")";
@@ -258,6 +309,7 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
   ms::FleetAllocationReport report;
   Flown f = joint ? fly_joint(fleet, delta, a, dist, bar.get(), report)
                   : fly_independent_pairs(fleet, delta, a, dist, bar.get());
+  if (f.shared) fly_coupled(fleet, a, dist, bar.get(), f);
   const double wall_s = seconds_since(t0);
   auto& results = f.results;
   auto& trials = f.trials;
@@ -269,6 +321,8 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
     s.planner = "joint";
     s.allocation = report;
   }
+  s.coupling = f.shared ? "shared" : "none";
+  s.shared = f.coupling;
   if (a.json) {
     json j = ms::to_json(s);
     j["total_wall_s"] = wall_s;  // the plan and the trials
@@ -287,10 +341,11 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
     std::cout << j.dump() << std::endl;
     return kExitOk;
   }
-  std::printf("fleet %s (hash %s): %d UAV%s, %d UGV%s, joint delta %.6g, %s, seed %llu, physical mode, %d trials\n",
+  std::printf("fleet %s (hash %s): %d UAV%s, %d UGV%s, joint delta %.6g, %s, seed %llu, physical mode, %d trials, %s\n",
               fleet.name.c_str(), fleet.hash.c_str(), n, n == 1 ? "" : "s", fleet.ugv_count(),
               fleet.ugv_count() == 1 ? "" : "s", delta, decider.c_str(),
-              static_cast<unsigned long long>(a.plan.seed), s.trials);
+              static_cast<unsigned long long>(a.plan.seed), s.trials,
+              f.shared ? "coupled (the UAVs share the UGVs and their chargers)" : "uncoupled (each UAV its own copy of its UGV)");
   if (!dist.empty()) {
     std::string line;
     for (std::size_t i = 0; i < dist.uav.size(); ++i)

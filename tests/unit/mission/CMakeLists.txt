@@ -12,6 +12,6 @@ rdv_add_unit_test(test_mission PREFIX "mission." LIBS rdv::mission SOURCES test_
   test_learning.cpp)
 
 # The fleet's independent-pairs baseline and joint planner flown (mission/fleet_evaluation.hpp):
-# mission_fleet.<Suite>.<Test>.
+# The coupled fleet trial (mission/fleet_simulation.hpp) too: mission_fleet.<Suite>.<Test>.
 rdv_add_unit_test(test_mission_fleet PREFIX "mission_fleet." LIBS rdv::mission SOURCES test_fleet_evaluation.cpp
-  test_fleet_joint.cpp)
+  test_fleet_joint.cpp test_fleet_simulation.cpp)

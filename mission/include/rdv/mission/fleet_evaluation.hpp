@@ -19,6 +19,7 @@
 
 #include "rdv/common/fleet.hpp"
 #include "rdv/mission/evaluation.hpp"
+#include "rdv/mission/fleet_simulation.hpp"
 #include "rdv/planner/policy.hpp"
 
 namespace rdv::mission {
@@ -73,6 +74,17 @@ struct FleetAllocationReport {
   double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 
+/// What the shared UGVs did over a coupled evaluation's trials (fleet_simulation.hpp), per trial.
+struct FleetCouplingSummary {
+  double conflicts_per_trial = 0.0;      ///< rendezvous ordered while the UGV was committed to another UAV
+  int trials_with_conflict = 0;
+  double charger_waits_per_trial = 0.0;  ///< charges delayed by a charger busy with another UAV
+  double charger_wait_s_per_trial = 0.0; ///< the seconds of those delays, summed over the UAVs
+  double late_wait_s_per_trial = 0.0;    ///< seconds on the ground past the commanded meeting time, for any reason
+};
+/// The coupling's summary of `trials`.
+FleetCouplingSummary summarize_coupling(const std::vector<FleetTrial>& trials);
+
 struct FleetEvalSummary {
   std::string fleet;
   std::string hash;
@@ -104,6 +116,10 @@ struct FleetEvalSummary {
   std::vector<std::vector<int>> ugv_uavs;
   std::vector<double> avg_rendezvous_per_ugv;
   double elapsed_s = 0.0;  ///< wall time of all trials
+  /// "shared" (one trial flies every UAV against the same UGVs: fleet_simulation.hpp) or "none"
+  /// (each UAV with its own copy of its UGV); the caller sets it and, when shared, `coupling`.
+  std::string coupling = "none";
+  std::optional<FleetCouplingSummary> shared;
 };
 
 /// The summary of a fleet's trials: `results[i]` is UAV i's result (its summary filled in; a

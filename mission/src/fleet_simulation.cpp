@@ -1,0 +1,440 @@
+#include "rdv/mission/fleet_simulation.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "rdv/common/error.hpp"
+#include "rdv/common/mission_physics.hpp"
+#include "rdv/mission/mission_planner.hpp"
+#include "rdv/mission/sync_bus.hpp"
+#include "rdv/uav/mission_executor.hpp"
+#include "rdv/uav/simulated_uav.hpp"
+
+namespace rdv::mission {
+
+namespace {
+
+/// A message of UAV `uav`'s mission on the fleet's one bus.
+template <class M>
+struct Of {
+  int uav = 0;
+  M m;
+};
+/// The shared UGV's word to UAV `uav` that a charger is there for it at `t_s` (the UGV
+/// executor's `arrived` status, sent once the UGV is at the point and a charger is free).
+struct ChargerFree {
+  std::uint64_t plan_id = 0;
+  int node = -1;
+  double t_s = 0.0;
+};
+using FleetBus = SyncBus<Of<uav::StateReport>, Of<CommandOut>, Of<PlanOut>, Of<UavOutcome>, Of<ChargerFree>>;
+
+constexpr double kNever = -std::numeric_limits<double>::infinity();
+
+/// One UGV shared by the UAVs bound to it: its patrol (common::UgvPatrol under its
+/// disturbances, advanced at every query as SimulatedUgv advances it) and its rendezvous, carried
+/// out in the order they are ordered. A stop is the UGV's detour to a meeting point and its stay
+/// there: it arrives at arrive_s after the stop's start t0, its `chargers` chargers serve the
+/// UAVs met there (each charge starting when the UAV's meeting time has come, the UGV is there
+/// and a charger is free), and it leaves when the last charge ends, resuming its patrol from
+/// the point (plan_detour's `after`). An order given before the UGV left its stop is carried
+/// out after it: at the same point it joins the stop, elsewhere the UGV drives there from the
+/// point once it left. Asked where it is before it left, the UGV answers where it will resume
+/// from (the point, its heading task): the state every later order starts from.
+class SharedUgv {
+ public:
+  SharedUgv(const common::World& w, const FleetSimUgv& spec)
+      : w_(w), dist_(spec.disturbances.ugv_part()), chargers_(spec.chargers), trees_(w.graph), cursor_(w.ugv_start()) {
+    if (chargers_ < 1) throw InputError("a UGV has at least one charger");
+  }
+
+  void restart() {
+    cursor_t_ = 0.0;
+    cursor_ = w_.ugv_start();
+    stop_ = false;
+    ends_.clear();
+    rendezvous_ = 0;
+  }
+
+  /// The state the UGV answers at sim time t (t never decreases).
+  common::UgvState answer(double t) {
+    if (busy(t)) return detour_.after;
+    fold(t);
+    return cursor_;
+  }
+
+  /// What carrying out one order gave.
+  struct Commit {
+    double charger_s = 0.0;  ///< when the UGV is at the point with a charger free for this UAV
+    double charge_s = 0.0;   ///< when the charge starts (max of that and the meeting time)
+    bool conflict = false;   ///< the order came before the UGV left its last stop
+    double charger_wait_s = 0.0;
+  };
+  Commit commit(const PlanOut& p, const common::World& uav_world) {
+    ++rendezvous_;
+    Commit c;
+    const double t = p.t_s;
+    const double meet = p.meet_time_s;
+    const double recharge = p.recharge_s;
+    c.conflict = busy(t);
+    if (c.conflict && p.node == detour_.node) {
+      // Joins the stop: the earliest free charger.
+      const auto it = std::min_element(ends_.begin(), ends_.end());
+      const double arrive = t0_ + detour_.arrive_s;
+      const double both = std::max(meet, arrive);
+      c.charger_s = std::max(arrive, *it);
+      c.charge_s = std::max(both, *it);
+      c.charger_wait_s = std::max(0.0, *it - both);
+      *it = c.charge_s + recharge;
+      leave_ = std::max(leave_, *it);
+      detour_.depart_s = leave_ - t0_;
+      return c;
+    }
+    common::UgvState start;
+    double t_start = t;
+    if (c.conflict) {
+      start = detour_.after;  // drives on once it left its stop
+      t_start = leave_;
+    } else {
+      fold(t);
+      start = cursor_;
+    }
+    std::optional<common::ShortestPathTree> own;
+    const common::ShortestPathTree& tree = common::tree_from(w_.graph, start.position, &trees_, own);
+    common::RendezvousPoint rp;
+    rp.node = p.node;
+    rp.xy = w_.graph.xy(p.node);
+    rp.ugv_drive_m = tree.distance_to(p.node);
+    rp.meet_after_s = meet - t_start;
+    (void)uav_world;
+    detour_ = common::plan_detour(w_, start, rp);
+    t0_ = t_start;
+    const double arrive = t0_ + detour_.arrive_s;
+    c.charger_s = arrive;
+    c.charge_s = std::max(meet, arrive);
+    ends_.assign(static_cast<std::size_t>(chargers_), kNever);
+    ends_[0] = c.charge_s + recharge;
+    leave_ = ends_[0];
+    detour_.meet_s = c.charge_s - t0_;
+    detour_.depart_s = leave_ - t0_;  // as SimulatedUgv: the order's departure minus its start
+    stop_ = true;
+    return c;
+  }
+
+  int rendezvous() const { return rendezvous_; }
+
+ private:
+  bool busy(double t) const { return stop_ && t < leave_; }
+  /// The patrol up to t: after a stop it resumes from the point at the departure (the
+  /// simulator's own sum without UGV disturbances, as SimulatedUgv::state_at).
+  void fold(double t) {
+    if (stop_) {
+      const double drive_s = dist_.affects_ugv() ? dist_.ugv_drive_s(leave_, t) : (t - t0_) - detour_.depart_s;
+      cursor_ = w_.patrol.advance(detour_.after, drive_s);
+      cursor_t_ = t;
+      stop_ = false;
+      return;
+    }
+    if (t <= cursor_t_) return;
+    cursor_ = w_.patrol.advance(cursor_, dist_.ugv_drive_s(cursor_t_, t));
+    cursor_t_ = t;
+  }
+
+  const common::World& w_;
+  common::Disturbances dist_;
+  int chargers_;
+  common::PathTreeCache trees_;
+  double cursor_t_ = 0.0;
+  common::UgvState cursor_;
+  bool stop_ = false;  ///< a stop the patrol has not resumed from yet
+  double t0_ = 0.0;    ///< its start (the order's time, or the departure from the stop before)
+  common::UgvDetour detour_;
+  std::vector<double> ends_;  ///< per charger, when its charge at the stop ends
+  double leave_ = 0.0;
+  int rendezvous_ = 0;
+};
+
+MissionConfig uav_config(const FleetSimUav& u, const FleetSimUgv& g, std::uint64_t trial) {
+  MissionConfig c;
+  c.uav_id = u.uav_id;
+  c.ugv_id = g.id;
+  c.seed = u.seed;
+  c.trial = trial;
+  c.announced = u.disturbances.planner_part();
+  c.time_decisions = false;
+  return c;
+}
+
+/// The fleet's mission: per UAV its planner, executor and simulated UAV; per UGV one SharedUgv;
+/// one clock and one bus. Restarted for every trial.
+class FleetMission {
+ public:
+  FleetMission(const FleetSimSetup& s, std::uint64_t trial) : setup_(s) {
+    const std::size_t n = s.uavs.size();
+    if (n == 0) throw InputError("a fleet trial needs at least one UAV");
+    ugv_world_.assign(s.ugvs.size(), nullptr);
+    for (const auto& u : s.uavs) {
+      if (!u.decider) throw InputError("a fleet trial's UAV has no decider");
+      if (u.ugv < 0 || u.ugv >= static_cast<int>(s.ugvs.size())) throw InputError("a UAV is bound to an unknown UGV");
+      if (!ugv_world_[static_cast<std::size_t>(u.ugv)]) ugv_world_[static_cast<std::size_t>(u.ugv)] = &u.decider->world();
+    }
+    for (std::size_t g = 0; g < s.ugvs.size(); ++g)
+      ugvs_.push_back(ugv_world_[g] ? std::make_unique<SharedUgv>(*ugv_world_[g], s.ugvs[g]) : nullptr);
+    uavs_.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) uavs_.push_back(std::make_unique<Uav>(*this, static_cast<int>(i), trial));
+    wire();
+  }
+
+  void restart(std::uint64_t trial) {
+    trial_ = trial;
+    scheduler_.restart();
+    bus_.restart();
+    for (auto& g : ugvs_)
+      if (g) g->restart();
+    for (auto& u : uavs_) {
+      u->vehicle.restart(setup_.uavs[static_cast<std::size_t>(u->i)].seed, trial);
+      u->executor.restart();
+      u->planner.restart(setup_.uavs[static_cast<std::size_t>(u->i)].seed, trial);
+      u->plan.reset();
+      u->plan_id = 0;
+      u->plan_node = -1;
+    }
+    coupling_ = {};
+  }
+
+  FleetTrial run() {
+    for (auto& u : uavs_) u->executor.start();
+    bus_.drain();
+    for (;;) {
+      bool all = true;
+      for (auto& u : uavs_) all = all && u->planner.finished();
+      if (all) break;
+      if (!scheduler_.run_next())
+        throw Error("in-process fleet mission (trial " + std::to_string(trial_) + "): nothing left to run at t = " +
+                    std::to_string(scheduler_.now()) + " s and a UAV without an outcome");
+      bus_.drain();
+    }
+    FleetTrial out;
+    out.coupling = coupling_;
+    out.coupling.rendezvous_per_ugv.assign(setup_.ugvs.size(), 0);
+    for (std::size_t g = 0; g < ugvs_.size(); ++g)
+      if (ugvs_[g]) out.coupling.rendezvous_per_ugv[g] = ugvs_[g]->rendezvous();
+    for (auto& u : uavs_) out.uavs.push_back(result(*u));
+    return out;
+  }
+
+ private:
+  struct Uav {
+    Uav(FleetMission& m, int index, std::uint64_t trial)
+        : i(index),
+          spec(m.setup_.uavs[static_cast<std::size_t>(index)]),
+          w(spec.decider->world()),
+          trees(w.graph),
+          vehicle(uav::simulated_uav_config(w.scenario, spec.seed, trial, spec.disturbances.uav_part()), m.scheduler_),
+          executor(w.scenario, vehicle,
+                   {.on_state = [&m, index](const uav::StateReport& s) { m.bus_.publish(Of<uav::StateReport>{index, s}); },
+                    .on_rendezvous_status = {},
+                    .on_finished =
+                        [&m, index](const uav::MissionResult& r) {
+                          m.bus_.publish(Of<UavOutcome>{
+                              index, UavOutcome{r.outcome, r.total_time_s, r.distance_m, r.energy_j, r.rendezvous_count, {}, r.reason}});
+                        },
+                    .on_waiting_for_charger = {}},
+                   /*await_charger=*/true),
+          planner(*spec.decider, uav_config(spec, m.setup_.ugvs[static_cast<std::size_t>(spec.ugv)], trial),
+                  {.send_command = [&m, index](const CommandOut& c) { m.bus_.publish(Of<CommandOut>{index, c}); },
+                   .send_plan = [&m, index](const PlanOut& p) { m.bus_.publish(Of<PlanOut>{index, p}); },
+                   .log = {},
+                   .finished = {}}) {
+      planner.use_path_trees(&trees);
+    }
+    int i;
+    const FleetSimUav& spec;
+    const common::World& w;
+    common::PathTreeCache trees;
+    uav::SimulatedUav vehicle;
+    uav::MissionExecutor executor;
+    MissionPlanner planner;
+    std::optional<PlanOut> plan;  ///< the plan of the command to come
+    std::uint64_t plan_id = 0;    ///< the rendezvous under way
+    int plan_node = -1;
+  };
+
+  [[noreturn]] void broken(int i, const char* core, const char* message, const std::string& why) const {
+    throw Error("in-process fleet mission (trial " + std::to_string(trial_) + ", " + setup_.uavs[static_cast<std::size_t>(i)].uav_id +
+                "): the " + core + " rejected a " + message + ": " + why);
+  }
+
+  void wire() {
+    bus_.subscribe<Of<uav::StateReport>>([this](const Of<uav::StateReport>& e) {
+      const uav::StateReport& s = e.m;
+      if (s.request_id == 0) return;
+      Uav& u = *uavs_[static_cast<std::size_t>(e.uav)];
+      std::string why = u.planner.on_decision_point({s.request_id, s.k, s.t_s, s.energy_j, s.xy});
+      if (!why.empty()) broken(e.uav, "planner", "UavState", why);
+      // The UGV's answer at the decision point's time (normalized as the planner node does).
+      const common::UgvState g = ugvs_[static_cast<std::size_t>(u.spec.ugv)]->answer(s.t_s);
+      why = u.planner.on_ugv_state({s.t_s, {u.w.graph.normalize(g.position), g.heading_task}});
+      if (!why.empty()) broken(e.uav, "planner", "UgvState", why);
+    });
+    bus_.subscribe<Of<PlanOut>>([this](const Of<PlanOut>& e) { uavs_[static_cast<std::size_t>(e.uav)]->plan = e.m; });
+    bus_.subscribe<Of<CommandOut>>([this](const Of<CommandOut>& e) {
+      const CommandOut& c = e.m;
+      Uav& u = *uavs_[static_cast<std::size_t>(e.uav)];
+      uav::Command cmd;
+      cmd.request_id = c.request_id;
+      cmd.k = c.k;
+      cmd.action = c.action;
+      cmd.rendezvous_xy = c.xy;
+      if (c.rendezvous_node >= 0) cmd.rendezvous_node = u.w.graph.id(c.rendezvous_node);
+      cmd.meet_time_s = c.meet_time_s;
+      cmd.off_model = c.off_model;
+      const std::string why = u.executor.on_command(cmd);
+      if (!why.empty()) broken(e.uav, "UAV", "UavCommand", why);
+      if (!planner::is_rendezvous(c.action)) return;
+      if (!u.plan || u.plan->plan_id != c.plan_id) broken(e.uav, "UGV", "UavCommand", "no plan for the rendezvous");
+      u.plan_id = c.plan_id;
+      u.plan_node = c.rendezvous_node;
+      SharedUgv& g = *ugvs_[static_cast<std::size_t>(u.spec.ugv)];
+      const SharedUgv::Commit k = g.commit(*u.plan, u.w);
+      if (k.conflict) ++coupling_.conflicts;
+      if (k.charger_wait_s > 0.0) {
+        ++coupling_.charger_waits;
+        coupling_.charger_wait_s += k.charger_wait_s;
+      }
+      coupling_.late_wait_s += std::max(0.0, k.charge_s - c.meet_time_s);
+      const int idx = e.uav;
+      const ChargerFree f{c.plan_id, c.rendezvous_node, k.charger_s};
+      scheduler_.at_sim_time(std::max(k.charger_s, c.t_s),
+                             [this, idx, f] { bus_.publish(Of<ChargerFree>{idx, f}); });
+      u.plan.reset();
+    });
+    bus_.subscribe<Of<ChargerFree>>([this](const Of<ChargerFree>& e) {
+      Uav& u = *uavs_[static_cast<std::size_t>(e.uav)];
+      if (e.m.plan_id != u.plan_id || u.executor.finished()) return;  // depleted on its way there
+      const std::string why = u.executor.on_charger_arrived(u.w.graph.id(e.m.node), e.m.t_s);
+      if (!why.empty()) broken(e.uav, "UAV", "RendezvousStatus", why);
+    });
+    bus_.subscribe<Of<UavOutcome>>([this](const Of<UavOutcome>& e) {
+      const std::string why = uavs_[static_cast<std::size_t>(e.uav)]->planner.on_uav_outcome(e.m);
+      if (!why.empty()) broken(e.uav, "planner", "outcome", why);
+    });
+  }
+
+  /// UAV u's trial, as simulate_trial summarizes a single pair's (without events).
+  planner::TrialResult result(const Uav& u) const {
+    const MissionPlanner& pl = u.planner;
+    if (pl.outcome() != "completed" && pl.outcome() != "uav_depleted")
+      throw InputError("fleet trial " + std::to_string(trial_) + ", " + u.spec.uav_id + " " + pl.outcome() + ": " +
+                       pl.reason());
+    const uav::MissionResult& x = u.executor.result();
+    planner::TrialResult r;
+    r.trial = trial_;
+    r.outcome = pl.outcome() == "completed" ? planner::TrialOutcome::kCompleted : planner::TrialOutcome::kUavDepleted;
+    r.total_time_s = x.total_time_s;
+    r.distance_m = x.distance_m;
+    r.rendezvous_count = pl.rendezvous_count();
+    r.decisions = pl.decisions();
+    r.off_model = pl.off_model_count();
+    r.replans = pl.replan_count();
+    r.infeasible_replans = pl.infeasible_replan_count();
+    r.max_replan_excess = pl.max_replan_excess();
+    if (pl.learns_energy()) {
+      r.learned = true;
+      r.learning_replans = pl.learning_replan_count();
+      r.energy_mean = pl.energy_estimate().mean();
+      r.energy_sd = pl.energy_estimate().sd();
+      r.energy_legs = pl.energy_estimate().legs();
+      r.planned_energy_factor = pl.planned_energy_factor();
+    }
+    for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
+    if (r.outcome == planner::TrialOutcome::kUavDepleted) {
+      r.depleted_at_k = pl.records().back().event.k;
+      r.final_energy_j = 0.0;
+    } else {
+      r.final_energy_j = x.energy_j;
+    }
+    return r;
+  }
+
+  const FleetSimSetup& setup_;
+  std::uint64_t trial_ = 0;
+  EventScheduler scheduler_;
+  FleetBus bus_;
+  std::vector<const common::World*> ugv_world_;  ///< per UGV: the world of a UAV bound to it (its road network and UGV)
+  std::vector<std::unique_ptr<SharedUgv>> ugvs_;  ///< null for a UGV no UAV is bound to
+  std::vector<std::unique_ptr<Uav>> uavs_;
+  FleetTrialCoupling coupling_;
+};
+
+}  // namespace
+
+FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial) {
+  FleetMission m(setup, trial);
+  m.restart(trial);
+  return m.run();
+}
+
+std::vector<FleetTrial> simulate_fleet_batch(const FleetSimSetup& setup, std::uint64_t first_trial, int trials,
+                                             int threads, const std::function<void(int, int)>& progress) {
+  if (trials < 0) throw InputError("trials must be >= 0");
+  const int n = trials;
+  std::vector<FleetTrial> out(static_cast<std::size_t>(n));
+  threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::max(1, std::min(threads, std::max(1, n / 16)));
+  constexpr int kChunk = 32;
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&] {
+    try {
+      std::unique_ptr<FleetMission> m;  // one mission per thread, restarted per trial
+      for (;;) {
+        const int begin = next.fetch_add(kChunk);
+        if (begin >= n) return;
+        const int end = std::min(n, begin + kChunk);
+        for (int i = begin; i < end; ++i) {
+          const std::uint64_t t = first_trial + static_cast<std::uint64_t>(i);
+          if (!m) m = std::make_unique<FleetMission>(setup, t);
+          m->restart(t);
+          out[static_cast<std::size_t>(i)] = m->run();
+        }
+        done.fetch_add(end - begin);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next.store(n);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  if (progress) {
+    pool.emplace_back(work);
+    for (;;) {
+      const int d = done.load();
+      progress(std::min(d, n), n);
+      if (d >= n || next.load() >= n + kChunk * threads) break;
+      {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (error) break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  } else {
+    work();
+  }
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  return out;
+}
+
+}  // namespace rdv::mission
