@@ -132,6 +132,9 @@ json to_json(const FleetAllocationReport& a) {
           {"passes", a.passes},
           {"reallocated", a.reallocated},
           {"solver", a.lagrangian_only ? "lagrangian" : "lp"},
+          {"conflict_rule", a.conflict_rule},
+          {"conflict_free", a.conflict_free},
+          {"conflict_plans", a.conflict_plans},
           {"models_s", a.models_s},
           {"search_s", a.search_s},
           {"certify_s", a.certify_s}};
@@ -148,6 +151,9 @@ json to_json(const FleetEvalSummary& s) {
     j["seed"] = u.seed;
     j["solve_s"] = u.solve_s;
     j["uav_delta"] = uav_delta(s, u);
+    j["replans"] = u.summary.replans;
+    j["infeasible_replans"] = u.summary.infeasible_replans;
+    j["max_replan_excess"] = u.summary.max_replan_excess;
     j["meets_uav_delta"] = meets_bound(u.summary, uav_delta(s, u));
     if (joint(s))
       j["mixed"] = u.mixed;
@@ -220,6 +226,11 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
                "%.3f s, gap %.2g",
                a.certified_time_s, a.lagrangian_only ? "Lagrangian solves (--solver lagrangian)" : "exact solves", a.relaxed_time_s, a.lower_bound, a.gap);
     if (a.binding_gap) out += fmt("; over every binding %.3f s, gap %.2g", a.relaxed_lower_bound, *a.binding_gap);
+    out += fmt("\n  conflict rule %s: %s (%d plan%s certified)", a.conflict_rule.c_str(),
+               a.conflict_free ? "no two UAVs of one UGV have overlapping rendezvous windows"
+               : a.conflict_rule == "ignore" ? "some UAVs of one UGV have overlapping rendezvous windows"
+                                             : "no binding tried is free of overlapping windows: the best plan is kept",
+               a.conflict_plans, a.conflict_plans == 1 ? "" : "s");
     out += fmt("\n  %d backward passes; models %.2f s, allocation and search %.2f s, exact solves %.2f s\n", a.passes,
                a.models_s, a.search_s, a.certify_s);
   } else {

@@ -64,6 +64,8 @@ struct EvaluateArgs {
   std::vector<std::string> fleet_disturbances;
   /// --fleet-coupling shared|none: the UAVs fly against the same UGVs (default) or each against its own copy.
   std::string fleet_coupling;
+  /// --fleet-conflicts disjoint_windows|ignore: the joint planner's conflict rule (docs/solver.md).
+  std::string fleet_conflicts;
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);

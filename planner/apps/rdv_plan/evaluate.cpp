@@ -57,6 +57,11 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
                   "which carry out the rendezvous in the order they are ordered and charge `chargers` UAVs at a time) "
                   "or none (each UAV with its own copy of its UGV, as if alone; docs/simulation.md, \"Fleets\")")
       ->check(CLI::IsMember({"shared", "none"}));
+  cmd->add_option("--fleet-conflicts", a.fleet_conflicts,
+                  "The joint planner's conflict rule: disjoint_windows (default: no two UAVs bound to one UGV may have "
+                  "overlapping rendezvous windows; the search forbids such bindings, keeping the best plan when none is "
+                  "free of them) or ignore (docs/solver.md, \"Fleets: the conflict rule\")")
+      ->check(CLI::IsMember({"disjoint_windows", "ignore"}));
   add_replan_options(cmd, a.plan);
   return cmd;
 }
@@ -89,10 +94,12 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 
 int run_evaluate(const EvaluateArgs& a) {
   if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
-  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty() || !a.fleet_coupling.empty())
+  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty() || !a.fleet_coupling.empty() ||
+      !a.fleet_conflicts.empty())
     throw UsageError(std::string(!a.fleet_planner.empty()         ? "--fleet-planner"
                                  : !a.fleet_binding.empty()       ? "--fleet-binding"
                                  : !a.fleet_coupling.empty()      ? "--fleet-coupling"
+                                 : !a.fleet_conflicts.empty()     ? "--fleet-conflicts"
                                                                   : "--fleet-disturbance") +
                      ": the scenario is not a fleet (docs/scenario.md, \"Fleets\")");
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.

@@ -227,6 +227,7 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
   opt.lagrangian_only = a.plan.solver == "lagrangian";
   opt.solve.progress = bar;
   if (a.fleet_binding == "round_robin") opt.binding = ms::round_robin_binding(n, fleet.ugv_count());
+  opt.conflicts = a.fleet_conflicts == "ignore" ? pl::ConflictRule::kIgnore : pl::ConflictRule::kDisjointWindows;
   opt.before_model = [&](int, int, const std::shared_ptr<const common::World>& world) {
     (void)guard_solve(world, pl::discretization_of(world->scenario), delta, a.plan.max_memory, a.plan.max_time);
   };
@@ -264,6 +265,9 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
   report.passes = plan.passes;
   report.reallocated = plan.reallocated;
   report.lagrangian_only = opt.lagrangian_only;
+  report.conflict_rule = pl::to_string(plan.conflicts);
+  report.conflict_free = plan.conflict_free;
+  report.conflict_plans = plan.conflict_plans;
   report.models_s = plan.models_s;
   report.search_s = plan.search_s;
   report.certify_s = plan.certify_s;
@@ -302,6 +306,8 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
                        "use fewer trials, or raise --max-memory");
   const double delta = fleet.planning.delta;
   const bool joint = a.fleet_planner != "independent";
+  if (!joint && !a.fleet_conflicts.empty())
+    throw UsageError("--fleet-conflicts: the independent-pairs baseline has no conflict rule (give --fleet-planner joint)");
   if (!joint && !a.fleet_binding.empty())
     throw UsageError("--fleet-binding: the independent-pairs baseline binds round robin (give --fleet-planner joint)");
   const FleetDisturbances dist = parse_fleet_disturbances(a.fleet_disturbances, fleet);

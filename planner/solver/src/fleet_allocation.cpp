@@ -7,10 +7,12 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <thread>
 #include <utility>
 
 #include "rdv/common/error.hpp"
+#include "rdv/common/mission_physics.hpp"
 #include "rdv/common/risk_bound.hpp"
 
 namespace rdv::planner {
@@ -320,7 +322,11 @@ BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& cur
     return allocate_risk(o, delta);
   };
   double best = kInf;
+  auto forbidden = [&](const std::vector<int>& b) {
+    return std::find(opt.forbidden.begin(), opt.forbidden.end(), b) != opt.forbidden.end();
+  };
   auto consider = [&](const std::vector<int>& b) {
+    if (forbidden(b)) return kInf;
     auto a = allocate(b);
     const double s = score_of(a);
     if (s < best || out.binding.empty()) {
@@ -332,7 +338,7 @@ BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& cur
   };
   auto prunable = [&](double bound) { return std::isfinite(best) && bound >= best - 1e-9 * std::abs(best); };
 
-  out.start_time_s = consider(start);
+  out.start_time_s = forbidden(start) ? score_of(allocate(start)) : consider(start);
   if (out.relaxed.status == AllocationStatus::kInfeasible) {
     out.method = "exhaustive";  // every binding is infeasible: the relaxation's min risk exceeds δ
     out.pruned = out.bindings - 1;
@@ -369,7 +375,7 @@ BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& cur
   // reaches the best score is not allocated.
   out.method = "local";
   if (relaxed_binding != start) consider(relaxed_binding);
-  for (bool improved = true; improved;) {
+  for (bool improved = !out.binding.empty(); improved;) {
     improved = false;
     const std::vector<int> centre = out.binding;
     for (std::size_t i = 0; i < n; ++i)
@@ -386,6 +392,73 @@ BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& cur
       }
   }
   return out;
+}
+
+const char* to_string(ConflictRule r) {
+  switch (r) {
+    case ConflictRule::kIgnore: return "ignore";
+    case ConflictRule::kDisjointWindows: return "disjoint_windows";
+  }
+  return "unknown";
+}
+
+std::vector<TimeWindow> rendezvous_windows(const Cmdp& m, const Policy& p) {
+  if (p.state_count() != m.state_count()) throw InputError("rendezvous_windows: the policy is not of this model");
+  const std::size_t G = m.ugv.size();
+  // Which actions the policy takes with positive probability at an occupied state of each UGV state.
+  std::vector<std::array<bool, kNumActions>> used(G);
+  for (auto& u : used) u.fill(false);
+  for (int s = 0; s < m.state_count(); ++s) {
+    if (!p.occupied[static_cast<std::size_t>(s)]) continue;
+    const auto g = static_cast<std::size_t>(m.state_g[static_cast<std::size_t>(s)]);
+    for (int a = 0; a < kNumActions; ++a)
+      if (p.probs[static_cast<std::size_t>(s)][static_cast<std::size_t>(a)] > 0.0) used[g][static_cast<std::size_t>(a)] = true;
+  }
+  // Earliest and latest model time of every UGV state (a UGV state's successors come later in
+  // the table: it is ordered by k).
+  std::vector<double> lo(G, kInf), hi(G, -kInf);
+  if (G > 0) lo[0] = hi[0] = 0.0;
+  const auto& sc = m.world->scenario;
+  std::vector<TimeWindow> w;
+  for (std::size_t g = 0; g < G; ++g) {
+    if (!std::isfinite(lo[g])) continue;
+    for (int a = 0; a < kNumActions; ++a) {
+      if (!used[g][static_cast<std::size_t>(a)]) continue;
+      const UgvStep& st = m.ugv_steps[g][static_cast<std::size_t>(a)];
+      if (st.next_g >= 0) {
+        const auto n = static_cast<std::size_t>(st.next_g);
+        lo[n] = std::min(lo[n], lo[g] + st.duration_s);
+        hi[n] = std::max(hi[n], hi[g] + st.duration_s);
+      }
+      if (is_rendezvous(static_cast<Action>(a))) {
+        const double v = common::uav_speed(sc, is_best_range(static_cast<Action>(a)));
+        w.push_back({lo[g], hi[g] + st.duration_s - st.second_leg_m / v});
+      }
+    }
+  }
+  std::sort(w.begin(), w.end(), [](const TimeWindow& x, const TimeWindow& y) { return x.from_s < y.from_s; });
+  std::vector<TimeWindow> merged;
+  for (const auto& x : w) {
+    if (!merged.empty() && x.from_s <= merged.back().to_s)
+      merged.back().to_s = std::max(merged.back().to_s, x.to_s);
+    else
+      merged.push_back(x);
+  }
+  return merged;
+}
+
+bool windows_overlap(const std::vector<TimeWindow>& a, const std::vector<TimeWindow>& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    if (a[i].to_s < b[j].from_s) {
+      ++i;
+    } else if (b[j].to_s < a[i].from_s) {
+      ++j;
+    } else {
+      return true;
+    }
+  }
+  return false;
 }
 
 FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOptions& opt) {
@@ -464,6 +537,11 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
   }
   plan.models_s = since(t_models);
 
+  const FleetPlan base = plan;  // the models' part
+  BindingSearchOptions search_opt = opt.search;
+  std::optional<FleetPlan> first;
+  for (int attempt = 1;; ++attempt) {
+  plan = base;
   const auto t_search = Clock::now();
   if (opt.binding) {
     std::vector<UavOracle> o;
@@ -481,14 +559,21 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
       for (int j = 0; j < m; ++j) c[static_cast<std::size_t>(i)].push_back(curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get());
     std::vector<int> rr(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) rr[static_cast<std::size_t>(i)] = i % m;
-    plan.search = search_binding(c, delta, rr, opt.search);
+    plan.search = search_binding(c, delta, rr, search_opt);
   }
   for (const auto& row : curves)
     for (const auto& c : row)
       if (c) plan.passes += c->passes();
   plan.search_s = since(t_search);
   const auto& alloc = plan.search.allocation;
-  if (alloc.status == AllocationStatus::kInfeasible) return plan;
+  if (alloc.status == AllocationStatus::kInfeasible) {
+    if (first) {  // every binding left is forbidden or infeasible: the first plan stays
+      plan.conflict_free = false;
+      plan.conflict_plans = attempt - 1;
+      break;
+    }
+    return plan;
+  }
 
   // Each UAV's part, certified by today's exact solve at its δ_i.
   const auto t_certify = Clock::now();
@@ -534,14 +619,36 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
       throw rdv::Error(pair_name(i, j) + ": " + e.what());
     }
     u.solve_s = since(t);
+    if (u.result.policy && u.result.model) u.windows = rendezvous_windows(*u.result.model, *u.result.policy);
     if (u.result.policy) plan.certified_time_s += u.result.policy->info.expected_time_s;
     plan.uavs.push_back(std::move(u));
   }
   plan.certify_s = since(t_certify);
+  // The conflict rule: two UAVs on one UGV whose windows overlap.
+  plan.conflicts = opt.conflicts;
+  plan.conflict_free = true;
+  for (int i = 0; i < n && plan.conflict_free; ++i)
+    for (int k = i + 1; k < n && plan.conflict_free; ++k)
+      if (plan.uavs[static_cast<std::size_t>(i)].ugv == plan.uavs[static_cast<std::size_t>(k)].ugv &&
+          windows_overlap(plan.uavs[static_cast<std::size_t>(i)].windows, plan.uavs[static_cast<std::size_t>(k)].windows))
+        plan.conflict_free = false;
+  plan.conflict_plans = attempt;
+  if (plan.conflict_free || opt.conflicts == ConflictRule::kIgnore || opt.binding) break;
+  if (!first) first = plan;
+  if (attempt >= opt.conflict_tries) break;
+  search_opt.forbidden.push_back(plan.search.binding);
+  }
+  if (!plan.conflict_free && first && opt.conflicts == ConflictRule::kDisjointWindows) {
+    // No conflict-free binding among the tries: the first (best) plan, marked.
+    const int tries = plan.conflict_plans;
+    plan = *first;
+    plan.conflict_free = false;
+    plan.conflict_plans = tries;
+  }
   auto gap_to = [&](double bound) {
     return plan.certified_time_s > 0.0 ? (plan.certified_time_s - bound) / plan.certified_time_s : 0.0;
   };
-  plan.gap = gap_to(alloc.lower_bound);
+  plan.gap = gap_to(plan.search.allocation.lower_bound);
   if (plan.search.method != "fixed") plan.binding_gap = gap_to(plan.search.relaxed.lower_bound);
   return plan;
 }

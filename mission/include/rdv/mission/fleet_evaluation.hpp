@@ -71,6 +71,9 @@ struct FleetAllocationReport {
   int passes = 0;
   int reallocated = 0;               ///< UAVs certified at a δ_i lowered by <= 1e-8 relative
   bool lagrangian_only = false;      ///< the UAVs' solves are the Lagrangian's alone (--solver lagrangian)
+  std::string conflict_rule = "ignore";  ///< planner::ConflictRule
+  bool conflict_free = true;         ///< no two UAVs on one UGV with overlapping rendezvous windows
+  int conflict_plans = 1;            ///< plans certified under the rule
   double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 

@@ -22,6 +22,7 @@
 
 #include "rdv/common/fleet.hpp"
 #include "rdv/planner/lagrangian.hpp"
+#include "rdv/planner/policy.hpp"
 #include "rdv/planner/solve.hpp"
 
 namespace rdv::planner {
@@ -108,6 +109,8 @@ struct BindingSearchOptions {
   /// Up to this many bindings (m^n) the search is exhaustive (every binding scored or proven no
   /// better by its dual bound); above, a local search from the relaxation's binding and `start`.
   std::int64_t exhaustive_limit = 100000;
+  /// Bindings the search must not return (the conflict rule's, plan_fleet): scored as infeasible.
+  std::vector<std::vector<int>> forbidden;
 };
 struct BindingSearch {
   std::vector<int> binding;       ///< UGV index per UAV
@@ -124,6 +127,30 @@ struct BindingSearch {
 BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& curves, double delta,
                              const std::vector<int>& start, const BindingSearchOptions& opt = {});
 
+/// The conflict rule's windows (docs/solver.md, "Fleets: the conflict rule"): one interval of
+/// mission time per (occupied UGV state, rendezvous action the policy takes there with positive
+/// probability) — from the earliest time the model reaches that UGV state to the latest time
+/// plus the action's commitment of the UGV (its meeting wait Δ and the recharge T, without the
+/// UAV's return flight). Every rendezvous the policy can order on its model starts and ends its
+/// use of the UGV inside one of them. Merged and sorted.
+struct TimeWindow {
+  double from_s = 0.0;
+  double to_s = 0.0;
+};
+std::vector<TimeWindow> rendezvous_windows(const Cmdp& m, const Policy& p);
+/// Whether two sorted window lists intersect (closed intervals).
+bool windows_overlap(const std::vector<TimeWindow>& a, const std::vector<TimeWindow>& b);
+
+/// How plan_fleet treats UAVs that share a UGV.
+enum class ConflictRule {
+  kIgnore,  ///< the binding search scores Σ E[T_i] only (each UAV's model has its UGV to itself)
+  /// No two UAVs bound to one UGV may have overlapping rendezvous windows: a certified plan that
+  /// has some is forbidden and the search runs again (at most `conflict_tries` plans); when no
+  /// conflict-free binding is found the first plan is kept and FleetPlan::conflict_free is false.
+  kDisjointWindows,
+};
+const char* to_string(ConflictRule r);
+
 /// The joint planner on a fleet: every pair's model (or the binding's only), the binding search,
 /// the allocation, and each UAV's exact solve at its δ_i.
 struct FleetPlanOptions {
@@ -133,6 +160,8 @@ struct FleetPlanOptions {
   bool lagrangian_only = false;           ///< certify by solve_lagrangian_only (--solver lagrangian)
   std::optional<std::vector<int>> binding;  ///< a fixed binding: no search
   BindingSearchOptions search;
+  ConflictRule conflicts = ConflictRule::kIgnore;
+  int conflict_tries = 8;  ///< plans certified at most under kDisjointWindows
   /// Called before pair (uav, ugv)'s model is built (a size guard); its rdv::Error names the pair.
   std::function<void(int uav, int ugv, const std::shared_ptr<const common::World>&)> before_model;
 };
@@ -142,6 +171,7 @@ struct FleetUavPlan {
   std::shared_ptr<const common::World> world;  ///< the pair's scenario, planning.delta = δ_i
   SolveResult result;  ///< its exact solve at δ_i
   double solve_s = 0.0;  ///< wall time of that solve
+  std::vector<TimeWindow> windows;  ///< rendezvous_windows of its certified policy
 };
 struct FleetPlan {
   double delta = 0.0;
@@ -159,6 +189,10 @@ struct FleetPlan {
   /// UAVs certified at a δ_i lowered by 1e-12 to 1e-8 relative (FleetUavPlan::delta): their δ_i
   /// was a pure policy's risk to the last bit, where solve() fell back to the min-risk policy.
   int reallocated = 0;
+  ConflictRule conflicts = ConflictRule::kIgnore;
+  /// Whether no two UAVs bound to one UGV have overlapping rendezvous windows (always computed).
+  bool conflict_free = true;
+  int conflict_plans = 1;  ///< plans certified (more than 1: the conflict rule forbade some bindings)
   double models_s = 0.0;  ///< building the pairs' models
   double search_s = 0.0;  ///< the allocation and the binding search
   double certify_s = 0.0; ///< the exact solves
