@@ -34,7 +34,7 @@ struct ChargerFree {
   int node = -1;
   double t_s = 0.0;
 };
-using FleetBus = SyncBus<Of<uav::StateReport>, Of<CommandOut>, Of<PlanOut>, Of<UavOutcome>, Of<ChargerFree>>;
+using FleetBus = SyncBus<Of<uav::StateReport>, Of<UavOutcome>, Of<ChargerFree>>;
 
 constexpr double kNever = -std::numeric_limits<double>::infinity();
 
@@ -249,8 +249,10 @@ class FleetMission {
                     .on_waiting_for_charger = {}},
                    /*await_charger=*/true),
           planner(*spec.decider, uav_config(spec, m.setup_.ugvs[static_cast<std::size_t>(spec.ugv)], trial),
-                  {.send_command = [&m, index](const CommandOut& c) { m.bus_.publish(Of<CommandOut>{index, c}); },
-                   .send_plan = [&m, index](const PlanOut& p) { m.bus_.publish(Of<PlanOut>{index, p}); },
+                  // Carried out at once: the UGV's order is committed before any other UAV's
+                  // decision point is answered (the decisions of one sim time in turn).
+                  {.send_command = [&m, index](const CommandOut& c) { m.on_command(index, c); },
+                   .send_plan = [&m, index](const PlanOut& p) { m.uavs_[static_cast<std::size_t>(index)]->plan = p; },
                    .log = {},
                    .finished = {}}) {
       planner.use_path_trees(&trees);
@@ -272,6 +274,38 @@ class FleetMission {
                 "): the " + core + " rejected a " + message + ": " + why);
   }
 
+  /// UAV i's command (and, for a rendezvous, its plan) carried out: the UAV flies, the UGV commits.
+  void on_command(int i, const CommandOut& c) {
+    Uav& u = *uavs_[static_cast<std::size_t>(i)];
+      uav::Command cmd;
+      cmd.request_id = c.request_id;
+      cmd.k = c.k;
+      cmd.action = c.action;
+      cmd.rendezvous_xy = c.xy;
+      if (c.rendezvous_node >= 0) cmd.rendezvous_node = u.w.graph.id(c.rendezvous_node);
+      cmd.meet_time_s = c.meet_time_s;
+      cmd.off_model = c.off_model;
+      const std::string why = u.executor.on_command(cmd);
+      if (!why.empty()) broken(i, "UAV", "UavCommand", why);
+      if (!planner::is_rendezvous(c.action)) return;
+      if (!u.plan || u.plan->plan_id != c.plan_id) broken(i, "UGV", "UavCommand", "no plan for the rendezvous");
+      u.plan_id = c.plan_id;
+      u.plan_node = c.rendezvous_node;
+      SharedUgv& g = *ugvs_[static_cast<std::size_t>(u.spec.ugv)];
+      const SharedUgv::Commit k = g.commit(*u.plan, u.w);
+      if (k.conflict) ++coupling_.conflicts;
+      if (k.charger_wait_s > 0.0) {
+        ++coupling_.charger_waits;
+        coupling_.charger_wait_s += k.charger_wait_s;
+      }
+      coupling_.late_wait_s += std::max(0.0, k.charge_s - c.meet_time_s);
+      const int idx = i;
+      const ChargerFree f{c.plan_id, c.rendezvous_node, k.charger_s};
+      scheduler_.at_sim_time(std::max(k.charger_s, c.t_s),
+                             [this, idx, f] { bus_.publish(Of<ChargerFree>{idx, f}); });
+      u.plan.reset();
+  }
+
   void wire() {
     bus_.subscribe<Of<uav::StateReport>>([this](const Of<uav::StateReport>& e) {
       const uav::StateReport& s = e.m;
@@ -283,38 +317,6 @@ class FleetMission {
       const common::UgvState g = ugvs_[static_cast<std::size_t>(u.spec.ugv)]->answer(s.t_s);
       why = u.planner.on_ugv_state({s.t_s, {u.w.graph.normalize(g.position), g.heading_task}});
       if (!why.empty()) broken(e.uav, "planner", "UgvState", why);
-    });
-    bus_.subscribe<Of<PlanOut>>([this](const Of<PlanOut>& e) { uavs_[static_cast<std::size_t>(e.uav)]->plan = e.m; });
-    bus_.subscribe<Of<CommandOut>>([this](const Of<CommandOut>& e) {
-      const CommandOut& c = e.m;
-      Uav& u = *uavs_[static_cast<std::size_t>(e.uav)];
-      uav::Command cmd;
-      cmd.request_id = c.request_id;
-      cmd.k = c.k;
-      cmd.action = c.action;
-      cmd.rendezvous_xy = c.xy;
-      if (c.rendezvous_node >= 0) cmd.rendezvous_node = u.w.graph.id(c.rendezvous_node);
-      cmd.meet_time_s = c.meet_time_s;
-      cmd.off_model = c.off_model;
-      const std::string why = u.executor.on_command(cmd);
-      if (!why.empty()) broken(e.uav, "UAV", "UavCommand", why);
-      if (!planner::is_rendezvous(c.action)) return;
-      if (!u.plan || u.plan->plan_id != c.plan_id) broken(e.uav, "UGV", "UavCommand", "no plan for the rendezvous");
-      u.plan_id = c.plan_id;
-      u.plan_node = c.rendezvous_node;
-      SharedUgv& g = *ugvs_[static_cast<std::size_t>(u.spec.ugv)];
-      const SharedUgv::Commit k = g.commit(*u.plan, u.w);
-      if (k.conflict) ++coupling_.conflicts;
-      if (k.charger_wait_s > 0.0) {
-        ++coupling_.charger_waits;
-        coupling_.charger_wait_s += k.charger_wait_s;
-      }
-      coupling_.late_wait_s += std::max(0.0, k.charge_s - c.meet_time_s);
-      const int idx = e.uav;
-      const ChargerFree f{c.plan_id, c.rendezvous_node, k.charger_s};
-      scheduler_.at_sim_time(std::max(k.charger_s, c.t_s),
-                             [this, idx, f] { bus_.publish(Of<ChargerFree>{idx, f}); });
-      u.plan.reset();
     });
     bus_.subscribe<Of<ChargerFree>>([this](const Of<ChargerFree>& e) {
       Uav& u = *uavs_[static_cast<std::size_t>(e.uav)];

@@ -359,7 +359,7 @@ rdv_cli_case(fleet_evaluate_json 0 LINES 1
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json --fleet-planner independent)
 rdv_cli_case(fleet_evaluate_text 0
   OUT "each pair solved for delta / 2 = 0\\.1, blind to the other UAVs\n  ugv1     serves uav1, uav2: several UAVs count on this UGV.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"
-  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --fleet-planner independent)
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --fleet-planner independent --fleet-coupling none)
 rdv_cli_case(fleet_evaluate_isr_3x2 0 LINES 1 TIMEOUT 120
   OUT "\"fleet\":\"isr_fleet_3x2\",.*\"meets_delta\":true,.*\"pair_delta\":0\\.0333333"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 300 --json --fleet-planner independent)
@@ -384,6 +384,33 @@ rdv_cli_case(fleet_disturbance_outside_tour 2 ERR "--fleet-disturbance: disturba
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance uav2=extra_task:9:0:0)
 rdv_cli_case(fleet_disturbance_single_pair 2 ERR "--fleet-disturbance: the scenario is not a fleet"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --fleet-disturbance ugv1=ugv_stop:300:600)
+# The coupled evaluation (the default: every UAV against the same UGVs, docs/simulation.md
+# "Fleets: the coupled trial") and the uncoupled one (--fleet-coupling none). On the toy's two
+# pairs sharing ugv1 the waits cost time, not energy: the same 33 joint failures.
+rdv_cli_case(fleet_coupled_text 0
+  OUT "200 trials, coupled \\(the UAVs share the UGVs and their chargers\\)\n.*  ugv1     serves uav1, uav2: several UAVs share this UGV \\(flown coupled.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\).*UGV conflicts \\(ordered while committed\\) +1\\.345 per trial \\(176 of 200 trials with one\\)\nCharger waits \\(every charger busy\\) +0\\.925 per trial, 243\\.5 s per trial\nWaits past the meeting time +399\\.6 s per trial\n"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --fleet-planner independent)
+rdv_cli_case(fleet_coupled_json 0 LINES 1
+  OUT "\"coupling\":\"shared\",.*\"shared_ugvs\":\\{\"charger_wait_s_per_trial\":243\\.45[0-9]+,\"charger_waits_per_trial\":0\\.925,\"conflicts_per_trial\":1\\.345,\"late_wait_s_per_trial\":399\\.61[0-9]+,\"trials_with_conflict\":176\\}"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json)
+rdv_cli_case(fleet_coupling_none_json 0 LINES 1 OUT "\"coupling\":\"none\",\"decider\""
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 50 --seed 1 --json --fleet-coupling none)
+rdv_cli_case(fleet_coupling_none_text 0 OUT "uncoupled \\(each UAV its own copy of its UGV\\).*Coupling +none: each UAV flew its own copy of its UGV \\(--fleet-coupling none\\)"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 50 --seed 1 --fleet-coupling none)
+rdv_cli_case(fleet_coupling_bad 2 ERR "--fleet-coupling: maybe not in \\{shared,none\\}"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-coupling maybe)
+rdv_cli_case(fleet_coupling_single_pair 2 ERR "--fleet-coupling: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --fleet-coupling none)
+# The joint planner's conflict rule (docs/solver.md "Fleets: the conflict rule"): the toy's one UGV
+# serves both UAVs, whose windows overlap; no other binding exists, the plan is kept and marked.
+rdv_cli_case(fleet_conflicts_text 0
+  OUT "conflict rule disjoint_windows: no binding tried is free of overlapping windows: the best plan is kept \\(1 plan certified\\)"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 20 --seed 1)
+rdv_cli_case(fleet_conflicts_ignore_json 0 LINES 1
+  OUT "\"conflict_free\":false,\"conflict_plans\":1,\"conflict_rule\":\"ignore\""
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 20 --seed 1 --json --fleet-conflicts ignore)
+rdv_cli_case(fleet_conflicts_independent 2 ERR "--fleet-conflicts: the independent-pairs baseline has no conflict rule \\(give --fleet-planner joint\\)"
+  COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner independent --fleet-conflicts ignore)
 # The joint planner (the default on a fleet; docs/solver.md "Fleets: joint risk allocation",
 # docs/evaluation.md "Fleets: the joint planner"). Two identical pairs: delta / 2 each, the
 # baseline's policies and trials exactly (33 joint failures in both).

@@ -204,7 +204,7 @@ TEST(FleetJoint, ReportAndJsonCarryTheAllocation) {
   EXPECT_TRUE(j["uavs"][0].contains("mixed"));
   const std::string text = format_fleet_report(s);
   EXPECT_NE(text.find("joint planner: one common multiplier lambda* = "), std::string::npos) << text;
-  EXPECT_NE(text.find("each UAV's model as if it were alone"), std::string::npos) << text;
+  EXPECT_NE(text.find("several UAVs count on this UGV, each flown with its own copy of it"), std::string::npos) << text;
   EXPECT_NE(text.find("Joint failure rate (any UAV failed)"), std::string::npos) << text;
 }
 

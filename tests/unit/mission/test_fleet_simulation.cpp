@@ -155,6 +155,10 @@ struct Overlap {
   FleetTrial coupled;
   std::vector<planner::TrialResult> alone;
   double recharge_s = 0.0;
+  /// UAV 0's meeting time (the UGV from its start), and UAV 1's as planned: the UGV answered
+  /// it where it resumes from, at node0 (UAV 1 decides after UAV 0's order is committed).
+  double meet0_s = 0.0;
+  double meet1_planned_s = 0.0;
 };
 Overlap overlap(int chargers, int node0, int node1) {
   // A big battery: nobody depletes, so times are the rules' alone.
@@ -170,6 +174,14 @@ Overlap overlap(int chargers, int node0, int node1) {
   o.coupled = simulate_fleet_trial(setup, 0);
   for (int i = 0; i < 2; ++i) o.alone.push_back(simulate_trial(*d[static_cast<std::size_t>(i)], uav_seed(3, i), 0));
   o.recharge_s = fleet.recharge_s;
+  const common::World w(fleet.pair(0, 0));
+  const auto& sc = w.scenario;
+  const double v = sc.uav.speed_br_mps, vg = sc.ugv.speed_mps;
+  const common::ShortestPathTree from_start(w.graph, w.ugv_start().position);
+  const common::ShortestPathTree from_node0(w.graph, common::RoadPosition::at(node0));
+  o.meet0_s = std::max(from_start.distance_to(node0) / vg, common::distance(sc.tour_point(0), w.graph.xy(node0)) / v);
+  o.meet1_planned_s =
+      std::max(from_node0.distance_to(node1) / vg, common::distance(sc.tour_point(0), w.graph.xy(node1)) / v);
   return o;
 }
 
@@ -186,7 +198,8 @@ TEST(FleetCoupled, OneChargerMakesTheSecondUavWaitExactlyTheFirstsRecharge) {
   EXPECT_EQ(o.coupled.coupling.conflicts, 1);
   EXPECT_EQ(o.coupled.coupling.charger_waits, 1);
   EXPECT_NEAR(o.coupled.coupling.charger_wait_s, o.recharge_s, 1e-6);
-  EXPECT_NEAR(o.coupled.coupling.late_wait_s, o.recharge_s, 1e-6);
+  // UAV 1 was told the UGV stands at the point already: it waits for the UGV, then for the charger.
+  EXPECT_NEAR(o.coupled.coupling.late_wait_s, o.meet0_s + o.recharge_s - o.meet1_planned_s, 1e-6);
   ASSERT_EQ(o.coupled.coupling.rendezvous_per_ugv.size(), 1u);
   EXPECT_EQ(o.coupled.coupling.rendezvous_per_ugv[0], 2);
   // Waiting on the ground draws no energy: both end with the energy of their trial alone.
@@ -199,7 +212,7 @@ TEST(FleetCoupled, TwoChargersServeBothAtOnce) {
   EXPECT_NEAR(o.coupled.uavs[1].total_time_s, o.alone[1].total_time_s, 1e-6);
   EXPECT_EQ(o.coupled.coupling.conflicts, 1);
   EXPECT_EQ(o.coupled.coupling.charger_waits, 0);
-  EXPECT_NEAR(o.coupled.coupling.late_wait_s, 0.0, 1e-6);
+  EXPECT_NEAR(o.coupled.coupling.late_wait_s, o.meet0_s - o.meet1_planned_s, 1e-6);  // for the UGV only
 }
 
 TEST(FleetCoupled, ABusyUgvDrivesToTheNextPointOnceItLeft) {
