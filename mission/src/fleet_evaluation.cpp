@@ -135,6 +135,7 @@ json to_json(const FleetAllocationReport& a) {
           {"conflict_rule", a.conflict_rule},
           {"conflict_free", a.conflict_free},
           {"conflict_plans", a.conflict_plans},
+          {"balanced_fallback", a.balanced},
           {"models_s", a.models_s},
           {"search_s", a.search_s},
           {"certify_s", a.certify_s}};
@@ -229,7 +230,10 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
     out += fmt("\n  conflict rule %s: %s (%d plan%s certified)", a.conflict_rule.c_str(),
                a.conflict_free ? "no two UAVs of one UGV have overlapping rendezvous windows"
                : a.conflict_rule == "ignore" ? "some UAVs of one UGV have overlapping rendezvous windows"
-                                             : "no binding tried is free of overlapping windows: the best plan is kept",
+               : a.balanced ? "no binding tried is free of overlapping windows: the best binding with at most "
+                              "ceil(n/m) UAVs per UGV instead (no bound claimed under coupling)"
+                            : "no binding tried is free of overlapping windows: the best plan is kept (no bound claimed "
+                              "under coupling)",
                a.conflict_plans, a.conflict_plans == 1 ? "" : "s");
     out += fmt("\n  %d backward passes; models %.2f s, allocation and search %.2f s, exact solves %.2f s\n", a.passes,
                a.models_s, a.search_s, a.certify_s);

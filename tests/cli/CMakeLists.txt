@@ -404,10 +404,10 @@ rdv_cli_case(fleet_coupling_single_pair 2 ERR "--fleet-coupling: the scenario is
 # The joint planner's conflict rule (docs/solver.md "Fleets: the conflict rule"): the toy's one UGV
 # serves both UAVs, whose windows overlap; no other binding exists, the plan is kept and marked.
 rdv_cli_case(fleet_conflicts_text 0
-  OUT "conflict rule disjoint_windows: no binding tried is free of overlapping windows: the best plan is kept \\(1 plan certified\\)"
+  OUT "conflict rule disjoint_windows: no binding tried is free of overlapping windows: the best plan is kept \\(no bound claimed under coupling\\) \\(1 plan certified\\)"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 20 --seed 1)
 rdv_cli_case(fleet_conflicts_ignore_json 0 LINES 1
-  OUT "\"conflict_free\":false,\"conflict_plans\":1,\"conflict_rule\":\"ignore\""
+  OUT "\"balanced_fallback\":false,.*\"conflict_free\":false,\"conflict_plans\":1,\"conflict_rule\":\"ignore\""
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 20 --seed 1 --json --fleet-conflicts ignore)
 rdv_cli_case(fleet_conflicts_independent 2 ERR "--fleet-conflicts: the independent-pairs baseline has no conflict rule \\(give --fleet-planner joint\\)"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner independent --fleet-conflicts ignore)

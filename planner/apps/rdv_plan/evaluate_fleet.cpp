@@ -268,6 +268,7 @@ Flown fly_joint(const common::Fleet& fleet, double delta, const EvaluateArgs& a,
   report.conflict_rule = pl::to_string(plan.conflicts);
   report.conflict_free = plan.conflict_free;
   report.conflict_plans = plan.conflict_plans;
+  report.balanced = plan.balanced;
   report.models_s = plan.models_s;
   report.search_s = plan.search_s;
   report.certify_s = plan.certify_s;

@@ -323,6 +323,9 @@ BindingSearch search_binding(const std::vector<std::vector<ResponseCurve*>>& cur
   };
   double best = kInf;
   auto forbidden = [&](const std::vector<int>& b) {
+    if (opt.max_per_ugv > 0)
+      for (std::size_t j = 0; j < m; ++j)
+        if (std::count(b.begin(), b.end(), static_cast<int>(j)) > opt.max_per_ugv) return true;
     return std::find(opt.forbidden.begin(), opt.forbidden.end(), b) != opt.forbidden.end();
   };
   auto consider = [&](const std::vector<int>& b) {
@@ -538,10 +541,9 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
   plan.models_s = since(t_models);
 
   const FleetPlan base = plan;  // the models' part
-  BindingSearchOptions search_opt = opt.search;
-  std::optional<FleetPlan> first;
-  for (int attempt = 1;; ++attempt) {
-  plan = base;
+  // One plan: the search under `so`, the allocation, each UAV's certificate and windows.
+  auto certify = [&](const BindingSearchOptions& so) {
+  FleetPlan plan = base;
   const auto t_search = Clock::now();
   if (opt.binding) {
     std::vector<UavOracle> o;
@@ -559,21 +561,14 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
       for (int j = 0; j < m; ++j) c[static_cast<std::size_t>(i)].push_back(curves[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)].get());
     std::vector<int> rr(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) rr[static_cast<std::size_t>(i)] = i % m;
-    plan.search = search_binding(c, delta, rr, search_opt);
+    plan.search = search_binding(c, delta, rr, so);
   }
   for (const auto& row : curves)
     for (const auto& c : row)
       if (c) plan.passes += c->passes();
   plan.search_s = since(t_search);
   const auto& alloc = plan.search.allocation;
-  if (alloc.status == AllocationStatus::kInfeasible) {
-    if (first) {  // every binding left is forbidden or infeasible: the first plan stays
-      plan.conflict_free = false;
-      plan.conflict_plans = attempt - 1;
-      break;
-    }
-    return plan;
-  }
+  if (alloc.status == AllocationStatus::kInfeasible) return plan;
 
   // Each UAV's part, certified by today's exact solve at its δ_i.
   const auto t_certify = Clock::now();
@@ -632,19 +627,49 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
       if (plan.uavs[static_cast<std::size_t>(i)].ugv == plan.uavs[static_cast<std::size_t>(k)].ugv &&
           windows_overlap(plan.uavs[static_cast<std::size_t>(i)].windows, plan.uavs[static_cast<std::size_t>(k)].windows))
         plan.conflict_free = false;
-  plan.conflict_plans = attempt;
-  if (plan.conflict_free || opt.conflicts == ConflictRule::kIgnore || opt.binding) break;
-  if (!first) first = plan;
-  if (attempt >= opt.conflict_tries) break;
-  search_opt.forbidden.push_back(plan.search.binding);
+  return plan;
+  };
+  BindingSearchOptions search_opt = opt.search;
+  std::optional<FleetPlan> first;
+  int attempt_balanced = 0;
+  for (int attempt = 1;; ++attempt) {
+    plan = certify(search_opt);
+    plan.conflict_plans = attempt;
+    if (plan.search.allocation.status == AllocationStatus::kInfeasible || plan.uavs.empty()) {
+      if (!first) return plan;
+      plan = *first;  // every binding left is forbidden or infeasible
+      plan.conflict_free = false;
+      plan.conflict_plans = attempt - 1;
+      break;
+    }
+    if (plan.conflict_free || opt.conflicts == ConflictRule::kIgnore || opt.binding) break;
+    if (!first) first = plan;
+    if (attempt >= opt.conflict_tries) break;
+    search_opt.forbidden.push_back(plan.search.binding);
   }
   if (!plan.conflict_free && first && opt.conflicts == ConflictRule::kDisjointWindows) {
-    // No conflict-free binding among the tries: the first (best) plan, marked.
+    // No conflict-free binding among the tries: the best binding with at most ceil(n / m) UAVs
+    // per UGV (the first plan when it is one, or when no balanced binding is feasible), marked.
     const int tries = plan.conflict_plans;
-    plan = *first;
+    const int cap = (n + m - 1) / m;
+    bool first_balanced = true;
+    for (int j = 0; j < m; ++j)
+      if (std::count(first->search.binding.begin(), first->search.binding.end(), j) > cap) first_balanced = false;
+    if (first_balanced) {
+      plan = *first;
+    } else {
+      search_opt = opt.search;
+      search_opt.max_per_ugv = cap;
+      ++attempt_balanced;
+      plan = base;
+      plan = certify(search_opt);
+      if (plan.search.allocation.status == AllocationStatus::kInfeasible || plan.uavs.empty()) plan = *first;
+      else plan.balanced = true;
+    }
     plan.conflict_free = false;
-    plan.conflict_plans = tries;
+    plan.conflict_plans = tries + (plan.balanced ? 1 : 0);
   }
+  (void)attempt_balanced;
   auto gap_to = [&](double bound) {
     return plan.certified_time_s > 0.0 ? (plan.certified_time_s - bound) / plan.certified_time_s : 0.0;
   };

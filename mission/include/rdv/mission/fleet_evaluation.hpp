@@ -74,6 +74,7 @@ struct FleetAllocationReport {
   std::string conflict_rule = "ignore";  ///< planner::ConflictRule
   bool conflict_free = true;         ///< no two UAVs on one UGV with overlapping rendezvous windows
   int conflict_plans = 1;            ///< plans certified under the rule
+  bool balanced = false;             ///< the rule's fallback chose the binding (at most ceil(n / m) UAVs per UGV)
   double models_s = 0.0, search_s = 0.0, certify_s = 0.0;
 };
 

@@ -111,6 +111,9 @@ struct BindingSearchOptions {
   std::int64_t exhaustive_limit = 100000;
   /// Bindings the search must not return (the conflict rule's, plan_fleet): scored as infeasible.
   std::vector<std::vector<int>> forbidden;
+  /// Above 0: bindings with more UAVs on one UGV are scored as infeasible too (the conflict
+  /// rule's balanced fallback).
+  int max_per_ugv = 0;
 };
 struct BindingSearch {
   std::vector<int> binding;       ///< UGV index per UAV
@@ -146,7 +149,9 @@ enum class ConflictRule {
   kIgnore,  ///< the binding search scores Σ E[T_i] only (each UAV's model has its UGV to itself)
   /// No two UAVs bound to one UGV may have overlapping rendezvous windows: a certified plan that
   /// has some is forbidden and the search runs again (at most `conflict_tries` plans); when no
-  /// conflict-free binding is found the first plan is kept and FleetPlan::conflict_free is false.
+  /// conflict-free binding is found, the fallback: the best binding with at most ceil(n / m) UAVs
+  /// per UGV (FleetPlan::conflict_free false, FleetPlan::balanced true) — fewer conflicts, no
+  /// bound claimed under coupling.
   kDisjointWindows,
 };
 const char* to_string(ConflictRule r);
@@ -193,6 +198,7 @@ struct FleetPlan {
   /// Whether no two UAVs bound to one UGV have overlapping rendezvous windows (always computed).
   bool conflict_free = true;
   int conflict_plans = 1;  ///< plans certified (more than 1: the conflict rule forbade some bindings)
+  bool balanced = false;   ///< the conflict rule's fallback chose the plan (at most ceil(n / m) UAVs per UGV)
   double models_s = 0.0;  ///< building the pairs' models
   double search_s = 0.0;  ///< the allocation and the binding search
   double certify_s = 0.0; ///< the exact solves
