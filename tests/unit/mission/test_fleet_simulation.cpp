@@ -267,5 +267,82 @@ TEST(FleetCoupled, TheJointPlannersCoupledRateStaysWithinDeltaWithAUgvPerUav) {
   }
 }
 
+TEST(FleetConflictRule, WindowsHoldEveryRendezvousTheSinglePairTrialsOrder) {
+  // Every rendezvous a policy orders in its own (uncoupled, on-model) trials starts at a decision
+  // time and ends its use of the UGV (meeting + T) inside one of its windows.
+  const auto fleet = toy_fleet(1, false);
+  const auto w = pair_world(fleet, 0, 0);
+  planner::SolveOptions o;
+  o.disc = planner::discretization_of(w->scenario);
+  o.delta = 0.2;
+  const auto r = planner::solve(w, o);
+  ASSERT_EQ(r.status, planner::SolveStatus::kOptimal);
+  const auto windows = planner::rendezvous_windows(*r.model, *r.policy);
+  ASSERT_FALSE(windows.empty());
+  const CmdpDecider d(r.policy);
+  int seen = 0;
+  for (std::uint64_t t = 0; t < 200; ++t) {
+    const auto tr = simulate_trial(d, 5, t, true);
+    for (const auto& e : tr.events) {
+      if (!planner::is_rendezvous(e.decision.action)) continue;
+      const double from = e.time_s, to = e.time_s + e.decision.rendezvous->meet_after_s + fleet.recharge_s;
+      bool inside = false;
+      for (const auto& x : windows) inside = inside || (x.from_s <= from + 1e-6 && to <= x.to_s + 1e-6);
+      EXPECT_TRUE(inside) << "trial " << t << ": [" << from << ", " << to << "]";
+      ++seen;
+    }
+  }
+  EXPECT_GT(seen, 0);
+}
+
+TEST(FleetConflictRule, DisjointWindowsOnOneUgvFlyWithoutConflictsAndWithinDelta) {
+  // One UGV, two UAVs: uav1 toy's, uav2 with ten times the battery (it never needs the UGV: no
+  // windows). The rule accepts the binding; coupled, nobody is ever ordered a committed UGV, and
+  // the joint rate's interval reaches down to δ.
+  auto fleet = toy_fleet(2, false);
+  fleet.uavs[1].uav.battery_j *= 10.0;
+  for (const double delta : {0.1, 0.3}) {
+    planner::FleetPlanOptions opt;
+    opt.conflicts = planner::ConflictRule::kDisjointWindows;
+    const auto plan = planner::plan_fleet(fleet, delta, opt);
+    ASSERT_EQ(plan.uavs.size(), 2u);
+    EXPECT_TRUE(plan.conflict_free);
+    EXPECT_FALSE(plan.balanced);
+    EXPECT_TRUE(plan.uavs[1].windows.empty());
+    EXPECT_FALSE(plan.uavs[0].windows.empty());
+    std::vector<std::unique_ptr<CmdpDecider>> d;
+    FleetSimSetup setup;
+    for (int i = 0; i < 2; ++i) {
+      d.push_back(std::make_unique<CmdpDecider>(plan.uavs[static_cast<std::size_t>(i)].result.policy));
+      setup.uavs.push_back({d.back().get(), 0, uav_seed(13, i), {}, fleet.uavs[static_cast<std::size_t>(i)].id});
+    }
+    setup.ugvs.push_back({"ugv1", 1, {}});
+    const auto trials = simulate_fleet_batch(setup, 0, 1000, 2);
+    int failures = 0;
+    for (const auto& t : trials) {
+      EXPECT_EQ(t.coupling.conflicts, 0);
+      bool failed = false;
+      for (const auto& u : t.uavs) failed = failed || u.outcome != planner::TrialOutcome::kCompleted;
+      failures += failed ? 1 : 0;
+    }
+    EXPECT_LE(wilson_interval(failures, 1000).lo, delta) << "delta " << delta << ": " << failures << " of 1000";
+  }
+}
+
+TEST(FleetConflictRule, OverlappingWindowsAreReportedAndIgnoreKeepsThePlan) {
+  const auto fleet = toy_fleet(2, false);  // two identical UAVs, one UGV: the same windows
+  planner::FleetPlanOptions opt;
+  opt.conflicts = planner::ConflictRule::kIgnore;
+  const auto a = planner::plan_fleet(fleet, 0.2, opt);
+  EXPECT_FALSE(a.conflict_free);
+  EXPECT_EQ(a.conflict_plans, 1);
+  opt.conflicts = planner::ConflictRule::kDisjointWindows;
+  const auto b = planner::plan_fleet(fleet, 0.2, opt);
+  EXPECT_FALSE(b.conflict_free);  // the only binding: kept, marked
+  EXPECT_EQ(b.search.binding, a.search.binding);
+  EXPECT_EQ(b.certified_time_s, a.certified_time_s);
+  EXPECT_TRUE(planner::windows_overlap(a.uavs[0].windows, a.uavs[1].windows));
+}
+
 }  // namespace
 }  // namespace rdv::mission
