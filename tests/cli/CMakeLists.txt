@@ -415,7 +415,7 @@ rdv_cli_case(fleet_conflicts_independent 2 ERR "--fleet-conflicts: the independe
 # docs/evaluation.md "Fleets: the joint planner"). Two identical pairs: delta / 2 each, the
 # baseline's policies and trials exactly (33 joint failures in both).
 rdv_cli_case(fleet_joint_json 0 LINES 1
-  OUT "^\\{\"allocation\":\\{\"binding\":\"search\",.*\"delta_sum\":0\\.2,.*\"search\":\"exhaustive\",.*\"status\":\"constrained\"\\},.*\"binding\":\"searched\",.*\"joint_failures\":33,.*\"planner\":\"joint\",.*\"uav_delta\":0\\.1,.*\"uav_delta\":0\\.1,"
+  OUT "^\\{\"allocation\":\\{\"balanced_fallback\":false,\"binding\":\"search\",.*\"delta_sum\":0\\.2,.*\"search\":\"exhaustive\",.*\"status\":\"constrained\"\\},.*\"binding\":\"searched\",.*\"joint_failures\":33,.*\"planner\":\"joint\",.*\"uav_delta\":0\\.1,.*\"uav_delta\":0\\.1,"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --json)
 rdv_cli_case(fleet_joint_text 0
   OUT "joint planner: one common multiplier lambda\\* = [0-9.]+ over the 2 UAVs' Lagrangians \\(constrained\\), sum of delta_i = 0\\.2 <= delta 0\\.2\n  binding searched \\(exhaustive\\).*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\)  delta 0\\.2\n"

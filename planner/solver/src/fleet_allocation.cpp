@@ -632,8 +632,11 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
   BindingSearchOptions search_opt = opt.search;
   std::optional<FleetPlan> first;
   int attempt_balanced = 0;
+  double search_total = 0.0, certify_total = 0.0;  // over every plan the rule certified
   for (int attempt = 1;; ++attempt) {
     plan = certify(search_opt);
+    search_total += plan.search_s;
+    certify_total += plan.certify_s;
     plan.conflict_plans = attempt;
     if (plan.search.allocation.status == AllocationStatus::kInfeasible || plan.uavs.empty()) {
       if (!first) return plan;
@@ -661,8 +664,9 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
       search_opt = opt.search;
       search_opt.max_per_ugv = cap;
       ++attempt_balanced;
-      plan = base;
       plan = certify(search_opt);
+      search_total += plan.search_s;
+      certify_total += plan.certify_s;
       if (plan.search.allocation.status == AllocationStatus::kInfeasible || plan.uavs.empty()) plan = *first;
       else plan.balanced = true;
     }
@@ -670,6 +674,8 @@ FleetPlan plan_fleet(const common::Fleet& fleet, double delta, const FleetPlanOp
     plan.conflict_plans = tries + (plan.balanced ? 1 : 0);
   }
   (void)attempt_balanced;
+  plan.search_s = search_total;
+  plan.certify_s = certify_total;
   auto gap_to = [&](double bound) {
     return plan.certified_time_s > 0.0 ? (plan.certified_time_s - bound) / plan.certified_time_s : 0.0;
   };
