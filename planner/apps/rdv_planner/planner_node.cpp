@@ -308,8 +308,14 @@ void PlannerNode::progress(const std::string& line) {
 
 bool PlannerNode::our_team(const std::string& team, const char* topic) {
   if (team == opt_.mission.team_id) return true;
-  log(mission_log::rejected(topic, "unknown team id \"" + team + "\""));
-  spdlog::warn("planner: rejected {} from unknown team \"{}\"", topic, team);
+  // Teams share a domain (docs/distributed.md): another team's samples are ignored, logged once
+  // per topic and team (at most kMaxForeign pairs), not once per sample (163 records in a planner's
+  // log with 16 teams on one domain).
+  constexpr std::size_t kMaxForeign = 1024;
+  if (foreign_.size() < kMaxForeign && foreign_.insert({topic, team}).second) {
+    log(mission_log::rejected(topic, "unknown team id \"" + team + "\" (its further samples on this topic are not logged)"));
+    spdlog::info("planner: ignoring {} of team \"{}\"", topic, team);
+  }
   return false;
 }
 

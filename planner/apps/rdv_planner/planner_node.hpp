@@ -114,6 +114,7 @@ class PlannerNode {
   /// from the vehicle's latched writer.
   std::map<std::string, std::string> copies_;
   std::set<std::pair<std::string, std::uint64_t>> answered_;  ///< (vehicle, request id) answered
+  std::set<std::pair<std::string, std::string>> foreign_;  ///< (topic, team) of another team, logged
   std::optional<std::string> state_lost_;  ///< the state_lost reason, once a vehicle is known to have lost its state
 
   // DDS: declared last so they are destroyed first (endpoints before the participant).
