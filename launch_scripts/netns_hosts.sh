@@ -7,7 +7,11 @@
 #
 # Usage (as root):
 #   netns_hosts.sh up      [--tag T] [--subnet A.B.C] [--dir D]  create; profiles in D (default out/netns-T)
-#   netns_hosts.sh down    [--tag T]                             remove every namespace of tag T
+#                          [--discovery-server]                  and start a Fast DDS discovery server
+#                                                                (fast-discovery-server -i 0, fastdds-tools) in the
+#                                                                planner's namespace on A.B.C.1:11811: give every
+#                                                                process --discovery-server A.B.C.1:11811
+#   netns_hosts.sh down    [--tag T]                             stop tag T's discovery server, remove its namespaces
 #   netns_hosts.sh cut     HOST [--tag T] [--for S]              take HOST's link down (at the bridge);
 #                                                                with --for, bring it back after S seconds
 #   netns_hosts.sh restore HOST [--tag T]                        bring it back up
@@ -31,7 +35,7 @@ host=""
 case "$cmd" in
   cut|restore|exec) [ $# -ge 1 ] || die_usage "$cmd needs a HOST (planner, uav or ugv)"; host="$1"; shift ;;
   up|down|status) ;;
-  -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
   *) die_usage "unknown command \"$cmd\"" ;;
 esac
 if [ -n "$host" ]; then
@@ -42,6 +46,7 @@ tag="rdv"
 subnet="10.213.0"
 dir=""
 cut_for=""
+discovery_server=0
 exec_cmd=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -49,6 +54,7 @@ while [ $# -gt 0 ]; do
     --subnet) [ $# -ge 2 ] || die_usage "--subnet needs a value"; subnet="$2"; shift 2 ;;
     --dir) [ $# -ge 2 ] || die_usage "--dir needs a value"; dir="$2"; shift 2 ;;
     --for) [ $# -ge 2 ] || die_usage "--for needs a value"; cut_for="$2"; shift 2 ;;
+    --discovery-server) discovery_server=1; shift ;;
     --) shift; exec_cmd=("$@"); break ;;
     *) die_usage "unknown argument \"$1\"" ;;
   esac
@@ -56,6 +62,7 @@ done
 [[ "$tag" =~ ^[A-Za-z0-9][A-Za-z0-9_-]{0,30}$ ]] || die_usage "bad --tag \"$tag\" (letters, digits, - and _, at most 31)"
 [[ "$subnet" =~ ^(10|172|192)\.[0-9]{1,3}\.[0-9]{1,3}$ ]] || die_usage "bad --subnet \"$subnet\" (three octets of a private range, e.g. 10.213.0)"
 [ -n "$dir" ] || dir="$root/out/netns-$tag"
+if [ "$discovery_server" = 1 ] && [ "$cmd" != up ]; then die_usage "--discovery-server goes with up"; fi
 if [ -n "$cut_for" ]; then
   [ "$cmd" = cut ] || die_usage "--for goes with cut"
   [[ "$cut_for" =~ ^[0-9]+(\.[0-9]+)?$ ]] || die_usage "bad --for \"$cut_for\" (seconds)"
@@ -71,7 +78,49 @@ need_root() {
 }
 ns_exists() { ip netns list 2>/dev/null | awk '{print $1}' | grep -qx "$1"; }
 
+# The discovery server's pid file (by tag, so that `down` finds it whatever --dir was).
+ds_port=11811
+ds_pidfile() { echo "${RDV_NETNS_RUN_DIR:-/run}/rdv-netns-$tag.discovery-server.pid"; }
+stop_discovery_server() {
+  local f pid
+  f="$(ds_pidfile)"
+  [ -f "$f" ] || return 0
+  pid="$(cat "$f" 2>/dev/null || true)"
+  # Only the process this script started: its pid, and still the server in that namespace.
+  if [ -n "$pid" ] && [ -r "/proc/$pid/cmdline" ] && tr '\0' ' ' < "/proc/$pid/cmdline" | grep -q '^[^ ]*fast-discovery-server '; then
+    kill -TERM "$pid" 2>/dev/null || true
+    for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.02; done
+    kill -KILL "$pid" 2>/dev/null || true
+    echo "netns_hosts: discovery server (pid $pid) stopped"
+  fi
+  rm -f "$f"
+}
+start_discovery_server() {
+  local bin addr log pid
+  bin="$(command -v fast-discovery-server || true)"
+  if [ -z "$bin" ]; then
+    echo "netns_hosts: fast-discovery-server is missing (Debian package fastdds-tools: launch_scripts/setup.sh --discovery-server)" >&2
+    return 1
+  fi
+  addr="$(addr_of planner)"
+  log="$dir/discovery_server.log"
+  ip netns exec "$(ns planner)" setsid "$bin" -i 0 -l "$addr" -p "$ds_port" < /dev/null > "$log" 2>&1 &
+  pid=$!
+  echo "$pid" > "$(ds_pidfile)"
+  for _ in $(seq 1 200); do
+    grep -q 'Server is running' "$log" 2>/dev/null && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  if ! kill -0 "$pid" 2>/dev/null || ! grep -q 'Server is running' "$log"; then
+    echo "netns_hosts: the discovery server did not start in $(ns planner): $(tail -1 "$log" 2>/dev/null)" >&2
+    return 1
+  fi
+  echo "netns_hosts: discovery server in namespace $(ns planner) at $addr:$ds_port (pid $pid, log $log): give every process --discovery-server $addr:$ds_port"
+}
+
 down() {
+  stop_discovery_server
   # Deleting a namespace deletes the veth ends inside it and with them their peers.
   for n in "${hosts[@]}" br; do
     if ns_exists "$(ns "$n")"; then ip netns del "$(ns "$n")" || true; fi
@@ -158,6 +207,9 @@ up() {
   for h in "${hosts[@]}"; do
     echo "netns_hosts: $h in namespace $(ns "$h") at $(addr_of "$h"), Fast DDS profile $dir/$h.xml"
   done
+  if [ "$discovery_server" = 1 ]; then
+    start_discovery_server || { down; exit 1; }
+  fi
 }
 
 link() {  # $1 = up|down: the bridge side of the host's veth, as if its cable were pulled

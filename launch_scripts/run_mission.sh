@@ -4,6 +4,7 @@
 # Usage: launch_scripts/run_mission.sh [--scenario F] [--delta D] [--seed S] [--time-scale X] [--out DIR]
 #                                      [--domain N] [--timeout S] [--security DIR | --insecure]
 #                                      [--ros2] [--dds-profile FILE [--dds-profile-name NAME]]
+#                                      [--discovery-server]
 #                                      [--view [--view-port P] [--view-linger S]]
 #                                      [--disturbance SPEC ...]
 #   --disturbance SPEC (repeatable): a change to the simulated world (ugv_stop:T:N, ugv_speed:F,
@@ -19,10 +20,15 @@
 #   ROS 2 nodes with ros2/rdv_msgs see the mission (`ros2 topic echo /rdv/uav_state`).
 #   --dds-profile FILE: a Fast DDS XML participant profile for every process instead of the built-in
 #   UDP loopback setup (profile NAME, default "rdv"; docs/distributed.md).
+#   --discovery-server: discover through a Fast DDS Discovery Server instead of simple discovery: starts
+#   fast-discovery-server (package fastdds-tools, installed by setup.sh --discovery-server if missing)
+#   on 127.0.0.1 on a free UDP port, passes --discovery-server 127.0.0.1:PORT to every process and
+#   stops the server at the end (docs/distributed.md, "Discovery Server"). Its log: DIR/discovery_server.log.
+#   Needs --insecure: Fast DDS 2.9 has no secure Discovery Server (docs/security.md).
 #   --view also starts rdv_view, the live web view (docs/view.md), and prints its URL; P is its
 #   port (default 8765; 0: any free port). After the mission it keeps serving the replay for S
 #   seconds (--view-linger S), by default until Ctrl-C when run from a terminal, not at all otherwise.
-# Leaves in DIR: planner.log uav.log ugv.log (view.log), mission_log.jsonl, summary.json, policy.json, route.png.
+# Leaves in DIR: planner.log uav.log ugv.log (view.log, discovery_server.log), mission_log.jsonl, summary.json, policy.json, route.png.
 # Exit: 0 the mission ran to completed / uav_depleted; 2 it ended as ugv_lost / planner_lost /
 # aborted; 1 it did not run to an outcome (or a build/setup step failed).
 set -euo pipefail
@@ -43,6 +49,7 @@ dds_profile_name=""
 view=0
 view_port=8765
 view_linger=""
+discovery_server=0
 disturbances=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -58,16 +65,21 @@ while [ $# -gt 0 ]; do
     --ros2) ros2=1; shift ;;
     --dds-profile) dds_profile="$2"; shift 2 ;;
     --dds-profile-name) dds_profile_name="$2"; shift 2 ;;
+    --discovery-server) discovery_server=1; shift ;;
     --view) view=1; shift ;;
     --view-port) view_port="$2"; shift 2 ;;
     --view-linger) view_linger="$2"; shift 2 ;;
     --disturbance) disturbances+=(--disturbance "$2"); shift 2 ;;
-    -h|--help) sed -n '2,26p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,32p' "$0"; exit 0 ;;
     *) echo "run_mission: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
 if [ -n "$security" ] && [ "$insecure" = 1 ]; then echo "run_mission: --security and --insecure exclude each other" >&2; exit 2; fi
+if [ "$discovery_server" = 1 ] && [ "$insecure" = 0 ]; then
+  echo "run_mission: --discovery-server needs --insecure: Fast DDS 2.9 has no secure Discovery Server (docs/security.md, \"Discovery Server\")" >&2
+  exit 2
+fi
 if [ -n "$security" ]; then
   [ -d "$security" ] || { echo "run_mission: --security $security: no such folder" >&2; exit 2; }
   security="$(cd "$security" && pwd)"
@@ -89,7 +101,11 @@ if [ -n "$view_linger" ]; then
   case "$view_linger" in *[!0-9]*|'') echo "run_mission: --view-linger must be whole seconds, got $view_linger" >&2; exit 2 ;; esac
 fi
 
-./launch_scripts/setup.sh  # only what a mission needs (the tests' packages: run_tests.sh)
+if [ "$discovery_server" = 1 ]; then
+  ./launch_scripts/setup.sh --discovery-server  # what a mission needs and fastdds-tools (the server)
+else
+  ./launch_scripts/setup.sh  # only what a mission needs (the tests' packages: run_tests.sh)
+fi
 build="${RDV_BUILD_DIR:-$root/build}"
 targets=(--target rdv_plan --target rdv_planner --target rdv_uav_agent --target rdv_ugv_agent)
 [ "$view" = 1 ] && targets+=(--target rdv_view)
@@ -105,7 +121,7 @@ ugv="$build/bin/rdv_ugv_agent"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state" "$out/view.log"
+rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state" "$out/view.log" "$out/discovery_server.log"
 
 # A fresh DDS domain unless --domain says which: one whose RTPS discovery port
 # (7400 + 250 d + 10) nobody has bound.
@@ -127,8 +143,13 @@ echo "run_mission: solving $(basename "$scenario")${delta:+ at delta $delta}"
 # Children run in their own process groups (setsid); the trap kills every group on any exit.
 pids=()
 progress_pid=""
+ds_pid=""
 cleanup() {
   [ -n "$progress_pid" ] && kill "$progress_pid" 2>/dev/null || true
+  if [ -n "$ds_pid" ] && kill -0 "$ds_pid" 2>/dev/null; then
+    kill -TERM -- "-$ds_pid" 2>/dev/null || true
+    echo "run_mission: discovery server stopped (pid $ds_pid)"
+  fi
   for p in "${pids[@]:-}"; do
     [ -n "$p" ] && kill -TERM -- "-$p" 2>/dev/null || true
   done
@@ -136,12 +157,46 @@ cleanup() {
   for p in "${pids[@]:-}"; do
     [ -n "$p" ] && kill -KILL -- "-$p" 2>/dev/null || true
   done
+  [ -n "$ds_pid" ] && kill -KILL -- "-$ds_pid" 2>/dev/null || true
 }
 trap cleanup EXIT
 trap 'echo "run_mission: interrupted" >&2; exit 130' INT TERM
 
+# wait_for_line FILE PATTERN PID: true once PATTERN is in FILE; false after 30 s or once PID has exited.
+wait_for_line() {
+  for _ in $(seq 1 600); do
+    grep -q "$2" "$1" && return 0
+    kill -0 "$3" 2>/dev/null || break
+    sleep 0.05
+  done
+  grep -q "$2" "$1"
+}
 common=(--scenario "$scenario" --team "$team" --domain "$domain")
 transport_note="UDP loopback"
+discovery_note="simple discovery"
+if [ "$discovery_server" = 1 ]; then
+  # Fast DDS's discovery server, id 0, on loopback on a free UDP port: a port another process
+  # takes between the check and the server's bind makes the server exit, and another is tried.
+  server_bin="$(command -v fast-discovery-server || true)"
+  [ -n "$server_bin" ] || { echo "run_mission: fast-discovery-server not found (setup.sh --discovery-server installs fastdds-tools)" >&2; exit 1; }
+  ds_port=""
+  for _ in $(seq 1 20); do
+    p=$(( 20000 + RANDOM % 20000 ))
+    port_in_use "$p" && continue
+    setsid "$server_bin" -i 0 -l 127.0.0.1 -p "$p" > "$out/discovery_server.log" 2>&1 &
+    ds_pid=$!
+    if wait_for_line "$out/discovery_server.log" 'Server is running' "$ds_pid" && kill -0 "$ds_pid" 2>/dev/null; then
+      ds_port=$p
+      break
+    fi
+    wait "$ds_pid" 2>/dev/null || true
+    ds_pid=""
+  done
+  [ -n "$ds_port" ] || { echo "run_mission: the discovery server did not start (see $out/discovery_server.log)" >&2; exit 1; }
+  common+=(--discovery-server "127.0.0.1:$ds_port")
+  discovery_note="discovery server 127.0.0.1:$ds_port"
+  echo "run_mission: Fast DDS discovery server on 127.0.0.1:$ds_port ($server_bin -i 0, pid $ds_pid, log $out/discovery_server.log); every process is its client"
+fi
 if [ -n "$dds_profile" ]; then
   common+=(--dds-profile "$dds_profile")
   [ -n "$dds_profile_name" ] && common+=(--dds-profile-name "$dds_profile_name")
@@ -175,19 +230,10 @@ if [ -z "$timeout" ]; then
 fi
 timeout_args=(--timeout "$timeout")
 [ ${#disturbances[@]} -gt 0 ] && echo "run_mission: disturbances (the vehicles apply them; the planner is told only of new_task): ${disturbances[*]}"
-echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($transport_note, $naming_note), $security_note, timeout ${timeout} s, output $out"
+echo "run_mission: seed $seed, time scale $time_scale, DDS domain $domain ($transport_note, $discovery_note, $naming_note), $security_note, timeout ${timeout} s, output $out"
 : > "$out/planner.log"  # exists before tail follows it
 view_url=""
 view_pid=""
-# wait_for_line FILE PATTERN PID: true once PATTERN is in FILE; false after 30 s or once PID has exited.
-wait_for_line() {
-  for _ in $(seq 1 600); do
-    grep -q "$2" "$1" && return 0
-    kill -0 "$3" 2>/dev/null || break
-    sleep 0.05
-  done
-  grep -q "$2" "$1"
-}
 if [ "$view" = 1 ]; then
   # The view first: it must be listening before the planner's first mission-log record.
   : > "$out/view.log"

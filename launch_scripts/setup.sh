@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages the project needs. Idempotent: installs only what is missing.
-# Usage: launch_scripts/setup.sh            what a mission needs (build the programs, run one)
-#        launch_scripts/setup.sh --tests    that, and what the tests, benchmarks and fuzzing need
+# Usage: launch_scripts/setup.sh                     what a mission needs (build the programs, run one)
+#        launch_scripts/setup.sh --discovery-server  that, and Fast DDS's discovery server (fastdds-tools:
+#                                                    fast-discovery-server; run_mission.sh --discovery-server)
+#        launch_scripts/setup.sh --tests             that, and what the tests, benchmarks and fuzzing need
 # As root it runs apt-get; otherwise it prints the exact sudo command and exits non-zero.
 set -euo pipefail
 
@@ -18,17 +20,21 @@ PACKAGES=(
   openssl libssl-dev
 )
 # The tests: GoogleTest/GoogleMock, Google Benchmark, Cyclone DDS and Python (interop), Chromium
-# (the view test), clang with its sanitizer runtimes (libFuzzer).
+# (the view test), clang with its sanitizer runtimes (libFuzzer), Fast DDS's discovery server
+# (the Discovery Server tests and benchmark).
+DISCOVERY_SERVER_PACKAGES=(fastdds-tools)
 TEST_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libboost-filesystem-dev
   cyclonedds-dev cyclonedds-tools python3
   chromium
   clang libclang-rt-14-dev
+  "${DISCOVERY_SERVER_PACKAGES[@]}"
 )
 case "${1:-}" in
   "") ;;
   --tests) PACKAGES+=("${TEST_PACKAGES[@]}") ;;
-  *) echo "setup: unknown argument $1 (usage: setup.sh [--tests])" >&2; exit 2 ;;
+  --discovery-server) PACKAGES+=("${DISCOVERY_SERVER_PACKAGES[@]}") ;;
+  *) echo "setup: unknown argument $1 (usage: setup.sh [--tests | --discovery-server])" >&2; exit 2 ;;
 esac
 
 missing=()

@@ -341,6 +341,31 @@ if(RDV_BUILD_DDS)
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance ugv_speed:1 --disturbance ugv_speed:1)
   rdv_cli_case(planner_disturbance_outside_tour 1 ERR "disturbance \"new_task:4:0:0\": K \\(tour node the UAV leaves\\) must be in \\[0, 3\\] for scenario \"toy\", got 4"
     COMMAND ${PLANNER} --scenario ${SC}/toy.json --disturbance new_task:4:0:0)
+  # --discovery-server HOST:PORT[,HOST:PORT...] (docs/distributed.md, "Discovery Server"): a malformed value
+  # is one line naming the option and the entry, exit 2; a server off loopback with the loopback
+  # transport one line, exit 1, before anything starts.
+  rdv_cli_case(uav_discovery_server_no_port 2 ERR "--discovery-server: entry 0 \"127.0.0.1\" has no :PORT \\(expected HOST:PORT\\[,HOST:PORT...\\]"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --discovery-server 127.0.0.1)
+  rdv_cli_case(planner_discovery_server_port_70000 2 ERR "--discovery-server: entry 0 \"127.0.0.1:70000\": the port must be an integer in \\[1, 65535\\], got \"70000\""
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --discovery-server 127.0.0.1:70000)
+  rdv_cli_case(ugv_discovery_server_port_0 2 ERR "--discovery-server: entry 0 \"127.0.0.1:0\": the port must be an integer in \\[1, 65535\\], got \"0\""
+    COMMAND ${UGV} --scenario ${SC}/toy.json --discovery-server 127.0.0.1:0)
+  rdv_cli_case(ugv_discovery_server_empty_entry 2 ERR "--discovery-server: entry 1 is empty"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --discovery-server 127.0.0.1:11811,)
+  rdv_cli_case(planner_discovery_server_comma 2 ERR "--discovery-server: entry 0 is empty"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --discovery-server ,)
+  rdv_cli_case(uav_discovery_server_bad_host 2 ERR "--discovery-server: entry 0 \"300.1.2.3:11811\": \"300.1.2.3\" is not an IPv4 address or a host name that resolves to one"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --discovery-server 300.1.2.3:11811)
+  rdv_cli_case(uav_discovery_server_no_host 2 ERR "--discovery-server: entry 0 \":11811\" has no host"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --discovery-server :11811)
+  rdv_cli_case(planner_discovery_server_twice 2 ERR "--discovery-server: entry 1 \"localhost:11811\" is given twice"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --discovery-server 127.0.0.1:11811,localhost:11811)
+  rdv_cli_case(ugv_discovery_server_off_loopback 1 ERR "rdv_ugv_agent: error: --discovery-server 10.1.2.3:11811: server 10.1.2.3:11811 is not on 127.0.0.0/8, and the udp transport talks on 127.0.0.1 only: for a server on another host use --dds-profile FILE \\(or --transport builtin\\)"
+    COMMAND ${UGV} --scenario ${SC}/toy.json --discovery-server 10.1.2.3:11811)
+  rdv_cli_case(uav_discovery_server_with_security 1 ERR "rdv_uav_agent: error: --discovery-server cannot be combined with --security: Fast DDS 2.9 has no secure Discovery Server"
+    COMMAND ${UAV} --scenario ${SC}/toy.json --discovery-server 127.0.0.1:11811 --security ${SC})
+  rdv_cli_case(planner_max_initial_peers_0 2 ERR "--max-initial-peers: must be an integer in \\[1, 120\\], got 0"
+    COMMAND ${PLANNER} --scenario ${SC}/toy.json --max-initial-peers 0)
 endif()
 
 # ---- Fleet scenarios (docs/scenario.md, "Fleets"; docs/evaluation.md, "Fleets: independent pairs").

@@ -56,6 +56,32 @@ gtest_discover_tests(test_security_integration
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS "integration;security" TIMEOUT 180)
 
+# Discovery through a Fast DDS Discovery Server (fast-discovery-server, fastdds-tools) the test
+# starts: on loopback (discovery_server_test.cpp), and in the planner's network namespace of
+# three hosts (discovery_server_netns_test.cpp: root and ip netns, label netns, RUN_SERIAL).
+foreach(t discovery_server discovery_server_netns)
+  add_executable(test_${t}_integration ${t}_test.cpp)
+  target_link_libraries(test_${t}_integration PRIVATE rdv::dds nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main
+                                                      Threads::Threads rdv_test_support)
+  add_dependencies(test_${t}_integration rdv_planner rdv_uav_agent rdv_ugv_agent rdv_plan)
+  target_compile_definitions(test_${t}_integration PRIVATE
+    RDV_PLANNER_EXE="$<TARGET_FILE:rdv_planner>"
+    RDV_UAV_EXE="$<TARGET_FILE:rdv_uav_agent>"
+    RDV_UGV_EXE="$<TARGET_FILE:rdv_ugv_agent>"
+    RDV_PLAN_EXE="$<TARGET_FILE:rdv_plan>"
+    RDV_SCENARIOS_DIR="${PROJECT_SOURCE_DIR}/scenarios"
+    RDV_LAUNCH_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/launch_scripts"
+    RDV_TEST_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/work")
+endforeach()
+gtest_discover_tests(test_discovery_server_integration
+  TEST_PREFIX "integration.discovery_server."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES ${RDV_INTEGRATION_PROPERTIES})
+gtest_discover_tests(test_discovery_server_netns_integration
+  TEST_PREFIX "integration.netns."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS "integration;netns" TIMEOUT 180 RUN_SERIAL TRUE)
+
 # rdv_view beside a paced mission, read by headless Chromium (Debian's chromium,
 # launch_scripts/setup.sh); screenshots go to build/test-artifacts/view/ (docs/view.md).
 add_executable(test_view_integration view_test.cpp)

@@ -3,6 +3,7 @@
 #include "rdv/dds/security.hpp"
 
 #include <arpa/inet.h>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/attributes/LibrarySettingsAttributes.h>
@@ -121,8 +122,32 @@ fdds::DomainParticipantQos transport_qos(const DdsSettings& settings) {
   throw DdsError("invalid DDS transport");
 }
 
+// Discovery Server CLIENT of the given servers (Fast DDS 2.9 API): the participant sends its
+// announcement only to the servers and learns the other participants from them, so it needs no
+// initial peers (they are cleared: a profile's would otherwise still be pinged) and no multicast.
+// The transports stay the ones the settings chose.
+void add_discovery_client(fdds::DomainParticipantQos& qos, const DdsSettings& settings) {
+  auto& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  builtin.discovery_config.m_DiscoveryServers.clear();
+  builtin.initialPeersList.clear();
+  for (const DiscoveryServer& s : settings.discovery_servers) {
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    if (!eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(s.id), server.guidPrefix)) {
+      throw DdsError(std::string(kDiscoveryServerOption) + ": no GUID prefix for server id " + std::to_string(s.id));
+    }
+    rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    rtps::IPLocator::setIPv4(locator, s.address);
+    locator.port = s.port;
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
+  }
+}
+
 fdds::DomainParticipantQos participant_qos(const DdsSettings& settings) {
   fdds::DomainParticipantQos qos = transport_qos(settings);
+  if (!settings.discovery_servers.empty()) add_discovery_client(qos, settings);
   if (!settings.security_dir.empty()) add_security(qos, settings);
   return qos;
 }
@@ -149,7 +174,10 @@ std::vector<std::int32_t> free_participant_ids(const DdsSettings& settings,
                                                const fdds::DomainParticipantQos& qos) {
   const auto& port = qos.wire_protocol().port;
   std::vector<std::int32_t> ids;
-  for (std::uint32_t id = 0; id < settings.max_initial_peers; ++id) {
+  // A discovery-server client is found through the server whatever its id: any id whose ports
+  // fit the domain's 250-port range will do (2 * 119 + 11 < 250).
+  const std::uint32_t range = settings.discovery_servers.empty() ? settings.max_initial_peers : 120;
+  for (std::uint32_t id = 0; id < range; ++id) {
     const std::uint32_t base =
         port.portBase + port.domainIDGain * settings.domain_id + port.participantIDGain * id;
     if (loopback_udp_port_free(base + port.offsetd1) &&
@@ -247,6 +275,9 @@ Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) 
     throw DdsError("cannot create DDS participant \"" + settings_.participant_name +
                    "\" on domain " + std::to_string(settings_.domain_id) + " with transport " +
                    std::string(to_string(settings_.transport)) +
+                   (settings_.discovery_servers.empty()
+                        ? std::string()
+                        : " as discovery server client of " + to_string(settings_.discovery_servers)) +
                    (settings_.security_dir.empty()
                         ? std::string()
                         : " and security " + settings_.security_dir + " (identity " + settings_.security_identity +
@@ -261,8 +292,10 @@ Participant::Participant(DdsSettings settings) : settings_(std::move(settings)) 
     throw DdsError("cannot create DDS publisher/subscriber for participant \"" +
                    settings_.participant_name + "\"");
   }
-  spdlog::debug("dds: participant \"{}\" on domain {} (transport {})", settings_.participant_name,
-                settings_.domain_id, to_string(settings_.transport));
+  spdlog::debug("dds: participant \"{}\" on domain {} (transport {}, {})", settings_.participant_name,
+                settings_.domain_id, to_string(settings_.transport),
+                settings_.discovery_servers.empty() ? std::string("simple discovery")
+                                                    : "discovery server client of " + to_string(settings_.discovery_servers));
 }
 
 Participant::~Participant() {

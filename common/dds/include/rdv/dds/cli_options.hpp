@@ -59,6 +59,7 @@ inline int parse_command_line(CLI::App& app, int argc, char** argv) {
 
 struct ProcessCliOptions {
   std::string transport = "udp";
+  std::string discovery_server;  ///< --discovery-server's value as given (empty: simple discovery)
   std::string log_level = "warn";
   bool ros2 = false;
 };
@@ -87,6 +88,27 @@ inline void add_process_options(CLI::App& app, DdsSettings& dds, ProcessCliOptio
       ->needs("--security");
   app.add_option("--lease", dds.liveliness_lease_s, "Liveliness lease [s] (a peer silent this long is lost)")
       ->check(common::finite_range(kMinLeaseS, kMaxLeaseS, " s"));
+  app.add_option(kDiscoveryServerOption, o.discovery_server,
+                 "Fast DDS Discovery Server(s) to discover the others through, HOST:PORT[,HOST:PORT...] (the i-th "
+                 "the server started with `fast-discovery-server -i i`); the participant is their CLIENT and "
+                 "probes no initial peers (docs/distributed.md, \"Discovery Server\")")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            try {
+              (void)parse_discovery_servers(text);
+              return {};
+            } catch (const DdsError& e) {  // "--discovery-server TEXT: why": CLI11 names the option itself
+              const std::string prefix = std::string(kDiscoveryServerOption) + " " + text + ": ";
+              const std::string m = e.what();
+              return m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m;
+            }
+          },
+          "HOST:PORT[,HOST:PORT...]"));
+  app.add_option("--max-initial-peers", dds.max_initial_peers,
+                 "Simple discovery on the loopback transports: how many participant ids (ports) on 127.0.0.1 are "
+                 "probed; keep it above the participants per host and domain (3 per team, the view 1 more)")
+      ->check(common::count_range(1, 120))
+      ->capture_default_str();
   app.add_option("--log-level", o.log_level, "spdlog level (trace, debug, info, warn, error)");
   app.add_flag("--ros2", o.ros2,
                "ROS 2 naming: topics rt/rdv/..., types rdv_msgs::msg::dds_::..._, keyless (ros2/rdv_msgs, "
@@ -113,9 +135,11 @@ inline void apply_process_options(const ProcessCliOptions& o, DdsSettings& dds, 
     dds.transport = Transport::kXmlProfile;
     if (dds.xml_participant_profile.empty()) dds.xml_participant_profile = kDefaultXmlParticipantProfile;
   }
+  if (!o.discovery_server.empty()) dds.discovery_servers = parse_discovery_servers(o.discovery_server);
   dds.participant_name = participant_name;
   dds.naming = o.ros2 ? Naming::kRos2 : Naming::kNative;
   if (!dds.security_dir.empty() && dds.security_identity.empty()) dds.security_identity = security_role(participant_name);
+  validate(dds);  // combinations (e.g. --discovery-server off loopback with the udp transport): before anything starts
 }
 
 }  // namespace rdv::dds

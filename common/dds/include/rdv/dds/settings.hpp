@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "rdv/common/error.hpp"
 
@@ -52,6 +53,19 @@ enum class Naming {
 inline constexpr double kMinLeaseS = 0.1;
 inline constexpr double kMaxLeaseS = 3600.0;
 
+/// One Fast DDS Discovery Server a participant is a client of (--discovery-server). The server's
+/// GUID prefix is the one `fast-discovery-server -i ID` (`fastdds discovery -i ID`) gives it: the
+/// position of the server in the option's list, as in ROS_DISCOVERY_SERVER.
+struct DiscoveryServer {
+  std::uint32_t id = 0;   ///< server id (0..255): its GUID prefix 44.53.<id>.5f.45.50.52.4f.53.49.4d.41
+  std::string host;       ///< as written (an IPv4 address or a host name)
+  std::string address;    ///< the IPv4 address it resolved to
+  std::uint16_t port = 0; ///< its UDP port (`-p`; fast-discovery-server's default is 11811)
+};
+
+/// The option's name, used in every message about it.
+inline constexpr const char* kDiscoveryServerOption = "--discovery-server";
+
 /// Settings for one DomainParticipant.
 struct DdsSettings {
   std::uint32_t domain_id = 0;
@@ -85,7 +99,20 @@ struct DdsSettings {
   /// Topic and type naming (native rdv names, or ROS 2's); every process of a mission must use
   /// the same, or they do not see each other.
   Naming naming = Naming::kNative;
+  /// Empty: simple discovery (unicast probing of max_initial_peers ids for the loopback
+  /// transports, the transport's or profile's own otherwise). Else the participant is a Fast DDS
+  /// Discovery Server CLIENT of these servers (docs/distributed.md, "Discovery Server"): it
+  /// announces itself only to them and learns the others from them; initial peers are not used.
+  std::vector<DiscoveryServer> discovery_servers;
 };
+
+/// Parses --discovery-server's value: HOST:PORT[,HOST:PORT...], the i-th entry being the server
+/// started with `-i i`. HOST is an IPv4 address or a name that resolves to one; PORT 1..65535.
+/// Throws DdsError (the message names the option and the bad entry) otherwise.
+std::vector<DiscoveryServer> parse_discovery_servers(std::string_view text);
+
+/// "127.0.0.1:11811,10.0.0.2:11811" (the servers as the option takes them).
+std::string to_string(const std::vector<DiscoveryServer>& servers);
 
 /// Parses a transport name: "udp" (or "udp_loopback"), "udp+shm" (or "udp_loopback_shm"),
 /// "builtin", "xml" (or "xml_profile"). Throws DdsError naming the bad value otherwise.
