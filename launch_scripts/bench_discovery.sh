@@ -139,8 +139,8 @@ for r in $(seq 1 "$runs"); do
       group_pids+=($!)
     done
     setsid /usr/bin/time -f "%e %U %S %M" -o "$td/planner.time" "$build/bin/rdv_planner" "${common[@]}" \
-      --policy "$policy" --seed "$t" --out "$td" --timeout "$timeout" --peer-wait 120 2>&1 < /dev/null |
-      stamp "$td/planner.log" &
+      --policy "$policy" --seed "$t" --out "$td" --timeout "$timeout" --peer-wait 120 < /dev/null \
+      > >(stamp "$td/planner.log") 2>&1 &
     group_pids+=($!)
   done
   # Bounded: every process has its own limit (--timeout, --peer-wait, --planner-wait); the run's
@@ -153,7 +153,8 @@ for r in $(seq 1 "$runs"); do
     if [ "$(date +%s)" -ge "$deadline" ]; then echo "bench_discovery: run $r: timeout, killing what is left" >&2; cleanup; ok=0; break; fi
     sleep 0.5
   done
-  wait 2>/dev/null || true
+  for p in "${group_pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  sleep 0.2  # the stamps write the planners' last lines
   if [ -n "$ds_pid" ]; then kill -TERM -- "-$ds_pid" 2>/dev/null || true; wait "$ds_pid" 2>/dev/null || true; ds_pid=""; fi
   for t in $(seq 1 "$teams"); do
     td="$rd/t$t"
@@ -178,7 +179,7 @@ for r in $(seq 1 "$runs"); do
     line+=" $role cpu $(awk -F, -v r="$r" -v x="$role" '$1 == r && $3 == x { print $8 }' "$csv" | median) s"
     line+=" rss $(awk -F, -v r="$r" -v x="$role" '$1 == r && $3 == x { print $9 / 1024 }' "$csv" | median) MB;"
   done
-  line+=" outcomes: $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $11 }' "$csv" | sort | uniq -c | awk '{ printf "%s%s x%s", NR > 1 ? ", " : "", $2, $1 }')"
+  line+=" outcomes: $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $11 }' "$csv" | sort | uniq -c | awk '{ printf "%s%s x%s", (NR > 1 ? ", " : ""), $2, $1 }')"
   echo "bench_discovery: $line"
 done
 
