@@ -3,7 +3,7 @@
 # processes) on ONE DDS domain on this machine, with simple discovery (the loopback transport's
 # unicast probing of --max-initial-peers participant ids) or through a Fast DDS Discovery Server
 # (fast-discovery-server on 127.0.0.1, every process its client). Per process: CPU time (user +
-# system) and peak RSS from GNU time; per team: discovery time, from the start of the team's
+# system) and peak RSS from GNU time (the server's from /proc before it is stopped); per team: discovery time, from the start of the team's
 # processes to its planner's "mission running" line (every peer endpoint matched).
 #
 # Usage: launch_scripts/bench_discovery.sh [--teams N] [--runs R] [--discovery simple|server]
@@ -155,7 +155,17 @@ for r in $(seq 1 "$runs"); do
   done
   for p in "${group_pids[@]}"; do wait "$p" 2>/dev/null || true; done
   sleep 0.2  # the stamps write the planners' last lines
-  if [ -n "$ds_pid" ]; then kill -TERM -- "-$ds_pid" 2>/dev/null || true; wait "$ds_pid" 2>/dev/null || true; ds_pid=""; fi
+  if [ -n "$ds_pid" ]; then
+    # The server's CPU time (utime + stime) and peak RSS (VmHWM) from /proc, before it is stopped.
+    if [ -r "/proc/$ds_pid/stat" ]; then
+      cpu=$(awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); printf "%.2f", ($12 + $13) / hz }' "/proc/$ds_pid/stat")
+      rss=$(awk '/^VmHWM:/ { print $2 }' "/proc/$ds_pid/status")
+      echo "$r,0,server,$discovery,$teams,$mip,nan,$cpu,$rss,0,running" >> "$csv"
+    fi
+    kill -TERM -- "-$ds_pid" 2>/dev/null || true
+    wait "$ds_pid" 2>/dev/null || true
+    ds_pid=""
+  fi
   for t in $(seq 1 "$teams"); do
     td="$rd/t$t"
     running=$(grep -m1 'mission running' "$td/planner.log" | cut -d' ' -f1 || true)
@@ -175,7 +185,9 @@ for r in $(seq 1 "$runs"); do
   line="run $r (domain $domain):"
   line+=" start->running median $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $7 }' "$csv" | median) s"
   line+=" max $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $7 }' "$csv" | sort -g | tail -1) s;"
-  for role in planner uav ugv; do
+  roles=(planner uav ugv)
+  [ "$discovery" = server ] && roles+=(server)
+  for role in "${roles[@]}"; do
     line+=" $role cpu $(awk -F, -v r="$r" -v x="$role" '$1 == r && $3 == x { print $8 }' "$csv" | median) s"
     line+=" rss $(awk -F, -v r="$r" -v x="$role" '$1 == r && $3 == x { print $9 / 1024 }' "$csv" | median) MB;"
   done
@@ -193,5 +205,6 @@ echo "bench_discovery: RESULT teams=$teams discovery=$discovery max_initial_peer
   "start_to_running_s=$(per_run 7 planner)" \
   "cpu_s(planner,uav,ugv)=$(per_run 8 planner),$(per_run 8 uav),$(per_run 8 ugv)" \
   "rss_mb(planner,uav,ugv)=$(per_run 9 planner 1024),$(per_run 9 uav 1024),$(per_run 9 ugv 1024)" \
+  "server_cpu_s=$(per_run 8 server) server_rss_mb=$(per_run 9 server 1024)" \
   "load: $(uptime | sed 's/.*load average: //')"
 [ "$ok" = 1 ] || { echo "bench_discovery: some team did not reach mission running or did not complete (see $csv)" >&2; exit 1; }
