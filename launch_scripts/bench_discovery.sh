@@ -183,8 +183,9 @@ for r in $(seq 1 "$runs"); do
   done
   unset t_start
   line="run $r (domain $domain):"
-  line+=" start->running median $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $7 }' "$csv" | median) s"
-  line+=" max $(awk -F, -v r="$r" '$1 == r && $3 == "planner" { print $7 }' "$csv" | sort -g | tail -1) s;"
+  line+=" start->running median $(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan" { print $7 }' "$csv" | median) s"
+  line+=" max $(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan" { print $7 }' "$csv" | sort -g | tail -1) s"
+  line+=" ($(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan"' "$csv" | wc -l) of $teams teams running);"
   roles=(planner uav ugv)
   [ "$discovery" = server ] && roles+=(server)
   for role in "${roles[@]}"; do
