@@ -13,6 +13,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
 #include "rdv/mission/mission_planner.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "rdv/mission/sync_bus.hpp"
 #include "rdv/uav/mission_executor.hpp"
 #include "rdv/uav/simulated_uav.hpp"
@@ -332,38 +333,8 @@ class FleetMission {
 
   /// UAV u's trial, as simulate_trial summarizes a single pair's (without events).
   planner::TrialResult result(const Uav& u) const {
-    const MissionPlanner& pl = u.planner;
-    if (pl.outcome() != "completed" && pl.outcome() != "uav_depleted")
-      throw InputError("fleet trial " + std::to_string(trial_) + ", " + u.spec.uav_id + " " + pl.outcome() + ": " +
-                       pl.reason());
-    const uav::MissionResult& x = u.executor.result();
-    planner::TrialResult r;
-    r.trial = trial_;
-    r.outcome = pl.outcome() == "completed" ? planner::TrialOutcome::kCompleted : planner::TrialOutcome::kUavDepleted;
-    r.total_time_s = x.total_time_s;
-    r.distance_m = x.distance_m;
-    r.rendezvous_count = pl.rendezvous_count();
-    r.decisions = pl.decisions();
-    r.off_model = pl.off_model_count();
-    r.replans = pl.replan_count();
-    r.infeasible_replans = pl.infeasible_replan_count();
-    r.max_replan_excess = pl.max_replan_excess();
-    if (pl.learns_energy()) {
-      r.learned = true;
-      r.learning_replans = pl.learning_replan_count();
-      r.energy_mean = pl.energy_estimate().mean();
-      r.energy_sd = pl.energy_estimate().sd();
-      r.energy_legs = pl.energy_estimate().legs();
-      r.planned_energy_factor = pl.planned_energy_factor();
-    }
-    for (const auto& rec : pl.records()) r.ugv_match_sum_m += rec.event.decision.ugv_match_m;
-    if (r.outcome == planner::TrialOutcome::kUavDepleted) {
-      r.depleted_at_k = pl.records().back().event.k;
-      r.final_energy_j = 0.0;
-    } else {
-      r.final_energy_j = x.energy_j;
-    }
-    return r;
+    return trial_result_of(u.planner, u.executor.result(), trial_,
+                           "fleet trial " + std::to_string(trial_) + ", " + u.spec.uav_id);
   }
 
   const FleetSimSetup& setup_;

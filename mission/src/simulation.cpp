@@ -19,21 +19,15 @@ using planner::to_string;
 
 using nlohmann::json;
 
-namespace {
-
-/// The trial's result from its mission, after run().
-TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uint64_t seed, std::uint64_t trial,
-                         bool record_events) {
-  const MissionPlanner& pl = m.planner();
+TrialResult trial_result_of(const MissionPlanner& pl, const uav::MissionResult& flown, std::uint64_t trial,
+                            const std::string& which) {
   if (pl.outcome() != "completed" && pl.outcome() != "uav_depleted")
-    throw InputError("trial " + std::to_string(trial) + " of seed " + std::to_string(seed) + " " + pl.outcome() + ": " +
-                     pl.reason());
-  const uav::MissionResult& u = m.uav().result();
+    throw InputError(which + " " + pl.outcome() + ": " + pl.reason());
   TrialResult r;
   r.trial = trial;
   r.outcome = pl.outcome() == "completed" ? TrialOutcome::kCompleted : TrialOutcome::kUavDepleted;
-  r.total_time_s = u.total_time_s;
-  r.distance_m = u.distance_m;
+  r.total_time_s = flown.total_time_s;
+  r.distance_m = flown.distance_m;
   r.rendezvous_count = pl.rendezvous_count();
   r.decisions = pl.decisions();
   r.off_model = pl.off_model_count();
@@ -53,8 +47,19 @@ TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uin
     r.depleted_at_k = pl.records().back().event.k;
     r.final_energy_j = 0.0;
   } else {
-    r.final_energy_j = u.energy_j;
+    r.final_energy_j = flown.energy_j;
   }
+  return r;
+}
+
+namespace {
+
+/// The trial's result from its mission, after run().
+TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uint64_t seed, std::uint64_t trial,
+                         bool record_events) {
+  const MissionPlanner& pl = m.planner();
+  TrialResult r = trial_result_of(pl, m.uav().result(), trial, "trial " + std::to_string(trial) + " of seed " +
+                                                                   std::to_string(seed));
   if (record_events) {
     const common::World& w = decider.world();
     r.events.reserve(pl.records().size());

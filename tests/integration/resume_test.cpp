@@ -147,11 +147,8 @@ struct CrashCase {
 
 void PrintTo(const CrashCase& c, std::ostream* os) { *os << c.label; }
 
-class CrashAfterWrite : public ::testing::TestWithParam<CrashCase> {};
-
-TEST_P(CrashAfterWrite, BeforeItsSendResumesToTheUninterruptedMission) {
-  const CrashCase c = GetParam();
-  MissionSpec o = spec("toy", 1, 400.0);
+/// `o` with `c.process`'s first run killed by the journal's fault injection after `c`'s record.
+MissionSpec crashing_after_record(MissionSpec o, const CrashCase& c) {
   auto injected = std::make_shared<bool>(false);
   o.wrap = [c, injected](const std::string& role, std::vector<std::string> args) {
     if (role != c.process || *injected) return args;
@@ -161,7 +158,14 @@ TEST_P(CrashAfterWrite, BeforeItsSendResumesToTheUninterruptedMission) {
     env.insert(env.end(), args.begin(), args.end());
     return env;
   };
-  Mission m(o);
+  return o;
+}
+
+class CrashAfterWrite : public ::testing::TestWithParam<CrashCase> {};
+
+TEST_P(CrashAfterWrite, BeforeItsSendResumesToTheUninterruptedMission) {
+  const CrashCase c = GetParam();
+  Mission m(crashing_after_record(spec("toy", 1, 400.0), c));
   m.start_all();
   auto& victim = m.process(c.process);
   const auto rc = victim->wait_exit(30s);
@@ -240,17 +244,7 @@ class StaleCopy : public ::testing::TestWithParam<CrashCase> {};
 TEST_P(StaleCopy, AVehicleWithoutItsCheckpointResumesFromTheCopyBeforeItsLastRecord) {
   const CrashCase c = GetParam();
   const std::string id = c.process == "uav" ? "uav1" : "ugv1";
-  MissionSpec o = spec("toy", 1, 400.0);
-  auto injected = std::make_shared<bool>(false);
-  o.wrap = [c, injected](const std::string& role, std::vector<std::string> args) {
-    if (role != c.process || *injected) return args;
-    *injected = true;  // the first run only
-    std::vector<std::string> env{"/usr/bin/env", "RDV_TEST_CRASH_AFTER_RECORD=" + c.file + "|" + c.record + "|" +
-                                                     std::to_string(c.nth)};
-    env.insert(env.end(), args.begin(), args.end());
-    return env;
-  };
-  Mission m(o);
+  Mission m(crashing_after_record(spec("toy", 1, 400.0), c));
   m.start_all();
   auto& victim = m.process(c.process);
   const auto rc = victim->wait_exit(30s);

@@ -19,12 +19,24 @@
 #include "rdv/mission/decider.hpp"
 #include "rdv/planner/trial.hpp"
 
+namespace rdv::uav {
+struct MissionResult;
+}
+
 namespace rdv::mission {
 
 using planner::DecisionEvent;
 using planner::LegRecord;
 using planner::TrialOutcome;
 using planner::TrialResult;
+
+class MissionPlanner;
+
+/// The result of trial `trial` from its finished mission: what `planner` decided and `flown` flew
+/// (no events). Throws InputError, naming the trial as `which` says it, when the mission did not
+/// end as completed or uav_depleted. One rule for the single-pair and the fleet trials.
+TrialResult trial_result_of(const MissionPlanner& planner, const uav::MissionResult& flown, std::uint64_t trial,
+                            const std::string& which);
 
 /// Flies trial `trial` of `seed` with `decider` (docs/simulation.md gives the exact rules).
 /// Leg j uses common::leg_draw(energy, seed, trial, j); the decision at tour node k uses
