@@ -3,6 +3,7 @@
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
+#include <boost/asio/post.hpp>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -291,6 +292,23 @@ void VehicleNode::handle(const msg::CheckpointRestore& m, const Sender& from) {
   start();
 }
 
+void VehicleNode::send_copy() {
+  copy_pending_ = false;
+  if (!storage_error_.empty() || !mission()) return;
+  const std::optional<json>& saved = checkpoint_.saved();
+  if (!saved) return;
+  std::string text = saved->dump();
+  if (text == last_copy_) return;
+  msg::CheckpointCopy c;
+  c.team_id(mission_.spec().team_id);
+  c.vehicle_id(mission_.spec().vehicle_id);
+  c.seq(next_seq());
+  c.mission_id(mission_.mission()->mission_id());
+  c.record_json(text);
+  if (!copy_writer_->write(c)) spdlog::error("{}: CheckpointCopy not written", tag());
+  last_copy_ = std::move(text);
+}
+
 msg::MissionEvent VehicleNode::mission_event(const std::string& kind, const std::string& text, double t_s, int k,
                                              const json& payload) {
   msg::MissionEvent e;
@@ -322,19 +340,11 @@ void VehicleNode::write_checkpoint(const json& record) {
   if (!storage_error_.empty()) return;
   try {
     checkpoint_.save(record);
-    // The planner's copy follows the record (after it: a copy never holds what the vehicle's
-    // own checkpoint does not).
-    std::string text = record.dump();
-    if (copy_writer_ && text != last_copy_) {
-      msg::CheckpointCopy c;
-      c.team_id(mission_.spec().team_id);
-      c.vehicle_id(mission_.spec().vehicle_id);
-      c.seq(next_seq());
-      c.mission_id(mission_.mission()->mission_id());
-      c.record_json(text);
-      if (!copy_writer_->write(c)) spdlog::error("{}: CheckpointCopy not written", tag());
-      last_copy_ = std::move(text);
-    }
+    // The planner's copy follows the record (after it: a copy never holds what the vehicle's own
+    // checkpoint does not), sent once the handler that saved is done: off the path of what the
+    // handler sends, and one copy for several saves of one handler.
+    if (copy_writer_ && !std::exchange(copy_pending_, true))
+      boost::asio::post(io_, [this] { send_copy(); });
   } catch (const StorageError& e) {
     storage_error_ = e.what();
     spdlog::error("{}: {}: this vehicle cannot resume after a crash; the planner is told and ends the mission", tag(),

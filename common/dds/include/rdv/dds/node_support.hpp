@@ -92,6 +92,8 @@ class Checkpoint {
   /// The mission is over: the checkpoint is removed.
   void remove();
   const std::filesystem::path& file() const { return file_; }
+  /// The state the file holds now (the last saved or loaded).
+  const std::optional<nlohmann::json>& saved() const { return saved_; }
 
  private:
   std::filesystem::path file_;

@@ -195,6 +195,8 @@ class VehicleNode {
   void ask_for_copy();
   /// The node's checkpoint is `record` from here (a storage failure as in save()).
   void write_checkpoint(const nlohmann::json& record);
+  /// Sends the checkpoint as it is now to the planner (its copy), if it changed since the last.
+  void send_copy();
   std::string tag() const { return to_string(mission_.spec().role); }
 
   boost::asio::io_context& io_;
@@ -209,7 +211,8 @@ class VehicleNode {
   std::uint64_t reports_seen_ = 0;  ///< informational reports produced in this run
   Writer<msg::MissionEvent>* event_writer_ = nullptr;
   Writer<msg::CheckpointCopy>* copy_writer_ = nullptr;
-  std::string last_copy_;  ///< the record last sent as the planner's copy
+  std::string last_copy_;      ///< the record last sent as the planner's copy
+  bool copy_pending_ = false;  ///< a send_copy() is posted
   std::optional<std::uint64_t> restore_request_;  ///< the restore request awaiting the planner's answer
   double restore_asked_s_ = 0.0;                   ///< seconds the request has waited
   double recovery_timeout_s_;
