@@ -136,8 +136,12 @@ TEST(Attacks, AForgedCheckpointRestoreIsRefused) {
   m.expect_clean_exit(60s);
   expect_same_mission(m.summary(), simulate("toy", 1, m.dir()));
   EXPECT_GT(forged.load(), 0) << "the rogue never answered a restore request";
-  EXPECT_TRUE(m.uav->output_contains("rejected CheckpointRestore: not from the team's planner: sent by participant \"rogue\""))
-      << m.uav->output();
+  // Logged by whichever run of the UAV matched the rogue's latched writer while it lived (the
+  // restarted one may finish first; the first run lived through two decisions).
+  const std::string both = read_file(m.dir() / "uav.log") + read_file(m.dir() / "uav.run2.log");
+  EXPECT_NE(both.find("rejected CheckpointRestore: not from the team's planner: sent by participant \"rogue\""),
+            std::string::npos)
+      << both;
   EXPECT_TRUE(m.uav->output_contains("no checkpoint: resuming from the planner's copy of it")) << m.uav->output();
 }
 
