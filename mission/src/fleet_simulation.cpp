@@ -1,13 +1,8 @@
 #include "rdv/mission/fleet_simulation.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <utility>
 
 #include "rdv/common/error.hpp"
@@ -358,55 +353,17 @@ FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial)
 std::vector<FleetTrial> simulate_fleet_batch(const FleetSimSetup& setup, std::uint64_t first_trial, int trials,
                                              int threads, const std::function<void(int, int)>& progress) {
   if (trials < 0) throw InputError("trials must be >= 0");
-  const int n = trials;
-  std::vector<FleetTrial> out(static_cast<std::size_t>(n));
-  threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min(threads, std::max(1, n / 16)));
-  constexpr int kChunk = 32;
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&] {
-    try {
-      std::unique_ptr<FleetMission> m;  // one mission per thread, restarted per trial
-      for (;;) {
-        const int begin = next.fetch_add(kChunk);
-        if (begin >= n) return;
-        const int end = std::min(n, begin + kChunk);
-        for (int i = begin; i < end; ++i) {
-          const std::uint64_t t = first_trial + static_cast<std::uint64_t>(i);
-          if (!m) m = std::make_unique<FleetMission>(setup, t);
-          m->restart(t);
-          out[static_cast<std::size_t>(i)] = m->run();
-        }
-        done.fetch_add(end - begin);
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next.store(n);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  if (progress) {
-    pool.emplace_back(work);
-    for (;;) {
-      const int d = done.load();
-      progress(std::min(d, n), n);
-      if (d >= n || next.load() >= n + kChunk * threads) break;
-      {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (error) break;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  } else {
-    work();
-  }
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+  std::vector<FleetTrial> out(static_cast<std::size_t>(trials));
+  run_trials_in_parallel(trials, threads, progress, [&]() -> std::function<void(int)> {
+    // One mission per thread, restarted per trial (made at its first trial).
+    auto m = std::make_shared<std::unique_ptr<FleetMission>>();
+    return [&out, &setup, first_trial, m](int i) {
+      const std::uint64_t t = first_trial + static_cast<std::uint64_t>(i);
+      if (!*m) *m = std::make_unique<FleetMission>(setup, t);
+      (*m)->restart(t);
+      out[static_cast<std::size_t>(i)] = (*m)->run();
+    };
+  });
   return out;
 }
 

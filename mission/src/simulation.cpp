@@ -105,11 +105,9 @@ TrialResult TrialRunner::run(std::uint64_t trial) {
   return trial_result(*mission_, decider_, seed_, trial, false);
 }
 
-std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt) {
-  if (opt.trials < 0) throw InputError("trials must be >= 0");
-  const int n = opt.trials;
-  std::vector<TrialResult> out(static_cast<std::size_t>(n));
-  int threads = opt.threads > 0 ? opt.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+void run_trials_in_parallel(int n, int threads, const std::function<void(int, int)>& progress,
+                            const std::function<std::function<void(int)>()>& make_worker) {
+  threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, std::max(1, n / 16)));
   constexpr int kChunk = 32;
   std::atomic<int> next{0};
@@ -118,13 +116,12 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
   std::mutex error_mutex;
   auto work = [&] {
     try {
-      TrialRunner runner(decider, opt.seed, opt.disturbances);  // one mission per thread, restarted per trial
+      const std::function<void(int)> run = make_worker();
       for (;;) {
         const int begin = next.fetch_add(kChunk);
         if (begin >= n) return;
         const int end = std::min(n, begin + kChunk);
-        for (int i = begin; i < end; ++i)
-          out[static_cast<std::size_t>(i)] = runner.run(opt.first_trial + static_cast<std::uint64_t>(i));
+        for (int i = begin; i < end; ++i) run(i);
         done.fetch_add(end - begin);
       }
     } catch (...) {
@@ -134,12 +131,12 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
     }
   };
   std::vector<std::thread> pool;
-  if (opt.progress) {
+  if (progress) {
     // All workers in the pool; the calling thread only reports progress.
     for (int t = 0; t < threads; ++t) pool.emplace_back(work);
     for (;;) {
       const int d = done.load();
-      opt.progress(std::min(d, n), n);
+      progress(std::min(d, n), n);
       if (d >= n || next.load() >= n + kChunk * threads) break;
       bool any_running = false;
       {
@@ -155,6 +152,18 @@ std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptio
   }
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
+}
+
+std::vector<TrialResult> simulate_batch(const Decider& decider, const BatchOptions& opt) {
+  if (opt.trials < 0) throw InputError("trials must be >= 0");
+  std::vector<TrialResult> out(static_cast<std::size_t>(opt.trials));
+  run_trials_in_parallel(opt.trials, opt.threads, opt.progress, [&]() -> std::function<void(int)> {
+    // One mission per thread, restarted per trial.
+    auto runner = std::make_shared<TrialRunner>(decider, opt.seed, opt.disturbances);
+    return [&out, &opt, runner](int i) {
+      out[static_cast<std::size_t>(i)] = runner->run(opt.first_trial + static_cast<std::uint64_t>(i));
+    };
+  });
   return out;
 }
 

@@ -32,6 +32,14 @@ using planner::TrialResult;
 
 class MissionPlanner;
 
+/// Runs trials 0..n-1 on `threads` threads (0: the hardware's; at most one per 16 trials), in
+/// chunks of 32 taken in turn: each thread calls `make_worker()` once (its own mission, restarted
+/// per trial) and the worker with each trial index. With `progress`, the calling thread only
+/// reports progress(done, n) every 50 ms. The first exception of any worker is rethrown after
+/// every thread is joined. One pool for simulate_batch and the fleet's coupled trials.
+void run_trials_in_parallel(int n, int threads, const std::function<void(int done, int n)>& progress,
+                            const std::function<std::function<void(int trial_index)>()>& make_worker);
+
 /// The result of trial `trial` from its finished mission: what `planner` decided and `flown` flew
 /// (no events). Throws InputError, naming the trial as `which` says it, when the mission did not
 /// end as completed or uav_depleted. One rule for the single-pair and the fleet trials.
