@@ -185,20 +185,29 @@ std::vector<std::string> delivered(Events& ev) {
   return out;
 }
 
+/// A UAV's node whose table holds the planner's name for one participant (one_holder), its
+/// reader watching the planner; what it gets ("got N") and the planner's liveliness go to `ev`.
+struct HoldingNode {
+  IoThread io;
+  Participant node{loopback(member_name("t1", "uav1"))};
+  Events ev;
+  EndpointTable table{io.io(), node};
+  HoldingNode() {
+    table.set_peers({{"planner", member_name("t1", "planner"), /*one_holder=*/true}});
+    table.on_peer_liveliness = [this](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
+    table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
+                           [this](const UavState& s) { ev.add("got " + std::to_string(s.seq())); });
+  }
+};
+
 // One holder per name (docs/distributed.md, "Peers"): a second participant with the planner's
 // name is refused while the one the node took lives, and its samples are held; it takes the
 // name over only when the holder's liveliness is lost while its own is alive, and what it sent
 // meanwhile is then handed over in order.
 TEST(OneHolder, AClaimantTakesTheNameOverOnceTheHolderIsLostAndItsHeldSamplesComeInOrder) {
-  IoThread io;
-  Participant node(loopback(member_name("t1", "uav1")));
-  Events ev;
-  EndpointTable table(io.io(), node);
-  table.set_peers({{"planner", member_name("t1", "planner"), /*one_holder=*/true}});
-  table.on_peer_liveliness = [&](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
-  table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
-                         [&](const UavState& s) { ev.add("got " + std::to_string(s.seq())); });
-  const auto manual = with_manual_liveliness(qos_state(node.settings()));
+  HoldingNode n;
+  Events& ev = n.ev;
+  const auto manual = with_manual_liveliness(qos_state(n.node.settings()));
 
   Participant second(loopback(member_name("t1", "planner")));
   Writer<UavState> claimant(second, {.topic_name = {}, .qos = manual});
@@ -233,15 +242,9 @@ TEST(OneHolder, AClaimantTakesTheNameOverOnceTheHolderIsLostAndItsHeldSamplesCom
 // delivered (a restarted planner must outlive its predecessor's lease to be heard; the planner
 // stays 1.5 leases for that: docs/distributed.md, "A vehicle without its state").
 TEST(OneHolder, AClaimantGoneBeforeTheHolderIsLostIsNeverHeard) {
-  IoThread io;
-  Participant node(loopback(member_name("t1", "uav1")));
-  Events ev;
-  EndpointTable table(io.io(), node);
-  table.set_peers({{"planner", member_name("t1", "planner"), /*one_holder=*/true}});
-  table.on_peer_liveliness = [&](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
-  table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"planner"}, .watch = "planner"},
-                         [&](const UavState& s) { ev.add("got " + std::to_string(s.seq())); });
-  const auto manual = with_manual_liveliness(qos_state(node.settings()));
+  HoldingNode n;
+  Events& ev = n.ev;
+  const auto manual = with_manual_liveliness(qos_state(n.node.settings()));
   {
     Participant first(loopback(member_name("t1", "planner")));
     Writer<UavState> holder(first, {.topic_name = {}, .qos = manual});
