@@ -1,5 +1,6 @@
 # rdv_ugv_core: the UGV patrol/detour executor and its VehicleInterface (no DDS).
 add_library(rdv_ugv_core
+  src/shared_ugv.cpp
   src/simulated_ugv.cpp
   src/ugv_executor.cpp
 )

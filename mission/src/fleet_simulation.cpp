@@ -1,7 +1,6 @@
 #include "rdv/mission/fleet_simulation.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <optional>
 #include <utility>
 
@@ -12,6 +11,7 @@
 #include "rdv/mission/sync_bus.hpp"
 #include "rdv/uav/mission_executor.hpp"
 #include "rdv/uav/simulated_uav.hpp"
+#include "rdv/ugv/shared_ugv.hpp"
 
 namespace rdv::mission {
 
@@ -32,131 +32,6 @@ struct ChargerFree {
 };
 using FleetBus = SyncBus<Of<uav::StateReport>, Of<UavOutcome>, Of<ChargerFree>>;
 
-constexpr double kNever = -std::numeric_limits<double>::infinity();
-
-/// One UGV shared by the UAVs bound to it: its patrol (common::UgvPatrol under its
-/// disturbances, advanced at every query as SimulatedUgv advances it) and its rendezvous, carried
-/// out in the order they are ordered. A stop is the UGV's detour to a meeting point and its stay
-/// there: it arrives at arrive_s after the stop's start t0, its `chargers` chargers serve the
-/// UAVs met there (each charge starting when the UAV's meeting time has come, the UGV is there
-/// and a charger is free), and it leaves when the last charge ends, resuming its patrol from
-/// the point (plan_detour's `after`). An order given before the UGV left its stop is carried
-/// out after it: at the same point it joins the stop, elsewhere the UGV drives there from the
-/// point once it left. Asked where it is before it left, the UGV answers where it will resume
-/// from (the point, its heading task): the state every later order starts from.
-class SharedUgv {
- public:
-  SharedUgv(const common::World& w, const FleetSimUgv& spec)
-      : w_(w), dist_(spec.disturbances.ugv_part()), chargers_(spec.chargers), trees_(w.graph), cursor_(w.ugv_start()) {
-    if (chargers_ < 1) throw InputError("a UGV has at least one charger");
-  }
-
-  void restart() {
-    cursor_t_ = 0.0;
-    cursor_ = w_.ugv_start();
-    stop_ = false;
-    ends_.clear();
-    rendezvous_ = 0;
-  }
-
-  /// The state the UGV answers at sim time t (t never decreases).
-  common::UgvState answer(double t) {
-    if (busy(t)) return detour_.after;
-    fold(t);
-    return cursor_;
-  }
-
-  /// What carrying out one order gave.
-  struct Commit {
-    double charger_s = 0.0;  ///< when the UGV is at the point with a charger free for this UAV
-    double charge_s = 0.0;   ///< when the charge starts (max of that and the meeting time)
-    bool conflict = false;   ///< the order came before the UGV left its last stop
-    double charger_wait_s = 0.0;
-  };
-  Commit commit(const PlanOut& p, const common::World& uav_world) {
-    ++rendezvous_;
-    Commit c;
-    const double t = p.t_s;
-    const double meet = p.meet_time_s;
-    const double recharge = p.recharge_s;
-    c.conflict = busy(t);
-    if (c.conflict && p.node == detour_.node) {
-      // Joins the stop: the earliest free charger.
-      const auto it = std::min_element(ends_.begin(), ends_.end());
-      const double arrive = t0_ + detour_.arrive_s;
-      const double both = std::max(meet, arrive);
-      c.charger_s = std::max(arrive, *it);
-      c.charge_s = std::max(both, *it);
-      c.charger_wait_s = std::max(0.0, *it - both);
-      *it = c.charge_s + recharge;
-      leave_ = std::max(leave_, *it);
-      detour_.depart_s = leave_ - t0_;
-      return c;
-    }
-    common::UgvState start;
-    double t_start = t;
-    if (c.conflict) {
-      start = detour_.after;  // drives on once it left its stop
-      t_start = leave_;
-    } else {
-      fold(t);
-      start = cursor_;
-    }
-    std::optional<common::ShortestPathTree> own;
-    const common::ShortestPathTree& tree = common::tree_from(w_.graph, start.position, &trees_, own);
-    common::RendezvousPoint rp;
-    rp.node = p.node;
-    rp.xy = w_.graph.xy(p.node);
-    rp.ugv_drive_m = tree.distance_to(p.node);
-    rp.meet_after_s = meet - t_start;
-    (void)uav_world;
-    detour_ = common::plan_detour(w_, start, rp);
-    t0_ = t_start;
-    const double arrive = t0_ + detour_.arrive_s;
-    c.charger_s = arrive;
-    c.charge_s = std::max(meet, arrive);
-    ends_.assign(static_cast<std::size_t>(chargers_), kNever);
-    ends_[0] = c.charge_s + recharge;
-    leave_ = ends_[0];
-    detour_.meet_s = c.charge_s - t0_;
-    detour_.depart_s = leave_ - t0_;  // as SimulatedUgv: the order's departure minus its start
-    stop_ = true;
-    return c;
-  }
-
-  int rendezvous() const { return rendezvous_; }
-
- private:
-  bool busy(double t) const { return stop_ && t < leave_; }
-  /// The patrol up to t: after a stop it resumes from the point at the departure (the
-  /// simulator's own sum without UGV disturbances, as SimulatedUgv::state_at).
-  void fold(double t) {
-    if (stop_) {
-      const double drive_s = dist_.affects_ugv() ? dist_.ugv_drive_s(leave_, t) : (t - t0_) - detour_.depart_s;
-      cursor_ = w_.patrol.advance(detour_.after, drive_s);
-      cursor_t_ = t;
-      stop_ = false;
-      return;
-    }
-    if (t <= cursor_t_) return;
-    cursor_ = w_.patrol.advance(cursor_, dist_.ugv_drive_s(cursor_t_, t));
-    cursor_t_ = t;
-  }
-
-  const common::World& w_;
-  common::Disturbances dist_;
-  int chargers_;
-  common::PathTreeCache trees_;
-  double cursor_t_ = 0.0;
-  common::UgvState cursor_;
-  bool stop_ = false;  ///< a stop the patrol has not resumed from yet
-  double t0_ = 0.0;    ///< its start (the order's time, or the departure from the stop before)
-  common::UgvDetour detour_;
-  std::vector<double> ends_;  ///< per charger, when its charge at the stop ends
-  double leave_ = 0.0;
-  int rendezvous_ = 0;
-};
-
 MissionConfig uav_config(const FleetSimUav& u, const FleetSimUgv& g, std::uint64_t trial) {
   MissionConfig c;
   c.uav_id = u.uav_id;
@@ -168,7 +43,8 @@ MissionConfig uav_config(const FleetSimUav& u, const FleetSimUgv& g, std::uint64
   return c;
 }
 
-/// The fleet's mission: per UAV its planner, executor and simulated UAV; per UGV one SharedUgv;
+/// The fleet's mission: per UAV its planner, executor and simulated UAV; per UGV one
+/// ugv::SharedUgv (the shared UGV's rules, rdv/ugv/shared_ugv.hpp);
 /// one clock and one bus. Restarted for every trial.
 class FleetMission {
  public:
@@ -182,7 +58,9 @@ class FleetMission {
       if (!ugv_world_[static_cast<std::size_t>(u.ugv)]) ugv_world_[static_cast<std::size_t>(u.ugv)] = &u.decider->world();
     }
     for (std::size_t g = 0; g < s.ugvs.size(); ++g)
-      ugvs_.push_back(ugv_world_[g] ? std::make_unique<SharedUgv>(*ugv_world_[g], s.ugvs[g]) : nullptr);
+      ugvs_.push_back(ugv_world_[g] ? std::make_unique<ugv::SharedUgv>(*ugv_world_[g], s.ugvs[g].disturbances,
+                                                                       s.ugvs[g].chargers)
+                                    : nullptr);
     uavs_.reserve(n);
     for (std::size_t i = 0; i < n; ++i) uavs_.push_back(std::make_unique<Uav>(*this, static_cast<int>(i), trial));
     wire();
@@ -287,8 +165,8 @@ class FleetMission {
       if (!u.plan || u.plan->plan_id != c.plan_id) broken(i, "UGV", "UavCommand", "no plan for the rendezvous");
       u.plan_id = c.plan_id;
       u.plan_node = c.rendezvous_node;
-      SharedUgv& g = *ugvs_[static_cast<std::size_t>(u.spec.ugv)];
-      const SharedUgv::Commit k = g.commit(*u.plan, u.w);
+      ugv::SharedUgv& g = *ugvs_[static_cast<std::size_t>(u.spec.ugv)];
+      const ugv::SharedUgv::Commit k = g.commit({u.plan->t_s, u.plan->node, u.plan->meet_time_s, u.plan->recharge_s});
       if (k.conflict) ++coupling_.conflicts;
       if (k.charger_wait_s > 0.0) {
         ++coupling_.charger_waits;
@@ -337,7 +215,7 @@ class FleetMission {
   EventScheduler scheduler_;
   FleetBus bus_;
   std::vector<const common::World*> ugv_world_;  ///< per UGV: the world of a UAV bound to it (its road network and UGV)
-  std::vector<std::unique_ptr<SharedUgv>> ugvs_;  ///< null for a UGV no UAV is bound to
+  std::vector<std::unique_ptr<ugv::SharedUgv>> ugvs_;  ///< null for a UGV no UAV is bound to
   std::vector<std::unique_ptr<Uav>> uavs_;
   FleetTrialCoupling coupling_;
 };

@@ -23,6 +23,7 @@
 #include "rdv/common/error.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/common/world.hpp"
+#include "rdv/ugv/shared_ugv.hpp"
 #include "rdv/ugv/simulated_ugv.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
 
@@ -448,6 +449,202 @@ TEST(UgvExecutor, PlanTheVehicleCannotDriveIsAbortedAndThrows) {
   EXPECT_EQ(h.exec->rendezvous_done(), 0);
   EXPECT_TRUE(h.sched.times().empty());
   EXPECT_EQ(h.ugv.phase_at(300.0), Phase::kPatrolling);
+}
+
+// ---------------------------------------------------------------------------------------
+// SharedUgv and FleetUgvExecutor (a UGV shared by several UAVs)
+
+TEST(SharedUgv, OneUavsRendezvousIsTheSimulatedUgvsDetour) {
+  const auto w = toy_world();
+  SharedUgv shared(*w, {}, 1);
+  SimulatedUgv single(*w);
+  // At t = 100 the UGV is 450 m along n0 -> n3; meet at n2 at 800 s, charge 300 s.
+  EXPECT_AT(*w, shared.answer(100.0), 450.0, 0.0, 1);
+  const SharedUgv::Commit c = shared.commit({100.0, kN2, 800.0, 300.0});
+  single.execute({100.0, kN2, {}, 800.0, 1100.0});
+  EXPECT_FALSE(c.conflict);
+  EXPECT_NEAR(c.charger_s, 100.0 + 1550.0 / kSpeed, 1e-9);
+  EXPECT_EQ(c.charge_s, 800.0);
+  EXPECT_EQ(c.done_s, 1100.0);
+  EXPECT_EQ(c.charger_wait_s, 0.0);
+  EXPECT_EQ(shared.phase_at(200.0), Phase::kDetouring);
+  EXPECT_EQ(shared.phase_at(500.0), Phase::kWaiting);
+  EXPECT_EQ(shared.phase_at(900.0), Phase::kCharging);
+  // Asked before it left, it answers where it resumes from; after, it is where the single UGV is.
+  EXPECT_AT(*w, shared.answer(900.0), 2000.0, 0.0, 1);
+  for (const double t : {1100.0, 1200.0, 1500.0}) {
+    const common::Vec2 a = xy(*w, shared.answer(t));
+    const common::Vec2 b = xy(*w, single.state_at(t));
+    EXPECT_NEAR(a.x, b.x, 1e-9) << t;
+    EXPECT_NEAR(a.y, b.y, 1e-9) << t;
+  }
+  EXPECT_EQ(shared.rendezvous(), 1);
+}
+
+TEST(SharedUgv, ASecondUavAtTheStopWaitsForTheChargerOrTakesTheSecondOne) {
+  const auto w = toy_world();
+  for (const int chargers : {1, 2}) {
+    SCOPED_TRACE(chargers);
+    SharedUgv g(*w, {}, chargers);
+    (void)g.commit({100.0, kN2, 800.0, 300.0});
+    const SharedUgv::Commit c = g.commit({200.0, kN2, 850.0, 300.0});
+    EXPECT_TRUE(c.conflict);
+    if (chargers == 1) {
+      EXPECT_EQ(c.charger_s, 1100.0);
+      EXPECT_EQ(c.charge_s, 1100.0);
+      EXPECT_EQ(c.charger_wait_s, 250.0);
+      EXPECT_EQ(c.done_s, 1400.0);
+    } else {
+      EXPECT_NEAR(c.charger_s, 100.0 + 1550.0 / kSpeed, 1e-9);
+      EXPECT_EQ(c.charge_s, 850.0);
+      EXPECT_EQ(c.charger_wait_s, 0.0);
+      EXPECT_EQ(c.done_s, 1150.0);
+    }
+  }
+  // Elsewhere, the UGV drives on from the point once it left: n2 -> n4 is 1000 m.
+  SharedUgv g(*w, {}, 1);
+  (void)g.commit({100.0, kN2, 800.0, 300.0});
+  const SharedUgv::Commit c = g.commit({200.0, kN4, 900.0, 300.0});
+  EXPECT_TRUE(c.conflict);
+  EXPECT_NEAR(c.charger_s, 1100.0 + 1000.0 / kSpeed, 1e-9);
+  EXPECT_EQ(c.charge_s, c.charger_s);
+  EXPECT_THROW(SharedUgv(*w, {}, 0), InputError);
+}
+
+/// A FleetUgvExecutor on the toy world with `n` UAVs; answers and statuses recorded.
+struct FleetHarness {
+  explicit FleetHarness(int n, int chargers = 1)
+      : w(toy_world()), ugv(*w, {}, chargers),
+        exec(*w, ugv, sched, n,
+             {.on_state = [this](int uav, const StateAnswer& a) { answers.push_back({uav, a}); },
+              .on_rendezvous_status = [this](int uav, const StatusReport& s) { statuses.push_back({uav, s}); }}) {}
+  std::vector<int> answered_uavs() const {
+    std::vector<int> v;
+    for (const auto& a : answers) v.push_back(a.first);
+    return v;
+  }
+  std::unique_ptr<common::World> w;
+  SharedUgv ugv;
+  ManualScheduler sched;
+  FleetUgvExecutor exec;
+  std::vector<std::pair<int, StateAnswer>> answers;
+  std::vector<std::pair<int, StatusReport>> statuses;
+};
+
+TEST(FleetUgvExecutor, AnswersInSimTimeOrderOnceEveryOtherUavIsPastIt) {
+  FleetHarness h(2);
+  // UAV 1 asks about t = 100 first: UAV 0 has not said where it is.
+  EXPECT_EQ(h.exec.on_decision_point(1, 0, 100.0, 11), "");
+  EXPECT_TRUE(h.answers.empty());
+  // UAV 0 asks about t = 50: the earliest, answered at once; UAV 1 waits for its command.
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 50.0, 21), "");
+  ASSERT_EQ(h.answered_uavs(), (std::vector<int>{0}));
+  EXPECT_EQ(h.answers[0].second.t_s, 50.0);
+  EXPECT_EQ(h.exec.on_command(0, 0, 21, false), "");
+  EXPECT_EQ(h.exec.decisions_applied(0), 1);
+  // UAV 0 took off at 50 and may be back at a decision point before 100: UAV 1 still waits.
+  h.exec.on_progress(0, 50.0);
+  EXPECT_EQ(h.answers.size(), 1u);
+  h.exec.on_progress(0, 120.0);  // past 100
+  ASSERT_EQ(h.answered_uavs(), (std::vector<int>{0, 1}));
+  EXPECT_EQ(h.answers[1].second.t_s, 100.0);
+  EXPECT_AT(*h.w, h.answers[1].second.state, 450.0, 0.0, 1);
+}
+
+TEST(FleetUgvExecutor, EqualTimesGoByIndexAndAnEarlierDecisionPointComesFirst) {
+  FleetHarness h(3);
+  EXPECT_EQ(h.exec.on_decision_point(2, 0, 0.0, 3), "");
+  EXPECT_EQ(h.exec.on_decision_point(1, 0, 0.0, 2), "");
+  EXPECT_TRUE(h.answers.empty());
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 0.0, 1), "");
+  ASSERT_EQ(h.answered_uavs(), (std::vector<int>{0}));
+  EXPECT_EQ(h.exec.on_command(0, 0, 1, false), "");
+  ASSERT_EQ(h.answered_uavs(), (std::vector<int>{0, 1}));
+  EXPECT_EQ(h.exec.on_command(1, 0, 2, false), "");
+  EXPECT_EQ(h.exec.on_command(2, 0, 3, false), "");
+  EXPECT_EQ(h.answered_uavs(), (std::vector<int>{0, 1, 2}));
+}
+
+TEST(FleetUgvExecutor, ARendezvousCommittedForOneUavIsInTheNextUavsAnswer) {
+  FleetHarness h(2);
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 100.0, 1), "");
+  EXPECT_EQ(h.exec.on_decision_point(1, 0, 300.0, 2), "");
+  ASSERT_EQ(h.answers.size(), 1u);
+  // The plan may come before or after its command.
+  EXPECT_EQ(h.exec.on_command(0, 0, 1, true), "");
+  EXPECT_EQ(h.answers.size(), 1u) << "a rendezvous is carried out with its plan";
+  EXPECT_EQ(h.exec.on_plan(0, {.plan_id = 7, .k = 0, .t0_s = 100.0, .node = kN2, .path = {}, .meet_time_s = 800.0,
+                               .recharge_s = 300.0}),
+            "");
+  EXPECT_EQ(h.exec.rendezvous_done(), 1);
+  ASSERT_EQ(h.answers.size(), 2u);
+  // UAV 1 at 300: the UGV is on its way to n2, where it resumes from.
+  EXPECT_EQ(h.answers[1].first, 1);
+  EXPECT_AT(*h.w, h.answers[1].second.state, 2000.0, 0.0, 1);
+  EXPECT_EQ(h.answers[1].second.phase, Phase::kDetouring);
+  // UAV 0's statuses at their sim times.
+  h.sched.run_all();
+  ASSERT_EQ(h.statuses.size(), 3u);
+  EXPECT_EQ(h.statuses[0].first, 0);
+  EXPECT_EQ(h.statuses[0].second.plan_id, 7u);
+  EXPECT_EQ(h.statuses[0].second.status, RendezvousStatus::kArrived);
+  EXPECT_NEAR(h.statuses[0].second.t_s, 100.0 + 1550.0 / kSpeed, 1e-9);
+  EXPECT_EQ(h.statuses[1].second.t_s, 800.0);
+  EXPECT_EQ(h.statuses[2].second.t_s, 1100.0);
+  // UAV 1 meets it at n2 too: it waits for the one charger.
+  EXPECT_EQ(h.exec.on_command(1, 0, 2, true), "");
+  EXPECT_EQ(h.exec.on_plan(1, {.plan_id = 8, .k = 0, .t0_s = 300.0, .node = kN2, .path = {}, .meet_time_s = 900.0,
+                               .recharge_s = 300.0}),
+            "");
+  EXPECT_EQ(h.exec.conflicts(), 1);
+  EXPECT_EQ(h.exec.charger_waits(), 1);
+  EXPECT_EQ(h.exec.charger_wait_s(), 200.0);
+  h.sched.run_all();
+  ASSERT_EQ(h.statuses.size(), 6u);
+  EXPECT_EQ(h.statuses[3].first, 1);
+  EXPECT_EQ(h.statuses[3].second.t_s, 1100.0) << "arrived for UAV 1 when the charger is free";
+}
+
+TEST(FleetUgvExecutor, AFinishedUavOrAPacedClockHoldsNobody) {
+  FleetHarness h(2);
+  EXPECT_EQ(h.exec.on_decision_point(1, 0, 100.0, 2), "");
+  EXPECT_TRUE(h.answers.empty());
+  h.exec.on_clock(100.5, 1.0);  // the clock says every UAV is past 99.5 only
+  EXPECT_TRUE(h.answers.empty());
+  h.exec.on_clock(101.5, 1.0);
+  EXPECT_EQ(h.answered_uavs(), (std::vector<int>{1}));
+
+  FleetHarness f(2);
+  EXPECT_EQ(f.exec.on_decision_point(1, 0, 100.0, 2), "");
+  f.exec.on_finished(0);
+  EXPECT_EQ(f.answered_uavs(), (std::vector<int>{1}));
+  EXPECT_EQ(f.exec.on_decision_point(0, 1, 200.0, 5), "the UAV's mission is over");
+}
+
+TEST(FleetUgvExecutor, RejectsMalformedInputAndIgnoresDuplicates) {
+  FleetHarness h(2);
+  EXPECT_EQ(h.exec.on_decision_point(2, 0, 0.0, 1), "unknown UAV index 2");
+  EXPECT_EQ(h.exec.on_decision_point(0, 99, 0.0, 1), "k = 99 outside [0, 4)");
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, -1.0, 1), "non-finite or negative sim time");
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 0.0, 0), "a decision point needs a non-zero request id");
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 10.0, 1), "");
+  EXPECT_EQ(h.exec.on_decision_point(0, 0, 10.0, 1), "") << "a duplicate is ignored";
+  EXPECT_EQ(h.exec.on_decision_point(1, 0, 20.0, 2), "");
+  ASSERT_EQ(h.answers.size(), 1u);
+  EXPECT_EQ(h.exec.on_command(0, 0, 9, false),
+            "request id 9 does not match the decision point answered at k = 0");
+  EXPECT_EQ(h.exec.on_command(0, 0, 1, false), "");
+  EXPECT_EQ(h.exec.on_command(0, 0, 1, false), "k = 0 is already decided");
+  EXPECT_EQ(h.exec.on_plan(1, {.plan_id = 3, .k = 0, .t0_s = 20.0, .node = 99, .path = {}, .meet_time_s = 30.0,
+                               .recharge_s = 1.0}),
+            "plan names an unknown road node");
+  EXPECT_EQ(h.exec.on_plan(1, {.plan_id = 3, .k = 0, .t0_s = 20.0, .node = kN2, .path = {}, .meet_time_s = 10.0,
+                               .recharge_s = 1.0}),
+            "plan times are not finite or out of order");
+  // UAV 0 is past 20 once UAV 1 was answered at 20: a decision point before it is a broken rule.
+  h.exec.on_progress(0, 30.0);
+  ASSERT_EQ(h.answers.size(), 2u);
+  EXPECT_EQ(h.exec.on_decision_point(0, 1, 15.0, 4), "sim time 15.000000 s is before a decision point already answered");
 }
 
 }  // namespace
