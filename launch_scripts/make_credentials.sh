@@ -9,10 +9,14 @@
 #
 # Usage: make_credentials.sh --out DIR [--team T] [--days N] [--domains MIN-MAX]
 #                            [--not-before YYYYMMDDHHMMSSZ] [--not-after YYYYMMDDHHMMSSZ]
+#                            [--uavs "ID ..."] [--ugvs "ID ..."]
 #   --team       part of every subject name (CN=rdv-ROLE-T,O=rdv); default "team1"
 #   --days       validity of everything from now (default 30); --not-before/--not-after set the
 #                identities' and permissions' validity explicitly instead (e.g. an expired set for tests)
 #   --domains    DDS domain ids the governance and permissions cover (default 0-232)
+#   --uavs "ID ...", --ugvs "ID ..."  a fleet's vehicles (docs/security.md, "Fleets"): one identity
+#                more per vehicle, ID.cert.pem etc. (CN=rdv-ID-T), with its kind's permissions; a
+#                vehicle authenticates as its id, so one cannot speak for another
 # DIR must not exist or be empty; the files are written to DIR.tmp.* and moved into place at
 # the end, so a failed run leaves nothing half-made. The CA keys stay in DIR: for throw-away
 # mission credentials that is fine; for real vehicles keep the CA keys off the vehicles.
@@ -27,6 +31,8 @@ days=30
 domains="0-232"
 not_before=""
 not_after=""
+fleet_uavs=()
+fleet_ugvs=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --out) [ $# -ge 2 ] || die_usage "--out needs a value"; out="$2"; shift 2 ;;
@@ -35,12 +41,18 @@ while [ $# -gt 0 ]; do
     --domains) [ $# -ge 2 ] || die_usage "--domains needs a value"; domains="$2"; shift 2 ;;
     --not-before) [ $# -ge 2 ] || die_usage "--not-before needs a value"; not_before="$2"; shift 2 ;;
     --not-after) [ $# -ge 2 ] || die_usage "--not-after needs a value"; not_after="$2"; shift 2 ;;
+    --uavs) [ $# -ge 2 ] || die_usage "--uavs needs a value"; read -r -a fleet_uavs <<< "$2"; shift 2 ;;
+    --ugvs) [ $# -ge 2 ] || die_usage "--ugvs needs a value"; read -r -a fleet_ugvs <<< "$2"; shift 2 ;;
     -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) die_usage "unknown argument \"$1\"" ;;
   esac
 done
 [ -n "$out" ] || die_usage "--out DIR is required"
 [[ "$team" =~ ^[A-Za-z0-9][A-Za-z0-9_.-]{0,62}$ ]] || die_usage "bad --team \"$team\" (letters, digits, . - _)"
+for id in ${fleet_uavs[@]+"${fleet_uavs[@]}"} ${fleet_ugvs[@]+"${fleet_ugvs[@]}"}; do
+  [[ "$id" =~ ^[A-Za-z0-9_.-]{1,64}$ ]] || die_usage "bad vehicle id \"$id\" (1-64 of letters, digits, . - _)"
+  case "$id" in planner|uav|ugv|view) die_usage "vehicle id \"$id\" is a role's name" ;; esac
+done
 [[ "$days" =~ ^[0-9]+$ ]] && [ "$days" -ge 1 ] && [ "$days" -le 3650 ] || die_usage "bad --days \"$days\" (1..3650)"
 [[ "$domains" =~ ^([0-9]+)-([0-9]+)$ ]] || die_usage "bad --domains \"$domains\" (MIN-MAX)"
 dmin="${BASH_REMATCH[1]}"; dmax="${BASH_REMATCH[2]}"
@@ -157,12 +169,20 @@ sign() {  # $1 = document.xml -> document.p7s, S/MIME-signed by the permissions 
 }
 sign governance.xml
 
-for role in planner uav ugv view; do
+# The roles, then a fleet's vehicles (each with its kind's permissions).
+kind_of() {
+  local id
+  for id in ${fleet_uavs[@]+"${fleet_uavs[@]}"}; do [ "$id" = "$1" ] && { echo uav; return; }; done
+  for id in ${fleet_ugvs[@]+"${fleet_ugvs[@]}"}; do [ "$id" = "$1" ] && { echo ugv; return; }; done
+  echo "$1"
+}
+for role in planner uav ugv view ${fleet_uavs[@]+"${fleet_uavs[@]}"} ${fleet_ugvs[@]+"${fleet_ugvs[@]}"}; do
+  kind="$(kind_of "$role")"
   quiet openssl req -new -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes -sha256 \
     -subj "/O=rdv/CN=rdv-$role-$team" -keyout "$role.key.pem" -out "$role.csr.pem"
   quiet openssl ca -batch -config ca.cnf -extensions identity -cert identity_ca.pem -keyfile identity_ca.key.pem \
     -startdate "$not_before" -enddate "$not_after" -in "$role.csr.pem" -out "$role.cert.pem" -notext
-  pub="publish_$role[@]"; sub="subscribe_$role[@]"
+  pub="publish_$kind[@]"; sub="subscribe_$kind[@]"
   publish_rule=""  # a role that publishes nothing has no <publish> rule at all
   pubs=("${!pub}")
   if [ "${#pubs[@]}" -gt 0 ]; then
@@ -200,7 +220,7 @@ EOF
   sign "$role.permissions.xml"
   rm -f "$role.csr.pem"
 done
-rm -f ca.cnf index.txt* serial* ./*.pem.old 1000.pem 1001.pem 1002.pem 1003.pem openssl.log
+rm -f ca.cnf index.txt* serial* ./*.pem.old ./10[0-9A-F][0-9A-F].pem openssl.log
 chmod 600 ./*.key.pem
 cd - >/dev/null
 mkdir -p "$out"

@@ -6,6 +6,7 @@ add_library(rdv_mission
   src/decider.cpp
   src/evaluation.cpp
   src/fleet_evaluation.cpp
+  src/fleet_mission.cpp
   src/fleet_simulation.cpp
   src/greedy.cpp
   src/local_mission.cpp

@@ -19,9 +19,7 @@ std::vector<int> round_robin_binding(int uavs, int ugvs) {
   return b;
 }
 
-std::uint64_t uav_seed(std::uint64_t seed, int uav) {
-  return uav == 0 ? seed : common::mix64(seed ^ common::mix64(static_cast<std::uint64_t>(uav)));
-}
+std::uint64_t uav_seed(std::uint64_t seed, int uav) { return common::fleet_uav_seed(seed, uav); }
 
 FleetCouplingSummary summarize_coupling(const std::vector<FleetTrial>& trials) {
   FleetCouplingSummary c;

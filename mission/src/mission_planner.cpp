@@ -58,11 +58,13 @@ MissionPlanner::MissionPlanner(std::shared_ptr<const planner::Policy> policy, Mi
       decider_(owned_decider_.get()),
       cfg_(std::move(cfg)),
       cb_(std::move(cb)) {
+  next_plan_id_ = cfg_.plan_id_base + 1;
   records_.reserve(static_cast<std::size_t>(world().scenario.legs()));
 }
 
 MissionPlanner::MissionPlanner(const Decider& decider, MissionConfig cfg, Callbacks cb)
     : decider_(&decider), cfg_(std::move(cfg)), cb_(std::move(cb)) {
+  next_plan_id_ = cfg_.plan_id_base + 1;
   // The summary names the policy of a CMDP decider.
   if (const ReplanningDecider* rd = decider.replanning()) {
     policy_ = rd->initial()->policy;
@@ -86,7 +88,7 @@ void MissionPlanner::restart(std::uint64_t seed, std::uint64_t trial) {
   last_plan_.reset();
   replaying_ = false;
   if (!extra_.empty()) extra_ = json::object();
-  next_plan_id_ = 1;
+  next_plan_id_ = cfg_.plan_id_base + 1;
   last_request_id_ = 0;
   finished_ = false;
   outcome_.clear();
@@ -206,7 +208,7 @@ std::string MissionPlanner::on_rendezvous_request(int k, double t_s, double ener
 std::string MissionPlanner::on_rendezvous_status(const RendezvousStatusIn& s) {
   if (s.vehicle_id != cfg_.uav_id && s.vehicle_id != cfg_.ugv_id)
     return reject("rendezvous_status", "unknown vehicle id \"" + s.vehicle_id + "\"");
-  if (s.plan_id == 0 || s.plan_id >= next_plan_id_)
+  if (!issued_plan(s.plan_id))
     return reject("rendezvous_status", "plan " + std::to_string(s.plan_id) + " was never issued by this mission");
   if (!std::isfinite(s.t_s)) return reject("rendezvous_status", "sim time not finite");
   if (logs())

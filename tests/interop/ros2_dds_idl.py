@@ -126,7 +126,7 @@ def dds_idl(package, name, constants, fields):
 IDL_TO_MSG = {"string": "string", "double": "float64", "float": "float32", "boolean": "bool",
               "long": "int32", "unsigned long": "uint32", "long long": "int64",
               "unsigned long long": "uint64", "short": "int16", "unsigned short": "uint16",
-              "octet": "byte", "sequence<string>": "string[]"}
+              "octet": "byte"}
 
 
 def parse_idl(text):
@@ -168,6 +168,8 @@ def check(idl_text, msgs):
                 want_constants += [("int32", e, i) for i, e in enumerate(enums[idl_type])]
             elif idl_type in IDL_TO_MSG:
                 want = IDL_TO_MSG[idl_type]
+            elif idl_type.startswith("sequence<") and idl_type.endswith(">") and idl_type[9:-1] in IDL_TO_MSG:
+                want = IDL_TO_MSG[idl_type[9:-1]] + "[]"  # an unbounded sequence of a basic type
             else:
                 return "%s.%s: IDL type %r has no .msg mapping here" % (name, idl_name, idl_type)
             if msg_type != want:

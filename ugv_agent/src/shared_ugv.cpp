@@ -286,7 +286,7 @@ void FleetUgvExecutor::process() {
     u.answered = q;
     busy_ = best;
     last_t_ = q.t_s;
-    const StateAnswer a{q.k, q.t_s, ugv_.answer(q.t_s), ugv_.phase_at(q.t_s)};
+    const StateAnswer a{q.k, q.t_s, ugv_.answer(q.t_s), ugv_.phase_at(q.t_s), q.request_id};
     if (cb_.on_state) cb_.on_state(best, a);
   }
 }

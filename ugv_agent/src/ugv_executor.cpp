@@ -84,10 +84,11 @@ void UgvExecutor::process() {
     // Answer the query for the next decision once every earlier decision is carried out.
     if (auto q = find_k(queries_, applied_); q != queries_.end()) {
       const double t = q->t_s;
-      answered_.push_back({applied_, q->request_id});
+      const std::uint64_t request_id = q->request_id;
+      answered_.push_back({applied_, request_id});
       queries_.erase(q);
       last_t_ = t;
-      StateAnswer a{applied_, t, vehicle_.state_at(t), vehicle_.phase_at(t)};
+      StateAnswer a{applied_, t, vehicle_.state_at(t), vehicle_.phase_at(t), request_id};
       if (cb_.on_state) cb_.on_state(a);
     }
     const auto answered = find_k(answered_, applied_);

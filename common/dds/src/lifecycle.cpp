@@ -106,11 +106,17 @@ std::string EndpointTable::role_of(const ParticipantPrefix& p) const {
   return {};
 }
 
+std::string EndpointTable::kind_of(const std::string& role) const {
+  for (const Peer& peer : peers_)
+    if (peer.role == role) return peer.kind.empty() ? peer.role : peer.kind;
+  return role;
+}
+
 std::string EndpointTable::held_role(const std::string& name) const {
   for (const Peer& peer : peers_) {
     if (peer.participant != name || !peer.one_holder) continue;
     for (const auto& s : specs_)
-      if (s.watch == peer.role) return peer.role;
+      if (s.watch == kind_of(peer.role)) return peer.role;
   }
   return {};
 }
@@ -220,7 +226,7 @@ void EndpointTable::examine_joins() {
     bool complete = true;
     for (std::size_t i = 0; i < specs_.size() && complete; ++i) {
       const auto& reach = specs_[i].reach;
-      if (std::find(reach.begin(), reach.end(), role) == reach.end()) continue;
+      if (std::find(reach.begin(), reach.end(), kind_of(role)) == reach.end()) continue;
       bool found = false;
       for (const EndpointGuid& g : matched_[i])
         if (participant_of(g) == p) {
@@ -238,7 +244,7 @@ void EndpointTable::examine_joins() {
 
 bool EndpointTable::alive(const std::string& role) const {
   for (std::size_t i = 0; i < specs_.size(); ++i) {
-    if (specs_[i].watch != role) continue;
+    if (specs_[i].watch != kind_of(role)) continue;
     for (const EndpointGuid& g : alive_[i])
       if (role_of(participant_of(g)) == role) return true;
   }
@@ -246,9 +252,19 @@ bool EndpointTable::alive(const std::string& role) const {
 }
 
 void EndpointTable::examine_liveliness() {
+  // Every peer of a watched kind, each by its role (a kind no peer has yet: the kind itself, as
+  // before the peers are set).
   std::set<std::string> watched;
-  for (const auto& s : specs_)
-    if (!s.watch.empty()) watched.insert(s.watch);
+  for (const auto& s : specs_) {
+    if (s.watch.empty()) continue;
+    bool any = false;
+    for (const Peer& peer : peers_)
+      if (kind_of(peer.role) == s.watch) {
+        watched.insert(peer.role);
+        any = true;
+      }
+    if (!any) watched.insert(s.watch);
+  }
   for (const std::string& role : watched) {
     const bool now = alive(role);
     auto it = reported_alive_.find(role);
@@ -262,14 +278,21 @@ void EndpointTable::examine_liveliness() {
 std::vector<std::string> EndpointTable::missing() const {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < specs_.size(); ++i) {
-    for (const std::string& role : specs_[i].reach) {
-      bool found = false;
-      for (const EndpointGuid& g : matched_[i])
-        if (role_of(participant_of(g)) == role) {
-          found = true;
-          break;
-        }
-      if (!found) out.push_back("endpoint " + std::to_string(i) + " -> " + role);
+    for (const std::string& kind : specs_[i].reach) {
+      // Every peer of that kind (none set yet: the kind itself, which no participant matches).
+      std::vector<std::string> roles;
+      for (const Peer& peer : peers_)
+        if (kind_of(peer.role) == kind) roles.push_back(peer.role);
+      if (roles.empty()) roles.push_back(kind);
+      for (const std::string& role : roles) {
+        bool found = false;
+        for (const EndpointGuid& g : matched_[i])
+          if (role_of(participant_of(g)) == role) {
+            found = true;
+            break;
+          }
+        if (!found) out.push_back("endpoint " + std::to_string(i) + " -> " + role);
+      }
     }
   }
   return out;

@@ -15,6 +15,7 @@
 #include <regex>
 #include <string>
 
+#include "rdv/common/identifier.hpp"
 #include "rdv/dds/settings.hpp"
 
 namespace rdv::dds {
@@ -148,11 +149,17 @@ IdentityKey identity_key(const std::string& cert_file) {
 }
 
 std::map<std::string, IdentityKey> role_identity_keys(const std::string& dir) {
+  // Every identity of the folder: the roles (planner, uav, ugv, view) and, for a fleet, one per
+  // vehicle (uav2.cert.pem: role "uav2", docs/security.md).
   std::map<std::string, IdentityKey> keys;
-  for (const char* role : {"planner", "uav", "ugv", "view"}) {
-    const std::string file = security_files(dir, role).certificate;
-    std::error_code ec;
-    if (fs::exists(file, ec)) keys[role] = identity_key(file);
+  const std::string suffix = ".cert.pem";
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    const std::string role = name.substr(0, name.size() - suffix.size());
+    if (!common::identifier_problem(role).empty()) continue;
+    keys[role] = identity_key(security_files(dir, role).certificate);
   }
   return keys;
 }

@@ -9,6 +9,9 @@
 #include <random>
 #include <utility>
 
+#include "rdv/common/fleet.hpp"
+#include "rdv/common/identifier.hpp"
+
 namespace rdv::dds {
 
 using nlohmann::json;
@@ -32,10 +35,42 @@ const std::string& announced_id(const msg::MissionAnnouncement& m, VehicleRole r
 
 }  // namespace
 
+int AnnouncedBinding::uav_index(const std::string& uav_id) const {
+  for (std::size_t i = 0; i < uav_ids.size(); ++i)
+    if (uav_ids[i] == uav_id) return static_cast<int>(i);
+  return -1;
+}
+
+std::vector<std::string> AnnouncedBinding::uavs_of(const std::string& ugv_id) const {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < uav_ids.size() && i < ugv_ids.size(); ++i)
+    if (ugv_ids[i] == ugv_id) out.push_back(uav_ids[i]);
+  return out;
+}
+
+AnnouncedBinding announced_binding(const msg::MissionAnnouncement& m) {
+  if (m.fleet_uav_ids().empty()) return {{m.uav_id()}, {m.ugv_id()}, {m.tour_length_k()}};
+  return {m.fleet_uav_ids(), m.fleet_ugv_ids(), m.fleet_tour_lengths()};
+}
+
+std::string fleet_announcement_problem(const msg::MissionAnnouncement& m) {
+  const auto& u = m.fleet_uav_ids();
+  if (u.size() != m.fleet_ugv_ids().size() || u.size() != m.fleet_tour_lengths().size())
+    return fmt::format("its fleet lists {} UAVs, {} UGVs and {} tour lengths", u.size(), m.fleet_ugv_ids().size(),
+                       m.fleet_tour_lengths().size());
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    if (!common::identifier_problem(u[i]).empty() || !common::identifier_problem(m.fleet_ugv_ids()[i]).empty())
+      return fmt::format("its fleet's vehicle {} has a bad id", i + 1);
+    for (std::size_t j = 0; j < i; ++j)
+      if (u[j] == u[i]) return fmt::format("its fleet lists UAV \"{}\" twice", u[i]);
+  }
+  return {};
+}
+
 VehicleMission::VehicleMission(VehicleSpec spec, const common::Scenario& scenario, common::Disturbances disturbances)
     : spec_(std::move(spec)),
-      scenario_name_(scenario.name),
-      scenario_hash_(scenario.hash),
+      scenario_name_(spec_.fleet() ? spec_.fleet_name : scenario.name),
+      scenario_hash_(spec_.fleet() ? spec_.fleet_hash : scenario.hash),
       disturbances_(std::move(disturbances)) {}
 
 VehicleMission::Decision VehicleMission::consider(const msg::MissionAnnouncement& m, const Sender& from, bool started) {
@@ -47,7 +82,20 @@ VehicleMission::Decision VehicleMission::consider(const msg::MissionAnnouncement
   if (!from.is(m.team_id(), m.planner_id(), "planner") || (mission_ && m.planner_id() != mission_->planner_id()))
     return {Verdict::kRejected, fmt::format("rejected announcement (state {}) naming planner \"{}\": sent by {}",
                                             static_cast<int>(m.state()), m.planner_id(), from.describe())};
-  if (announced_id(m, spec_.role) != spec_.vehicle_id || m.uav_id() != spec_.uav_id)
+  if (spec_.fleet() || !m.fleet_uav_ids().empty()) {
+    // A fleet's: it must list this vehicle (and be one, for a fleet's vehicle: a single pair's
+    // announcement is for another scenario, below).
+    if (!m.fleet_uav_ids().empty()) {
+      if (const std::string why = fleet_announcement_problem(m); !why.empty())
+        return {Verdict::kRejected, fmt::format("rejected fleet announcement: {}", why)};
+      const AnnouncedBinding b = announced_binding(m);
+      const bool listed = uav ? b.uav_index(spec_.vehicle_id) >= 0 : !b.uavs_of(spec_.vehicle_id).empty();
+      if (!listed)
+        return {Verdict::kRejected, uav ? fmt::format("rejected fleet announcement: it lists no UAV \"{}\"", spec_.vehicle_id)
+                                        : fmt::format("rejected fleet announcement: it binds no UAV to UGV \"{}\"",
+                                                      spec_.vehicle_id)};
+    }
+  } else if (announced_id(m, spec_.role) != spec_.vehicle_id || m.uav_id() != spec_.uav_id)
     return {
         Verdict::kRejected,
         uav ? fmt::format("rejected announcement: it names UAV \"{}\", this is \"{}\"", m.uav_id(), spec_.vehicle_id)
@@ -104,12 +152,19 @@ common::Disturbances part_of(const common::Disturbances& d, VehicleRole role) {
   return role == VehicleRole::kUav ? d.uav_part() : d.ugv_part();
 }
 
+/// The spec with the fleet's identity of `opt` (agent_main's, for a fleet scenario).
+VehicleSpec with_fleet(VehicleSpec spec, const VehicleOptions& opt) {
+  spec.fleet_name = opt.fleet_name;
+  spec.fleet_hash = opt.fleet_hash;
+  return spec;
+}
+
 }  // namespace
 
 VehicleNode::VehicleNode(boost::asio::io_context& io, VehicleSpec spec, const common::Scenario& scenario,
                          const VehicleOptions& opt)
     : io_(io),
-      mission_(spec, scenario, part_of(opt.disturbances, spec.role)),
+      mission_(with_fleet(spec, opt), scenario, part_of(opt.disturbances, spec.role)),
       quiet_(opt.quiet),
       dds_(opt.dds),
       checkpoint_(opt.state_dir, member_name(spec.team_id, spec.vehicle_id)),
@@ -165,6 +220,24 @@ int VehicleNode::run() {
   return lifecycle_->run();
 }
 
+std::string VehicleNode::bound_ugv() const {
+  if (!mission()) return {};
+  if (!spec().fleet()) return mission()->ugv_id();
+  const AnnouncedBinding b = announced_binding(*mission());
+  const int i = b.uav_index(spec().vehicle_id);
+  return i < 0 ? std::string() : b.ugv_ids[static_cast<std::size_t>(i)];
+}
+
+std::uint64_t VehicleNode::stream_seed() const {
+  if (!spec().fleet()) return mission()->seed();
+  const int i = announced_binding(*mission()).uav_index(spec().vehicle_id);
+  return common::fleet_uav_seed(mission()->seed(), i < 0 ? 0 : i);
+}
+
+std::string VehicleNode::peer_role(const std::string& vehicle_id, VehicleRole kind) const {
+  return mission_.spec().fleet() ? vehicle_id : to_string(kind);
+}
+
 void VehicleNode::progress(const std::string& line) const {
   if (quiet_) return;
   std::printf("%s\n", line.c_str());
@@ -193,8 +266,23 @@ void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) 
   // The planner whose announcement is accepted holds the planner's name (EndpointTable: a second
   // participant of that name is refused while this one lives).
   table_->hold_name(from);
-  table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id()), /*one_holder=*/true},
-                     {to_string(other), member_name(m.team_id(), announced_id(m, other))}});
+  if (mission_.spec().fleet()) {
+    // A fleet's vehicles are peers by their ids (their certificates' roles): the UAV's UGV, or
+    // every UAV bound to this UGV.
+    const AnnouncedBinding b = announced_binding(m);
+    std::vector<Peer> peers{{"planner", member_name(m.team_id(), m.planner_id()), /*one_holder=*/true, "planner"}};
+    if (mission_.spec().role == VehicleRole::kUav) {
+      const std::string& ugv = b.ugv_ids.at(static_cast<std::size_t>(b.uav_index(mission_.spec().vehicle_id)));
+      peers.push_back({ugv, member_name(m.team_id(), ugv), false, "ugv"});
+    } else {
+      for (const std::string& uav : b.uavs_of(mission_.spec().vehicle_id))
+        peers.push_back({uav, member_name(m.team_id(), uav), false, "uav"});
+    }
+    table_->set_peers(std::move(peers));
+  } else {
+    table_->set_peers({{"planner", member_name(m.team_id(), m.planner_id()), /*one_holder=*/true},
+                       {to_string(other), member_name(m.team_id(), announced_id(m, other))}});
+  }
   if (m.state() == msg::MISSION_FINISHED || m.state() == msg::MISSION_ABORTED) {
     progress("[" + tag() + "] mission " + (m.state() == msg::MISSION_FINISHED ? "finished" : "aborted") +
              " by the planner: exiting");

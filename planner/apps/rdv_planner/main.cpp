@@ -2,6 +2,7 @@
 // and answers the UAV's decision points over Fast DDS. See docs/distributed.md.
 #include <CLI/CLI.hpp>
 #include <boost/asio/io_context.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -14,9 +15,11 @@
 #include "rdv/common/cli_checks.hpp"
 #include "rdv/common/disturbance.hpp"
 #include "rdv/common/error.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/common/huge_pages.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
+#include "rdv/mission/fleet_mission.hpp"
 #include "rdv/mission/replanning.hpp"
 #include "rdv/planner/solve.hpp"
 
@@ -74,6 +77,54 @@ int main(int argc, char** argv) {
   if (const int rc = rdv::dds::parse_command_line(app, argc, argv); rc >= 0) return rc;
   return rdv::dds::guarded_main("rdv_planner", [&] {
     rdv::dds::apply_process_options(dds_cli, opt.dds, "rdv_planner");
+    boost::asio::io_context io;
+    opt.decider_options = "--replan " + replan + " --replan-every " + std::to_string(replan_every) + " --learn-energy " + learn_energy;
+    auto decider_of = [&](std::shared_ptr<const pl::Policy> policy,
+                          std::shared_ptr<const pl::Cmdp> model) -> std::shared_ptr<const rdv::mission::Decider> {
+      // Replanning needs the policy's model (its risk-to-go): built here, before the mission starts.
+      if (replan != "on") return std::make_shared<const rdv::mission::CmdpDecider>(policy);
+      rdv::mission::ReplanOptions ro;
+      ro.every = replan_every;
+      ro.learn = rdv::mission::learn_options(learn_energy);
+      return std::make_shared<const rdv::mission::ReplanningDecider>(policy, model, ro);
+    };
+    if (rdv::common::is_fleet_file(scenario_file)) {
+      // A fleet (docs/distributed.md, "Fleets"): planned jointly here, one MissionPlanner per UAV.
+      if (!policy_file.empty()) throw rdv::InputError("--policy: a fleet is planned jointly by rdv_planner itself; give no --policy");
+      if (app.count("--uav-id") > 0 || app.count("--ugv-id") > 0)
+        throw rdv::InputError("--uav-id, --ugv-id: a fleet's vehicles are named by its scenario (" + scenario_file + ")");
+      if (!disturbances.empty()) throw rdv::InputError("--disturbance: a fleet's planner is told of no disturbance yet");
+      rdv::common::Fleet fleet = rdv::common::load_fleet(scenario_file);
+      rdv::common::apply_overrides(fleet.planning, overrides);
+      pl::FleetPlanOptions fo;  // the joint planner's defaults, as rdv_plan's on a fleet
+      fo.conflicts = pl::ConflictRule::kDisjointWindows;
+      const rdv::mission::FleetMissionPlan plan = rdv::mission::plan_fleet_mission(fleet, fo, opt.mission.seed);
+      pn::FleetInfo info{fleet.name, fleet.hash, fleet.planning.delta, {}, {}, {}};
+      std::vector<pn::PairSetup> pairs;
+      for (const auto& u : plan.uavs) {
+        rdv::mission::MissionConfig mc = opt.mission;
+        mc.uav_id = u.uav_id;
+        mc.ugv_id = u.ugv_id;
+        mc.seed = u.seed;
+        mc.plan_id_base = u.plan_id_base;
+        pairs.push_back({mc, u.policy, decider_of(u.policy, u.model)});
+        info.uav_ids.push_back(u.uav_id);
+        info.ugv_ids.push_back(u.ugv_id);
+        if (std::find(info.all_ugvs.begin(), info.all_ugvs.end(), u.ugv_id) == info.all_ugvs.end())
+          info.all_ugvs.push_back(u.ugv_id);
+        if (!opt.quiet)
+          std::printf("[planner] %s with %s: delta_i %.6g, expected time %.1f s, risk %.6f\n", u.uav_id.c_str(),
+                      u.ugv_id.c_str(), u.delta, u.policy->info.expected_time_s, u.policy->info.risk);
+      }
+      if (!opt.quiet)
+        std::printf("[planner] planned fleet %s: %zu UAVs on %zu UGVs, joint delta %.4g, sum of expected times %.1f s%s\n",
+                    fleet.name.c_str(), plan.uavs.size(), info.all_ugvs.size(), fleet.planning.delta,
+                    plan.plan.certified_time_s, plan.plan.conflict_free ? "" : " (rendezvous windows overlap on a UGV)");
+      opt.fleet = std::move(info);
+      rdv::dds::StopOnSignal signals(io);
+      pn::PlannerNode node(io, opt, std::move(pairs));
+      return signals.exit_code(node.run());
+    }
     rdv::common::Scenario sc = rdv::common::load_with_overrides(scenario_file, overrides);
     rdv::common::check_disturbances(disturbances, sc);  // as the agents check theirs
     opt.mission.announced = disturbances.planner_part();
@@ -107,20 +158,10 @@ int main(int argc, char** argv) {
         std::printf("[planner] solved %s: expected time %.1f s, risk %.5f (%.2f s)\n", sc.name.c_str(),
                     policy->info.expected_time_s, policy->info.risk, policy->info.timings.total_s);
     }
-    boost::asio::io_context io;
     rdv::dds::StopOnSignal signals(io);
-    // Replanning needs the policy's model (its risk-to-go): built here, before the mission starts.
-    std::shared_ptr<const rdv::mission::Decider> decider;
-    opt.decider_options = "--replan " + replan + " --replan-every " + std::to_string(replan_every) + " --learn-energy " + learn_energy;
-    if (replan == "on") {
-      rdv::mission::ReplanOptions ro;
-      ro.every = replan_every;
-      ro.learn = rdv::mission::learn_options(learn_energy);
-      decider = std::make_shared<const rdv::mission::ReplanningDecider>(policy, model, ro);
-    } else {
-      decider = std::make_shared<const rdv::mission::CmdpDecider>(policy);
-    }
-    pn::PlannerNode node(io, opt, policy, decider);
+    std::vector<pn::PairSetup> pairs;
+    pairs.push_back({opt.mission, policy, decider_of(policy, model)});
+    pn::PlannerNode node(io, opt, std::move(pairs));
     return signals.exit_code(node.run());
   });
 }

@@ -35,36 +35,57 @@ void write_json_atomically(const std::filesystem::path& path, const json& j) {
 
 }  // namespace
 
-PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy,
-                         std::shared_ptr<const mission::Decider> decider)
+std::vector<std::unique_ptr<PlannerNode::Pair>> PlannerNode::make_pairs(std::vector<PairSetup> setups) {
+  if (setups.empty()) throw InputError("a mission has at least one UAV");
+  std::vector<std::unique_ptr<Pair>> pairs;
+  for (std::size_t i = 0; i < setups.size(); ++i) {
+    auto p = std::make_unique<Pair>();
+    p->setup = std::move(setups[i]);
+    Pair* pair = p.get();
+    p->planner = std::make_unique<MissionPlanner>(
+        *p->setup.decider, p->setup.mission,
+        MissionPlanner::Callbacks{
+            .send_command = [this, pair](const CommandOut& c) {
+              if (!storage_error_.empty()) return;  // not in the log: never sent
+              const MissionConfig& m = pair->setup.mission;
+              if (!command_writer_->write(to_msg(c, m, pair->planner->world(), ++seq_)))
+                spdlog::error("planner: UavCommand for {} k = {} not written", m.uav_id, c.k);
+              const std::string who = fleet() ? " " + m.uav_id : std::string();
+              char buf[240];
+              if (c.rendezvous_node >= 0)
+                std::snprintf(buf, sizeof buf, "[planner]                %s -> %s at road node %s, meet at t = %.2f s%s",
+                              who.c_str(), planner::to_string(c.action),
+                              pair->planner->world().graph.id(c.rendezvous_node).c_str(), c.meet_time_s,
+                              c.off_model ? " (off model)" : "");
+              else
+                std::snprintf(buf, sizeof buf, "[planner]                %s -> %s%s", who.c_str(),
+                              planner::to_string(c.action), c.off_model ? " (off model)" : "");
+              progress(buf);
+            },
+            .send_plan = [this, pair](const PlanOut& p) {
+              if (!storage_error_.empty()) return;
+              if (!plan_writer_->write(to_msg(p, pair->setup.mission, pair->planner->world(), ++seq_)))
+                spdlog::error("planner: RendezvousPlan {} not written", p.plan_id);
+            },
+            .log = [this, pair](const json& r) {
+              if (!fleet()) return log(r);
+              json tagged = r;
+              tagged["uav"] = pair->setup.mission.uav_id;
+              log(std::move(tagged));
+            },
+            .finished = [this, i](const json& summary) { on_pair_finished(i, summary); },
+        });
+    pairs.push_back(std::move(p));
+  }
+  return pairs;
+}
+
+PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::vector<PairSetup> pairs)
     : io_(io),
       opt_(std::move(opt)),
-      policy_(std::move(policy)),
-      decider_(std::move(decider)),
-      planner_(*decider_, opt_.mission,
-               {
-                   .send_command = [this](const CommandOut& c) {
-                     if (!storage_error_.empty()) return;  // not in the log: never sent
-                     if (!command_writer_->write(to_msg(c, opt_.mission, planner_.world(), ++seq_)))
-                       spdlog::error("planner: UavCommand for k = {} not written", c.k);
-                     char buf[200];
-                     if (c.rendezvous_node >= 0)
-                       std::snprintf(buf, sizeof buf, "[planner]                 -> %s at road node %s, meet at t = %.2f s%s",
-                                     planner::to_string(c.action), planner_.world().graph.id(c.rendezvous_node).c_str(),
-                                     c.meet_time_s, c.off_model ? " (off model)" : "");
-                     else
-                       std::snprintf(buf, sizeof buf, "[planner]                 -> %s%s", planner::to_string(c.action),
-                                     c.off_model ? " (off model)" : "");
-                     progress(buf);
-                   },
-                   .send_plan = [this](const PlanOut& p) {
-                     if (!storage_error_.empty()) return;
-                     if (!plan_writer_->write(to_msg(p, opt_.mission, planner_.world(), ++seq_)))
-                       spdlog::error("planner: RendezvousPlan {} not written", p.plan_id);
-                   },
-                   .log = [this](const json& r) { log(r); },
-                   .finished = [this](const json& s) { on_finished(s); },
-               }) {
+      pairs_(make_pairs(std::move(pairs))),
+      planner_(*pairs_.front()->planner),
+      policy_(pairs_.front()->setup.policy) {
   std::filesystem::create_directories(opt_.out_dir);
   open_log();
 
@@ -72,7 +93,16 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   opt_.dds.participant_name = dds::member_name(m.team_id, m.planner_id);
   participant_ = std::make_unique<dds::Participant>(opt_.dds);
   table_ = std::make_unique<dds::EndpointTable>(io_, *participant_);
-  table_->set_peers({{"uav", dds::member_name(m.team_id, m.uav_id)}, {"ugv", dds::member_name(m.team_id, m.ugv_id)}});
+  if (fleet()) {
+    // A fleet's vehicles are peers by their ids (their certificates' roles, docs/security.md),
+    // of kind "uav" or "ugv": every endpoint reaches and watches each of its kind.
+    std::vector<dds::Peer> peers;
+    for (const std::string& id : opt_.fleet->uav_ids) peers.push_back({id, dds::member_name(m.team_id, id), false, "uav"});
+    for (const std::string& id : opt_.fleet->all_ugvs) peers.push_back({id, dds::member_name(m.team_id, id), false, "ugv"});
+    table_->set_peers(std::move(peers));
+  } else {
+    table_->set_peers({{"uav", dds::member_name(m.team_id, m.uav_id)}, {"ugv", dds::member_name(m.team_id, m.ugv_id)}});
+  }
   using dds::QosKind;
   // The endpoint table: topic (the type), QoS, the peers each endpoint must reach before the
   // mission runs, the peer whose liveliness a reader judges, the handler.
@@ -104,22 +134,24 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
   // A restarted agent may have missed the last command or plan: send them again.
   table_->on_peer_joined = [this](const std::string& role) {
     log({{"kind", "peer_joined"}, {"peer", role}});
-    if (running_ && !planner_.finished()) planner_.resend_last();
+    if (!running_) return;
+    for (auto& p : pairs_)
+      if (!p->planner->finished()) p->planner->resend_last();
   };
 
   dds::Lifecycle::Hooks hooks;
   hooks.on_active = [this] { on_active(); };
   hooks.on_peer_wait_expired = [this](const std::string& missing) {
     log({{"kind", "timeout"}, {"reason", "peers missing: " + missing}});
-    planner_.abort("aborted", "peers_missing: the UAV and UGV agents of team " + opt_.mission.team_id +
-                                  " did not join within --peer-wait " + std::to_string(opt_.bounds.peer_wait_s) + " s (" +
-                                  missing + ")",
-                   {{"lost_peer", missing}});
+    abort_all("aborted", "peers_missing: the UAV and UGV agents of team " + opt_.mission.team_id +
+                             " did not join within --peer-wait " + std::to_string(opt_.bounds.peer_wait_s) + " s (" +
+                             missing + ")",
+              {{"lost_peer", missing}});
   };
   hooks.on_peer_lost = [this](const std::string& role) {
     lost_at_[role] = lifecycle_->wall_s();
     log({{"kind", "peer_lost"}, {"peer", role},
-         {"participant", dds::member_name(opt_.mission.team_id, role == "uav" ? opt_.mission.uav_id : opt_.mission.ugv_id)},
+         {"participant", dds::member_name(opt_.mission.team_id, vehicle_of(role))},
          {"recovery_timeout_s", opt_.bounds.recovery_timeout_s}});
     progress("[planner] " + role + " lost: waiting for it to come back");
   };
@@ -134,10 +166,10 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
       // The vehicles gave up on this planner during the stall (after the same recovery
       // timeout): no acknowledgment of the final announcement is awaited from them.
       stalled_ = true;
-      planner_.abort("aborted",
-                     "planner_stalled: the planner itself did not run for " + std::to_string(stalled_s) +
-                         " s, longer than --recovery-timeout",
-                     {{"lost_peer", "planner"}, {"down_s", stalled_s}, {"lost_at_wall_s", lifecycle_->wall_s() - stalled_s}});
+      abort_all("aborted",
+                "planner_stalled: the planner itself did not run for " + std::to_string(stalled_s) +
+                    " s, longer than --recovery-timeout",
+                {{"lost_peer", "planner"}, {"down_s", stalled_s}, {"lost_at_wall_s", lifecycle_->wall_s() - stalled_s}});
     }
   };
   hooks.on_finishing = [this] {
@@ -150,6 +182,51 @@ PlannerNode::PlannerNode(asio::io_context& io, PlannerOptions opt, std::shared_p
 }
 
 PlannerNode::~PlannerNode() = default;
+
+PlannerNode::Pair* PlannerNode::pair_of(const std::string& uav_id) {
+  for (auto& p : pairs_)
+    if (p->setup.mission.uav_id == uav_id) return p.get();
+  return nullptr;
+}
+
+PlannerNode::Pair* PlannerNode::pair_of_plan(std::uint64_t plan_id) {
+  for (auto& p : pairs_)
+    if (p->planner->issued_plan(plan_id)) return p.get();
+  return nullptr;
+}
+
+bool PlannerNode::all_finished() const {
+  for (const auto& p : pairs_)
+    if (!p->planner->finished()) return false;
+  return true;
+}
+
+void PlannerNode::abort_all(const std::string& outcome, const std::string& reason, const json& extra) {
+  for (auto& p : pairs_)
+    if (!p->planner->finished()) p->planner->abort(outcome, reason, extra);
+}
+
+bool PlannerNode::is_uav(const std::string& id) const {
+  for (const auto& p : pairs_)
+    if (p->setup.mission.uav_id == id) return true;
+  return false;
+}
+
+bool PlannerNode::is_ugv(const std::string& id) const {
+  for (const auto& p : pairs_)
+    if (p->setup.mission.ugv_id == id) return true;
+  return false;
+}
+
+std::string PlannerNode::role_of(const std::string& id) const {
+  if (fleet()) return is_uav(id) || is_ugv(id) ? id : std::string();
+  return id == opt_.mission.uav_id ? "uav" : id == opt_.mission.ugv_id ? "ugv" : "";
+}
+
+std::string PlannerNode::vehicle_of(const std::string& role) const {
+  if (fleet()) return role;
+  return role == "uav" ? opt_.mission.uav_id : opt_.mission.ugv_id;
+}
 
 std::string PlannerNode::security_mode() const { return opt_.dds.security_dir.empty() ? "off" : "on"; }
 
@@ -230,6 +307,10 @@ void PlannerNode::open_log() {
     journal_ = std::move(content->lines);
     dropped = content->torn_bytes;
   }
+  if (!previous_.empty() && fleet())
+    throw InputError("the mission log " + path.string() +
+                     " holds a fleet mission: a fleet's planner cannot resume a mission yet (docs/distributed.md, "
+                     "\"Fleets\"); use another --out");
   if (!previous_.empty()) {
     check_restart(previous_, path.string());
     const json& first = previous_.front();
@@ -284,7 +365,7 @@ void PlannerNode::storage_failed(const std::string& what) {
   spdlog::error("planner: {}: the mission log ends at its last whole record; ending the mission as aborted", what);
   // After the handler that logged: MissionPlanner is between two calls then.
   asio::post(io_, [this] {
-    if (!planner_.finished()) planner_.abort("aborted", "storage: " + storage_error_);
+    abort_all("aborted", "storage: " + storage_error_);
   });
 }
 
@@ -320,44 +401,81 @@ bool PlannerNode::our_team(const std::string& team, const char* topic) {
 }
 
 void PlannerNode::announce(msg::MissionState state) {
-  if (!announce_writer_->write(announcement(opt_.mission, planner_.world().scenario, policy_->info.delta, state, 0.0, ++seq_,
-                                            incarnation_, mission_id_)))
+  msg::MissionAnnouncement a = announcement(opt_.mission, planner_.world().scenario, policy_->info.delta, state, 0.0,
+                                            ++seq_, incarnation_, mission_id_);
+  if (fleet()) {
+    // The fleet's scenario and bound; each UAV, its UGV and its tour instead of the pair's.
+    const FleetInfo& f = *opt_.fleet;
+    a.scenario_name(f.name);
+    a.scenario_hash(f.hash);
+    a.delta(f.delta);
+    a.uav_id("");
+    a.ugv_id("");
+    a.tour_length_k(0);
+    a.fleet_uav_ids(f.uav_ids);
+    a.fleet_ugv_ids(f.ugv_ids);
+    std::vector<std::uint32_t> legs;
+    for (const auto& p : pairs_) legs.push_back(static_cast<std::uint32_t>(p->planner->world().scenario.legs()));
+    a.fleet_tour_lengths(legs);
+  }
+  if (!announce_writer_->write(a))
     spdlog::error("planner: mission announcement not written");
 }
 
 void PlannerNode::on_active() {
-  if (planner_.finished()) return;
+  if (all_finished()) return;
   if (state_lost_) return end_state_lost();
   running_ = true;
   running_since_ = std::chrono::steady_clock::now();
   announce(msg::MISSION_RUNNING);
   log({{"kind", incarnation_ > 1 ? "mission_resumed" : "mission_running"}});
-  progress(incarnation_ > 1 ? "[planner] UAV and UGV agents matched: mission resumed at tour node " +
-                                  std::to_string(planner_.next_k())
-                            : std::string("[planner] UAV and UGV agents matched: mission running"));
-  planner_.resend_last();
+  if (fleet())
+    progress("[planner] " + std::to_string(opt_.fleet->uav_ids.size()) + " UAV and " +
+             std::to_string(opt_.fleet->all_ugvs.size()) + " UGV agents matched: mission running");
+  else
+    progress(incarnation_ > 1 ? "[planner] UAV and UGV agents matched: mission resumed at tour node " +
+                                    std::to_string(planner_.next_k())
+                              : std::string("[planner] UAV and UGV agents matched: mission running"));
+  for (auto& p : pairs_) p->planner->resend_last();
 }
 
 void PlannerNode::peer_timed_out(const std::string& role, double down_s) {
   const auto& m = opt_.mission;
-  const std::string who = role == "uav" ? "the UAV agent " + dds::member_name(m.team_id, m.uav_id)
-                                        : "the UGV agent " + dds::member_name(m.team_id, m.ugv_id);
+  const std::string vehicle = vehicle_of(role);
+  const bool ugv = fleet() ? !is_uav(vehicle) : role == "ugv";
+  const std::string who = (ugv ? "the UGV agent " : "the UAV agent ") + dds::member_name(m.team_id, vehicle);
   const double lost_at = lost_at_.count(role) ? lost_at_[role] : lifecycle_->wall_s() - down_s;
   char buf[400];
   std::snprintf(buf, sizeof buf,
                 "%s_lost: %s lost its liveliness at wall t = %.3f s of this planner run and was not back within "
                 "--recovery-timeout %g s",
-                role.c_str(), who.c_str(), lost_at, opt_.bounds.recovery_timeout_s);
+                ugv ? "ugv" : "uav", who.c_str(), lost_at, opt_.bounds.recovery_timeout_s);
   const json extra = {{"lost_peer", role}, {"lost_at_wall_s", lost_at}, {"down_s", down_s},
                       {"recovery_timeout_s", opt_.bounds.recovery_timeout_s}};
-  log({{"kind", "liveliness"}, {"vehicle", role == "uav" ? m.uav_id : m.ugv_id}, {"alive", false}, {"down_s", down_s}});
-  planner_.abort(role == "ugv" ? "ugv_lost" : "aborted", buf, extra);
+  log({{"kind", "liveliness"}, {"vehicle", vehicle}, {"alive", false}, {"down_s", down_s}});
+  abort_all(ugv ? "ugv_lost" : "aborted", buf, extra);
 }
 
 int PlannerNode::run() {
   const auto& sc = planner_.world().scenario;
   const auto& info = policy_->info;
-  if (incarnation_ == 1) {
+  if (incarnation_ == 1 && fleet()) {
+    // The fleet's record: its scenario and bound, then per UAV its UGV, seed, bound and policy.
+    const FleetInfo& f = *opt_.fleet;
+    json uavs = json::array();
+    for (const auto& p : pairs_) {
+      const auto& pi = p->setup.policy->info;
+      uavs.push_back({{"uav", p->setup.mission.uav_id}, {"ugv", p->setup.mission.ugv_id}, {"seed", p->setup.mission.seed},
+                      {"delta", pi.delta}, {"legs", p->planner->world().scenario.legs()},
+                      {"policy_expected_time_s", pi.expected_time_s}, {"policy_risk", pi.risk},
+                      {"plan_id_base", p->setup.mission.plan_id_base}});
+    }
+    log({{"kind", "mission_announced"}, {"mission_id", mission_id_}, {"team_id", opt_.mission.team_id},
+         {"scenario", f.name}, {"scenario_hash", f.hash}, {"seed", opt_.mission.seed}, {"delta", f.delta},
+         {"time_scale", opt_.mission.time_scale}, {"fleet", uavs}, {"domain", opt_.dds.domain_id},
+         {"naming", dds::to_string(opt_.dds.naming)}, {"security", security_mode()}, {"decider", opt_.decider_options},
+         {"announced_tasks", mission::announced_tasks_json(opt_.mission.announced)}});
+  } else if (incarnation_ == 1) {
     log({{"kind", "mission_announced"}, {"mission_id", mission_id_}, {"team_id", opt_.mission.team_id}, {"scenario", sc.name},
          {"scenario_hash", sc.hash}, {"seed", opt_.mission.seed}, {"delta", info.delta},
          {"time_scale", opt_.mission.time_scale}, {"legs", sc.legs()}, {"policy_expected_time_s", info.expected_time_s},
@@ -380,6 +498,14 @@ int PlannerNode::run() {
   if (planner_.finished()) return lifecycle_->run();  // restored an outcome: announce it and leave
   announce(msg::MISSION_ANNOUNCED);
   char buf[256];
+  if (fleet())
+    std::snprintf(buf, sizeof buf,
+                  "[planner] mission %s: fleet %s, %zu UAVs, %zu UGVs, joint delta %.4g, seed %llu, domain %u; waiting for "
+                  "the UAV and UGV agents",
+                  opt_.mission.team_id.c_str(), opt_.fleet->name.c_str(), opt_.fleet->uav_ids.size(),
+                  opt_.fleet->all_ugvs.size(), opt_.fleet->delta, static_cast<unsigned long long>(opt_.mission.seed),
+                  opt_.dds.domain_id);
+  else
   std::snprintf(buf, sizeof buf,
                 "[planner] mission %s: scenario %s, %d legs, delta %.4g (policy: %.1f s expected, risk %.4f), seed %llu, "
                 "domain %u; waiting for the UAV and UGV agents",
@@ -390,16 +516,72 @@ int PlannerNode::run() {
                                    : ""));
   if (opt_.timeout_s > 0.0) {
     dds::run_after(*timeout_timer_, dds::steady_duration(opt_.timeout_s), [this] {
-      if (planner_.finished()) return;
+      if (all_finished()) return;
       if (!running_) {
         log({{"kind", "timeout"}, {"reason", "the agents never matched"}});
-        planner_.abort("aborted", "timeout: the UAV and UGV agents did not join within the time limit");
+        abort_all("aborted", "timeout: the UAV and UGV agents did not join within the time limit");
       } else {
-        planner_.abort("aborted", "timeout: the mission did not end within the time limit");
+        abort_all("aborted", "timeout: the mission did not end within the time limit");
       }
     });
   }
   return lifecycle_->run();
+}
+
+void PlannerNode::on_pair_finished(std::size_t i, const json& summary) {
+  if (!fleet()) return on_finished(summary);
+  Pair& p = *pairs_[i];
+  json u = summary;
+  u["uav_id"] = p.setup.mission.uav_id;
+  u["ugv_id"] = p.setup.mission.ugv_id;
+  const auto& d = p.planner->decide_wall_s();
+  if (!d.empty()) {
+    double sum = 0.0;
+    for (double x : d) sum += x;
+    u["planner_decide_mean_s"] = sum / static_cast<double>(d.size());
+  }
+  p.summary = u;
+  char buf[320];
+  const std::string outcome = u.value("outcome", std::string("?"));
+  std::snprintf(buf, sizeof buf, "[planner] %s outcome %s: total time %.3f s, %d rendezvous, %d decisions",
+                p.setup.mission.uav_id.c_str(), outcome.c_str(),
+                u["total_time_s"].is_number() ? u["total_time_s"].get<double>() : 0.0, u.value("rendezvous_count", 0),
+                u.value("decisions", 0));
+  progress(buf);
+  if (!all_finished()) return;
+  // The fleet's summary: per UAV its own (the form of a single pair's), the sums and the makespan.
+  // Completed when every UAV completed; uav_depleted when one depleted and none was aborted;
+  // otherwise aborted, with the first aborted UAV's reason.
+  json s = {{"team_id", opt_.mission.team_id}, {"scenario", opt_.fleet->name}, {"scenario_hash", opt_.fleet->hash},
+            {"delta", opt_.fleet->delta}, {"seed", opt_.mission.seed}};
+  json uavs = json::array();
+  std::string fleet_outcome = "completed";
+  double sum = 0.0, makespan = 0.0;
+  int rendezvous = 0, decisions = 0;
+  for (const auto& q : pairs_) {
+    const json& x = *q->summary;
+    const std::string o = x.value("outcome", std::string());
+    if (o == "uav_depleted" && fleet_outcome == "completed") fleet_outcome = "uav_depleted";
+    if (o != "completed" && o != "uav_depleted" && fleet_outcome != "aborted") {
+      fleet_outcome = o == "ugv_lost" ? "ugv_lost" : "aborted";
+      if (x.contains("reason")) s["reason"] = x["reason"];
+    }
+    if (x.contains("total_time_s") && x["total_time_s"].is_number()) {
+      sum += x["total_time_s"].get<double>();
+      makespan = std::max(makespan, x["total_time_s"].get<double>());
+    }
+    rendezvous += x.value("rendezvous_count", 0);
+    decisions += x.value("decisions", 0);
+    uavs.push_back(x);
+  }
+  s["outcome"] = fleet_outcome;
+  s["total_time_s"] = makespan;
+  s["sum_time_s"] = sum;
+  s["makespan_s"] = makespan;
+  s["rendezvous_count"] = rendezvous;
+  s["decisions"] = decisions;
+  s["uavs"] = std::move(uavs);
+  on_finished(s);
 }
 
 void PlannerNode::on_finished(const json& summary) {
@@ -412,7 +594,7 @@ void PlannerNode::on_finished(const json& summary) {
     s["wall_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - running_since_).count();
   if (incarnation_ > 1) s["planner_runs"] = incarnation_;
   const auto& d = planner_.decide_wall_s();
-  if (!d.empty()) {
+  if (!d.empty() && !fleet()) {
     double sum = 0.0;
     for (double x : d) sum += x;
     s["planner_decide_mean_s"] = sum / static_cast<double>(d.size());
@@ -426,7 +608,7 @@ void PlannerNode::on_finished(const json& summary) {
     exit_code_ = kExitError;
   }
   try {
-    write_route_map(out / "map", planner_.world(), s);
+    if (!fleet()) write_route_map(out / "map", planner_.world(), s);  // a pair's map (docs/distributed.md)
   } catch (const std::exception& e) {
     spdlog::error("planner: {}", e.what());
     exit_code_ = kExitError;
@@ -459,83 +641,99 @@ void PlannerNode::on_finished(const json& summary) {
 // Statuses, requests and events count only from the team's own vehicles, by the participant
 // that wrote them (docs/security.md); anything else is logged with its sender and dropped.
 bool PlannerNode::from_member(const dds::Sender& from, const std::string& member_id, const char* topic) {
-  const std::string role = member_id == opt_.mission.uav_id ? "uav" : member_id == opt_.mission.ugv_id ? "ugv" : "";
+  const std::string role = role_of(member_id);
   if (!role.empty() && from.is(opt_.mission.team_id, member_id, role)) return true;
   const std::string why = "not from " + dds::member_name(opt_.mission.team_id, member_id) + ": sent by " + from.describe();
   json r = mission_log::rejected(topic, why);
   r["sender"] = from.participant;
   r["writer"] = from.guid;
-  planner_.note(r);
+  note(r);
   spdlog::warn("planner: rejected {}: {}", topic, why);
   return false;
 }
 
 void PlannerNode::handle(const msg::UavState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "uav_state")) return;
-  if (m.vehicle_id() != opt_.mission.uav_id) {
-    planner_.note(mission_log::rejected("uav_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+  Pair* pair = pair_of(m.vehicle_id());
+  if (!pair) {
+    note(mission_log::rejected("uav_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     spdlog::warn("planner: rejected UavState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
-  if (!from_member(from, opt_.mission.uav_id, "uav_state")) return;
+  if (!from_member(from, m.vehicle_id(), "uav_state")) return;
+  MissionPlanner& planner = *pair->planner;
   if (m.request_id() == 0) {  // a phase change: log only
-    planner_.note(to_json(m));
+    planner.note(to_json(m));
     return;
   }
-  const auto& sc = planner_.world().scenario;
+  const auto& sc = planner.world().scenario;
   const bool plausible = std::isfinite(m.sim_time_s()) && std::isfinite(m.energy_j()) &&
                          m.k() < static_cast<std::uint32_t>(sc.legs());
   if (plausible) {  // printed first: the decision (and its progress line) may follow at once
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  tour node %2u/%d  state of charge %5.1f %%", m.sim_time_s(),
-                  m.k(), sc.legs(), 100.0 * m.energy_j() / sc.uav.battery_j);
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s %s tour node %2u/%d  state of charge %5.1f %%", m.sim_time_s(),
+                  fleet() ? (" " + m.vehicle_id() + " ").c_str() : "", m.k(), sc.legs(),
+                  100.0 * m.energy_j() / sc.uav.battery_j);
     progress(buf);
   }
   std::string why;
   try {
-    why = planner_.on_decision_point(to_decision_point(m));
+    why = planner.on_decision_point(to_decision_point(m));
   } catch (const Error& e) {
     why = e.what();
-    planner_.note(mission_log::rejected("uav_state", why));
+    planner.note(mission_log::rejected("uav_state", why));
   }
-  if (!why.empty()) spdlog::warn("planner: rejected UavState (request {}, k {}): {}", m.request_id(), m.k(), why);
+  if (!why.empty())
+    spdlog::warn("planner: rejected UavState of {} (request {}, k {}): {}", m.vehicle_id(), m.request_id(), m.k(), why);
 }
 
 void PlannerNode::handle(const msg::UgvState& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "ugv_state")) return;
-  if (m.vehicle_id() != opt_.mission.ugv_id) {
-    planner_.note(mission_log::rejected("ugv_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+  if (!is_ugv(m.vehicle_id())) {
+    note(mission_log::rejected("ugv_state", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     spdlog::warn("planner: rejected UgvState from unknown vehicle \"{}\"", m.vehicle_id());
     return;
   }
-  if (!from_member(from, opt_.mission.ugv_id, "ugv_state")) return;
+  if (!from_member(from, m.vehicle_id(), "ugv_state")) return;
+  // A fleet's UGV answers several UAVs: its answer names the UAV (and the decision point).
+  Pair* pair = fleet() ? pair_of(m.uav_id()) : pairs_.front().get();
+  if (!pair || pair->setup.mission.ugv_id != m.vehicle_id()) {
+    note(mission_log::rejected("ugv_state", m.vehicle_id() + " answered for \"" + m.uav_id() +
+                                                "\", not a UAV bound to it"));
+    spdlog::warn("planner: rejected UgvState of {} for \"{}\": not a UAV bound to it", m.vehicle_id(), m.uav_id());
+    return;
+  }
+  MissionPlanner& planner = *pair->planner;
   try {
-    const UgvReport r = to_ugv_report(m, planner_.world());
-    planner_.note(to_json(m));
-    const std::string why = planner_.on_ugv_state(r);
+    const UgvReport r = to_ugv_report(m, planner.world());
+    planner.note(to_json(m));
+    const std::string why = planner.on_ugv_state(r);
     if (!why.empty()) spdlog::warn("planner: rejected UgvState at t = {}: {}", m.sim_time_s(), why);
   } catch (const Error& e) {
-    planner_.note(mission_log::rejected("ugv_state", e.what()));
+    planner.note(mission_log::rejected("ugv_state", e.what()));
     spdlog::warn("planner: rejected UgvState: {}", e.what());
   }
 }
 
 void PlannerNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_status")) return;
-  if (m.vehicle_id() != opt_.mission.uav_id && m.vehicle_id() != opt_.mission.ugv_id) {
-    planner_.note(mission_log::rejected("rendezvous_status", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+  if (!is_uav(m.vehicle_id()) && !is_ugv(m.vehicle_id())) {
+    note(mission_log::rejected("rendezvous_status", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     return;
   }
   if (!from_member(from, m.vehicle_id(), "rendezvous_status")) return;
-  if (!planner_.issued_plan(m.plan_id())) {
-    planner_.note(mission_log::rejected("rendezvous_status", "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission"));
+  Pair* pair = pair_of_plan(m.plan_id());
+  if (!pair || (m.vehicle_id() != pair->setup.mission.uav_id && m.vehicle_id() != pair->setup.mission.ugv_id)) {
+    note(mission_log::rejected("rendezvous_status",
+                               "plan id " + std::to_string(m.plan_id()) + " was never issued by this mission" +
+                                   (pair ? " to " + m.vehicle_id() : std::string())));
     spdlog::warn("planner: rejected RendezvousStatus for unknown plan {}", m.plan_id());
     return;
   }
   // A restarted vehicle may report a status again: logged once.
   if (!statuses_.insert({m.vehicle_id(), m.plan_id(), dds::to_string(m.status())}).second) return;
-  planner_.note(to_json(m));
-  char buf[160];
+  pair->planner->note(to_json(m));
+  char buf[200];
   std::snprintf(buf, sizeof buf, "[planner] t = %10.2f s  rendezvous %llu: %s %s", m.sim_time_s(),
                 static_cast<unsigned long long>(m.plan_id()), m.vehicle_id().c_str(), dds::to_string(m.status()));
   progress(buf);
@@ -543,13 +741,14 @@ void PlannerNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from
 
 void PlannerNode::handle(const msg::RendezvousRequest& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "rendezvous_request")) return;
-  if (m.vehicle_id() != opt_.mission.uav_id) {
-    planner_.note(mission_log::rejected("rendezvous_request", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+  Pair* pair = pair_of(m.vehicle_id());
+  if (!pair) {
+    note(mission_log::rejected("rendezvous_request", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     return;
   }
-  if (!from_member(from, opt_.mission.uav_id, "rendezvous_request")) return;
-  const std::string why = planner_.on_rendezvous_request(static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)),
-                                                         m.sim_time_s(), m.energy_j(), m.reason(), from.describe());
+  if (!from_member(from, m.vehicle_id(), "rendezvous_request")) return;
+  const std::string why = pair->planner->on_rendezvous_request(
+      static_cast<int>(std::min<std::uint32_t>(m.k(), 1000000u)), m.sim_time_s(), m.energy_j(), m.reason(), from.describe());
   if (!why.empty()) spdlog::warn("planner: rejected RendezvousRequest: {}", why);
 }
 
@@ -570,18 +769,25 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
     resumed = payload.at("resumed").get<bool>();
     if (!resumed) request_id = payload.at("request_id").get<std::uint64_t>();
   } catch (const std::exception&) {
-    planner_.note(mission_log::rejected(
+    note(mission_log::rejected(
         "mission_event", "a \"joined\" event without a boolean \"resumed\" (and, when false, a \"request_id\")"));
     return;
   }
   if (resumed) return;
   const auto copy = copies_.find(m.source_id());
-  const bool lost = copy == copies_.end() && !planner_.finished() && planner_.decisions() >= 2;
+  // Its past: the decisions of its own mission (a UAV's), or of every UAV it serves (a UGV's).
+  int decisions = 0;
+  bool under_way = false;
+  for (const auto& p : pairs_)
+    if (p->setup.mission.uav_id == m.source_id() || p->setup.mission.ugv_id == m.source_id()) {
+      decisions += p->planner->decisions();
+      under_way = under_way || !p->planner->finished();
+    }
+  const bool lost = copy == copies_.end() && under_way && decisions >= 2;
   if (lost) {
     if (state_lost_) return;  // asked again
-    planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
-    state_lost_ = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " +
-                  std::to_string(planner_.decisions()) +
+    note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
+    state_lost_ = "state_lost: " + m.source_id() + " rejoined without its checkpoint after " + std::to_string(decisions) +
                   " decisions, and this planner holds no copy of it: it cannot carry on the mission";
     if (running_) return end_state_lost();
     // A restarted planner ends it once every peer is back to hear the end (on_active), at the
@@ -592,7 +798,7 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
   }
   const bool first_ask = answered_.insert({m.source_id(), request_id}).second;  // asked again: answered again, logged once
   if (copy != copies_.end() && first_ask) {
-    planner_.note(mission_log::vehicle_event(
+    note(mission_log::vehicle_event(
         m.source_id(), "checkpoint_restored", m.sim_time_s(),
         "rejoined without its checkpoint: sent the planner's copy (" + std::to_string(copy->second.size()) + " bytes)"));
     progress("[planner] " + m.source_id() + " rejoined without its checkpoint: sent it the planner's copy");
@@ -604,16 +810,16 @@ void PlannerNode::vehicle_joined(const msg::MissionEvent& m) {
 }
 
 void PlannerNode::end_state_lost() {
-  if (!state_lost_ || planner_.finished()) return;
+  if (!state_lost_ || all_finished()) return;
   spdlog::error("planner: {}", *state_lost_);
-  planner_.abort("aborted", *state_lost_);
+  abort_all("aborted", *state_lost_);
 }
 
 // A vehicle's checkpoint copy: kept (the latest per vehicle, this mission's only), not logged.
 void PlannerNode::handle(const msg::CheckpointCopy& m, const dds::Sender& from) {
   if (!our_team(m.team_id(), "checkpoint_copy")) return;
-  if (m.vehicle_id() != opt_.mission.uav_id && m.vehicle_id() != opt_.mission.ugv_id) {
-    planner_.note(mission_log::rejected("checkpoint_copy", "unknown vehicle id \"" + m.vehicle_id() + "\""));
+  if (!is_uav(m.vehicle_id()) && !is_ugv(m.vehicle_id())) {
+    note(mission_log::rejected("checkpoint_copy", "unknown vehicle id \"" + m.vehicle_id() + "\""));
     return;
   }
   if (!from_member(from, m.vehicle_id(), "checkpoint_copy")) return;
@@ -624,27 +830,27 @@ void PlannerNode::handle(const msg::CheckpointCopy& m, const dds::Sender& from) 
 void PlannerNode::handle(const msg::MissionEvent& m, const dds::Sender& from) {
   if (m.source_id() == opt_.mission.planner_id) return;  // our own events
   if (!our_team(m.team_id(), "mission_event")) return;
-  if (m.source_id() != opt_.mission.uav_id && m.source_id() != opt_.mission.ugv_id) {
-    planner_.note(mission_log::rejected("mission_event", "unknown source id \"" + m.source_id() + "\""));
+  if (!is_uav(m.source_id()) && !is_ugv(m.source_id())) {
+    note(mission_log::rejected("mission_event", "unknown source id \"" + m.source_id() + "\""));
     return;
   }
   if (!from_member(from, m.source_id(), "mission_event")) return;
-  if (m.kind() == "outcome" && m.source_id() == opt_.mission.uav_id) {
+  if (Pair* pair = pair_of(m.source_id()); pair && m.kind() == "outcome") {
     try {
-      const std::string why = planner_.on_uav_outcome(to_uav_outcome(m));
-      if (!why.empty()) spdlog::warn("planner: rejected the UAV's outcome: {}", why);
+      const std::string why = pair->planner->on_uav_outcome(to_uav_outcome(m));
+      if (!why.empty()) spdlog::warn("planner: rejected the outcome of {}: {}", m.source_id(), why);
     } catch (const Error& e) {
-      planner_.note(mission_log::rejected("mission_event", e.what()));
+      pair->planner->note(mission_log::rejected("mission_event", e.what()));
     }
     return;
   }
   if (m.kind() == "joined") return vehicle_joined(m);
-  planner_.note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
+  note(mission_log::vehicle_event(m.source_id(), m.kind(), m.sim_time_s(), m.text()));
   // A vehicle that cannot write its checkpoint cannot resume after a crash: the mission ends now
   // (not at the global timeout), its outcome naming the vehicle and the file.
-  if (m.kind() == "storage_failed" && !planner_.finished()) {
+  if (m.kind() == "storage_failed" && !all_finished()) {
     spdlog::error("planner: {} cannot write its checkpoint ({}): ending the mission as aborted", m.source_id(), m.text());
-    planner_.abort("aborted", "storage: " + m.source_id() + ": " + m.text());
+    abort_all("aborted", "storage: " + m.source_id() + ": " + m.text());
   }
 }
 

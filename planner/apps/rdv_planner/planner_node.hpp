@@ -23,11 +23,34 @@
 #include "rdv/common/journal.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/lifecycle.hpp"
+#include "rdv/mission/decider.hpp"
 
 namespace rdv::planner_node {
 
-struct PlannerOptions {
+/// A fleet mission (docs/distributed.md, "Fleets"): several UAVs, each bound to one of several
+/// UGVs, planned jointly (P(any UAV fails) <= delta) and flown by one MissionPlanner per UAV.
+struct FleetInfo {
+  std::string name;  ///< the fleet scenario's
+  std::string hash;
+  double delta = 0.0;                 ///< the joint bound
+  std::vector<std::string> uav_ids;   ///< in the scenario's order
+  std::vector<std::string> ugv_ids;   ///< per UAV, the UGV it is bound to
+  std::vector<std::string> all_ugvs;  ///< every UGV a UAV is bound to, once each
+};
+
+/// One UAV's part of the mission: its configuration (uav_id, ugv_id, seed, plan_id_base), its
+/// policy and how it decides.
+struct PairSetup {
   MissionConfig mission;
+  std::shared_ptr<const planner::Policy> policy;
+  std::shared_ptr<const mission::Decider> decider;
+};
+
+struct PlannerOptions {
+  /// The team's configuration (team, planner id, seed, time scale, announced tasks); for a single
+  /// pair also its UAV and UGV.
+  MissionConfig mission;
+  std::optional<FleetInfo> fleet;  ///< set for a fleet mission
   std::string out_dir = ".";      ///< mission_log.jsonl (appended to; resumed from), summary.json, map/
   double timeout_s = 0.0;         ///< wall-clock limit of the whole mission (0: none; every state is bounded anyway)
   dds::LifecycleBounds bounds;    ///< --peer-wait, --recovery-timeout
@@ -45,9 +68,9 @@ inline constexpr int kExitMissionAborted = 2;  ///< ugv_lost, uav lost, timeout,
 
 class PlannerNode {
  public:
-  /// `decider` decides for `policy` (a CmdpDecider, or a ReplanningDecider with --replan on).
-  PlannerNode(boost::asio::io_context& io, PlannerOptions opt, std::shared_ptr<const planner::Policy> policy,
-              std::shared_ptr<const mission::Decider> decider);
+  /// One pair per UAV (a single pair: `pairs` holds opt.mission's); each decider decides for its
+  /// policy (a CmdpDecider, or a ReplanningDecider with --replan on).
+  PlannerNode(boost::asio::io_context& io, PlannerOptions opt, std::vector<PairSetup> pairs);
   ~PlannerNode();
 
   /// Announces (or resumes) the mission, runs it to an outcome, writes the summary; returns the exit code.
@@ -84,11 +107,37 @@ class PlannerNode {
   void handle(const msg::MissionEvent& m, const dds::Sender& from);
   void handle(const msg::CheckpointCopy& m, const dds::Sender& from);
 
+  /// One UAV's mission core and what it ended with.
+  struct Pair {
+    PairSetup setup;
+    std::unique_ptr<MissionPlanner> planner;
+    std::optional<nlohmann::json> summary;  ///< its summary, once it finished
+  };
+  std::vector<std::unique_ptr<Pair>> make_pairs(std::vector<PairSetup> setups);
+  bool fleet() const { return opt_.fleet.has_value(); }
+  /// The pair of UAV `uav_id`; null if none.
+  Pair* pair_of(const std::string& uav_id);
+  /// The pair whose plan ids hold `plan_id`; null if none.
+  Pair* pair_of_plan(std::uint64_t plan_id);
+  bool all_finished() const;
+  /// Ends every pair still under way with `outcome` and `reason`.
+  void abort_all(const std::string& outcome, const std::string& reason, const nlohmann::json& extra = {});
+  /// A mission-log record of the team (not of one UAV).
+  void note(const nlohmann::json& record) { log(record); }
+  /// Whether `id` is one of the mission's UAVs or UGVs.
+  bool is_uav(const std::string& id) const;
+  bool is_ugv(const std::string& id) const;
+  /// The peer role of vehicle `id` (a single pair's "uav" or "ugv"; a fleet's vehicle id).
+  std::string role_of(const std::string& id) const;
+  /// The vehicle id of peer role `role`.
+  std::string vehicle_of(const std::string& role) const;
+  void on_pair_finished(std::size_t i, const nlohmann::json& summary);
+
   boost::asio::io_context& io_;
   PlannerOptions opt_;
-  std::shared_ptr<const planner::Policy> policy_;
-  std::shared_ptr<const mission::Decider> decider_;
-  MissionPlanner planner_;
+  std::vector<std::unique_ptr<Pair>> pairs_;  ///< one per UAV, in the scenario's order
+  MissionPlanner& planner_;                   ///< pairs_[0]'s (a single pair's)
+  std::shared_ptr<const planner::Policy> policy_;  ///< pairs_[0]'s
   std::unique_ptr<common::Journal> log_;  ///< the mission log (mission_log.jsonl)
   std::string storage_error_;  ///< why the mission log could not be written (then nothing more is sent)
   std::vector<nlohmann::json> previous_;  ///< records of earlier runs of this mission (resume)

@@ -25,3 +25,8 @@ string planner_id
 int32 state             # MISSION_*
 uint64 mission_id       # chosen at the planner's first run, kept across its restarts
 uint32 incarnation      # 1 for the planner's first run, +1 per restart (order by incarnation, seq)
+# A fleet (docs/distributed.md, "Fleets"): every UAV in the scenario's order, the UGV each is
+# bound to and its tour length (uav_id, ugv_id empty and tour_length_k 0); empty for a single pair.
+string[] fleet_uav_ids
+string[] fleet_ugv_ids
+uint32[] fleet_tour_lengths

@@ -20,3 +20,5 @@ uint32 heading_task     # index into the UGV's task nodes it patrols towards
 float64 x
 float64 y
 int32 phase             # UGV_*
+string uav_id           # the UAV whose decision point this answers; empty: not an answer
+uint64 request_id       # that decision point's request id; 0: not an answer

@@ -112,7 +112,7 @@ void add_px4_options(CLI::App& app, rdv::uav_node::UavOptions& opt) {
 int main(int argc, char** argv) {
   rdv::uav_node::UavOptions opt;
   return rdv::dds::agent_main<rdv::uav_node::UavNode>(
-      argc, argv, rdv::dds::VehicleRole::kUav, opt, opt.ids.team_id, [&](CLI::App& app) {
+      argc, argv, rdv::dds::VehicleRole::kUav, opt, opt.ids.team_id, opt.ids.uav_id, [&](CLI::App& app) {
         app.add_option("--uav-id", opt.ids.uav_id, "This UAV's vehicle id")->check(rdv::common::identifier());
         app.add_option("--request-rendezvous-below", opt.request_rendezvous_below_soc,
                        "Ask the planner for a rendezvous at a decision point below this state of charge (0: never)")

@@ -205,7 +205,7 @@ void UavNode::start() {
     }
     vehicle_ = px4_.get();
   } else {
-    sim_ = std::make_unique<uav::SimulatedUav>(uav::simulated_uav_config(sc_, announced.seed(), 0, disturbances()),
+    sim_ = std::make_unique<uav::SimulatedUav>(uav::simulated_uav_config(sc_, stream_seed(), 0, disturbances()),
                                                *scheduler_);
     vehicle_ = sim_.get();
   }
@@ -328,9 +328,10 @@ void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
     if (m.status() == msg::RDV_ARRIVED) early_arrival_ = {m, from};
     return;
   }
-  if (m.vehicle_id() != mission()->ugv_id()) return;  // the UAV's own: the planner reads them
+  const std::string ugv_id = bound_ugv();
+  if (m.vehicle_id() != ugv_id) return;  // the UAV's own (the planner reads them), or another UGV's
   // Only the team's UGV says it is there (docs/security.md).
-  if (!from.is(mission()->team_id(), mission()->ugv_id(), "ugv")) {
+  if (!from.is(mission()->team_id(), ugv_id, peer_role(ugv_id, dds::VehicleRole::kUgv))) {
     const std::string why = "not from the team's UGV: sent by " + from.describe();
     spdlog::warn("uav: rejected RendezvousStatus (plan {}): {}", m.plan_id(), why);
     send_event("rejected", "RendezvousStatus: " + why, vehicle_->sim_time_s(), 0,
@@ -360,7 +361,7 @@ void UavNode::charger_arrived(double t_s) {
 void UavNode::wait_for_charger() {
   dds::run_after(charger_timer_, dds::steady_duration(charger_wait_s_), [this] {
     if (!active() || !executor_->waiting_for_charger()) return;
-    const std::string& ugv = mission()->ugv_id();
+    const std::string ugv = bound_ugv();
     char bound[32];
     std::snprintf(bound, sizeof bound, "%g", charger_wait_s_);
     const std::string reason = "charger_missing: " + ugv + " did not report its arrival at " + rendezvous_node_ +
@@ -394,6 +395,7 @@ void UavNode::publish(const uav::StateReport& s) {
 }
 
 void UavNode::handle(const msg::UavCommand& m, const dds::Sender& from) {
+  if (spec().fleet() && m.team_id() == ids_.team_id && m.vehicle_id() != ids_.uav_id) return;  // another UAV's
   if (m.team_id() != ids_.team_id || m.vehicle_id() != ids_.uav_id) {
     spdlog::warn("uav: rejected UavCommand for team \"{}\" vehicle \"{}\" (this is {} / {})", m.team_id(),
                  m.vehicle_id(), ids_.team_id, ids_.uav_id);

@@ -45,6 +45,8 @@ msg::UgvState to_msg(const ugv::StateAnswer& a, const common::World& w, const Id
   m.x(xy.x);
   m.y(xy.y);
   m.phase(to_msg(a.phase));
+  m.uav_id(ids.uav_id);
+  m.request_id(a.request_id);
   return m;
 }
 

@@ -15,14 +15,17 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
 
 #include "conversions.hpp"
 #include "rdv/common/world.hpp"
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/node_support.hpp"
 #include "rdv/dds/vehicle_node.hpp"
+#include "rdv/ugv/shared_ugv.hpp"
 #include "rdv/ugv/simulated_ugv.hpp"
 #include "rdv/ugv/ugv_executor.hpp"
 
@@ -49,13 +52,30 @@ class UgvNode final : public dds::VehicleNode {
   std::string apply(const nlohmann::json& order);
   void answer(const ugv::StateAnswer& a);
   void save();
+  // A fleet's UGV (docs/distributed.md, "Fleets"): the UAVs bound to it share it, through the
+  // fleet executor (rdv/ugv/shared_ugv.hpp); its orders name their UAV.
+  void start_fleet();
+  void dispatch_fleet(const Input& in, const dds::Sender& from);
+  std::string apply_fleet(const nlohmann::json& order);
+  /// The index of UAV `uav_id` among the UAVs bound to this UGV (-1: not one of them).
+  int fleet_index(const std::string& uav_id) const;
+  void fleet_answer(int uav, const ugv::StateAnswer& a);
+  void fleet_status(int uav, const ugv::StatusReport& s);
+  void fleet_clock();
   void reject(const std::string& what, const std::string& why, int k);
 
   std::unique_ptr<common::World> world_;
   Ids ids_;
+  int chargers_ = 1;  ///< a fleet UGV's (the fleet scenario's)
   std::unique_ptr<AsioScheduler> scheduler_;
   std::unique_ptr<ugv::SimulatedUgv> vehicle_;
   std::unique_ptr<ugv::UgvExecutor> executor_;
+  std::vector<std::string> fleet_uavs_;  ///< a fleet's: the UAVs bound to this UGV (announcement order)
+  std::unique_ptr<ugv::SharedUgv> shared_;
+  std::unique_ptr<ugv::FleetUgvExecutor> fleet_exec_;
+  std::vector<std::optional<ugv::StateAnswer>> fleet_answers_;    ///< per UAV, its last answer
+  std::vector<std::optional<ugv::StatusReport>> fleet_arrivals_;  ///< per UAV, its last arrival
+  std::unique_ptr<boost::asio::steady_timer> clock_timer_;        ///< a paced fleet's clock
   std::deque<std::pair<Input, dds::Sender>> before_start_;  ///< inputs received before the node is active
   bool origin_set_ = false;
 

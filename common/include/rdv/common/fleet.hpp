@@ -6,6 +6,7 @@
 // Scenario of one UAV and one UGV from it. Parsing and validation share common/src/scenario.cpp
 // with `parse_scenario` (one implementation of each rule).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rdv/common/energy_model.hpp"
+#include "rdv/common/rng.hpp"
 #include "rdv/common/scenario.hpp"
 
 namespace rdv::common {
@@ -22,6 +24,14 @@ inline constexpr const char* kSingleUavId = "uav1";
 inline constexpr const char* kSingleUgvId = "ugv1";
 /// The range of `ugvs[j].chargers`: how many UAVs the UGV recharges at a time.
 inline constexpr int kMaxChargers = 100;
+
+/// The seed of UAV `uav`'s streams in a fleet mission or trial of seed `seed`: UAV 0 flies `seed`
+/// itself (a one-UAV fleet flies the single pair's draws), UAV i > 0
+/// mix64(seed ^ mix64(i)), so that no two UAVs share an energy or decision stream. The planner,
+/// the simulator and each UAV agent derive it alike (docs/distributed.md, "Fleets").
+inline std::uint64_t fleet_uav_seed(std::uint64_t seed, int uav) {
+  return uav == 0 ? seed : mix64(seed ^ mix64(static_cast<std::uint64_t>(uav)));
+}
 
 struct FleetUav {
   std::string id;

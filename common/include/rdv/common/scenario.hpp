@@ -123,6 +123,8 @@ struct ScenarioOverrides {
   std::string ugv_model;         ///< "exact" or "snap_to_node"; empty: the scenario's
   std::string battery_rounding;  ///< "floor", "interpolate" or "cell"; empty: the scenario's
 };
+/// Applies the overrides that are set to `p` (a scenario's or a fleet's planning settings).
+void apply_overrides(PlanningSpec& p, const ScenarioOverrides& a);
 /// The grid `battery_rounding` floor takes without `battery_levels` when the scenario's rounding
 /// is another: floor's guarantee is loose on the grids the others use (0.2 δ flown at 101 levels
 /// on isr_paper, 0.87 δ at 1001, in seconds; docs/solver.md, "Battery rounding").

@@ -41,6 +41,9 @@ struct MissionConfig {
   /// What the planner is told of (Disturbances::planner_part: the announced task points, new_task):
   /// at decision point K of one a replanning planner replans with the leg through the point.
   common::Disturbances announced;
+  /// Plan ids are plan_id_base + 1, + 2, ... (a fleet's UAV i: i << 32, so that the plans of the
+  /// UAVs sharing a UGV never share an id; docs/distributed.md, "Fleets").
+  std::uint64_t plan_id_base = 0;
 };
 
 /// A UAV decision point (UavState with a request id), already validated for types.
@@ -181,7 +184,7 @@ class MissionPlanner {
   int restore(const std::vector<nlohmann::json>& records);
 
   /// Whether this mission issued rendezvous plan `plan_id`.
-  bool issued_plan(std::uint64_t plan_id) const { return plan_id >= 1 && plan_id < next_plan_id_; }
+  bool issued_plan(std::uint64_t plan_id) const { return plan_id > cfg_.plan_id_base && plan_id < next_plan_id_; }
   /// Sends the last command again (and its plan): a restarted peer may not have it.
   void resend_last();
   /// Tour node of the next decision.

@@ -45,6 +45,7 @@ struct StateAnswer {
   double t_s = 0.0;
   common::UgvState state;
   Phase phase = Phase::kPatrolling;
+  std::uint64_t request_id = 0;  ///< the decision point's it answers
 };
 
 struct StatusReport {

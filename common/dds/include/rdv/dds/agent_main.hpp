@@ -5,6 +5,8 @@
 // rdv::dds_node.
 
 #include <functional>
+#include <optional>
+#include <vector>
 #include <string>
 #include <utility>
 
@@ -12,6 +14,8 @@
 #include <boost/asio/io_context.hpp>
 
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/error.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/common/scenario.hpp"
 #include "rdv/dds/cli_options.hpp"
 #include "rdv/dds/node_support.hpp"
@@ -41,9 +45,16 @@ inline void add_agent_options(CLI::App& app, VehicleOptions& opt, const std::str
 /// loaded, `Node(io, scenario, options)` built on a fresh io_context that SIGINT / SIGTERM stop,
 /// and `node.run()` returned (kExitSignal after a signal). A bad command line: CLI11's message,
 /// exit 2; errors: one line on stderr, kExitError (guarded_main).
+///
+/// A fleet scenario (docs/distributed.md, "Fleets"): the vehicle `vehicle_id` names must be one
+/// of its UAVs (or UGVs); the node gets its pair's scenario (the UAV with the fleet's first UGV,
+/// the UGV with the fleet's first UAV: the vehicle's own part is what it flies or drives) and the
+/// fleet's name and hash in `options` (the announcement's), and under DDS-Security it
+/// authenticates with its own identity (DIR/<vehicle id>.cert.pem) unless --security-identity
+/// names another.
 template <class Node, class Options>
 int agent_main(int argc, char** argv, VehicleRole role, Options& options, std::string& team_id,
-               const std::function<void(CLI::App&)>& own_options) {
+               const std::string& vehicle_id, const std::function<void(CLI::App&)>& own_options) {
   const std::string program = std::string("rdv_") + to_string(role) + "_agent";
   const std::string vehicle = role == VehicleRole::kUav ? "UAV" : "UGV";
   CLI::App app{program + ": the " + vehicle + " process of a distributed UAV-UGV rendezvous mission (Fast DDS)"};
@@ -55,8 +66,33 @@ int agent_main(int argc, char** argv, VehicleRole role, Options& options, std::s
   add_agent_options(app, options, vehicle, cli);
   if (const int rc = parse_command_line(app, argc, argv); rc >= 0) return rc;
   return guarded_main(program, [&] {
+    std::optional<common::Scenario> pair;
+    if (common::is_fleet_file(scenario_file)) {
+      const common::Fleet fleet = common::load_fleet(scenario_file);
+      std::vector<std::string> ids;
+      int index = -1;
+      const int n = role == VehicleRole::kUav ? fleet.uav_count() : fleet.ugv_count();
+      for (int i = 0; i < n; ++i) {
+        const std::string& id = role == VehicleRole::kUav ? fleet.uavs[static_cast<std::size_t>(i)].id
+                                                          : fleet.ugvs[static_cast<std::size_t>(i)].id;
+        ids.push_back(id);
+        if (id == vehicle_id) index = i;
+      }
+      if (index < 0) {
+        std::string list;
+        for (const auto& id : ids) list += (list.empty() ? "" : ", ") + id;
+        throw InputError(std::string("--") + to_string(role) + "-id " + vehicle_id + ": not a " + vehicle + " of fleet " +
+                         fleet.name + " (" + list + ")");
+      }
+      pair = role == VehicleRole::kUav ? fleet.pair(index, 0) : fleet.pair(0, index);
+      options.fleet_name = fleet.name;
+      options.fleet_hash = fleet.hash;
+      if (role == VehicleRole::kUgv) options.fleet_chargers = fleet.ugvs[static_cast<std::size_t>(index)].chargers;
+      if (!options.dds.security_dir.empty() && options.dds.security_identity.empty())
+        options.dds.security_identity = vehicle_id;
+    }
     apply_process_options(cli, options.dds, program);
-    auto scenario = common::load_scenario(scenario_file);
+    auto scenario = pair ? std::move(*pair) : common::load_scenario(scenario_file);
     boost::asio::io_context io;
     StopOnSignal signals(io);
     Node node(io, std::move(scenario), options);

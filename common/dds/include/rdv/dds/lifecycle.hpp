@@ -48,7 +48,8 @@ struct LifecycleBounds {
 enum class NodeState { kConfigure, kWaitPeers, kActive, kFinishing, kDone };
 const char* to_string(NodeState s);
 
-/// One member of the node's team: its role ("planner", "uav", "ugv") and participant name.
+/// One member of the node's team: its role ("planner", "uav", "ugv"; a fleet's vehicles by their
+/// ids, "uav2", as their certificates name them) and participant name.
 struct Peer {
   std::string role;
   std::string participant;
@@ -56,6 +57,10 @@ struct Peer {
   /// for the planner a vehicle obeys. Without it any participant of that name is the peer (a
   /// foreign UAV bridge beside the UAV agent, docs/interop.md).
   bool one_holder = false;
+  /// What it is ("planner", "uav", "ugv"): the endpoints' `reach` and `watch` name kinds, and
+  /// every peer of a kind counts (a fleet's planner reaches and watches each of its UAVs).
+  /// Empty: its role.
+  std::string kind;
 };
 
 /// The writer of a sample, as the node's team sees it.
@@ -87,8 +92,8 @@ struct Sender {
 struct EndpointSpec {
   QosKind qos = QosKind::kEvent;     ///< qos_for(kind)
   bool manual_liveliness = false;    ///< MANUAL_BY_TOPIC (see with_manual_liveliness); writers are asserted by the heartbeat
-  std::vector<std::string> reach;    ///< roles whose matching endpoint must be matched before the node is active
-  std::string watch;                 ///< readers: the role whose liveliness this topic judges (empty: none)
+  std::vector<std::string> reach;    ///< peer kinds whose matching endpoint (each peer's) must be matched before the node is active
+  std::string watch;                 ///< readers: the peer kind whose liveliness this topic judges, each peer's by its writers (empty: none)
 };
 
 /// Where a Lifecycle's time comes from: the clock its bounds are measured on, one-shot alarms on
@@ -227,7 +232,7 @@ class EndpointTable final : public PeerEndpoints {
   void hold_name(const Sender& from);
 
   std::vector<std::string> missing() const override;
-  /// A watched role has an alive writer now.
+  /// A watched peer (by its role) has an alive writer now.
   bool alive(const std::string& role) const;
 
   /// A participant incarnation of `role` matched one of our endpoints for the first time
@@ -244,6 +249,8 @@ class EndpointTable final : public PeerEndpoints {
   void post_matched(std::size_t id, const EndpointGuid& g, bool matched);
   void post_liveliness(std::size_t id, const LivelinessChange& c);
   std::string role_of(const ParticipantPrefix& p) const;
+  /// The kind of the peer of role `role` (its role if it has none, or is no peer's).
+  std::string kind_of(const std::string& role) const;
   /// The role of the watched one_holder peer named `name`; empty if `name` is no such peer's.
   std::string held_role(const std::string& name) const;
   /// Whether `p` holds `name` (deciding the holder if none does yet).

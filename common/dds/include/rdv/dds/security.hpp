@@ -39,8 +39,8 @@ void check_credentials(const SecurityFiles& files);
 using IdentityKey = std::array<std::uint8_t, 6>;
 /// The key of the certificate in `cert_file`. Throws DdsError (naming the file) if unreadable.
 IdentityKey identity_key(const std::string& cert_file);
-/// The keys of the roles' certificates in `dir`: "planner", "uav", "ugv", "view" ->
-/// DIR/<role>.cert.pem, for the files that exist.
+/// The keys of the identities' certificates in `dir`: DIR/<role>.cert.pem for every role whose
+/// file exists ("planner", "uav", "ugv", "view", and a fleet's vehicles, e.g. "uav2").
 std::map<std::string, IdentityKey> role_identity_keys(const std::string& dir);
 
 }  // namespace rdv::dds

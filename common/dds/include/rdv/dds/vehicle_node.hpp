@@ -56,7 +56,29 @@ struct VehicleSpec {
   /// Active only once the planner declares the mission RUNNING (the UAV flies at once);
   /// otherwise as soon as it is announced (the UGV holds what comes before it is active).
   bool waits_for_running = false;
+  /// A fleet's vehicle (docs/distributed.md, "Fleets"): the fleet scenario's name and hash,
+  /// which its announcement must carry and list this vehicle in (uav_id is then unused: the
+  /// announcement binds the UAVs to their UGVs). Empty: a single pair.
+  std::string fleet_name;
+  std::string fleet_hash;
+  bool fleet() const { return !fleet_hash.empty(); }
 };
+
+/// A fleet announcement's UAVs (fleet_uav_ids) and the UGV each is bound to (fleet_ugv_ids);
+/// for a single pair's announcement, its one UAV and UGV.
+struct AnnouncedBinding {
+  std::vector<std::string> uav_ids;
+  std::vector<std::string> ugv_ids;
+  std::vector<std::uint32_t> tour_lengths;
+  /// The index of UAV `uav_id` (-1: not listed).
+  int uav_index(const std::string& uav_id) const;
+  /// The UAVs bound to UGV `ugv_id`, in the announcement's order.
+  std::vector<std::string> uavs_of(const std::string& ugv_id) const;
+};
+AnnouncedBinding announced_binding(const msg::MissionAnnouncement& m);
+/// Why a fleet announcement is malformed (lists of different lengths, a bad id, a UAV listed
+/// twice); empty when it is not.
+std::string fleet_announcement_problem(const msg::MissionAnnouncement& m);
 
 /// Whether announcement `a` supersedes `b` (none: yes): a later planner run (incarnation), or
 /// a later message of the same run (seq restarts at each run).
@@ -119,6 +141,10 @@ struct VehicleOptions {
   common::Disturbances disturbances;  ///< --disturbance: the node applies its vehicle's part
   LifecycleBounds bounds;             ///< --planner-wait (peer wait), --recovery-timeout
   std::string state_dir = "state";    ///< the vehicle checkpoint's folder
+  /// A fleet scenario's name and hash (agent_main sets them): VehicleSpec::fleet_name, fleet_hash.
+  std::string fleet_name;
+  std::string fleet_hash;
+  int fleet_chargers = 1;  ///< a fleet UGV's chargers (UAVs it recharges at a time)
   bool quiet = false;
   DdsSettings dds;
 };
@@ -165,6 +191,16 @@ class VehicleNode {
 
   /// A progress line on stdout (not with --quiet).
   void progress(const std::string& line) const;
+  /// The peer role of team vehicle `vehicle_id` of kind `kind` (Sender::is): the kind for a single
+  /// pair ("uav", "ugv"), the vehicle's id in a fleet (its certificate's role, docs/security.md).
+  std::string peer_role(const std::string& vehicle_id, VehicleRole kind) const;
+  /// This vehicle's spec.
+  const VehicleSpec& spec() const { return mission_.spec(); }
+  /// The UGV this UAV works with: its announcement's, or in a fleet the one it is bound to.
+  std::string bound_ugv() const;
+  /// The seed of this vehicle's streams: the announcement's; a fleet UAV's
+  /// common::fleet_uav_seed(announced seed, its index), as the planner and the simulator draw it.
+  std::uint64_t stream_seed() const;
   /// The next sequence number of this node's messages (one counter for all its writers).
   std::uint64_t next_seq() { return ++seq_; }
   /// A MissionEvent of this vehicle (at sim time `t_s`, tour node `k`, negative: 0).
