@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <sstream>
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/rng.hpp"
 #include "rdv/mission/reporting.hpp"
+#include "rdv/mission/simulation.hpp"
 #include "text.hpp"
 
 namespace rdv::mission {
@@ -113,6 +115,8 @@ bool joint(const FleetEvalSummary& s) { return s.planner == "joint"; }
 /// The bound UAV u's pair was solved for (δ/n for the baseline).
 double uav_delta(const FleetEvalSummary& s, const FleetUavResult& u) { return u.delta.value_or(s.pair_delta); }
 
+}  // namespace
+
 json to_json(const FleetAllocationReport& a) {
   return {{"status", a.status},
           {"lambda", a.lambda},
@@ -140,8 +144,6 @@ json to_json(const FleetAllocationReport& a) {
           {"search_s", a.search_s},
           {"certify_s", a.certify_s}};
 }
-
-}  // namespace
 
 json to_json(const FleetEvalSummary& s) {
   json uavs = json::array();
@@ -209,7 +211,7 @@ json to_json(const FleetEvalSummary& s) {
   return out;
 }
 
-std::string format_fleet_report(const FleetEvalSummary& s) {
+std::string format_fleet_plan(const FleetEvalSummary& s) {
   std::string out;
   if (joint(s) && s.allocation) {
     const auto& a = *s.allocation;
@@ -253,6 +255,11 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
                             "their rendezvous never collide here)"
                           : ": several UAVs count on this UGV, each flown with its own copy of it (--fleet-coupling none)");
   }
+  return out;
+}
+
+std::string format_fleet_report(const FleetEvalSummary& s) {
+  std::string out = format_fleet_plan(s);
   out += fmt("\n%-8s %-8s %9s %9s %9s %-19s %9s %9s %8s %8s\n", "UAV", "UGV", "delta_i", "planned", "failures",
              "rate [95% Wilson]", "time ok", "time all", "rdv", "solve");
   for (const auto& u : s.uavs) {
@@ -288,6 +295,164 @@ std::string format_fleet_report(const FleetEvalSummary& s) {
   }
   out += fmt("%-40s %.3f s\n", "Wall time of the trials", s.elapsed_s);
   return out;
+}
+
+namespace {
+
+/// The UAVs (their ids) bound to each UGV, and the sum and the longest of the UAVs' tour times.
+struct TrialTotals {
+  std::vector<std::vector<std::string>> bound;
+  double sum_s = 0.0;
+  double makespan_s = 0.0;
+  std::vector<std::string> failed;
+};
+TrialTotals totals(const FleetTrial& t, const std::vector<FleetTrialUav>& uavs, std::size_t ugvs) {
+  if (t.uavs.size() != uavs.size())
+    throw InputError("fleet trial: " + std::to_string(t.uavs.size()) + " results for " + std::to_string(uavs.size()) + " UAVs");
+  TrialTotals o;
+  o.bound.assign(ugvs, {});
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    o.bound.at(static_cast<std::size_t>(uavs[i].ugv)).push_back(uavs[i].uav_id);
+    o.sum_s += t.uavs[i].total_time_s;
+    o.makespan_s = std::max(o.makespan_s, t.uavs[i].total_time_s);
+    if (t.uavs[i].outcome != TrialOutcome::kCompleted) o.failed.push_back(uavs[i].uav_id);
+  }
+  return o;
+}
+
+int rendezvous_of(const FleetTrial& t, std::size_t g) {
+  return g < t.coupling.rendezvous_per_ugv.size() ? t.coupling.rendezvous_per_ugv[g] : 0;
+}
+
+}  // namespace
+
+json fleet_trial_json(const FleetTrial& t, const std::vector<FleetTrialUav>& uavs, const std::vector<std::string>& ugv_ids,
+                      bool coupled) {
+  const TrialTotals tt = totals(t, uavs, ugv_ids.size());
+  json ju = json::array();
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    json j = to_json(t.uavs[i], *uavs[i].world);
+    j["uav_id"] = uavs[i].uav_id;
+    j["ugv_id"] = uavs[i].ugv_id;
+    j["delta_i"] = uavs[i].delta_i;
+    ju.push_back(std::move(j));
+  }
+  json jg = json::array();
+  for (std::size_t g = 0; g < ugv_ids.size(); ++g)
+    jg.push_back({{"ugv", ugv_ids[g]}, {"uavs", tt.bound[g]}, {"rendezvous", rendezvous_of(t, g)}});
+  json out = {{"uavs", ju},
+              {"ugvs", jg},
+              {"coupling", coupled ? "shared" : "none"},
+              {"sum_time_s", tt.sum_s},
+              {"makespan_s", tt.makespan_s},
+              {"joint_outcome", tt.failed.empty() ? "completed" : "uav_depleted"},
+              {"failed_uavs", tt.failed}};
+  if (coupled)
+    out["shared_ugvs"] = {{"conflicts", t.coupling.conflicts},
+                          {"charger_waits", t.coupling.charger_waits},
+                          {"charger_wait_s", t.coupling.charger_wait_s},
+                          {"late_wait_s", t.coupling.late_wait_s}};
+  return out;
+}
+
+std::string format_fleet_trial(const FleetTrial& t, const std::vector<FleetTrialUav>& uavs,
+                               const std::vector<std::string>& ugv_ids, bool coupled) {
+  const TrialTotals tt = totals(t, uavs, ugv_ids.size());
+  std::string out;
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    const auto& r = t.uavs[i];
+    out += fmt("%s%s with %s, delta_i %.6g\n", i ? "\n" : "", uavs[i].uav_id.c_str(), uavs[i].ugv_id.c_str(),
+               uavs[i].delta_i);
+    out += format_trial_events(r, *uavs[i].world);
+    out += fmt("decisions %d, off-model %d, replans %d (%d infeasible)\n", r.decisions, r.off_model, r.replans,
+               r.infeasible_replans);
+  }
+  out += "\n";
+  for (std::size_t g = 0; g < ugv_ids.size(); ++g) {
+    std::string bound;
+    for (const auto& id : tt.bound[g]) bound += (bound.empty() ? "" : ", ") + id;
+    out += fmt("%-40s %d (serves %s)\n", ("Rendezvous with " + ugv_ids[g]).c_str(), rendezvous_of(t, g),
+               bound.empty() ? "no UAV" : bound.c_str());
+  }
+  if (coupled) {
+    out += fmt("%-40s %d\n", "UGV conflicts (ordered while committed)", t.coupling.conflicts);
+    out += fmt("%-40s %d, %.1f s\n", "Charger waits (every charger busy)", t.coupling.charger_waits,
+               t.coupling.charger_wait_s);
+    out += fmt("%-40s %.1f s\n", "Waits past the meeting time", t.coupling.late_wait_s);
+  } else {
+    out += fmt("%-40s none: each UAV flew its own copy of its UGV (--fleet-coupling none)\n", "Coupling");
+  }
+  std::string failed;
+  for (const auto& id : tt.failed) failed += (failed.empty() ? "" : ", ") + id;
+  out += fmt("%-40s %s\n", "Joint outcome",
+             tt.failed.empty() ? "completed (every UAV)" : ("uav_depleted (" + failed + ")").c_str());
+  out += fmt("%-40s %.1f s\n", "Sum of tour times", tt.sum_s);
+  out += fmt("%-40s %.1f s\n", "Makespan (longest tour)", tt.makespan_s);
+  return out;
+}
+
+std::string fleet_rows_csv_header(const std::vector<std::string>& uav_ids) {
+  std::string h =
+      "label,status,trials,joint_failure_rate,joint_ci_lo,joint_ci_hi,meets_delta,delta,planned_sum_time_s,"
+      "avg_sum_time_all_s,avg_sum_time_success_s,avg_makespan_all_s,avg_makespan_success_s,conflicts_per_trial,"
+      "charger_wait_s_per_trial,plan_s";
+  for (const auto& id : uav_ids) h += "," + id + "_ugv," + id + "_delta_i," + id + "_failure_rate";
+  return h + "\n";
+}
+
+std::string fleet_row_csv(const std::string& label, const FleetEvalSummary* s, double plan_s) {
+  std::ostringstream o;
+  o.precision(10);
+  if (!s) {
+    o << label << ",infeasible,,,,,,,,,,,,,," << plan_s << '\n';
+    return o.str();
+  }
+  o << label << ",optimal," << s->trials << ',' << s->joint_failure_rate << ',' << s->joint_failure_rate_ci95.lo << ','
+    << s->joint_failure_rate_ci95.hi << ',' << (s->joint_failure_rate_ci95.lo <= s->delta ? 1 : 0) << ',' << s->delta
+    << ',' << s->planned_sum_time_s << ',' << s->avg_sum_time_all_s << ',' << s->avg_sum_time_success_s << ','
+    << s->avg_makespan_all_s << ',' << s->avg_makespan_success_s << ','
+    << (s->shared ? s->shared->conflicts_per_trial : 0.0) << ',' << (s->shared ? s->shared->charger_wait_s_per_trial : 0.0)
+    << ',' << plan_s;
+  for (const auto& u : s->uavs) o << ',' << u.ugv_id << ',' << uav_delta(*s, u) << ',' << u.summary.failure_rate;
+  o << '\n';
+  return o.str();
+}
+
+std::string format_fleet_rows_header() {
+  return fmt("%-12s %-8s %-29s %-9s %-15s %-15s %-9s %-7s %s\n", "row", "delta", "joint rate [Wilson 95 %]",
+             "plan E[T]", "sum all / ok", "makespan all/ok", "conflicts", "plan s", "per UAV: rate / delta_i");
+}
+
+std::string format_fleet_row(const std::string& label, const FleetEvalSummary* s, double plan_s) {
+  if (!s) return fmt("%-12s infeasible (plan %.2f s)\n", label.c_str(), plan_s);
+  std::string per;
+  for (const auto& u : s->uavs)
+    per += fmt("%s%.4f/%.4f%s", per.empty() ? "" : " ", u.summary.failure_rate, uav_delta(*s, u),
+               meets_bound(u.summary, uav_delta(*s, u)) ? "" : "!");
+  return fmt("%-12s %-8.4g %.4f [%.4f, %.4f]%-5s %8.0fs %7.0f/%-7.0f %7.0f/%-7.0f %-9s %-7.2f %s\n", label.c_str(),
+             s->delta, s->joint_failure_rate, s->joint_failure_rate_ci95.lo, s->joint_failure_rate_ci95.hi,
+             s->joint_failure_rate_ci95.lo <= s->delta ? "" : " HIGH", s->planned_sum_time_s, s->avg_sum_time_all_s,
+             s->avg_sum_time_success_s, s->avg_makespan_all_s, s->avg_makespan_success_s,
+             s->shared ? fmt("%.2f", s->shared->conflicts_per_trial).c_str() : "none", plan_s, per.c_str());
+}
+
+std::string fleet_sweep_gnuplot(const std::string& fleet, const std::string& planner, int trials,
+                                const std::filesystem::path& csv, const std::filesystem::path& png) {
+  std::ostringstream g;
+  g << "set terminal pngcairo size 1100,450 font 'Sans,10' noenhanced\nset output \"" << png.string() << "\"\n"
+    << "set datafile separator ','\nset grid\nset key top right\n"
+    << "set multiplot layout 1,2 title \"" << fleet << ": delta sweep of the " << planner << " planner, " << trials
+    << " coupled trials per delta\"\n"
+    << "set title 'Sum of tour times and makespan vs delta (all trials)'\nset xlabel 'delta'\nset ylabel 'time [s]'\n"
+    << "plot \"" << csv.string() << "\" using 1:10 every ::1 with linespoints lw 2 lc rgb '#117733' title 'sum of tour times', \\\n"
+    << "  '' using 1:12 every ::1 with linespoints lw 2 lc rgb '#aa3377' title 'makespan', \\\n"
+    << "  '' using 1:9 every ::1 with lines dt 2 lc rgb 'black' title 'planned sum of E[T_i]'\n"
+    << "set title 'Joint failure rate vs delta'\nset ylabel 'P(any UAV failed)'\nset key top left\n"
+    << "plot \"" << csv.string()
+    << "\" using 1:4:5:6 every ::1 with yerrorbars pt 7 ps 0.5 lc rgb '#4477aa' title 'coupled (Wilson 95 %)', \\\n"
+    << "  x with lines dt 2 lc rgb 'red' title 'y = delta'\n"
+    << "unset multiplot\n";
+  return g.str();
 }
 
 }  // namespace rdv::mission

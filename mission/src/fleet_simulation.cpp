@@ -172,7 +172,9 @@ MissionConfig uav_config(const FleetSimUav& u, const FleetSimUgv& g, std::uint64
 /// one clock and one bus. Restarted for every trial.
 class FleetMission {
  public:
-  FleetMission(const FleetSimSetup& s, std::uint64_t trial) : setup_(s) {
+  /// `record_events`: every UAV keeps its legs, and its trial its decision events (as simulate_trial's).
+  FleetMission(const FleetSimSetup& s, std::uint64_t trial, bool record_events = false)
+      : setup_(s), record_(record_events) {
     const std::size_t n = s.uavs.size();
     if (n == 0) throw InputError("a fleet trial needs at least one UAV");
     ugv_world_.assign(s.ugvs.size(), nullptr);
@@ -201,6 +203,7 @@ class FleetMission {
       u->plan.reset();
       u->plan_id = 0;
       u->plan_node = -1;
+      for (auto& l : u->legs) l.clear();
     }
     coupling_ = {};
   }
@@ -234,7 +237,8 @@ class FleetMission {
           w(spec.decider->world()),
           trees(w.graph),
           vehicle(uav::simulated_uav_config(w.scenario, spec.seed, trial, spec.disturbances.uav_part()), m.scheduler_),
-          executor(w.scenario, vehicle,
+          recorder(*this),
+          executor(w.scenario, m.record_ ? static_cast<uav::VehicleInterface&>(recorder) : vehicle,
                    {.on_state = [&m, index](const uav::StateReport& s) { m.bus_.publish(Of<uav::StateReport>{index, s}); },
                     .on_rendezvous_status = {},
                     .on_finished =
@@ -252,17 +256,41 @@ class FleetMission {
                    .log = {},
                    .finished = {}}) {
       planner.use_path_trees(&trees);
+      if (m.record_) legs.resize(static_cast<std::size_t>(w.scenario.legs()));
     }
+    /// Keeps every leg the simulated UAV flies by the tour node it was decided at, then flies it
+    /// (LocalMission's record_legs).
+    class LegRecorder final : public uav::VehicleInterface {
+     public:
+      explicit LegRecorder(Uav& u) : u_(u) {}
+      double sim_time_s() const override { return u_.vehicle.sim_time_s(); }
+      double energy_j() const override { return u_.vehicle.energy_j(); }
+      common::Vec2 position() const override { return u_.vehicle.position(); }
+      void fly_to(const common::Vec2& target, double speed_mps, std::function<void(const uav::FlightResult&)> done) override {
+        const std::uint64_t j = u_.vehicle.legs_flown();
+        u_.vehicle.fly_to(target, speed_mps, std::move(done));
+        for (const common::LegFlight& f : u_.vehicle.last_leg_parts())
+          u_.legs.at(static_cast<std::size_t>(u_.executor.k())).push_back({static_cast<int>(j), f});
+      }
+      void wait_until(double t_s, std::function<void()> done) override { u_.vehicle.wait_until(t_s, std::move(done)); }
+      void recharge(double duration_s, std::function<void()> done) override { u_.vehicle.recharge(duration_s, std::move(done)); }
+      void flying_into_tour_node(int k) override { u_.vehicle.flying_into_tour_node(k); }
+
+     private:
+      Uav& u_;
+    };
     int i;
     const FleetSimUav& spec;
     const common::World& w;
     common::PathTreeCache trees;
     uav::SimulatedUav vehicle;
+    LegRecorder recorder;
     uav::MissionExecutor executor;
     MissionPlanner planner;
     std::optional<PlanOut> plan;  ///< the plan of the command to come
     std::uint64_t plan_id = 0;    ///< the rendezvous under way
     int plan_node = -1;
+    std::vector<std::vector<planner::LegRecord>> legs;  ///< by tour node (record_events only)
   };
 
   [[noreturn]] void broken(int i, const char* core, const char* message, const std::string& why) const {
@@ -326,13 +354,16 @@ class FleetMission {
     });
   }
 
-  /// UAV u's trial, as simulate_trial summarizes a single pair's (without events).
+  /// UAV u's trial, as simulate_trial summarizes a single pair's (its events with record_events).
   planner::TrialResult result(const Uav& u) const {
-    return trial_result_of(u.planner, u.executor.result(), trial_,
-                           "fleet trial " + std::to_string(trial_) + ", " + u.spec.uav_id);
+    planner::TrialResult r = trial_result_of(u.planner, u.executor.result(), trial_,
+                                             "fleet trial " + std::to_string(trial_) + ", " + u.spec.uav_id);
+    if (record_) add_trial_events(r, u.planner, u.legs);
+    return r;
   }
 
   const FleetSimSetup& setup_;
+  bool record_ = false;
   std::uint64_t trial_ = 0;
   EventScheduler scheduler_;
   FleetBus bus_;
@@ -344,8 +375,8 @@ class FleetMission {
 
 }  // namespace
 
-FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial) {
-  FleetMission m(setup, trial);
+FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial, bool record_events) {
+  FleetMission m(setup, trial, record_events);
   m.restart(trial);
   return m.run();
 }

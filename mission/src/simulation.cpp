@@ -52,23 +52,25 @@ TrialResult trial_result_of(const MissionPlanner& pl, const uav::MissionResult& 
   return r;
 }
 
+void add_trial_events(TrialResult& r, const MissionPlanner& pl, const std::vector<std::vector<LegRecord>>& legs) {
+  const common::World& w = pl.world();
+  r.events.reserve(pl.records().size());
+  for (const auto& rec : pl.records()) {
+    DecisionEvent& e = r.events.emplace_back(rec.event);
+    e.legs = legs[static_cast<std::size_t>(e.k)];
+    if (is_rendezvous(e.decision.action)) e.detour = common::plan_detour(w, e.ugv, *e.decision.rendezvous);
+  }
+}
+
 namespace {
 
 /// The trial's result from its mission, after run().
-TrialResult trial_result(const LocalMission& m, const Decider& decider, std::uint64_t seed, std::uint64_t trial,
+TrialResult trial_result(const LocalMission& m, std::uint64_t seed, std::uint64_t trial,
                          bool record_events) {
   const MissionPlanner& pl = m.planner();
   TrialResult r = trial_result_of(pl, m.uav().result(), trial, "trial " + std::to_string(trial) + " of seed " +
                                                                    std::to_string(seed));
-  if (record_events) {
-    const common::World& w = decider.world();
-    r.events.reserve(pl.records().size());
-    for (const auto& rec : pl.records()) {
-      DecisionEvent& e = r.events.emplace_back(rec.event);
-      e.legs = m.legs()[static_cast<std::size_t>(e.k)];
-      if (is_rendezvous(e.decision.action)) e.detour = common::plan_detour(w, e.ugv, *e.decision.rendezvous);
-    }
-  }
+  if (record_events) add_trial_events(r, pl, m.legs());
   return r;
 }
 
@@ -83,7 +85,7 @@ TrialResult simulate_trial(const Decider& decider, std::uint64_t seed, std::uint
   opt.disturbances = disturbances;
   LocalMission m(decider, std::move(opt));
   m.run();
-  return trial_result(m, decider, seed, trial, record_events);
+  return trial_result(m, seed, trial, record_events);
 }
 
 TrialRunner::TrialRunner(const Decider& decider, std::uint64_t seed, const common::Disturbances& disturbances)
@@ -102,7 +104,7 @@ TrialResult TrialRunner::run(std::uint64_t trial) {
     mission_->restart(seed_, trial);
   }
   mission_->run();
-  return trial_result(*mission_, decider_, seed_, trial, false);
+  return trial_result(*mission_, seed_, trial, false);
 }
 
 void run_trials_in_parallel(int n, int threads, const std::function<void(int, int)>& progress,

@@ -21,3 +21,9 @@ endif()
 add_executable(bench_replan bench_replan.cpp $<TARGET_OBJECTS:rdv_bench_huge_pages_main>)
 target_link_libraries(bench_replan PRIVATE rdv::planner_core benchmark::benchmark)
 target_compile_definitions(bench_replan PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+
+# A fleet's joint plan (allocation and binding search) and one UAV's replan on its pair's world
+# (docs/evaluation.md, "Fleets: speed").
+add_executable(bench_fleet bench_fleet.cpp $<TARGET_OBJECTS:rdv_bench_huge_pages_main>)
+target_link_libraries(bench_fleet PRIVATE rdv::planner_core benchmark::benchmark)
+target_compile_definitions(bench_fleet PRIVATE RDV_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fleet.hpp"
 #include "options.hpp"
 #include "plan.hpp"
 
@@ -45,9 +46,12 @@ struct SimulateArgs {
   PlanArgs plan;
   std::uint64_t trial = 0;
   bool json = false;
+  FleetArgs fleet;
 };
 CLI::App* add_simulate(CLI::App& app, SimulateArgs& a);
 int run_simulate(const SimulateArgs& a);
+/// simulate on a fleet scenario: one coupled trial of the fleet's plan (fleet_commands.cpp).
+int run_simulate_fleet(const SimulateArgs& a);
 
 struct EvaluateArgs {
   PlanArgs plan;
@@ -57,15 +61,8 @@ struct EvaluateArgs {
   std::string convergence;
   std::string paper_results;
   bool json = false;
-  /// A fleet's planner and binding (evaluate_fleet.cpp); empty: the defaults (joint, search).
-  std::string fleet_planner;
-  std::string fleet_binding;
-  /// --fleet-disturbance VEHICLE=SPEC: a disturbance of one of the fleet's vehicles.
-  std::vector<std::string> fleet_disturbances;
-  /// --fleet-coupling shared|none: the UAVs fly against the same UGVs (default) or each against its own copy.
-  std::string fleet_coupling;
-  /// --fleet-conflicts disjoint_windows|ignore: the joint planner's conflict rule (docs/solver.md).
-  std::string fleet_conflicts;
+  /// A fleet's planner, binding, disturbances, coupling and conflict rule (fleet.hpp).
+  FleetArgs fleet;
 };
 CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a);
 int run_evaluate(const EvaluateArgs& a);
@@ -75,12 +72,15 @@ int run_evaluate_fleet(const EvaluateArgs& a);
 struct CompareArgs {
   PlanArgs plan;
   int trials = 2000;
-  std::string thresholds = "0.4,0.5,0.6,0.7";
+  std::string thresholds;  ///< empty: 0.4,0.5,0.6,0.7 (a single pair's)
   int threads = 0;
   std::string out;
+  FleetArgs fleet;  ///< its planner is not taken: compare flies both
 };
 CLI::App* add_compare(CLI::App& app, CompareArgs& a);
 int run_compare(const CompareArgs& a);
+/// compare on a fleet scenario: the joint planner against the independent-pairs baseline (fleet_commands.cpp).
+int run_compare_fleet(const CompareArgs& a);
 
 struct SweepArgs {
   PlanArgs plan;
@@ -88,16 +88,24 @@ struct SweepArgs {
   int trials = 1000;
   int threads = 0;
   std::string out;
+  FleetArgs fleet;
 };
 CLI::App* add_sweep(CLI::App& app, SweepArgs& a);
 int run_sweep(const SweepArgs& a);
+/// sweep on a fleet scenario: the fleet's planner at every delta (fleet_commands.cpp).
+int run_sweep_fleet(const SweepArgs& a, const std::vector<double>& deltas);
+/// --deltas: lo:hi:step or a comma-separated list, each a risk bound (sweep.cpp).
+std::vector<double> parse_deltas(const std::string& s);
 
 struct RenderArgs {
   PlanArgs plan;
   std::uint64_t trial = 0;
   std::string out;
+  FleetArgs fleet;
 };
 CLI::App* add_render(CLI::App& app, RenderArgs& a);
 int run_render(const RenderArgs& a);
+/// render on a fleet scenario: one coupled trial, every UAV and UGV on one map (fleet_commands.cpp).
+int run_render_fleet(const RenderArgs& a);
 
 }  // namespace rdv::cli

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/greedy.hpp"
 #include "rdv/mission/reporting.hpp"
@@ -17,22 +18,26 @@ namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 CLI::App* add_compare(CLI::App& app, CompareArgs& a) {
-  auto* cmd = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG");
+  auto* cmd = app.add_subcommand("compare", "CMDP policy vs the greedy baselines (paper Fig. 6): table, CSV and PNG (a fleet scenario: the joint planner vs independent pairs)");
   add_plan_options(cmd, a.plan, false, false);
   cmd->add_option("--trials", a.trials, "Physical trials per policy (default 2000, as the paper)")
       ->check(common::count_range(1, kMaxTrials));
-  cmd->add_option("--thresholds", a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages)");
+  cmd->add_option("--thresholds", a.thresholds, "Greedy state-of-charge thresholds (fractions or percentages; default 0.4,0.5,0.6,0.7)");
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
-  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp")->check(common::output_file());
+  cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp (a fleet: PREFIX.csv)")
+      ->check(common::output_file());
+  add_fleet_options(cmd, a.fleet, false);
   return cmd;
 }
 
 int run_compare(const CompareArgs& a) {
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_compare_fleet(a);
+  refuse_fleet_options(a.fleet);
   const auto bar = common::terminal_progress(false);  // progress on stderr when it is a terminal
   check_trials("--trials", a.trials, a.plan.max_memory);
   auto world = std::make_shared<const common::World>(load_plan_scenario(a.plan));
   const double delta = a.plan.sc.delta.value_or(0.1);
-  auto thresholds = parse_double_list(a.thresholds, "--thresholds");
+  auto thresholds = parse_double_list(a.thresholds.empty() ? "0.4,0.5,0.6,0.7" : a.thresholds, "--thresholds");
   for (double& t : thresholds) {
     if (t > 1.0) t /= 100.0;  // 40 means 40 %
     if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--thresholds: a threshold must be in [0, 1] (or a percentage)");

@@ -40,28 +40,7 @@ CLI::App* add_evaluate(CLI::App& app, EvaluateArgs& a) {
                   "The paper's numbers (default: <scenario dir>/reference/paper_results.json, when it exists)")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--json", a.json, "Print one JSON object");
-  cmd->add_option("--fleet-planner", a.fleet_planner,
-                  "A fleet scenario's planner: joint (default: the binding searched, delta allocated by one common "
-                  "multiplier, each UAV certified at its delta_i) or independent (the baseline: round robin, delta/n "
-                  "each; docs/evaluation.md, \"Fleets\")")
-      ->check(CLI::IsMember({"joint", "independent"}));
-  cmd->add_option("--fleet-binding", a.fleet_binding,
-                  "The joint planner's UAV -> UGV binding: search (default) or round_robin (UAV i -> UGV i mod m)")
-      ->check(CLI::IsMember({"search", "round_robin"}));
-  cmd->add_option("--fleet-disturbance", a.fleet_disturbances,
-                  "VEHICLE=SPEC (repeatable): a disturbance of one vehicle of a fleet, unknown to the planner: a UGV's "
-                  "ugv_stop / ugv_speed (flown by every UAV bound to it), a UAV's extra_task, new_task or "
-                  "uav_energy_bias[_from] (docs/simulation.md; docs/evaluation.md, \"Fleets\")");
-  cmd->add_option("--fleet-coupling", a.fleet_coupling,
-                  "How a fleet's UAVs are flown: shared (default: one trial flies every UAV against the same UGVs, "
-                  "which carry out the rendezvous in the order they are ordered and charge `chargers` UAVs at a time) "
-                  "or none (each UAV with its own copy of its UGV, as if alone; docs/simulation.md, \"Fleets\")")
-      ->check(CLI::IsMember({"shared", "none"}));
-  cmd->add_option("--fleet-conflicts", a.fleet_conflicts,
-                  "The joint planner's conflict rule: disjoint_windows (default: no two UAVs bound to one UGV may have "
-                  "overlapping rendezvous windows; the search forbids such bindings, keeping the best plan when none is "
-                  "free of them) or ignore (docs/solver.md, \"Fleets: the conflict rule\")")
-      ->check(CLI::IsMember({"disjoint_windows", "ignore"}));
+  add_fleet_options(cmd, a.fleet);
   add_replan_options(cmd, a.plan);
   return cmd;
 }
@@ -94,14 +73,7 @@ fs::path default_paper_file(const EvaluateArgs& a) {
 
 int run_evaluate(const EvaluateArgs& a) {
   if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_evaluate_fleet(a);
-  if (!a.fleet_planner.empty() || !a.fleet_binding.empty() || !a.fleet_disturbances.empty() || !a.fleet_coupling.empty() ||
-      !a.fleet_conflicts.empty())
-    throw UsageError(std::string(!a.fleet_planner.empty()         ? "--fleet-planner"
-                                 : !a.fleet_binding.empty()       ? "--fleet-binding"
-                                 : !a.fleet_coupling.empty()      ? "--fleet-coupling"
-                                 : !a.fleet_conflicts.empty()     ? "--fleet-conflicts"
-                                                                  : "--fleet-disturbance") +
-                     ": the scenario is not a fleet (docs/scenario.md, \"Fleets\")");
+  refuse_fleet_options(a.fleet);
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);
   const bool model_mode = a.mode == "model";

@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/mission/reporting.hpp"
 
 namespace rdv::cli {
@@ -13,16 +14,19 @@ namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 CLI::App* add_render(CLI::App& app, RenderArgs& a) {
-  auto* cmd = app.add_subcommand("render", "Draw one sample mission (paper Fig. 2/5) as PNG with gnuplot");
+  auto* cmd = app.add_subcommand("render", "Draw one sample mission (paper Fig. 2/5) as PNG with gnuplot (a fleet scenario: every UAV and UGV on one map)");
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trial", a.trial, "Trial index t")->check(common::count_range(0, kMaxIndex));
   cmd->add_option("--out", a.out, "Output prefix: PREFIX.png and PREFIX.gp")->check(common::output_file());
   add_replan_options(cmd, a.plan);
+  add_fleet_options(cmd, a.fleet);
   return cmd;
 }
 
 int run_render(const RenderArgs& a) {
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_render_fleet(a);
+  refuse_fleet_options(a.fleet);
   const auto bar = common::terminal_progress(false);  // progress on stderr when it is a terminal
   const Planned p = plan(a.plan, bar.get());
   const auto& w = *p.world;

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/mission/reporting.hpp"
 
 namespace rdv::cli {
@@ -13,17 +14,20 @@ namespace rdv::cli {
 namespace ms = rdv::mission;
 
 CLI::App* add_simulate(CLI::App& app, SimulateArgs& a) {
-  auto* cmd = app.add_subcommand("simulate", "Fly one physical trial and print its outcome and events");
+  auto* cmd = app.add_subcommand("simulate", "Fly one physical trial and print its outcome and events (a fleet scenario: one coupled trial of every UAV)");
   add_plan_options(cmd, a.plan, true, true);
   add_disturbance_option(cmd, a.plan);
   cmd->add_option("--trial", a.trial, "Trial index t (its draws depend only on seed and t)")
       ->check(common::count_range(0, kMaxIndex));
   cmd->add_flag("--json", a.json, "Print one JSON object");
   add_replan_options(cmd, a.plan);
+  add_fleet_options(cmd, a.fleet);
   return cmd;
 }
 
 int run_simulate(const SimulateArgs& a) {
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_simulate_fleet(a);
+  refuse_fleet_options(a.fleet);
   // Progress on stderr when it is a terminal, not under --json; cleared before any message.
   const auto bar = common::terminal_progress(a.json);
   const Planned p = plan(a.plan, bar.get());

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "rdv/common/cli_checks.hpp"
+#include "rdv/common/fleet.hpp"
 #include "rdv/common/risk_bound.hpp"
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/reporting.hpp"
@@ -20,17 +21,16 @@ namespace ms = rdv::mission;
 namespace fs = std::filesystem;
 
 CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
-  auto* cmd = app.add_subcommand("sweep", "delta sweep: CSV and PNG (Pareto curve, failure rate vs delta)");
+  auto* cmd = app.add_subcommand("sweep", "delta sweep: CSV and PNG (Pareto curve, failure rate vs delta; a fleet scenario: the joint failure rate, sum and makespan)");
   add_plan_options(cmd, a.plan, false, false);
   cmd->add_option("--deltas", a.deltas, "lo:hi:step or a comma-separated list");
   cmd->add_option("--trials", a.trials, "Physical trials per delta (default 1000)")
       ->check(common::count_range(1, kMaxTrials));
   cmd->add_option("--threads", a.threads, "Worker threads (0: all cores)")->check(common::count_range(0, kMaxThreads));
   cmd->add_option("--out", a.out, "Output prefix: PREFIX.csv, PREFIX.png, PREFIX.gp")->check(common::output_file());
+  add_fleet_options(cmd, a.fleet);
   return cmd;
 }
-
-namespace {
 
 /// --deltas: lo:hi:step or a comma-separated list, each a risk bound, at most kMaxSweepPoints.
 std::vector<double> parse_deltas(const std::string& s) {
@@ -59,11 +59,11 @@ std::vector<double> parse_deltas(const std::string& s) {
   return out;
 }
 
-}  // namespace
-
 int run_sweep(const SweepArgs& a) {
-  const auto bar = common::terminal_progress(false);  // progress on stderr when it is a terminal
   const auto deltas = parse_deltas(a.deltas);
+  if (!a.plan.sc.scenario.empty() && common::is_fleet_file(a.plan.sc.scenario)) return run_sweep_fleet(a, deltas);
+  refuse_fleet_options(a.fleet);
+  const auto bar = common::terminal_progress(false);  // progress on stderr when it is a terminal
   check_trials("--trials", a.trials, a.plan.max_memory);
   auto world = std::make_shared<const common::World>(load_plan_scenario(a.plan));
   const std::string prefix = out_prefix(a.out, "sweep_" + world->scenario.name);

@@ -23,6 +23,7 @@
 #include "rdv/mission/evaluation.hpp"
 #include "rdv/mission/fleet_evaluation.hpp"
 #include "rdv/mission/fleet_simulation.hpp"
+#include "rdv/mission/replanning.hpp"
 #include "rdv/mission/simulation.hpp"
 #include "rdv/planner/fleet_allocation.hpp"
 #include "rdv/planner/solve.hpp"
@@ -147,6 +148,47 @@ TEST(FleetCoupled, OneUavPerUgvFliesTheSinglePairTrials) {
     for (int i = 0; i < 2; ++i)
       ASSERT_EQ(one[static_cast<std::size_t>(t)].uavs[static_cast<std::size_t>(i)].total_time_s,
                 coupled[static_cast<std::size_t>(t)].uavs[static_cast<std::size_t>(i)].total_time_s);
+}
+
+// A one-UAV fleet's trial with its events (simulate_fleet_trial's record_events, what
+// `rdv_plan simulate` prints on a fleet) is the single-pair trial of simulate_trial with its
+// events: the same decisions, legs, detours and outcome, for the policy alone and replanning.
+TEST(FleetCoupled, AOneUavFleetRecordsTheSinglePairTrialsEvents) {
+  const auto fleet = toy_fleet(1, false);
+  const auto w = pair_world(fleet, 0, 0);
+  planner::SolveOptions o;
+  o.disc = planner::discretization_of(w->scenario);
+  o.delta = 0.2;
+  const auto r = planner::solve(w, o);
+  ASSERT_EQ(r.status, planner::SolveStatus::kOptimal);
+  const CmdpDecider alone(r.policy);
+  ReplanOptions every;
+  every.every = 1;  // a replan at every tour node
+  const ReplanningDecider replanning(r.policy, r.model, every);
+  int events = 0, rendezvous = 0, replans = 0;
+  for (const Decider* d : {static_cast<const Decider*>(&alone), static_cast<const Decider*>(&replanning)}) {
+    FleetSimSetup setup;
+    setup.uavs.push_back({d, 0, uav_seed(7, 0), {}, "uav1"});
+    setup.ugvs.push_back({"ugv1", 1, {}});
+    for (std::uint64_t t = 0; t < 40; ++t) {
+      const auto fleet_trial = simulate_fleet_trial(setup, t, true);
+      ASSERT_EQ(fleet_trial.uavs.size(), 1u);
+      const auto pair_trial = simulate_trial(*d, 7, t, true);
+      ASSERT_EQ(to_json(fleet_trial.uavs[0], *w).dump(), to_json(pair_trial, *w).dump()) << d->name() << " trial " << t;
+      ASSERT_EQ(fleet_trial.coupling.rendezvous_per_ugv, std::vector<int>{pair_trial.rendezvous_count});
+      events += static_cast<int>(pair_trial.events.size());
+      rendezvous += pair_trial.rendezvous_count;
+      replans += pair_trial.replans;
+    }
+  }
+  EXPECT_GT(events, 0);
+  EXPECT_GT(rendezvous, 0);
+  EXPECT_GT(replans, 0);
+  // Without record_events the trial has no events (the batch's form).
+  FleetSimSetup setup;
+  setup.uavs.push_back({&alone, 0, 7, {}, "uav1"});
+  setup.ugvs.push_back({"ugv1", 1, {}});
+  EXPECT_TRUE(simulate_fleet_trial(setup, 0).uavs[0].events.empty());
 }
 
 /// Two UAVs on one UGV, both ordering it at tour node 0 (UAV 0 first) at `node0` and `node1`;

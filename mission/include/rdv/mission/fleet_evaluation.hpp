@@ -11,6 +11,7 @@
 // This file only binds, seeds and summarizes.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
@@ -134,8 +135,59 @@ FleetEvalSummary summarize_fleet(const common::Fleet& fleet, double delta, std::
 
 /// One JSON object (docs/evaluation.md lists its fields).
 nlohmann::json to_json(const FleetEvalSummary& s);
+/// The joint planner's allocation as `evaluate --json` gives it (its `allocation` object).
+nlohmann::json to_json(const FleetAllocationReport& a);
 /// The text report: the planner and binding (with a note for every UGV several UAVs count on),
 /// per-UAV rows, the joint rows.
 std::string format_fleet_report(const FleetEvalSummary& s);
+/// Its head alone: the planner (the joint planner's allocation, binding search and conflict rule,
+/// or the baseline's split) and which UAVs every UGV serves.
+std::string format_fleet_plan(const FleetEvalSummary& s);
+
+/// One fleet evaluation a row (`compare` a planner a row, `sweep` a delta a row): the CSV's
+/// header for the UAVs `uav_ids` and its row labelled `label` (the planner, or the delta), or,
+/// without a summary, the row of a plan that was infeasible (`plan_s` either way).
+std::string fleet_rows_csv_header(const std::vector<std::string>& uav_ids);
+std::string fleet_row_csv(const std::string& label, const FleetEvalSummary* s, double plan_s);
+/// The same as a table: its header line and one line a row (joint failure rate, its Wilson
+/// interval and whether it reaches δ; planned Σ E[T]; Σ tour times and makespan over all trials
+/// and over the trials all completed; UGV conflicts; per UAV its failure rate / δ_i).
+std::string format_fleet_rows_header();
+std::string format_fleet_row(const std::string& label, const FleetEvalSummary* s, double plan_s);
+/// The gnuplot script of a fleet's δ sweep drawn from `csv` (fleet_rows_csv) into `png`: the
+/// joint failure rate with its interval against y = δ, and Σ tour times and makespan against δ.
+std::string fleet_sweep_gnuplot(const std::string& fleet, const std::string& planner, int trials,
+                                const std::filesystem::path& csv, const std::filesystem::path& png);
+
+/// One UAV of one fleet trial as `simulate` reports it (its result is the trial's).
+struct FleetTrialUav {
+  std::string uav_id;
+  std::string ugv_id;
+  int ugv = 0;
+  double delta_i = 0.0;                  ///< the risk bound its policy was solved for
+  const common::World* world = nullptr;  ///< its pair's world (the events' road network and UGV)
+};
+/// One fleet trial (`trial.uavs[i]` with its events is UAV i's) as `simulate --json` prints it:
+/// `uavs` (per UAV single-pair simulate's object, to_json(TrialResult, World), with `uav_id`,
+/// `ugv_id`, `delta_i`), `ugvs` (per UGV its UAVs and rendezvous), `coupling` ("shared" or
+/// "none"), for a coupled trial `shared_ugvs` (conflicts, charger waits and their seconds, waits
+/// past the meeting), `sum_time_s`, `makespan_s`, `joint_outcome` (uav_depleted when any UAV was)
+/// and `failed_uavs`. Uncoupled, `trial.coupling` holds only the rendezvous per UGV.
+nlohmann::json fleet_trial_json(const FleetTrial& trial, const std::vector<FleetTrialUav>& uavs,
+                                const std::vector<std::string>& ugv_ids, bool coupled);
+/// The same as text: per UAV a heading line, its events and outcome (format_trial_events) and its
+/// decisions and replans; then the UGVs' rendezvous, the coupling and the sum and makespan.
+std::string format_fleet_trial(const FleetTrial& trial, const std::vector<FleetTrialUav>& uavs,
+                               const std::vector<std::string>& ugv_ids, bool coupled);
+
+/// The gnuplot script that draws one fleet trial (its events recorded) on the road map into
+/// `png` (reporting_trial.cpp): every UGV's patrol route (`ugv_worlds[j]`: a pair world of UGV j),
+/// its task nodes and its detours to this trial's rendezvous (from the plans of the UAVs bound to
+/// it), every UAV's tour and flights with its rendezvous points and state of charge, and where a
+/// battery ran out; the legend gives each UAV's outcome, time and rendezvous.
+std::string fleet_route_gnuplot(const FleetTrial& trial, const std::vector<FleetTrialUav>& uavs,
+                                const std::vector<std::string>& ugv_ids,
+                                const std::vector<const common::World*>& ugv_worlds, const std::string& title,
+                                const std::filesystem::path& png);
 
 }  // namespace rdv::mission

@@ -67,8 +67,10 @@ struct FleetTrial {
 };
 
 /// Flies trial `trial` of the fleet (every UAV from its own seed's streams, trial `trial`).
-/// Throws rdv::Error when a core rejects a message (a broken rule) or the mission stalls.
-FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial);
+/// With `record_events` every UAV's result has its decision events with their legs and detours,
+/// as simulate_trial's with record_events. Throws rdv::Error when a core rejects a message (a
+/// broken rule) or the mission stalls.
+FleetTrial simulate_fleet_trial(const FleetSimSetup& setup, std::uint64_t trial, bool record_events = false);
 
 /// Trials [first, first + count) on `threads` threads (0: all hardware threads), in trial order,
 /// identical for any thread count. `progress(done, total)` as simulate_batch's.

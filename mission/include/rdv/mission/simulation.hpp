@@ -46,6 +46,12 @@ void run_trials_in_parallel(int n, int threads, const std::function<void(int don
 TrialResult trial_result_of(const MissionPlanner& planner, const uav::MissionResult& flown, std::uint64_t trial,
                             const std::string& which);
 
+/// The decision events of a finished mission into `r.events`: `planner`'s records, each with the
+/// legs flown for its decision (`legs[k]`, by tour node) and, for a rendezvous, the UGV's detour
+/// planned from the UGV state it saw. One rule for the single-pair and the fleet trials.
+void add_trial_events(TrialResult& r, const MissionPlanner& planner,
+                      const std::vector<std::vector<planner::LegRecord>>& legs);
+
 /// Flies trial `trial` of `seed` with `decider` (docs/simulation.md gives the exact rules).
 /// Leg j uses common::leg_draw(energy, seed, trial, j); the decision at tour node k uses
 /// u = common::decision_uniform(seed, trial, k) and level_u = common::level_uniform(seed, trial, k)
