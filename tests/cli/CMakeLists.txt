@@ -451,7 +451,7 @@ rdv_cli_case(fleet_joint_isr_3x2 0 LINES 1 TIMEOUT 120
 rdv_cli_case(fleet_joint_round_robin 0
   OUT "binding round robin \\(UAV i -> UGV i mod 2\\), fixed\n.*ugv1     serves uav1, uav3"
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --trials 100 --fleet-binding round_robin)
-rdv_cli_case(fleet_joint_infeasible 3 ERR "rdv_plan: infeasible: delta = 0 is below the fleet's smallest achievable joint risk [0-9.e-]+ \\(the sum of the UAVs' smallest risks: uav1 [0-9.e-]+ with ugv1, uav2 [0-9.e-]+ with ugv1\\)"
+rdv_cli_case(fleet_joint_infeasible 3 ERR "rdv_plan: infeasible: delta = 0 is below the fleet's smallest achievable joint risk [0-9.e-]+ \\(the sum of the UAVs. smallest risks: uav1 [0-9.e-]+ with ugv1, uav2 [0-9.e-]+ with ugv1\\)"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --delta 0 --trials 20)
 rdv_cli_case(fleet_binding_independent 2 ERR "--fleet-binding: the independent-pairs baseline binds round robin \\(give --fleet-planner joint\\)"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner independent --fleet-binding search)
@@ -459,3 +459,62 @@ rdv_cli_case(fleet_planner_single_pair 2 ERR "--fleet-planner: the scenario is n
   COMMAND ${RDV_PLAN} evaluate --scenario ${SC}/toy.json --fleet-planner joint)
 rdv_cli_case(fleet_planner_bad 2 ERR "--fleet-planner: maybe not in \\{joint,independent\\}"
   COMMAND ${RDV_PLAN} evaluate --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner maybe)
+# simulate, compare, sweep and render on a fleet (docs/evaluation.md, "Fleets: simulate, compare,
+# sweep, render"): the joint planner's plan as evaluate makes it, then one coupled trial with every
+# UAV's events (simulate, render), both planners side by side (compare) or the planner at every
+# delta (sweep). On the toy's two UAVs sharing ugv1 at delta 0.2 (each delta_i = 0.1).
+rdv_cli_case(fleet_simulate_text 0
+  OUT "trial 0, coupled \\(the UAVs share the UGVs and their chargers\\)\njoint planner: one common multiplier.*ugv1     serves uav1, uav2: several UAVs share this UGV.*\n\nuav1 with ugv1, delta_i 0\\.1\nk=0 .*outcome completed: time 1588\\.2 s, distance 10827\\.1 m, 2 rendezvous\ndecisions 4, off-model 0, replans 2 \\(0 infeasible\\)\n\nuav2 with ugv1, delta_i 0\\.1\nk=0 .*\n\nRendezvous with ugv1 +3 \\(serves uav1, uav2\\)\nUGV conflicts \\(ordered while committed\\) +2\nCharger waits \\(every charger busy\\) +1, 214\\.9 s\nWaits past the meeting time +520\\.7 s\nJoint outcome +completed \\(every UAV\\)\nSum of tour times +2876\\.5 s\nMakespan \\(longest tour\\) +1588\\.2 s\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --seed 1)
+rdv_cli_case(fleet_simulate_json 0 LINES 1
+  OUT "^\\{\"allocation\":\\{\"balanced_fallback\":false,.*\"coupling\":\"shared\",\"decider\":\"cmdp\\(delta=0\\.1, replanning\\)\",\"delta\":0\\.2,\"disturbances\":\\{\\},\"failed_uavs\":\\[\\],\"fleet\":\"toy_fleet_2x1\",\"hash\":\"[0-9a-f]+\",\"joint_outcome\":\"completed\",\"makespan_s\":1588\\.2[0-9]*,\"plan_wall_s\":[0-9.e-]+,\"planner\":\"joint\",\"seed\":1,\"shared_ugvs\":\\{\"charger_wait_s\":214\\.8[0-9]*,\"charger_waits\":1,\"conflicts\":2,\"late_wait_s\":520\\.6[0-9]*\\},\"sum_time_s\":2876\\.4[0-9]*,\"trial\":0,\"uavs\":\\[\\{\"decisions\":4,\"delta_i\":0\\.1,\"distance_m\":10827\\.[0-9]+,\"events\":\\[\\{\"action\":\"forward_br\",.*\\}\\],.*\"rendezvous_count\":2,\"replans\":2,\"total_time_s\":1588\\.2[0-9]*,\"trial\":0,\"uav_id\":\"uav1\",\"ugv_id\":\"ugv1\"\\},\\{\"decisions\":4,.*\"uav_id\":\"uav2\",\"ugv_id\":\"ugv1\"\\}\\],\"ugvs\":\\[\\{\"rendezvous\":3,\"uavs\":\\[\"uav1\",\"uav2\"\\],\"ugv\":\"ugv1\"\\}\\]\\}\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --seed 1 --json)
+rdv_cli_case(fleet_simulate_uncoupled_json 0 LINES 1
+  OUT "\"coupling\":\"none\",\"decider\".*\"planner\":\"independent_pairs\",\"seed\":1,\"sum_time_s\""
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --seed 1 --json --fleet-coupling none --fleet-planner independent)
+rdv_cli_case(fleet_simulate_isr_3x2 0 LINES 1 TIMEOUT 120
+  OUT "\"fleet\":\"isr_fleet_3x2\",.*\"planner\":\"joint\",.*\"uavs\":\\[\\{.*\"ugv_id\":\"ugv1\"\\},.*\"ugv_id\":\"ugv2\"\\},.*\"ugv_id\":\"ugv2\"\\}\\],\"ugvs\":\\[\\{\"rendezvous\":[0-9]+,\"uavs\":\\[\"uav1\"\\],\"ugv\":\"ugv1\"\\},\\{\"rendezvous\":[0-9]+,\"uavs\":\\[\"uav2\",\"uav3\"\\],\"ugv\":\"ugv2\"\\}\\]\\}"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/isr_fleet_3x2.json --delta 0.1 --seed 1 --json)
+rdv_cli_case(fleet_simulate_policy 2 ERR "^rdv_plan: error: --policy: a fleet needs one policy per UAV. simulate solves them \\(give --delta, or the scenario.s\\)\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --policy ${CASES}/none.json)
+rdv_cli_case(fleet_simulate_greedy 2 ERR "^rdv_plan: error: --greedy: the greedy baseline is not available on a fleet scenario yet\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --greedy 0.5)
+rdv_cli_case(fleet_simulate_disturbance 2 ERR "^rdv_plan: error: --disturbance: a fleet names the vehicle a disturbance is of: --fleet-disturbance VEHICLE=SPEC\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --disturbance ugv_speed:0.5)
+rdv_cli_case(fleet_simulate_unknown_vehicle 2 ERR "^rdv_plan: error: --fleet-disturbance: \"ugv9=ugv_stop:300:600\": no vehicle \"ugv9\" in fleet \"toy_fleet_2x1\"\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance ugv9=ugv_stop:300:600)
+rdv_cli_case(fleet_simulate_single_pair 2 ERR "^rdv_plan: error: --fleet-coupling: the scenario is not a fleet \\(docs/scenario.md, \"Fleets\"\\)\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${SC}/toy.json --fleet-coupling none)
+rdv_cli_case(fleet_simulate_coupling_bad 2 ERR "--fleet-coupling: maybe not in \\{shared,none\\}"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --fleet-coupling maybe)
+rdv_cli_case(fleet_simulate_infeasible 3 ERR "^rdv_plan: infeasible: delta = 0 is below the fleet's smallest achievable joint risk [0-9.e-]+ \\(the sum of the UAVs. smallest risks: uav1 [0-9.e-]+ with ugv1, uav2 [0-9.e-]+ with ugv1\\)\n$"
+  COMMAND ${RDV_PLAN} simulate --scenario ${CASES}/toy_fleet_2x1.json --delta 0)
+# compare: the joint planner against the independent-pairs baseline (two identical pairs: the same
+# plans, 33 joint failures of 200 each); no greedy baseline on a fleet.
+rdv_cli_case(fleet_compare_text 0
+  OUT "greedy thresholds with the nearest UGV: not built for fleets.*\n== joint planner ==\njoint planner: one common multiplier.*Joint failure rate \\(any UAV failed\\) +0\\.16500 \\[0\\.11997, 0\\.22266\\] \\(33 of 200 trials\\).*\n== baseline: independent pairs ==\nbaseline independent pairs.*Joint failure rate \\(any UAV failed\\) +0\\.16500.*\nrow +delta +joint rate \\[Wilson 95 %\\].*\njoint +0\\.2 +0\\.1650 \\[0\\.1200, 0\\.2227\\] .*0\\.0750/0\\.1000 0\\.1000/0\\.1000\nindependent +0\\.2 +0\\.1650 \\[0\\.1200, 0\\.2227\\] .*\njoint vs independent pairs: sum of tour times \\+0\\.0 s \\(\\+0\\.0 %\\), makespan \\+0\\.0 s \\(\\+0\\.0 %\\), joint failure rate \\+0\\.00000. within delta: joint yes, independent yes\nwrote .*fleet_compare\\.csv\n$"
+  COMMAND ${RDV_PLAN} compare --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --trials 200 --seed 1 --out ${WORK}/fleet_compare)
+rdv_cli_case(fleet_compare_thresholds 2 ERR "^rdv_plan: error: --thresholds: the greedy baseline with the nearest UGV is not built for fleets \\(a UAV flies against the one UGV it is bound to\\). compare flies the joint planner and the independent pairs\n$"
+  COMMAND ${RDV_PLAN} compare --scenario ${CASES}/toy_fleet_2x1.json --thresholds 0.5)
+rdv_cli_case(fleet_compare_planner 2 ERR "The following arguments were not expected: joint --fleet-planner"
+  COMMAND ${RDV_PLAN} compare --scenario ${CASES}/toy_fleet_2x1.json --fleet-planner joint)
+rdv_cli_case(fleet_compare_single_pair 2 ERR "^rdv_plan: error: --fleet-binding: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} compare --scenario ${SC}/toy.json --fleet-binding search)
+# sweep: the joint planner at every delta (0: infeasible, a row that says so).
+rdv_cli_case(fleet_sweep_text 0
+  OUT "^fleet toy_fleet_2x1 \\(hash [0-9a-f]+\\): 2 UAVs, 1 UGV, joint planner, deltas 0 to 0\\.3 \\(3\\), seed 1, physical mode, 200 trials a delta, coupled.*\nrow +delta .*\n0 +infeasible \\(plan [0-9.]+ s\\)\n0\\.2 +0\\.2 +0\\.1650 \\[0\\.1200, 0\\.2227\\] .*\n0\\.3 +0\\.3 +0\\.[0-9]+ \\[0\\.[0-9]+, 0\\.[0-9]+\\] .*\nwrote .*fleet_sweep\\.csv"
+  COMMAND ${RDV_PLAN} sweep --scenario ${CASES}/toy_fleet_2x1.json --deltas 0,0.2,0.3 --trials 200 --seed 1 --out ${WORK}/fleet_sweep)
+rdv_cli_case(fleet_sweep_conflicts_independent 2 ERR "^rdv_plan: error: --fleet-conflicts: the independent-pairs baseline has no conflict rule \\(give --fleet-planner joint\\)\n$"
+  COMMAND ${RDV_PLAN} sweep --scenario ${CASES}/toy_fleet_2x1.json --deltas 0.2 --fleet-planner independent --fleet-conflicts ignore)
+rdv_cli_case(fleet_sweep_wrong_kind 2 ERR "^rdv_plan: error: --fleet-disturbance: \"uav1=ugv_stop:1:2\": uav1 is a UAV. \"ugv_stop:1:2\" disturbs a UGV\n$"
+  COMMAND ${RDV_PLAN} sweep --scenario ${CASES}/toy_fleet_2x1.json --fleet-disturbance uav1=ugv_stop:1:2)
+rdv_cli_case(fleet_sweep_single_pair 2 ERR "^rdv_plan: error: --fleet-planner: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} sweep --scenario ${SC}/toy.json --fleet-planner joint)
+# render: every UAV's tour and flights and every UGV's route on one map (gnuplot).
+rdv_cli_case(fleet_render 0 LINES 1
+  OUT "^trial 0: completed, sum of tour times 2876\\.5 s, makespan 1588\\.2 s, coupled, 2 UGV conflicts. wrote .*fleet_route\\.png\n$"
+  COMMAND ${RDV_PLAN} render --scenario ${CASES}/toy_fleet_2x1.json --delta 0.2 --seed 1 --out ${WORK}/fleet_route)
+rdv_cli_case(fleet_render_greedy 2 ERR "^rdv_plan: error: --greedy: the greedy baseline is not available on a fleet scenario yet\n$"
+  COMMAND ${RDV_PLAN} render --scenario ${CASES}/toy_fleet_2x1.json --greedy 0.4)
+rdv_cli_case(fleet_render_single_pair 2 ERR "^rdv_plan: error: --fleet-disturbance: the scenario is not a fleet"
+  COMMAND ${RDV_PLAN} render --scenario ${SC}/toy.json --fleet-disturbance ugv1=ugv_stop:1:2)
