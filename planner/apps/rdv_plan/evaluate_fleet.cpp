@@ -40,10 +40,7 @@ int run_evaluate_fleet(const EvaluateArgs& a) {
   check_fleet_options(a);
   const auto bar = common::terminal_progress(a.json);
   const common::Fleet fleet = load_fleet_with_overrides(a.plan);
-  const int n = fleet.uav_count();
-  pl::check_batch_size("--trials " + std::to_string(a.trials) + " for " + std::to_string(n) + " UAVs",
-                       static_cast<double>(a.trials) * n, sizeof(pl::TrialResult), max_memory_bytes(a.plan.max_memory),
-                       "use fewer trials, or raise --max-memory");
+  check_fleet_trials(fleet, a.trials, a.plan.max_memory);
   const double delta = fleet.planning.delta;
   const auto t0 = std::chrono::steady_clock::now();
   FleetPlanned p = plan_fleet_uavs(fleet, delta, a.plan, a.fleet, bar.get());

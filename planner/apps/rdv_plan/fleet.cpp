@@ -143,6 +143,13 @@ FleetDisturbances parse_fleet_disturbances(const std::vector<std::string>& given
   return out;
 }
 
+void check_fleet_trials(const common::Fleet& fleet, int trials, const std::string& max_memory) {
+  const int n = fleet.uav_count();
+  pl::check_batch_size("--trials " + std::to_string(trials) + " for " + std::to_string(n) + " UAVs",
+                       static_cast<double>(trials) * n, sizeof(pl::TrialResult), max_memory_bytes(max_memory),
+                       "use fewer trials, or raise --max-memory");
+}
+
 common::Fleet load_fleet_with_overrides(const PlanArgs& a) {
   common::Fleet fleet = common::load_fleet(a.sc.scenario);
   common::apply_overrides(fleet.planning, a.sc);

@@ -56,6 +56,10 @@ struct FleetDisturbances {
 };
 FleetDisturbances parse_fleet_disturbances(const std::vector<std::string>& given, const common::Fleet& fleet);
 
+/// The results of `trials` trials of every UAV of `fleet` are held in memory: checked against
+/// --max-memory before they are allocated.
+void check_fleet_trials(const common::Fleet& fleet, int trials, const std::string& max_memory);
+
 /// The fleet file of `a` with the planning overrides applied.
 common::Fleet load_fleet_with_overrides(const PlanArgs& a);
 

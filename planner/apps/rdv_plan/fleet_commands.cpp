@@ -137,10 +137,7 @@ int run_compare_fleet(const CompareArgs& a) {
                      "against the one UGV it is bound to); compare flies the joint planner and the independent pairs");
   const auto bar = common::terminal_progress(false);
   const common::Fleet fleet = load_fleet_with_overrides(a.plan);
-  const int n = fleet.uav_count();
-  pl::check_batch_size("--trials " + std::to_string(a.trials) + " for " + std::to_string(n) + " UAVs",
-                       static_cast<double>(a.trials) * n, sizeof(pl::TrialResult), max_memory_bytes(a.plan.max_memory),
-                       "use fewer trials, or raise --max-memory");
+  check_fleet_trials(fleet, a.trials, a.plan.max_memory);
   const double delta = fleet.planning.delta;
   struct Row {
     std::string name;
@@ -208,10 +205,7 @@ int run_sweep_fleet(const SweepArgs& a, const std::vector<double>& deltas) {
   refuse_pair_options(a.plan, "sweep");
   const auto bar = common::terminal_progress(false);
   common::Fleet fleet = load_fleet_with_overrides(a.plan);
-  const int n = fleet.uav_count();
-  pl::check_batch_size("--trials " + std::to_string(a.trials) + " for " + std::to_string(n) + " UAVs",
-                       static_cast<double>(a.trials) * n, sizeof(pl::TrialResult), max_memory_bytes(a.plan.max_memory),
-                       "use fewer trials, or raise --max-memory");
+  check_fleet_trials(fleet, a.trials, a.plan.max_memory);
   const FleetDisturbances dist = parse_fleet_disturbances(a.fleet.disturbances, fleet);  // a bad one before the first plan
   std::vector<std::string> ids;
   for (const auto& u : fleet.uavs) ids.push_back(u.id);
@@ -249,14 +243,9 @@ int run_sweep_fleet(const SweepArgs& a, const std::vector<double>& deltas) {
     std::fflush(stdout);
   }
   if (bar) bar->clear_outer();
-  o.close();
-  if (!o) throw StorageError("cannot write " + csv.string() + " (the disk may be full)");
-  const fs::path png = prefix + ".png";
-  const fs::path gp = prefix + ".gp";
-  write_text(gp, ms::fleet_sweep_gnuplot(fleet.name, a.fleet.joint() ? "joint" : "independent-pairs", a.trials, csv, png));
-  const bool plotted = ms::run_gnuplot(gp);
-  std::printf("wrote %s%s%s\n", csv.string().c_str(),
-              plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
+  plot_csv(o, csv, prefix, [&](const fs::path& png) {
+    return ms::fleet_sweep_gnuplot(fleet.name, a.fleet.joint() ? "joint" : "independent-pairs", a.trials, csv, png);
+  });
   return kExitOk;
 }
 

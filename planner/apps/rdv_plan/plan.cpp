@@ -7,6 +7,7 @@
 #include "rdv/common/durable_file.hpp"
 #include "rdv/mission/greedy.hpp"
 #include "rdv/mission/replanning.hpp"
+#include "rdv/mission/reporting.hpp"
 
 namespace rdv::cli {
 
@@ -155,6 +156,19 @@ std::vector<pl::TrialResult> run_trials(const ms::Decider& d, int trials, std::u
 }
 
 void write_text(const std::filesystem::path& path, const std::string& text) { common::write_file_atomically(path, text); }
+
+bool plot_csv(std::ofstream& csv_out, const std::filesystem::path& csv, const std::string& prefix,
+              const std::function<std::string(const std::filesystem::path& png)>& script) {
+  csv_out.close();
+  if (!csv_out) throw StorageError("cannot write " + csv.string() + " (the disk may be full)");
+  const std::filesystem::path png = prefix + ".png";
+  const std::filesystem::path gp = prefix + ".gp";
+  write_text(gp, script(png));
+  const bool plotted = mission::run_gnuplot(gp);
+  std::printf("wrote %s%s%s\n", csv.string().c_str(), plotted ? ", " : " (gnuplot failed: ",
+              plotted ? png.string().c_str() : gp.string().c_str());
+  return plotted;
+}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -99,6 +101,12 @@ inline std::string out_prefix(const std::string& out, const std::string& fallbac
 
 /// Writes `text` to `path` (a CSV file or a gnuplot script; gnuplot reports one it cannot read).
 void write_text(const std::filesystem::path& path, const std::string& text);
+
+/// Closes `csv_out`, a CSV file `csv` written row by row (StorageError when it was not all
+/// written), writes `script(png)` to PREFIX.gp and runs gnuplot on it into PREFIX.png, and prints
+/// "wrote CSV, PNG" (or that gnuplot failed, naming the script). Whether it plotted.
+bool plot_csv(std::ofstream& csv_out, const std::filesystem::path& csv, const std::string& prefix,
+              const std::function<std::string(const std::filesystem::path& png)>& script);
 
 /// Seconds since `t` on the steady clock.
 double seconds_since(std::chrono::steady_clock::time_point t);

@@ -124,14 +124,7 @@ int run_sweep(const SweepArgs& a) {
     std::fflush(stdout);
   }
   if (bar) bar->clear_outer();
-  o.close();
-  if (!o) throw StorageError("cannot write " + csv.string() + " (the disk may be full)");
-  const fs::path png = prefix + ".png";
-  const fs::path gp = prefix + ".gp";
-  write_text(gp, ms::sweep_gnuplot(world->scenario.name, a.trials, csv, png));
-  const bool plotted = ms::run_gnuplot(gp);
-  std::printf("wrote %s%s%s\n", csv.string().c_str(),
-              plotted ? ", " : " (gnuplot failed: ", plotted ? png.string().c_str() : gp.string().c_str());
+  plot_csv(o, csv, prefix, [&](const fs::path& png) { return ms::sweep_gnuplot(world->scenario.name, a.trials, csv, png); });
   return kExitOk;
 }
 

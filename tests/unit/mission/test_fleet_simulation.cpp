@@ -103,6 +103,14 @@ std::shared_ptr<const common::World> pair_world(const common::Fleet& f, int i, i
   return std::make_shared<const common::World>(f.pair(i, g));
 }
 
+/// The pair's exact solve at `delta`.
+planner::SolveResult solve_at(const std::shared_ptr<const common::World>& w, double delta) {
+  planner::SolveOptions o;
+  o.disc = planner::discretization_of(w->scenario);
+  o.delta = delta;
+  return planner::solve(w, o);
+}
+
 TEST(FleetCoupled, OneUavPerUgvFliesTheSinglePairTrials) {
   const auto fleet = toy_fleet(2, true);
   std::vector<std::unique_ptr<CmdpDecider>> deciders;
@@ -154,12 +162,8 @@ TEST(FleetCoupled, OneUavPerUgvFliesTheSinglePairTrials) {
 // `rdv_plan simulate` prints on a fleet) is the single-pair trial of simulate_trial with its
 // events: the same decisions, legs, detours and outcome, for the policy alone and replanning.
 TEST(FleetCoupled, AOneUavFleetRecordsTheSinglePairTrialsEvents) {
-  const auto fleet = toy_fleet(1, false);
-  const auto w = pair_world(fleet, 0, 0);
-  planner::SolveOptions o;
-  o.disc = planner::discretization_of(w->scenario);
-  o.delta = 0.2;
-  const auto r = planner::solve(w, o);
+  const auto w = pair_world(toy_fleet(1, false), 0, 0);
+  const auto r = solve_at(w, 0.2);
   ASSERT_EQ(r.status, planner::SolveStatus::kOptimal);
   const CmdpDecider alone(r.policy);
   ReplanOptions every;
@@ -314,10 +318,7 @@ TEST(FleetConflictRule, WindowsHoldEveryRendezvousTheSinglePairTrialsOrder) {
   // time and ends its use of the UGV (meeting + T) inside one of its windows.
   const auto fleet = toy_fleet(1, false);
   const auto w = pair_world(fleet, 0, 0);
-  planner::SolveOptions o;
-  o.disc = planner::discretization_of(w->scenario);
-  o.delta = 0.2;
-  const auto r = planner::solve(w, o);
+  const auto r = solve_at(w, 0.2);
   ASSERT_EQ(r.status, planner::SolveStatus::kOptimal);
   const auto windows = planner::rendezvous_windows(*r.model, *r.policy);
   ASSERT_FALSE(windows.empty());
