@@ -16,9 +16,7 @@
 
 #include "rdv/common/fleet.hpp"
 #include "rdv/planner/fleet_allocation.hpp"
-#include "rdv/planner/lagrangian.hpp"
-#include "rdv/planner/replan.hpp"
-#include "rdv/planner/solve.hpp"
+#include "replan_case.hpp"
 
 namespace {
 
@@ -82,10 +80,7 @@ BENCHMARK(BM_PlanFleet)
 /// A UAV of a fleet's joint plan at δ = 0.1: the largest pair model (the UAV with the most states).
 struct FleetUav {
   std::string name;
-  std::shared_ptr<const common::World> world;
-  planner::SolveResult result;
-  std::vector<double> risk_to_go;
-  std::vector<double> occupancy;
+  bench::Solved solved;
 };
 
 const FleetUav& fleet_uav(int i) {
@@ -98,10 +93,7 @@ const FleetUav& fleet_uav(int i) {
       if (plan.uavs[u].result.policy->state_count() > plan.uavs[best].result.policy->state_count()) best = u;
     slot = std::make_unique<FleetUav>();
     slot->name = fleet(i).uavs[best].id + "+" + fleet(i).ugvs[static_cast<std::size_t>(plan.uavs[best].ugv)].id;
-    slot->world = plan.uavs[best].world;
-    slot->result = plan.uavs[best].result;
-    slot->risk_to_go = planner::risk_to_go(*slot->result.model, slot->result.policy->probs);
-    planner::evaluate(*slot->result.model, slot->result.policy->probs, &slot->occupancy);
+    slot->solved = bench::solved_of(plan.uavs[best].world, plan.uavs[best].result);
   }
   return *slot;
 }
@@ -109,28 +101,8 @@ const FleetUav& fleet_uav(int i) {
 /// Args: the fleet, the tour node k of the decision (the state its policy occupies most there).
 void BM_FleetReplan(benchmark::State& state) {
   const FleetUav& u = fleet_uav(static_cast<int>(state.range(0)));
-  const int k = static_cast<int>(state.range(1));
-  const auto& m = *u.result.model;
-  int st = -1;
-  for (int s = m.layer_state_begin[static_cast<std::size_t>(k)]; s < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++s)
-    if (st < 0 || u.occupancy[static_cast<std::size_t>(s)] > u.occupancy[static_cast<std::size_t>(st)]) st = s;
-  const auto start = planner::state_start(*u.result.policy, st);
-  const double budget = u.risk_to_go[static_cast<std::size_t>(st)] * (1.0 + planner::kBudgetSlack);
-  planner::SolveOptions base;
-  base.disc = u.result.policy->disc;
-  planner::Replanner rp(u.world, base, 0);  // no cache: every iteration solves
-  planner::ReplanResult r;
-  double cpu = 0.0;
-  for (auto _ : state) {
-    const std::clock_t c0 = std::clock();
-    r = rp.solve(start, budget);
-    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    benchmark::DoNotOptimize(r.plan);
-  }
-  state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
-  state.counters["states"] = r.plan->policy->state_count();
-  state.counters["full_states"] = u.result.policy->state_count();
-  state.counters["budget"] = budget;
+  const auto r = bench::measure_replan(state, u.solved, static_cast<int>(state.range(1)));
+  state.counters["full_states"] = u.solved.result.policy->state_count();
   state.SetLabel(std::string(kFleets[state.range(0)]) + " " + u.name + " " + r.solver);
 }
 BENCHMARK(BM_FleetReplan)

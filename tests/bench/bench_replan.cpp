@@ -11,68 +11,29 @@
 #include <string>
 #include <vector>
 
-#include "rdv/planner/lagrangian.hpp"
-#include "rdv/planner/replan.hpp"
-#include "rdv/planner/solve.hpp"
+#include "replan_case.hpp"
 
 namespace {
 
 using namespace rdv;
-
-struct Solved {
-  std::shared_ptr<const common::World> world;
-  planner::SolveResult result;
-  std::vector<double> risk_to_go;
-  std::vector<double> occupancy;
-};
+using bench::busiest_state;
+using bench::Solved;
 
 const Solved& solved() {
   static const Solved s = [] {
-    Solved out;
-    out.world = std::make_shared<const common::World>(
+    auto world = std::make_shared<const common::World>(
         common::load_scenario(std::string(RDV_SCENARIO_DIR) + "/isr_paper.json"));
     planner::SolveOptions o;
     o.delta = 0.1;
-    o.disc = planner::discretization_of(out.world->scenario);
-    out.result = planner::solve(out.world, o);
-    out.risk_to_go = planner::risk_to_go(*out.result.model, out.result.policy->probs);
-    planner::evaluate(*out.result.model, out.result.policy->probs, &out.occupancy);
-    return out;
+    o.disc = planner::discretization_of(world->scenario);
+    auto r = planner::solve(world, o);
+    return bench::solved_of(std::move(world), std::move(r));
   }();
   return s;
 }
 
-/// The state of epoch k the policy occupies most.
-int busiest_state(const Solved& s, int k) {
-  const auto& m = *s.result.model;
-  int best = -1;
-  for (int st = m.layer_state_begin[static_cast<std::size_t>(k)]; st < m.layer_state_begin[static_cast<std::size_t>(k) + 1]; ++st)
-    if (best < 0 || s.occupancy[static_cast<std::size_t>(st)] > s.occupancy[static_cast<std::size_t>(best)]) best = st;
-  return best;
-}
-
 void BM_Replan(benchmark::State& state) {
-  const Solved& s = solved();
-  const int k = static_cast<int>(state.range(0));
-  const int st = busiest_state(s, k);
-  const auto start = planner::state_start(*s.result.policy, st);
-  const double budget = s.risk_to_go[static_cast<std::size_t>(st)] * (1.0 + planner::kBudgetSlack);
-  planner::SolveOptions base;
-  base.disc = s.result.policy->disc;
-  planner::Replanner rp(s.world, base, 0);  // no cache: every iteration solves
-  planner::ReplanResult r;
-  double cpu = 0.0;  // both threads (the column CPU is the main thread's)
-  for (auto _ : state) {
-    const std::clock_t c0 = std::clock();
-    r = rp.solve(start, budget);
-    cpu += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    benchmark::DoNotOptimize(r.plan);
-  }
-  state.counters["process_cpu_s"] = cpu / static_cast<double>(state.iterations());
-  state.counters["states"] = r.plan->policy->state_count();
-  state.counters["risk"] = r.risk;
-  state.counters["time_s"] = r.expected_time_s;
-  state.counters["budget"] = budget;
+  const auto r = bench::measure_replan(state, solved(), static_cast<int>(state.range(0)));
   state.SetLabel(r.solver);
 }
 BENCHMARK(BM_Replan)->Arg(1)->Arg(3)->Arg(6)->Arg(10)->Arg(15)->Arg(18)->Unit(benchmark::kMillisecond)->Iterations(1);
