@@ -121,7 +121,8 @@ ugv="$build/bin/rdv_ugv_agent"
 
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
-rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state" "$out/view.log" "$out/discovery_server.log"
+rm -rf "$out/summary.json" "$out/mission_log.jsonl" "$out/route.png" "$out/state" "$out/view.log" "$out/discovery_server.log" \
+  "$out/policy.json" "$out"/uav_*.log "$out"/ugv_*.log
 
 # A fresh DDS domain unless --domain says which: one whose RTPS discovery port
 # (7400 + 250 d + 10) nobody has bound.
@@ -135,10 +136,27 @@ if [ -z "$domain" ]; then
 fi
 team="mission-$$"
 
-args=(--scenario "$scenario")
-[ -n "$delta" ] && args+=(--delta "$delta")
-echo "run_mission: solving $(basename "$scenario")${delta:+ at delta $delta}"
-"$plan" solve "${args[@]}" --out "$out/policy.json" | sed 's/^/  /'
+# A fleet scenario (docs/scenario.md, "Fleets"): one agent per vehicle it lists, the planner plans
+# the fleet jointly itself; a single pair: the policy solved here.
+fleet=0
+uav_ids=(uav1)
+ugv_ids=(ugv1)
+validated="$("$plan" validate --scenario "$scenario")" || exit 1
+if grep -q 'valid fleet scenario' <<< "$validated"; then
+  fleet=1
+  read -r -a uav_ids <<< "$(awk '$1 == "UAV" { printf "%s ", $2 }' <<< "$validated")"
+  read -r -a ugv_ids <<< "$(awk '$1 == "UGV" { printf "%s ", $2 }' <<< "$validated")"
+  echo "run_mission: fleet $(basename "$scenario"): UAVs ${uav_ids[*]}, UGVs ${ugv_ids[*]}; rdv_planner plans it jointly${delta:+ at delta $delta}"
+  if [ "$view" = 1 ] || [ ${#disturbances[@]} -gt 0 ]; then
+    echo "run_mission: --view and --disturbance do not take a fleet yet (docs/distributed.md, \"Fleets\")" >&2
+    exit 2
+  fi
+else
+  args=(--scenario "$scenario")
+  [ -n "$delta" ] && args+=(--delta "$delta")
+  echo "run_mission: solving $(basename "$scenario")${delta:+ at delta $delta}"
+  "$plan" solve "${args[@]}" --out "$out/policy.json" | sed 's/^/  /'
+fi
 
 # Children run in their own process groups (setsid); the trap kills every group on any exit.
 pids=()
@@ -213,7 +231,9 @@ else
   if [ -z "$security" ]; then  # throw-away credentials for this mission only
     security="$out/credentials"
     rm -rf "$security"
-    ./launch_scripts/make_credentials.sh --out "$security" --team "$team" --days 2 | sed 's/^/  /'
+    fleet_ids=()
+    [ "$fleet" = 1 ] && fleet_ids=(--uavs "${uav_ids[*]}" --ugvs "${ugv_ids[*]}")  # one identity per vehicle
+    ./launch_scripts/make_credentials.sh --out "$security" --team "$team" --days 2 ${fleet_ids[@]+"${fleet_ids[@]}"} | sed 's/^/  /'
   fi
   common+=(--security "$security")
   security_note="DDS-Security on ($security)"
@@ -224,7 +244,7 @@ if [ -z "$timeout" ]; then
   if awk -v x="$time_scale" 'BEGIN { exit !(x + 0 == 0) }'; then
     timeout=300
   else
-    expected=$(grep -o '"expected_time_s":[0-9.eE+-]*' "$out/policy.json" | head -1 | cut -d: -f2)
+    expected=$(grep -o '"expected_time_s":[0-9.eE+-]*' "$out/policy.json" 2>/dev/null | head -1 | cut -d: -f2 || true)
     timeout=$(awk -v e="${expected:-10000}" -v x="$time_scale" 'BEGIN { printf "%d", 4 * e / x + 120 }')
   fi
 fi
@@ -249,13 +269,27 @@ if [ "$view" = 1 ]; then
   echo "run_mission: live view at $view_url"
 fi
 start_vehicles() {
+  if [ "$fleet" = 1 ]; then  # one agent per vehicle, its log uav_ID.log / ugv_ID.log
+    local id
+    for id in "${uav_ids[@]}"; do
+      setsid "$uav" "${common[@]}" --uav-id "$id" --planner-wait 120 --state-dir "$out/state" > "$out/uav_$id.log" 2>&1 &
+      pids+=($!)
+    done
+    for id in "${ugv_ids[@]}"; do
+      setsid "$ugv" "${common[@]}" --ugv-id "$id" --planner-wait 120 --state-dir "$out/state" > "$out/ugv_$id.log" 2>&1 &
+      pids+=($!)
+    done
+    return
+  fi
   setsid "$uav" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/uav.log" 2>&1 &
   pids+=($!)
   setsid "$ugv" "${common[@]}" ${disturbances[@]+"${disturbances[@]}"} --planner-wait 120 --state-dir "$out/state" > "$out/ugv.log" 2>&1 &
   pids+=($!)
 }
 start_planner() {
-  setsid "$planner" "${common[@]}" --policy "$out/policy.json" --seed "$seed" --time-scale "$time_scale" \
+  local policy=(--policy "$out/policy.json")
+  if [ "$fleet" = 1 ]; then policy=(); [ -n "$delta" ] && policy=(--delta "$delta"); fi
+  setsid "$planner" "${common[@]}" "${policy[@]}" --seed "$seed" --time-scale "$time_scale" \
     --out "$out" "${timeout_args[@]}" ${disturbances[@]+"${disturbances[@]}"} > "$out/planner.log" 2>&1 &
   planner_pid=$!
   pids+=($planner_pid)
@@ -290,6 +324,23 @@ if [ ! -f "$out/summary.json" ]; then
   printf '{\n  "outcome": "planner_lost",\n  "seed": %s,\n  "reason": "rdv_planner exited with %s before writing a summary"\n}\n' \
     "$seed" "$planner_rc" > "$out/summary.json"
   exit 1
+fi
+
+if [ "$fleet" = 1 ]; then
+  # A fleet's summary: the fleet's figures, then each UAV's (docs/distributed.md, "Fleets").
+  echo "run_mission: summary ($out/summary.json):"
+  grep -E '^  "(outcome|reason|sum_time_s|makespan_s|rendezvous_count|decisions|seed|delta)"' "$out/summary.json" |
+    sed 's/^ /  /; s/,$//'
+  awk '/^    {/ { u = ""; o = ""; t = ""; r = "" }
+       /^      "uav_id"/ { u = $2 } /^      "outcome"/ { o = $2 } /^      "total_time_s"/ { t = $2 }
+       /^      "rendezvous_count"/ { r = $2 }
+       /^    }/ && u != "" { gsub(/[",]/, "", u); gsub(/[",]/, "", o); gsub(/,/, "", t); gsub(/,/, "", r);
+                          printf "run_mission:   %s %s, total time %.3f s, %d rendezvous\n", u, o, t, r }' "$out/summary.json"
+  logs="planner.log"
+  for id in "${uav_ids[@]}"; do logs+=" uav_$id.log"; done
+  for id in "${ugv_ids[@]}"; do logs+=" ugv_$id.log"; done
+  echo "run_mission: logs $logs mission_log.jsonl in $out"
+  case "$planner_rc" in 0) exit 0 ;; 2) exit 2 ;; *) exit 1 ;; esac
 fi
 
 # Route map of the mission flown.

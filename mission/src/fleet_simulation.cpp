@@ -6,6 +6,7 @@
 
 #include "rdv/common/error.hpp"
 #include "rdv/common/mission_physics.hpp"
+#include "rdv/mission/fleet_mission.hpp"
 #include "rdv/mission/mission_planner.hpp"
 #include "rdv/mission/simulation.hpp"
 #include "rdv/mission/sync_bus.hpp"
@@ -32,8 +33,9 @@ struct ChargerFree {
 };
 using FleetBus = SyncBus<Of<uav::StateReport>, Of<UavOutcome>, Of<ChargerFree>>;
 
-MissionConfig uav_config(const FleetSimUav& u, const FleetSimUgv& g, std::uint64_t trial) {
+MissionConfig uav_config(const FleetSimUav& u, int index, const FleetSimUgv& g, std::uint64_t trial) {
   MissionConfig c;
+  c.plan_id_base = fleet_plan_id_base(index);  // as the planner process numbers a fleet UAV's plans
   c.uav_id = u.uav_id;
   c.ugv_id = g.id;
   c.seed = u.seed;
@@ -126,7 +128,7 @@ class FleetMission {
                         },
                     .on_waiting_for_charger = {}},
                    /*await_charger=*/true),
-          planner(*spec.decider, uav_config(spec, m.setup_.ugvs[static_cast<std::size_t>(spec.ugv)], trial),
+          planner(*spec.decider, uav_config(spec, index, m.setup_.ugvs[static_cast<std::size_t>(spec.ugv)], trial),
                   // Carried out at once: the UGV's order is committed before any other UAV's
                   // decision point is answered (the decisions of one sim time in turn).
                   {.send_command = [&m, index](const CommandOut& c) { m.on_command(index, c); },

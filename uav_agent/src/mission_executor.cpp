@@ -151,6 +151,7 @@ std::string MissionExecutor::on_command(const Command& c) {
   rv_v_ = v;
   rv_open_ = await_charger_;
   rv_charger_ = !await_charger_;
+  rv_charger_s_ = 0.0;
   rv_waiting_ = false;
   rv_active_ = true;
   report(Phase::kFlyingToRendezvous);
@@ -169,7 +170,15 @@ std::string MissionExecutor::on_command(const Command& c) {
     vehicle_.wait_until(rv_meet_s_, [this] {
       if (stopped_) return;
       if (rv_charger_) {
-        charge();
+        if (rv_charger_s_ <= rv_meet_s_) {  // there first (a single pair's UGV always is)
+          charge();
+          return;
+        }
+        // Reported before the meet time came, free for this UAV only later (a fleet's UGV
+        // charging another UAV first): the charge starts then.
+        vehicle_.wait_until(rv_charger_s_, [this] {
+          if (!stopped_) charge();
+        });
         return;
       }
       rv_waiting_ = true;  // on_charger_arrived charges, or charger_missing ends the mission
@@ -201,6 +210,7 @@ std::string MissionExecutor::on_charger_arrived(const std::string& node, double 
   if (!std::isfinite(t_s)) return "non-finite arrival time";
   if (rv_charger_) return "the charger's arrival at " + node + " is known already";
   rv_charger_ = true;
+  rv_charger_s_ = t_s;
   if (rv_waiting_) {
     rv_waiting_ = false;
     vehicle_.wait_until(t_s, [this] {

@@ -673,6 +673,21 @@ TEST(MissionExecutor, AwaitingTheChargerAnArrivalAfterTheMeetChargesFromTheArriv
   EXPECT_EQ(h.exec->on_charger_arrived("n1", arrival), "no rendezvous is under way");
 }
 
+// A fleet's UGV reports at once, before this UAV's meet time, when its charger frees for this UAV
+// only after it (another UAV charging first): the charge starts at that later time, not at the meet.
+TEST(MissionExecutor, AwaitingTheChargerAnArrivalReportedEarlyForALaterTimeChargesFromThatTime) {
+  ChargerHarness h;
+  const double free_at = 700.0;  // after the meet time (400 s), reported before it
+  EXPECT_EQ(h.exec->on_charger_arrived("n1", free_at), "");
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), ChargerHarness::kMeet);
+  EXPECT_FALSE(h.charged()) << "not at the meet time: the charger is not free before 700 s";
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), free_at);
+  ASSERT_EQ(h.events.size(), 6u);
+  expect_status(h.events[4], RendezvousStatus::kCharging, 0, free_at, "n1");
+  EXPECT_DOUBLE_EQ(h.sched.run_one(), free_at + h.sc.recharge_s);
+  expect_status(h.events[6], RendezvousStatus::kDone, 0, free_at + h.sc.recharge_s, "n1");
+}
+
 TEST(MissionExecutor, AwaitingTheChargerAnArrivalElsewhereOrWithoutARendezvousIsIgnored) {
   {
     Harness h(toy(), 4, {}, true);

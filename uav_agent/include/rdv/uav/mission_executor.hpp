@@ -113,7 +113,8 @@ class MissionExecutor {
 
   /// The UGV planned to meet the UAV reports its arrival at road node `node` at its sim time
   /// `t_s`. The UAV starts charging only after it (docs/distributed.md, "A charge needs a
-  /// charger"): at the meet time when the UGV came first, otherwise from max(t_s, now). Returns
+  /// charger"): at max(the meet time, t_s), whether the report comes before the UAV is there (a
+  /// fleet's UGV reports at once when its charger frees later for this UAV) or after. Returns
   /// an empty string when taken, otherwise why it was ignored (no rendezvous under way, another
   /// node, a non-finite time); an ignored arrival changes nothing.
   std::string on_charger_arrived(const std::string& node, double t_s);
@@ -172,6 +173,7 @@ class MissionExecutor {
   double rv_v_ = 0.0;
   bool rv_open_ = false;
   bool rv_charger_ = false;
+  double rv_charger_s_ = 0.0;  ///< the sim time the UGV reported it is there for this UAV
   bool rv_waiting_ = false;
   bool rv_active_ = false;  ///< from a rendezvous command until its charge is done
 };
