@@ -27,10 +27,13 @@ gtest_discover_tests(test_mission_integration
 
 # The mission in other settings, on the shared fixture (mission_fixture.hpp): across three
 # network namespaces (launch_scripts/netns_hosts.sh; needs root and ip netns, skipped with the
-# reason otherwise; RUN_SERIAL as they create and cut links), and with DDS-Security.
-foreach(t netns security)
+# reason otherwise; RUN_SERIAL as they create and cut links), with DDS-Security, and a fleet
+# (fleet_test.cpp, its own fixture of one process per vehicle).
+foreach(t netns security fleet)
   if(t STREQUAL "netns")
     set(src netns_test.cpp)
+  elseif(t STREQUAL "fleet")
+    set(src fleet_test.cpp)
   else()
     set(src security_mission_test.cpp)
   endif()
@@ -51,6 +54,11 @@ gtest_discover_tests(test_netns_integration
   TEST_PREFIX "integration.netns."
   DISCOVERY_TIMEOUT 30
   PROPERTIES LABELS "integration;netns" TIMEOUT 180 RUN_SERIAL TRUE)
+# A fleet as processes (fleet_test.cpp): one agent per vehicle, secure with one identity each.
+gtest_discover_tests(test_fleet_integration
+  TEST_PREFIX "integration."
+  DISCOVERY_TIMEOUT 30
+  PROPERTIES LABELS "integration;fleet" TIMEOUT 180)
 gtest_discover_tests(test_security_integration
   TEST_PREFIX "integration.security."
   DISCOVERY_TIMEOUT 30
