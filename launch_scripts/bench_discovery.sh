@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Discovery benchmark: N teams of the single-pair scenario (planner + UAV + UGV each, 3 N
-# processes) on ONE DDS domain on this machine, with simple discovery (the loopback transport's
+# Discovery benchmark: N teams of a scenario (a single pair: planner + UAV + UGV, 3 N processes; a
+# fleet, docs/distributed.md "Fleets": the planner and one agent per vehicle, e.g. 6 N for
+# isr_fleet_3x2) on ONE DDS domain on this machine, with simple discovery (the loopback transport's
 # unicast probing of --max-initial-peers participant ids) or through a Fast DDS Discovery Server
 # (fast-discovery-server on 127.0.0.1, every process its client). Per process: CPU time (user +
 # system) and peak RSS from GNU time (the server's from /proc before it is stopped); per team: discovery time, from the start of the team's
@@ -10,7 +11,8 @@
 #                                          [--max-initial-peers M] [--scenario F] [--secure]
 #                                          [--timeout S] [--out DIR]
 #   --teams N (default 1), --runs R (default 3), --discovery (default simple),
-#   --max-initial-peers M: simple discovery's probed ids (default: 3 N + 2, what N teams need),
+#   --max-initial-peers M: simple discovery's probed ids (default: N x the team's processes + 2, what
+#   N teams need),
 #   --scenario F (default scenarios/isr_paper.json), --secure: DDS-Security (one credentials
 #   folder per team, launch_scripts/make_credentials.sh); default insecure.
 #   --timeout S: wall-clock limit of one run (default 300 s); processes still running are killed
@@ -49,12 +51,23 @@ for v in teams runs timeout; do
   case "${!v}" in ''|*[!0-9]*|0) echo "bench_discovery: --${v} must be a positive integer, got ${!v}" >&2; exit 2 ;; esac
 done
 case "$discovery" in simple|server) ;; *) echo "bench_discovery: --discovery must be simple or server, got $discovery" >&2; exit 2 ;; esac
-[ -n "$mip" ] || mip=$((3 * teams + 2))
 [ -f "$scenario" ] || { echo "bench_discovery: --scenario $scenario: no such file" >&2; exit 2; }
 scenario="$(cd "$(dirname "$scenario")" && pwd)/$(basename "$scenario")"
 for b in rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent; do
   [ -x "$build/bin/$b" ] || { echo "bench_discovery: $build/bin/$b missing (launch_scripts/build.sh)" >&2; exit 1; }
 done
+# The team's vehicles: a fleet's by id (rdv_plan validate lists them), a single pair's UAV and UGV.
+fleet=0
+uav_ids=(uav1)
+ugv_ids=(ugv1)
+validated="$("$build/bin/rdv_plan" validate --scenario "$scenario")" || exit 1
+if grep -q 'valid fleet scenario' <<< "$validated"; then
+  fleet=1
+  read -r -a uav_ids <<< "$(awk '$1 == "UAV" { printf "%s ", $2 }' <<< "$validated")"
+  read -r -a ugv_ids <<< "$(awk '$1 == "UGV" { printf "%s ", $2 }' <<< "$validated")"
+fi
+per_team=$((1 + ${#uav_ids[@]} + ${#ugv_ids[@]}))
+[ -n "$mip" ] || mip=$((per_team * teams + 2))
 [ -x /usr/bin/time ] || { echo "bench_discovery: /usr/bin/time (GNU time, Debian package time) is missing" >&2; exit 1; }
 server_bin=""
 if [ "$discovery" = server ]; then
@@ -77,8 +90,12 @@ free_domain() {
   return 1
 }
 
-policy="$out/policy.json"
-[ -f "$policy" ] || "$build/bin/rdv_plan" solve --scenario "$scenario" --out "$policy" > "$out/solve.log"
+policy_args=()  # a fleet's planner plans it itself
+if [ "$fleet" = 0 ]; then
+  policy="$out/policy.json"
+  [ -f "$policy" ] || "$build/bin/rdv_plan" solve --scenario "$scenario" --out "$policy" > "$out/solve.log"
+  policy_args=(--policy "$policy")
+fi
 
 group_pids=()
 ds_pid=""
@@ -96,7 +113,7 @@ stamp() { while IFS= read -r line; do printf '%s %s\n' "$EPOCHREALTIME" "$line";
 median() { sort -g | awk '{ v[NR] = $1 } END { if (NR == 0) { print "nan"; exit } if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 
 ok=1
-echo "bench_discovery: $teams team(s) of $(basename "$scenario"), $discovery discovery$([ "$discovery" = simple ] && echo " (--max-initial-peers $mip)"), $([ "$secure" = 1 ] && echo secure || echo insecure), $runs run(s); load: $(uptime | sed 's/.*load average/load average/')"
+echo "bench_discovery: $teams team(s) of $(basename "$scenario") ($per_team processes each), $discovery discovery$([ "$discovery" = simple ] && echo " (--max-initial-peers $mip)"), $([ "$secure" = 1 ] && echo secure || echo insecure), $runs run(s); load: $(uptime | sed 's/.*load average/load average/')"
 for r in $(seq 1 "$runs"); do
   rd="$out/run$r"
   rm -rf "$rd"
@@ -128,18 +145,26 @@ for r in $(seq 1 "$runs"); do
     mkdir -p "$td/state"
     sec=()
     if [ "$secure" = 1 ]; then
-      "$root/launch_scripts/make_credentials.sh" --out "$td/credentials" --team "$team" --days 1 > /dev/null
+      ids=()
+      [ "$fleet" = 1 ] && ids=(--uavs "${uav_ids[*]}" --ugvs "${ugv_ids[*]}")
+      "$root/launch_scripts/make_credentials.sh" --out "$td/credentials" --team "$team" --days 1 ${ids[@]+"${ids[@]}"} > /dev/null
       sec=(--security "$td/credentials")
     fi
     common=(--scenario "$scenario" --team "$team" --domain "$domain" ${sec[@]+"${sec[@]}"} "${ds_args[@]}")
     t_start[$t]=$EPOCHREALTIME
     for role in uav ugv; do
-      setsid /usr/bin/time -f "%e %U %S %M" -o "$td/$role.time" "$build/bin/rdv_${role}_agent" "${common[@]}" \
-        --planner-wait 120 --state-dir "$td/state" > "$td/$role.log" 2>&1 &
-      group_pids+=($!)
+      ids_var="${role}_ids[@]"
+      for id in "${!ids_var}"; do
+        # One agent per vehicle: uav.uav1.time, ... (a single pair's with its default id).
+        id_arg=()
+        [ "$fleet" = 1 ] && id_arg=(--"$role"-id "$id")
+        setsid /usr/bin/time -f "%e %U %S %M" -o "$td/$role.$id.time" "$build/bin/rdv_${role}_agent" "${common[@]}" \
+          ${id_arg[@]+"${id_arg[@]}"} --planner-wait 120 --state-dir "$td/state" > "$td/$role.$id.log" 2>&1 &
+        group_pids+=($!)
+      done
     done
     setsid /usr/bin/time -f "%e %U %S %M" -o "$td/planner.time" "$build/bin/rdv_planner" "${common[@]}" \
-      --policy "$policy" --seed "$t" --out "$td" --timeout "$timeout" --peer-wait 120 < /dev/null \
+      ${policy_args[@]+"${policy_args[@]}"} --seed "$t" --out "$td" --timeout "$timeout" --peer-wait 120 < /dev/null \
       > >(stamp "$td/planner.log") 2>&1 &
     group_pids+=($!)
   done
@@ -174,9 +199,11 @@ for r in $(seq 1 "$runs"); do
     outcome=$(grep -o '"outcome": *"[a-z_]*"' "$td/summary.json" 2>/dev/null | head -1 | sed 's/.*"\([a-z_]*\)"$/\1/' || true)
     [ -n "$outcome" ] || outcome=none
     { [ "$dt" = nan ] || [ "$outcome" != completed ] && [ "$outcome" != uav_depleted ]; } && ok=0
-    for role in planner uav ugv; do
-      read -r _el us sy rss < <(grep -E '^[0-9.]+ [0-9.]+ [0-9.]+ [0-9]+$' "$td/$role.time" 2>/dev/null || echo "nan nan nan nan")
-      code=$(grep -o 'exited with non-zero status [0-9]*' "$td/$role.time" 2>/dev/null | grep -o '[0-9]*$' || echo 0)
+    for f in "$td/planner.time" "$td"/uav.*.time "$td"/ugv.*.time; do
+      role="$(basename "$f" .time)"
+      role="${role%%.*}"  # the kind: planner, uav, ugv
+      read -r _el us sy rss < <(grep -E '^[0-9.]+ [0-9.]+ [0-9.]+ [0-9]+$' "$f" 2>/dev/null || echo "nan nan nan nan")
+      code=$(grep -o 'exited with non-zero status [0-9]*' "$f" 2>/dev/null | grep -o '[0-9]*$' || echo 0)
       cpu=$(awk -v u="$us" -v s="$sy" 'BEGIN { printf "%.2f", u + s }')
       echo "$r,$t,$role,$discovery,$teams,$mip,$dt,$cpu,$rss,$code,$outcome" >> "$csv"
     done

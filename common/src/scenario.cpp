@@ -562,8 +562,9 @@ Scenario parse_scenario(const json& j) {
   if (is_fleet_document(j)) {
     const Fleet f = parse_fleet_form(root);
     fail("", "a fleet of " + plural(f.uavs.size(), "UAV", "UAVs") + " and " + plural(f.ugvs.size(), "UGV", "UGVs") +
-                 " (\"uavs\", \"ugvs\"), where one UAV and one UGV (\"uav\", \"ugv\") are read: only rdv_plan validate "
-                 "and rdv_plan evaluate read fleets so far (docs/scenario.md, \"Fleets\")");
+                 " (\"uavs\", \"ugvs\"), where one UAV and one UGV (\"uav\", \"ugv\") are read: this command takes one "
+                 "pair; fleets are read by rdv_plan validate, simulate, evaluate, compare, sweep and render, by "
+                 "rdv_planner and by the agents (docs/scenario.md, \"Fleets\")");
   }
   return parse_single(root);
 }

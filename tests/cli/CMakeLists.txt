@@ -377,7 +377,7 @@ rdv_cli_case(fleet_validate_8x3 0 LINES 12
   COMMAND ${RDV_PLAN} validate --scenario ${SC}/fleet_8x3.json)
 rdv_cli_case(fleet_both_forms 1 ERR "toy_fleet_both_forms.json: \\(root\\): holds both the single form \\(\"uav\", \"ugv\"\\) and the fleet form \\(\"uavs\", \"ugvs\"\\): a scenario lists one UAV and one UGV, or a fleet, not both"
   COMMAND ${RDV_PLAN} validate --scenario ${CASES}/toy_fleet_both_forms.json)
-rdv_cli_case(fleet_solve_refused 1 ERR "isr_fleet_3x2.json: \\(root\\): a fleet of 3 UAVs and 2 UGVs \\(\"uavs\", \"ugvs\"\\), where one UAV and one UGV \\(\"uav\", \"ugv\"\\) are read: only rdv_plan validate and rdv_plan evaluate read fleets so far"
+rdv_cli_case(fleet_solve_refused 1 ERR "isr_fleet_3x2.json: \\(root\\): a fleet of 3 UAVs and 2 UGVs \\(\"uavs\", \"ugvs\"\\), where one UAV and one UGV \\(\"uav\", \"ugv\"\\) are read: this command takes one pair. fleets are read by rdv_plan validate, simulate, evaluate, compare, sweep and render, by rdv_planner and by the agents"
   COMMAND ${RDV_PLAN} solve --scenario ${SC}/isr_fleet_3x2.json)
 rdv_cli_case(fleet_evaluate_json 0 LINES 1
   OUT "^\\{.*\"baseline\":\"independent_pairs\",.*\"delta\":0\\.2,.*\"joint_failure_rate_ci95\":\\[0\\.1199[0-9]+,0\\.2226[0-9]+\\],\"joint_failures\":33,.*\"pair_delta\":0\\.1,.*\"total_wall_s\":[0-9.e-]+,\"trials\":200,\"uavs\":.\\{.*\"uav\":\"uav1\",\"uav_delta\":0\\.1,\"ugv\":\"ugv1\".*\"uav\":\"uav2\",\"uav_delta\":0\\.1,\"ugv\":\"ugv1\".*\"ugvs\":.\\{\"avg_rendezvous\":[0-9.]+,\"shared\":true,\"uavs\":.\"uav1\",\"uav2\".,\"ugv\":\"ugv1\"\\}.\\}\n$"

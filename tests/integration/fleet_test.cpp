@@ -3,7 +3,7 @@
 // vehicle, make_credentials.sh --uavs --ugvs). Each UAV's mission equals its part of
 // `rdv_plan simulate` on the fleet (the coupled trial: the same binding, δ_i, seeds, and the
 // UGVs shared in the same order) — event-driven, and paced with any one vehicle killed and
-// restarted. A vehicle's identity speaks only for itself.
+// restarted, and the planner too. A vehicle's identity speaks only for itself.
 #include <csignal>
 #include <string>
 #include <vector>
@@ -26,12 +26,16 @@ struct FleetSpec {
   std::uint64_t seed = 1;
   double time_scale = 0.0;
   bool secure = true;
+  std::string team_suffix;  ///< another team of the same test (its own folder and team id, the same domain)
 };
 
 /// The processes of one fleet mission, each restartable with its very command line.
 class FleetMission {
  public:
-  explicit FleetMission(FleetSpec s) : spec_(std::move(s)), dir_(work_dir()), team_(test_team()) {
+  explicit FleetMission(FleetSpec s)
+      : spec_(std::move(s)),
+        dir_(work_dir(spec_.team_suffix.empty() ? std::string() : "." + spec_.team_suffix)),
+        team_(test_team() + spec_.team_suffix) {
     common_ = {"--scenario", fleet_scenario(spec_.scenario), "--team", team_, "--domain", std::to_string(domain_),
                "--lease", std::to_string(kLease)};
     if (spec_.secure) {
@@ -94,7 +98,7 @@ class FleetMission {
       if (line.find("\"kind\":\"decision\"") == std::string::npos) continue;
       try {
         const json r = json::parse(line);
-        if (r.value("uav", "") == uav && r.value("k", -1) == k) return true;
+        if (r.value("fleet_uav", "") == uav && r.value("k", -1) == k) return true;
       } catch (const json::exception&) {  // a line being written
       }
     }
@@ -174,9 +178,10 @@ INSTANTIATE_TEST_SUITE_P(Fleet, FleetEqualsTheCoupledTrial,
                            return info.param.scenario + "_seed" + std::to_string(info.param.seed);
                          });
 
-// Paced (200x: the toy fleet's 1588 s in about 8 s), a vehicle killed (SIGKILL) right after a
-// decision of uav2 and restarted at once with its command line: it resumes from its checkpoint and
-// the mission is the uninterrupted one.
+// Paced (200x: the toy fleet's 1588 s in about 8 s), a vehicle or the planner killed (SIGKILL)
+// right after a decision of uav2 and restarted at once with its command line: it resumes (a vehicle
+// from its checkpoint, the planner from its mission log, every UAV's core replaying its own
+// records) and the mission is the uninterrupted one.
 class FleetKill : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FleetKill, AVehicleKilledAndRestartedResumesTheSameMission) {
@@ -192,11 +197,11 @@ TEST_P(FleetKill, AVehicleKilledAndRestartedResumesTheSameMission) {
   EXPECT_EQ(*rc, -SIGKILL);
   m.start(victim);
   m.expect_exits();
-  EXPECT_TRUE(m.proc(victim).output_contains("resum")) << m.proc(victim).output();
+  EXPECT_TRUE(m.proc(victim).output_contains(victim == "planner" ? "restarted (run 2)" : "resum")) << m.proc(victim).output();
   expect_same_fleet(m.summary(), m.simulate());
 }
 
-INSTANTIATE_TEST_SUITE_P(Fleet, FleetKill, ::testing::Values("uav1", "uav2", "ugv1"),
+INSTANTIATE_TEST_SUITE_P(Fleet, FleetKill, ::testing::Values("uav1", "uav2", "ugv1", "planner"),
                          [](const auto& info) { return info.param; });
 
 // Under DDS-Security each vehicle authenticates as itself: uav2's identity naming itself uav1 is
@@ -218,9 +223,28 @@ TEST(Fleet, AUavsIdentityCannotSpeakForAnotherUav) {
   impostor.kill_now();
 }
 
-// A fleet's planner does not resume a mission yet: a second run on the same --out says so in one
+// Two fleet teams on one domain (docs/distributed.md, "Teams"), without DDS-Security so that every
+// process sees the other team's samples: each flies its own mission, as if alone.
+TEST(Fleet, TwoFleetTeamsOnOneDomainFlyTheirOwnMissions) {
+  FleetSpec a;
+  a.secure = false;
+  a.team_suffix = "A";
+  FleetSpec b = a;
+  b.team_suffix = "B";
+  b.seed = 2;
+  FleetMission ma(a), mb(b);
+  ASSERT_EQ(ma.domain(), mb.domain());
+  ma.start_all();
+  mb.start_all();
+  ma.expect_exits();
+  mb.expect_exits();
+  expect_same_fleet(ma.summary(), ma.simulate());
+  expect_same_fleet(mb.summary(), mb.simulate());
+}
+
+// A finished fleet mission has nothing to resume: a second run on the same --out says so in one
 // line and exits 1, writing nothing.
-TEST(Fleet, APlannerRestartOnAFleetsLogIsRefused) {
+TEST(Fleet, AFinishedFleetMissionIsNotFlownAgain) {
   FleetSpec s;
   s.secure = false;
   FleetMission m(s);
@@ -229,7 +253,7 @@ TEST(Fleet, APlannerRestartOnAFleetsLogIsRefused) {
   const std::string before = read_file(m.dir() / "out" / "mission_log.jsonl");
   std::string out;
   EXPECT_EQ(run("again", m.args("planner"), m.dir(), &out), 1) << out;
-  EXPECT_NE(out.find("holds a fleet mission: a fleet's planner cannot resume a mission yet"), std::string::npos) << out;
+  EXPECT_NE(out.find("mission_log.jsonl holds a finished mission (outcome completed, summary in"), std::string::npos) << out;
   EXPECT_EQ(read_file(m.dir() / "out" / "mission_log.jsonl"), before);
 }
 

@@ -228,6 +228,11 @@ std::string VehicleNode::bound_ugv() const {
   return i < 0 ? std::string() : b.ugv_ids[static_cast<std::size_t>(i)];
 }
 
+int VehicleNode::fleet_index() const {
+  if (!mission() || !spec().fleet()) return 0;
+  return announced_binding(*mission()).uav_index(spec().vehicle_id);
+}
+
 std::uint64_t VehicleNode::stream_seed() const {
   if (!spec().fleet()) return mission()->seed();
   const int i = announced_binding(*mission()).uav_index(spec().vehicle_id);

@@ -70,7 +70,7 @@ std::vector<std::unique_ptr<PlannerNode::Pair>> PlannerNode::make_pairs(std::vec
             .log = [this, pair](const json& r) {
               if (!fleet()) return log(r);
               json tagged = r;
-              tagged["uav"] = pair->setup.mission.uav_id;
+              tagged["fleet_uav"] = pair->setup.mission.uav_id;  // ("uav" is the outcome's own object)
               log(std::move(tagged));
             },
             .finished = [this, i](const json& summary) { on_pair_finished(i, summary); },
@@ -236,7 +236,10 @@ void PlannerNode::check_restart(const std::vector<json>& records, const std::str
   if (first.value("kind", "") != "mission_announced")
     throw InputError(head + " does not begin with a mission_announced record: it is not a mission log of rdv_planner; use another --out");
   const auto& m = opt_.mission;
-  const auto& sc = policy_->world->scenario;
+  // The mission's scenario and bound: the pair's, or the fleet's (its joint delta).
+  const std::string want_name = fleet() ? opt_.fleet->name : policy_->world->scenario.name;
+  const std::string want_hash = fleet() ? opt_.fleet->hash : policy_->world->scenario.hash;
+  const double want_delta = fleet() ? opt_.fleet->delta : policy_->info.delta;
   // Each option that makes the mission: the log's value against this planner's, both named.
   auto refuse = [&](const std::string& what, const std::string& logged, const std::string& now, const std::string& fix) {
     throw InputError(head + " was flown with " + what + " " + logged + ", this planner has " + what + " " + now + ": " + fix);
@@ -247,17 +250,16 @@ void PlannerNode::check_restart(const std::vector<json>& records, const std::str
   if (seed != m.seed)
     refuse("--seed", std::to_string(seed), std::to_string(m.seed), "restart it with --seed " + std::to_string(seed));
   const std::string hash = first.value("scenario_hash", "");
-  if (hash != sc.hash)
+  if (hash != want_hash)
     refuse("scenario", "\"" + first.value("scenario", std::string("?")) + "\" (hash " + hash + ")",
-           "\"" + sc.name + "\" (hash " + sc.hash + ")", "restart it with the log's scenario file, or use another --out");
+           "\"" + want_name + "\" (hash " + want_hash + ")", "restart it with the log's scenario file, or use another --out");
   auto exact = [](double v) {  // as given, to the last digit
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.17g", v);
     return std::string(buf);
   };
   const double delta = first.value("delta", -1.0);
-  if (delta != policy_->info.delta)
-    refuse("delta", exact(delta), exact(policy_->info.delta), "restart it with --delta " + exact(delta));
+  if (delta != want_delta) refuse("delta", exact(delta), exact(want_delta), "restart it with --delta " + exact(delta));
   const double scale = first.value("time_scale", -1.0);
   if (scale != m.time_scale)
     refuse("--time-scale", exact(scale), exact(m.time_scale), "restart it with --time-scale " + exact(scale));
@@ -307,10 +309,6 @@ void PlannerNode::open_log() {
     journal_ = std::move(content->lines);
     dropped = content->torn_bytes;
   }
-  if (!previous_.empty() && fleet())
-    throw InputError("the mission log " + path.string() +
-                     " holds a fleet mission: a fleet's planner cannot resume a mission yet (docs/distributed.md, "
-                     "\"Fleets\"); use another --out");
   if (!previous_.empty()) {
     check_restart(previous_, path.string());
     const json& first = previous_.front();
@@ -488,14 +486,31 @@ int PlannerNode::run() {
     for (const json& r : previous_)
       if (r.value("kind", "") == "rendezvous_status")
         statuses_.insert({r.value("vehicle", ""), r.value("plan_id", std::uint64_t{0}), r.value("status", "")});
-    const int restored = planner_.restore(previous_);
-    previous_.clear();
-    log({{"kind", "resumed"}, {"decisions_restored", restored}, {"next_k", planner_.next_k()},
-         {"finished", planner_.finished()}});
-    progress("[planner] restarted (run " + std::to_string(incarnation_) + "): " + std::to_string(restored) +
-             " decisions restored from the mission log, resuming at tour node " + std::to_string(planner_.next_k()));
+    int restored = 0;
+    if (fleet()) {
+      // Each UAV's mission core replays its own records (the ones that name it).
+      json next = json::object();
+      for (auto& p : pairs_) {
+        std::vector<json> own;
+        for (const json& r : previous_)
+          if (r.value("fleet_uav", "") == p->setup.mission.uav_id) own.push_back(r);
+        restored += p->planner->restore(own);
+        next[p->setup.mission.uav_id] = p->planner->next_k();
+      }
+      previous_.clear();
+      log({{"kind", "resumed"}, {"decisions_restored", restored}, {"next_k", next}, {"finished", all_finished()}});
+      progress("[planner] restarted (run " + std::to_string(incarnation_) + "): " + std::to_string(restored) +
+               " decisions of " + std::to_string(pairs_.size()) + " UAVs restored from the mission log");
+    } else {
+      restored = planner_.restore(previous_);
+      previous_.clear();
+      log({{"kind", "resumed"}, {"decisions_restored", restored}, {"next_k", planner_.next_k()},
+           {"finished", planner_.finished()}});
+      progress("[planner] restarted (run " + std::to_string(incarnation_) + "): " + std::to_string(restored) +
+               " decisions restored from the mission log, resuming at tour node " + std::to_string(planner_.next_k()));
+    }
   }
-  if (planner_.finished()) return lifecycle_->run();  // restored an outcome: announce it and leave
+  if (all_finished()) return lifecycle_->run();  // restored an outcome: announce it and leave
   announce(msg::MISSION_ANNOUNCED);
   char buf[256];
   if (fleet())

@@ -126,7 +126,8 @@ TEST(FleetForm, ParsesEveryVehicle) {
 TEST(FleetForm, ParseScenarioRejectsAFleetAfterValidatingIt) {
   EXPECT_EQ(scenario_error(toy_fleet(2)),
             "(root): a fleet of 2 UAVs and 1 UGV (\"uavs\", \"ugvs\"), where one UAV and one UGV (\"uav\", \"ugv\") are "
-            "read: only rdv_plan validate and rdv_plan evaluate read fleets so far (docs/scenario.md, \"Fleets\")");
+            "read: this command takes one pair; fleets are read by rdv_plan validate, simulate, evaluate, compare, "
+            "sweep and render, by rdv_planner and by the agents (docs/scenario.md, \"Fleets\")");
   json bad = toy_fleet(2);
   bad["uavs"][1]["battery_j"] = -1.0;
   EXPECT_EQ(scenario_error(bad), "uavs[1].battery_j: must be > 0, got -1.0");

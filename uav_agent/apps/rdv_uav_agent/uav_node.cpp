@@ -260,10 +260,7 @@ void UavNode::start() {
   };
   cb.on_waiting_for_charger = [this] { wait_for_charger(); };
   executor_ = std::make_unique<uav::MissionExecutor>(sc_, *vehicle_, cb, /*await_charger=*/true);
-  if (early_arrival_) {
-    const auto [m, from] = *std::exchange(early_arrival_, std::nullopt);
-    handle(m, from);  // kept for its command (ugv_arrival_)
-  }
+  for (const auto& [m, from] : std::exchange(early_arrivals_, {})) handle(m, from);  // kept for its command (ugv_arrival_)
   report_disturbances(
       [this](const std::string& text) { send_event("disturbances", text, 0.0, 0, common::to_json(disturbances())); });
   progress("[uav] mission running: seed " + std::to_string(announced.seed()) + ", time scale " +
@@ -325,11 +322,13 @@ void UavNode::apply(const uav::Command& c, std::uint64_t plan_id, bool replayed)
 void UavNode::handle(const msg::RendezvousStatus& m, const dds::Sender& from) {
   if (m.team_id() != ids_.team_id) return;
   if (!executor_) {  // the UGV sends its last arrival when this UAV joins, maybe before the announcement
-    if (m.status() == msg::RDV_ARRIVED) early_arrival_ = {m, from};
+    if (m.status() == msg::RDV_ARRIVED && early_arrivals_.size() < 16) early_arrivals_.emplace_back(m, from);
     return;
   }
   const std::string ugv_id = bound_ugv();
   if (m.vehicle_id() != ugv_id) return;  // the UAV's own (the planner reads them), or another UGV's
+  // A fleet's UGV reports for every UAV it serves: this UAV's plans are its index's (plan id >> 32).
+  if (spec().fleet() && (m.plan_id() >> 32) != static_cast<std::uint64_t>(fleet_index())) return;
   // Only the team's UGV says it is there (docs/security.md).
   if (!from.is(mission()->team_id(), ugv_id, peer_role(ugv_id, dds::VehicleRole::kUgv))) {
     const std::string why = "not from the team's UGV: sent by " + from.describe();

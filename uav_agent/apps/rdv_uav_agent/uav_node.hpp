@@ -87,7 +87,9 @@ class UavNode final : public dds::VehicleNode {
   /// answers is applied (event-driven pacing, a replay after a restart).
   std::optional<std::pair<std::uint64_t, double>> ugv_arrival_;
   /// An arrival received before the mission started (checked once it has).
-  std::optional<std::pair<msg::RendezvousStatus, dds::Sender>> early_arrival_;
+  /// The UGV's arrivals that came before the executor (its last one again, when this UAV joins; in
+  /// a fleet also the other UAVs'): handled once it starts.
+  std::vector<std::pair<msg::RendezvousStatus, dds::Sender>> early_arrivals_;
   boost::asio::steady_timer charger_timer_;  ///< --charger-wait, from the meet time on
   std::uint64_t last_applied_request_ = 0;
   std::map<std::uint64_t, std::chrono::steady_clock::time_point> sent_at_;  ///< request id -> wall time sent

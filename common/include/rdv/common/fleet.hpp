@@ -33,6 +33,11 @@ inline std::uint64_t fleet_uav_seed(std::uint64_t seed, int uav) {
   return uav == 0 ? seed : mix64(seed ^ mix64(static_cast<std::uint64_t>(uav)));
 }
 
+/// The plan ids of fleet UAV `uav`'s rendezvous are this + 1, + 2, ... (MissionConfig::
+/// plan_id_base): the UAVs sharing a UGV never share a plan id, a UAV tells its own plans from the
+/// others' by plan_id >> 32, and a one-UAV fleet's ids are the single pair's.
+inline std::uint64_t fleet_plan_id_base(int uav) { return static_cast<std::uint64_t>(uav) << 32; }
+
 struct FleetUav {
   std::string id;
   UavSpec uav;

@@ -17,9 +17,7 @@
 
 namespace rdv::mission {
 
-/// The first plan id of UAV `uav`'s rendezvous less one (its MissionConfig::plan_id_base): the
-/// UAVs sharing a UGV never share a plan id, and a one-UAV fleet's ids are the single pair's.
-inline std::uint64_t fleet_plan_id_base(int uav) { return static_cast<std::uint64_t>(uav) << 32; }
+using common::fleet_plan_id_base;  // (common/fleet.hpp: the agents tell their plans by it)
 
 struct FleetMissionUav {
   std::string uav_id;

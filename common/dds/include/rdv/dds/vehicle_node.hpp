@@ -198,6 +198,8 @@ class VehicleNode {
   const VehicleSpec& spec() const { return mission_.spec(); }
   /// The UGV this UAV works with: its announcement's, or in a fleet the one it is bound to.
   std::string bound_ugv() const;
+  /// A fleet UAV's index in the announcement (0 for a single pair's, -1 if not listed).
+  int fleet_index() const;
   /// The seed of this vehicle's streams: the announcement's; a fleet UAV's
   /// common::fleet_uav_seed(announced seed, its index), as the planner and the simulator draw it.
   std::uint64_t stream_seed() const;
