@@ -118,6 +118,13 @@ subscribe_view=(mission_announcement uav_state ugv_state uav_command rendezvous_
                 mission_event)
 
 # One protected topic rule per naming mode: the native names rdv/* and ROS 2's rt/rdv/* (docs/interop.md).
+# Each sample is encrypted once, as its serialized payload (data_protection_kind ENCRYPT: AES-GCM,
+# confidentiality and an authentication tag the receiver checks): the one layer Fast DDS 2.9 enforces
+# when it receives (a clear submessage or RTPS message it takes as clear, whatever the governance
+# says: a forged clear sample fails only on the payload's tag; tests/unit/dds/security_test.cpp,
+# Security.AForgedClearSample...). No second layer on the submessage (metadata_protection_kind) nor
+# a third on the whole RTPS message (rtps_protection_kind, below): what they would add, and why that
+# is not needed here: docs/security.md, "Protection kinds".
 topic_rules_xml=""
 for expression in 'rdv/*' 'rt/rdv/*'; do
   topic_rules_xml+="
@@ -127,7 +134,7 @@ for expression in 'rdv/*' 'rt/rdv/*'; do
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>"
 done
@@ -143,7 +150,7 @@ cat > governance.xml <<EOF
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>NONE</rtps_protection_kind>
       <topic_access_rules>
 $topic_rules_xml
       </topic_access_rules>

@@ -4,16 +4,23 @@
 // nothing; a role cannot create endpoints its permissions do not grant; foreign, expired and
 // badly signed credentials are refused in one line that names the file.
 
+#include <arpa/inet.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "rdv/dds/dds.hpp"
 #include "rdv/dds/security.hpp"
@@ -238,6 +245,123 @@ TEST(Security, Ros2NamesAreGrantedPerRoleAsTheNativeOnes) {
     EXPECT_NE(std::string(e.what()).find("rt/rdv/uav_command"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW({ Reader<UavCommand> r(ugv, [](const UavCommand&) {}); });
+}
+
+// The governance make_credentials.sh writes (docs/security.md, "Protection kinds"): only
+// authenticated participants join; discovery and liveliness encrypted; every rdv topic, in both
+// namings, with discovery and liveliness protection, read and write access control and its
+// samples' payload encrypted — the one protection Fast DDS 2.9 enforces on what it receives (the
+// test below) — and neither the submessage nor the RTPS-message layer on top of it.
+TEST(Security, GovernanceEncryptsDiscoveryLivelinessAndEverySamplesPayload) {
+  const fs::path dir = credentials("team");
+  std::ifstream in(dir / "governance.xml");
+  const std::string g((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto count = [&g](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = g.find(what); at != std::string::npos; at = g.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<allow_unauthenticated_participants>false<"), 1u);
+  EXPECT_EQ(count("<enable_join_access_control>true<"), 1u);
+  EXPECT_EQ(count("<discovery_protection_kind>ENCRYPT<"), 1u);
+  EXPECT_EQ(count("<liveliness_protection_kind>ENCRYPT<"), 1u);
+  EXPECT_EQ(count("<rtps_protection_kind>NONE<"), 1u);
+  EXPECT_EQ(count("<topic_rule>"), 2u);
+  EXPECT_EQ(count("<topic_expression>rdv/*<"), 1u);
+  EXPECT_EQ(count("<topic_expression>rt/rdv/*<"), 1u);
+  for (const char* on : {"<enable_discovery_protection>true<", "<enable_liveliness_protection>true<",
+                         "<enable_read_access_control>true<", "<enable_write_access_control>true<",
+                         "<data_protection_kind>ENCRYPT<", "<metadata_protection_kind>NONE<"})
+    EXPECT_EQ(count(on), 2u) << on;
+}
+
+// A forged sample: an RTPS message built by hand, in the clear, that names the planner's command
+// writer (its GUID, which the wire shows) and the next sequence number, sent to every user-data
+// port of the domain on 127.0.0.1 — what anyone who can send UDP to the UAV can do without
+// credentials. Without DDS-Security it is delivered (so the forgery is well-formed); with the
+// governance of make_credentials.sh it must not be: Fast DDS 2.9 hands a clear submessage to a
+// reader whose metadata is protected (it enforces nothing at that layer; later versions drop it),
+// and only the payload protection (data_protection_kind, an AES-GCM tag on the serialized sample)
+// makes the forged sample fail (docs/security.md, "Protection kinds").
+namespace forge {
+
+void put32(std::vector<unsigned char>& b, std::uint32_t v) {  // little endian
+  for (int i = 0; i < 4; ++i) b.push_back(static_cast<unsigned char>(v >> (8 * i)));
+}
+
+std::vector<unsigned char> message(const eprosima::fastrtps::rtps::GUID_t& writer, std::uint32_t sn,
+                                   const UavCommand& sample) {
+  auto type = type_support<UavCommand>(Naming::kNative);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.get_serialized_size_provider(
+      const_cast<UavCommand*>(&sample))());
+  if (!type.serialize(const_cast<UavCommand*>(&sample), &payload)) throw std::runtime_error("serialize");
+  std::vector<unsigned char> b = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f};
+  b.insert(b.end(), writer.guidPrefix.value, writer.guidPrefix.value + 12);
+  // DATA: flags E (little endian) | D (data), extraFlags 0, octetsToInlineQos 16, readerId
+  // ENTITYID_UNKNOWN (every matched reader), writerId, writerSN, then the serialized payload.
+  const std::uint32_t body = 4 + 4 + 4 + 8 + payload.length;
+  b.push_back(0x15);
+  b.push_back(0x05);
+  b.push_back(static_cast<unsigned char>(body & 0xff));
+  b.push_back(static_cast<unsigned char>(body >> 8));
+  b.insert(b.end(), {0, 0, 16, 0});
+  b.insert(b.end(), {0, 0, 0, 0});
+  b.insert(b.end(), writer.entityId.value, writer.entityId.value + 4);
+  put32(b, 0);
+  put32(b, sn);
+  b.insert(b.end(), payload.data, payload.data + payload.length);
+  return b;
+}
+
+// To the user unicast port (7400 + 250 d + 11 + 2 i) of participant ids 0..15 on 127.0.0.1.
+void send_to_domain(const std::vector<unsigned char>& m, std::uint32_t domain) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(fd, 0);
+  for (std::uint32_t id = 0; id < 16; ++id) {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(static_cast<std::uint16_t>(7400 + 250 * domain + 11 + 2 * id));
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::sendto(fd, m.data(), m.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  }
+  ::close(fd);
+}
+
+/// Samples with vehicle id "forged" the UAV's reader delivered after one forged message.
+int forged_delivered(const DdsSettings& planner_settings, const DdsSettings& uav_settings) {
+  Participant planner(planner_settings);
+  Participant uav(uav_settings);
+  std::atomic<int> genuine{0}, forged{0};
+  Reader<UavCommand> reader(uav, [&](const UavCommand& c) { ++(c.vehicle_id() == "forged" ? forged : genuine); });
+  Writer<UavCommand> writer(planner);
+  if (!writer.wait_for_matched(1, kTimeout)) throw std::runtime_error("the writer never matched the reader");
+  UavCommand c;
+  c.team_id(test_team());
+  c.vehicle_id("uav1");
+  c.request_id(1);
+  if (!writer.write(c)) throw std::runtime_error("write failed");
+  for (auto until = std::chrono::steady_clock::now() + kTimeout;
+       genuine.load() == 0 && std::chrono::steady_clock::now() < until;)
+    std::this_thread::sleep_for(5ms);
+  if (genuine.load() != 1) throw std::runtime_error("the genuine sample was not delivered");
+  if (!writer.wait_for_acknowledgments(std::chrono::milliseconds(5000))) throw std::runtime_error("not acknowledged");
+  c.vehicle_id("forged");
+  c.action(kActionRendezvousBr);
+  c.x(5e6);
+  c.y(5e6);
+  send_to_domain(message(writer.native().guid(), 2, c), uav_settings.domain_id);
+  std::this_thread::sleep_for(1s);
+  return forged.load();
+}
+
+}  // namespace forge
+
+TEST(Security, AForgedClearSampleInTheNameOfAMatchedWriterIsDeliveredOnlyWithoutSecurity) {
+  EXPECT_EQ(forge::forged_delivered(insecure("rdv_planner"), insecure("rdv_uav")), 1)
+      << "the forged message is not well-formed: even an insecure reader did not take it";
+  const fs::path dir = credentials("team");
+  EXPECT_EQ(forge::forged_delivered(secure("planner", dir), secure("uav", dir)), 0)
+      << "a secure reader took a forged clear sample (is data_protection_kind ENCRYPT in " << dir << "/governance.xml?)";
 }
 
 TEST(Security, IdentityFromAnotherCaIsRefusedInOneLine) {
