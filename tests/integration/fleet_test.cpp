@@ -208,6 +208,9 @@ INSTANTIATE_TEST_SUITE_P(Fleet, FleetKill, ::testing::Values("uav1", "uav2", "ug
 // refused by every peer, and the mission is flown by the real uav1 as if the impostor were not there.
 TEST(Fleet, AUavsIdentityCannotSpeakForAnotherUav) {
   FleetSpec s;
+  // Paced (200x, about 8 s): the impostor's handshake with every peer completes while the mission
+  // runs (event-driven, the mission could end before the UGV matched it, and never see it).
+  s.time_scale = 200.0;
   FleetMission m(s);
   std::vector<std::string> rogue = m.args("uav1");
   rogue.insert(rogue.end(), {"--security-identity", "uav2", "--planner-wait", "20"});
@@ -215,11 +218,12 @@ TEST(Fleet, AUavsIdentityCannotSpeakForAnotherUav) {
     if (a == (m.dir() / "state").string()) a = (m.dir() / "rogue_state").string();
   Child impostor("impostor", rogue, m.dir());
   m.start_all();
+  const std::string refused = "participant \"uav1@" + m.team() + "\" is not authenticated as uav1 (its certificate is uav2's): refused";
+  EXPECT_TRUE(wait_until([&] { return m.proc("planner").output_contains(refused) && m.proc("ugv1").output_contains(refused); },
+                         30s))
+      << m.proc("planner").output() << m.proc("ugv1").output();
   m.expect_exits();
   expect_same_fleet(m.summary(), m.simulate());
-  const std::string refused = "participant \"uav1@" + m.team() + "\" is not authenticated as uav1 (its certificate is uav2's): refused";
-  EXPECT_TRUE(m.proc("planner").output_contains(refused)) << m.proc("planner").output();
-  EXPECT_TRUE(m.proc("ugv1").output_contains(refused)) << m.proc("ugv1").output();
   impostor.kill_now();
 }
 
