@@ -5,7 +5,9 @@
 # unicast probing of --max-initial-peers participant ids) or through a Fast DDS Discovery Server
 # (fast-discovery-server on 127.0.0.1, every process its client). Per process: CPU time (user +
 # system) and peak RSS from GNU time (the server's from /proc before it is stopped); per team: discovery time, from the start of the team's
-# processes to its planner's "mission running" line (every peer endpoint matched).
+# processes to its planner's "mission running" line (every peer endpoint matched), and from its
+# planner's announcement (its "waiting for the UAV and UGV agents" line: after a fleet's joint
+# planning, which the first figure includes) to that line.
 #
 # Usage: launch_scripts/bench_discovery.sh [--teams N] [--runs R] [--discovery simple|server]
 #                                          [--max-initial-peers M] [--scenario F] [--secure]
@@ -78,7 +80,7 @@ fi
 mkdir -p "$out"
 out="$(cd "$out" && pwd)"
 csv="$out/runs.csv"
-echo "run,team,role,discovery,teams,max_initial_peers,start_to_running_s,cpu_s,max_rss_kb,exit,outcome" > "$csv"
+echo "run,team,role,discovery,teams,max_initial_peers,start_to_running_s,cpu_s,max_rss_kb,exit,outcome,announce_to_running_s" > "$csv"
 
 port_in_use() { ss -Huan 2>/dev/null | awk '{print $4}' | grep -q ":$1\$"; }
 free_domain() {
@@ -185,7 +187,7 @@ for r in $(seq 1 "$runs"); do
     if [ -r "/proc/$ds_pid/stat" ]; then
       cpu=$(awk -v hz="$(getconf CLK_TCK)" '{ sub(/^.*\) /, ""); printf "%.2f", ($12 + $13) / hz }' "/proc/$ds_pid/stat")
       rss=$(awk '/^VmHWM:/ { print $2 }' "/proc/$ds_pid/status")
-      echo "$r,0,server,$discovery,$teams,$mip,nan,$cpu,$rss,0,running" >> "$csv"
+      echo "$r,0,server,$discovery,$teams,$mip,nan,$cpu,$rss,0,running,nan" >> "$csv"
     fi
     kill -TERM -- "-$ds_pid" 2>/dev/null || true
     wait "$ds_pid" 2>/dev/null || true
@@ -194,8 +196,11 @@ for r in $(seq 1 "$runs"); do
   for t in $(seq 1 "$teams"); do
     td="$rd/t$t"
     running=$(grep -m1 'mission running' "$td/planner.log" | cut -d' ' -f1 || true)
+    announced=$(grep -m1 'waiting for the UAV and UGV agents' "$td/planner.log" | cut -d' ' -f1 || true)
     dt=nan
+    da=nan
     [ -n "$running" ] && dt=$(awk -v a="$running" -v b="${t_start[$t]}" 'BEGIN { printf "%.3f", a - b }')
+    [ -n "$running" ] && [ -n "$announced" ] && da=$(awk -v a="$running" -v b="$announced" 'BEGIN { printf "%.3f", a - b }')
     outcome=$(grep -o '"outcome": *"[a-z_]*"' "$td/summary.json" 2>/dev/null | head -1 | sed 's/.*"\([a-z_]*\)"$/\1/' || true)
     [ -n "$outcome" ] || outcome=none
     { [ "$dt" = nan ] || [ "$outcome" != completed ] && [ "$outcome" != uav_depleted ]; } && ok=0
@@ -205,7 +210,7 @@ for r in $(seq 1 "$runs"); do
       read -r _el us sy rss < <(grep -E '^[0-9.]+ [0-9.]+ [0-9.]+ [0-9]+$' "$f" 2>/dev/null || echo "nan nan nan nan")
       code=$(grep -o 'exited with non-zero status [0-9]*' "$f" 2>/dev/null | grep -o '[0-9]*$' || echo 0)
       cpu=$(awk -v u="$us" -v s="$sy" 'BEGIN { printf "%.2f", u + s }')
-      echo "$r,$t,$role,$discovery,$teams,$mip,$dt,$cpu,$rss,$code,$outcome" >> "$csv"
+      echo "$r,$t,$role,$discovery,$teams,$mip,$dt,$cpu,$rss,$code,$outcome,$da" >> "$csv"
     done
   done
   unset t_start
@@ -213,6 +218,7 @@ for r in $(seq 1 "$runs"); do
   line+=" start->running median $(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan" { print $7 }' "$csv" | median) s"
   line+=" max $(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan" { print $7 }' "$csv" | sort -g | tail -1) s"
   line+=" ($(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $7 != "nan"' "$csv" | wc -l) of $teams teams running);"
+  line+=" announce->running median $(awk -F, -v r="$r" '$1 == r && $3 == "planner" && $12 != "nan" { print $12 }' "$csv" | median) s;"
   roles=(planner uav ugv)
   [ "$discovery" = server ] && roles+=(server)
   for role in "${roles[@]}"; do
@@ -230,7 +236,7 @@ per_run() {  # $1 = column, $2 = role, $3 = scale
   done | median
 }
 echo "bench_discovery: RESULT teams=$teams discovery=$discovery max_initial_peers=$mip runs=$runs" \
-  "start_to_running_s=$(per_run 7 planner)" \
+  "start_to_running_s=$(per_run 7 planner) announce_to_running_s=$(per_run 12 planner)" \
   "cpu_s(planner,uav,ugv)=$(per_run 8 planner),$(per_run 8 uav),$(per_run 8 ugv)" \
   "rss_mb(planner,uav,ugv)=$(per_run 9 planner 1024),$(per_run 9 uav 1024),$(per_run 9 ugv 1024)" \
   "server_cpu_s=$(per_run 8 server) server_rss_mb=$(per_run 9 server 1024)" \

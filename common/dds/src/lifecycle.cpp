@@ -201,6 +201,14 @@ void EndpointTable::post_matched(std::size_t id, const EndpointGuid& g, bool mat
       if (seen_.insert(participant_of(g)).second) seen_order_.push_back(participant_of(g));
     } else {
       matched_[id].erase(g);
+      // A writer no longer matched (its participant gone or dropped) is not alive, whether or not
+      // its liveliness was reported lost first. (At 16 fleet teams in bench_discovery, load ~100,
+      // agents whose planner was gone waited for good without a "planner lost": the suspected
+      // cause, a participant dropped without a liveliness report, is not reproduced by a test.)
+      if (alive_[id].erase(g) > 0) {
+        examine_holders();
+        examine_liveliness();
+      }
     }
     examine_joins();
     if (matched && matched_hooks_[id]) matched_hooks_[id](g);

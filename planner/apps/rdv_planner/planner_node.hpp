@@ -2,7 +2,9 @@
 
 // The rdv_planner process: MissionPlanner wired to DDS on one Boost.Asio io_context through
 // the shared node lifecycle (rdv/dds/lifecycle.hpp): its endpoint table, its team's UAV and
-// UGV as the peers it waits for and watches, the mission log it appends to and resumes from.
+// UGV as the peers it waits for and watches, the mission log it appends to and resumes from. A
+// fleet (docs/distributed.md, "Fleets"): one MissionPlanner per UAV on the same participant, the
+// vehicles as peers by their ids, one announcement, one log, one summary.
 // DDS listener callbacks only post the sample onto the io_context; all mission work runs on
 // the io_context thread.
 

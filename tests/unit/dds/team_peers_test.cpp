@@ -162,6 +162,35 @@ TEST(TeamPeers, OnlyTheTeamsOwnParticipantsCountForMatchingJoiningAndLiveliness)
   EXPECT_FALSE(io.on_io([&] { return table.alive("uav"); }));
 }
 
+// A watched peer whose participant is deleted is lost at once, not after its 5 s lease. (Fast DDS
+// reports this loss itself; the table also drops a writer from the alive ones when it is
+// unmatched, for a participant Fast DDS drops without reporting it, which this test cannot make.)
+TEST(TeamPeers, AWatchedPeerWhoseParticipantIsDeletedIsLostBeforeItsLeaseEnds) {
+  constexpr double kLongLease = 5.0;
+  IoThread io;
+  DdsSettings ps = loopback(member_name("t1", "planner"));
+  ps.liveliness_lease_s = kLongLease;
+  Participant planner(ps);
+  Events ev;
+  EndpointTable table(io.io(), planner);
+  table.set_peers({{"uav", member_name("t1", "uav1")}});
+  table.on_peer_liveliness = [&](const std::string& role, bool alive) { ev.add((alive ? "alive " : "lost ") + role); };
+  table.reader<UavState>({.qos = QosKind::kState, .manual_liveliness = true, .reach = {"uav"}, .watch = "uav"},
+                         [](const UavState&) {});
+  {
+    DdsSettings us = loopback(member_name("t1", "uav1"));
+    us.liveliness_lease_s = kLongLease;
+    Participant ours(us);
+    Writer<UavState> writer(ours, {.topic_name = {}, .qos = with_manual_liveliness(qos_state(ours.settings()))});
+    ASSERT_TRUE(writer.wait_for_matched(1, 10s));
+    ASSERT_TRUE(assert_until(writer, [&] { return ev.has("alive uav"); }, 10s));
+  }  // the UAV's writer and participant are deleted
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(ev.wait_for("lost uav", std::chrono::milliseconds(static_cast<int>(1000 * kLongLease))));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kLongLease / 2);
+  EXPECT_FALSE(io.on_io([&] { return table.alive("uav"); }));
+}
+
 /// Asserts the liveliness of every writer of `writers` every lease / 4 for `d`.
 void keep_alive(std::initializer_list<Writer<UavState>*> writers, std::chrono::milliseconds d) {
   const auto end = std::chrono::steady_clock::now() + d;

@@ -316,7 +316,7 @@ void UgvNode::dispatch_fleet(const Input& in, const dds::Sender& from) {
     const msg::MissionAnnouncement& m = *mission();
     const bool from_planner = from.is(m.team_id(), m.planner_id(), "planner");
     if (const auto* s = std::get_if<msg::UavState>(&in)) {
-      if (s->team_id() != ids_.team_id) return reject("UavState", "unknown team \"" + s->team_id() + "\"", -1);
+      if (s->team_id() != ids_.team_id) return;  // another team's (teams share a domain)
       const int uav = fleet_index(s->vehicle_id());
       if (uav < 0) return;  // a UAV bound to another UGV
       if (!from.is(m.team_id(), s->vehicle_id(), peer_role(s->vehicle_id(), dds::VehicleRole::kUav)))
@@ -343,7 +343,7 @@ void UgvNode::dispatch_fleet(const Input& in, const dds::Sender& from) {
                                      {"t_s", s->sim_time_s()}, {"request_id", s->request_id()}});
       if (!why.empty()) reject("UavState", s->vehicle_id() + ": " + why, static_cast<int>(s->k()));
     } else if (const auto* c = std::get_if<msg::UavCommand>(&in)) {
-      if (c->team_id() != ids_.team_id) return reject("UavCommand", "unknown team \"" + c->team_id() + "\"", -1);
+      if (c->team_id() != ids_.team_id) return;  // another team's
       const int uav = fleet_index(c->vehicle_id());
       if (uav < 0) return;  // for a UAV bound to another UGV
       if (!from_planner) return reject("UavCommand", "not from the team's planner: sent by " + from.describe(), -1);

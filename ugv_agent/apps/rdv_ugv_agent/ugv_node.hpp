@@ -6,7 +6,9 @@
 // io_context). Restart and resume: the UGV is deterministic, so its checkpoint is the ordered
 // list of the orders it took (decision points, commands, plans) plus the reports already sent,
 // journaled at each event; a restarted agent re-applies it to a fresh vehicle, which then makes
-// the very same state_at / execute calls and ends exactly where it was.
+// the very same state_at / execute calls and ends exactly where it was. A fleet's UGV
+// (docs/distributed.md, "Fleets") serves every UAV its announcement binds to it through the fleet
+// executor (rdv/ugv/shared_ugv.hpp); its orders name their UAV, its phase changes included.
 
 #include <chrono>
 #include <cstdint>
