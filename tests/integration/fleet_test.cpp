@@ -26,6 +26,7 @@ struct FleetSpec {
   std::uint64_t seed = 1;
   double time_scale = 0.0;
   bool secure = true;
+  bool ros2 = false;  ///< every process with --ros2 (docs/interop.md)
   std::string team_suffix;  ///< another team of the same test (its own folder and team id, the same domain)
 };
 
@@ -38,6 +39,7 @@ class FleetMission {
         team_(test_team() + spec_.team_suffix) {
     common_ = {"--scenario", fleet_scenario(spec_.scenario), "--team", team_, "--domain", std::to_string(domain_),
                "--lease", std::to_string(kLease)};
+    if (spec_.ros2) common_.push_back("--ros2");
     if (spec_.secure) {
       std::string uavs, ugvs;
       for (const auto& u : spec_.uavs) uavs += (uavs.empty() ? "" : " ") + u;
@@ -149,8 +151,10 @@ void expect_same_fleet(const json& dist, const json& sim) {
 struct Case {
   std::string scenario;
   std::uint64_t seed;
+  bool ros2 = false;
 };
-void PrintTo(const Case& c, std::ostream* os) { *os << c.scenario << "_seed" << c.seed; }
+std::string name(const Case& c) { return c.scenario + "_seed" + std::to_string(c.seed) + (c.ros2 ? "_Ros2" : ""); }
+void PrintTo(const Case& c, std::ostream* os) { *os << name(c); }
 
 class FleetEqualsTheCoupledTrial : public ::testing::TestWithParam<Case> {};
 
@@ -158,6 +162,7 @@ TEST_P(FleetEqualsTheCoupledTrial, EveryUavFliesItsPartOfTheCoupledTrial) {
   FleetSpec s;
   s.scenario = GetParam().scenario;
   s.seed = GetParam().seed;
+  s.ros2 = GetParam().ros2;
   if (s.scenario == "isr_fleet_3x2") {
     s.uavs = {"uav1", "uav2", "uav3"};
     s.ugvs = {"ugv1", "ugv2"};
@@ -173,10 +178,9 @@ TEST_P(FleetEqualsTheCoupledTrial, EveryUavFliesItsPartOfTheCoupledTrial) {
 
 INSTANTIATE_TEST_SUITE_P(Fleet, FleetEqualsTheCoupledTrial,
                          ::testing::Values(Case{"toy_fleet_2x1", 1}, Case{"toy_fleet_2x1", 2}, Case{"toy_fleet_2x1", 3},
-                                           Case{"isr_fleet_3x2", 1}, Case{"isr_fleet_3x2", 2}),
-                         [](const auto& info) {
-                           return info.param.scenario + "_seed" + std::to_string(info.param.seed);
-                         });
+                                           Case{"isr_fleet_3x2", 1}, Case{"isr_fleet_3x2", 2},
+                                           Case{"isr_fleet_3x2", 1, true}),
+                         [](const auto& info) { return name(info.param); });
 
 // Paced (200x: the toy fleet's 1588 s in about 8 s), a vehicle or the planner killed (SIGKILL)
 // right after a decision of uav2 and restarted at once with its command line: it resumes (a vehicle
