@@ -164,12 +164,7 @@ std::string FleetUgvExecutor::on_command(int uav, int k, std::uint64_t request_i
 std::string FleetUgvExecutor::on_plan(int uav, Plan p) {
   if (uav < 0 || uav >= static_cast<int>(uavs_.size())) return "unknown UAV index " + std::to_string(uav);
   Uav& u = uavs_[static_cast<std::size_t>(uav)];
-  const int K = w_.scenario.legs();
-  if (p.k < 0 || p.k >= K) return "plan k = " + std::to_string(p.k) + " outside [0, " + std::to_string(K) + ")";
-  if (p.node < 0 || p.node >= w_.graph.node_count()) return "plan names an unknown road node";
-  if (!std::isfinite(p.t0_s) || !std::isfinite(p.meet_time_s) || !std::isfinite(p.recharge_s) || p.recharge_s < 0.0 ||
-      p.meet_time_s < p.t0_s)
-    return "plan times are not finite or out of order";
+  if (std::string why = plan_problem(p, w_); !why.empty()) return why;
   if (p.k < u.applied) return {};  // already carried out (latched copy seen again)
   if (auto it = find_k(u.plans, p.k); it != u.plans.end()) {
     if (it->plan_id != p.plan_id) return "a different plan for k = " + std::to_string(p.k) + " was already received";

@@ -62,13 +62,18 @@ std::string UgvExecutor::on_command(int k, std::uint64_t request_id, bool rendez
   return {};
 }
 
-std::string UgvExecutor::on_plan(Plan p) {
-  const int K = w_.scenario.legs();
+std::string plan_problem(const Plan& p, const common::World& w) {
+  const int K = w.scenario.legs();
   if (p.k < 0 || p.k >= K) return "plan k = " + std::to_string(p.k) + " outside [0, " + std::to_string(K) + ")";
-  if (p.node < 0 || p.node >= w_.graph.node_count()) return "plan names an unknown road node";
+  if (p.node < 0 || p.node >= w.graph.node_count()) return "plan names an unknown road node";
   if (!std::isfinite(p.t0_s) || !std::isfinite(p.meet_time_s) || !std::isfinite(p.recharge_s) || p.recharge_s < 0.0 ||
       p.meet_time_s < p.t0_s)
     return "plan times are not finite or out of order";
+  return {};
+}
+
+std::string UgvExecutor::on_plan(Plan p) {
+  if (std::string why = plan_problem(p, w_); !why.empty()) return why;
   if (p.k < applied_) return {};  // already carried out (latched copy seen again)
   if (auto it = find_k(plans_, p.k); it != plans_.end()) {
     if (it->plan_id != p.plan_id) return "a different plan for k = " + std::to_string(p.k) + " was already received";

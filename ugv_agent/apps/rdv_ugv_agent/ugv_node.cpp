@@ -73,6 +73,12 @@ UgvNode::UgvNode(asio::io_context& io, common::Scenario scenario, UgvOptions opt
 
 UgvNode::~UgvNode() = default;
 
+const char* UgvNode::type_name(const Input& in) {
+  return std::holds_alternative<msg::UavState>(in) ? "UavState"
+         : std::holds_alternative<msg::UavCommand>(in) ? "UavCommand"
+                                                       : "RendezvousPlan";
+}
+
 void UgvNode::reject(const std::string& what, const std::string& why, int k) {
   spdlog::warn("ugv: rejected {}: {}", what, why);
   event_writer_->write(mission_event("rejected", what + ": " + why, 0.0, k));
@@ -91,6 +97,25 @@ void UgvNode::answer(const ugv::StateAnswer& a) {
   std::snprintf(buf, sizeof buf, "[ugv] t = %10.2f s  (%.0f, %.0f) heading to task %d, %s", a.t_s, xy.x, xy.y,
                 a.state.heading_task, ugv::to_string(a.phase));
   progress(buf);
+}
+
+bool UgvNode::replay_checkpoint() {
+  if (!restored()->at("origin_unix_ns").is_null()) {
+    origin_unix_ns_ = restored()->at("origin_unix_ns").get<std::int64_t>();
+    scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
+    origin_set_ = true;
+  }
+  replaying_ = true;
+  for (const json& order : restored()->at("orders")) {
+    const std::string why = apply(order);
+    if (!why.empty()) {
+      spdlog::error("ugv: the checkpoint's order {} no longer applies: {}", order.dump(), why);
+      lifecycle().finish(dds::kExitError);
+      return false;
+    }
+  }
+  replaying_ = false;
+  return true;
 }
 
 void UgvNode::start() {
@@ -112,21 +137,7 @@ void UgvNode::start() {
   };
   executor_ = std::make_unique<ugv::UgvExecutor>(*world_, *vehicle_, *scheduler_, cb);
   if (restored()) {
-    if (!restored()->at("origin_unix_ns").is_null()) {
-      origin_unix_ns_ = restored()->at("origin_unix_ns").get<std::int64_t>();
-      scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
-      origin_set_ = true;
-    }
-    replaying_ = true;
-    for (const json& order : restored()->at("orders")) {
-      const std::string why = apply(order);
-      if (!why.empty()) {
-        spdlog::error("ugv: the checkpoint's order {} no longer applies: {}", order.dump(), why);
-        lifecycle().finish(dds::kExitError);
-        return;
-      }
-    }
-    replaying_ = false;
+    if (!replay_checkpoint()) return;
     progress("[ugv] resumed from the checkpoint: " + std::to_string(orders_.size()) + " orders, " +
              std::to_string(executor_->decisions_applied()) + " decisions carried out");
     if (last_answer_) answer(*last_answer_);  // the planner may be waiting for it
@@ -208,21 +219,7 @@ void UgvNode::start_fleet() {
   fleet_exec_ = std::make_unique<ugv::FleetUgvExecutor>(*world_, *shared_, *scheduler_,
                                                         static_cast<int>(fleet_uavs_.size()), cb);
   if (restored()) {
-    if (!restored()->at("origin_unix_ns").is_null()) {
-      origin_unix_ns_ = restored()->at("origin_unix_ns").get<std::int64_t>();
-      scheduler_->set_origin(dds::steady_from_unix_ns(origin_unix_ns_));
-      origin_set_ = true;
-    }
-    replaying_ = true;
-    for (const json& order : restored()->at("orders")) {
-      const std::string why = apply(order);
-      if (!why.empty()) {
-        spdlog::error("ugv: the checkpoint's order {} no longer applies: {}", order.dump(), why);
-        lifecycle().finish(dds::kExitError);
-        return;
-      }
-    }
-    replaying_ = false;
+    if (!replay_checkpoint()) return;
     progress("[ugv] resumed from the checkpoint: " + std::to_string(orders_.size()) + " orders");
     for (std::size_t i = 0; i < fleet_uavs_.size(); ++i)
       if (fleet_answers_[i]) fleet_answer(static_cast<int>(i), *fleet_answers_[i]);  // the planner may be waiting
@@ -368,10 +365,7 @@ void UgvNode::dispatch_fleet(const Input& in, const dds::Sender& from) {
       progress(buf);
     }
   } catch (const Error& e) {
-    reject(std::holds_alternative<msg::UavState>(in) ? "UavState"
-           : std::holds_alternative<msg::UavCommand>(in) ? "UavCommand"
-                                                         : "RendezvousPlan",
-           e.what(), -1);
+    reject(type_name(in), e.what(), -1);
   }
 }
 
@@ -426,10 +420,7 @@ void UgvNode::dispatch(const Input& in, const dds::Sender& from) {
       progress(buf);
     }
   } catch (const Error& e) {
-    reject(std::holds_alternative<msg::UavState>(in) ? "UavState"
-           : std::holds_alternative<msg::UavCommand>(in) ? "UavCommand"
-                                                         : "RendezvousPlan",
-           e.what(), -1);
+    reject(type_name(in), e.what(), -1);
   }
 }
 

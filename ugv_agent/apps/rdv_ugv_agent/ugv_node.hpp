@@ -48,7 +48,12 @@ class UgvNode final : public dds::VehicleNode {
  private:
   using Input = std::variant<msg::UavState, msg::UavCommand, msg::RendezvousPlan>;
   void handle(const Input& in, const dds::Sender& from);
+  /// The message type of `in`, as rejections name it.
+  static const char* type_name(const Input& in);
   void start() override;
+  /// The checkpoint's origin and orders applied again (nothing sent); false (and the node ends,
+  /// exit 1) when an order no longer applies.
+  bool replay_checkpoint();
   void dispatch(const Input& in, const dds::Sender& from);
   /// Applies one order to the executor; returns why it was rejected (empty: accepted, journaled).
   std::string apply(const nlohmann::json& order);

@@ -40,6 +40,9 @@ struct Plan {
   double recharge_s = 0.0;
 };
 
+/// Why plan `p` cannot be carried out in `world` (tour node, road node, times); empty when it can.
+std::string plan_problem(const Plan& p, const common::World& world);
+
 struct StateAnswer {
   int k = 0;
   double t_s = 0.0;
