@@ -298,6 +298,15 @@ if(RDV_BUILD_DDS)
     COMMAND ${UAV} --scenario ${SC}/toy.json --disturbance extra_task:x:0:0)
   rdv_cli_case(ugv_disturbance_twice 2 ERR "disturbance \"ugv_speed:0.8\": ugv_speed is given twice"
     COMMAND ${UGV} --scenario ${SC}/toy.json --disturbance ugv_speed:0.9 --disturbance ugv_speed:0.8)
+  # A fleet's processes (docs/distributed.md, "Fleets"): what they refuse, one line, exit 1.
+  rdv_cli_case(planner_fleet_policy_refused 1 ERR "rdv_planner: error: --policy: a fleet is planned jointly by rdv_planner itself. give no --policy"
+    COMMAND ${PLANNER} --scenario ${SC}/isr_fleet_3x2.json --policy ${SC}/toy.json)
+  rdv_cli_case(planner_fleet_ids_refused 1 ERR "rdv_planner: error: --uav-id, --ugv-id: a fleet.s vehicles are named by its scenario"
+    COMMAND ${PLANNER} --scenario ${SC}/isr_fleet_3x2.json --uav-id uav2)
+  rdv_cli_case(uav_fleet_unknown_id 1 ERR "rdv_uav_agent: error: --uav-id uav9: not a UAV of fleet isr_fleet_3x2 \\(uav1, uav2, uav3\\)"
+    COMMAND ${UAV} --scenario ${SC}/isr_fleet_3x2.json --uav-id uav9)
+  rdv_cli_case(ugv_fleet_unknown_id 1 ERR "rdv_ugv_agent: error: --ugv-id ugv7: not a UGV of fleet isr_fleet_3x2 \\(ugv1, ugv2\\)"
+    COMMAND ${UGV} --scenario ${SC}/isr_fleet_3x2.json --ugv-id ugv7)
   # A restart (--out with a mission log) in another naming or on another domain than the log's is
   # refused: the vehicles still flying it would never be reached. The logs are copied: nothing is
   # written to the source tree.
