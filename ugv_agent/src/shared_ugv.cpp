@@ -227,7 +227,6 @@ bool FleetUgvExecutor::carry_out(int i) {
     if (p == u.plans.end()) return false;
     const SharedUgv::Commit c = ugv_.commit({p->t0_s, p->node, p->meet_time_s, p->recharge_s});
     u.next_after = std::max(u.next_after, c.done_s);
-    ++rendezvous_;
     if (c.conflict) ++conflicts_;
     if (c.charger_wait_s > 0.0) {
       ++charger_waits_;

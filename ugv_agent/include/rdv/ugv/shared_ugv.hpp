@@ -126,7 +126,7 @@ class FleetUgvExecutor {
   void on_clock(double now_s, double margin_s);
 
   int decisions_applied(int uav) const { return uavs_.at(static_cast<std::size_t>(uav)).applied; }
-  int rendezvous_done() const { return rendezvous_; }
+  int rendezvous_done() const { return ugv_.rendezvous(); }
   /// Commits that came while the UGV was still at an earlier stop, and charges delayed by a busy
   /// charger (their seconds summed).
   int conflicts() const { return conflicts_; }
@@ -170,7 +170,6 @@ class FleetUgvExecutor {
   double clock_past_ = -1.0;  ///< every UAV is past this sim time (a paced mission's clock)
   int busy_ = -1;             ///< the UAV whose answered decision waits for its command
   double last_t_ = -1.0;
-  int rendezvous_ = 0;
   int conflicts_ = 0;
   int charger_waits_ = 0;
   double charger_wait_s_ = 0.0;
