@@ -59,15 +59,8 @@ for b in rdv_plan rdv_planner rdv_uav_agent rdv_ugv_agent; do
   [ -x "$build/bin/$b" ] || { echo "bench_discovery: $build/bin/$b missing (launch_scripts/build.sh)" >&2; exit 1; }
 done
 # The team's vehicles: a fleet's by id (rdv_plan validate lists them), a single pair's UAV and UGV.
-fleet=0
-uav_ids=(uav1)
-ugv_ids=(ugv1)
-validated="$("$build/bin/rdv_plan" validate --scenario "$scenario")" || exit 1
-if grep -q 'valid fleet scenario' <<< "$validated"; then
-  fleet=1
-  read -r -a uav_ids <<< "$(awk '$1 == "UAV" { printf "%s ", $2 }' <<< "$validated")"
-  read -r -a ugv_ids <<< "$(awk '$1 == "UGV" { printf "%s ", $2 }' <<< "$validated")"
-fi
+source "$root/launch_scripts/fleet_vehicles.sh"
+fleet_vehicles "$build/bin/rdv_plan" "$scenario" || exit 1
 per_team=$((1 + ${#uav_ids[@]} + ${#ugv_ids[@]}))
 [ -n "$mip" ] || mip=$((per_team * teams + 2))
 [ -x /usr/bin/time ] || { echo "bench_discovery: /usr/bin/time (GNU time, Debian package time) is missing" >&2; exit 1; }

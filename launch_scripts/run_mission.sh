@@ -138,14 +138,9 @@ team="mission-$$"
 
 # A fleet scenario (docs/scenario.md, "Fleets"): one agent per vehicle it lists, the planner plans
 # the fleet jointly itself; a single pair: the policy solved here.
-fleet=0
-uav_ids=(uav1)
-ugv_ids=(ugv1)
-validated="$("$plan" validate --scenario "$scenario")" || exit 1
-if grep -q 'valid fleet scenario' <<< "$validated"; then
-  fleet=1
-  read -r -a uav_ids <<< "$(awk '$1 == "UAV" { printf "%s ", $2 }' <<< "$validated")"
-  read -r -a ugv_ids <<< "$(awk '$1 == "UGV" { printf "%s ", $2 }' <<< "$validated")"
+source "$root/launch_scripts/fleet_vehicles.sh"
+fleet_vehicles "$plan" "$scenario" || exit 1
+if [ "$fleet" = 1 ]; then
   echo "run_mission: fleet $(basename "$scenario"): UAVs ${uav_ids[*]}, UGVs ${ugv_ids[*]}; rdv_planner plans it jointly${delta:+ at delta $delta}"
   if [ "$view" = 1 ] || [ ${#disturbances[@]} -gt 0 ]; then
     echo "run_mission: --view and --disturbance do not take a fleet yet (docs/distributed.md, \"Fleets\")" >&2
