@@ -223,20 +223,11 @@ int VehicleNode::run() {
 std::string VehicleNode::bound_ugv() const {
   if (!mission()) return {};
   if (!spec().fleet()) return mission()->ugv_id();
-  const AnnouncedBinding b = announced_binding(*mission());
-  const int i = b.uav_index(spec().vehicle_id);
-  return i < 0 ? std::string() : b.ugv_ids[static_cast<std::size_t>(i)];
-}
-
-int VehicleNode::fleet_index() const {
-  if (!mission() || !spec().fleet()) return 0;
-  return announced_binding(*mission()).uav_index(spec().vehicle_id);
+  return mission()->fleet_ugv_ids().at(static_cast<std::size_t>(fleet_index_));
 }
 
 std::uint64_t VehicleNode::stream_seed() const {
-  if (!spec().fleet()) return mission()->seed();
-  const int i = announced_binding(*mission()).uav_index(spec().vehicle_id);
-  return common::fleet_uav_seed(mission()->seed(), i < 0 ? 0 : i);
+  return spec().fleet() ? common::fleet_uav_seed(mission()->seed(), fleet_index_) : mission()->seed();
 }
 
 std::string VehicleNode::peer_role(const std::string& vehicle_id, VehicleRole kind) const {
@@ -277,7 +268,8 @@ void VehicleNode::handle(const msg::MissionAnnouncement& m, const Sender& from) 
     const AnnouncedBinding b = announced_binding(m);
     std::vector<Peer> peers{{"planner", member_name(m.team_id(), m.planner_id()), /*one_holder=*/true, "planner"}};
     if (mission_.spec().role == VehicleRole::kUav) {
-      const std::string& ugv = b.ugv_ids.at(static_cast<std::size_t>(b.uav_index(mission_.spec().vehicle_id)));
+      fleet_index_ = b.uav_index(mission_.spec().vehicle_id);  // listed: VehicleMission::consider checked it
+      const std::string& ugv = b.ugv_ids.at(static_cast<std::size_t>(fleet_index_));
       peers.push_back({ugv, member_name(m.team_id(), ugv), false, "ugv"});
     } else {
       for (const std::string& uav : b.uavs_of(mission_.spec().vehicle_id))

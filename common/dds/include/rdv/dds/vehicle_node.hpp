@@ -198,8 +198,8 @@ class VehicleNode {
   const VehicleSpec& spec() const { return mission_.spec(); }
   /// The UGV this UAV works with: its announcement's, or in a fleet the one it is bound to.
   std::string bound_ugv() const;
-  /// A fleet UAV's index in the announcement (0 for a single pair's, -1 if not listed).
-  int fleet_index() const;
+  /// A fleet UAV's index in its accepted announcement (0 for a single pair's).
+  int fleet_index() const { return fleet_index_; }
   /// The seed of this vehicle's streams: the announcement's; a fleet UAV's
   /// common::fleet_uav_seed(announced seed, its index), as the planner and the simulator draw it.
   std::uint64_t stream_seed() const;
@@ -256,6 +256,7 @@ class VehicleNode {
   double recovery_timeout_s_;
   boost::asio::steady_timer restore_timer_;
   std::string storage_error_;
+  int fleet_index_ = 0;  ///< a fleet UAV's index in the announcement it accepted
   std::unique_ptr<Participant> participant_;
   std::unique_ptr<EndpointTable> table_;  ///< endpoints destroyed before the participant
   std::unique_ptr<Lifecycle> lifecycle_;
